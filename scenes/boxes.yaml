@@ -44,9 +44,12 @@ meshes:
     scale: 0.9
 imu:
   rate_hz: 1000
-  accelerometer_noise_density: 0.1
+  # DAVIS IMU (InvenSense MPU-6150) noise from its datasheet: accelerometer 400 ug/sqrt(Hz),
+  # gyroscope 0.005 deg/s/sqrt(Hz). (Ultimate SLAM's davis_mpu6150.yaml uses 0.1 and 0.05, estimator
+  # tuning values 25x and 575x above the sensor's; `gpeio simulate --set` can select them.)
+  accelerometer_noise_density: 3.9e-3
   accelerometer_random_walk: 0.002
-  gyroscope_noise_density: 0.05
+  gyroscope_noise_density: 8.7e-5
   gyroscope_random_walk: 4.0e-6
   initial_accel_bias: [0.03, 0.02, -0.05]
   initial_gyro_bias: [0.001, 0.001, -0.002]

@@ -26,18 +26,39 @@ meshes:
     scale: 5.0
 imu:
   rate_hz: 1000
-  accelerometer_noise_density: 0.1
+  # DAVIS IMU (InvenSense MPU-6150) noise from its datasheet: accelerometer 400 ug/sqrt(Hz),
+  # gyroscope 0.005 deg/s/sqrt(Hz). (Ultimate SLAM's davis_mpu6150.yaml uses 0.1 and 0.05, estimator
+  # tuning values 25x and 575x above the sensor's; `gpeio simulate --set` can select them.)
+  accelerometer_noise_density: 3.9e-3
   accelerometer_random_walk: 0.002
-  gyroscope_noise_density: 0.05
+  gyroscope_noise_density: 8.7e-5
   gyroscope_random_walk: 4.0e-6
   initial_accel_bias: [-0.04, 0.06, 0.02]
   initial_gyro_bias: [-0.001, 0.002, 0.003]
 events:
-  C_pos: 0.3
-  C_neg: 0.3
+  # Calibrated on the real ECD slices (reports/simulator/README.md, make_report.py):
+  # * refractory_ns 1.35 ms: in all 8 real slices no pixel fires twice within 1.34-1.71 ms
+  #   (minimum same-pixel interval; 1st percentile 1.6-2.0 ms), i.e. the DAVIS240C of the ECD
+  #   ran with a refractory period of about 1.35 ms. It caps a fast edge at one or two events
+  #   per pixel, as in the real slices (1.3 events per active pixel in the 5 ms poster_rotation
+  #   slice; 0.1 ms gave 2.6 and twice the real rate).
+  # * C_pos 0.33 > C_neg 0.25: the DAVIS ON and OFF comparators have separate biases; every real
+  #   slice has fewer ON than OFF events (ON fraction 0.41-0.45). Over a window in which the
+  #   log intensity returns to where it started, N_on C_pos ~ N_off C_neg, so the ratio sets
+  #   the polarity balance; the level (in the 0.1-0.5 range DAVIS simulators use: ESIM's
+  #   examples 0.1-0.5, v2e 0.2) matches the real poster rates at the same seconds of the
+  #   recording (with the 1.35 ms refractory period the rate is only weakly sensitive to it).
+  # * cutoff_hz 2000: photoreceptor bandwidth at full brightness, lower in the dark (v2e's
+  #   intensity-dependent first-order low-pass): falling edges into dark regions are slowed and
+  #   fire more OFF events around the refractory period than rising ones, which with C_pos /
+  #   C_neg gives the real ON fraction on the high-contrast shapes too.
+  # * sigma_C 0.03 fixed-pattern mismatch and 0.1 Hz leak (v2e's presets).
+  C_pos: 0.33
+  C_neg: 0.25
   sigma_C: 0.03
   leak_rate_hz: 0.1
-  refractory_ns: 100000
+  refractory_ns: 1350000
+  cutoff_hz: 2000
 sampling:
   # Render times from the predicted pixel flow only (<= 1 px per sample): the scene is lit
   # statically, so brightness changes come from motion alone, and the brightness-rate bound

@@ -1,8 +1,11 @@
-// gpeio demo: the README's main job. It grows with the project; today it runs the
-// end-to-end pieces that exist, as child processes of this same binary (exactly the commands
-// a user would type), and writes everything into --out:
-//   1. gpeio simulate --scene <scenes>/shapes.yaml --duration D --seed 1 --out OUT/shapes
-//   2. gpeio inspect OUT/shapes
+// gpeio demo: the README's main job. It runs, as child processes of this same binary (exactly
+// the commands a user would type), and writes everything into --out:
+//   1. gpeio simulate --scene <scenes>/shapes.yaml --duration 3 --seed 1 --out OUT/shapes
+//      (rendered: events, frames, IMU, ground truth), then gpeio inspect OUT/shapes
+//   2. gpeio montecarlo --study OUT/demo_study.yaml --out OUT/study: both twins (CT-IMU and
+//      GP-IMU) on the shapes scene's ideal feature tracks (simulate --no-render, run, eval)
+//   3. gpeio report OUT/study: report.md with the plots and the Table-I-style accuracy table
+#include <fstream>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -52,14 +55,19 @@ std::filesystem::path findScenes(const std::string& given) {
 
 void registerDemo(CLI::App& app, std::shared_ptr<CommandResult> result) {
   auto* cmd = app.add_subcommand(
-      "demo", "Run the end-to-end demo (simulate the shapes scene, inspect it) into --out");
+      "demo", "End-to-end demo into --out: simulate the shapes scene, run both twins, report");
   auto out = std::make_shared<std::string>("demo_out");
   auto scenes = std::make_shared<std::string>();
   auto duration = std::make_shared<double>(3.0);
+  auto est_duration = std::make_shared<double>(10.0);
   auto force = std::make_shared<bool>(false);
   cmd->add_option("--out", *out, "Output directory (must not exist unless --force)");
   cmd->add_option("--scenes", *scenes, "Folder with the scene files (default: found beside the binary)");
-  cmd->add_option("--duration", *duration, "Simulated seconds")->check(CLI::Range(0.1, 600.0));
+  cmd->add_option("--duration", *duration, "Seconds of the rendered (events) simulation")
+      ->check(CLI::Range(0.1, 600.0));
+  cmd->add_option("--estimate-duration", *est_duration,
+                  "Seconds of data for the two back-end runs (10)")
+      ->check(CLI::Range(1.0, 600.0));
   cmd->add_flag("--force", *force, "Allow writing into an existing output directory");
   cmd->callback([=] {
     namespace fs = std::filesystem;
@@ -83,13 +91,39 @@ void registerDemo(CLI::App& app, std::shared_ptr<CommandResult> result) {
     if (*force) sim.push_back("--force");
     int rc = runSelf(sim);
     if (rc == 0) rc = runSelf({"inspect", sim_dir});
+    const fs::path study = fs::path(*out) / "demo_study.yaml";
+    const fs::path study_dir = fs::path(*out) / "study";
+    if (rc == 0) {
+      std::ofstream f(study);
+      f << "# Written by gpeio demo: both twins on the shapes scene's ideal tracks.\n"
+        << "name: demo\n"
+        << "description: gpeio demo, CT-IMU and GP-IMU on ideal feature tracks\n"
+        << "scene_dir: " << fs::absolute(sc).string() << "\n"
+        << "scenes: [shapes]\n"
+        << "duration_s: " << *est_duration << "\n"
+        << "methods: [ct-imu, gp-imu]\n"
+        << "seeds: [1]\n"
+        << "input: ideal\n"
+        << "set:\n  tracks.num_landmarks: 80\n  tracks.max_rate_hz: 60\n"
+        << "timeout_s: 600\n"
+        << "diverge_threshold_m: 5\n";
+      if (!f) rc = 1;
+    }
+    std::vector<std::string> mc = {"montecarlo", "--study", study.string(), "--out",
+                                   study_dir.string(), "--jobs", "2"};
+    if (*force) mc.push_back("--force");
+    if (rc == 0) rc = runSelf(mc);
+    std::vector<std::string> rep = {"report", study_dir.string()};
+    if (*force) rep.push_back("--force");
+    if (rc == 0) rc = runSelf(rep);
     if (rc != 0) {
       std::cerr << "gpeio demo: a step failed (exit " << rc << ")\n";
       result->exit_code = rc;
       return;
     }
-    std::cout << "gpeio demo: simulated dataset and its summary are in " << fs::absolute(*out)
-              << "\n";
+    std::cout << "gpeio demo: rendered dataset in " << fs::absolute(sim_dir).string()
+              << "\ngpeio demo: report (both twins, plots, accuracy table): "
+              << fs::absolute(study_dir / "report" / "report.md").string() << "\n";
     result->exit_code = 0;
   });
 }

@@ -25,7 +25,8 @@ namespace gpeio::tools {
 namespace {
 
 std::atomic<bool> g_cancel{false};
-extern "C" void onSigint(int) { g_cancel.store(true); }
+// C linkage ignores the anonymous namespace: the name must be unique in the program.
+extern "C" void gpeioSimulateOnSigint(int) { g_cancel.store(true); }
 
 /// Streams events and frames into the output folder and draws the progress bar.
 class FolderSink final : public sim::SimulationSink {
@@ -97,7 +98,8 @@ void writeOutputs(const std::filesystem::path& dir, const sim::SceneConfig& scen
 }
 
 int runSimulate(const std::string& scene_path, double duration, long long seed,
-                const std::string& out_dir, bool force, bool no_render) {
+                const std::string& out_dir, bool force, bool no_render,
+                const std::vector<std::string>& sets) {
   namespace fs = std::filesystem;
   const fs::path out(out_dir);
   if (fs::exists(out) && !force) {
@@ -105,7 +107,16 @@ int runSimulate(const std::string& scene_path, double duration, long long seed,
               << "' exists; pass --force to replace it\n";
     return 2;
   }
-  sim::SceneConfig scene = sim::loadScene(scene_path);
+  sim::SceneLoadOptions load_opt;
+  for (const std::string& kv : sets) {
+    const size_t eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      std::cerr << "gpeio simulate: --set expects key.path=value, got '" << kv << "'\n";
+      return 2;
+    }
+    load_opt.overrides.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+  }
+  sim::SceneConfig scene = sim::loadScene(scene_path, load_opt);
   if (seed >= 0) sim::applySeed(&scene, static_cast<std::uint64_t>(seed));
   const fs::path partial = out.string() + ".partial";
   fs::remove_all(partial);
@@ -116,7 +127,7 @@ int runSimulate(const std::string& scene_path, double duration, long long seed,
   opt.render = !no_render;
   opt.cancel = &g_cancel;
   g_cancel = false;
-  auto old_handler = std::signal(SIGINT, onSigint);
+  auto old_handler = std::signal(SIGINT, gpeioSimulateOnSigint);
   FolderSink sink(partial, isatty(2) != 0);
   const sim::SimulationOutput res = simulator.run(opt, &sink);
   std::signal(SIGINT, old_handler);
@@ -151,6 +162,7 @@ void registerSimulate(CLI::App& app, std::shared_ptr<CommandResult> result) {
   auto seed = std::make_shared<long long>(-1);
   auto force = std::make_shared<bool>(false);
   auto no_render = std::make_shared<bool>(false);
+  auto sets = std::make_shared<std::vector<std::string>>();
   cmd->add_option("--scene", *scene, "Scene file (scenes/<name>.yaml)")->required();
   cmd->add_option("--out", *out, "Output directory (must not exist unless --force)")->required();
   cmd->add_option("--duration", *duration,
@@ -159,9 +171,12 @@ void registerSimulate(CLI::App& app, std::shared_ptr<CommandResult> result) {
   cmd->add_flag("--force", *force, "Replace an existing output directory");
   cmd->add_flag("--no-render", *no_render,
                 "IMU, ground truth, landmarks and ideal tracks only (no events or frames)");
+  cmd->add_option("--set", *sets,
+                  "Override a scene key before validation, e.g. --set events.C_pos=0.2 "
+                  "(repeatable; the value is YAML; an unknown key is an error)");
   cmd->callback([=] {
 #ifdef GPEIO_HAVE_SIMULATOR
-    result->exit_code = runSimulate(*scene, *duration, *seed, *out, *force, *no_render);
+    result->exit_code = runSimulate(*scene, *duration, *seed, *out, *force, *no_render, *sets);
 #else
     std::cerr << "gpeio simulate: built without the simulator\n";
     result->exit_code = 2;

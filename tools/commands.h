@@ -22,5 +22,11 @@ void registerBenchSim(CLI::App& app, std::shared_ptr<CommandResult> result);
 void registerBenchPreint(CLI::App& app, std::shared_ptr<CommandResult> result);
 void registerBenchInertial(CLI::App& app, std::shared_ptr<CommandResult> result);
 void registerBenchFrontend(CLI::App& app, std::shared_ptr<CommandResult> result);
+void registerMontecarlo(CLI::App& app, std::shared_ptr<CommandResult> result);
+void registerMerge(CLI::App& app, std::shared_ptr<CommandResult> result);
+void registerReport(CLI::App& app, std::shared_ptr<CommandResult> result);
+void registerRun(CLI::App& app, std::shared_ptr<CommandResult> result);
+void registerTrack(CLI::App& app, std::shared_ptr<CommandResult> result);
+void registerEvalTracks(CLI::App& app, std::shared_ptr<CommandResult> result);
 
 }  // namespace gpeio::tools

@@ -20,6 +20,12 @@ int main(int argc, char** argv) {
   gpeio::tools::registerBenchPreint(app, result);
   gpeio::tools::registerBenchInertial(app, result);
   gpeio::tools::registerBenchFrontend(app, result);
+  gpeio::tools::registerMontecarlo(app, result);
+  gpeio::tools::registerMerge(app, result);
+  gpeio::tools::registerReport(app, result);
+  gpeio::tools::registerRun(app, result);
+  gpeio::tools::registerTrack(app, result);
+  gpeio::tools::registerEvalTracks(app, result);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -248,7 +248,15 @@ double EventSimulator::eventPass(const float* in, Timestamp t0, Timestamp t1) {
     yv[i] = y1;
 
     bool in_reset = false;
-    if constexpr (kRefractory) in_reset = blind_until_[i] > t0;
+    if constexpr (kRefractory) {
+      in_reset = blind_until_[i] > t0;
+      if (in_reset && blind_until_[i] >= t1 && i != next_shot_pixel) {
+        // Held in reset for the whole interval (common with a ms-long refractory period and
+        // sub-ms samples): the reference follows the input, no event (processPixel's result).
+        ref[i] = y1;
+        continue;
+      }
+    }
     if (i != next_shot_pixel && !in_reset) {
       const double ref1 = kLeak ? ref[i] - double(leak_slope_[i]) * dt_s : ref[i];
       const double d1 = y1 - ref1;

@@ -145,19 +145,22 @@ inline float bilinear(const float* p, int stride, float ax, float ay) {
   return top + ay * (bot - top);
 }
 
+inline float inverseToDepth(float w) { return w > 0.f ? 1.f / w : 0.f; }
+
 inline float depthAt(const float* p, int stride, float ax, float ay) {
-  const float z00 = p[0], z10 = p[1], z01 = p[-stride], z11 = p[-stride + 1];
-  const float zmin = std::min(std::min(z00, z10), std::min(z01, z11));
-  const float zmax = std::max(std::max(z00, z10), std::max(z01, z11));
-  if (zmin > 0.f && zmax <= zmin * (1.f + kDepthJump)) {
-    // 1/z is affine in pinhole pixel coordinates on a plane: interpolate it.
-    const float top = 1.f / z00 + ax * (1.f / z10 - 1.f / z00);
-    const float bot = 1.f / z01 + ax * (1.f / z11 - 1.f / z01);
+  // p holds inverse depth w = 1/z (0 = background), which is affine in pinhole pixel
+  // coordinates on a plane: interpolate it, one division per output pixel.
+  const float w00 = p[0], w10 = p[1], w01 = p[-stride], w11 = p[-stride + 1];
+  const float wmin = std::min(std::min(w00, w10), std::min(w01, w11));
+  const float wmax = std::max(std::max(w00, w10), std::max(w01, w11));
+  if (wmin > 0.f && wmax <= wmin * (1.f + kDepthJump)) {
+    const float top = w00 + ax * (w10 - w00);
+    const float bot = w01 + ax * (w11 - w01);
     return 1.f / (top + ay * (bot - top));
   }
-  // Silhouette or discontinuity: nearest virtual pixel.
+  // Silhouette or discontinuity (depth spread > kDepthJump): nearest virtual pixel.
   const bool right = ax >= 0.5f, down = ay >= 0.5f;
-  return down ? (right ? z11 : z01) : (right ? z10 : z00);
+  return inverseToDepth(down ? (right ? w11 : w01) : (right ? w10 : w00));
 }
 
 }  // namespace
@@ -171,7 +174,7 @@ void applyRemap(const RemapPlan& plan, const std::vector<float>& gl_i,
     for (int y = 0; y < H; ++y) {
       const size_t src = size_t(H - 1 - y) * W, dst = size_t(y) * W;
       std::copy(gl_i.begin() + src, gl_i.begin() + src + W, I.data.begin() + dst);
-      std::copy(gl_d.begin() + src, gl_d.begin() + src + W, D.data.begin() + dst);
+      for (int x = 0; x < W; ++x) D.data[dst + x] = inverseToDepth(gl_d[src + x]);
     }
     return;
   }

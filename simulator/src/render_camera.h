@@ -49,7 +49,8 @@ struct RemapPlan {
 RemapPlan makeRemapPlan(const CameraModel& camera, int supersample);
 
 /// Resamples GL read-backs (virt.width x virt.height, bottom row first) into the output images.
-/// gl_depth holds linear z (0 = background). Output images are resized as needed.
+/// gl_depth holds inverse depth 1/z (0 = background); the output depth is z (0 = background).
+/// Output images are resized as needed.
 void applyRemap(const RemapPlan& plan, const std::vector<float>& gl_intensity,
                 const std::vector<float>& gl_depth, ImageF& intensity, ImageF& depth);
 

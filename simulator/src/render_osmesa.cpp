@@ -3,6 +3,7 @@
 #include <GL/gl.h>
 #include <GL/glext.h>
 
+#include <chrono>
 #include <cstring>
 #include <map>
 #include <sstream>
@@ -83,7 +84,7 @@ void main() {
   if (u_has_tex != 0) a *= sampleTexture(v_uv);
   float lambert = u_diffuse > 0.0 ? abs(dot(normalize(v_n_w), u_light_w)) : 0.0;
   o_intensity = clamp(a * (u_ambient + u_diffuse * lambert), 0.0, 1.0);
-  o_depth = v_z;
+  o_depth = 1.0 / v_z;  // inverse depth: affine on planes, so the remap needs no division
 }
 )";
 
@@ -187,6 +188,11 @@ class OsmesaRenderer final : public Renderer {
   }
 
   void render(const SE3d& T_w_c, ImageF& intensity, ImageF& depth) override {
+    using Clock = std::chrono::steady_clock;
+    const auto seconds = [](Clock::time_point a, Clock::time_point b) {
+      return std::chrono::duration<double>(b - a).count();
+    };
+    const Clock::time_point c0 = Clock::now();
     ctx_->makeCurrent();
     glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
     glViewport(0, 0, plan_.virt.width, plan_.virt.height);
@@ -210,14 +216,24 @@ class OsmesaRenderer final : public Renderer {
       glDrawElements(GL_TRIANGLES, m.count, GL_UNSIGNED_INT, nullptr);
     }
     glBindVertexArray(0);
+    glFinish();  // rasterise now, so draw and read-back are timed apart
+    const Clock::time_point c1 = Clock::now();
     glPixelStorei(GL_PACK_ALIGNMENT, 4);
     glReadBuffer(GL_COLOR_ATTACHMENT0);
     glReadPixels(0, 0, plan_.virt.width, plan_.virt.height, GL_RED, GL_FLOAT, read_i_.data());
     glReadBuffer(GL_COLOR_ATTACHMENT1);
     glReadPixels(0, 0, plan_.virt.width, plan_.virt.height, GL_RED, GL_FLOAT, read_d_.data());
     checkGl("render");
+    const Clock::time_point c2 = Clock::now();
     detail::applyRemap(plan_, read_i_, read_d_, intensity, depth);
+    const Clock::time_point c3 = Clock::now();
+    ++timings_.renders;
+    timings_.draw_s += seconds(c0, c1);
+    timings_.readback_s += seconds(c1, c2);
+    timings_.remap_s += seconds(c2, c3);
   }
+
+  RenderTimings timings() const override { return timings_; }
 
   const CameraModel& camera() const override { return cam_; }
 
@@ -371,6 +387,7 @@ class OsmesaRenderer final : public Renderer {
   std::vector<GLuint> textures_;
   std::vector<Draw> draws_;
   std::vector<float> read_i_, read_d_;
+  RenderTimings timings_;
 };
 
 }  // namespace

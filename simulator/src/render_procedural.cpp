@@ -80,7 +80,9 @@ class Canvas {
 ImageF shapes(std::uint64_t seed, int W) {
   TexRng rng(seed);
   Canvas c(W, W, 0.9f);
-  const int g = 5;  // jittered 5x5 grid keeps shapes apart like the ECD poster
+  // Jittered 7x7 grid keeps shapes apart like the ECD poster; 7 (not 5) so that, 1 m from a
+  // 2 m poster, about 10 shapes of 20-40 px are in view, as in the real shapes slices.
+  const int g = 7;
   const double cell = double(W) / g;
   for (int gy = 0; gy < g; ++gy)
     for (int gx = 0; gx < g; ++gx) {
@@ -109,11 +111,18 @@ ImageF shapes(std::uint64_t seed, int W) {
 
 ImageF poster(std::uint64_t seed, int W, int H) {
   // Dead-leaves model (occluding shapes with power-law sizes: scale-invariant statistics,
-  // many edges and corners) plus multi-scale noise for texture inside the regions.
+  // many edges and corners, like the photo collage of the ECD "poster" sequences) plus
+  // multi-scale noise for texture inside the regions. The number of leaves is chosen so the
+  // canvas is covered about kCoverage times over (uncovered fraction e^-kCoverage ~ 2 %):
+  // with a fixed count, most of a large poster was flat background, which made the
+  // simulated event rate several times lower than the real poster's.
   TexRng rng(seed);
   Canvas c(W, H, float(rng.uniform(0.3, 0.7)));
   const double rmin = std::max(2.0, W / 256.0), rmax = W / 5.0;
-  const int n = 600;
+  // E[r^2] of the density ~ r^-3 on [rmin, rmax]; the shapes below average ~1.65 r^2 area.
+  const double er2 = std::log(rmax / rmin) / (0.5 * (1.0 / (rmin * rmin) - 1.0 / (rmax * rmax)));
+  constexpr double kCoverage = 4.0;
+  const int n = int(std::clamp(kCoverage * double(W) * H / (1.65 * er2), 600.0, 200000.0));
   for (int i = 0; i < n; ++i) {
     // r ~ r^-3 on [rmin, rmax] by inverse CDF of 1/r^2.
     const double u = rng.uniform();

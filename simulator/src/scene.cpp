@@ -281,6 +281,55 @@ void loadTracks(MapReader r, IdealTracksConfig* c) {
   r.done();
 }
 
+/// Applies one "a.b.c=value" override (SceneLoadOptions::overrides) to the YAML tree.
+void applyOverride(YAML::Node root, const std::string& path, const std::string& key,
+                   const std::string& value) {
+  const auto bad = [&](const std::string& what) {
+    throw std::runtime_error(path + ": override '" + key + "=" + value + "': " + what);
+  };
+  std::vector<std::string> parts;
+  for (size_t b = 0;;) {
+    const size_t e = key.find('.', b);
+    parts.push_back(key.substr(b, e == std::string::npos ? std::string::npos : e - b));
+    if (parts.back().empty()) bad("empty key path component");
+    if (e == std::string::npos) break;
+    b = e + 1;
+  }
+  YAML::Node v;
+  try {
+    v = YAML::Load(value);
+  } catch (const YAML::Exception& ex) {
+    bad("value is not valid YAML: " + ex.msg);
+  }
+  YAML::Node n = root;
+  for (size_t i = 0; i < parts.size(); ++i) {
+    const std::string& p = parts[i];
+    const bool last = i + 1 == parts.size();
+    if (n.IsSequence()) {
+      if (p.find_first_not_of("0123456789") != std::string::npos) {
+        bad("'" + p + "' indexes a list and must be a number");
+      }
+      const size_t idx = std::stoul(p);
+      if (idx >= n.size()) bad("index " + p + " is out of range (list of " + std::to_string(n.size()) + ")");
+      if (last) {
+        n[idx] = v;
+        return;
+      }
+      YAML::Node next = n[idx];
+      n.reset(next);
+      continue;
+    }
+    if (!n.IsMap() && !n.IsNull()) bad("'" + p + "' is below a value that is not a map");
+    if (last) {
+      n[p] = v;
+      return;
+    }
+    if (!n[p] || n[p].IsNull()) n[p] = YAML::Node(YAML::NodeType::Map);
+    YAML::Node next = n[p];
+    n.reset(next);
+  }
+}
+
 }  // namespace
 
 void applySeed(SceneConfig* scene, std::uint64_t seed) {
@@ -290,6 +339,9 @@ void applySeed(SceneConfig* scene, std::uint64_t seed) {
   scene->frames.seed = deriveSeed(seed, 103);
   scene->tracks.seed = deriveSeed(seed, 104);
 }
+
+static SceneConfig loadSceneTree(const std::string& path, YAML::Node root,
+                                 const SceneLoadOptions& options);
 
 SceneConfig loadScene(const std::string& path, const SceneLoadOptions& options) {
   YAML::Node root;
@@ -301,6 +353,23 @@ SceneConfig loadScene(const std::string& path, const SceneLoadOptions& options) 
     throw std::runtime_error(path + ":" + std::to_string(e.mark.line + 1) + ": YAML error: " + e.msg);
   }
   if (!root.IsMap()) throw std::runtime_error(path + ": a scene file must be a YAML map");
+  if (!options.overrides.empty()) {
+    for (const auto& [k, v] : options.overrides) applyOverride(root, path, k, v);
+    std::string list;
+    for (const auto& [k, v] : options.overrides) list += (list.empty() ? "" : ", ") + k + "=" + v;
+    try {
+      SceneLoadOptions plain = options;
+      plain.overrides.clear();
+      return loadSceneTree(path, root, plain);
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(std::string(e.what()) + " (scene overrides: " + list + ")");
+    }
+  }
+  return loadSceneTree(path, root, options);
+}
+
+static SceneConfig loadSceneTree(const std::string& path, YAML::Node root,
+                                 const SceneLoadOptions& options) {
   const fs::path base = fs::absolute(fs::path(path)).parent_path();
   MapReader r(path, root, "");
   SceneConfig s;

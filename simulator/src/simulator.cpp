@@ -23,21 +23,68 @@ double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-/// Largest normalised radius over the image border (for the rotational flow bound).
-double maxNormalizedRadius2(const CameraModel& cam) {
-  double r2 = 0;
-  const int W = cam.width - 1, H = cam.height - 1;
-  const Eigen::Vector2d pts[] = {{0, 0}, {double(W), 0}, {0, double(H)}, {double(W), double(H)},
-                                 {W / 2.0, 0}, {0, H / 2.0}, {double(W), H / 2.0}, {W / 2.0, double(H)}};
-  for (const auto& uv : pts) {
-    try {
-      r2 = std::max(r2, cam.undistortToNormalized(uv).squaredNorm());
-    } catch (const std::exception&) {
-      r2 = std::max(r2, 4.0);
+/// Bound of the image motion (px/s) of a static scene seen by a camera with twist (w_c, v_c)
+/// whose nearest visible depth is z_min. At a pixel with undistorted normalised coordinates
+/// x = (x, y) and depth z, the point p = z (x, y, 1) moves as p' = -w_c x p - v_c, so
+///   x' = A(x) w_c + B(x) v_c / z,   u' = K J_d(x) x'
+/// (J_d the distortion Jacobian, K = diag(fx, fy)). The rotational part does not depend on
+/// depth; |u'| is convex in 1/z, so over all z >= z_min it is at most
+/// max(|K J_d A w_c|, |K J_d (A w_c + B v_c / z_min)|). That is evaluated exactly on a grid of
+/// pixels (every kStep px and the whole border), and the maximum over the grid, times 1.05 for
+/// the smooth variation between grid points, is the bound. It replaces the closed-form
+/// f (|w_c| (1 + r_max^2) + |v_c| / z_min), which ignores the direction of w_c and the
+/// compression of the distortion and was 1.5-2.5x larger on the ECD camera (so 1.5-2.5x more
+/// renders than the 1 px per sample the scenes ask for).
+class FlowBound {
+ public:
+  explicit FlowBound(const CameraModel& cam) {
+    constexpr int kStep = 16;
+    std::vector<int> xs, ys;
+    for (int x = 0; x < cam.width; x += kStep) xs.push_back(x);
+    if (xs.back() != cam.width - 1) xs.push_back(cam.width - 1);
+    for (int y = 0; y < cam.height; y += kStep) ys.push_back(y);
+    if (ys.back() != cam.height - 1) ys.push_back(cam.height - 1);
+    for (int y : ys) {
+      for (int x : xs) {
+        Point pt;
+        try {
+          pt.xn = cam.undistortToNormalized(Eigen::Vector2d(x, y));
+        } catch (const std::exception&) {
+          continue;  // outside the invertible part of the lens model: no ray there
+        }
+        Eigen::Matrix2d J = Eigen::Matrix2d::Identity();
+        if (cam.distortion != Distortion::None) cam.distortNormalized(pt.xn, &J);
+        J.row(0) *= cam.fx;
+        J.row(1) *= cam.fy;
+        pt.J = J;
+        points_.push_back(pt);
+      }
     }
+    if (points_.empty()) throw std::runtime_error("Simulator: no invertible pixel in the camera");
   }
-  return r2;
-}
+
+  double operator()(const Vec3& w_c, const Vec3& v_c, double z_min) const {
+    const double inv_z = z_min > 0 ? 1.0 / z_min : 0.0;
+    double best = 0;
+    for (const Point& pt : points_) {
+      const Vec3 p(pt.xn.x(), pt.xn.y(), 1.0);
+      const Vec3 pr = -w_c.cross(p);  // rotational p' at z = 1
+      const Eigen::Vector2d rot(pr.x() - p.x() * pr.z(), pr.y() - p.y() * pr.z());
+      const Eigen::Vector2d trans(-v_c.x() + p.x() * v_c.z(), -v_c.y() + p.y() * v_c.z());
+      const double a = (pt.J * rot).squaredNorm();
+      const double b = (pt.J * (rot + inv_z * trans)).squaredNorm();
+      best = std::max(best, std::max(a, b));
+    }
+    return 1.05 * std::sqrt(best);
+  }
+
+ private:
+  struct Point {
+    Eigen::Vector2d xn;
+    Eigen::Matrix2d J;
+  };
+  std::vector<Point> points_;
+};
 }  // namespace
 
 Simulator::Simulator(SceneConfig scene) : scene_(std::move(scene)) {
@@ -113,23 +160,23 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
   const RenderFn frame_render = [&](Timestamp t, ImageF& img) {
     renderAt(std::clamp(t, traj_->startTime(), traj_->endTime()), img, frame_depth);
   };
-  const double f = std::max(cam.fx, cam.fy);
-  const double r2max = maxNormalizedRadius2(cam);
+  const FlowBound flow_bound(cam);
   const double C = std::min(scene_.events.C_pos, scene_.events.C_neg);
   const Mat3 R_c_b = scene_.calib.T_b_c.so3().inverse().matrix();
   auto maxFlow = [&](Timestamp t) {
     const TrajectorySample s = traj_->sample(t);
     const Vec3 w_c = R_c_b * s.omega_b;
-    // camera-centre velocity: v_b + R_w_b (omega_b x p_b_c)
-    const Vec3 v_c = s.v_w + s.T_w_b.so3() * s.omega_b.cross(scene_.calib.T_b_c.translation());
+    // camera-centre velocity in the camera frame: R_c_b (R_b_w v_w + omega_b x p_b_c)
+    const Vec3 v_c = R_c_b * (s.T_w_b.so3().inverse() * s.v_w +
+                              s.omega_b.cross(scene_.calib.T_b_c.translation()));
     float zmin = 0;
     for (float z : depth.data) {
       if (z > 0 && (zmin == 0 || z < zmin)) zmin = z;
     }
-    const double trans = zmin > 0 ? v_c.norm() / zmin : 0.0;
-    return f * (w_c.norm() * (1 + r2max) + trans);
+    return flow_bound(w_c, v_c, zmin);
   };
 
+  SimulationTimings& tm = out->timings;
   renderAt(t0, intensity, depth);
   events.reset(t0, intensity);
   std::vector<Event> batch;
@@ -138,24 +185,37 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
   while (t < t1) {
     if (options.cancel && options.cancel->load()) {
       out->cancelled = true;
-      return;
+      break;
     }
+    Clock::time_point c0 = Clock::now();
     Timestamp dt = proposeSampleInterval(events.lastMaxLogRate(), maxFlow(t), C, scene_.sampling,
                                          last_dt);
     const Timestamp t_next = std::min(t1, t + dt);
+    Clock::time_point c1 = Clock::now();
+    tm.sampling_s += std::chrono::duration<double>(c1 - c0).count();
     // APS frames whose mid-exposure time falls in (t, t_next] and whose exposure ends by t1;
     // they are rendered separately, so the event samples are unaffected.
     while (frames && frames->nextFrameTime() <= t_next &&
            frames->nextFrameTime() + frames->config().exposure_ns / 2 <= t1) {
       const ApsFrame fr = frames->captureNext(frame_render);
       ++out->num_frames;
+      const Clock::time_point f0 = Clock::now();
+      tm.frames_s += std::chrono::duration<double>(f0 - c1).count();
       if (sink) sink->onFrame(fr);
+      c1 = Clock::now();
+      tm.sink_s += std::chrono::duration<double>(c1 - f0).count();
     }
     renderAt(t_next, intensity, depth);
+    const Clock::time_point c2 = Clock::now();
     batch.clear();
     events.addSample(t_next, intensity, &batch);
+    const Clock::time_point c3 = Clock::now();
     out->num_events += batch.size();
     if (sink && !batch.empty()) sink->onEvents(batch);
+    const Clock::time_point c4 = Clock::now();
+    tm.render_s += std::chrono::duration<double>(c2 - c1).count();
+    tm.events_s += std::chrono::duration<double>(c3 - c2).count();
+    tm.sink_s += std::chrono::duration<double>(c4 - c3).count();
     last_dt = t_next - t;
     t = t_next;
     if (sink && since(last_report) > 0.25) {
@@ -170,6 +230,10 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
       sink->onProgress(p);
     }
   }
+  const RenderTimings rt = renderer->timings();
+  tm.draw_s = rt.draw_s;
+  tm.readback_s = rt.readback_s;
+  tm.remap_s = rt.remap_s;
 }
 
 void writeFramePng(const std::string& path, const ImageF& image, bool overwrite) {

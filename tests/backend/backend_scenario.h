@@ -32,6 +32,10 @@ inline Scenario makeScenario(backend::Method method, double duration_s, double p
   sc.cfg.calib.T_b_c = SE3d(SO3d(), Vec3(0.005, 0.0, 0.03));
   sc.cfg.pixel_sigma = std::max(pixel_sigma, 0.05);
   sc.cfg.window_knots = 20;
+  // DAVIS IMU (MPU-6150 datasheet) noise, as in the shipped scenes.
+  ImuNoise& n = sc.cfg.inertial.preintegration.noise;
+  n.accel_noise_density = 3.9e-3;
+  n.gyro_noise_density = 8.7e-5;
   const Timestamp t_end = fromSeconds(duration_s);
   sc.imu = sc.motion.imuSamples(0, t_end + fromSeconds(0.1), 1000.0);
   if (imu_noise) sc.imu = addImuNoise(sc.imu, sc.cfg.inertial.preintegration.noise, seed);

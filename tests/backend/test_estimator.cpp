@@ -17,9 +17,16 @@ Errors errorsVsTruth(const test::Scenario& sc, const std::vector<backend::Estima
                      bool align_first) {
   Errors e;
   if (est.empty()) return e;
-  // Optional alignment by the first estimate (the gauge of an automatic initialisation).
+  // Optional alignment by the first estimate: yaw and position only (the gauge of an
+  // automatic initialisation; roll and pitch are observable and must be estimated).
   SE3d A;
-  if (align_first) A = sc.motion.pose(toSeconds(est.front().state.t_ns)) * est.front().state.T_w_b.inverse();
+  if (align_first) {
+    const SE3d Tg0 = sc.motion.pose(toSeconds(est.front().state.t_ns));
+    const SE3d Te0 = est.front().state.T_w_b;
+    const Mat3 M = Tg0.rotationMatrix() * Te0.rotationMatrix().transpose();
+    const SO3d Rz = SO3d::exp(Vec3(0, 0, std::atan2(M(1, 0), M(0, 0))));
+    A = SE3d(Rz, Tg0.translation() - Rz * Te0.translation());
+  }
   double sp = 0, sr = 0;
   for (const auto& x : est) {
     const SE3d T_gt = sc.motion.pose(toSeconds(x.state.t_ns));
@@ -71,6 +78,25 @@ INSTANTIATE_TEST_SUITE_P(Twins, EstimatorTwins, ::testing::Values(Method::CtImu,
                          [](const auto& info) {
                            return std::string(info.param == Method::CtImu ? "CtImu" : "GpImu");
                          });
+
+TEST(Estimator, SameInputGivesBitIdenticalTrajectory) {
+  const auto sc = test::makeScenario(Method::GpImu, 2.0, 0.5, true, 11);
+  std::vector<std::vector<backend::Estimate>> runs;
+  for (int i = 0; i < 2; ++i) {
+    backend::Estimator est(sc.cfg);
+    est.setComputeCovariance(true);
+    runs.push_back(test::runScenario(sc, est, false));
+  }
+  ASSERT_EQ(runs[0].size(), runs[1].size());
+  ASSERT_GT(runs[0].size(), 10u);
+  for (size_t i = 0; i < runs[0].size(); ++i) {
+    const auto &a = runs[0][i], &b = runs[1][i];
+    EXPECT_EQ(a.state.t_ns, b.state.t_ns);
+    EXPECT_EQ(a.state.T_w_b.translation(), b.state.T_w_b.translation()) << "pose " << i;
+    EXPECT_EQ(a.state.T_w_b.quat().coeffs(), b.state.T_w_b.quat().coeffs()) << "pose " << i;
+    EXPECT_EQ(a.pose_cov, b.pose_cov) << "covariance " << i;
+  }
+}
 
 TEST(Estimator, RejectsBadInput) {
   auto sc = test::makeScenario(Method::GpImu, 0.2, 0.5, false, 1);

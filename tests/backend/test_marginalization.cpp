@@ -187,6 +187,117 @@ TEST(Marginalization, SE3PoseGraphReproducesBatchAndPassesGradientCheck) {
   delete loop;
 }
 
+// A window-like problem: three SE3 "knots" with relative factors, a prior from an earlier
+// marginalization, and point landmarks seen from several knots (point-to-pose offsets).
+struct PointObs {
+  PointObs(Vec3 z) : z_(z) {}
+  template <typename T>
+  bool operator()(const T* pose, const T* l, T* r) const {
+    const SE3<T> Tp = se3FromParams(pose);
+    const Vec3T<T> p = Tp.inverse() * Vec3T<T>(l[0], l[1], l[2]);
+    for (int i = 0; i < 3; ++i) r[i] = (p[i] - T(z_[i])) / T(0.02);
+    return true;
+  }
+  Vec3 z_;
+};
+
+TEST(Marginalization, PointBlocksFirstAndPriorFastPathMatchDenseElimination) {
+  std::vector<std::array<double, 7>> T(3);
+  Vec6 step;
+  step << 0.3, -0.1, 0.05, 0.02, 0.1, -0.05;
+  SE3d pose;
+  for (int i = 0; i < 3; ++i) {
+    se3ToParams(pose, T[i].data());
+    pose = pose * SE3d::exp(step);
+  }
+  std::vector<std::array<double, 3>> L = {{1, 0.5, 3}, {-0.5, 0.2, 2.5}, {0.3, -0.4, 4}};
+  std::vector<ceres::CostFunction*> owned;
+  Marginalizer m;
+  for (auto& t : T) m.declareBlock({t.data(), 7, BlockKind::SE3});
+  for (auto& l : L) m.declareBlock({l.data(), 3, BlockKind::Euclidean});
+  auto* abs0 = new ceres::AutoDiffCostFunction<PoseAbs, 6, 7>(new PoseAbs(SE3d(), 0.01));
+  owned.push_back(abs0);
+  m.addResidual(abs0, nullptr, {T[0].data()});
+  // As in the estimator, only the factors touching the removed blocks (T0 and landmark 0).
+  auto* rel01 = new ceres::AutoDiffCostFunction<PoseRel, 6, 7, 7>(
+      new PoseRel(SE3d::exp(step * 1.01), 0.05));
+  owned.push_back(rel01);
+  m.addResidual(rel01, nullptr, {T[0].data(), T[1].data()});
+  for (int j = 0; j < 1; ++j)
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 z = se3FromParams(T[i].data()).inverse() * Vec3(L[j][0], L[j][1], L[j][2]) +
+                     Vec3(0.01 * i, -0.005 * j, 0.002);
+      auto* f = new ceres::AutoDiffCostFunction<PointObs, 3, 7, 3>(new PointObs(z));
+      owned.push_back(f);
+      m.addResidual(f, nullptr, {T[i].data(), L[j].data()});
+    }
+  // A first marginalization (T0 and landmark 0) gives a prior; perturb the state so the
+  // prior is evaluated away from its linearisation point in the second one.
+  std::set<double*> rm1 = {T[0].data(), L[0].data()};
+  auto dense1 = m.marginalize(rm1);
+  auto fast1 = m.marginalize(rm1, {L[0].data()});
+  ASSERT_TRUE(dense1 && fast1);
+  ASSERT_EQ(fast1->blocks().size(), 2u);  // T1, T2
+  EXPECT_LT((dense1->information() - fast1->information()).norm(),
+            1e-8 * dense1->information().norm());
+
+  Vec6 d;
+  d << 0.01, -0.02, 0.005, 0.01, 0.003, -0.004;
+  for (int i = 1; i < 3; ++i) {
+    std::array<double, 7> tmp;
+    se3ToParams(se3FromParams(T[i].data()) * SE3d::exp(d * i), tmp.data());
+    T[i] = tmp;
+  }
+  Marginalizer m2;
+  for (int i = 1; i < 3; ++i) m2.declareBlock({T[i].data(), 7, BlockKind::SE3});
+  for (int j = 1; j < 3; ++j) m2.declareBlock({L[j].data(), 3, BlockKind::Euclidean});
+  for (const BlockSpec& b : fast1->blocks()) m2.declareBlock(b);
+  m2.addResidual(fast1.get(), nullptr, fast1->parameterBlocks());
+  for (int j = 1; j < 3; ++j)
+    for (int i = 1; i < 3; ++i) {
+      auto* f = new ceres::AutoDiffCostFunction<PointObs, 3, 7, 3>(
+          new PointObs(se3FromParams(T[i].data()).inverse() * Vec3(L[j][0], L[j][1], L[j][2])));
+      owned.push_back(f);
+      m2.addResidual(f, nullptr, {T[i].data(), L[j].data()});
+    }
+  // Reference: the same system through the generic dense path, with the prior wrapped so
+  // the fast path does not recognise it.
+  struct Wrapped final : ceres::CostFunction {
+    explicit Wrapped(const ceres::CostFunction* c) : c_(c) {
+      set_num_residuals(c->num_residuals());
+      *mutable_parameter_block_sizes() = c->parameter_block_sizes();
+    }
+    bool Evaluate(double const* const* p, double* r, double** J) const override {
+      return c_->Evaluate(p, r, J);
+    }
+    const ceres::CostFunction* c_;
+  } wrapped(fast1.get());
+  Marginalizer m3;
+  for (int i = 1; i < 3; ++i) m3.declareBlock({T[i].data(), 7, BlockKind::SE3});
+  for (int j = 1; j < 3; ++j) m3.declareBlock({L[j].data(), 3, BlockKind::Euclidean});
+  for (const BlockSpec& b : fast1->blocks()) m3.declareBlock(b);
+  m3.addResidual(&wrapped, nullptr, fast1->parameterBlocks());
+  for (int j = 1; j < 3; ++j)
+    for (int i = 1; i < 3; ++i)
+      m3.addResidual(owned[owned.size() - 4 + (j - 1) * 2 + (i - 1)], nullptr,
+                     {T[i].data(), L[j].data()});
+  std::set<double*> rm2 = {T[1].data(), L[1].data(), L[2].data()};
+  auto fast2 = m2.marginalize(rm2, {L[1].data(), L[2].data()});
+  auto dense2 = m3.marginalize(rm2);
+  ASSERT_TRUE(fast2 && dense2);
+  ASSERT_EQ(fast2->blocks().size(), 1u);  // T2 only
+  EXPECT_LT((fast2->information() - dense2->information()).norm(),
+            1e-8 * dense2->information().norm());
+  // Same cost at the kept block (the priors agree in information and in r0).
+  double r_fast[6], r_dense[6];
+  const double* pp[1] = {T[2].data()};
+  ASSERT_TRUE(fast2->Evaluate(pp, r_fast, nullptr));
+  ASSERT_TRUE(dense2->Evaluate(pp, r_dense, nullptr));
+  const Eigen::Map<Vec6> rf(r_fast), rd(r_dense);
+  EXPECT_NEAR(rf.squaredNorm(), rd.squaredNorm(), 1e-6 * (1.0 + rd.squaredNorm()));
+  for (auto* c : owned) delete c;
+}
+
 TEST(Marginalization, RejectsUndeclaredBlocks) {
   Marginalizer m;
   double x[3] = {0, 0, 0};

@@ -6,23 +6,15 @@
 
 #include "gpeio/frontend/patch_cost.h"
 #include "gpeio/frontend/synthetic_events.h"
+#include "patch_test_util.h"
 #include "test_support.h"
 
 namespace gpeio::frontend {
 namespace {
 
-constexpr int kHalf = 12;
-constexpr int kP = 2 * kHalf + 1;
-
-ImageF textureFrame(int w, int h, std::uint64_t seed) {
-  SyntheticTexture::Config tc;
-  tc.seed = seed;
-  SyntheticTexture tex(tc);
-  ImageF img(w, h);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) img.at(x, y) = tex.sample(x + 0.3, y + 0.7);
-  return img;
-}
+using test_util::kHalf;
+using test_util::kP;
+using test_util::textureFrame;
 
 // dE that the generative model predicts exactly for warp q_true: dE(u) = -a(u; q_true).
 std::vector<float> predictedIncrement(const GradientImage& g, const Eigen::Vector2d& c_ref,

@@ -2,6 +2,8 @@
 // without the ECD radtan distortion, with supersampling) and the linear depth values.
 #include <gtest/gtest.h>
 
+#include <iostream>
+
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -212,6 +214,71 @@ TEST(RenderGeometry, InstancePoseScaleAndCameraPose) {
   const double t = (2.75 - o_w.z()) / d_w.z();
   EXPECT_NEAR(D.at(x, y), t * b.z(), 1e-4);
   EXPECT_FLOAT_EQ(I.at(x, y), 1.0f);  // constant albedo, ambient 1, no texture
+}
+
+// Mesh vertices and edges (the silhouette, no texture involved) land where CameraModel::project
+// puts them. A white quad on black, rendered with 4x4 supersampling (area coverage), is
+// compared with its exact coverage (16x16 rays per pixel cast with CameraModel) in small
+// windows on each edge near both ends: the covered-area difference divided by the edge length
+// in the window is the edge's normal displacement there. Each vertex is the intersection of
+// two such edges (about 90 degrees apart), so its error is below sqrt(2) x that displacement;
+// asserted < 0.1 px with and without the ECD radtan distortion.
+TEST(RenderGeometry, MeshVerticesProjectWithinATenthOfAPixel) {
+  for (bool distorted : {false, true}) {
+    const CameraModel cam = ecdCamera(distorted);
+    MeshInstance quad;
+    quad.mesh_path = asset("plane.obj");
+    quad.scale = 1.0;
+    quad.T_w_m = SE3d(SO3d::exp(Vec3(0.2, -0.25, 0.35)) * facingCamera(), Vec3(0.1, 0.0, 2.0));
+    RendererConfig cfg;
+    cfg.supersample = 4;
+    auto r = makeOsmesaRenderer({quad}, cam, cfg);
+    const SE3d T_w_c;  // identity
+    ImageF I, D;
+    r->render(T_w_c, I, D);
+    auto coverage = [&](int x, int y) {
+      constexpr int n = 16;
+      int in = 0;
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+          Eigen::Vector3d p_m;
+          double z;
+          const Eigen::Vector2d uv(x + (i + 0.5) / n - 0.5, y + (j + 0.5) / n - 0.5);
+          in += castToPlane(cam, T_w_c, quad, uv, &p_m, &z) && std::abs(p_m.x()) <= 0.5 &&
+                std::abs(p_m.y()) <= 0.5;
+        }
+      return double(in) / (n * n);
+    };
+    const Vec3 corners_m[4] = {{-0.5, -0.5, 0}, {0.5, -0.5, 0}, {0.5, 0.5, 0}, {-0.5, 0.5, 0}};
+    double worst = 0;
+    for (int e = 0; e < 4; ++e) {
+      const Vec3 a = quad.T_w_m * (quad.scale * corners_m[e]);
+      const Vec3 b = quad.T_w_m * (quad.scale * corners_m[(e + 1) % 4]);
+      Eigen::Vector2d ua, ub;
+      ASSERT_TRUE(cam.project(a, &ua) && cam.project(b, &ub));
+      ASSERT_TRUE(cam.inImage(ua, 8) && cam.inImage(ub, 8)) << ua.transpose() << " " << ub.transpose();
+      for (double f : {0.2, 0.8}) {
+        // The projected edge point and the local edge direction (both via CameraModel).
+        Eigen::Vector2d c, c2;
+        ASSERT_TRUE(cam.project(a + f * (b - a), &c) && cam.project(a + (f + 0.01) * (b - a), &c2));
+        const Eigen::Vector2d dir = (c2 - c).normalized();
+        const int h = 4, cx = int(std::lround(c.x())), cy = int(std::lround(c.y()));
+        double area_r = 0, area_e = 0;
+        for (int y = cy - h; y <= cy + h; ++y)
+          for (int x = cx - h; x <= cx + h; ++x) {
+            area_r += I.at(x, y);
+            area_e += coverage(x, y);
+          }
+        // Length of a straight edge through (near) the window centre inside the 9x9 px window.
+        const double len = (2 * h + 1) / std::max(std::abs(dir.x()), std::abs(dir.y()));
+        const double disp = std::abs(area_r - area_e) / len;
+        worst = std::max(worst, disp);
+        EXPECT_LT(disp, 0.07) << "distorted " << distorted << " edge " << e << " at " << f;
+      }
+    }
+    EXPECT_GT(worst, 0.0);  // the comparison is not vacuous (sampling differs slightly)
+    std::cout << "distorted " << distorted << ": worst edge displacement " << worst << " px\n";
+  }
 }
 
 }  // namespace

@@ -168,7 +168,7 @@ bool Estimator::step() {
   iv.t0_ns = a.t_ns;
   iv.t1_ns = t1;
   model_->prepareInterval(iv, imu_, a);
-  auto b = std::make_unique<Knot>();
+  auto b = makeKnot(arena_);
   b->index = next_knot_index_++;
   b->t_ns = t1;
   b->bias = a.bias;
@@ -189,7 +189,10 @@ bool Estimator::step() {
   ceres::Solver::Summary summary;
   solve(&summary);
   st.outliers_removed = rejectOutliers();
-  if (st.outliers_removed > 0) solve(&summary);
+  // Re-solving at once after gating costs a second solve per step; by default the next step's
+  // solve (one knot later) absorbs the change instead.
+  if (st.outliers_removed > 0 && cfg_.max_iterations_after_gating > 0)
+    solve(&summary, cfg_.max_iterations_after_gating);
   st.t_solve_s = secondsSince(t_solve);
   st.solver_iterations = static_cast<int>(summary.iterations.size());
   st.final_cost = summary.final_cost;
@@ -220,14 +223,15 @@ bool Estimator::step() {
   return true;
 }
 
-void Estimator::solve(ceres::Solver::Summary* summary) {
+void Estimator::solve(ceres::Solver::Summary* summary, int max_iterations) {
   ceres::Solver::Options opt;
-  opt.linear_solver_type = ceres::SPARSE_SCHUR;
-  opt.max_num_iterations = cfg_.max_iterations;
+  opt.linear_solver_type = cfg_.dense_schur ? ceres::DENSE_SCHUR : ceres::SPARSE_SCHUR;
+  opt.max_num_iterations = max_iterations > 0 ? max_iterations : cfg_.max_iterations;
   opt.max_solver_time_in_seconds = cfg_.max_solver_time_s;
   opt.num_threads = cfg_.num_threads;
   opt.minimizer_progress_to_stdout = false;
   opt.logging_type = ceres::SILENT;
+  opt.function_tolerance = cfg_.function_tolerance;
   auto* ordering = new ceres::ParameterBlockOrdering;
   for (auto& [id, l] : landmarks_)
     if (l.in_problem) ordering->AddElementToGroup(l.p_w.data(), 0);
@@ -317,18 +321,10 @@ void Estimator::emitEstimates() {
   e.state.b_a = k.b_a();
   e.state.b_g = k.b_g();
   if (compute_cov_) {
-    ceres::Covariance::Options co;
-    co.algorithm_type = ceres::SPARSE_QR;
-    co.num_threads = cfg_.num_threads;
-    ceres::Covariance cov(co);
-    std::vector<std::pair<const double*, const double*>> blocks = {{k.T.data(), k.T.data()}};
-    if (cov.Compute(blocks, problem_.get())) {
-      Eigen::Matrix<double, 6, 6, Eigen::RowMajor> C;
-      cov.GetCovarianceBlockInTangentSpace(k.T.data(), k.T.data(), C.data());
-      if (C.allFinite()) {
-        e.pose_cov = C;
-        e.has_covariance = true;
-      }
+    Mat6 C;
+    if (newestPoseCovariance(&C)) {
+      e.pose_cov = C;
+      e.has_covariance = true;
     }
   }
   estimates_.push_back(e);

@@ -156,7 +156,7 @@ bool Estimator::initializeMoving(Timestamp t0, Timestamp t_end) {
   s0.t_ns = t0;
   s0.T_w_b = SE3d(R_w_b0, Vec3::Zero());
   s0.v_w = R_w_b0 * v0;
-  startWindow(s0, 0.05, 0.3, 0.02);
+  startWindow(s0, 0.02, 0.3, 0.02);
   return true;
 }
 
@@ -165,7 +165,7 @@ void Estimator::startWindow(const NavState& s0, double sigma_roll_pitch, double 
   resetProblem();
   knots_.clear();
   intervals_.clear();
-  auto k = std::make_unique<Knot>();
+  auto k = makeKnot(arena_);
   k->index = next_knot_index_++;
   k->t_ns = s0.t_ns;
   k->setPose(s0.T_w_b);

@@ -61,8 +61,18 @@ void Estimator::addProjection(Landmark& l, Observation& o) {
 void Estimator::tryTriangulate() {
   TriangulationConfig tc = cfg_.triangulation;
   tc.focal_px = proj_.focal_px;
-  for (auto& [id, l] : landmarks_) {
-    if (l.in_problem || static_cast<int>(l.obs.size()) < cfg_.min_track_obs) continue;
+  int active = 0;
+  for (const auto& [id, l] : landmarks_) active += l.in_problem ? 1 : 0;
+  // Longest tracks first, so the cap on active landmarks keeps the best-constrained ones.
+  std::vector<std::pair<std::size_t, std::int64_t>> candidates;
+  for (const auto& [id, l] : landmarks_)
+    if (!l.in_problem && static_cast<int>(l.obs.size()) >= cfg_.min_track_obs)
+      candidates.push_back({l.obs.size(), id});
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (const auto& [n_obs, id] : candidates) {
+    if (cfg_.max_landmarks > 0 && active >= cfg_.max_landmarks) break;
+    Landmark& l = landmarks_.at(id);
     std::vector<RayObservation> rays;
     rays.reserve(l.obs.size());
     for (const Observation& o : l.obs) {
@@ -74,6 +84,7 @@ void Estimator::tryTriangulate() {
     l.p_w = {res->p_w.x(), res->p_w.y(), res->p_w.z()};
     l.triangulated = true;
     addLandmarkToProblem(l);
+    ++active;
   }
 }
 
@@ -87,7 +98,17 @@ void Estimator::addLandmarkToProblem(Landmark& l) {
 void Estimator::removeLandmark(std::int64_t key) {
   auto it = landmarks_.find(key);
   if (it == landmarks_.end()) return;
-  if (it->second.in_problem) problem_->RemoveParameterBlock(it->second.p_w.data());
+  if (it->second.in_problem) {
+    // Residuals first, in observation order: RemoveParameterBlock would remove them in the
+    // order of a pointer-hashed set, and the problem's residual order (hence the rounding of
+    // every later solve) would depend on heap addresses.
+    for (Observation& o : it->second.obs)
+      if (o.residual) {
+        problem_->RemoveResidualBlock(o.residual);
+        o.residual = nullptr;
+      }
+    problem_->RemoveParameterBlock(it->second.p_w.data());
+  }
   landmarks_.erase(it);
 }
 
@@ -95,6 +116,42 @@ void Estimator::declareKnot(Marginalizer& m, Knot& k) const {
   m.declareBlock({k.T.data(), 7, BlockKind::SE3});
   m.declareBlock({k.vel.data(), model_->velocitySize(), BlockKind::Euclidean});
   m.declareBlock({k.bias.data(), 6, BlockKind::Euclidean});
+}
+
+bool Estimator::newestPoseCovariance(Mat6* P) const {
+  // The marginal covariance of the newest pose: every other block (landmarks first, one by
+  // one) is eliminated by the Schur complement of the window's Gauss-Newton system at the
+  // current estimate; the 6x6 information left is inverted.
+  if (knots_.empty()) return false;
+  Marginalizer m;
+  std::set<double*> remove, points;
+  for (const auto& k : knots_) {
+    declareKnot(m, *k);
+    remove.insert({k->T.data(), k->vel.data(), k->bias.data()});
+  }
+  Knot& kn = *knots_.back();
+  remove.erase(kn.T.data());
+  if (prior_) {
+    for (const BlockSpec& b : prior_->blocks()) m.declareBlock(b);
+    m.addResidual(prior_, nullptr, prior_->parameterBlocks());
+  }
+  for (const Interval& iv : intervals_)
+    for (const FactorSpec& f : iv.motion_specs) m.addResidual(f.cost, f.loss, f.blocks);
+  for (const auto& [key, l] : landmarks_) {
+    if (!l.in_problem) continue;
+    m.declareBlock({const_cast<double*>(l.p_w.data()), 3, BlockKind::Euclidean});
+    remove.insert(const_cast<double*>(l.p_w.data()));
+    points.insert(const_cast<double*>(l.p_w.data()));
+    for (const Observation& o : l.obs)
+      if (o.residual) m.addResidual(o.spec.cost, o.spec.loss, o.spec.blocks);
+  }
+  const auto prior = m.marginalize(remove, points);
+  if (!prior || prior->blocks().size() != 1) return false;
+  const Mat6 H = prior->information();
+  Eigen::LLT<Mat6> llt(H);
+  if (llt.info() != Eigen::Success) return false;
+  *P = llt.solve(Mat6::Identity());
+  return P->allFinite();
 }
 
 void Estimator::marginalizeOldest() {
@@ -110,6 +167,7 @@ void Estimator::marginalizeOldest() {
   for (const FactorSpec& f : iv0.motion_specs) m.addResidual(f.cost, f.loss, f.blocks);
 
   std::vector<std::int64_t> marginalized;
+  std::set<double*> points;
   for (auto& [key, l] : landmarks_) {
     bool touches = false;
     for (const Observation& o : l.obs) touches = touches || (o.interval == iv0.index);
@@ -119,10 +177,11 @@ void Estimator::marginalizeOldest() {
       for (const Observation& o : l.obs)
         if (o.residual) m.addResidual(o.spec.cost, o.spec.loss, o.spec.blocks);
       remove.insert(l.p_w.data());
+      points.insert(l.p_w.data());
       marginalized.push_back(key);
     }
   }
-  std::unique_ptr<MarginalizationPrior> next = m.marginalize(remove);
+  std::unique_ptr<MarginalizationPrior> next = m.marginalize(remove, points);
 
   // Remove the marginalized landmarks and k0; every residual touching them goes too (the old
   // prior always touches k0: it was created when k0 was the second-oldest knot).
@@ -130,6 +189,11 @@ void Estimator::marginalizeOldest() {
     feature_to_landmark_.erase(landmarks_.at(key).feature_id);
     removeLandmark(key);
   }
+  // Explicit, ordered removal of k0's residuals (see removeLandmark): the prior, then the
+  // motion factors of the leaving interval.
+  if (prior_id_) problem_->RemoveResidualBlock(prior_id_);
+  for (ceres::ResidualBlockId id : iv0.motion_factors) problem_->RemoveResidualBlock(id);
+  iv0.motion_factors.clear();
   problem_->RemoveParameterBlock(k0.T.data());
   problem_->RemoveParameterBlock(k0.vel.data());
   problem_->RemoveParameterBlock(k0.bias.data());

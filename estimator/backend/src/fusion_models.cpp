@@ -141,7 +141,20 @@ class GpImuModel final : public FusionModel {
   FactorSpec projectionFactor(const Interval& iv, Knot& a, Knot&, Landmark& l,
                               const Observation& o) const override {
     const auto& d = static_cast<const GpData&>(*iv.data);
-    return {new PreintProjectionFactor(proj_, d.gp.query(o.t_ns), cfg_.inertial.gravity_w, o.xn),
+    GpQueryOptions qo;
+    qo.covariance = cfg_.preint_pose_uncertainty;
+    const GpPreintegratedImu q = d.gp.query(o.t_ns, qo);
+    Eigen::Matrix2d W = Eigen::Matrix2d::Identity();
+    if (cfg_.preint_pose_uncertainty && q.has_covariance) {
+      const Vec6 bias = Eigen::Map<const Vec6>(a.bias.data());
+      const SE3d T_t = preintPose(q, cfg_.inertial.gravity_w, a.pose(), worldVelocity(a), bias);
+      Eigen::Vector2d r;
+      Mat26 J_T;
+      Mat23 J_l;
+      if (projectLandmark(proj_, T_t, Vec3(l.p_w[0], l.p_w[1], l.p_w[2]), o.xn, &r, &J_T, &J_l))
+        W = poseUncertaintyWhitening(J_T, preintPoseCovariance(q));
+    }
+    return {new PreintProjectionFactor(proj_, q, cfg_.inertial.gravity_w, o.xn, W),
             nullptr,
             {a.T.data(), a.vel.data(), a.bias.data(), l.p_w.data()}};
   }

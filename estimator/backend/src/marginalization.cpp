@@ -78,6 +78,49 @@ MarginalizationPrior::MarginalizationPrior(std::vector<BlockSpec> blocks,
   if (off != J_.cols() || J_.rows() != r0_.size())
     throw std::logic_error("MarginalizationPrior: inconsistent dimensions");
   set_num_residuals(static_cast<int>(J_.rows()));
+  H_ = J_.transpose() * J_;
+  b_ = J_.transpose() * r0_;
+}
+
+MarginalizationPrior::MarginalizationPrior(std::vector<BlockSpec> blocks,
+                                           std::vector<std::vector<double>> x0,
+                                           Eigen::MatrixXd J, Eigen::VectorXd r0,
+                                           Eigen::MatrixXd H, Eigen::VectorXd b)
+    : blocks_(std::move(blocks)), x0_(std::move(x0)), J_(std::move(J)), r0_(std::move(r0)),
+      H_(std::move(H)), b_(std::move(b)) {
+  int off = 0;
+  for (const BlockSpec& bs : blocks_) {
+    offsets_.push_back(off);
+    off += bs.tangentSize();
+    mutable_parameter_block_sizes()->push_back(bs.ambient_size);
+  }
+  if (off != J_.cols() || J_.rows() != r0_.size() || H_.rows() != off || H_.cols() != off ||
+      b_.size() != off)
+    throw std::logic_error("MarginalizationPrior: inconsistent dimensions");
+  set_num_residuals(static_cast<int>(J_.rows()));
+}
+
+void MarginalizationPrior::linearize(Eigen::MatrixXd* H, Eigen::VectorXd* g) const {
+  const int n = static_cast<int>(J_.cols());
+  Eigen::VectorXd dx(n);
+  std::vector<Eigen::MatrixXd> D(blocks_.size());
+  for (size_t i = 0; i < blocks_.size(); ++i)
+    blockMinus(blocks_[i], blocks_[i].ptr, x0_[i].data(), dx.data() + offsets_[i], &D[i]);
+  Eigen::MatrixXd M = H_;
+  Eigen::VectorXd v = H_ * dx + b_;
+  for (size_t i = 0; i < blocks_.size(); ++i) {
+    if (blocks_[i].kind == BlockKind::Euclidean) continue;  // D = I
+    const int o = offsets_[i], k = blocks_[i].tangentSize();
+    M.middleCols(o, k) = M.middleCols(o, k) * D[i];
+  }
+  for (size_t i = 0; i < blocks_.size(); ++i) {
+    if (blocks_[i].kind == BlockKind::Euclidean) continue;
+    const int o = offsets_[i], k = blocks_[i].tangentSize();
+    M.middleRows(o, k) = D[i].transpose() * M.middleRows(o, k);
+    v.segment(o, k) = D[i].transpose() * v.segment(o, k);
+  }
+  *H = std::move(M);
+  *g = std::move(v);
 }
 
 std::vector<double*> MarginalizationPrior::parameterBlocks() const {
@@ -120,13 +163,50 @@ void Marginalizer::addResidual(const ceres::CostFunction* cost, const ceres::Los
 
 std::unique_ptr<MarginalizationPrior> Marginalizer::marginalize(const std::set<double*>& remove,
                                                                 double eps) const {
+  return marginalize(remove, {}, eps);
+}
+
+namespace {
+/// Tangent Jacobians (residual and loss applied as Ceres does to first order) of a residual.
+bool linearizeResidual(const ceres::CostFunction* cost, const ceres::LossFunction* loss,
+                       const std::vector<double*>& blocks,
+                       const std::map<double*, BlockSpec>& specs, Eigen::VectorXd* r,
+                       std::vector<Eigen::MatrixXd>* Jt) {
+  const int m = cost->num_residuals();
+  r->resize(m);
+  std::vector<RowMatX> Ja(blocks.size());
+  std::vector<double*> jac_ptrs(blocks.size());
+  for (size_t i = 0; i < blocks.size(); ++i) {
+    Ja[i].resize(m, specs.at(blocks[i]).ambient_size);
+    jac_ptrs[i] = Ja[i].data();
+  }
+  std::vector<const double*> params(blocks.begin(), blocks.end());
+  if (!cost->Evaluate(params.data(), r->data(), jac_ptrs.data())) return false;
+  Jt->resize(blocks.size());
+  for (size_t i = 0; i < blocks.size(); ++i)
+    (*Jt)[i] = Ja[i] * blockPlusJacobian(specs.at(blocks[i]), blocks[i]);
+  if (loss) {
+    double rho[3];
+    loss->Evaluate(r->squaredNorm(), rho);
+    const double s = std::sqrt(std::max(rho[1], 0.0));
+    *r *= s;
+    for (auto& J : *Jt) J *= s;
+  }
+  return true;
+}
+}  // namespace
+
+std::unique_ptr<MarginalizationPrior> Marginalizer::marginalize(
+    const std::set<double*>& remove, const std::set<double*>& point_blocks, double eps) const {
+  for (double* p : point_blocks)
+    if (!remove.count(p)) throw std::logic_error("Marginalizer: a point block is not removed");
   // Blocks are ordered by first appearance in the added residuals (never by address), so the
-  // result is bit-identical from run to run.
+  // result is bit-identical from run to run. Point blocks get no place in the dense system.
   std::vector<double*> order;
   std::set<double*> seen;
   for (const Residual& r : residuals_)
     for (double* b : r.blocks)
-      if (remove.count(b) && seen.insert(b).second) order.push_back(b);
+      if (remove.count(b) && !point_blocks.count(b) && seen.insert(b).second) order.push_back(b);
   const size_t n_removed_blocks = order.size();
   for (const Residual& r : residuals_)
     for (double* b : r.blocks)
@@ -143,28 +223,47 @@ std::unique_ptr<MarginalizationPrior> Marginalizer::marginalize(const std::set<d
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(dim, dim);
   Eigen::VectorXd g = Eigen::VectorXd::Zero(dim);
 
+  // Residuals of each point block, in order of appearance.
+  std::vector<double*> points;
+  std::map<double*, std::vector<const Residual*>> by_point;
   for (const Residual& res : residuals_) {
-    const int m = res.cost->num_residuals();
-    Eigen::VectorXd r(m);
-    std::vector<RowMatX> Ja(res.blocks.size());
-    std::vector<double*> jac_ptrs(res.blocks.size());
-    for (size_t i = 0; i < res.blocks.size(); ++i) {
-      Ja[i].resize(m, specs_.at(res.blocks[i]).ambient_size);
-      jac_ptrs[i] = Ja[i].data();
+    double* pt = nullptr;
+    for (double* b : res.blocks)
+      if (point_blocks.count(b)) {
+        if (pt) throw std::logic_error("Marginalizer: a residual touches two point blocks");
+        pt = b;
+      }
+    if (!pt) continue;
+    if (!by_point.count(pt)) points.push_back(pt);
+    by_point[pt].push_back(&res);
+  }
+
+  for (const Residual& res : residuals_) {
+    if (const auto* prior = dynamic_cast<const MarginalizationPrior*>(res.cost)) {
+      // Linear prior: its Gauss-Newton block in O(n^2) (see linearize()).
+      Eigen::MatrixXd Hp;
+      Eigen::VectorXd gp;
+      prior->linearize(&Hp, &gp);
+      const auto& pb = prior->blocks();
+      std::vector<int> po(pb.size());
+      for (size_t i = 0, o = 0; i < pb.size(); o += pb[i].tangentSize(), ++i) po[i] = int(o);
+      for (size_t i = 0; i < pb.size(); ++i) {
+        const int oi = offset.at(pb[i].ptr), ni = pb[i].tangentSize();
+        g.segment(oi, ni) += gp.segment(po[i], ni);
+        for (size_t j = 0; j < pb.size(); ++j) {
+          const int oj = offset.at(pb[j].ptr), nj = pb[j].tangentSize();
+          H.block(oi, oj, ni, nj) += Hp.block(po[i], po[j], ni, nj);
+        }
+      }
+      continue;
     }
-    std::vector<const double*> params(res.blocks.begin(), res.blocks.end());
-    if (!res.cost->Evaluate(params.data(), r.data(), jac_ptrs.data()))
+    bool has_point = false;
+    for (double* b : res.blocks) has_point = has_point || point_blocks.count(b) > 0;
+    if (has_point) continue;  // handled with its point below
+    Eigen::VectorXd r;
+    std::vector<Eigen::MatrixXd> Jt;
+    if (!linearizeResidual(res.cost, res.loss, res.blocks, specs_, &r, &Jt))
       throw std::runtime_error("Marginalizer: a residual failed to evaluate");
-    std::vector<Eigen::MatrixXd> Jt(res.blocks.size());
-    for (size_t i = 0; i < res.blocks.size(); ++i)
-      Jt[i] = Ja[i] * blockPlusJacobian(specs_.at(res.blocks[i]), res.blocks[i]);
-    if (res.loss) {
-      double rho[3];
-      res.loss->Evaluate(r.squaredNorm(), rho);
-      const double s = std::sqrt(std::max(rho[1], 0.0));
-      r *= s;
-      for (auto& J : Jt) J *= s;
-    }
     for (size_t i = 0; i < res.blocks.size(); ++i) {
       const int oi = offset.at(res.blocks[i]);
       g.segment(oi, Jt[i].cols()) += Jt[i].transpose() * r;
@@ -172,6 +271,61 @@ std::unique_ptr<MarginalizationPrior> Marginalizer::marginalize(const std::set<d
         const int oj = offset.at(res.blocks[j]);
         H.block(oi, oj, Jt[i].cols(), Jt[j].cols()) += Jt[i].transpose() * Jt[j];
       }
+    }
+  }
+
+  // Point blocks: accumulate each point's 3x3 (or n x n) block, its coupling to the touched
+  // dense columns, then subtract its Schur complement from the dense system.
+  for (double* pt : points) {
+    const int np = specs_.at(pt).tangentSize();
+    std::vector<int> cols;  // dense columns this point couples to
+    std::map<double*, int> local;
+    for (const Residual* res : by_point[pt])
+      for (double* b : res->blocks) {
+        if (b == pt || local.count(b)) continue;
+        local[b] = static_cast<int>(cols.size());
+        const int o = offset.at(b), n = specs_.at(b).tangentSize();
+        for (int k = 0; k < n; ++k) cols.push_back(o + k);
+      }
+    const int d = static_cast<int>(cols.size());
+    Eigen::MatrixXd Hpp = Eigen::MatrixXd::Zero(np, np), Hpd = Eigen::MatrixXd::Zero(np, d);
+    Eigen::VectorXd gpp = Eigen::VectorXd::Zero(np);
+    for (const Residual* res : by_point[pt]) {
+      Eigen::VectorXd r;
+      std::vector<Eigen::MatrixXd> Jt;
+      if (!linearizeResidual(res->cost, res->loss, res->blocks, specs_, &r, &Jt))
+        throw std::runtime_error("Marginalizer: a residual failed to evaluate");
+      int ip = -1;
+      for (size_t i = 0; i < res->blocks.size(); ++i)
+        if (res->blocks[i] == pt) ip = static_cast<int>(i);
+      Hpp += Jt[ip].transpose() * Jt[ip];
+      gpp += Jt[ip].transpose() * r;
+      for (size_t i = 0; i < res->blocks.size(); ++i) {
+        if (static_cast<int>(i) == ip) continue;
+        const int li = local.at(res->blocks[i]), oi = offset.at(res->blocks[i]);
+        Hpd.middleCols(li, Jt[i].cols()) += Jt[ip].transpose() * Jt[i];
+        g.segment(oi, Jt[i].cols()) += Jt[i].transpose() * r;
+        for (size_t j = 0; j < res->blocks.size(); ++j) {
+          if (static_cast<int>(j) == ip) continue;
+          const int oj = offset.at(res->blocks[j]);
+          H.block(oi, oj, Jt[i].cols(), Jt[j].cols()) += Jt[i].transpose() * Jt[j];
+        }
+      }
+    }
+    // Hpp^-1 by eigen-decomposition (tiny, may be singular for an unconstrained point).
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (Hpp + Hpp.transpose()));
+    const double lmax = std::max(es.eigenvalues().maxCoeff(), 1e-300);
+    Eigen::VectorXd isq(np);
+    for (int i = 0; i < np; ++i)
+      isq[i] = es.eigenvalues()[i] > eps * lmax ? 1.0 / std::sqrt(es.eigenvalues()[i]) : 0.0;
+    const Eigen::MatrixXd S = isq.asDiagonal() * es.eigenvectors().transpose();  // S^T S = Hpp^+
+    const Eigen::MatrixXd B = S * Hpd;
+    const Eigen::VectorXd c = S * gpp;
+    const Eigen::MatrixXd BtB = B.transpose() * B;
+    const Eigen::VectorXd Btc = B.transpose() * c;
+    for (int a = 0; a < d; ++a) {
+      g[cols[a]] -= Btc[a];
+      for (int b2 = 0; b2 < d; ++b2) H(cols[a], cols[b2]) -= BtB(a, b2);
     }
   }
 
@@ -204,13 +358,22 @@ std::unique_ptr<MarginalizationPrior> Marginalizer::marginalize(const std::set<d
     gs -= Hkm * y;
   }
   Hs = 0.5 * (Hs + Hs.transpose());
-  // Square-root factor J with J^T J = Hs and r0 with J^T r0 = gs.
+  // Square-root factor J with J^T J = Hs and r0 with J^T r0 = gs. Hs is positive definite in
+  // exact arithmetic once the gauge prior is in, but its condition number (vision information
+  // vs the 1e-3 gauge prior) can defeat a plain LLT; a relative jitter of 1e-9 on the diagonal
+  // (far below any physical information) makes it factorise. The eigen-decomposition (about
+  // 10x the cost) remains the fallback for a truly singular Hs.
   Eigen::MatrixXd J;
   Eigen::VectorXd r0;
-  Eigen::LLT<Eigen::MatrixXd> llt(Hs);
+  Eigen::MatrixXd Hj = Hs;
+  const double dmax = std::max(Hs.diagonal().cwiseAbs().maxCoeff(), 1e-300);
+  for (int i = 0; i < Hj.rows(); ++i) Hj(i, i) += 1e-9 * std::abs(Hs(i, i)) + 1e-15 * dmax;
+  Eigen::LLT<Eigen::MatrixXd> llt(Hj);
+  bool have_h = false;
   if (llt.info() == Eigen::Success) {
     J = llt.matrixU();
     r0 = llt.matrixL().solve(gs);
+    have_h = true;
   } else {
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Hs);
     const double lmax = std::max(es.eigenvalues().maxCoeff(), 1e-300);
@@ -232,6 +395,9 @@ std::unique_ptr<MarginalizationPrior> Marginalizer::marginalize(const std::set<d
     kept.push_back(sp);
     x0.emplace_back(sp.ptr, sp.ptr + sp.ambient_size);
   }
+  if (have_h)  // J^T J = Hj, J^T r0 = gs exactly (up to rounding)
+    return std::make_unique<MarginalizationPrior>(std::move(kept), std::move(x0), std::move(J),
+                                                  std::move(r0), std::move(Hj), std::move(gs));
   return std::make_unique<MarginalizationPrior>(std::move(kept), std::move(x0), J, r0);
 }
 

@@ -79,6 +79,24 @@ SE3d preintPose(const PreintegratedImu& pim, const Vec3& g, const SE3d& T_a, con
   return SE3d(R_t, p_t);
 }
 
+Mat6 preintPoseCovariance(const PreintegratedImu& pim) {
+  const Mat3 RT = pim.dR.matrix().transpose();
+  Mat6 S;
+  S.topLeftCorner<3, 3>() = RT * pim.cov.block<3, 3>(6, 6) * RT.transpose();
+  S.topRightCorner<3, 3>() = RT * pim.cov.block<3, 3>(6, 0);
+  S.bottomLeftCorner<3, 3>() = S.topRightCorner<3, 3>().transpose();
+  S.bottomRightCorner<3, 3>() = pim.cov.block<3, 3>(0, 0);
+  return S;
+}
+
+Eigen::Matrix2d poseUncertaintyWhitening(const Mat26& J_T, const Mat6& Sigma) {
+  const Eigen::Matrix2d M = Eigen::Matrix2d::Identity() + J_T * Sigma * J_T.transpose();
+  const Eigen::LLT<Eigen::Matrix2d> llt(M);
+  if (llt.info() != Eigen::Success) return Eigen::Matrix2d::Identity();
+  // M = L L^T, W = L^-1: W^T W = L^-T L^-1 = M^-1.
+  return llt.matrixL().solve(Eigen::Matrix2d::Identity());
+}
+
 bool PreintProjectionFactor::Evaluate(double const* const* p, double* residuals,
                                       double** jacobians) const {
   const SE3d T_a = se3FromParams(p[0]);
@@ -95,9 +113,12 @@ bool PreintProjectionFactor::Evaluate(double const* const* p, double* residuals,
   Mat23 J_l;
   if (!projectLandmark(model_, T_t, l, xn_, &r, want ? &J_T : nullptr, want ? &J_l : nullptr))
     return false;
+  r = W_ * r;
   residuals[0] = r[0];
   residuals[1] = r[1];
   if (!want) return true;
+  J_T = W_ * J_T;
+  J_l = W_ * J_l;
   if (jacobians[0]) writeSe3(J_T * JT, p[0], jacobians[0]);
   if (jacobians[1]) put<RowMat23>(jacobians[1], J_T * Jv);
   if (jacobians[2]) put<RowMat26>(jacobians[2], J_T * Jb);

@@ -273,6 +273,15 @@ size_t EventTracker::bufferedEvents() const {
   return n;
 }
 
+Timestamp EventTracker::pendingTimeBound() const {
+  Timestamp t = impl_->last_t;
+  for (const auto& w : impl_->workers)
+    w->forEachAlive([&](const detail::TrackedFeature& f) {
+      if (f.count > 0) t = std::min(t, f.newest(f.count - 1).t_ns);
+    });
+  return t;
+}
+
 size_t EventTracker::numTemplates() const {
   size_t n = 0;
   for (const auto& t : impl_->templates) n += t.expired() ? 0 : 1;

@@ -329,6 +329,13 @@ std::vector<RejectedTrack> FeatureManager::takeRejected() {
   return out;
 }
 
+Timestamp FeatureManager::oldestPendingTime() const {
+  Timestamp t = std::numeric_limits<Timestamp>::max();
+  for (const auto& [id, tr] : impl_->tracks)
+    if (!tr.released && !tr.pending.empty()) t = std::min(t, tr.pending.front().t_ns);
+  return t;
+}
+
 size_t FeatureManager::numTracks() const { return impl_->tracks.size(); }
 
 size_t FeatureManager::storedObservations() const {

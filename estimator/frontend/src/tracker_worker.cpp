@@ -28,6 +28,7 @@ TrackerWorker::TrackerWorker(int width, int height, const TrackerConfig& cfg)
   cells_y_ = (height + cell_px_ - 1) / cell_px_;
   cells_.resize(size_t(cells_x_) * cells_y_);
   dE_.assign(size_t(cfg.patch_size) * cfg.patch_size, 0.f);
+  mark_.assign(dE_.size(), 0);
 }
 
 size_t TrackerWorker::numAlive() const {
@@ -100,21 +101,36 @@ void TrackerWorker::kill(std::int64_t id, Timestamp t_ns) {
 
 int TrackerWorker::buildPatch(const TrackedFeature& f, int n, Timestamp* t_first,
                               Timestamp* t_last) {
-  std::fill(dE_.begin(), dE_.end(), 0.f);
+  for (const int k : nz_) {
+    dE_[size_t(k)] = 0.f;
+    mark_[size_t(k)] = 0;
+  }
+  nz_.clear();
   const int P = cfg_.patch_size;
   const int m = int(std::min<size_t>(size_t(n), f.count));
+  const double ox = half_ - f.c.x(), oy = half_ - f.c.y();
+  auto vote = [&](int k, float w) {
+    dE_[size_t(k)] += w;
+    if (!mark_[size_t(k)]) {
+      mark_[size_t(k)] = 1;
+      nz_.push_back(k);
+    }
+  };
   int used = 0;
+  const size_t cap = f.ring.size();
+  size_t pos = f.head;
   for (int i = 0; i < m; ++i) {
-    const BufferedEvent& e = f.newest(size_t(i));
-    const double dx = e.x - f.c.x() + half_, dy = e.y - f.c.y() + half_;
+    pos = pos == 0 ? cap - 1 : pos - 1;
+    const BufferedEvent& e = f.ring[pos];
+    const double dx = e.x + ox, dy = e.y + oy;
     const int ix = int(std::floor(dx)), iy = int(std::floor(dy));
     if (ix < -1 || iy < -1 || ix >= P || iy >= P) continue;
     const float fx = float(dx - ix), fy = float(dy - iy), p = float(e.p);
     const bool x0 = ix >= 0, x1 = ix + 1 < P, y0 = iy >= 0, y1 = iy + 1 < P;
-    if (y0 && x0) dE_[size_t(iy) * P + ix] += p * (1 - fx) * (1 - fy);
-    if (y0 && x1) dE_[size_t(iy) * P + ix + 1] += p * fx * (1 - fy);
-    if (y1 && x0) dE_[size_t(iy + 1) * P + ix] += p * (1 - fx) * fy;
-    if (y1 && x1) dE_[size_t(iy + 1) * P + ix + 1] += p * fx * fy;
+    if (y0 && x0) vote(iy * P + ix, p * (1 - fx) * (1 - fy));
+    if (y0 && x1) vote(iy * P + ix + 1, p * fx * (1 - fy));
+    if (y1 && x0) vote((iy + 1) * P + ix, p * (1 - fx) * fy);
+    if (y1 && x1) vote((iy + 1) * P + ix + 1, p * fx * fy);
     ++used;
   }
   if (m > 0) {
@@ -130,17 +146,37 @@ bool TrackerWorker::update(int slot, std::uint64_t event_index, Timestamp trigge
   Timestamp t0 = trigger_t, t1 = trigger_t;
   if (buildPatch(f, f.n_e, &t0, &t1) == 0) return false;
   Eigen::Vector4d q(0, 0, f.theta, f.phi);
-  if (!f.bootstrapped) {
-    double phi;
-    if (!bootstrapFlowAngle(*f.tmpl, f.c_ref, dE_.data(), half_, q, &phi)) return false;
-    q[3] = phi;
-    f.bootstrapped = true;
+  PatchSolveResult res;
+  if (cfg_.solver == PatchSolver::Linearized) {
+    LinearPatchModel& lm = f.lin;
+    if (!lm.valid || lm.d0.x() != 0 || lm.d0.y() != 0 ||
+        std::abs(wrapAngle(f.theta - lm.theta0)) > cfg_.relinearize_theta) {
+      buildLinearPatchModel(*f.tmpl, f.c_ref, half_, Eigen::Vector2d::Zero(), f.theta, &lm);
+      ++evaluations;
+    }
+    q[2] = lm.theta0 + wrapAngle(f.theta - lm.theta0);
+    LinearPatchData d = accumulateLinearData(lm, dE_.data(), nz_.data(), int(nz_.size()));
+    if (!f.bootstrapped) {
+      double phi;
+      if (!bootstrapFlowAngleLinear(lm, d, &phi)) return false;
+      q[3] = phi;
+      f.bootstrapped = true;
+    }
+    res = solvePatchLinear(*f.tmpl, &lm, &d, dE_.data(), nz_.data(), int(nz_.size()), q,
+                           cfg_.solver_options, cfg_.linear_options);
+    evaluations += std::uint64_t(res.evaluations - 1);
+  } else {
+    if (!f.bootstrapped) {
+      double phi;
+      if (!bootstrapFlowAngle(*f.tmpl, f.c_ref, dE_.data(), half_, q, &phi)) return false;
+      q[3] = phi;
+      f.bootstrapped = true;
+    }
+    res = cfg_.solver == PatchSolver::Ceres
+              ? solvePatchCeres(*f.tmpl, f.c_ref, dE_.data(), half_, q, cfg_.solver_options)
+              : solvePatch(*f.tmpl, f.c_ref, dE_.data(), half_, q, cfg_.solver_options);
+    evaluations += std::uint64_t(res.evaluations);
   }
-  const PatchSolveResult res =
-      cfg_.solver == PatchSolver::Ceres
-          ? solvePatchCeres(*f.tmpl, f.c_ref, dE_.data(), half_, q, cfg_.solver_options)
-          : solvePatch(*f.tmpl, f.c_ref, dE_.data(), half_, q, cfg_.solver_options);
-  evaluations += std::uint64_t(res.evaluations);
   if (!res.valid) return false;
   f.quality = float(1.0 - res.cost / 2.0);
   if (f.quality < cfg_.quality_threshold) {
@@ -193,7 +229,7 @@ void TrackerWorker::process(const Event* events, size_t n, std::uint64_t base) {
       TrackedFeature& f = *slots_[slot];
       if (std::abs(e.x - f.c.x()) >= r || std::abs(e.y - f.c.y()) >= r) continue;
       f.ring[f.head] = {e.t_ns, std::int16_t(e.x), std::int16_t(e.y), e.polarity};
-      f.head = (f.head + 1) % f.ring.size();
+      if (++f.head == f.ring.size()) f.head = 0;
       if (f.count < f.ring.size()) ++f.count;
       ++f.since_update;
       ++patch_events;

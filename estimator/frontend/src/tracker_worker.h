@@ -32,6 +32,7 @@ struct TrackedFeature {
   int n_e = 5;
   float quality = 1;
   int cell_x0 = 0, cell_y0 = 0, cell_x1 = -1, cell_y1 = -1;  ///< registered grid range
+  LinearPatchModel lin;  ///< cached template model (PatchSolver::Linearized)
 
   const BufferedEvent& newest(size_t i) const {  ///< i = 0 newest
     const size_t cap = ring.size();
@@ -80,6 +81,8 @@ class TrackerWorker {
   std::vector<std::unique_ptr<TrackedFeature>> slots_;
   std::vector<int> free_slots_;
   std::vector<float> dE_;
+  std::vector<int> nz_;             ///< dE_ pixels written by the last buildPatch
+  std::vector<unsigned char> mark_;  ///< mark_[k]: k is in nz_
   std::vector<int> touched_;
 };
 

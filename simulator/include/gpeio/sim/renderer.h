@@ -72,6 +72,14 @@ struct RendererConfig {
   int lp_num_threads = 1;  ///< LP_NUM_THREADS for llvmpipe (first context only); 0 = leave env
 };
 
+/// Cumulative wall time of the stages of Renderer::render (for profiling; steady clock).
+struct RenderTimings {
+  std::uint64_t renders = 0;
+  double draw_s = 0;      ///< GL commands and rasterisation (up to glFinish)
+  double readback_s = 0;  ///< glReadPixels of intensity and depth
+  double remap_s = 0;     ///< distortion / supersampling remap into the output images
+};
+
 class Renderer {
  public:
   virtual ~Renderer() = default;
@@ -81,6 +89,8 @@ class Renderer {
   virtual const CameraModel& camera() const = 0;
   /// Human-readable back-end description (GL renderer string, virtual image size).
   virtual std::string info() const { return {}; }
+  /// Stage timings accumulated since construction (all zero if not measured).
+  virtual RenderTimings timings() const { return {}; }
 };
 
 /// OSMesa (llvmpipe) renderer. Throws std::runtime_error naming the file on a missing or

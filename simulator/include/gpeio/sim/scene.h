@@ -45,6 +45,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gpeio/core/camera.h"
@@ -116,6 +117,12 @@ struct SceneLoadOptions {
   /// Replaces ${GPEIO_SHARED_DATA} in paths. Empty: the environment variable of that name is
   /// read (and a path using it is an error when it is unset).
   std::string shared_data_dir;
+  /// Overrides applied to the YAML tree before validation, in order: {"events.C_pos", "0.2"}
+  /// sets key C_pos of map events (created if absent); a numeric part indexes a list
+  /// ("meshes.0.scale"); the value is parsed as YAML ("[1, 2, 3]" is a list). The strict
+  /// loader then validates the result, so an unknown key path is the usual "unknown key"
+  /// error naming the key (the message also lists the overrides).
+  std::vector<std::pair<std::string, std::string>> overrides;
 };
 
 /// Loads and validates a scene file (see the header comment for the layout and errors).

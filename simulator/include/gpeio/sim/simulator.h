@@ -6,9 +6,8 @@
 // Render loop (ESIM-style): render at t0 and reset the event simulator; then repeatedly
 // choose dt = proposeSampleInterval(max |dL/dt| of the last interval, predicted max pixel
 // flow, min(C_pos, C_neg), sampling config, last dt), render at t + dt and add the sample.
-// The predicted flow bound is f * (|omega_c| (1 + r_max^2) + |v_c| / z_min) with f the larger
-// focal length, r_max the largest normalised image radius and z_min the nearest depth of the
-// last render. APS frames are exposed (with their own renders) whenever the next frame's
+// The predicted flow is a bound of the image motion over a pixel grid from the camera twist
+// and z_min, the nearest depth of the last render (see FlowBound in simulator.cpp). APS frames are exposed (with their own renders) whenever the next frame's
 // mid-exposure time is reached. Everything is deterministic for a given scene and seed.
 #pragma once
 
@@ -47,6 +46,16 @@ class SimulationSink {
   virtual void onProgress(const SimulationProgress& p) { (void)p; }
 };
 
+/// Wall-time breakdown of the render loop (steady clock), for `gpeio bench-sim`.
+struct SimulationTimings {
+  double render_s = 0;    ///< Renderer::render for event samples (draw + readback + remap)
+  double draw_s = 0, readback_s = 0, remap_s = 0;  ///< its stages (all renders incl. frames)
+  double events_s = 0;    ///< EventSimulator::addSample
+  double sampling_s = 0;  ///< choosing the next sample time (flow bound)
+  double frames_s = 0;    ///< APS frames (their renders included)
+  double sink_s = 0;      ///< SimulationSink::onEvents / onFrame (e.g. writing events.txt)
+};
+
 struct SimulationOutput {
   Timestamp t0_ns = 0, t1_ns = 0;
   std::vector<ImuSample> imu;
@@ -58,6 +67,7 @@ struct SimulationOutput {
   bool cancelled = false;
   double wall_s = 0;          ///< whole run
   double render_wall_s = 0;   ///< inside the render loop (renders + events + frames)
+  SimulationTimings timings;  ///< breakdown of render_wall_s
 };
 
 class Simulator {

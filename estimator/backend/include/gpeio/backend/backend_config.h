@@ -33,15 +33,27 @@ struct BackendConfig {
   CameraImuCalib calib{};             ///< camera model and T_b_c
   double pixel_sigma = 0.5;           ///< observation noise (px)
   double huber_px = 1.5;              ///< Huber threshold in pixel standard deviations
+  /// GP-IMU: add the preintegrated pose's uncertainty at the observation time to the
+  /// projection noise (see PreintProjectionFactor); false: pixel noise only.
+  bool preint_pose_uncertainty = true;
   int max_obs_per_interval = 3;       ///< per feature and grid interval (kept spread in time)
   double chi2_gate = 9.21;            ///< 99 % for 2 dof on whitened residuals
   int max_outliers_per_track = 3;     ///< a track with more gated observations is dropped
   TriangulationConfig triangulation{};
-  int min_track_obs = 4;              ///< observations before a landmark is triangulated
+  int min_track_obs = 4;
+  /// Landmarks optimised in the window at once (0: no cap); new tracks wait for a free slot.
+  int max_landmarks = 80;              ///< observations before a landmark is triangulated
 
   // Solver
   int max_iterations = 6;
-  double max_solver_time_s = 0.2;
+  int max_iterations_after_gating = 3;
+  /// DENSE_SCHUR (the reduced knot system is dense anyway once the marginalization prior
+  /// couples the window) instead of SPARSE_SCHUR.
+  bool dense_schur = true;  ///< re-solve after outliers were removed
+  double function_tolerance = 1e-4;     ///< relative cost change that ends a solve
+  /// Wall-clock cap per solve. Off by default: a wall-clock cap makes results depend on the
+  /// machine load (runs must be deterministic); set it for a hard real-time budget.
+  double max_solver_time_s = 1e6;
   int num_threads = 1;
 
   // Initialisation and failure handling

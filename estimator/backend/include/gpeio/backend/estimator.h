@@ -84,8 +84,8 @@ class Estimator {
   /// Body pose at t if t lies inside the current window (current estimates).
   std::optional<SE3d> poseAt(Timestamp t_ns) const;
   /// Read access for tests and reports.
-  const std::deque<std::unique_ptr<Knot>>& knots() const { return knots_; }
-  const std::map<std::int64_t, Landmark>& landmarks() const { return landmarks_; }
+  const std::deque<KnotPtr>& knots() const { return knots_; }
+  const LandmarkMap& landmarks() const { return landmarks_; }
   /// Compute the marginal covariance of every new estimate (costs time).
   void setComputeCovariance(bool on) { compute_cov_ = on; }
 
@@ -99,7 +99,7 @@ class Estimator {
   void resetProblem();
   bool step();
   void addKnotBlocks(Knot& k);
-  void solve(ceres::Solver::Summary* summary);
+  void solve(ceres::Solver::Summary* summary, int max_iterations = 0);
   int rejectOutliers();
   bool healthy(std::string* why) const;
   void restartAt(Timestamp t_ns, const std::string& why);
@@ -116,6 +116,7 @@ class Estimator {
   void removeLandmark(std::int64_t key);
   void declareKnot(Marginalizer& m, Knot& k) const;
   void marginalizeOldest();
+  bool newestPoseCovariance(Mat6* P) const;
 
   BackendConfig cfg_;
   ProjectionModel proj_;
@@ -135,9 +136,10 @@ class Estimator {
   std::optional<NavState> gt_init_;
   Timestamp restart_after_ns_ = std::numeric_limits<Timestamp>::min();
 
-  std::deque<std::unique_ptr<Knot>> knots_;
+  ParameterArena arena_;  // before knots_ and landmarks_: they live in it
+  std::deque<KnotPtr> knots_;
   std::deque<Interval> intervals_;
-  std::map<std::int64_t, Landmark> landmarks_;            // by internal key
+  LandmarkMap landmarks_{arena_.resource()};  // by internal key
   std::map<std::int64_t, std::int64_t> feature_to_landmark_;  // feature id -> key
   std::int64_t next_landmark_key_ = 0;
   MarginalizationPrior* prior_ = nullptr;  // owned by problem_

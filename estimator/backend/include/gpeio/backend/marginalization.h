@@ -41,12 +41,20 @@ class MarginalizationPrior final : public ceres::CostFunction {
  public:
   MarginalizationPrior(std::vector<BlockSpec> blocks, std::vector<std::vector<double>> x0,
                        Eigen::MatrixXd J, Eigen::VectorXd r0);
+  /// Same, with H = J^T J and b = J^T r0 already known (saves an O(n^3) product).
+  MarginalizationPrior(std::vector<BlockSpec> blocks, std::vector<std::vector<double>> x0,
+                       Eigen::MatrixXd J, Eigen::VectorXd r0, Eigen::MatrixXd H,
+                       Eigen::VectorXd b);
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
   const std::vector<BlockSpec>& blocks() const { return blocks_; }
   std::vector<double*> parameterBlocks() const;
   /// Information (H*) of the prior, in the tangent spaces at x0.
-  Eigen::MatrixXd information() const { return J_.transpose() * J_; }
+  const Eigen::MatrixXd& information() const { return H_; }
+  /// Gauss-Newton contribution at the current values of its blocks, in their tangent spaces:
+  /// H = D^T H* D, g = D^T (H* dx + b*), with dx = x ⊟ x0 and D = d(x ⊟ x0)/d(delta)
+  /// block-diagonal. O(n^2) instead of the O(n^3) of forming (J* D)^T (J* D).
+  void linearize(Eigen::MatrixXd* H, Eigen::VectorXd* g) const;
 
  private:
   std::vector<BlockSpec> blocks_;
@@ -54,6 +62,8 @@ class MarginalizationPrior final : public ceres::CostFunction {
   std::vector<int> offsets_;
   Eigen::MatrixXd J_;
   Eigen::VectorXd r0_;
+  Eigen::MatrixXd H_;  // J^T J
+  Eigen::VectorXd b_;  // J^T r0
 };
 
 class Marginalizer {
@@ -68,6 +78,13 @@ class Marginalizer {
   /// Returns nullptr when no block is kept. Uses Cholesky factorisations; for a singular
   /// system it falls back to an eigen-decomposition dropping eigenvalues below eps * max.
   std::unique_ptr<MarginalizationPrior> marginalize(const std::set<double*>& remove,
+                                                    double eps = 1e-10) const;
+  /// Same, but the blocks in `point_blocks` (each a subset of `remove`, e.g. landmarks: every
+  /// residual touches at most one of them) are eliminated one by one first, exploiting the
+  /// block-diagonal structure of their Hessian; the remaining removed blocks are eliminated
+  /// densely. Same result as marginalize() up to rounding, much cheaper with many points.
+  std::unique_ptr<MarginalizationPrior> marginalize(const std::set<double*>& remove,
+                                                    const std::set<double*>& point_blocks,
                                                     double eps = 1e-10) const;
 
  private:

@@ -7,6 +7,11 @@
 //     blocks T_a (7), v_a (3), bias_a (6), l_w (3):
 //       R(t) = R_a dR_c,  p(t) = p_a + v_a Dt + g Dt^2/2 + R_a dp_c,
 //     with dR_c, dp_c the first-order bias-corrected increments.
+//     The pose at t inherits the uncertainty of the increments over [t_a, t] (gyro noise alone
+//     moves the DAVIS-grade pose by ~0.6 deg = 2 px in 50 ms). The factor can therefore carry
+//     a 2x2 whitening W (residual W r) with W^T W = (I + J Sigma J^T)^-1, J the whitened
+//     projection Jacobian w.r.t. the pose at t and Sigma that pose's 6x6 covariance, evaluated
+//     once when the factor is made (poseUncertaintyWhitening); W = I gives pixel noise only.
 #pragma once
 
 #include <ceres/sized_cost_function.h>
@@ -37,11 +42,19 @@ SE3d preintPose(const PreintegratedImu& pim, const Vec3& gravity_w, const SE3d& 
                 const Vec3& v_a, const Vec6& bias_a, Mat6* J_T = nullptr,
                 Eigen::Matrix<double, 6, 3>* J_v = nullptr, Mat6* J_b = nullptr);
 
+/// Right-perturbation covariance [rho; phi] of the pose at pim.t_ns relative to the knot, from
+/// the increments' covariance [e_R; e_v; e_p] (rho = dR^T e_p, phi = e_R).
+Mat6 preintPoseCovariance(const PreintegratedImu& pim);
+
+/// W with W^T W = (I + J_T Sigma J_T^T)^-1 (J_T: whitened 2x6 projection Jacobian).
+Eigen::Matrix2d poseUncertaintyWhitening(const Mat26& J_T, const Mat6& Sigma);
+
 class PreintProjectionFactor final : public ceres::SizedCostFunction<2, 7, 3, 6, 3> {
  public:
   PreintProjectionFactor(const ProjectionModel& model, const PreintegratedImu& pim,
-                         const Vec3& gravity_w, const Eigen::Vector2d& xn)
-      : model_(model), pim_(pim), g_(gravity_w), xn_(xn) {}
+                         const Vec3& gravity_w, const Eigen::Vector2d& xn,
+                         const Eigen::Matrix2d& W = Eigen::Matrix2d::Identity())
+      : model_(model), pim_(pim), g_(gravity_w), xn_(xn), W_(W) {}
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
 
@@ -50,6 +63,7 @@ class PreintProjectionFactor final : public ceres::SizedCostFunction<2, 7, 3, 6,
   PreintegratedImu pim_;
   Vec3 g_;
   Eigen::Vector2d xn_;
+  Eigen::Matrix2d W_;
 };
 
 }  // namespace gpeio::backend

@@ -6,7 +6,10 @@
 #include <ceres/ceres.h>
 
 #include <array>
+#include <cstddef>
+#include <map>
 #include <memory>
+#include <memory_resource>
 #include <vector>
 
 #include "gpeio/core/types.h"
@@ -27,6 +30,43 @@ struct Knot {
   Vec3 b_a() const { return Vec3(bias[0], bias[1], bias[2]); }
   Vec3 b_g() const { return Vec3(bias[3], bias[4], bias[5]); }
 };
+
+/// Memory for the window's parameter blocks. Ceres orders parameter blocks inside a
+/// linear-solver group by address, so the floating-point result of a solve depends on the
+/// relative addresses of the blocks. Knots and landmarks are therefore allocated from this
+/// arena (a pool over one fixed buffer, owned by the estimator), whose addresses relative to
+/// its buffer follow from the sequence of allocations alone: the same input gives
+/// bit-identical estimates. Only past `buffer_bytes` of live blocks does it fall back to the
+/// global heap (and to address-dependent rounding).
+class ParameterArena {
+ public:
+  explicit ParameterArena(std::size_t buffer_bytes = 32u << 20)
+      : buffer_(new std::byte[buffer_bytes]),
+        mono_(buffer_.get(), buffer_bytes, std::pmr::new_delete_resource()),
+        pool_(&mono_) {}
+  ParameterArena(const ParameterArena&) = delete;
+  ParameterArena& operator=(const ParameterArena&) = delete;
+  std::pmr::memory_resource* resource() { return &pool_; }
+
+ private:
+  std::unique_ptr<std::byte[]> buffer_;
+  std::pmr::monotonic_buffer_resource mono_;
+  std::pmr::unsynchronized_pool_resource pool_;
+};
+
+/// Deleter of a Knot allocated from a ParameterArena.
+struct ArenaKnotDelete {
+  std::pmr::memory_resource* res = nullptr;
+  void operator()(Knot* k) const {
+    k->~Knot();
+    res->deallocate(k, sizeof(Knot), alignof(Knot));
+  }
+};
+using KnotPtr = std::unique_ptr<Knot, ArenaKnotDelete>;
+inline KnotPtr makeKnot(ParameterArena& arena) {
+  void* mem = arena.resource()->allocate(sizeof(Knot), alignof(Knot));
+  return KnotPtr(new (mem) Knot(), ArenaKnotDelete{arena.resource()});
+}
 
 /// A residual block to be added to the problem (cost owned by the problem once added).
 struct FactorSpec {
@@ -67,5 +107,7 @@ struct Landmark {
   int outliers = 0;
   std::vector<Observation> obs;  ///< time-ordered
 };
+
+using LandmarkMap = std::pmr::map<std::int64_t, Landmark>;
 
 }  // namespace gpeio::backend

@@ -1,5 +1,6 @@
 // Event-by-event feature tracker in the style of EKLT (Gehrig et al. IJCV 2019, rpg_eklt),
-// built for speed: a hand-written 4-parameter Levenberg-Marquardt per update (patch_cost.h),
+// built for speed: a hand-written 4-parameter Levenberg-Marquardt per update, by default on a
+// cached linearised template model (patch_linear.h; the exact cost is in patch_cost.h),
 // events routed to features through a grid of feature ids, and features partitioned over a
 // small thread pool.
 //
@@ -48,10 +49,14 @@
 #include "gpeio/core/types.h"
 #include "gpeio/frontend/detector.h"
 #include "gpeio/frontend/patch_cost.h"
+#include "gpeio/frontend/patch_linear.h"
 
 namespace gpeio::frontend {
 
-enum class PatchSolver { GaussNewton, Ceres };
+/// Linearized: LM on the cached, linearised template model (patch_linear.h), the default;
+/// GaussNewton: LM re-sampling the exact B-spline cost at every evaluation (patch_cost.h);
+/// Ceres: the same exact cost through Ceres (the rpg_eklt way; speed baseline).
+enum class PatchSolver { Linearized, GaussNewton, Ceres };
 
 struct TrackerConfig {
   int patch_size = 25;            ///< P (odd); rpg_eklt 25
@@ -67,8 +72,11 @@ struct TrackerConfig {
   int num_threads = 1;            ///< workers (the calling thread is one of them)
   int chunk_events = 4096;        ///< events per parallel chunk
   int grid_cell_px = 16;          ///< routing grid cell size
-  PatchSolver solver = PatchSolver::GaussNewton;
+  PatchSolver solver = PatchSolver::Linearized;
   PatchSolverOptions solver_options;
+  LinearSolverOptions linear_options;  ///< Linearized only
+  double relinearize_theta = 0.1;      ///< rad; rebuild the cached model when theta drifts more
+                                       ///< (theta is noisy: 0.005 rebuilt on 86% of the updates)
   DetectorConfig detector;
 };
 
@@ -142,6 +150,10 @@ class EventTracker {
   std::vector<FeatureState> features() const;  ///< alive features, by id
   size_t numAlive() const;
   size_t bufferedEvents() const;   ///< events held in all ring buffers
+  /// Lower bound of the t_ns of every update not yet produced: the oldest event held in a
+  /// ring buffer, or the newest event added if the buffers are empty (min Timestamp before
+  /// any event).
+  Timestamp pendingTimeBound() const;
   size_t numTemplates() const;     ///< distinct gradient images still referenced
   size_t templateBytes() const;
   const TrackerStats& stats() const;

@@ -108,6 +108,10 @@ class FeatureManager {
   /// Tracks rejected since the last call (kill them in the tracker).
   std::vector<RejectedTrack> takeRejected();
 
+  /// Earliest t_ns among observations held back for unreleased tracks (they may still be
+  /// released later); std::numeric_limits<Timestamp>::max() if none. Lets a writer that needs
+  /// time order flush everything older.
+  Timestamp oldestPendingTime() const;
   size_t numTracks() const;        ///< tracks currently held (pending or released)
   size_t storedObservations() const;
   const FeatureManagerStats& stats() const;

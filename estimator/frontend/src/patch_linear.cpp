@@ -1,0 +1,209 @@
+#include "gpeio/frontend/patch_linear.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+
+#include "spline_sample.h"
+
+namespace gpeio::frontend {
+
+namespace {
+constexpr double kTiny = 1e-12;
+
+// G(v, w) = sum_u B^T v w^T B.
+inline Eigen::Matrix4d gram(const LinearPatchModel& m, double vx, double vy, double wx,
+                            double wy) {
+  return vx * wx * m.S00 + vx * wy * m.S01 + vy * wx * m.S01.transpose() + vy * wy * m.S11;
+}
+
+inline Eigen::Vector4d zOf(const LinearPatchModel& m, const Eigen::Vector4d& q) {
+  return Eigen::Vector4d(1.0, q[0] - m.d0.x(), q[1] - m.d0.y(), q[2] - m.theta0);
+}
+}  // namespace
+
+void buildLinearPatchModel(const GradientImage& t, const Eigen::Vector2d& c_ref, int half,
+                           const Eigen::Vector2d& d0, double theta0, LinearPatchModel* m) {
+  const int P = 2 * half + 1;
+  m->half = half;
+  m->c_ref = c_ref;
+  m->d0 = d0;
+  m->theta0 = theta0;
+  for (auto& v : m->b) v.assign(size_t(P) * P, 0.f);
+  const double ct = std::cos(theta0), st = std::sin(theta0);
+  const double bx = c_ref.x() + d0.x(), by = c_ref.y() + d0.y();
+  double S00[16] = {0}, S01[16] = {0}, S11[16] = {0};
+  double g[2], H[4];
+  for (int j = 0; j < P; ++j) {
+    const double uy = j - half;
+    for (int i = 0; i < P; ++i) {
+      const double ux = i - half;
+      const double wx = bx + ct * ux - st * uy, wy = by + st * ux + ct * uy;
+      if (!detail::sampleGrad(t, wx, wy, g, H)) continue;
+      const double dwx = -st * ux - ct * uy, dwy = ct * ux - st * uy;
+      const double r0[4] = {g[0], H[0], H[1], H[0] * dwx + H[1] * dwy};
+      const double r1[4] = {g[1], H[2], H[3], H[2] * dwx + H[3] * dwy};
+      const size_t k = size_t(j) * P + i;
+      for (int c = 0; c < 4; ++c) {
+        m->b[c][k] = float(r0[c]);
+        m->b[4 + c][k] = float(r1[c]);
+      }
+      for (int r = 0; r < 4; ++r) {
+        for (int c = r; c < 4; ++c) {  // S00, S11 symmetric: upper triangle only
+          S00[4 * r + c] += r0[r] * r0[c];
+          S11[4 * r + c] += r1[r] * r1[c];
+        }
+        for (int c = 0; c < 4; ++c) S01[4 * r + c] += r0[r] * r1[c];
+      }
+    }
+  }
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) {
+      const int u = 4 * std::min(r, c) + std::max(r, c);
+      m->S00(r, c) = S00[u];
+      m->S11(r, c) = S11[u];
+      m->S01(r, c) = S01[4 * r + c];
+    }
+  m->valid = true;
+}
+
+LinearPatchData accumulateLinearData(const LinearPatchModel& m, const float* dE, const int* idx,
+                                     int n_idx) {
+  const int N = (2 * m.half + 1) * (2 * m.half + 1);
+  double q[8] = {0}, see = 0;
+  auto add = [&](int k) {
+    const double e = dE[k];
+    if (e == 0) return;
+    see += e * e;
+    for (int c = 0; c < 8; ++c) q[c] += e * m.b[c][size_t(k)];
+  };
+  if (idx) {
+    for (int i = 0; i < n_idx; ++i) add(idx[i]);
+  } else {
+    for (int k = 0; k < N; ++k) add(k);
+  }
+  LinearPatchData d;
+  for (int c = 0; c < 4; ++c) {
+    d.Q(0, c) = q[c];
+    d.Q(1, c) = q[4 + c];
+  }
+  d.See = see;
+  return d;
+}
+
+PatchEval evaluateLinearPatch(const LinearPatchModel& m, const LinearPatchData& d,
+                              const Eigen::Vector4d& q) {
+  PatchEval out;
+  const double vx = std::cos(q[3]), vy = std::sin(q[3]);
+  const double wx = -vy, wy = vx;  // d v_hat / d phi
+  const Eigen::Vector4d z = zOf(m, q);
+  const Eigen::Matrix4d Gvv = gram(m, vx, vy, vx, vy);
+  const Eigen::Matrix4d Gvw = gram(m, vx, vy, wx, wy);
+  const Eigen::Vector4d Gvv_z = Gvv * z, Gvw_z = Gvw * z;
+  const double Saa = z.dot(Gvv_z);
+  out.a_sq_sum = Saa;
+  if (Saa < kTiny || d.See < kTiny) return out;
+  const Eigen::Vector2d v(vx, vy), w(wx, wy);
+  const Eigen::Matrix<double, 1, 4> vQ = v.transpose() * d.Q;
+  const double Sae = vQ.dot(z.transpose());
+  Eigen::Matrix4d M;  // D^T D, D = da/d[dx dy theta phi]
+  M.topLeftCorner<3, 3>() = Gvv.bottomRightCorner<3, 3>();
+  M.block<3, 1>(0, 3) = Gvw_z.tail<3>();
+  M.block<1, 3>(3, 0) = Gvw_z.tail<3>().transpose();
+  M(3, 3) = z.dot(gram(m, wx, wy, wx, wy) * z);
+  Eigen::Vector4d va, ve;  // D^T a, D^T dE
+  va.head<3>() = Gvv_z.tail<3>();
+  va[3] = z.dot(Gvw_z);
+  ve.head<3>() = vQ.tail<3>().transpose();
+  ve[3] = (w.transpose() * d.Q).dot(z.transpose());
+  const double A = std::sqrt(Saa), E = std::sqrt(d.See);
+  const double corr = Sae / (A * E);
+  out.valid = true;
+  out.cost = 0.5 * (2.0 + 2.0 * corr);
+  out.JtJ = (M - va * va.transpose() / Saa) / Saa;
+  out.Jtr = (ve / E - (va / A) * corr) / A;
+  return out;
+}
+
+double linearAbsSum(const LinearPatchModel& m, const Eigen::Vector4d& q) {
+  const double vx = std::cos(q[3]), vy = std::sin(q[3]);
+  const Eigen::Vector4d z = zOf(m, q);
+  float c0[4], c1[4];
+  for (int j = 0; j < 4; ++j) {
+    c0[j] = float(vx * z[j]);
+    c1[j] = float(vy * z[j]);
+  }
+  const size_t N = m.b[0].size();
+  const float *b0 = m.b[0].data(), *b1 = m.b[1].data(), *b2 = m.b[2].data(),
+              *b3 = m.b[3].data(), *b4 = m.b[4].data(), *b5 = m.b[5].data(),
+              *b6 = m.b[6].data(), *b7 = m.b[7].data();
+  float s = 0;
+  for (size_t k = 0; k < N; ++k) {
+    const float a = c0[0] * b0[k] + c0[1] * b1[k] + c0[2] * b2[k] + c0[3] * b3[k] +
+                    c1[0] * b4[k] + c1[1] * b5[k] + c1[2] * b6[k] + c1[3] * b7[k];
+    s += std::fabs(a);
+  }
+  return double(s);
+}
+
+bool bootstrapFlowAngleLinear(const LinearPatchModel& m, const LinearPatchData& d, double* phi) {
+  Eigen::Matrix2d GtG;
+  GtG << m.S00(0, 0), m.S01(0, 0), m.S01(0, 0), m.S11(0, 0);
+  const Eigen::Vector2d Gte(d.Q(0, 0), d.Q(1, 0));
+  if (d.See < kTiny || std::abs(GtG.determinant()) < 1e-12) return false;
+  const Eigen::Vector2d v = -GtG.inverse() * Gte;
+  if (!v.allFinite() || v.norm() < 1e-12) return false;
+  *phi = std::atan2(v.y(), v.x());
+  return true;
+}
+
+PatchSolveResult solvePatchLinear(const GradientImage& t, LinearPatchModel* m,
+                                  LinearPatchData* d, const float* dE, const int* idx, int n_idx,
+                                  const Eigen::Vector4d& q0, const PatchSolverOptions& opt,
+                                  const LinearSolverOptions& lopt) {
+  PatchSolveResult res;
+  res.q = q0;
+  res.evaluations = 1;
+  PatchEval cur = evaluateLinearPatch(*m, *d, q0);
+  if (!cur.valid) return res;
+  double lambda = opt.initial_lambda;
+  int relin = 0;
+  for (int it = 0; it < lopt.max_iterations; ++it) {
+    Eigen::Matrix4d A = cur.JtJ;
+    for (int k = 0; k < 4; ++k) A(k, k) += lambda * std::max(cur.JtJ(k, k), 1e-9);
+    const Eigen::Vector4d step = A.ldlt().solve(-cur.Jtr);
+    if (!step.allFinite()) break;
+    const Eigen::Vector4d qn = res.q + step;
+    const PatchEval next = evaluateLinearPatch(*m, *d, qn);
+    const bool small = std::hypot(step[0], step[1]) < opt.step_tol_px &&
+                       std::abs(step[2]) < opt.angle_tol && std::abs(step[3]) < opt.angle_tol;
+    if (next.valid && next.cost <= cur.cost) {
+      const bool flat = cur.cost - next.cost < opt.cost_tol * cur.cost;
+      res.q = qn;
+      cur = next;
+      lambda = std::max(lambda * 0.25, 1e-7);
+      const Eigen::Vector2d off(res.q[0] - m->d0.x(), res.q[1] - m->d0.y());
+      if (off.norm() > lopt.trust_radius_px && relin < lopt.max_relinearizations) {
+        // Left the region where the first-order template model holds: rebuild it here.
+        ++relin;
+        buildLinearPatchModel(t, m->c_ref, m->half, res.q.head<2>(), res.q[2], m);
+        *d = accumulateLinearData(*m, dE, idx, n_idx);
+        ++res.evaluations;
+        cur = evaluateLinearPatch(*m, *d, res.q);
+        if (!cur.valid) return res;
+        continue;
+      }
+      if (small || flat) break;
+    } else {
+      lambda *= 10;
+      if (small || lambda > 1e4) break;
+    }
+  }
+  res.valid = true;
+  res.cost = cur.cost;
+  res.abs_a_sum2 = cur.a_sq_sum;
+  res.abs_a_sum = linearAbsSum(*m, res.q);
+  return res;
+}
+
+}  // namespace gpeio::frontend

@@ -1,0 +1,129 @@
+// Linearised patch model (patch_linear.h): equals the exact cost at its linearisation point,
+// J^T r is the gradient of its cost (numeric check), it approximates the exact cost near that
+// point, and its solver recovers a known warp and flow direction (with re-linearisation).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "gpeio/frontend/patch_linear.h"
+#include "gpeio/frontend/synthetic_events.h"
+#include "patch_test_util.h"
+#include "test_support.h"
+
+namespace gpeio::frontend {
+namespace {
+
+using test_util::kHalf;
+using test_util::kP;
+using test_util::textureFrame;
+
+std::vector<float> randomIncrement(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  std::vector<float> dE(kP * kP);
+  for (auto& v : dE) v = float(U(rng));
+  return dE;
+}
+
+TEST(PatchLinear, EqualsExactCostAtLinearisationPoint) {
+  const auto g = makeLogGradient(textureFrame(80, 70, 4), 1e-2, 0);
+  const Eigen::Vector2d c_ref(35.0, 30.0), d0(0.3, -0.2);
+  const double theta0 = 0.05;
+  const auto dE = randomIncrement(5);
+  LinearPatchModel m;
+  buildLinearPatchModel(*g, c_ref, kHalf, d0, theta0, &m);
+  const LinearPatchData d = accumulateLinearData(m, dE.data(), nullptr, 0);
+  for (const double phi : {-2.0, 0.7, 2.9}) {
+    const Eigen::Vector4d q(d0.x(), d0.y(), theta0, phi);
+    const PatchEval ex = evaluatePatch(*g, c_ref, dE.data(), kHalf, q);
+    const PatchEval li = evaluateLinearPatch(m, d, q);
+    ASSERT_TRUE(ex.valid && li.valid);
+    // float storage of B: agreement to ~1e-6 relative
+    EXPECT_NEAR(li.cost, ex.cost, 1e-5);
+    EXPECT_NEAR(li.a_sq_sum, ex.a_sq_sum, 1e-5 * ex.a_sq_sum);
+    EXPECT_LT((li.JtJ - ex.JtJ).norm(), 1e-4 * ex.JtJ.norm());
+    EXPECT_LT((li.Jtr - ex.Jtr).norm(), 1e-4 * (1e-3 + ex.Jtr.norm()));
+    EXPECT_NEAR(linearAbsSum(m, q), ex.abs_a_sum, 1e-4 * ex.abs_a_sum);
+  }
+  // Sparse accumulation over a pixel list gives the dense result.
+  std::vector<float> sparse(kP * kP, 0.f);
+  std::vector<int> idx;
+  for (int k = 0; k < kP * kP; k += 7) {
+    sparse[k] = dE[k];
+    idx.push_back(k);
+  }
+  const LinearPatchData ds = accumulateLinearData(m, sparse.data(), idx.data(), int(idx.size()));
+  const LinearPatchData dd = accumulateLinearData(m, sparse.data(), nullptr, 0);
+  EXPECT_LT((ds.Q - dd.Q).norm(), 1e-12 * (1 + dd.Q.norm()));
+  EXPECT_DOUBLE_EQ(ds.See, dd.See);
+}
+
+TEST(PatchLinear, GradientMatchesNumericAndApproximatesExactCost) {
+  const auto g = makeLogGradient(textureFrame(80, 70, 3), 1e-2, 0);
+  const Eigen::Vector2d c_ref(40.2, 33.7);
+  const auto dE = randomIncrement(11);
+  LinearPatchModel m;
+  buildLinearPatchModel(*g, c_ref, kHalf, Eigen::Vector2d::Zero(), 0.02, &m);
+  const LinearPatchData d = accumulateLinearData(m, dE.data(), nullptr, 0);
+  std::mt19937_64 rng(2);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (int trial = 0; trial < 4; ++trial) {
+    const Eigen::Vector4d q(0.1 * U(rng), 0.1 * U(rng), 0.02 + 0.004 * U(rng), 3.0 * U(rng));
+    const PatchEval li = evaluateLinearPatch(m, d, q);
+    ASSERT_TRUE(li.valid);
+    const Eigen::MatrixXd grad = test::numericJacobian(
+        [&](const Eigen::VectorXd& dq) {
+          Eigen::VectorXd c(1);
+          c[0] = evaluateLinearPatch(m, d, q + Eigen::Vector4d(dq)).cost;
+          return c;
+        },
+        4, 1e-6);
+    EXPECT_LT((li.Jtr - grad.row(0).transpose()).norm(), 1e-5 * (1e-3 + grad.norm()))
+        << "trial " << trial << " analytic " << li.Jtr.transpose() << " numeric " << grad;
+    // First-order model: close to the exact cost within 0.1 px / 0.004 rad.
+    const PatchEval ex = evaluatePatch(*g, c_ref, dE.data(), kHalf, q);
+    EXPECT_NEAR(li.cost, ex.cost, 5e-3 * ex.cost) << "trial " << trial;
+  }
+}
+
+TEST(PatchLinear, SolverRecoversKnownWarpAndFlowAngle) {
+  const auto g = makeLogGradient(textureFrame(90, 80, 6), 1e-2, 0);
+  const Eigen::Vector2d c_ref(45.0, 40.0);
+  // dE that the generative model predicts exactly for q_true: dE = -a(u; q_true).
+  const Eigen::Vector4d q_true(0.63, -0.48, 0.04, 2.1);
+  std::vector<float> ones(kP * kP, 1.f);
+  Eigen::VectorXd r;
+  ASSERT_TRUE(patchResidual(*g, c_ref, ones.data(), kHalf, q_true, &r, nullptr));
+  std::vector<float> dE(kP * kP);
+  for (int k = 0; k < kP * kP; ++k) dE[k] = float(-(r[k] - 1.0 / kP) * 7.0);
+  LinearPatchModel m;
+  buildLinearPatchModel(*g, c_ref, kHalf, Eigen::Vector2d::Zero(), 0.0, &m);
+  LinearPatchData d = accumulateLinearData(m, dE.data(), nullptr, 0);
+  double phi_boot = 0;
+  ASSERT_TRUE(bootstrapFlowAngleLinear(m, d, &phi_boot));
+  double phi_exact = 0;
+  ASSERT_TRUE(bootstrapFlowAngle(*g, c_ref, dE.data(), kHalf, Eigen::Vector4d::Zero(), &phi_exact));
+  EXPECT_NEAR(phi_boot, phi_exact, 1e-5);
+  PatchSolverOptions opt;
+  LinearSolverOptions lopt;
+  lopt.max_iterations = 40;
+  lopt.max_relinearizations = 4;
+  lopt.trust_radius_px = 0.5;
+  const Eigen::Vector4d q0(0, 0, 0, 2.1 + 0.35);
+  const PatchSolveResult res =
+      solvePatchLinear(*g, &m, &d, dE.data(), nullptr, 0, q0, opt, lopt);
+  ASSERT_TRUE(res.valid);
+  EXPECT_GE(res.evaluations, 2);  // 0.8 px away: at least one re-linearisation
+  EXPECT_LT((res.q.head<2>() - q_true.head<2>()).norm(), 0.02);
+  EXPECT_NEAR(res.q[2], q_true[2], 5e-3);
+  EXPECT_NEAR(std::remainder(res.q[3] - q_true[3], 2 * M_PI), 0.0, 5e-3);
+  EXPECT_GT(1.0 - res.cost / 2.0, 0.999);
+  EXPECT_GT(res.abs_a_sum, 0.0);
+  std::vector<float> zero(kP * kP, 0.f);
+  const LinearPatchData dz = accumulateLinearData(m, zero.data(), nullptr, 0);
+  EXPECT_FALSE(evaluateLinearPatch(m, dz, q0).valid);
+  EXPECT_FALSE(bootstrapFlowAngleLinear(m, dz, &phi_boot));
+}
+
+}  // namespace
+}  // namespace gpeio::frontend

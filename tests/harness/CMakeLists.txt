@@ -1,0 +1,23 @@
+# Verification-harness tests: gpeio montecarlo / merge / report and `simulate --set`
+# (test_montecarlo.py, run with /usr/bin/python3 which has matplotlib). The back-end step
+# uses fake_run.py except in harness.e2e (real `gpeio run`; exit 77 = skipped when absent).
+set(_py /usr/bin/python3)
+set(_t ${CMAKE_CURRENT_SOURCE_DIR}/test_montecarlo.py)
+foreach(case
+    Expansion.test_shards_partition_the_run_list
+    Expansion.test_bad_study_names_the_key
+    ShardMerge.test_resume_then_two_shards_merged_equal_unsharded
+    Resume.test_sigint_then_resume
+    Failures.test_failing_diverging_timeout_recorded
+    SceneSet.test_simulate_set_and_imu_noise_scale
+    Report.test_study_and_run_reports
+    E2E.test_real_run)
+  string(REGEX REPLACE "^([A-Za-z]+)\\.test_" "\\1." _name ${case})
+  string(TOLOWER "harness.${_name}" _name)
+  add_test(NAME ${_name} COMMAND ${_py} ${_t} $<TARGET_FILE:gpeio> ${case})
+  set_tests_properties(${_name} PROPERTIES LABELS "harness" TIMEOUT 180 SKIP_RETURN_CODE 77)
+endforeach()
+foreach(cmd montecarlo merge report)
+  add_test(NAME harness.help.${cmd} COMMAND $<TARGET_FILE:gpeio> ${cmd} --help)
+  set_tests_properties(harness.help.${cmd} PROPERTIES LABELS "harness;cli")
+endforeach()

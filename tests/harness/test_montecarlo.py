@@ -1,0 +1,280 @@
+#!/usr/bin/python3
+"""Harness tests: gpeio montecarlo / merge / report and `gpeio simulate --set`.
+
+Run by ctest (tests/harness/CMakeLists.txt) as
+  /usr/bin/python3 test_montecarlo.py GPEIO_EXE TestCase.test_name
+The `run` step uses fake_run.py (a deterministic stand-in for `gpeio run`, via --run-exe)
+except in E2E, which uses the real `gpeio run` and exits 77 (skip) when it is absent.
+Every run is tiny: `simulate --no-render`, 1 s.
+"""
+import json
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SRC = os.path.dirname(os.path.dirname(HERE))
+GPEIO = None
+SKIP = 77
+
+
+def rows_of(d):
+    with open(os.path.join(d, "results.jsonl")) as f:
+        return [json.loads(l) for l in f if l.strip()]
+
+
+def yaml_number(text, key):
+    m = re.search(r"\b" + key + r":\s*([-+0-9.eE]+)", text)
+    if not m:
+        raise AssertionError(f"no '{key}:' in\n{text}")
+    return float(m.group(1))
+
+
+def comparable(r):
+    """A result row without wall times and provenance (which differ between executions)."""
+    r = dict(r)
+    for k in ("wall_s", "merged_from", "steps"):
+        r.pop(k, None)
+    return r
+
+
+class Base(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="gpeio_harness_")
+        self.counter = os.path.join(self.tmp, "fake_calls.txt")
+        self.fake = os.path.join(self.tmp, "fake_run.sh")
+        with open(self.fake, "w") as f:
+            f.write(f'#!/bin/sh\nexec /usr/bin/python3 "{HERE}/fake_run.py" "$@"\n')
+        os.chmod(self.fake, 0o755)
+        self.env = dict(os.environ, FAKE_RUN_LOG=self.counter)
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def study(self, name, body, duration=1):
+        p = os.path.join(self.tmp, name + ".yaml")
+        with open(p, "w") as f:
+            f.write(f"name: {name}\nscene_dir: {SRC}/scenes\nduration_s: {duration}\ninput: ideal\n" + body)
+        return p
+
+    def mc(self, study, out, *args, check=True, fake=True):
+        cmd = [GPEIO, "montecarlo", "--study", study, "--out", out, "--jobs", "2", *args]
+        if fake:
+            cmd += ["--run-exe", self.fake]
+        p = subprocess.run(cmd, env=self.env, capture_output=True, text=True)
+        if check and p.returncode != 0:
+            self.fail(f"{' '.join(cmd)} -> {p.returncode}\n{p.stderr[-3000:]}")
+        return p
+
+    def calls(self):
+        if not os.path.exists(self.counter):
+            return 0
+        with open(self.counter) as f:
+            return len(f.read().splitlines())
+
+
+SMALL = ("scenes: [shapes, boxes]\nmethods: [ct-imu, gp-imu]\nseeds: {first: 1, count: 5}\n"
+         "set:\n  tracks.num_landmarks: 20\n")
+
+
+class Expansion(Base):
+    def test_shards_partition_the_run_list(self):
+        s = self.study("exp", SMALL + "sweeps:\n  qc_scale: [1, 2]\n")
+        full = self.mc(s, "unused", "--list").stdout.splitlines()[1:]
+        self.assertEqual(len(full), 2 * 2 * 2 * 5)
+        again = self.mc(s, "unused", "--list").stdout.splitlines()[1:]
+        self.assertEqual(full, again, "expansion must be deterministic")
+        ids = [l.split()[1] for l in full]
+        self.assertEqual(len(set(ids)), len(ids), "run ids must be unique")
+        shards = [self.mc(s, "unused", "--list", "--shard", f"{i}/3").stdout.splitlines()[1:] for i in range(3)]
+        merged = sorted(sum(shards, []), key=lambda l: int(l.split()[0]))
+        self.assertEqual(merged, full)
+        self.assertEqual(sum(len(x) for x in shards), len(full))
+        # the id depends on the run's own parameters only: adding a seed keeps the old ids
+        s2 = self.study("exp", SMALL.replace("count: 5", "count: 6") + "sweeps:\n  qc_scale: [1, 2]\n")
+        ids6 = {l.split()[1] for l in self.mc(s2, "unused", "--list").stdout.splitlines()[1:]}
+        self.assertTrue(set(ids) <= ids6)
+
+    def test_bad_study_names_the_key(self):
+        s = self.study("bad", SMALL + "sweeps:\n  events.C_poss: [0.2]\n")
+        p = self.mc(s, os.path.join(self.tmp, "o"), check=False)
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("events.C_poss", p.stderr)
+        s = self.study("bad2", SMALL + "sweeps:\n  no_such_param: [1]\n")
+        p = self.mc(s, os.path.join(self.tmp, "o"), check=False)
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("bad2.yaml:", p.stderr)
+        self.assertIn("no_such_param", p.stderr)
+
+
+class ShardMerge(Base):
+    def test_resume_then_two_shards_merged_equal_unsharded(self):
+        s = self.study("sm", SMALL)
+        full, a, b = (os.path.join(self.tmp, n) for n in ("full", "a", "b"))
+        # unsharded, interrupted after 6 runs (--max-runs) and resumed: no run is redone
+        p = self.mc(s, full, "--max-runs", "6", check=False)
+        self.assertEqual(p.returncode, 3, p.stderr)
+        self.assertEqual(len(rows_of(full)), 6)
+        self.assertEqual(self.calls(), 6)
+        self.mc(s, full)
+        self.assertEqual(self.calls(), 20, "finished runs must not be redone")
+        self.mc(s, full)  # complete: nothing to do
+        self.assertEqual(self.calls(), 20)
+        with open(os.path.join(full, "results.csv")) as f:
+            self.assertEqual(len(f.read().splitlines()), 21)
+        self.mc(s, a, "--shard", "0/2")
+        self.mc(s, b, "--shard", "1/2")
+        m = os.path.join(self.tmp, "merged")
+        p = subprocess.run([GPEIO, "merge", "--out", m, b, a], capture_output=True, text=True)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        rf, rm = rows_of(full), rows_of(m)
+        self.assertEqual(len(rf), 20)
+        self.assertTrue(all(r["status"] == "ok" for r in rf), [r["reason"] for r in rf])
+        self.assertEqual([r["index"] for r in rm], list(range(20)))
+        self.assertEqual(sorted(map(comparable, rf), key=lambda r: r["index"]), list(map(comparable, rm)))
+        for r in rm:
+            self.assertTrue(os.path.exists(os.path.join(m, r["run_dir"], "eval.json")))
+        # duplicates (a shard given twice) are dropped deterministically
+        p = subprocess.run([GPEIO, "merge", "--out", m + "2", a, b, a], capture_output=True, text=True)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("duplicate", p.stdout)
+        self.assertEqual(list(map(comparable, rows_of(m + "2"))), list(map(comparable, rm)))
+        # another study is refused (a copy of shard a claiming another study hash)
+        o = os.path.join(self.tmp, "other")
+        shutil.copytree(a, o, symlinks=True)
+        sj = json.load(open(os.path.join(o, "study.json")))
+        sj["study_hash"] = "0123456789abcdef"
+        json.dump(sj, open(os.path.join(o, "study.json"), "w"))
+        p = subprocess.run([GPEIO, "merge", "--out", m + "3", a, o], capture_output=True, text=True)
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("not the same study", p.stderr)
+
+
+class Resume(Base):
+    def test_sigint_then_resume(self):
+        s = self.study("sig", "scenes: [shapes]\nmethods: [ct-imu, gp-imu]\nseeds: [1, 2, 3]\n")
+        out = os.path.join(self.tmp, "out")
+        env = dict(self.env, FAKE_RUN_SLEEP="1.5")
+        cmd = [GPEIO, "montecarlo", "--study", s, "--out", out, "--jobs", "2", "--run-exe", self.fake]
+        proc = subprocess.Popen(cmd, env=env, stderr=subprocess.PIPE, text=True)
+        deadline = time.time() + 30
+        while time.time() < deadline and not (os.path.exists(os.path.join(out, "results.jsonl")) and
+                                              len(rows_of(out)) >= 2):
+            time.sleep(0.1)
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=20)
+        self.assertEqual(proc.returncode, 130, err)
+        done = rows_of(out)  # every line parses: the file is consistent
+        self.assertGreaterEqual(len(done), 2)
+        self.assertLess(len(done), 6)
+        before = self.calls()
+        self.mc(s, out)
+        self.assertEqual(len(rows_of(out)), 6)
+        # only the unfinished runs were started again
+        self.assertEqual(self.calls() - before, 6 - len(done))
+
+
+class Failures(Base):
+    def test_failing_diverging_timeout_recorded(self):
+        s = self.study("fail", "scenes: [shapes]\nmethods: [gp-imu]\nseeds: [1, 2]\n"
+                       "sweep_mode: one_at_a_time\ntimeout_s: 5\ndiverge_threshold_m: 1\n"
+                       "sweeps:\n  backend.fake_fail: [0, 1]\n  backend.fake_offset: [5]\n"
+                       "  backend.fake_sleep: [20]\n")
+        out = os.path.join(self.tmp, "out")
+        p = self.mc(s, out)  # exit 0: failing runs do not stop the study
+        rows = rows_of(out)
+        self.assertEqual(len(rows), 8)
+        st = {}
+        for r in rows:
+            key = next(iter(r["params"].items()))
+            st.setdefault(key, set()).add(r["status"])
+        self.assertEqual(st[("backend.fake_fail", "0")], {"ok"})
+        self.assertEqual(st[("backend.fake_fail", "1")], {"failed"})
+        self.assertEqual(st[("backend.fake_offset", "5")], {"diverged"})
+        self.assertEqual(st[("backend.fake_sleep", "20")], {"timeout"})
+        failed = [r for r in rows if r["status"] == "failed"]
+        self.assertTrue(all("fake failure" in r["reason"] and r["failed_step"] == "run" for r in failed))
+        self.assertIn("failed", p.stderr)
+
+
+class SceneSet(Base):
+    def test_simulate_set_and_imu_noise_scale(self):
+        d = os.path.join(self.tmp, "ds")
+        p = subprocess.run([GPEIO, "simulate", "--scene", f"{SRC}/scenes/shapes.yaml", "--duration", "0.5",
+                            "--no-render", "--out", d, "--set", "events.C_pos=0.21",
+                            "--set", "tracks.pixel_sigma=1.5"], capture_output=True, text=True)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        eff = open(os.path.join(d, "scene_effective.yaml")).read()
+        self.assertAlmostEqual(yaml_number(eff, "C_pos"), 0.21, places=12)
+        self.assertAlmostEqual(yaml_number(eff, "pixel_sigma"), 1.5, places=12)
+        p = subprocess.run([GPEIO, "simulate", "--scene", f"{SRC}/scenes/shapes.yaml", "--duration", "0.5",
+                            "--no-render", "--out", d + "2", "--set", "events.C_poss=1"],
+                           capture_output=True, text=True)
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("events.C_poss", p.stderr)
+        self.assertIn("unknown key", p.stderr)
+        s = self.study("imu", "scenes: [shapes]\nmethods: [gp-imu]\nseeds: [1]\nsweeps:\n  imu_noise_scale: [3]\n")
+        out = os.path.join(self.tmp, "mc")
+        self.mc(s, out)
+        r = rows_of(out)[0]
+        imu = open(os.path.join(out, r["run_dir"], "dataset", "imu.yaml")).read()
+        base = open(os.path.join(d, "imu.yaml")).read()  # the scene's own densities
+        for k in ("accelerometer_noise_density", "accelerometer_random_walk",
+                  "gyroscope_noise_density", "gyroscope_random_walk"):
+            self.assertGreater(yaml_number(base, k), 0, k)
+            self.assertAlmostEqual(yaml_number(imu, k) / yaml_number(base, k), 3.0, places=9, msg=k)
+
+
+class Report(Base):
+    def test_study_and_run_reports(self):
+        s = self.study("rep", "scenes: [shapes]\nmethods: [ct-imu, gp-imu]\nseeds: [1, 2]\n"
+                       "sweeps:\n  qc_scale: [0.5, 2]\n", duration=2)
+        out = os.path.join(self.tmp, "mc")
+        self.mc(s, out)
+        p = subprocess.run([GPEIO, "report", out], capture_output=True, text=True)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        rep = os.path.join(out, "report")
+        md = open(os.path.join(rep, "report.md")).read()
+        self.assertIn("| shapes |", md)
+        for png in ("sweep_qc_scale.png", "mcnees_0.png"):
+            self.assertGreater(os.path.getsize(os.path.join(rep, png)), 10000, png)
+        pngs = [f for f in os.listdir(rep) if f.endswith(".png")]
+        for kind in ("traj_top", "traj_axes", "errors", "nees", "timing"):
+            self.assertTrue(any(kind in f for f in pngs), kind)
+        for f in pngs:
+            self.assertIn(f"({f})", md)
+        # a single run folder (the `gpeio run` layout)
+        r = rows_of(out)[0]
+        p = subprocess.run([GPEIO, "report", os.path.join(out, r["run_dir"], "run"), "--out",
+                            os.path.join(self.tmp, "single")], capture_output=True, text=True)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("position RMSE", open(os.path.join(self.tmp, "single", "report.md")).read())
+
+
+class E2E(Base):
+    def test_real_run(self):
+        p = subprocess.run([GPEIO, "run", "--help"], capture_output=True, text=True)
+        if p.returncode != 0:
+            print("SKIP: this gpeio has no `run` subcommand yet")
+            sys.exit(SKIP)
+        s = self.study("e2e", "scenes: [shapes]\nmethods: [ct-imu, gp-imu]\nseeds: [1]\n"
+                       "diverge_threshold_m: 1000\ntimeout_s: 50\n"
+                       "set:\n  tracks.num_landmarks: 40\n  tracks.max_rate_hz: 40\n", duration=1.5)
+        out = os.path.join(self.tmp, "mc")
+        self.mc(s, out, fake=False)
+        rows = rows_of(out)
+        self.assertEqual(len(rows), 2)
+        for r in rows:
+            self.assertIn(r["status"], ("ok", "diverged"), r["reason"])
+            self.assertTrue(r["metrics"]["path_length_m"] > 0)
+
+
+if __name__ == "__main__":
+    GPEIO = os.path.abspath(sys.argv.pop(1))
+    unittest.main(verbosity=2)

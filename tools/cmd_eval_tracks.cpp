@@ -1,0 +1,219 @@
+// gpeio eval-tracks --dataset DIR --tracks FILE --out DIR2 [--force]
+// Accuracy of feature tracks on a simulated ECD folder (gpeio simulate output): for every
+// track, the first observation is back-projected from the ground-truth camera pose
+// (T_w_c = T_w_b * T_b_c, groundtruth.txt interpolated, camera.yaml) into the scene meshes
+// (scene_effective.yaml, simulator RayCaster); the hit point is the tracked surface point.
+// It is projected with the ground-truth pose at every later observation time; the track error
+// is the pixel distance to the observation (distorted pixels, as measured). Tracks whose first
+// ray misses the geometry are counted and skipped. Lifetime = last - first observation time.
+// Writes DIR2/track_accuracy.json and prints a table.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+
+#include "commands.h"
+
+#if defined(GPEIO_HAVE_FRONTEND) && defined(GPEIO_HAVE_SIMULATOR) && defined(GPEIO_HAVE_EVAL)
+#include <nlohmann/json.hpp>
+
+#include "gpeio/core/io/ecd.h"
+#include "gpeio/core/io/tracks.h"
+#include "gpeio/eval/association.h"
+#include "gpeio/sim/ground_truth.h"
+#include "gpeio/sim/scene.h"
+
+namespace gpeio::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct EvalTracksOpts {
+  std::string dataset, tracks, out;
+  bool force = false, details = false;
+  double max_error_px = 20;  ///< observations farther than this count as "lost" (reported)
+};
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nan("");
+  const size_t k = std::min(v.size() - 1, size_t(q * double(v.size() - 1) + 0.5));
+  std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(k), v.end());
+  return v[k];
+}
+
+int runEvalTracks(const EvalTracksOpts& o) {
+  const io::EcdFolder folder = io::findEcdFolder(o.dataset);
+  const fs::path scene_path = fs::path(o.dataset) / "scene_effective.yaml";
+  for (const auto& [name, p] : {std::pair<std::string, std::string>{"groundtruth.txt", folder.groundtruth},
+                                {"camera.yaml", folder.camera_yaml}})
+    if (p.empty()) {
+      std::cerr << "gpeio eval-tracks: " << (fs::path(o.dataset) / name).string() << ": missing\n";
+      return 2;
+    }
+  if (!fs::exists(scene_path)) {
+    std::cerr << "gpeio eval-tracks: " << scene_path.string()
+              << ": missing (needs a simulated dataset)\n";
+    return 2;
+  }
+  const fs::path out(o.out), json_path = out / "track_accuracy.json";
+  if (fs::exists(json_path) && !o.force) {
+    std::cerr << "gpeio eval-tracks: '" << json_path.string() << "' exists; pass --force\n";
+    return 2;
+  }
+  const auto calib = io::loadEcdCamera(folder);
+  if (!calib) throw std::runtime_error(o.dataset + ": no camera");
+  const CameraModel& cam = calib->camera;
+  const auto gt = io::readEcdGroundTruth(folder.groundtruth);
+  if (gt.size() < 2) throw std::runtime_error(folder.groundtruth + ": fewer than 2 poses");
+  const sim::SceneConfig scene = sim::loadScene(scene_path.string());
+  const sim::RayCaster caster(scene.meshes);
+  const Timestamp shift = fromSeconds(calib->time_shift_s);
+
+  auto poseAt = [&](Timestamp t_cam, SE3d* T_w_c) {
+    const Timestamp t = t_cam + shift;
+    if (t < gt.front().t_ns || t > gt.back().t_ns) return false;
+    auto it = std::lower_bound(gt.begin(), gt.end(), t,
+                               [](const StampedPose& p, Timestamp tt) { return p.t_ns < tt; });
+    if (it == gt.begin()) ++it;
+    *T_w_c = eval::interpolatePose(*(it - 1), *it, t) * calib->T_b_c;
+    return true;
+  };
+
+  struct TrackAcc {
+    bool valid = false;
+    Vec3 p_w = Vec3::Zero();
+    Timestamp t0 = 0, t1 = 0;
+    int n = 0;
+    double sum = 0;
+  };
+  std::map<std::int64_t, TrackAcc> acc;
+  std::vector<double> errs;
+  size_t n_obs = 0, no_hit = 0, no_pose = 0, not_projected = 0, far = 0;
+  std::unique_ptr<std::ofstream> det;
+  if (o.details) {
+    fs::create_directories(out);
+    det = std::make_unique<std::ofstream>(out / "track_errors.csv");
+    *det << "feature_id,t_ns,age_s,u,v,u_gt,v_gt\n";
+  }
+  io::TrackReader reader(o.tracks);
+  FeatureObservation ob;
+  while (reader.next(ob)) {
+    ++n_obs;
+    auto [it, is_new] = acc.try_emplace(ob.feature_id);
+    TrackAcc& a = it->second;
+    SE3d T_w_c;
+    if (is_new) {
+      a.t0 = a.t1 = ob.t_ns;
+      if (!poseAt(ob.t_ns, &T_w_c)) {
+        ++no_pose;
+        continue;
+      }
+      const Vec3 dir = T_w_c.so3() * cam.unprojectBearing(ob.pixel);
+      double s = 0;
+      if (!caster.intersect(T_w_c.translation(), dir, 1e-3, 1e3, &s)) {
+        ++no_hit;
+        continue;
+      }
+      a.p_w = T_w_c.translation() + s * dir;
+      a.valid = true;
+      continue;  // the first observation defines the point (error 0 by construction)
+    }
+    a.t1 = ob.t_ns;
+    if (!a.valid) continue;
+    if (!poseAt(ob.t_ns, &T_w_c)) {
+      ++no_pose;
+      continue;
+    }
+    Eigen::Vector2d uv;
+    if (!cam.project(T_w_c.inverse() * a.p_w, &uv)) {
+      ++not_projected;
+      continue;
+    }
+    const double e = (uv - ob.pixel).norm();
+    if (det)
+      *det << ob.feature_id << "," << ob.t_ns << "," << toSeconds(ob.t_ns - a.t0) << ","
+           << ob.pixel.x() << "," << ob.pixel.y() << "," << uv.x() << "," << uv.y() << "\n";
+    if (e > o.max_error_px) ++far;
+    errs.push_back(e);
+    a.sum += e;
+    ++a.n;
+  }
+  std::vector<double> life, track_mean;
+  for (const auto& [id, a] : acc) {
+    life.push_back(toSeconds(a.t1 - a.t0));
+    if (a.n > 0) track_mean.push_back(a.sum / a.n);
+  }
+  double mean = 0;
+  for (double e : errs) mean += e;
+  mean = errs.empty() ? std::nan("") : mean / double(errs.size());
+  nlohmann::json j;
+  j["dataset"] = o.dataset;
+  j["tracks_file"] = o.tracks;
+  j["tracks"] = acc.size();
+  j["observations"] = n_obs;
+  j["evaluated_observations"] = errs.size();
+  j["tracks_first_ray_missed"] = no_hit;
+  j["observations_without_pose"] = no_pose;
+  j["observations_not_projectable"] = not_projected;
+  j["observations_error_above_max"] = far;
+  j["max_error_px"] = o.max_error_px;
+  j["mean_error_px"] = mean;
+  j["median_error_px"] = quantile(errs, 0.5);
+  j["p90_error_px"] = quantile(errs, 0.9);
+  j["median_track_mean_error_px"] = quantile(track_mean, 0.5);
+  j["median_lifetime_s"] = quantile(life, 0.5);
+  j["mean_lifetime_s"] = [&] {
+    double s = 0;
+    for (double l : life) s += l;
+    return life.empty() ? 0.0 : s / double(life.size());
+  }();
+  fs::create_directories(out);
+  {
+    std::ofstream f(json_path);
+    f << j.dump(2) << "\n";
+    if (!f) throw std::runtime_error(json_path.string() + ": write error");
+  }
+  std::printf("%-28s %7s %9s %9s %9s %9s %11s\n", "dataset", "tracks", "obs", "mean px",
+              "median px", "p90 px", "median life s");
+  std::printf("%-28s %7zu %9zu %9.3f %9.3f %9.3f %11.3f\n",
+              fs::path(o.dataset).filename().string().c_str(), acc.size(), errs.size(), mean,
+              quantile(errs, 0.5), quantile(errs, 0.9), quantile(life, 0.5));
+  std::printf("(first rays missing the scene: %zu tracks; observations without pose %zu, behind "
+              "camera %zu, error > %.0f px %zu) -> %s\n",
+              no_hit, no_pose, not_projected, o.max_error_px, far, json_path.string().c_str());
+  return 0;
+}
+
+}  // namespace
+
+void registerEvalTracks(CLI::App& app, std::shared_ptr<CommandResult> result) {
+  auto* cmd = app.add_subcommand(
+      "eval-tracks", "Feature-track accuracy on a simulated dataset against ground-truth "
+                     "projections of the ray-cast surface point of each track");
+  auto o = std::make_shared<EvalTracksOpts>();
+  cmd->add_option("--dataset", o->dataset, "Simulated ECD folder (gpeio simulate output)")->required();
+  cmd->add_option("--tracks", o->tracks, "Track file (gpeio tracks v1)")->required();
+  cmd->add_option("--out", o->out, "Output directory (track_accuracy.json)")->required();
+  cmd->add_flag("--force", o->force, "Replace an existing track_accuracy.json");
+  cmd->add_flag("--details", o->details, "Also write per-observation errors (track_errors.csv)");
+  cmd->add_option("--max-error", o->max_error_px, "Error counted as gross above this, px (20)");
+  cmd->callback([o, result] { result->exit_code = runEvalTracks(*o); });
+}
+
+}  // namespace gpeio::tools
+
+#else
+namespace gpeio::tools {
+void registerEvalTracks(CLI::App& app, std::shared_ptr<CommandResult> result) {
+  auto* cmd = app.add_subcommand("eval-tracks", "(unavailable: needs frontend, simulator, eval)");
+  cmd->callback([result] {
+    std::cerr << "gpeio eval-tracks: built without gpeio::frontend/simulator/eval\n";
+    result->exit_code = 2;
+  });
+}
+}  // namespace gpeio::tools
+#endif

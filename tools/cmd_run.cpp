@@ -1,0 +1,341 @@
+// gpeio run: the back-end (CT-IMU or GP-IMU twin) over a dataset folder, from a feature-track
+// file (--tracks) or from the event front-end. Writes, into OUT (via OUT.partial, renamed
+// when complete, so an interrupted run never looks finished):
+//   trajectory.txt  TUM (t_s px py pz qx qy qz qw), one pose per grid knot, body frame
+//                   (or camera frame with --frame camera)
+//   covariance.txt  "gpeio pose covariance v1" of every trajectory pose (in the frame written)
+//   timing.csv      per step: preintegration / solve / marginalization / covariance times,
+//                   window knots, landmarks, factor counts, iterations, outliers
+//   failures.txt    detected failures (time, reason) and the restarts that followed
+//   run.json        summary: method, dataset, wall time, real-time factor, counts
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <thread>
+
+#include "commands.h"
+#include "frontend_stream.h"
+#include "run_setup.h"
+
+#if GPEIO_HAVE_BACKEND && GPEIO_HAVE_EVAL
+#include "gpeio/backend/estimator.h"
+#include "gpeio/core/io/tracks.h"
+#include "gpeio/core/io/tum.h"
+#include "gpeio/eval/trajectory_io.h"
+#endif
+#if GPEIO_HAVE_FRONTEND
+#include "gpeio/frontend/image_io.h"
+#endif
+
+namespace gpeio::tools {
+
+#if GPEIO_HAVE_BACKEND && GPEIO_HAVE_EVAL
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void onRunSigint(int) { g_stop.store(true); }
+
+struct RunOptions {
+  std::string dataset, method = "gp-imu", tracks, out, init = "auto", frame = "body";
+  std::vector<std::string> sets;
+  bool force = false, no_covariance = false, quiet = false;
+  double max_duration_s = 0;
+  double contrast_hint = 0.3;
+};
+
+/// Observations handed from the front-end thread to the back-end (main) thread.
+struct ObservationQueue {
+  std::mutex m;
+  std::condition_variable cv;
+  std::deque<FeatureObservation> q;
+  Timestamp complete_before = std::numeric_limits<Timestamp>::min();
+  bool done = false;
+  std::string error;
+};
+
+void writeTiming(const std::string& path, const std::vector<backend::StepStats>& st) {
+  std::ofstream f(path);
+  f << "t_s,preint_s,solve_s,marg_s,cov_s,total_s,knots,landmarks,projection_factors,"
+       "motion_factors,iterations,outliers\n";
+  f << std::setprecision(9);
+  for (const auto& s : st)
+    f << toSeconds(s.t_ns) << ',' << s.t_preint_s << ',' << s.t_solve_s << ',' << s.t_marg_s
+      << ',' << s.t_cov_s << ',' << s.t_total_s << ',' << s.knots << ',' << s.landmarks << ','
+      << s.projection_factors << ',' << s.motion_factors << ',' << s.solver_iterations << ','
+      << s.outliers_removed << '\n';
+  if (!f) throw std::runtime_error(path + ": write failed");
+}
+
+int runRun(const RunOptions& o) {
+  namespace fs = std::filesystem;
+  const fs::path out(o.out), partial(o.out + ".partial");
+  if (fs::exists(out) && !o.force) {
+    std::cerr << "gpeio run: '" << o.out << "' exists; pass --force to replace it\n";
+    return 2;
+  }
+  if (o.frame != "body" && o.frame != "camera")
+    throw std::invalid_argument("--frame must be body or camera, got '" + o.frame + "'");
+  if (o.init != "auto" && o.init != "gt")
+    throw std::invalid_argument("--init must be auto or gt, got '" + o.init + "'");
+
+  const RunDataset data = loadRunDataset(o.dataset);
+  backend::BackendConfig cfg;
+  cfg.method = backend::methodFromName(o.method);
+  cfg.calib = data.calib;
+  cfg.inertial.preintegration.noise = data.noise;
+  for (const auto& s : o.sets) applyOverride(cfg, s);
+  if (o.init == "gt") {
+    if (!data.first_gt)
+      throw std::runtime_error(o.dataset + ": --init gt needs groundtruth_full.txt");
+    cfg.init_mode = backend::InitMode::GroundTruth;
+  }
+  const std::string tracks = o.tracks;
+  const bool use_frontend = tracks.empty();
+#if !GPEIO_HAVE_FRONTEND
+  if (use_frontend)
+    throw std::runtime_error("gpeio run: built without the front-end; give --tracks FILE");
+#endif
+  if (!use_frontend && !fs::exists(tracks)) throw std::runtime_error(tracks + ": no such track file");
+  if (use_frontend && data.folder.images.empty())
+    throw std::runtime_error((fs::path(o.dataset) / "images.txt").string() +
+                             ": missing; the event front-end needs intensity frames for corner "
+                             "detection (give --tracks FILE to run the back-end alone)");
+  if (!data.noise_from_file)
+    std::cerr << "gpeio run: no imu.yaml in " << o.dataset
+              << "; assuming the DAVIS (ECD) IMU noise densities\n";
+  if (!data.calib_has_extrinsics)
+    std::cerr << "gpeio run: no camera.yaml in " << o.dataset
+              << "; using calib.txt with T_b_c = identity\n";
+
+  backend::Estimator est(cfg);
+  est.setComputeCovariance(!o.no_covariance);
+  if (data.first_gt && o.init == "gt") est.setInitialState(*data.first_gt);
+
+  const Timestamp t_first = data.imu.front().t_ns, t_last = data.imu.back().t_ns;
+  const Timestamp t_stop =
+      o.max_duration_s > 0 ? std::min(t_last, t_first + fromSeconds(o.max_duration_s)) : t_last;
+  g_stop.store(false);
+
+  // Observation source: the track file, or the front-end in its own thread.
+  std::unique_ptr<io::TrackReader> reader;
+  FeatureObservation next_obs;
+  bool have_obs = false;
+  ObservationQueue queue;
+  std::thread fe_thread;
+  FrontendStreamStats fe_stats;
+  if (!use_frontend) {
+    reader = std::make_unique<io::TrackReader>(tracks, nullptr);
+    have_obs = reader->next(next_obs);
+  } else {
+#if GPEIO_HAVE_FRONTEND
+    CameraModel cam = cfg.calib.camera;
+    if (cam.width <= 0 || cam.height <= 0) {
+      const auto stamps = io::readEcdImages(data.folder.images, true);
+      if (stamps.empty()) throw std::runtime_error(data.folder.images + ": no frames listed");
+      const ImageF first = frontend::readIntensityImage(
+          (fs::path(data.folder.images).parent_path() / stamps.front().path).string());
+      cam.width = first.width;
+      cam.height = first.height;
+    }
+    frontend::PipelineConfig pc;
+    pc.tracker.contrast_hint = o.contrast_hint;
+    fe_thread = std::thread([&, cam, pc] {
+      try {
+        fe_stats = streamFrontend(data.folder, cam, pc, t_stop + 1, g_stop,
+                                  [&](std::vector<FeatureObservation>&& obs, Timestamp bound) {
+                                    // Back-pressure: memory stays bounded when the back-end
+                                    // is the slower thread.
+                                    std::unique_lock<std::mutex> lk(queue.m);
+                                    queue.cv.wait(lk, [&] {
+                                      return queue.q.size() < 200000 || g_stop.load();
+                                    });
+                                    queue.q.insert(queue.q.end(), obs.begin(), obs.end());
+                                    queue.complete_before = bound;
+                                    queue.cv.notify_all();
+                                  });
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> lk(queue.m);
+        queue.error = e.what();
+      }
+      std::lock_guard<std::mutex> lk(queue.m);
+      queue.done = true;
+      queue.cv.notify_all();
+    });
+#endif
+  }
+  std::size_t n_obs = 0;
+  // Adds every observation with t_ns <= t (waits for the front-end to get past t).
+  auto feedUpTo = [&](Timestamp t) {
+    if (reader) {
+      while (have_obs && next_obs.t_ns <= t) {
+        est.addObservation(next_obs);
+        ++n_obs;
+        have_obs = reader->next(next_obs);
+      }
+      return;
+    }
+    std::unique_lock<std::mutex> lk(queue.m);
+    queue.cv.wait(lk, [&] { return queue.done || queue.complete_before > t; });
+    while (!queue.q.empty() && queue.q.front().t_ns <= t) {
+      est.addObservation(queue.q.front());
+      queue.q.pop_front();
+      ++n_obs;
+    }
+    queue.cv.notify_all();
+  };
+  std::vector<StampedPose> traj;
+  std::vector<eval::StampedCovariance> covs;
+  auto collect = [&] {
+    for (const auto& e : est.takeEstimates()) {
+      SE3d T = e.state.T_w_b;
+      Mat6 P = e.pose_cov;
+      if (o.frame == "camera") {
+        // T_w_b Exp(xi) T_b_c = T_w_c Exp(Ad(T_b_c^-1) xi).
+        T = T * cfg.calib.T_b_c;
+        const Mat6 A = cfg.calib.T_b_c.inverse().Adj();
+        P = A * P * A.transpose();
+      }
+      traj.push_back({e.state.t_ns, T});
+      if (e.has_covariance) covs.push_back({e.state.t_ns, P});
+    }
+  };
+
+  auto old_handler = std::signal(SIGINT, onRunSigint);
+  const auto wall0 = std::chrono::steady_clock::now();
+  auto last_progress = wall0;
+  for (const ImuSample& s : data.imu) {
+    if (s.t_ns > t_stop || g_stop.load()) break;
+    est.addImu(s);
+    feedUpTo(s.t_ns);
+    if (s.t_ns % 10'000'000 < 1'000'000) {  // about every 10 ms of data
+      est.update();
+      collect();
+      const auto now = std::chrono::steady_clock::now();
+      if (!o.quiet && now - last_progress > std::chrono::seconds(1)) {
+        last_progress = now;
+        const double done = toSeconds(s.t_ns - t_first), total = toSeconds(t_stop - t_first);
+        const double wall = std::chrono::duration<double>(now - wall0).count();
+        std::cerr << "\r[run " << o.method << "] data " << std::fixed << std::setprecision(1)
+                  << done << "/" << total << " s, " << n_obs << " observations, "
+                  << traj.size() << " poses, ETA " << (done > 0 ? wall * (total - done) / done : 0)
+                  << " s   " << std::flush;
+      }
+    }
+  }
+  const bool interrupted = g_stop.load();  // Ctrl-C (SIGINT) before the end of the data
+  if (fe_thread.joinable()) {
+    g_stop.store(true);  // the front-end stops reading; the back-end has what it needs
+    {
+      std::lock_guard<std::mutex> lk(queue.m);
+      queue.q.clear();
+      queue.cv.notify_all();
+    }
+    fe_thread.join();
+  }
+  est.finish();
+  est.update();
+  collect();
+  std::signal(SIGINT, old_handler);
+  if (!queue.error.empty()) throw std::runtime_error("front-end: " + queue.error);
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  if (!o.quiet) std::cerr << "\n";
+
+  if (fs::exists(partial)) fs::remove_all(partial);
+  fs::create_directories(partial);
+  io::writeTum((partial / "trajectory.txt").string(), traj);
+  if (!o.no_covariance) eval::writeCovarianceFile((partial / "covariance.txt").string(), covs);
+  writeTiming((partial / "timing.csv").string(), est.stats());
+  {
+    std::ofstream f(partial / "failures.txt");
+    f << "# t_s reason\n";
+    for (const auto& fl : est.failures()) f << toSeconds(fl.t_ns) << ' ' << fl.what << '\n';
+  }
+  double solve_total = 0;
+  for (const auto& s : est.stats()) solve_total += s.t_total_s;
+  const double data_s = traj.size() > 1 ? toSeconds(traj.back().t_ns - traj.front().t_ns) : 0.0;
+  nlohmann::json j;
+  j["method"] = o.method;
+  j["dataset"] = fs::absolute(o.dataset).string();
+  j["tracks"] = use_frontend ? std::string("front-end") : fs::absolute(tracks).string();
+  if (use_frontend) {
+    j["frontend_events"] = fe_stats.events;
+    j["frontend_frames"] = fe_stats.frames;
+    j["frontend_observations"] = fe_stats.observations;
+    j["frontend_busy_s"] = fe_stats.busy_s;
+    j["frontend_cpu_s"] = fe_stats.cpu_s;
+    const double fe_data = toSeconds(fe_stats.t_last_ns - fe_stats.t_first_ns);
+    j["frontend_realtime_factor"] = fe_stats.cpu_s > 0 ? fe_data / fe_stats.cpu_s : 0.0;
+  }
+  j["frame"] = o.frame;
+  j["init"] = o.init;
+  j["overrides"] = o.sets;
+  j["poses"] = traj.size();
+  j["observations_read"] = n_obs;
+  j["failures"] = est.failures().size();
+  j["wall_s"] = wall_s;
+  j["backend_s"] = solve_total;
+  j["data_s"] = data_s;
+  j["realtime_factor"] = wall_s > 0 ? data_s / wall_s : 0.0;
+  j["backend_realtime_factor"] = solve_total > 0 ? data_s / solve_total : 0.0;
+  j["interrupted"] = interrupted;
+  std::ofstream(partial / "run.json") << j.dump(2) << "\n";
+  if (fs::exists(out)) fs::remove_all(out);
+  fs::rename(partial, out);
+  std::cout << "gpeio run: " << traj.size() << " poses over " << std::setprecision(4) << data_s
+            << " s in " << wall_s << " s wall (" << (wall_s > 0 ? data_s / wall_s : 0)
+            << "x real time), " << est.failures().size() << " failures -> " << o.out << "\n";
+  if (interrupted) return 130;
+  return traj.empty() ? 3 : 0;
+}
+
+}  // namespace
+#endif
+
+void registerRun(CLI::App& app, std::shared_ptr<CommandResult> result) {
+  auto* cmd = app.add_subcommand("run", "Run the back-end (CT-IMU or GP-IMU) over a dataset");
+#if GPEIO_HAVE_BACKEND && GPEIO_HAVE_EVAL
+  auto o = std::make_shared<RunOptions>();
+  std::string keys;
+  for (const auto& [k, d] : overrideKeys()) keys += "\n    " + k + ": " + d;
+  cmd->add_option("--dataset", o->dataset, "ECD-style dataset folder (imu.txt, camera)")->required();
+  cmd->add_option("--method", o->method, "ct-imu or gp-imu (default gp-imu)");
+  cmd->add_option("--tracks", o->tracks,
+                  "Feature-track file (# gpeio tracks v1); without it the event front-end runs "
+                  "on the folder's events and frames, in a thread beside the back-end");
+  cmd->add_option("--contrast-hint", o->contrast_hint,
+                  "Front-end: the sensor's contrast threshold C if known (0.3)");
+  cmd->add_option("--out", o->out, "Output folder (must not exist unless --force)")->required();
+  cmd->add_option("--set", o->sets, "Back-end override key=value (repeatable); keys:" + keys);
+  cmd->add_option("--init", o->init, "auto (from IMU + tracks) or gt (diagnosis only)");
+  cmd->add_option("--frame", o->frame, "Pose frame written: body (IMU, default) or camera");
+  cmd->add_option("--max-duration", o->max_duration_s, "Stop after this many seconds of data");
+  cmd->add_flag("--no-covariance", o->no_covariance, "Skip the marginal covariance (faster)");
+  cmd->add_flag("--force", o->force, "Replace an existing output folder");
+  cmd->add_flag("--quiet", o->quiet, "No progress line");
+  cmd->callback([o, result] {
+    try {
+      result->exit_code = runRun(*o);
+    } catch (const std::exception& e) {
+      std::cerr << "gpeio run: " << e.what() << "\n";
+      result->exit_code = 1;
+    }
+  });
+#else
+  cmd->callback([result] {
+    std::cerr << "gpeio run: built without the back-end\n";
+    result->exit_code = 1;
+  });
+#endif
+}
+
+}  // namespace gpeio::tools

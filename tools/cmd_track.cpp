@@ -1,0 +1,312 @@
+// gpeio track --dataset DIR --out DIR2 [--force] [--viz] [--max-duration S] [--threads N]
+// Runs the front-end alone (frontend::Pipeline: detection on the dataset's frames,
+// event-by-event tracking, feature manager) over an ECD folder and writes the pushed tracks
+// to DIR2/tracks.txt (shared_specs item 2; measured, distorted pixels), optionally PNGs of a
+// few frames with the recent track tails in DIR2/viz/. Events are streamed (memory flat);
+// observations are kept in a reorder buffer only until Pipeline::outputTimeBound() allows
+// writing them in time order. Output goes to tracks.txt.partial first and is renamed at the
+// end; Ctrl-C stops cleanly (the partial file stays, exit 130). Progress on stderr.
+// A folder without images.txt (e.g. the real ECD slices, events only) is refused with a
+// message naming the missing file (exit 2).
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <deque>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <set>
+
+#include "commands.h"
+
+#if defined(GPEIO_HAVE_FRONTEND)
+#include "gpeio/core/io/ecd.h"
+#include "gpeio/core/io/tracks.h"
+#include "gpeio/frontend/image_io.h"
+#include "gpeio/frontend/pipeline.h"
+
+namespace gpeio::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+volatile std::sig_atomic_t g_interrupted = 0;
+void onTrackSigint(int) { g_interrupted = 1; }
+
+struct TrackOpts {
+  std::string dataset, out;
+  bool force = false, viz = false;
+  double max_duration = 0;
+  int threads = 1, viz_frames = 6;
+  double viz_tail_s = 0.3;
+  double contrast_hint = 0.3;
+  std::string solver = "linear";
+};
+
+// Writes observations in t_ns order using the pipeline's time bound.
+class SortedTrackWriter {
+ public:
+  explicit SortedTrackWriter(const std::string& path) : path_(path), f_(std::fopen(path.c_str(), "w")) {
+    if (!f_) throw std::runtime_error(path + ": cannot open for writing");
+    std::fprintf(f_, "%s\n# written by gpeio track: t_ns feature_id u v (distorted pixels)\n",
+                 io::kTracksHeader);
+  }
+  ~SortedTrackWriter() {
+    if (f_) std::fclose(f_);
+  }
+  void add(const std::vector<FeatureObservation>& obs) { buf_.insert(buf_.end(), obs.begin(), obs.end()); }
+  void flush(Timestamp bound) {
+    std::stable_sort(buf_.begin(), buf_.end(),
+                     [](const FeatureObservation& a, const FeatureObservation& b) { return a.t_ns < b.t_ns; });
+    size_t n = 0;
+    while (n < buf_.size() && buf_[n].t_ns < bound) {
+      const auto& o = buf_[n++];
+      if (o.t_ns < last_) throw std::logic_error("gpeio track: internal ordering error");
+      last_ = o.t_ns;
+      std::fprintf(f_, "%lld %lld %.6f %.6f\n", (long long)o.t_ns, (long long)o.feature_id,
+                   o.pixel.x(), o.pixel.y());
+    }
+    written_ += n;
+    buf_.erase(buf_.begin(), buf_.begin() + std::ptrdiff_t(n));
+    max_buf_ = std::max(max_buf_, buf_.size());
+  }
+  void close() {
+    if (std::fflush(f_) != 0 || std::ferror(f_)) throw std::runtime_error(path_ + ": write error");
+    std::fclose(f_);
+    f_ = nullptr;
+  }
+  size_t written() const { return written_; }
+  size_t maxBuffered() const { return max_buf_; }
+
+ private:
+  std::string path_;
+  std::FILE* f_;
+  std::vector<FeatureObservation> buf_;
+  Timestamp last_ = std::numeric_limits<Timestamp>::min();
+  size_t written_ = 0, max_buf_ = 0;
+};
+
+int runTrack(const TrackOpts& o) {
+  const io::EcdFolder folder = io::findEcdFolder(o.dataset);  // throws if no events.txt
+  if (folder.images.empty()) {
+    std::cerr << "gpeio track: " << (fs::path(o.dataset) / "images.txt").string()
+              << ": missing; the front-end needs intensity frames (images.txt + images/) for "
+                 "corner detection (event-only folders such as the real ECD slices cannot be "
+                 "tracked)\n";
+    return 2;
+  }
+  const auto stamps = io::readEcdImages(folder.images, true);
+  if (stamps.empty()) {
+    std::cerr << "gpeio track: " << folder.images << ": no frames listed\n";
+    return 2;
+  }
+  const fs::path root(folder.root.empty() ? o.dataset : folder.root);
+  const ImageF first = frontend::readIntensityImage((root / stamps.front().path).string());
+  const auto calib = io::loadEcdCamera(folder, first.width, first.height);
+  if (!calib) {
+    std::cerr << "gpeio track: " << o.dataset << ": no camera.yaml or calib.txt\n";
+    return 2;
+  }
+  CameraModel cam = calib->camera;
+  if (cam.width <= 0 || cam.height <= 0) {
+    cam.width = first.width;
+    cam.height = first.height;
+  }
+  if (first.width != cam.width || first.height != cam.height)
+    throw std::runtime_error(stamps.front().path + ": frame is " + std::to_string(first.width) +
+                             "x" + std::to_string(first.height) + " but the camera is " +
+                             std::to_string(cam.width) + "x" + std::to_string(cam.height));
+  const fs::path out(o.out);
+  const fs::path tracks_path = out / "tracks.txt", partial = out / "tracks.txt.partial";
+  if (fs::exists(tracks_path) && !o.force) {
+    std::cerr << "gpeio track: '" << tracks_path.string() << "' exists; pass --force to replace it\n";
+    return 2;
+  }
+  fs::create_directories(out);
+  if (o.viz) fs::create_directories(out / "viz");
+  if (fs::exists(tracks_path)) fs::remove(tracks_path);
+
+  frontend::PipelineConfig pc;
+  pc.tracker.num_threads = std::max(1, o.threads);
+  pc.tracker.contrast_hint = o.contrast_hint;
+  if (o.solver == "exact") pc.tracker.solver = frontend::PatchSolver::GaussNewton;
+  else if (o.solver == "ceres") pc.tracker.solver = frontend::PatchSolver::Ceres;
+  else if (o.solver != "linear")
+    throw std::invalid_argument("--solver: expected linear, exact or ceres, got '" + o.solver + "'");
+  frontend::Pipeline fe(cam, pc);
+  SortedTrackWriter writer(partial.string());
+
+  io::EventReaderConfig rc;
+  rc.batch_size = 10000;
+  rc.width = cam.width;
+  rc.height = cam.height;
+  io::EventReader reader(folder.events, rc);
+  const double file_bytes = double(std::max<std::uintmax_t>(1, fs::file_size(folder.events)));
+
+  // Time window.
+  Timestamp t_start = stamps.front().t_ns, t_end = std::numeric_limits<Timestamp>::max();
+  std::vector<Event> batch;
+  bool have = reader.next(batch);
+  if (have && !batch.empty()) t_start = std::min(t_start, batch.front().t_ns);
+  if (o.max_duration > 0) t_end = t_start + fromSeconds(o.max_duration);
+
+  // Visualisation: frames spread evenly over the frames inside the window.
+  std::set<size_t> viz_idx;
+  size_t n_in = 0;
+  for (const auto& s : stamps) n_in += (s.t_ns < t_end) ? 1 : 0;
+  if (o.viz && n_in > 0)
+    for (int k = 0; k < o.viz_frames; ++k)
+      viz_idx.insert(std::min(n_in - 1, size_t((k + 0.5) * double(n_in) / o.viz_frames)));
+  std::map<std::int64_t, std::deque<std::pair<Timestamp, Eigen::Vector2d>>> tails;
+  std::set<std::int64_t> released;
+  const Timestamp tail_ns = fromSeconds(o.viz_tail_s);
+  auto snapshot = [&](Timestamp now) {
+    std::set<std::int64_t> alive;
+    for (const auto& f : fe.features()) {
+      alive.insert(f.feature_id);
+      tails[f.feature_id].push_back({now, f.pixel});
+    }
+    for (auto it = tails.begin(); it != tails.end();) {
+      auto& d = it->second;
+      while (!d.empty() && d.front().first < now - tail_ns) d.pop_front();
+      if (!alive.count(it->first) || d.empty()) {
+        released.erase(it->first);
+        it = tails.erase(it);
+      } else {
+        ++it;
+      }
+    }
+  };
+
+  g_interrupted = 0;
+  auto old_handler = std::signal(SIGINT, onTrackSigint);
+  const auto wall0 = std::chrono::steady_clock::now();
+  auto last_progress = wall0;
+  size_t next_frame = 0;
+  Timestamp sim_t = t_start;
+  auto pushOut = [&] {
+    auto obs = fe.takeObservations();
+    for (const auto& ob : obs) released.insert(ob.feature_id);
+    writer.add(obs);
+    writer.flush(fe.outputTimeBound());
+  };
+  auto feedFrame = [&](size_t i) {
+    const auto& s = stamps[i];
+    const ImageF img = i == 0 ? first : frontend::readIntensityImage((root / s.path).string());
+    fe.addFrame(s.t_ns, img);
+    if (viz_idx.count(i)) {
+      std::vector<frontend::VizTrack> vt;
+      for (const auto& [id, d] : tails) {
+        if (!released.count(id)) continue;
+        frontend::VizTrack t;
+        t.id = id;
+        for (const auto& p : d) t.tail.push_back(p.second);
+        vt.push_back(std::move(t));
+      }
+      char name[64];
+      std::snprintf(name, sizeof(name), "frame_%06zu.png", i);
+      frontend::writeTrackOverlayPng((out / "viz" / name).string(), img, vt, 3, true);
+    }
+  };
+  bool done = false;
+  while (have && !done && !g_interrupted) {
+    size_t a = 0;
+    while (a < batch.size()) {
+      if (batch[a].t_ns >= t_end) {
+        done = true;
+        break;
+      }
+      // Events before the next frame, then the frame.
+      const Timestamp tf = next_frame < stamps.size() ? stamps[next_frame].t_ns
+                                                      : std::numeric_limits<Timestamp>::max();
+      size_t b = a;
+      while (b < batch.size() && batch[b].t_ns < tf && batch[b].t_ns < t_end) ++b;
+      if (b > a) {
+        fe.addEvents(batch.data() + a, b - a);
+        sim_t = batch[b - 1].t_ns;
+        a = b;
+      }
+      if (a < batch.size() && batch[a].t_ns >= tf && tf < t_end) feedFrame(next_frame++);
+    }
+    snapshot(sim_t);
+    pushOut();
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_progress > std::chrono::seconds(2)) {
+      last_progress = now;
+      const double el = std::chrono::duration<double>(now - wall0).count();
+      double frac = double(reader.stats().bytes) / file_bytes;
+      if (o.max_duration > 0)
+        frac = std::max(frac, toSeconds(sim_t - t_start) / o.max_duration);
+      std::fprintf(stderr, "gpeio track: %.2f M events, sim t = %.2f s, %zu observations, ETA %.0f s\n",
+                   fe.stats().events * 1e-6, toSeconds(sim_t - t_start), writer.written(),
+                   frac > 1e-6 ? el * (1 - std::min(1.0, frac)) / frac : 0.0);
+    }
+    if (!done) have = reader.next(batch);
+  }
+  std::signal(SIGINT, old_handler);
+  if (g_interrupted) {
+    writer.flush(fe.outputTimeBound());
+    writer.close();
+    std::cerr << "gpeio track: interrupted; the observations so far are in " << partial.string()
+              << " (not renamed)\n";
+    return 130;
+  }
+  fe.finish();
+  pushOut();
+  writer.flush(std::numeric_limits<Timestamp>::max());
+  writer.close();
+  fs::rename(partial, tracks_path);
+  const auto& st = fe.stats();
+  const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  std::printf("gpeio track: %llu events, %llu frames, %.2f s of data in %.1f s wall (%.2f M events/s)\n",
+              (unsigned long long)st.events, (unsigned long long)st.frames,
+              toSeconds(sim_t - t_start), el, st.events * 1e-6 / std::max(1e-9, el));
+  std::printf("  features born %llu, lost %llu, rejected %llu, tracks pushed %llu; tracker "
+              "observations %llu, pushed %llu (max reorder buffer %zu)\n",
+              (unsigned long long)st.tracks_born, (unsigned long long)st.tracks_lost,
+              (unsigned long long)st.tracks_rejected, (unsigned long long)st.tracks_released,
+              (unsigned long long)st.tracker_updates, (unsigned long long)st.observations_out,
+              writer.maxBuffered());
+  std::printf("  wrote %s (%zu observations)%s\n", tracks_path.string().c_str(), writer.written(),
+              o.viz ? (", viz PNGs in " + (out / "viz").string()).c_str() : "");
+  return 0;
+}
+
+}  // namespace
+
+void registerTrack(CLI::App& app, std::shared_ptr<CommandResult> result) {
+  auto* cmd = app.add_subcommand(
+      "track", "Front-end only: detect, track events and gate tracks over an ECD folder; writes "
+               "tracks.txt (and --viz PNGs)");
+  auto o = std::make_shared<TrackOpts>();
+  cmd->add_option("--dataset", o->dataset, "ECD folder (events.txt, images.txt, camera)")->required();
+  cmd->add_option("--out", o->out, "Output directory (tracks.txt, viz/)")->required();
+  cmd->add_flag("--force", o->force, "Replace an existing tracks.txt");
+  cmd->add_flag("--viz", o->viz, "Write PNGs of a few frames with the recent track tails");
+  cmd->add_option("--max-duration", o->max_duration, "Process only the first S seconds (0 = all)");
+  cmd->add_option("--threads", o->threads, "Tracker threads (1)");
+  cmd->add_option("--contrast-hint", o->contrast_hint,
+                  "Tracker contrast_hint: the sensor's contrast threshold C if known (0.3, the "
+                  "simulated scenes' C; 1.0 = rpg_eklt batch sizes, 3x fewer events per batch)");
+  cmd->add_option("--solver", o->solver,
+                  "Patch solver: linear (cached linearised model, default), exact (LM on the "
+                  "exact cost), ceres");
+  cmd->add_option("--viz-frames", o->viz_frames, "Number of visualised frames (6)");
+  cmd->callback([o, result] { result->exit_code = runTrack(*o); });
+}
+
+}  // namespace gpeio::tools
+
+#else
+namespace gpeio::tools {
+void registerTrack(CLI::App& app, std::shared_ptr<CommandResult> result) {
+  auto* cmd = app.add_subcommand("track", "(unavailable: built without gpeio::frontend)");
+  cmd->callback([result] {
+    std::cerr << "gpeio track: built without gpeio::frontend\n";
+    result->exit_code = 2;
+  });
+}
+}  // namespace gpeio::tools
+#endif

@@ -1,0 +1,119 @@
+// See run_setup.h.
+#include "run_setup.h"
+
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+
+#include "gpeio/core/io/kalibr.h"
+
+namespace gpeio::tools {
+
+RunDataset loadRunDataset(const std::string& dir) {
+  namespace fs = std::filesystem;
+  if (!fs::is_directory(dir)) throw std::runtime_error(dir + ": no such dataset folder");
+  RunDataset d;
+  d.folder = io::findEcdFolder(dir);
+  if (d.folder.imu.empty())
+    throw std::runtime_error(dir + ": no imu.txt (gpeio run needs the IMU of the recording)");
+  const auto calib = io::loadEcdCamera(d.folder);
+  if (!calib)
+    throw std::runtime_error(dir + ": no camera.yaml or calib.txt (camera calibration needed)");
+  d.calib = *calib;
+  d.calib_has_extrinsics = !d.folder.camera_yaml.empty();
+  if (!d.folder.imu_yaml.empty()) {
+    d.noise = io::readKalibrImu(d.folder.imu_yaml);
+    d.noise_from_file = true;
+  }
+  d.imu = io::readEcdImu(d.folder.imu);
+  if (d.imu.size() < 100) throw std::runtime_error(d.folder.imu + ": fewer than 100 IMU samples");
+  if (!d.folder.groundtruth.empty()) d.groundtruth = io::readEcdGroundTruth(d.folder.groundtruth);
+  if (!d.folder.groundtruth_full.empty()) {
+    const auto rows = io::readGroundTruthFull(d.folder.groundtruth_full);
+    // The first state at least 0.1 s into the IMU (the GP-IMU twin needs IMU before it).
+    d.first_gt = groundTruthStateAt(rows, d.imu.front().t_ns + 100'000'000);
+  }
+  return d;
+}
+
+std::optional<NavState> groundTruthStateAt(const std::vector<io::GroundTruthState>& rows,
+                                           Timestamp t_ns) {
+  for (const auto& r : rows)
+    if (r.state.t_ns >= t_ns) return r.state;
+  return std::nullopt;
+}
+
+#if GPEIO_HAVE_BACKEND
+const std::map<std::string, std::string>& overrideKeys() {
+  static const std::map<std::string, std::string> keys = {
+      {"qc_scale", "multiply the WNOA power spectral density Qc (default 0.05 I)"},
+      {"window_knots", "knots in the sliding window (default 40)"},
+      {"knot_dt_s", "state grid spacing in seconds (default 0.05)"},
+      {"pixel_sigma", "observation noise in pixels (default 0.5)"},
+      {"huber_px", "Huber threshold in pixel standard deviations (default 1.5)"},
+      {"max_iterations", "solver iterations per step (default 6)"},
+      {"max_obs_per_interval", "observations kept per feature and grid interval (default 3)"},
+      {"imu_noise_scale", "multiply all four IMU noise densities the estimator assumes"},
+      {"chi2_gate", "chi-square gate on whitened 2-D residuals (default 9.21)"},
+      {"num_threads", "Ceres threads (default 1)"},
+      {"min_parallax_deg", "triangulation: smallest ray angle accepted (default 1)"},
+      {"dense_schur", "1: DENSE_SCHUR, 0: SPARSE_SCHUR linear solver (default 1)"},
+      {"max_landmarks", "landmarks optimised in the window at once, 0 = no cap (default 80)"},
+      {"min_track_obs", "observations before a landmark is triangulated (default 4)"},
+  };
+  return keys;
+}
+
+namespace {
+double parseNumber(const std::string& key, const std::string& value) {
+  try {
+    size_t used = 0;
+    const double x = std::stod(value, &used);
+    if (used != value.size() || !std::isfinite(x)) throw std::invalid_argument("");
+    return x;
+  } catch (const std::exception&) {
+    throw std::invalid_argument("--set " + key + ": '" + value + "' is not a finite number");
+  }
+}
+int parseInt(const std::string& key, const std::string& value) {
+  const double x = parseNumber(key, value);
+  if (x != std::floor(x)) throw std::invalid_argument("--set " + key + ": '" + value + "' is not an integer");
+  return static_cast<int>(x);
+}
+}  // namespace
+
+void applyOverride(backend::BackendConfig& cfg, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw std::invalid_argument("--set '" + assignment + "': expected key=value");
+  const std::string key = assignment.substr(0, eq), value = assignment.substr(eq + 1);
+  if (!overrideKeys().count(key)) {
+    std::string known;
+    for (const auto& [k, _] : overrideKeys()) known += " " + k;
+    throw std::invalid_argument("--set: unknown key '" + key + "' (known:" + known + ")");
+  }
+  if (key == "qc_scale") cfg.inertial.wnoa.Qc *= parseNumber(key, value);
+  else if (key == "window_knots") cfg.window_knots = parseInt(key, value);
+  else if (key == "knot_dt_s") cfg.knot_dt_ns = fromSeconds(parseNumber(key, value));
+  else if (key == "pixel_sigma") cfg.pixel_sigma = parseNumber(key, value);
+  else if (key == "huber_px") cfg.huber_px = parseNumber(key, value);
+  else if (key == "max_iterations") cfg.max_iterations = parseInt(key, value);
+  else if (key == "max_obs_per_interval") cfg.max_obs_per_interval = parseInt(key, value);
+  else if (key == "chi2_gate") cfg.chi2_gate = parseNumber(key, value);
+  else if (key == "num_threads") cfg.num_threads = parseInt(key, value);
+  else if (key == "min_parallax_deg") cfg.triangulation.min_parallax_deg = parseNumber(key, value);
+  else if (key == "dense_schur") cfg.dense_schur = parseInt(key, value) != 0;
+  else if (key == "max_landmarks") cfg.max_landmarks = parseInt(key, value);
+  else if (key == "min_track_obs") cfg.min_track_obs = parseInt(key, value);
+  else if (key == "imu_noise_scale") {
+    const double f = parseNumber(key, value);
+    ImuNoise& n = cfg.inertial.preintegration.noise;
+    n.accel_noise_density *= f;
+    n.accel_random_walk *= f;
+    n.gyro_noise_density *= f;
+    n.gyro_random_walk *= f;
+  }
+}
+#endif
+
+}  // namespace gpeio::tools

@@ -1,0 +1,401 @@
+// Study-file loading and run-list expansion (see study_plan.h).
+#include "study_plan.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <stdexcept>
+
+#ifdef GPEIO_HAVE_SIMULATOR
+#include "gpeio/sim/scene.h"
+#endif
+
+namespace gpeio::tools::study {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* kBackendKeys[] = {"qc_scale", "window_knots", "pixel_sigma", "knot_dt_s",
+                              "max_iterations"};
+
+[[noreturn]] void failAt(const std::string& file, const YAML::Node& n, const std::string& key,
+                         const std::string& what) {
+  std::string msg = file;
+  if (n && n.Mark().line >= 0) msg += ":" + std::to_string(n.Mark().line + 1);
+  if (!key.empty()) msg += ": key '" + key + "'";
+  throw std::runtime_error(msg + ": " + what);
+}
+
+std::string scalar(const std::string& file, const YAML::Node& n, const std::string& key) {
+  if (!n.IsScalar()) failAt(file, n, key, "expected a scalar value");
+  return n.Scalar();
+}
+
+double number(const std::string& file, const YAML::Node& n, const std::string& key) {
+  const std::string s = scalar(file, n, key);
+  try {
+    size_t used = 0;
+    const double v = std::stod(s, &used);
+    if (used != s.size() || !std::isfinite(v)) throw std::invalid_argument(s);
+    return v;
+  } catch (const std::exception&) {
+    failAt(file, n, key, "expected a number, got '" + s + "'");
+  }
+}
+
+std::vector<std::string> stringList(const std::string& file, const YAML::Node& n,
+                                    const std::string& key) {
+  if (!n.IsSequence() || n.size() == 0) failAt(file, n, key, "expected a non-empty list");
+  std::vector<std::string> out;
+  for (size_t i = 0; i < n.size(); ++i) {
+    out.push_back(scalar(file, n[i], key + "[" + std::to_string(i) + "]"));
+  }
+  return out;
+}
+
+std::string sanitize(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '-' || c == '.';
+    o += ok ? c : '_';
+  }
+  return o;
+}
+
+std::string fmt17(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+/// "a+b+c" -> {a, b, c}: one value applied to several parameters (e.g. both thresholds).
+std::vector<std::string> splitPlus(const std::string& name) {
+  std::vector<std::string> out;
+  for (size_t b = 0;;) {
+    const size_t e = name.find('+', b);
+    out.push_back(name.substr(b, e == std::string::npos ? std::string::npos : e - b));
+    if (e == std::string::npos) return out;
+    b = e + 1;
+  }
+}
+
+void checkParamName(const std::string& file, const YAML::Node& n, const std::string& name) {
+  try {
+    for (const std::string& part : splitPlus(name)) paramKind(part);
+  } catch (const std::invalid_argument& e) {
+    failAt(file, n, name, e.what());
+  }
+}
+
+}  // namespace
+
+std::uint64_t fnv1a64(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  // final avalanche (splitmix64) so that short hex prefixes of similar texts differ
+  h ^= h >> 30;
+  h *= 0xbf58476d1ce4e5b9ull;
+  h ^= h >> 27;
+  h *= 0x94d049bb133111ebull;
+  h ^= h >> 31;
+  return h;
+}
+
+std::string hex(std::uint64_t v, int digits) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
+  return std::string(buf).substr(16 - digits);
+}
+
+ParamKind paramKind(const std::string& name) {
+  if (name == "imu_noise_scale") return ParamKind::ImuNoiseScale;
+  if (name.rfind("backend.", 0) == 0 && name.size() > 8) return ParamKind::Backend;
+  for (const char* k : kBackendKeys) {
+    if (name == k) return ParamKind::Backend;
+  }
+  if (name.find('.') != std::string::npos && name.front() != '.' && name.back() != '.') {
+    return ParamKind::Scene;
+  }
+  throw std::invalid_argument(
+      "unknown parameter (expected imu_noise_scale, a scene key <section>.<key>, backend.<key> "
+      "or one of qc_scale, window_knots, pixel_sigma, knot_dt_s, max_iterations)");
+}
+
+std::string backendKey(const std::string& name) {
+  return name.rfind("backend.", 0) == 0 ? name.substr(8) : name;
+}
+
+Study loadStudy(const std::string& path, const std::string& default_scene_dir) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw std::runtime_error(path + ": cannot open study file");
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(path + ":" + std::to_string(e.mark.line + 1) + ": YAML error: " + e.msg);
+  }
+  if (!root.IsMap()) throw std::runtime_error(path + ": a study file must be a YAML map");
+  const std::set<std::string> known = {"name",       "description", "scene_dir", "scenes",
+                                       "duration_s", "methods",     "seeds",     "input",
+                                       "init",       "sweep_mode",  "sweeps",    "set",
+                                       "timeout_s",  "diverge_threshold_m"};
+  for (const auto& kv : root) {
+    if (!known.count(kv.first.Scalar())) failAt(path, kv.first, kv.first.Scalar(), "unknown key");
+  }
+  for (const char* req : {"name", "scenes", "duration_s", "methods", "seeds"}) {
+    if (!root[req]) failAt(path, root, req, "required key is missing");
+  }
+  Study s;
+  s.file = path;
+  const fs::path base = fs::absolute(path).parent_path();
+  s.name = scalar(path, root["name"], "name");
+  if (root["description"]) s.description = scalar(path, root["description"], "description");
+  fs::path scene_dir = default_scene_dir;
+  if (root["scene_dir"]) scene_dir = base / scalar(path, root["scene_dir"], "scene_dir");
+  s.scene_names = stringList(path, root["scenes"], "scenes");
+  for (size_t i = 0; i < s.scene_names.size(); ++i) {
+    std::string& n = s.scene_names[i];
+    fs::path p;
+    if (n.size() > 5 && n.substr(n.size() - 5) == ".yaml") {
+      p = fs::path(n).is_absolute() ? fs::path(n) : base / n;
+      n = p.stem().string();
+    } else {
+      p = scene_dir / (n + ".yaml");
+    }
+    if (!fs::is_regular_file(p)) {
+      failAt(path, root["scenes"][i], "scenes[" + std::to_string(i) + "]",
+             "scene file '" + p.string() + "' not found");
+    }
+    s.scene_paths.push_back(fs::absolute(p).lexically_normal().string());
+  }
+  s.duration_s = number(path, root["duration_s"], "duration_s");
+  if (!(s.duration_s > 0)) failAt(path, root["duration_s"], "duration_s", "must be > 0");
+  s.methods = stringList(path, root["methods"], "methods");
+  for (size_t i = 0; i < s.methods.size(); ++i) {
+    if (s.methods[i] != "ct-imu" && s.methods[i] != "gp-imu") {
+      failAt(path, root["methods"][i], "methods", "expected ct-imu or gp-imu, got '" + s.methods[i] + "'");
+    }
+  }
+  const YAML::Node seeds = root["seeds"];
+  const auto seedValue = [&](const YAML::Node& n, const std::string& key) {
+    const double v = number(path, n, key);
+    if (v < 0 || v != std::floor(v) || v > 9e15) failAt(path, n, key, "expected an integer >= 0");
+    return static_cast<std::uint64_t>(v);
+  };
+  if (seeds.IsMap()) {
+    if (!seeds["first"] || !seeds["count"] || seeds.size() != 2) {
+      failAt(path, seeds, "seeds", "expected a list or {first: N, count: M}");
+    }
+    const std::uint64_t first = seedValue(seeds["first"], "seeds.first");
+    const std::uint64_t count = seedValue(seeds["count"], "seeds.count");
+    if (count == 0 || count > 100000) failAt(path, seeds["count"], "seeds.count", "must be in [1, 100000]");
+    for (std::uint64_t k = 0; k < count; ++k) s.seeds.push_back(first + k);
+  } else {
+    if (!seeds.IsSequence() || seeds.size() == 0) failAt(path, seeds, "seeds", "expected a non-empty list");
+    for (size_t i = 0; i < seeds.size(); ++i) s.seeds.push_back(seedValue(seeds[i], "seeds"));
+  }
+  if (std::set<std::uint64_t>(s.seeds.begin(), s.seeds.end()).size() != s.seeds.size()) {
+    failAt(path, seeds, "seeds", "seeds must be distinct");
+  }
+  const auto choice = [&](const char* key, std::string* v, std::initializer_list<const char*> opts) {
+    if (!root[key]) return;
+    *v = scalar(path, root[key], key);
+    for (const char* o : opts) {
+      if (*v == o) return;
+    }
+    std::string all;
+    for (const char* o : opts) all += std::string(all.empty() ? "" : ", ") + o;
+    failAt(path, root[key], key, "expected one of " + all + ", got '" + *v + "'");
+  };
+  choice("input", &s.input, {"ideal", "events"});
+  choice("init", &s.init, {"auto", "gt"});
+  choice("sweep_mode", &s.sweep_mode, {"grid", "one_at_a_time"});
+  if (root["sweeps"]) {
+    const YAML::Node sw = root["sweeps"];
+    if (!sw.IsMap()) failAt(path, sw, "sweeps", "expected a map parameter -> list of values");
+    for (const auto& kv : sw) {
+      const std::string name = kv.first.Scalar();
+      checkParamName(path, kv.first, name);
+      std::vector<std::string> values = stringList(path, kv.second, "sweeps." + name);
+      if (std::set<std::string>(values.begin(), values.end()).size() != values.size()) {
+        failAt(path, kv.second, "sweeps." + name, "values must be distinct");
+      }
+      if (name.find("imu_noise_scale") != std::string::npos) {
+        for (size_t i = 0; i < values.size(); ++i) {
+          if (!(number(path, kv.second[i], "sweeps." + name) >= 0)) {
+            failAt(path, kv.second[i], "sweeps." + name, "must be >= 0");
+          }
+        }
+      }
+      s.sweeps.emplace_back(name, values);
+    }
+  }
+  if (root["set"]) {
+    const YAML::Node st = root["set"];
+    if (!st.IsMap()) failAt(path, st, "set", "expected a map parameter -> value");
+    for (const auto& kv : st) {
+      const std::string name = kv.first.Scalar();
+      checkParamName(path, kv.first, name);
+      for (const auto& [sw, vals] : s.sweeps) {
+        if (sw == name) failAt(path, kv.first, "set." + name, "is also swept");
+      }
+      s.fixed.push_back({name, scalar(path, kv.second, "set." + name)});
+    }
+  }
+  if (root["timeout_s"]) s.timeout_s = number(path, root["timeout_s"], "timeout_s");
+  if (root["diverge_threshold_m"]) {
+    s.diverge_threshold_m = number(path, root["diverge_threshold_m"], "diverge_threshold_m");
+  }
+  if (!(s.timeout_s > 0)) failAt(path, root["timeout_s"], "timeout_s", "must be > 0");
+  return s;
+}
+
+namespace {
+
+/// The sweep points: each a list of (param, value) in sweep order.
+std::vector<std::vector<Param>> sweepPoints(const Study& s) {
+  std::vector<std::vector<Param>> pts;
+  if (s.sweeps.empty()) return {{}};
+  if (s.sweep_mode == "one_at_a_time") {
+    for (const auto& [name, vals] : s.sweeps) {
+      for (const auto& v : vals) pts.push_back({{name, v}});
+    }
+    return pts;
+  }
+  pts.push_back({});
+  for (const auto& [name, vals] : s.sweeps) {
+    std::vector<std::vector<Param>> next;
+    for (const auto& p : pts) {
+      for (const auto& v : vals) {
+        auto q = p;
+        q.push_back({name, v});
+        next.push_back(q);
+      }
+    }
+    pts = next;
+  }
+  return pts;
+}
+
+}  // namespace
+
+std::vector<RunSpec> expandStudy(const Study& s) {
+  std::vector<RunSpec> runs;
+  std::set<std::string> ids;
+  std::map<std::string, std::vector<std::string>> validated;  // scene + scene params -> sets
+  for (size_t si = 0; si < s.scene_names.size(); ++si) {
+    for (const auto& point : sweepPoints(s)) {
+      std::vector<Param> all = s.fixed;
+      all.insert(all.end(), point.begin(), point.end());
+      std::vector<std::string> sim_sets, run_sets;
+      double imu_scale = 1.0;
+      bool has_scale = false;
+      for (const Param& q : all) {
+        for (const std::string& name : splitPlus(q.name)) {
+          const ParamKind k = paramKind(name);
+          if (k == ParamKind::Scene) sim_sets.push_back(name + "=" + q.value);
+          else if (k == ParamKind::Backend) run_sets.push_back(backendKey(name) + "=" + q.value);
+          else imu_scale = std::stod(q.value), has_scale = true;
+        }
+      }
+      std::string vkey = s.scene_paths[si];
+      for (const auto& kv : sim_sets) vkey += "\n" + kv;
+      vkey += "\nimu_scale=" + (has_scale ? fmt17(imu_scale) : std::string("none"));
+      auto it = validated.find(vkey);
+      if (it == validated.end()) {
+#ifdef GPEIO_HAVE_SIMULATOR
+        sim::SceneLoadOptions opt;
+        for (const auto& kv : sim_sets) {
+          const size_t eq = kv.find('=');
+          opt.overrides.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+        }
+        sim::SceneConfig sc;
+        try {
+          sc = sim::loadScene(s.scene_paths[si], opt);
+        } catch (const std::exception& e) {
+          throw std::runtime_error(s.file + ": scene '" + s.scene_names[si] + "': " + e.what());
+        }
+        std::vector<std::string> sets = sim_sets;
+        if (has_scale) {
+          const ImuNoise& n = sc.imu.noise;
+          sets.push_back("imu.accelerometer_noise_density=" + fmt17(n.accel_noise_density * imu_scale));
+          sets.push_back("imu.accelerometer_random_walk=" + fmt17(n.accel_random_walk * imu_scale));
+          sets.push_back("imu.gyroscope_noise_density=" + fmt17(n.gyro_noise_density * imu_scale));
+          sets.push_back("imu.gyroscope_random_walk=" + fmt17(n.gyro_random_walk * imu_scale));
+        }
+        it = validated.emplace(vkey, sets).first;
+#else
+        throw std::runtime_error("gpeio montecarlo: this build has no simulator");
+#endif
+      }
+      for (const std::string& method : s.methods) {
+        for (const std::uint64_t seed : s.seeds) {
+          RunSpec r;
+          r.index = runs.size();
+          r.scene = s.scene_names[si];
+          r.scene_path = s.scene_paths[si];
+          r.method = method;
+          r.input = s.input;
+          r.init = s.init;
+          r.seed = seed;
+          r.duration_s = s.duration_s;
+          r.swept = point;
+          r.simulate_sets = it->second;
+          r.run_sets = run_sets;
+          std::string c = "scene=" + r.scene + ";duration_s=" + fmt17(r.duration_s) +
+                          ";input=" + r.input + ";init=" + r.init + ";method=" + method +
+                          ";seed=" + std::to_string(seed);
+          for (const Param& p : all) c += ";" + p.name + "=" + p.value;
+          r.canonical = c;
+          std::string readable = r.scene + "_" + method;
+          for (const Param& p : point) {
+            const std::string leaf = p.name.substr(p.name.rfind('.') + 1);
+            readable += "_" + leaf + p.value;
+          }
+          r.id = sanitize(readable) + "_s" + std::to_string(seed) + "_" + hex(fnv1a64(c), 8);
+          if (!ids.insert(r.id).second) {
+            throw std::runtime_error(s.file + ": two runs have the same id '" + r.id +
+                                     "' (duplicate scene?)");
+          }
+          runs.push_back(r);
+        }
+      }
+    }
+  }
+  return runs;
+}
+
+std::string studyHash(const Study& s, const std::vector<RunSpec>& runs) {
+  std::string c = "study=" + s.name + "\n";
+  for (const auto& r : runs) c += r.canonical + "\n";
+  return hex(fnv1a64(c), 16);
+}
+
+std::vector<RunSpec> shardRuns(const std::vector<RunSpec>& runs, int i, int n) {
+  std::vector<RunSpec> out;
+  for (const auto& r : runs) {
+    if (static_cast<int>(r.index % static_cast<size_t>(n)) == i) out.push_back(r);
+  }
+  return out;
+}
+
+std::pair<int, int> parseShard(const std::string& text) {
+  int i = -1, n = -1;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%d/%d%c", &i, &n, &tail) != 2 || n < 1 || i < 0 || i >= n) {
+    throw std::runtime_error("--shard expects I/N with 0 <= I < N (0-based, like "
+                             "SLURM_ARRAY_TASK_ID), got '" + text + "'");
+  }
+  return {i, n};
+}
+
+}  // namespace gpeio::tools::study

@@ -1,0 +1,96 @@
+// Monte-Carlo study files and their expansion into a deterministic run list (gpeio montecarlo).
+//
+// Study file (YAML; reports/studies/README.md has the full reference and examples):
+//   name: <text>                  required; identifies the study (merge checks it)
+//   description: <text>
+//   scene_dir: <dir>              where scene names are looked up (relative to the study
+//                                 file; default: <source tree>/scenes)
+//   scenes: [shapes, boxes]       required; a name (scene_dir/<name>.yaml) or a .yaml path
+//                                 (relative to the study file)
+//   duration_s: 2                 required; simulated seconds per run
+//   methods: [ct-imu, gp-imu]     required; passed to `gpeio run --method`
+//   seeds: [1, 2, 3]              required; or {first: 1, count: 5}
+//   input: ideal | events         ideal (default): `simulate --no-render` and the back-end
+//                                 reads tracks_ideal.txt; events: full rendering, the run
+//                                 uses its own front-end on the events
+//   init: auto | gt               `gpeio run --init` (default auto)
+//   sweep_mode: grid | one_at_a_time   grid (default): cartesian product of all sweeps;
+//                                 one_at_a_time: each sweep varies alone (others at the
+//                                 scene / back-end defaults)
+//   sweeps: {<param>: [values...]}     see "parameters" below
+//   set: {<param>: value}        fixed overrides applied to every run
+//   timeout_s: 900                per child process (simulate, run, eval)
+//   diverge_threshold_m: 10       windowed position RMSE above this (or non-finite) =>
+//                                 status "diverged"
+// Parameters:
+//   imu_noise_scale               multiplies the scene's four Kalibr IMU densities
+//   <section>.<key>               a scene key (e.g. events.C_pos, events.sigma_C,
+//                                 events.leak_rate_hz, tracks.pixel_sigma), passed as
+//                                 `gpeio simulate --set`; validated against the scene loader
+//   backend.<key> or one of qc_scale, window_knots, pixel_sigma, knot_dt_s, max_iterations
+//                                 passed as `gpeio run --set <key>=<value>`
+//   a+b                           one value for several parameters, e.g.
+//                                 events.C_pos+events.C_neg: [0.2, 0.3, 0.5]
+// Errors name "<study file>:<line>: key '<key>': <what>".
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace gpeio::tools::study {
+
+struct Param {
+  std::string name, value;  ///< value: the YAML scalar text as written in the study file
+};
+
+enum class ParamKind { ImuNoiseScale, Scene, Backend };
+/// Throws std::invalid_argument for a name that is none of the kinds above.
+ParamKind paramKind(const std::string& name);
+/// Backend key of a Backend parameter ("backend.qc_scale" and "qc_scale" -> "qc_scale").
+std::string backendKey(const std::string& name);
+
+struct Study {
+  std::string file, name, description;
+  std::vector<std::string> scene_names, scene_paths;
+  std::vector<std::string> methods;
+  std::vector<std::uint64_t> seeds;
+  double duration_s = 0;
+  std::string input = "ideal", init = "auto", sweep_mode = "grid";
+  std::vector<std::pair<std::string, std::vector<std::string>>> sweeps;  ///< file order
+  std::vector<Param> fixed;
+  double timeout_s = 900, diverge_threshold_m = 10;
+};
+
+struct RunSpec {
+  std::size_t index = 0;  ///< position in the full (unsharded) expanded list
+  std::string id;         ///< stable: derived from the parameters below only
+  std::string scene, scene_path, method, input, init;
+  std::uint64_t seed = 0;
+  double duration_s = 0;
+  std::vector<Param> swept;              ///< this run's swept values (sweep order)
+  std::vector<std::string> simulate_sets;  ///< key=value for `gpeio simulate --set`
+  std::vector<std::string> run_sets;       ///< key=value for `gpeio run --set`
+  std::string canonical;                 ///< the text the id is hashed from
+};
+
+/// default_scene_dir is used when the study has no scene_dir.
+Study loadStudy(const std::string& path, const std::string& default_scene_dir);
+
+/// Order: scene, sweep point, method, seed (all in file order). Validates every scene with
+/// its overrides (throws naming the key) and resolves imu_noise_scale into scene densities.
+std::vector<RunSpec> expandStudy(const Study& s);
+
+/// Hash of the study's identity (name and every run's canonical text), 16 hex digits.
+std::string studyHash(const Study& s, const std::vector<RunSpec>& runs);
+
+/// Runs with index % n == i (0 <= i < n). "I/N" parsing: parseShard.
+std::vector<RunSpec> shardRuns(const std::vector<RunSpec>& runs, int i, int n);
+std::pair<int, int> parseShard(const std::string& text);
+
+/// FNV-1a 64 followed by a splitmix64 finalizer.
+std::uint64_t fnv1a64(const std::string& s);
+std::string hex(std::uint64_t v, int digits);
+
+}  // namespace gpeio::tools::study
