@@ -5,12 +5,12 @@
 set(_py /usr/bin/python3)
 set(_gate ${CMAKE_CURRENT_SOURCE_DIR}/run_gate.py)
 set(_common --gpeio $<TARGET_FILE:gpeio> --scenes ${CMAKE_SOURCE_DIR}/scenes
-            --thresholds ${CMAKE_CURRENT_SOURCE_DIR}/thresholds.json)
+            --thresholds ${CMAKE_CURRENT_SOURCE_DIR}/thresholds.json
+            --shared-data-default ${GPEIO_DEFAULT_SHARED_DATA})
 add_test(NAME gate.accuracy_consistency_determinism
          COMMAND ${_py} ${_gate} ${_common} --work ${CMAKE_CURRENT_BINARY_DIR}/work_gate)
 add_test(NAME gate.injected_pixel_noise_trips
          COMMAND ${_py} ${_gate} ${_common} --work ${CMAKE_CURRENT_BINARY_DIR}/work_injected
                  --sim-set tracks.pixel_sigma=1.0 --expect-fail)
 set_tests_properties(gate.accuracy_consistency_determinism gate.injected_pixel_noise_trips
-                     PROPERTIES LABELS gate TIMEOUT 600
-                     ENVIRONMENT "GPEIO_SHARED_DATA=${GPEIO_DEFAULT_SHARED_DATA}")
+                     PROPERTIES LABELS gate TIMEOUT 600)

@@ -43,7 +43,11 @@ def main():
     ap.add_argument("--work", required=True)
     ap.add_argument("--sim-set", action="append", default=[])
     ap.add_argument("--expect-fail", action="store_true")
+    ap.add_argument("--shared-data-default", default="",
+                    help="GPEIO_SHARED_DATA to use when the environment does not set it")
     a = ap.parse_args()
+    if not os.environ.get("GPEIO_SHARED_DATA") and a.shared_data_default:
+        os.environ["GPEIO_SHARED_DATA"] = a.shared_data_default
     th = json.load(open(a.thresholds))
     os.makedirs(a.work, exist_ok=True)
     data = os.path.join(a.work, "data")
