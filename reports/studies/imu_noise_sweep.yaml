@@ -1,6 +1,6 @@
 # IMU-noise sweep: both twins on the poster scene (real ECD poster_6dof motion), ideal tracks,
 # all four IMU densities scaled 0.5x to 8x the DAVIS (MPU-6150 datasheet) values; the estimator
-# is told the true noise (imu.yaml). 8 s per run, 3 seeds.
+# is told the true noise (imu.yaml). 8 s per run, 2 seeds.
 #   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/imu_noise_sweep.yaml --out DIR --jobs 2
 #   gpeio report DIR --out reports/results/imu_noise_sweep
 name: imu_noise_sweep
@@ -8,7 +8,7 @@ description: accuracy and NEES vs IMU noise scale (0.5x-8x DAVIS), both twins
 scenes: [poster]
 duration_s: 8
 methods: [ct-imu, gp-imu]
-seeds: {first: 1, count: 3}
+seeds: {first: 1, count: 2}
 input: ideal
 sweeps:
   imu_noise_scale: [0.5, 1, 2, 4, 8]

@@ -98,6 +98,26 @@ TEST(Estimator, SameInputGivesBitIdenticalTrajectory) {
   }
 }
 
+TEST(Estimator, ReportsLostVisionAndRestarts) {
+  auto sc = test::makeScenario(Method::GpImu, 5.0, 0.5, true, 13);
+  // Observations stop after 2 s (e.g. the camera is covered): the IMU alone must not be
+  // trusted silently.
+  sc.obs.erase(std::remove_if(sc.obs.begin(), sc.obs.end(),
+                              [](const FeatureObservation& o) { return o.t_ns > fromSeconds(2.0); }),
+               sc.obs.end());
+  backend::Estimator est(sc.cfg);
+  const auto out = test::runScenario(sc, est, false);
+  ASSERT_FALSE(est.failures().empty());
+  const auto& f = est.failures().front();
+  EXPECT_NE(f.what.find("vision lost"), std::string::npos) << f.what;
+  EXPECT_GT(f.t_ns, fromSeconds(2.0));
+  EXPECT_LT(f.t_ns, fromSeconds(4.5));
+  for (const auto& e : out) {
+    EXPECT_TRUE(e.state.T_w_b.translation().allFinite());
+    EXPECT_LE(e.state.t_ns, f.t_ns);  // no new estimates without vision to initialise from
+  }
+}
+
 TEST(Estimator, RejectsBadInput) {
   auto sc = test::makeScenario(Method::GpImu, 0.2, 0.5, false, 1);
   backend::Estimator est(sc.cfg);

@@ -202,6 +202,20 @@ bool Estimator::step() {
     restartAt(t1, why);
     return true;
   }
+  // Vision lost: too few landmarks in a full window for vision_lost_s means the IMU alone
+  // carries the state (it drifts); report it and start again from the data that follows.
+  int active = 0;
+  for (const auto& [id, l] : landmarks_) active += l.in_problem ? 1 : 0;
+  const bool window_full = static_cast<int>(knots_.size()) >= cfg_.window_knots;
+  low_vision_steps_ = (window_full && active < cfg_.min_landmarks) ? low_vision_steps_ + 1 : 0;
+  if (toSeconds(low_vision_steps_ * cfg_.knot_dt_ns) >= cfg_.vision_lost_s) {
+    std::ostringstream os;
+    os << "vision lost: fewer than " << cfg_.min_landmarks << " landmarks for "
+       << cfg_.vision_lost_s << " s up to t=" << toSeconds(t1) << " s";
+    low_vision_steps_ = 0;
+    restartAt(t1, os.str());
+    return true;
+  }
   const auto t_cov = std::chrono::steady_clock::now();
   emitEstimates();
   st.t_cov_s = secondsSince(t_cov);

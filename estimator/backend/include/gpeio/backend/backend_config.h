@@ -65,6 +65,7 @@ struct BackendConfig {
   double max_bias_accel = 2.0;        ///< m/s^2
   double max_bias_gyro = 0.5;         ///< rad/s
   int min_landmarks = 6;              ///< fewer means vision is not constraining the window
+  double vision_lost_s = 1.0;         ///< that long with fewer landmarks forces a restart
   double max_imu_gap_s = 0.05;        ///< a larger gap between IMU samples forces a restart
   double init_sigma_position = 1e-3;  ///< first-knot prior: position (gauge), m
   double init_sigma_yaw = 1e-3;       ///< first-knot prior: yaw (gauge), rad

@@ -131,6 +131,7 @@ class Estimator {
   std::int64_t undistort_failures_ = 0;
   std::vector<Timestamp> requested_;
   bool finished_ = false;
+  int low_vision_steps_ = 0;  // consecutive steps of a full window with too few landmarks
 
   bool initialized_ = false;
   std::optional<NavState> gt_init_;
