@@ -204,10 +204,9 @@ bool Estimator::step() {
   }
   // Vision lost: too few landmarks in a full window for vision_lost_s means the IMU alone
   // carries the state (it drifts); report it and start again from the data that follows.
-  int active = 0;
-  for (const auto& [id, l] : landmarks_) active += l.in_problem ? 1 : 0;
   const bool window_full = static_cast<int>(knots_.size()) >= cfg_.window_knots;
-  low_vision_steps_ = (window_full && active < cfg_.min_landmarks) ? low_vision_steps_ + 1 : 0;
+  low_vision_steps_ =
+      (window_full && activeLandmarks() < cfg_.min_landmarks) ? low_vision_steps_ + 1 : 0;
   if (toSeconds(low_vision_steps_ * cfg_.knot_dt_ns) >= cfg_.vision_lost_s) {
     std::ostringstream os;
     os << "vision lost: fewer than " << cfg_.min_landmarks << " landmarks for "
@@ -235,6 +234,12 @@ bool Estimator::step() {
   st.t_total_s = secondsSince(t_start);
   stats_.push_back(st);
   return true;
+}
+
+int Estimator::activeLandmarks() const {
+  int n = 0;
+  for (const auto& [id, l] : landmarks_) n += l.in_problem ? 1 : 0;
+  return n;
 }
 
 void Estimator::solve(ceres::Solver::Summary* summary, int max_iterations) {

@@ -61,8 +61,7 @@ void Estimator::addProjection(Landmark& l, Observation& o) {
 void Estimator::tryTriangulate() {
   TriangulationConfig tc = cfg_.triangulation;
   tc.focal_px = proj_.focal_px;
-  int active = 0;
-  for (const auto& [id, l] : landmarks_) active += l.in_problem ? 1 : 0;
+  int active = activeLandmarks();
   // Longest tracks first, so the cap on active landmarks keeps the best-constrained ones.
   std::vector<std::pair<std::size_t, std::int64_t>> candidates;
   for (const auto& [id, l] : landmarks_)

@@ -102,6 +102,7 @@ class Estimator {
   void solve(ceres::Solver::Summary* summary, int max_iterations = 0);
   int rejectOutliers();
   bool healthy(std::string* why) const;
+  int activeLandmarks() const;  ///< landmarks currently optimised (in the problem)
   void restartAt(Timestamp t_ns, const std::string& why);
   void emitEstimates();
   void trimBuffers();
