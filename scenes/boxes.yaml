@@ -79,7 +79,7 @@ trajectory:
   angular_speed: 0.5
   start_angle: 0.0
   ramp_s: 1.0
-  duration_s: 20
+  duration_s: 60
 groundtruth:
   rate_hz: 200
 tracks:

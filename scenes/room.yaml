@@ -60,6 +60,13 @@ trajectory:
     - {t_s: 15, position: [-2.3, 0.2, 1.4],  look_at: [0.0, 3.0, 1.2]}
     - {t_s: 18, position: [-0.5, 1.5, 1.3],  look_at: [4.0, 0.0, 1.3]}
     - {t_s: 20, position: [0.5, 0.5, 1.2],   look_at: [4.0, -1.0, 1.2]}
+    - {t_s: 23, position: [2.0, -1.2, 1.4],  look_at: [-4.0, -1.0, 1.2]}
+    - {t_s: 26, position: [0.0, -1.8, 1.3],  look_at: [-1.0, 3.0, 1.2]}
+    - {t_s: 29, position: [-2.2, -0.5, 1.2], look_at: [4.0, 1.0, 1.3]}
+    - {t_s: 32, position: [-1.0, 1.4, 1.5],  look_at: [2.0, -3.0, 1.1]}
+    - {t_s: 35, position: [1.5, 1.2, 1.3],   look_at: [-4.0, 0.5, 1.2]}
+    - {t_s: 38, position: [0.5, -0.8, 1.2],  look_at: [4.0, 0.0, 1.3]}
+    - {t_s: 40, position: [-0.5, -0.5, 1.3], look_at: [4.0, 1.0, 1.2]}
   fit: {order: 6, knot_dt_s: 0.2, smoothing: 0.01, max_gap_s: 10}
 groundtruth:
   rate_hz: 200

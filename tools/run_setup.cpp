@@ -57,7 +57,10 @@ const std::map<std::string, std::string>& overrideKeys() {
       {"chi2_gate", "chi-square gate on whitened 2-D residuals (default 9.21)"},
       {"num_threads", "Ceres threads (default 1)"},
       {"min_parallax_deg", "triangulation: smallest ray angle accepted (default 1)"},
-      {"dense_schur", "1: DENSE_SCHUR, 0: SPARSE_SCHUR linear solver (default 1)"},
+      {"linear_solver", "dense_schur, sparse_schur or iterative_schur (default dense_schur)"},
+      {"prior_rows_per_factor", "marginalization prior split into factors of at least this many rows (default 90)"},
+      {"solve_every_knots", "solve the window once every this many new knots (default 4)"},
+      {"gp_visual_bias_jacobian", "GP-IMU: 1 = projection factors also optimise the knot bias (default 0)"},
       {"max_landmarks", "landmarks optimised in the window at once, 0 = no cap (default 80)"},
       {"min_track_obs", "observations before a landmark is triangulated (default 4)"},
   };
@@ -102,7 +105,17 @@ void applyOverride(backend::BackendConfig& cfg, const std::string& assignment) {
   else if (key == "chi2_gate") cfg.chi2_gate = parseNumber(key, value);
   else if (key == "num_threads") cfg.num_threads = parseInt(key, value);
   else if (key == "min_parallax_deg") cfg.triangulation.min_parallax_deg = parseNumber(key, value);
-  else if (key == "dense_schur") cfg.dense_schur = parseInt(key, value) != 0;
+  else if (key == "linear_solver") {
+    if (value == "dense_schur") cfg.linear_solver = ceres::DENSE_SCHUR;
+    else if (value == "sparse_schur") cfg.linear_solver = ceres::SPARSE_SCHUR;
+    else if (value == "iterative_schur") cfg.linear_solver = ceres::ITERATIVE_SCHUR;
+    else
+      throw std::invalid_argument("--set linear_solver=" + value +
+                                  ": expected dense_schur, sparse_schur or iterative_schur");
+  }
+  else if (key == "prior_rows_per_factor") cfg.prior_rows_per_factor = parseInt(key, value);
+  else if (key == "solve_every_knots") cfg.solve_every_knots = parseInt(key, value);
+  else if (key == "gp_visual_bias_jacobian") cfg.gp_visual_bias_jacobian = parseInt(key, value) != 0;
   else if (key == "max_landmarks") cfg.max_landmarks = parseInt(key, value);
   else if (key == "min_track_obs") cfg.min_track_obs = parseInt(key, value);
   else if (key == "imu_noise_scale") {

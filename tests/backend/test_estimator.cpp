@@ -118,6 +118,37 @@ TEST(Estimator, ReportsLostVisionAndRestarts) {
   }
 }
 
+// Solving every 4 knots (the default) and at every knot: each knot gets exactly one estimate,
+// at the same times, with a covariance, and both are accurate; the GP-IMU factor that also
+// optimises the bias (gp_visual_bias_jacobian) is as accurate as the fixed-bias default.
+TEST(Estimator, SolveCadenceAndBiasBlockGiveTheSameKnotsAndAccuracy) {
+  const auto sc = test::makeScenario(Method::GpImu, 3.0, 0.5, true, 3);
+  std::vector<std::vector<backend::Estimate>> outs;
+  for (int variant = 0; variant < 3; ++variant) {
+    auto cfg = sc.cfg;
+    cfg.init_mode = backend::InitMode::GroundTruth;
+    cfg.solve_every_knots = variant == 1 ? 1 : 4;
+    cfg.gp_visual_bias_jacobian = variant == 2;
+    backend::Estimator est(cfg);
+    est.setComputeCovariance(true);
+    outs.push_back(test::runScenario(sc, est, true));
+    EXPECT_TRUE(est.failures().empty());
+    const Errors e = errorsVsTruth(sc, outs.back(), false);
+    std::cout << "variant " << variant << ": pos RMS " << e.pos_rms << " m, rot RMS "
+              << e.rot_rms_deg << " deg over " << e.n << " knots\n";
+    EXPECT_LT(e.pos_rms, 0.02) << "variant " << variant;
+    EXPECT_LT(e.rot_rms_deg, 0.5) << "variant " << variant;
+  }
+  ASSERT_GT(outs[0].size(), 50u);
+  for (int v = 1; v < 3; ++v) {
+    ASSERT_EQ(outs[v].size(), outs[0].size()) << "variant " << v;
+    for (size_t i = 0; i < outs[0].size(); ++i)
+      EXPECT_EQ(outs[v][i].state.t_ns, outs[0][i].state.t_ns) << "variant " << v << " pose " << i;
+  }
+  for (size_t i = 1; i < outs[0].size(); ++i)
+    EXPECT_TRUE(outs[0][i].has_covariance) << "pose " << i;
+}
+
 TEST(Estimator, RejectsBadInput) {
   auto sc = test::makeScenario(Method::GpImu, 0.2, 0.5, false, 1);
   backend::Estimator est(sc.cfg);
@@ -129,6 +160,9 @@ TEST(Estimator, RejectsBadInput) {
   backend::BackendConfig cfg = sc.cfg;
   cfg.window_knots = 1;
   EXPECT_THROW(backend::Estimator e2(cfg), std::invalid_argument);
+  cfg = sc.cfg;
+  cfg.solve_every_knots = 0;
+  EXPECT_THROW(backend::Estimator e3(cfg), std::invalid_argument);
 }
 
 }  // namespace

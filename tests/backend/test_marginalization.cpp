@@ -182,6 +182,42 @@ TEST(Marginalization, SE3PoseGraphReproducesBatchAndPassesGradientCheck) {
     const Vec6 e = (se3FromParams(T_batch[i].data()).inverse() * se3FromParams(T[i].data())).log();
     EXPECT_LT(e.norm(), 1e-7) << "pose " << i;
   }
+
+  // The prior split into row factors (as the estimator adds it): one factor per block's rows;
+  // the Cholesky factor is upper triangular, so the second touches T3 only. Their stacked
+  // residuals equal the prior's, each passes the gradient check, and re-solving with them
+  // returns the batch optimum too.
+  const std::vector<FactorRows> rows = prior->rowFactors(6);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].blocks.size(), 2u);
+  ASSERT_EQ(rows[1].blocks.size(), 1u);
+  EXPECT_EQ(rows[1].blocks[0], T[3].data());
+  double r_all[12], r_part[12];
+  ASSERT_TRUE(prior->Evaluate(pp, r_all, nullptr));
+  ASSERT_TRUE(rows[0].cost->Evaluate(pp, r_part, nullptr));
+  const double* pp3[1] = {T3p.data()};
+  ASSERT_TRUE(rows[1].cost->Evaluate(pp3, r_part + 6, nullptr));
+  for (int i = 0; i < 12; ++i) EXPECT_NEAR(r_all[i], r_part[i], 1e-12) << i;
+  ceres::GradientChecker check_rows0(rows[0].cost, &mans, ndo);
+  EXPECT_TRUE(check_rows0.Probe(pp, 1e-6, &res)) << res.error_log;
+  std::vector<const ceres::Manifold*> mans1 = {&manifold};
+  ceres::GradientChecker check_rows1(rows[1].cost, &mans1, ndo);
+  EXPECT_TRUE(check_rows1.Probe(pp3, 1e-6, &res)) << res.error_log;
+  for (int i = 1; i < 4; ++i) {
+    std::array<double, 7> tmp;
+    se3ToParams(se3FromParams(T_batch[i].data()) * SE3d::exp(-dp * i), tmp.data());
+    T[i] = tmp;
+  }
+  ceres::Problem split(po);
+  for (const FactorRows& f : rows) split.AddResidualBlock(f.cost, nullptr, f.blocks);
+  for (int i = 1; i < 3; ++i) split.AddResidualBlock(rel[i], nullptr, T[i].data(), T[i + 1].data());
+  for (int i = 1; i < 4; ++i) split.SetManifold(T[i].data(), &manifold);
+  ceres::Solve(tightOptions(), &split, &sum);
+  for (int i = 1; i < 4; ++i) {
+    const Vec6 e = (se3FromParams(T_batch[i].data()).inverse() * se3FromParams(T[i].data())).log();
+    EXPECT_LT(e.norm(), 1e-7) << "pose " << i << " (row factors)";
+  }
+  for (const FactorRows& f : rows) delete f.cost;
   for (auto* c : rel) delete c;
   delete abs0;
   delete loop;

@@ -95,6 +95,30 @@ TEST(ProjectionFactors, PreintFactorJacobiansAndExactResidual) {
   ceres::GradientChecker::ProbeResults res;
   const double* pp[4] = {Tap.data(), vap.data(), biasp.data(), lp.data()};
   EXPECT_TRUE(checker.Probe(pp, 1e-6, &res)) << res.error_log;
+
+  // The fixed-bias variant: same residual and T / v / l Jacobians as the full factor at the
+  // bias it reads, its own Jacobians numeric-checked, and it follows the bias it points at.
+  const Eigen::Matrix2d W = (Eigen::Matrix2d() << 1.2, 0.1, 0.0, 0.9).finished();
+  PreintProjectionFactor full(m, pim, g, measure(m, T_pred, l), W);
+  PreintProjectionFactorFixedBias fixed(m, pim, g, measure(m, T_pred, l), biasp.data(), W);
+  double r_full[2], r_fixed[2];
+  double jf0[14], jf1[6], jf2[12], jf3[6], jx0[14], jx1[6], jx2[6];
+  double* jac_full[4] = {jf0, jf1, jf2, jf3};
+  double* jac_fixed[3] = {jx0, jx1, jx2};
+  const double* pf[3] = {Tap.data(), vap.data(), lp.data()};
+  ASSERT_TRUE(full.Evaluate(pp, r_full, jac_full));
+  ASSERT_TRUE(fixed.Evaluate(pf, r_fixed, jac_fixed));
+  for (int i = 0; i < 2; ++i) EXPECT_DOUBLE_EQ(r_full[i], r_fixed[i]);
+  for (int i = 0; i < 14; ++i) EXPECT_DOUBLE_EQ(jf0[i], jx0[i]);
+  for (int i = 0; i < 6; ++i) EXPECT_DOUBLE_EQ(jf1[i], jx1[i]);
+  for (int i = 0; i < 6; ++i) EXPECT_DOUBLE_EQ(jf3[i], jx2[i]);
+  std::vector<const ceres::Manifold*> mans3 = {&se3, nullptr, nullptr};
+  ceres::GradientChecker checker3(&fixed, &mans3, ceres::NumericDiffOptions());
+  EXPECT_TRUE(checker3.Probe(pf, 1e-6, &res)) << res.error_log;
+  biasp[5] += 0.02;  // the factor reads the bias at each evaluation
+  double r_moved[2];
+  ASSERT_TRUE(fixed.Evaluate(pf, r_moved, nullptr));
+  EXPECT_GT(std::hypot(r_moved[0] - r_fixed[0], r_moved[1] - r_fixed[1]), 1e-4);
 }
 
 TEST(ProjectionFactors, PointBehindCameraIsRejected) {

@@ -18,6 +18,9 @@ void BackendConfig::validate() const {
   };
   if (knot_dt_ns <= 0) bad("knot_dt_ns", "must be > 0");
   if (window_knots < 3) bad("window_knots", "must be >= 3");
+  if (solve_every_knots < 1 || solve_every_knots >= window_knots)
+    bad("solve_every_knots", "must be >= 1 and below window_knots");
+  if (prior_rows_per_factor < 1) bad("prior_rows_per_factor", "must be >= 1");
   if (!(pixel_sigma > 0)) bad("pixel_sigma", "must be > 0");
   if (!(huber_px > 0)) bad("huber_px", "must be > 0");
   if (max_obs_per_interval < 1) bad("max_obs_per_interval", "must be >= 1");

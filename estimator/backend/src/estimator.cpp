@@ -39,9 +39,24 @@ void Estimator::resetProblem() {
   po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   po.enable_fast_removal = true;
-  problem_ = std::make_unique<ceres::Problem>(po);
-  prior_ = nullptr;
-  prior_id_ = nullptr;
+  problem_ = std::make_unique<ceres::Problem>(po);  // deletes the old prior's row factors
+  prior_.reset();
+  prior_ids_.clear();
+}
+
+void Estimator::removePrior() {
+  // In a fixed order (see removeLandmark) and before the prior they point into goes.
+  for (ceres::ResidualBlockId id : prior_ids_) problem_->RemoveResidualBlock(id);
+  prior_ids_.clear();
+  prior_.reset();
+}
+
+void Estimator::installPrior(std::unique_ptr<MarginalizationPrior> prior) {
+  removePrior();
+  prior_ = std::move(prior);
+  if (!prior_) return;
+  for (FactorRows& f : prior_->rowFactors(cfg_.prior_rows_per_factor))
+    prior_ids_.push_back(problem_->AddResidualBlock(f.cost, nullptr, f.blocks));
 }
 
 void Estimator::addImu(const ImuSample& s) {
@@ -99,6 +114,12 @@ int Estimator::update() {
     }
     if (!step()) break;
     ++steps;
+  }
+  // End of data: solve the knots still waiting for their solve (solve_every_knots > 1).
+  if (finished_ && initialized_ && unsolved_knots_ > 0) {
+    StepStats st;
+    st.t_ns = knots_.back()->t_ns;
+    solveWindow(st);
   }
   return steps;
 }
@@ -183,14 +204,27 @@ bool Estimator::step() {
   }
 
   attachObservations(iv);
+  ++unsolved_knots_;
+  st.t_total_s = secondsSince(t_start);
+  if (unsolved_knots_ >= cfg_.solve_every_knots)
+    solveWindow(st);
+  else
+    stats_.push_back(st);
+  return true;
+}
+
+void Estimator::solveWindow(StepStats st) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const double t_before_s = st.t_total_s;
+  const Timestamp t1 = knots_.back()->t_ns;
   tryTriangulate();
 
   const auto t_solve = std::chrono::steady_clock::now();
   ceres::Solver::Summary summary;
   solve(&summary);
   st.outliers_removed = rejectOutliers();
-  // Re-solving at once after gating costs a second solve per step; by default the next step's
-  // solve (one knot later) absorbs the change instead.
+  // Re-solving at once after gating costs a second solve per step; by default the next
+  // solve absorbs the change instead.
   if (st.outliers_removed > 0 && cfg_.max_iterations_after_gating > 0)
     solve(&summary, cfg_.max_iterations_after_gating);
   st.t_solve_s = secondsSince(t_solve);
@@ -200,27 +234,30 @@ bool Estimator::step() {
   std::string why;
   if (!healthy(&why)) {
     restartAt(t1, why);
-    return true;
+    return;
   }
   // Vision lost: too few landmarks in a full window for vision_lost_s means the IMU alone
   // carries the state (it drifts); report it and start again from the data that follows.
   const bool window_full = static_cast<int>(knots_.size()) >= cfg_.window_knots;
-  low_vision_steps_ =
-      (window_full && activeLandmarks() < cfg_.min_landmarks) ? low_vision_steps_ + 1 : 0;
-  if (toSeconds(low_vision_steps_ * cfg_.knot_dt_ns) >= cfg_.vision_lost_s) {
+  low_vision_knots_ = (window_full && activeLandmarks() < cfg_.min_landmarks)
+                          ? low_vision_knots_ + unsolved_knots_
+                          : 0;
+  if (toSeconds(low_vision_knots_ * cfg_.knot_dt_ns) >= cfg_.vision_lost_s) {
     std::ostringstream os;
     os << "vision lost: fewer than " << cfg_.min_landmarks << " landmarks for "
        << cfg_.vision_lost_s << " s up to t=" << toSeconds(t1) << " s";
-    low_vision_steps_ = 0;
+    low_vision_knots_ = 0;
     restartAt(t1, os.str());
-    return true;
+    return;
   }
   const auto t_cov = std::chrono::steady_clock::now();
-  emitEstimates();
+  emitEstimates(unsolved_knots_);
+  unsolved_knots_ = 0;
   st.t_cov_s = secondsSince(t_cov);
 
   const auto t_marg = std::chrono::steady_clock::now();
-  while (static_cast<int>(knots_.size()) > cfg_.window_knots) marginalizeOldest();
+  if (static_cast<int>(knots_.size()) > cfg_.window_knots)
+    marginalizeOldest(static_cast<int>(knots_.size()) - cfg_.window_knots);
   st.t_marg_s = secondsSince(t_marg);
   trimBuffers();
 
@@ -231,9 +268,8 @@ bool Estimator::step() {
     for (const Observation& o : l.obs) st.projection_factors += o.residual ? 1 : 0;
   }
   for (const Interval& i : intervals_) st.motion_factors += static_cast<int>(i.motion_factors.size());
-  st.t_total_s = secondsSince(t_start);
+  st.t_total_s = t_before_s + secondsSince(t_start);
   stats_.push_back(st);
-  return true;
 }
 
 int Estimator::activeLandmarks() const {
@@ -244,7 +280,8 @@ int Estimator::activeLandmarks() const {
 
 void Estimator::solve(ceres::Solver::Summary* summary, int max_iterations) {
   ceres::Solver::Options opt;
-  opt.linear_solver_type = cfg_.dense_schur ? ceres::DENSE_SCHUR : ceres::SPARSE_SCHUR;
+  opt.linear_solver_type = cfg_.linear_solver;
+  if (cfg_.linear_solver == ceres::ITERATIVE_SCHUR) opt.preconditioner_type = ceres::SCHUR_JACOBI;
   opt.max_num_iterations = max_iterations > 0 ? max_iterations : cfg_.max_iterations;
   opt.max_solver_time_in_seconds = cfg_.max_solver_time_s;
   opt.num_threads = cfg_.num_threads;
@@ -320,6 +357,7 @@ bool Estimator::healthy(std::string* why) const {
 
 void Estimator::restartAt(Timestamp t_ns, const std::string& why) {
   failures_.push_back({t_ns, why});
+  unsolved_knots_ = 0;
   landmarks_.clear();
   feature_to_landmark_.clear();
   intervals_.clear();
@@ -331,34 +369,41 @@ void Estimator::restartAt(Timestamp t_ns, const std::string& why) {
   while (!pending_obs_.empty() && pending_obs_.front().t_ns < t_ns) pending_obs_.pop_front();
 }
 
-void Estimator::emitEstimates() {
-  const Knot& k = *knots_.back();
-  Estimate e;
-  e.state.t_ns = k.t_ns;
-  e.state.T_w_b = k.pose();
-  e.state.v_w = model_->worldVelocity(k);
-  e.state.b_a = k.b_a();
-  e.state.b_g = k.b_g();
-  if (compute_cov_) {
-    Mat6 C;
-    if (newestPoseCovariance(&C)) {
-      e.pose_cov = C;
+void Estimator::emitEstimates(int n) {
+  const int nk = static_cast<int>(knots_.size());
+  n = std::min(n, nk);
+  std::vector<Mat6> covs;
+  std::vector<const Knot*> newest;
+  for (int i = nk - n; i < nk; ++i) newest.push_back(knots_[i].get());
+  const bool have_cov = compute_cov_ && poseCovariances(newest, &covs);
+  for (int i = 0; i < n; ++i) {
+    const Knot& k = *newest[i];
+    Estimate e;
+    e.state.t_ns = k.t_ns;
+    e.state.T_w_b = k.pose();
+    e.state.v_w = model_->worldVelocity(k);
+    e.state.b_a = k.b_a();
+    e.state.b_g = k.b_g();
+    if (have_cov) {
+      e.pose_cov = covs[i];
       e.has_covariance = true;
     }
-  }
-  estimates_.push_back(e);
-  // Requested times inside the newest interval.
-  const Interval& iv = intervals_.back();
-  while (!requested_.empty() && requested_.front() <= iv.t1_ns) {
-    const Timestamp t = requested_.front();
-    requested_.erase(requested_.begin());
-    if (t < iv.t0_ns) continue;  // before the window: cannot be answered causally
-    Estimate r;
-    r.state.t_ns = t;
-    r.state.T_w_b = model_->poseAt(iv, **(knots_.end() - 2), k, t);
-    r.state.b_a = k.b_a();
-    r.state.b_g = k.b_g();
-    requested_out_.push_back(r);
+    estimates_.push_back(e);
+    // Requested times inside the interval that ends at this knot.
+    const Interval* iv = intervalByIndex(k.index - 1);
+    if (!iv) continue;
+    const Knot& a = *knots_[nk - n + i - 1];
+    while (!requested_.empty() && requested_.front() <= iv->t1_ns) {
+      const Timestamp t = requested_.front();
+      requested_.erase(requested_.begin());
+      if (t < iv->t0_ns) continue;  // before the window: cannot be answered causally
+      Estimate r;
+      r.state.t_ns = t;
+      r.state.T_w_b = model_->poseAt(*iv, a, k, t);
+      r.state.b_a = k.b_a();
+      r.state.b_g = k.b_g();
+      requested_out_.push_back(r);
+    }
   }
 }
 

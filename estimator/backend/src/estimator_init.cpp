@@ -200,8 +200,7 @@ void Estimator::startWindow(const NavState& s0, double sigma_roll_pitch, double 
   std::vector<std::vector<double>> x0 = {std::vector<double>(k->T.begin(), k->T.end()),
                                          std::vector<double>(k->vel.begin(), k->vel.begin() + nv),
                                          std::vector<double>(k->bias.begin(), k->bias.end())};
-  prior_ = new MarginalizationPrior(blocks, x0, J, Eigen::VectorXd::Zero(n));
-  prior_id_ = problem_->AddResidualBlock(prior_, nullptr, prior_->parameterBlocks());
+  installPrior(std::make_unique<MarginalizationPrior>(blocks, x0, J, Eigen::VectorXd::Zero(n)));
   knots_.push_back(std::move(k));
   initialized_ = true;
   // Landmarks start afresh; observations before t0 are discarded.

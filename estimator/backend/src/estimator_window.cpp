@@ -117,22 +117,22 @@ void Estimator::declareKnot(Marginalizer& m, Knot& k) const {
   m.declareBlock({k.bias.data(), 6, BlockKind::Euclidean});
 }
 
-bool Estimator::newestPoseCovariance(Mat6* P) const {
-  // The marginal covariance of the newest pose: every other block (landmarks first, one by
+bool Estimator::poseCovariances(const std::vector<const Knot*>& wanted,
+                                std::vector<Mat6>* P) const {
+  // The marginal covariance of the wanted poses: every other block (landmarks first, one by
   // one) is eliminated by the Schur complement of the window's Gauss-Newton system at the
-  // current estimate; the 6x6 information left is inverted.
-  if (knots_.empty()) return false;
+  // current estimate; the joint information of the wanted poses is inverted.
+  if (knots_.empty() || wanted.empty()) return false;
   Marginalizer m;
   std::set<double*> remove, points;
   for (const auto& k : knots_) {
     declareKnot(m, *k);
     remove.insert({k->T.data(), k->vel.data(), k->bias.data()});
   }
-  Knot& kn = *knots_.back();
-  remove.erase(kn.T.data());
+  for (const Knot* k : wanted) remove.erase(const_cast<double*>(k->T.data()));
   if (prior_) {
     for (const BlockSpec& b : prior_->blocks()) m.declareBlock(b);
-    m.addResidual(prior_, nullptr, prior_->parameterBlocks());
+    m.addResidual(prior_.get(), nullptr, prior_->parameterBlocks());
   }
   for (const Interval& iv : intervals_)
     for (const FactorSpec& f : iv.motion_specs) m.addResidual(f.cost, f.loss, f.blocks);
@@ -145,65 +145,72 @@ bool Estimator::newestPoseCovariance(Mat6* P) const {
       if (o.residual) m.addResidual(o.spec.cost, o.spec.loss, o.spec.blocks);
   }
   const auto prior = m.marginalize(remove, points);
-  if (!prior || prior->blocks().size() != 1) return false;
-  const Mat6 H = prior->information();
-  Eigen::LLT<Mat6> llt(H);
+  if (!prior || prior->blocks().size() != wanted.size()) return false;
+  const Eigen::MatrixXd& H = prior->information();
+  Eigen::LLT<Eigen::MatrixXd> llt(H);
   if (llt.info() != Eigen::Success) return false;
-  *P = llt.solve(Mat6::Identity());
-  return P->allFinite();
+  const Eigen::MatrixXd C = llt.solve(Eigen::MatrixXd::Identity(H.rows(), H.cols()));
+  if (!C.allFinite()) return false;
+  // The prior's blocks follow the declaration order (window order), as `wanted` does.
+  P->clear();
+  for (size_t i = 0; i < wanted.size(); ++i) {
+    if (prior->blocks()[i].ptr != wanted[i]->T.data()) return false;
+    P->push_back(C.block<6, 6>(6 * i, 6 * i));
+  }
+  return true;
 }
 
-void Estimator::marginalizeOldest() {
-  Knot& k0 = *knots_[0];
-  Interval& iv0 = intervals_.front();
+void Estimator::marginalizeOldest(int n) {
+  n = std::min<int>(n, static_cast<int>(knots_.size()) - 1);
+  if (n <= 0) return;
+  const std::int64_t first_iv = intervals_.front().index, end_iv = first_iv + n;
+  auto leaving = [&](const Observation& o) { return o.interval >= first_iv && o.interval < end_iv; };
   Marginalizer m;
   for (auto& k : knots_) declareKnot(m, *k);
-  std::set<double*> remove = {k0.T.data(), k0.vel.data(), k0.bias.data()};
+  std::set<double*> remove;
+  for (int i = 0; i < n; ++i)
+    remove.insert({knots_[i]->T.data(), knots_[i]->vel.data(), knots_[i]->bias.data()});
   if (prior_) {
     for (const BlockSpec& b : prior_->blocks()) m.declareBlock(b);
-    m.addResidual(prior_, nullptr, prior_->parameterBlocks());
+    m.addResidual(prior_.get(), nullptr, prior_->parameterBlocks());
   }
-  for (const FactorSpec& f : iv0.motion_specs) m.addResidual(f.cost, f.loss, f.blocks);
+  for (int i = 0; i < n; ++i)
+    for (const FactorSpec& f : intervals_[i].motion_specs) m.addResidual(f.cost, f.loss, f.blocks);
 
   std::vector<std::int64_t> marginalized;
   std::set<double*> points;
   for (auto& [key, l] : landmarks_) {
-    bool touches = false;
-    for (const Observation& o : l.obs) touches = touches || (o.interval == iv0.index);
-    if (!touches) continue;
-    if (l.in_problem) {
-      m.declareBlock({l.p_w.data(), 3, BlockKind::Euclidean});
-      for (const Observation& o : l.obs)
-        if (o.residual) m.addResidual(o.spec.cost, o.spec.loss, o.spec.blocks);
-      remove.insert(l.p_w.data());
-      points.insert(l.p_w.data());
-      marginalized.push_back(key);
-    }
+    if (!l.in_problem || std::none_of(l.obs.begin(), l.obs.end(), leaving)) continue;
+    m.declareBlock({l.p_w.data(), 3, BlockKind::Euclidean});
+    for (const Observation& o : l.obs)
+      if (o.residual) m.addResidual(o.spec.cost, o.spec.loss, o.spec.blocks);
+    remove.insert(l.p_w.data());
+    points.insert(l.p_w.data());
+    marginalized.push_back(key);
   }
   std::unique_ptr<MarginalizationPrior> next = m.marginalize(remove, points);
 
-  // Remove the marginalized landmarks and k0; every residual touching them goes too (the old
-  // prior always touches k0: it was created when k0 was the second-oldest knot).
+  // Remove the marginalized landmarks and the leaving knots; every residual touching them goes
+  // too (the old prior always touches the oldest knot: it was created when that knot was the
+  // oldest kept one).
   for (std::int64_t key : marginalized) {
     feature_to_landmark_.erase(landmarks_.at(key).feature_id);
     removeLandmark(key);
   }
-  // Explicit, ordered removal of k0's residuals (see removeLandmark): the prior, then the
-  // motion factors of the leaving interval.
-  if (prior_id_) problem_->RemoveResidualBlock(prior_id_);
-  for (ceres::ResidualBlockId id : iv0.motion_factors) problem_->RemoveResidualBlock(id);
-  iv0.motion_factors.clear();
-  problem_->RemoveParameterBlock(k0.T.data());
-  problem_->RemoveParameterBlock(k0.vel.data());
-  problem_->RemoveParameterBlock(k0.bias.data());
-  prior_ = nullptr;
-  prior_id_ = nullptr;
-  // Landmarks not in the problem lose their observations of the leaving interval.
+  // Explicit, ordered removal (see removeLandmark): the prior, then the motion factors of the
+  // leaving intervals, then the knots' blocks.
+  removePrior();
+  for (int i = 0; i < n; ++i) {
+    for (ceres::ResidualBlockId id : intervals_[i].motion_factors) problem_->RemoveResidualBlock(id);
+    intervals_[i].motion_factors.clear();
+    problem_->RemoveParameterBlock(knots_[i]->T.data());
+    problem_->RemoveParameterBlock(knots_[i]->vel.data());
+    problem_->RemoveParameterBlock(knots_[i]->bias.data());
+  }
+  // Landmarks not in the problem lose their observations of the leaving intervals.
   for (auto it = landmarks_.begin(); it != landmarks_.end();) {
     auto& obs = it->second.obs;
-    obs.erase(std::remove_if(obs.begin(), obs.end(),
-                             [&](const Observation& o) { return o.interval == iv0.index; }),
-              obs.end());
+    obs.erase(std::remove_if(obs.begin(), obs.end(), leaving), obs.end());
     if (obs.empty()) {
       feature_to_landmark_.erase(it->second.feature_id);
       if (it->second.in_problem) problem_->RemoveParameterBlock(it->second.p_w.data());
@@ -212,12 +219,11 @@ void Estimator::marginalizeOldest() {
       ++it;
     }
   }
-  intervals_.pop_front();
-  knots_.pop_front();
-  if (next) {
-    prior_ = next.release();
-    prior_id_ = problem_->AddResidualBlock(prior_, nullptr, prior_->parameterBlocks());
+  for (int i = 0; i < n; ++i) {
+    intervals_.pop_front();
+    knots_.pop_front();
   }
+  installPrior(std::move(next));
 }
 
 }  // namespace gpeio::backend

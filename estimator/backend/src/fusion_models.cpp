@@ -154,9 +154,12 @@ class GpImuModel final : public FusionModel {
       if (projectLandmark(proj_, T_t, Vec3(l.p_w[0], l.p_w[1], l.p_w[2]), o.xn, &r, &J_T, &J_l))
         W = poseUncertaintyWhitening(J_T, preintPoseCovariance(q));
     }
-    return {new PreintProjectionFactor(proj_, q, cfg_.inertial.gravity_w, o.xn, W),
-            nullptr,
-            {a.T.data(), a.vel.data(), a.bias.data(), l.p_w.data()}};
+    const Vec3& g = cfg_.inertial.gravity_w;
+    if (cfg_.gp_visual_bias_jacobian)
+      return {new PreintProjectionFactor(proj_, q, g, o.xn, W), nullptr,
+              {a.T.data(), a.vel.data(), a.bias.data(), l.p_w.data()}};
+    return {new PreintProjectionFactorFixedBias(proj_, q, g, o.xn, a.bias.data(), W), nullptr,
+            {a.T.data(), a.vel.data(), l.p_w.data()}};
   }
   SE3d poseAt(const Interval& iv, const Knot& a, const Knot& b, Timestamp t) const override {
     if (t == iv.t1_ns) return b.pose();

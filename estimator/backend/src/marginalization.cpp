@@ -152,6 +152,55 @@ bool MarginalizationPrior::Evaluate(double const* const* parameters, double* res
   return true;
 }
 
+std::vector<FactorRows> MarginalizationPrior::rowFactors(int min_rows) const {
+  std::vector<FactorRows> out;
+  for (size_t i = 0; i < blocks_.size();) {
+    // Consecutive blocks' rows, at least min_rows of them (fewer, larger factors cost less
+    // per-cell overhead in Ceres' Schur complement; more, smaller ones fewer flops).
+    const int r0 = offsets_[i];
+    int nr = 0;
+    while (i < blocks_.size() && nr < min_rows) nr += blocks_[i++].tangentSize();
+    std::vector<int> touched;
+    for (size_t j = 0; j < blocks_.size(); ++j)
+      if (J_.block(r0, offsets_[j], nr, blocks_[j].tangentSize()).cwiseAbs().maxCoeff() > 0)
+        touched.push_back(static_cast<int>(j));
+    if (touched.empty()) continue;  // all-zero rows (a dropped eigen-direction) carry nothing
+    FactorRows f;
+    for (int j : touched) f.blocks.push_back(blocks_[j].ptr);
+    f.cost = new MarginalizationPriorRows(this, r0, nr, std::move(touched));
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
+MarginalizationPriorRows::MarginalizationPriorRows(const MarginalizationPrior* prior, int row0,
+                                                   int rows, std::vector<int> block_indices)
+    : prior_(prior), row0_(row0), rows_(rows), blocks_(std::move(block_indices)) {
+  for (int j : blocks_) mutable_parameter_block_sizes()->push_back(prior_->blocks_[j].ambient_size);
+  set_num_residuals(rows_);
+}
+
+bool MarginalizationPriorRows::Evaluate(double const* const* parameters, double* residuals,
+                                        double** jacobians) const {
+  Eigen::Map<Eigen::VectorXd> r(residuals, rows_);
+  r = prior_->r0_.segment(row0_, rows_);
+  for (size_t a = 0; a < blocks_.size(); ++a) {
+    const BlockSpec& spec = prior_->blocks_[blocks_[a]];
+    const int nt = spec.tangentSize(), off = prior_->offsets_[blocks_[a]];
+    Eigen::VectorXd dx(nt);
+    Eigen::MatrixXd Jt;
+    blockMinus(spec, parameters[a], prior_->x0_[blocks_[a]].data(), dx.data(),
+               jacobians && jacobians[a] ? &Jt : nullptr);
+    const auto Jrows = prior_->J_.block(row0_, off, rows_, nt);
+    r += Jrows * dx;
+    if (jacobians && jacobians[a]) {
+      Eigen::Map<RowMatX> Ja(jacobians[a], rows_, spec.ambient_size);
+      Ja = (Jrows * Jt) * blockMinusJacobian(spec, parameters[a]);
+    }
+  }
+  return true;
+}
+
 void Marginalizer::declareBlock(const BlockSpec& spec) { specs_[spec.ptr] = spec; }
 
 void Marginalizer::addResidual(const ceres::CostFunction* cost, const ceres::LossFunction* loss,

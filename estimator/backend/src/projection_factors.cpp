@@ -126,4 +126,12 @@ bool PreintProjectionFactor::Evaluate(double const* const* p, double* residuals,
   return true;
 }
 
+bool PreintProjectionFactorFixedBias::Evaluate(double const* const* p, double* residuals,
+                                               double** jacobians) const {
+  const double* params[4] = {p[0], p[1], bias_, p[2]};
+  if (!jacobians) return inner_.Evaluate(params, residuals, nullptr);
+  double* jac[4] = {jacobians[0], jacobians[1], nullptr, jacobians[2]};
+  return inner_.Evaluate(params, residuals, jac);
+}
+
 }  // namespace gpeio::backend

@@ -3,6 +3,8 @@
 // the DAVIS IMU noise of the Event Camera Dataset.
 #pragma once
 
+#include <ceres/types.h>
+
 #include <string>
 
 #include "gpeio/backend/triangulation.h"
@@ -36,6 +38,10 @@ struct BackendConfig {
   /// GP-IMU: add the preintegrated pose's uncertainty at the observation time to the
   /// projection noise (see PreintProjectionFactor); false: pixel noise only.
   bool preint_pose_uncertainty = true;
+  /// GP-IMU: the projection factors also optimise the knot's bias (true), or read it as a
+  /// constant per solve (false, default; see PreintProjectionFactorFixedBias: about 3x less
+  /// Schur work for a pose change of 5e-4 rad per 0.01 rad/s of gyro bias error).
+  bool gp_visual_bias_jacobian = false;
   int max_obs_per_interval = 3;       ///< per feature and grid interval (kept spread in time)
   double chi2_gate = 9.21;            ///< 99 % for 2 dof on whitened residuals
   int max_outliers_per_track = 3;     ///< a track with more gated observations is dropped
@@ -45,11 +51,17 @@ struct BackendConfig {
   int max_landmarks = 80;              ///< observations before a landmark is triangulated
 
   // Solver
+  /// Solve the window once every this many new knots (1: at every knot). The knots in
+  /// between are predicted from the IMU and refined by the next solve; their estimates are
+  /// output after it. Larger values trade output latency for speed.
+  int solve_every_knots = 4;
   int max_iterations = 6;
   int max_iterations_after_gating = 3;
-  /// DENSE_SCHUR (the reduced knot system is dense anyway once the marginalization prior
-  /// couples the window) instead of SPARSE_SCHUR.
-  bool dense_schur = true;  ///< re-solve after outliers were removed
+  /// Ceres linear solver. DENSE_SCHUR: the reduced knot system is dense anyway once the
+  /// marginalization prior couples the window. ITERATIVE_SCHUR (conjugate gradients with a
+  /// Schur-Jacobi preconditioner) never forms it. SPARSE_SCHUR for very long windows.
+  ceres::LinearSolverType linear_solver = ceres::DENSE_SCHUR;
+  int prior_rows_per_factor = 90;  ///< marginalization prior split into factors of >= this many rows
   double function_tolerance = 1e-4;     ///< relative cost change that ends a solve
   /// Wall-clock cap per solve. Off by default: a wall-clock cap makes results depend on the
   /// machine load (runs must be deterministic); set it for a hard real-time budget.

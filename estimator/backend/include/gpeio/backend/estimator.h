@@ -97,14 +97,15 @@ class Estimator {
                    double sigma_bg);
   // estimator.cpp
   void resetProblem();
-  bool step();
+  bool step();                     ///< adds the next knot; solves every solve_every_knots
+  void solveWindow(StepStats st);  ///< solve, gate, check, emit, marginalize
   void addKnotBlocks(Knot& k);
   void solve(ceres::Solver::Summary* summary, int max_iterations = 0);
   int rejectOutliers();
   bool healthy(std::string* why) const;
   int activeLandmarks() const;  ///< landmarks currently optimised (in the problem)
   void restartAt(Timestamp t_ns, const std::string& why);
-  void emitEstimates();
+  void emitEstimates(int n);  ///< the n newest knots (and requested times inside them)
   void trimBuffers();
   Interval* intervalByIndex(std::int64_t idx);
   const Interval* intervalByIndex(std::int64_t idx) const;
@@ -116,8 +117,11 @@ class Estimator {
   void addLandmarkToProblem(Landmark& l);
   void removeLandmark(std::int64_t key);
   void declareKnot(Marginalizer& m, Knot& k) const;
-  void marginalizeOldest();
-  bool newestPoseCovariance(Mat6* P) const;
+  void marginalizeOldest(int n);  ///< the n oldest knots at once
+  void installPrior(std::unique_ptr<MarginalizationPrior> prior);  ///< replaces the current one
+  void removePrior();
+  /// Marginal covariances of the poses of `knots` (all in the window), in their order.
+  bool poseCovariances(const std::vector<const Knot*>& knots, std::vector<Mat6>* P) const;
 
   BackendConfig cfg_;
   ProjectionModel proj_;
@@ -132,7 +136,8 @@ class Estimator {
   std::int64_t undistort_failures_ = 0;
   std::vector<Timestamp> requested_;
   bool finished_ = false;
-  int low_vision_steps_ = 0;  // consecutive steps of a full window with too few landmarks
+  int low_vision_knots_ = 0;  // consecutive knots of a full window with too few landmarks
+  int unsolved_knots_ = 0;    // knots added since the last solve
 
   bool initialized_ = false;
   std::optional<NavState> gt_init_;
@@ -144,8 +149,9 @@ class Estimator {
   LandmarkMap landmarks_{arena_.resource()};  // by internal key
   std::map<std::int64_t, std::int64_t> feature_to_landmark_;  // feature id -> key
   std::int64_t next_landmark_key_ = 0;
-  MarginalizationPrior* prior_ = nullptr;  // owned by problem_
-  ceres::ResidualBlockId prior_id_ = nullptr;
+  // The current prior; problem_ holds its row factors (prior_ids_), which point into it.
+  std::unique_ptr<MarginalizationPrior> prior_;
+  std::vector<ceres::ResidualBlockId> prior_ids_;
   std::int64_t next_knot_index_ = 0;
 
   std::vector<Estimate> estimates_, requested_out_;

@@ -36,6 +36,27 @@ struct BlockSpec {
   }
 };
 
+class MarginalizationPrior;
+
+/// Some rows of a MarginalizationPrior, on the blocks those rows touch (see rowFactors()).
+class MarginalizationPriorRows final : public ceres::CostFunction {
+ public:
+  MarginalizationPriorRows(const MarginalizationPrior* prior, int row0, int rows,
+                           std::vector<int> block_indices);
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+ private:
+  const MarginalizationPrior* prior_;
+  int row0_, rows_;
+  std::vector<int> blocks_;  // indices into prior_->blocks()
+};
+
+struct FactorRows {
+  MarginalizationPriorRows* cost = nullptr;  ///< owned by whoever adds it to a problem
+  std::vector<double*> blocks;
+};
+
 /// The prior left by marginalization: a linear residual on the kept blocks.
 class MarginalizationPrior final : public ceres::CostFunction {
  public:
@@ -49,6 +70,12 @@ class MarginalizationPrior final : public ceres::CostFunction {
                 double** jacobians) const override;
   const std::vector<BlockSpec>& blocks() const { return blocks_; }
   std::vector<double*> parameterBlocks() const;
+  /// The same residual split into one factor per kept block's rows (J* is upper triangular
+  /// when it comes from a Cholesky factor, so row block i touches blocks i..n only). Added to
+  /// a Ceres problem instead of the whole prior, the split costs about a third of the
+  /// Schur-complement work of one dense 585-row block. The factors point into this prior,
+  /// which must outlive them; ownership passes to the caller (a Ceres problem).
+  std::vector<FactorRows> rowFactors(int min_rows) const;
   /// Information (H*) of the prior, in the tangent spaces at x0.
   const Eigen::MatrixXd& information() const { return H_; }
   /// Gauss-Newton contribution at the current values of its blocks, in their tangent spaces:
@@ -57,6 +84,7 @@ class MarginalizationPrior final : public ceres::CostFunction {
   void linearize(Eigen::MatrixXd* H, Eigen::VectorXd* g) const;
 
  private:
+  friend class MarginalizationPriorRows;
   std::vector<BlockSpec> blocks_;
   std::vector<std::vector<double>> x0_;
   std::vector<int> offsets_;

@@ -66,4 +66,27 @@ class PreintProjectionFactor final : public ceres::SizedCostFunction<2, 7, 3, 6,
   Eigen::Matrix2d W_;
 };
 
+/// PreintProjectionFactor with the knot's bias read, not optimised: blocks T_a (7), v_a (3),
+/// l_w (3). The bias only corrects the increments over [t_a, t] (at most one grid interval),
+/// where a bias error moves the pose by Dt * db_g and Dt^2/2 * db_a (0.05 s: 5e-4 rad per
+/// 0.01 rad/s); the bias is estimated from the motion factors between knots, which vision
+/// constrains through the knot poses. Dropping the visual factor's bias block shrinks the
+/// state each landmark couples from 15 to 9 per knot (the Schur complement and the
+/// marginalization prior cost about a third). `bias_a` points at the knot's [b_a; b_g]; it is
+/// read at each evaluation, so inside one Ceres solve it holds the value from before the solve.
+class PreintProjectionFactorFixedBias final : public ceres::SizedCostFunction<2, 7, 3, 3> {
+ public:
+  PreintProjectionFactorFixedBias(const ProjectionModel& model, const PreintegratedImu& pim,
+                                  const Vec3& gravity_w, const Eigen::Vector2d& xn,
+                                  const double* bias_a,
+                                  const Eigen::Matrix2d& W = Eigen::Matrix2d::Identity())
+      : inner_(model, pim, gravity_w, xn, W), bias_(bias_a) {}
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+ private:
+  PreintProjectionFactor inner_;
+  const double* bias_;
+};
+
 }  // namespace gpeio::backend

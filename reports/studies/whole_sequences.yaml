@@ -1,0 +1,15 @@
+# Whole sequences (issue 5): both twins on poster (real ECD poster_6dof motion, its whole 59.5 s) and
+# boxes (59.5 s of a circle around textured boxes), ideal tracks (ground-truth projections + 0.5 px
+# noise at asynchronous times), DAVIS IMU noise, automatic initialisation, default back-end
+# (window 40 knots, solve every 4 knots). 2 seeds. The room flight (40 s) is whole_room.yaml.
+#   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/whole_sequences.yaml --out DIR --jobs 2
+#   gpeio report DIR --out reports/results/whole_sequences
+name: whole_sequences
+description: whole 59.5 s runs of both twins on poster and boxes, ideal tracks
+scenes: [poster, boxes]
+duration_s: 59.5
+methods: [ct-imu, gp-imu]
+seeds: {first: 1, count: 2}
+input: ideal
+timeout_s: 1800
+diverge_threshold_m: 5
