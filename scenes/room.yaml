@@ -1,7 +1,8 @@
 # Room-scale indoor flight (MVSEC indoor_flying-like): 8 x 6 x 3 m furnished room, DAVIS346
 # 346x260 with an equidistant (fisheye) lens model. The intrinsics are DAVIS346 values of the
 # MVSEC kind (approximate, not an official calibration). The flight is a smooth spline
-# through waypoints at 1.1-1.5 m height, looking roughly along the direction of travel.
+# through waypoints at 1.1-1.5 m height, looking roughly along the direction of travel. It
+# starts hovering (the first waypoint three times over 1.5 s), as a drone does before it sets off.
 name: room
 description: furnished room, DAVIS346 346x260, drone-like waypoint flight
 seed: 1
@@ -53,20 +54,22 @@ trajectory:
   frame: camera
   waypoints:
     - {t_s: 0,  position: [-2.5, 0.0, 1.2],  look_at: [4.0, 0.0, 1.2]}
-    - {t_s: 3,  position: [-0.5, 1.2, 1.4],  look_at: [4.0, 1.5, 1.2]}
-    - {t_s: 6,  position: [1.8, 1.0, 1.5],   look_at: [2.0, -3.0, 1.0]}
-    - {t_s: 9,  position: [2.0, -1.5, 1.3],  look_at: [-4.0, -2.0, 1.2]}
-    - {t_s: 12, position: [-0.5, -1.8, 1.1], look_at: [-4.0, 0.0, 1.3]}
-    - {t_s: 15, position: [-2.3, 0.2, 1.4],  look_at: [0.0, 3.0, 1.2]}
-    - {t_s: 18, position: [-0.5, 1.5, 1.3],  look_at: [4.0, 0.0, 1.3]}
-    - {t_s: 20, position: [0.5, 0.5, 1.2],   look_at: [4.0, -1.0, 1.2]}
-    - {t_s: 23, position: [2.0, -1.2, 1.4],  look_at: [-4.0, -1.0, 1.2]}
-    - {t_s: 26, position: [0.0, -1.8, 1.3],  look_at: [-1.0, 3.0, 1.2]}
-    - {t_s: 29, position: [-2.2, -0.5, 1.2], look_at: [4.0, 1.0, 1.3]}
-    - {t_s: 32, position: [-1.0, 1.4, 1.5],  look_at: [2.0, -3.0, 1.1]}
-    - {t_s: 35, position: [1.5, 1.2, 1.3],   look_at: [-4.0, 0.5, 1.2]}
-    - {t_s: 38, position: [0.5, -0.8, 1.2],  look_at: [4.0, 0.0, 1.3]}
-    - {t_s: 40, position: [-0.5, -0.5, 1.3], look_at: [4.0, 1.0, 1.2]}
+    - {t_s: 0.75, position: [-2.5, 0.0, 1.2],  look_at: [4.0, 0.0, 1.2]}
+    - {t_s: 1.5, position: [-2.5, 0.0, 1.2],  look_at: [4.0, 0.0, 1.2]}
+    - {t_s: 4.5,  position: [-0.5, 1.2, 1.4],  look_at: [4.0, 1.5, 1.2]}
+    - {t_s: 7.5,  position: [1.8, 1.0, 1.5],   look_at: [2.0, -3.0, 1.0]}
+    - {t_s: 10.5,  position: [2.0, -1.5, 1.3],  look_at: [-4.0, -2.0, 1.2]}
+    - {t_s: 13.5, position: [-0.5, -1.8, 1.1], look_at: [-4.0, 0.0, 1.3]}
+    - {t_s: 16.5, position: [-2.3, 0.2, 1.4],  look_at: [0.0, 3.0, 1.2]}
+    - {t_s: 19.5, position: [-0.5, 1.5, 1.3],  look_at: [4.0, 0.0, 1.3]}
+    - {t_s: 21.5, position: [0.5, 0.5, 1.2],   look_at: [4.0, -1.0, 1.2]}
+    - {t_s: 24.5, position: [2.0, -1.2, 1.4],  look_at: [-4.0, -1.0, 1.2]}
+    - {t_s: 27.5, position: [0.0, -1.8, 1.3],  look_at: [-1.0, 3.0, 1.2]}
+    - {t_s: 30.5, position: [-2.2, -0.5, 1.2], look_at: [4.0, 1.0, 1.3]}
+    - {t_s: 33.5, position: [-1.0, 1.4, 1.5],  look_at: [2.0, -3.0, 1.1]}
+    - {t_s: 36.5, position: [1.5, 1.2, 1.3],   look_at: [-4.0, 0.5, 1.2]}
+    - {t_s: 39.5, position: [0.5, -0.8, 1.2],  look_at: [4.0, 0.0, 1.3]}
+    - {t_s: 41.5, position: [-0.5, -0.5, 1.3], look_at: [4.0, 1.0, 1.2]}
   fit: {order: 6, knot_dt_s: 0.2, smoothing: 0.01, max_gap_s: 10}
 groundtruth:
   rate_hz: 200

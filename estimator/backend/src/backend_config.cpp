@@ -28,6 +28,7 @@ void BackendConfig::validate() const {
   if (min_track_obs < 2) bad("min_track_obs", "must be >= 2");
   if (max_iterations < 1) bad("max_iterations", "must be >= 1");
   if (init_knots < 2) bad("init_knots", "must be >= 2");
+  if (init_max_knots < init_knots) bad("init_max_knots", "must be >= init_knots");
   if (!(calib.camera.fx > 0 && calib.camera.fy > 0)) bad("calib.camera", "has no valid focal length");
   if (!(inertial.preintegration.noise.rate_hz > 0)) bad("inertial noise rate_hz", "must be > 0");
 }

@@ -1,7 +1,8 @@
 // Estimator initialisation without ground truth.
 //
 // Static start (gyro and accelerometer standard deviations below the config thresholds over
-// the first 0.5 s): gravity direction from the mean specific force, zero velocity, gyro bias =
+// the first 0.5 s, and the features' median image motion over that time below
+// static_max_flow_px, since a constant-velocity start looks static to the IMU): gravity direction from the mean specific force, zero velocity, gyro bias =
 // mean gyro, accelerometer bias 0.
 // Moving start: a closed-form linear solve in the frame of the first body pose b0 (Kaiser et
 // al. 2017 / Martinelli 2014 style). With gyro-integrated rotations dR(t) and preintegrated
@@ -13,7 +14,9 @@
 // velocity and biases with the initialiser's uncertainty), expressed as a
 // MarginalizationPrior so it is carried by the marginalization like any other prior.
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "gpeio/backend/estimator.h"
 #include "gpeio/inertial/preintegration.h"
@@ -46,7 +49,7 @@ bool Estimator::tryInitialize() {
     startWindow(*gt_init_, 0.01, 0.01, 0.05);
     return true;
   }
-  const Timestamp t_end = t0 + cfg_.init_knots * cfg_.knot_dt_ns;
+  const Timestamp t_end = t0 + (cfg_.init_knots + init_extra_knots_) * cfg_.knot_dt_ns;
   if (imu_.back().t_ns < t_end + margin) return false;
   // Static check on the first 0.5 s.
   Vec3 mg = Vec3::Zero(), ma = Vec3::Zero(), sg = Vec3::Zero(), sa = Vec3::Zero();
@@ -64,7 +67,9 @@ bool Estimator::tryInitialize() {
   ma /= n;
   const double gyro_std = std::sqrt(std::max(0.0, (sg / n - mg.cwiseAbs2()).maxCoeff()));
   const double acc_std = std::sqrt(std::max(0.0, (sa / n - ma.cwiseAbs2()).maxCoeff()));
-  if (gyro_std < cfg_.static_gyro_std && acc_std < cfg_.static_accel_std) {
+  // A constant-velocity start looks static to the IMU: the features must not move either.
+  if (gyro_std < cfg_.static_gyro_std && acc_std < cfg_.static_accel_std &&
+      medianFeatureMotionPx(t0, t0 + kSToNs / 2) < cfg_.static_max_flow_px) {
     NavState s0;
     s0.t_ns = t0;
     s0.T_w_b = SE3d(gravityAlignedRotation(ma), Vec3::Zero());
@@ -72,13 +77,42 @@ bool Estimator::tryInitialize() {
     startWindow(s0, 0.02, 0.05, 0.005);
     return true;
   }
-  if (initializeMoving(t0, t_end)) return true;
-  // Not enough visual information yet: slide the initialisation window forward.
+  bool low_excitation = false;
+  if (initializeMoving(t0, t_end, &low_excitation)) {
+    init_extra_knots_ = 0;
+    return true;
+  }
+  // Too little acceleration for the metric scale: use a longer window from the same start
+  // (up to init_max_knots). Otherwise (too few features yet) slide the window forward.
+  if (low_excitation && cfg_.init_knots + init_extra_knots_ < cfg_.init_max_knots) {
+    init_extra_knots_ = std::min(init_extra_knots_ + cfg_.init_knots / 2,
+                                 cfg_.init_max_knots - cfg_.init_knots);
+    return false;
+  }
+  init_extra_knots_ = 0;
   restart_after_ns_ = t0 + cfg_.knot_dt_ns;
   return false;
 }
 
-bool Estimator::initializeMoving(Timestamp t0, Timestamp t_end) {
+double Estimator::medianFeatureMotionPx(Timestamp t0, Timestamp t1) const {
+  std::map<std::int64_t, std::pair<Eigen::Vector2d, Eigen::Vector2d>> first_last;
+  for (const FeatureObservation& o : pending_obs_) {
+    if (o.t_ns < t0 || o.t_ns > t1) continue;
+    auto it = first_last.find(o.feature_id);
+    if (it == first_last.end())
+      first_last.emplace(o.feature_id, std::make_pair(o.normalized, o.normalized));
+    else
+      it->second.second = o.normalized;
+  }
+  std::vector<double> d;
+  for (const auto& [id, fl] : first_last) d.push_back((fl.second - fl.first).norm());
+  if (d.empty()) return 0.0;  // no features: the IMU alone decides
+  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+  return d[d.size() / 2] * cfg_.triangulation.focal_px;
+}
+
+bool Estimator::initializeMoving(Timestamp t0, Timestamp t_end, bool* low_excitation) {
+  *low_excitation = false;
   PreintegrationConfig pc = cfg_.inertial.preintegration;
   Preintegrator pre(pc, Vec3::Zero(), Vec3::Zero());
   pre.integrate(imu_, t0, t_end);
@@ -98,6 +132,7 @@ bool Estimator::initializeMoving(Timestamp t0, Timestamp t_end) {
   const Vec3 p_b_c = cfg_.calib.T_b_c.translation();
 
   // Unknowns x = [v0 (3), g0 (3), L_1 .. L_n (3 each)].
+  Eigen::VectorXd x_last;  // the last solve's unknowns
   auto solve = [&](const Vec3* g_fixed, Vec3* v0, Vec3* g0) -> double {
     const int nx = (g_fixed ? 3 : 6) + 3 * static_cast<int>(ids.size());
     Eigen::MatrixXd A;
@@ -139,6 +174,7 @@ bool Estimator::initializeMoving(Timestamp t0, Timestamp t_end) {
     const auto& s = svd.singularValues();
     const double cond = s[s.size() - 1] > 0 ? s[0] / s[s.size() - 1] : 1e300;
     const Eigen::VectorXd x = svd.solve(bvec);
+    x_last = x;
     *v0 = x.segment<3>(0);
     if (g0 && !g_fixed) *g0 = x.segment<3>(3);
     return cond;
@@ -150,6 +186,25 @@ bool Estimator::initializeMoving(Timestamp t0, Timestamp t_end) {
   g0 = g0.normalized() * gnorm;
   solve(&g0, &v0, nullptr);
   if (!v0.allFinite() || v0.norm() > cfg_.max_speed) return false;
+  // With too little acceleration the metric scale is not observable and the solve collapses
+  // towards v0 = 0 with every landmark at the camera (zero depth). Require the landmarks to
+  // lie in front of the camera at a plausible depth along their first ray; otherwise wait
+  // for more excitation (the caller slides the window).
+  std::vector<double> depth;
+  for (size_t li = 0; li < ids.size(); ++li) {
+    const FeatureObservation* o = tracks[ids[li]].front();
+    const PreintegratedImu p = pre.at(o->t_ns);
+    const Vec3 c = v0 * p.dt + 0.5 * p.dt * p.dt * g0 + p.dp + p.dR.matrix() * p_b_c;
+    const Vec3 d = p.dR.matrix() * R_b_c * Vec3(o->normalized.x(), o->normalized.y(), 1.0).normalized();
+    depth.push_back(d.dot(x_last.segment<3>(3 + 3 * li) - c));
+  }
+  std::nth_element(depth.begin(), depth.begin() + depth.size() / 2, depth.end());
+
+
+  if (!(depth[depth.size() / 2] > cfg_.init_min_median_depth_m)) {
+    *low_excitation = true;
+    return false;
+  }
   // World frame: z against gravity (g_w = (0,0,-9.81) = R_w_b0 g0), zero yaw at b0.
   const SO3d R_w_b0 = gravityAlignedRotation(-g0);
   NavState s0;

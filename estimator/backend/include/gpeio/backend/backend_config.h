@@ -71,8 +71,11 @@ struct BackendConfig {
   // Initialisation and failure handling
   InitMode init_mode = InitMode::Auto;
   int init_knots = 20;                ///< knots (1 s) of data used by the initialiser
+  int init_max_knots = 100;           ///< grown up to this (5 s) while the scale is unobservable
   double static_gyro_std = 0.02;      ///< rad/s: below this (and accel), the start is static
   double static_accel_std = 0.15;     ///< m/s^2
+  double static_max_flow_px = 2.0;    ///< and features moving less than this over 0.5 s
+  double init_min_median_depth_m = 0.3;  ///< moving start: reject a scale-collapsed solve
   double max_speed = 20.0;            ///< m/s: faster means divergence
   double max_bias_accel = 2.0;        ///< m/s^2
   double max_bias_gyro = 0.5;         ///< rad/s

@@ -92,7 +92,11 @@ class Estimator {
  private:
   // estimator_init.cpp
   bool tryInitialize();
-  bool initializeMoving(Timestamp t0, Timestamp t_end);
+  /// Sets *low_excitation when the solve collapsed for lack of acceleration (scale unobservable).
+  bool initializeMoving(Timestamp t0, Timestamp t_end, bool* low_excitation);
+  /// Median image motion (px) of the features between their first and last observation in
+  /// [t0, t1] (0 without features).
+  double medianFeatureMotionPx(Timestamp t0, Timestamp t1) const;
   void startWindow(const NavState& s0, double sigma_roll_pitch, double sigma_vel,
                    double sigma_bg);
   // estimator.cpp
@@ -138,6 +142,7 @@ class Estimator {
   bool finished_ = false;
   int low_vision_knots_ = 0;  // consecutive knots of a full window with too few landmarks
   int unsolved_knots_ = 0;    // knots added since the last solve
+  int init_extra_knots_ = 0;  // initialisation window grown beyond init_knots (low excitation)
 
   bool initialized_ = false;
   std::optional<NavState> gt_init_;
