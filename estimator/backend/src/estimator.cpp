@@ -205,17 +205,18 @@ bool Estimator::step() {
 
   attachObservations(iv);
   ++unsolved_knots_;
-  st.t_total_s = secondsSince(t_start);
-  if (unsolved_knots_ >= cfg_.solve_every_knots)
-    solveWindow(st);
-  else
-    stats_.push_back(st);
+  // One statistics row per solve: the knots added since the last one contribute their
+  // preintegration and bookkeeping time to it.
+  pending_preint_s_ += st.t_preint_s;
+  pending_total_s_ += secondsSince(t_start);
+  if (unsolved_knots_ >= cfg_.solve_every_knots) solveWindow(st);
   return true;
 }
 
 void Estimator::solveWindow(StepStats st) {
   const auto t_start = std::chrono::steady_clock::now();
-  const double t_before_s = st.t_total_s;
+  st.t_preint_s = std::exchange(pending_preint_s_, 0.0);
+  const double t_before_s = std::exchange(pending_total_s_, 0.0);
   const Timestamp t1 = knots_.back()->t_ns;
   tryTriangulate();
 

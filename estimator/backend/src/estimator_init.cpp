@@ -131,7 +131,10 @@ bool Estimator::initializeMoving(Timestamp t0, Timestamp t_end, bool* low_excita
   const Mat3 R_b_c = cfg_.calib.T_b_c.rotationMatrix();
   const Vec3 p_b_c = cfg_.calib.T_b_c.translation();
 
-  // Unknowns x = [v0 (3), g0 (3), L_1 .. L_n (3 each)].
+  // Unknowns x = [v0 (3), g0 (3), L_1 .. L_n (3 each)]. Each landmark's rows are weighted by
+  // w (1, then 1 / depth): the cross-product residual is a distance from the ray, so
+  // unweighted it lets far landmarks dominate; divided by the depth it is the angular error.
+  std::vector<double> w(ids.size(), 1.0);
   Eigen::VectorXd x_last;  // the last solve's unknowns
   auto solve = [&](const Vec3* g_fixed, Vec3* v0, Vec3* g0) -> double {
     const int nx = (g_fixed ? 3 : 6) + 3 * static_cast<int>(ids.size());
@@ -159,8 +162,8 @@ bool Estimator::initializeMoving(Timestamp t0, Timestamp t_end, bool* low_excita
             off = 6;
           }
           row.segment<3>(off + 3 * li) = D.row(r);
-          rows.push_back(row);
-          rhs.push_back(b);
+          rows.push_back(w[li] * row);
+          rhs.push_back(w[li] * b);
         }
       }
     }
@@ -179,31 +182,42 @@ bool Estimator::initializeMoving(Timestamp t0, Timestamp t_end, bool* low_excita
     if (g0 && !g_fixed) *g0 = x.segment<3>(3);
     return cond;
   };
-  Vec3 v0, g0;
-  const double cond = solve(nullptr, &v0, &g0);
   const double gnorm = cfg_.inertial.gravity_w.norm();
-  if (!(cond < 1e8) || !g0.allFinite() || std::abs(g0.norm() - gnorm) > 0.3 * gnorm) return false;
-  g0 = g0.normalized() * gnorm;
-  solve(&g0, &v0, nullptr);
-  if (!v0.allFinite() || v0.norm() > cfg_.max_speed) return false;
-  // With too little acceleration the metric scale is not observable and the solve collapses
-  // towards v0 = 0 with every landmark at the camera (zero depth). Require the landmarks to
-  // lie in front of the camera at a plausible depth along their first ray; otherwise wait
-  // for more excitation (the caller slides the window).
+  // Depth of each landmark along its first ray under the last solve.
+  auto depths = [&](const Vec3& v0, const Vec3& g0) {
+    std::vector<double> depth;
+    for (size_t li = 0; li < ids.size(); ++li) {
+      const FeatureObservation* o = tracks[ids[li]].front();
+      const PreintegratedImu p = pre.at(o->t_ns);
+      const Vec3 c = v0 * p.dt + 0.5 * p.dt * p.dt * g0 + p.dp + p.dR.matrix() * p_b_c;
+      const Vec3 d =
+          p.dR.matrix() * R_b_c * Vec3(o->normalized.x(), o->normalized.y(), 1.0).normalized();
+      depth.push_back(d.dot(x_last.segment<3>(3 + 3 * li) - c));
+    }
+    return depth;
+  };
+  Vec3 v0, g0;
   std::vector<double> depth;
-  for (size_t li = 0; li < ids.size(); ++li) {
-    const FeatureObservation* o = tracks[ids[li]].front();
-    const PreintegratedImu p = pre.at(o->t_ns);
-    const Vec3 c = v0 * p.dt + 0.5 * p.dt * p.dt * g0 + p.dp + p.dR.matrix() * p_b_c;
-    const Vec3 d = p.dR.matrix() * R_b_c * Vec3(o->normalized.x(), o->normalized.y(), 1.0).normalized();
-    depth.push_back(d.dot(x_last.segment<3>(3 + 3 * li) - c));
-  }
-  std::nth_element(depth.begin(), depth.begin() + depth.size() / 2, depth.end());
-
-
-  if (!(depth[depth.size() / 2] > cfg_.init_min_median_depth_m)) {
-    *low_excitation = true;
-    return false;
+  for (int pass = 0; pass < 2; ++pass) {
+    const double cond = solve(nullptr, &v0, &g0);
+    if (!(cond < 1e8) || !g0.allFinite() || std::abs(g0.norm() - gnorm) > 0.3 * gnorm)
+      return false;
+    g0 = g0.normalized() * gnorm;
+    solve(&g0, &v0, nullptr);
+    if (!v0.allFinite() || v0.norm() > cfg_.max_speed) return false;
+    // With too little acceleration the metric scale is not observable and the solve collapses
+    // towards v0 = 0 with every landmark at the camera (zero depth). Require the landmarks to
+    // lie in front of the camera at a plausible depth along their first ray; otherwise wait
+    // for more excitation (the caller grows the window).
+    depth = depths(v0, g0);
+    std::vector<double> sorted = depth;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    if (!(sorted[sorted.size() / 2] > cfg_.init_min_median_depth_m)) {
+      *low_excitation = true;
+      return false;
+    }
+    for (size_t li = 0; li < ids.size(); ++li)
+      w[li] = 1.0 / std::max(depth[li], cfg_.init_min_median_depth_m);
   }
   // World frame: z against gravity (g_w = (0,0,-9.81) = R_w_b0 g0), zero yaw at b0.
   const SO3d R_w_b0 = gravityAlignedRotation(-g0);
@@ -211,7 +225,7 @@ bool Estimator::initializeMoving(Timestamp t0, Timestamp t_end, bool* low_excita
   s0.t_ns = t0;
   s0.T_w_b = SE3d(R_w_b0, Vec3::Zero());
   s0.v_w = R_w_b0 * v0;
-  startWindow(s0, 0.02, 0.3, 0.02);
+  startWindow(s0, cfg_.init_sigma_tilt_moving, 0.3, 0.02);
   return true;
 }
 

@@ -86,6 +86,9 @@ struct BackendConfig {
   double init_sigma_yaw = 1e-3;       ///< first-knot prior: yaw (gauge), rad
   double init_sigma_omega = 0.1;      ///< first-knot prior: CT-IMU angular rate, rad/s
   double init_sigma_ba = 0.2;         ///< first-knot prior: accelerometer bias, m/s^2
+  /// First-knot prior on roll and pitch after a moving start (rad): the linear solve's gravity
+  /// direction is off by 1-3 deg on gentle starts (bias 0 assumed, algebraic residuals).
+  double init_sigma_tilt_moving = 0.05;
 
   /// Throws std::invalid_argument naming the first bad field.
   void validate() const;

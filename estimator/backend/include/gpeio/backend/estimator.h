@@ -36,7 +36,8 @@ struct Estimate {
   Eigen::Matrix3d vel_cov = Eigen::Matrix3d::Zero();
 };
 
-/// Per-step statistics for the timing / factor-count report.
+/// Statistics of one solve (every solve_every_knots knots) for the timing / factor-count
+/// report; the times include the knots added since the previous solve.
 struct StepStats {
   Timestamp t_ns = 0;
   double t_preint_s = 0, t_solve_s = 0, t_marg_s = 0, t_cov_s = 0, t_total_s = 0;
@@ -142,6 +143,7 @@ class Estimator {
   bool finished_ = false;
   int low_vision_knots_ = 0;  // consecutive knots of a full window with too few landmarks
   int unsolved_knots_ = 0;    // knots added since the last solve
+  double pending_preint_s_ = 0, pending_total_s_ = 0;  // their time, for the next stats row
   int init_extra_knots_ = 0;  // initialisation window grown beyond init_knots (low excitation)
 
   bool initialized_ = false;

@@ -1,0 +1,101 @@
+#!/usr/bin/python3
+"""Monte-Carlo consistency table of a study: for every (scene, method), the NEES of position
+and orientation averaged over the study's seeds at each output step (gpeio eval with all runs'
+estimates and covariances), its 95 % chi-square band for that many runs, the time average, and
+the fraction of steps inside the band. The alignment is yaw + position on the first 5 s by
+default (the gauge of visual-inertial odometry; an SE(3) fit would move the alignment's own
+roll/pitch error into the orientation NEES).
+
+  /usr/bin/python3 reports/report/mc_consistency.py --study DIR --gpeio build/tools/gpeio \\
+      --out reports/results/consistency25/consistency.md
+
+Only runs with status "ok" enter. All seeds of a scene share one ground-truth trajectory (the
+seed drives the noise, not the motion); the script checks that and refuses otherwise.
+"""
+import argparse
+import collections
+import filecmp
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--study", required=True, help="gpeio montecarlo output folder")
+    ap.add_argument("--gpeio", required=True, help="gpeio executable")
+    ap.add_argument("--align", default="posyaw", help="gpeio eval --align (default posyaw)")
+    ap.add_argument("--out", required=True, help="markdown file to write")
+    ap.add_argument("--force", action="store_true", help="replace an existing --out")
+    a = ap.parse_args()
+    if os.path.exists(a.out) and not a.force:
+        sys.exit(f"{a.out} exists (use --force to replace it)")
+    rows_path = os.path.join(a.study, "results.jsonl")
+    if not os.path.isfile(rows_path):
+        sys.exit(f"{rows_path}: not found (is {a.study} a gpeio montecarlo folder?)")
+    groups = collections.OrderedDict()
+    skipped = collections.Counter()
+    with open(rows_path) as f:
+        for n, line in enumerate(f, 1):
+            try:
+                r = json.loads(line)
+            except json.JSONDecodeError as e:
+                sys.exit(f"{rows_path}:{n}: not JSON ({e})")
+            key = (r["scene"], r["method"])
+            if r.get("status") != "ok":
+                skipped[key] += 1
+                continue
+            groups.setdefault(key, []).append(r)
+
+    out = ["| scene | method | runs | band (95 %) | ANEES position | steps in band | "
+           "ANEES orientation | steps in band |", "|---|---|---|---|---|---|---|---|"]
+    summary = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for (scene, method), runs in groups.items():
+            runs.sort(key=lambda r: r["seed"])
+            gts, ests, covs = [], [], []
+            for r in runs:
+                d = os.path.join(a.study, r["run_dir"])
+                gts.append(os.path.join(d, "dataset", "groundtruth.txt"))
+                ests.append(os.path.join(d, "run", "trajectory.txt"))
+                covs.append(os.path.join(d, "run", "covariance.txt"))
+            for g in gts[1:]:
+                if not filecmp.cmp(gts[0], g, shallow=False):
+                    sys.exit(f"{g}: differs from {gts[0]}: the seeds of {scene} do not share one "
+                             "trajectory, a per-step Monte-Carlo NEES is undefined")
+            js = os.path.join(tmp, f"{scene}_{method}.json")
+            cmd = [a.gpeio, "eval", "--gt", gts[0], "--align", a.align, "--no-relative",
+                   "--json", js]
+            for e, c in zip(ests, covs):
+                cmd += ["--est", e, "--cov", c]
+            p = subprocess.run(cmd, capture_output=True, text=True)
+            if p.returncode != 0:
+                sys.exit(f"gpeio eval failed for {scene}/{method}: {p.stderr.strip()}")
+            with open(js) as f:
+                m = json.load(f)["mc_nees"]
+            lo, hi = m["band3"]
+            out.append(f"| {scene} | {method} | {m['runs']} | [{lo:.2f}, {hi:.2f}] | "
+                       f"{m['mean_pos']:.2f} | {100 * m['frac_pos_in_band']:.0f} % | "
+                       f"{m['mean_ori']:.2f} | {100 * m['frac_ori_in_band']:.0f} % |")
+            summary.append({"scene": scene, "method": method, **m,
+                            "not_ok_runs": skipped[(scene, method)]})
+    text = ["# Monte-Carlo consistency", "",
+            f"Study `{a.study}`; `gpeio eval --align {a.align}` (first 5 s) over every seed's "
+            "estimate and covariance; NEES averaged over the runs at each output step, then over "
+            "time (ANEES). Expected value 3 for both (3 dof). A value above the band means the "
+            "estimator is overconfident by that ratio.", ""] + out
+    if any(skipped.values()):
+        text += ["", "Runs left out (status not ok): " +
+                 ", ".join(f"{s}/{m}: {k}" for (s, m), k in skipped.items() if k)]
+    os.makedirs(os.path.dirname(os.path.abspath(a.out)), exist_ok=True)
+    with open(a.out, "w") as f:
+        f.write("\n".join(text) + "\n")
+    with open(os.path.splitext(a.out)[0] + ".json", "w") as f:
+        json.dump(summary, f, indent=1)
+    print("\n".join(text))
+
+
+if __name__ == "__main__":
+    main()
