@@ -3,7 +3,8 @@
 # 10 s per run (the CI machine's session budget; longer runs: raise duration_s), 3 seeds,
 # 100 landmarks per scene (the scenes' default is 200).
 #   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/table1.yaml --out DIR --jobs 2
-#   gpeio report DIR --out reports/results/table1
+#   gpeio report DIR --out DIR/report
+# (The committed 25-seed version of this table is reports/results/consistency25.)
 name: table1
 description: CT-IMU vs GP-IMU per scene, ideal tracks, DAVIS IMU noise
 scenes: [shapes, poster, boxes, room]

@@ -1,9 +1,9 @@
-# The whole room flight (40 s, DAVIS346 346x260 fisheye, 300 landmarks), both twins, ideal
+# The room flight (40 s of its 41.5 s, DAVIS346 346x260 fisheye, 300 landmarks), both twins, ideal
 # tracks, DAVIS IMU noise, automatic initialisation, default back-end. 2 seeds.
 #   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/whole_room.yaml --out DIR --jobs 2
 #   gpeio report DIR --out reports/results/whole_room
 name: whole_room
-description: the whole 40 s room flight (DAVIS346, fisheye), both twins, ideal tracks
+description: the room flight (40 s), DAVIS346 fisheye, both twins, ideal tracks
 scenes: [room]
 duration_s: 40
 methods: [ct-imu, gp-imu]
