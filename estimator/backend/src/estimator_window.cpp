@@ -117,6 +117,22 @@ void Estimator::declareKnot(Marginalizer& m, Knot& k) const {
   m.declareBlock({k.bias.data(), 6, BlockKind::Euclidean});
 }
 
+void Estimator::addPriorTo(Marginalizer& m) const {
+  if (!prior_) return;
+  for (const BlockSpec& b : prior_->blocks()) m.declareBlock(b);
+  m.addResidual(prior_.get(), nullptr, prior_->parameterBlocks());
+}
+
+void Estimator::addLandmarkTo(Marginalizer& m, const Landmark& l, std::set<double*>* remove,
+                              std::set<double*>* points) const {
+  double* p = const_cast<double*>(l.p_w.data());
+  m.declareBlock({p, 3, BlockKind::Euclidean});
+  for (const Observation& o : l.obs)
+    if (o.residual) m.addResidual(o.spec.cost, o.spec.loss, o.spec.blocks);
+  remove->insert(p);
+  points->insert(p);
+}
+
 bool Estimator::poseCovariances(const std::vector<const Knot*>& wanted,
                                 std::vector<Mat6>* P) const {
   // The marginal covariance of the wanted poses: every other block (landmarks first, one by
@@ -130,20 +146,11 @@ bool Estimator::poseCovariances(const std::vector<const Knot*>& wanted,
     remove.insert({k->T.data(), k->vel.data(), k->bias.data()});
   }
   for (const Knot* k : wanted) remove.erase(const_cast<double*>(k->T.data()));
-  if (prior_) {
-    for (const BlockSpec& b : prior_->blocks()) m.declareBlock(b);
-    m.addResidual(prior_.get(), nullptr, prior_->parameterBlocks());
-  }
+  addPriorTo(m);
   for (const Interval& iv : intervals_)
     for (const FactorSpec& f : iv.motion_specs) m.addResidual(f.cost, f.loss, f.blocks);
-  for (const auto& [key, l] : landmarks_) {
-    if (!l.in_problem) continue;
-    m.declareBlock({const_cast<double*>(l.p_w.data()), 3, BlockKind::Euclidean});
-    remove.insert(const_cast<double*>(l.p_w.data()));
-    points.insert(const_cast<double*>(l.p_w.data()));
-    for (const Observation& o : l.obs)
-      if (o.residual) m.addResidual(o.spec.cost, o.spec.loss, o.spec.blocks);
-  }
+  for (const auto& [key, l] : landmarks_)
+    if (l.in_problem) addLandmarkTo(m, l, &remove, &points);
   const auto prior = m.marginalize(remove, points);
   if (!prior || prior->blocks().size() != wanted.size()) return false;
   const Eigen::MatrixXd& H = prior->information();
@@ -170,10 +177,7 @@ void Estimator::marginalizeOldest(int n) {
   std::set<double*> remove;
   for (int i = 0; i < n; ++i)
     remove.insert({knots_[i]->T.data(), knots_[i]->vel.data(), knots_[i]->bias.data()});
-  if (prior_) {
-    for (const BlockSpec& b : prior_->blocks()) m.declareBlock(b);
-    m.addResidual(prior_.get(), nullptr, prior_->parameterBlocks());
-  }
+  addPriorTo(m);
   for (int i = 0; i < n; ++i)
     for (const FactorSpec& f : intervals_[i].motion_specs) m.addResidual(f.cost, f.loss, f.blocks);
 
@@ -181,11 +185,7 @@ void Estimator::marginalizeOldest(int n) {
   std::set<double*> points;
   for (auto& [key, l] : landmarks_) {
     if (!l.in_problem || std::none_of(l.obs.begin(), l.obs.end(), leaving)) continue;
-    m.declareBlock({l.p_w.data(), 3, BlockKind::Euclidean});
-    for (const Observation& o : l.obs)
-      if (o.residual) m.addResidual(o.spec.cost, o.spec.loss, o.spec.blocks);
-    remove.insert(l.p_w.data());
-    points.insert(l.p_w.data());
+    addLandmarkTo(m, l, &remove, &points);
     marginalized.push_back(key);
   }
   std::unique_ptr<MarginalizationPrior> next = m.marginalize(remove, points);

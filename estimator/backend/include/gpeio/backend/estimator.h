@@ -18,6 +18,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -122,6 +123,10 @@ class Estimator {
   void addLandmarkToProblem(Landmark& l);
   void removeLandmark(std::int64_t key);
   void declareKnot(Marginalizer& m, Knot& k) const;
+  void addPriorTo(Marginalizer& m) const;  ///< the current prior (if any), for elimination
+  /// A landmark in the problem with its observations; its block goes into remove and points.
+  void addLandmarkTo(Marginalizer& m, const Landmark& l, std::set<double*>* remove,
+                     std::set<double*>* points) const;
   void marginalizeOldest(int n);  ///< the n oldest knots at once
   void installPrior(std::unique_ptr<MarginalizationPrior> prior);  ///< replaces the current one
   void removePrior();
