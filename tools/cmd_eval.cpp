@@ -18,7 +18,7 @@ namespace gpeio::tools {
 namespace {
 
 struct EvalOptions {
-  std::string gt, gt_format = "auto", est_format = "auto", align = "se3", assoc = "nearest";
+  std::string gt, gt_format = "auto", est_format = "auto", align = "se3", assoc = "interp";
   std::vector<std::string> est, cov;
   double window_s = 5.0, min_extent = 0.05, max_dt_s = 0.01, max_gap_s = 0.025, t_offset_s = 0.0;
   std::vector<double> rel_pct = {10, 20, 30, 40, 50}, rel_m;

@@ -1,12 +1,24 @@
 // gpeio eval-tracks --dataset DIR --tracks FILE --out DIR2 [--force]
-// Accuracy of feature tracks on a simulated ECD folder (gpeio simulate output): for every
-// track, the first observation is back-projected from the ground-truth camera pose
-// (T_w_c = T_w_b * T_b_c, groundtruth.txt interpolated, camera.yaml) into the scene meshes
-// (scene_effective.yaml, simulator RayCaster); the hit point is the tracked surface point.
-// It is projected with the ground-truth pose at every later observation time; the track error
-// is the pixel distance to the observation (distorted pixels, as measured). Tracks whose first
-// ray misses the geometry are counted and skipped. Lifetime = last - first observation time.
-// Writes DIR2/track_accuracy.json and prints a table.
+// Accuracy of feature tracks on a simulated ECD folder (gpeio simulate output). Each track
+// follows a surface point of the scene; it is found by back-projecting pixels around the
+// track's first observation from the ground-truth camera pose (T_w_c = T_w_b * T_b_c,
+// groundtruth.txt interpolated, camera.yaml) into the scene meshes (scene_effective.yaml,
+// simulator RayCaster):
+//   --anchor best (default): the rays through a 5 x 5 grid of pixels 0.5 px apart centred on
+//     the first observation give up to 25 surface points; the tracked point is the one whose
+//     ground-truth projections fit the track best (least mean distance over its later
+//     observations). At a silhouette corner the first observation's own error can put its
+//     ray on the other surface (box vs floor); the grid lets the evaluation pick the surface
+//     the track actually follows. A track that slides still shows its error: no fixed point
+//     within 1 px of its start explains a slide.
+//   --anchor first: the hit of the first observation's ray alone (the old definition; it
+//     counts the first observation's error in every later one).
+// The track error is the pixel distance between each later observation and the tracked
+// point's projection (distorted pixels, as measured). Tracks whose rays all miss the geometry
+// are counted and skipped. Lifetime = last - first observation time. Validation: the
+// simulator's ideal tracks (exact projections + N(0, sigma^2) pixel noise) score about
+// sigma sqrt(pi/2) (0.63 px at sigma 0.5) with the default anchor on every scene (test
+// frontend.eval_tracks_ideal). Writes DIR2/track_accuracy.json and prints a table.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -35,6 +47,7 @@ namespace fs = std::filesystem;
 struct EvalTracksOpts {
   std::string dataset, tracks, out;
   bool force = false, details = false;
+  std::string anchor = "best";
   double max_error_px = 20;  ///< observations farther than this count as "lost" (reported)
 };
 
@@ -83,64 +96,88 @@ int runEvalTracks(const EvalTracksOpts& o) {
     return true;
   };
 
+  if (o.anchor != "best" && o.anchor != "first") {
+    std::cerr << "gpeio eval-tracks: --anchor must be best or first, got '" << o.anchor << "'\n";
+    return 2;
+  }
   struct TrackAcc {
     bool valid = false;
     Vec3 p_w = Vec3::Zero();
     Timestamp t0 = 0, t1 = 0;
     int n = 0;
     double sum = 0;
+    std::vector<FeatureObservation> obs;  ///< every observation, first one included
   };
   std::map<std::int64_t, TrackAcc> acc;
   std::vector<double> errs;
   size_t n_obs = 0, no_hit = 0, no_pose = 0, not_projected = 0, far = 0;
+  io::TrackReader reader(o.tracks);
+  FeatureObservation ob;
+  while (reader.next(ob)) {
+    ++n_obs;
+    TrackAcc& a = acc[ob.feature_id];
+    if (a.obs.empty()) a.t0 = ob.t_ns;
+    a.t1 = ob.t_ns;
+    a.obs.push_back(ob);
+  }
   std::unique_ptr<std::ofstream> det;
   if (o.details) {
     fs::create_directories(out);
     det = std::make_unique<std::ofstream>(out / "track_errors.csv");
     *det << "feature_id,t_ns,age_s,u,v,u_gt,v_gt\n";
   }
-  io::TrackReader reader(o.tracks);
-  FeatureObservation ob;
-  while (reader.next(ob)) {
-    ++n_obs;
-    auto [it, is_new] = acc.try_emplace(ob.feature_id);
-    TrackAcc& a = it->second;
-    SE3d T_w_c;
-    if (is_new) {
-      a.t0 = a.t1 = ob.t_ns;
-      if (!poseAt(ob.t_ns, &T_w_c)) {
-        ++no_pose;
-        continue;
-      }
-      const Vec3 dir = T_w_c.so3() * cam.unprojectBearing(ob.pixel);
-      double s = 0;
-      if (!caster.intersect(T_w_c.translation(), dir, 1e-3, 1e3, &s)) {
-        ++no_hit;
-        continue;
-      }
-      a.p_w = T_w_c.translation() + s * dir;
-      a.valid = true;
-      continue;  // the first observation defines the point (error 0 by construction)
-    }
-    a.t1 = ob.t_ns;
-    if (!a.valid) continue;
-    if (!poseAt(ob.t_ns, &T_w_c)) {
-      ++no_pose;
+  const int half = o.anchor == "best" ? 2 : 0;  // grid of (2 half + 1)^2 pixels, 0.5 px apart
+  for (auto& [id, a] : acc) {
+    SE3d T_w_c0;
+    if (!poseAt(a.obs.front().t_ns, &T_w_c0)) {
+      no_pose += a.obs.size();
       continue;
     }
-    Eigen::Vector2d uv;
-    if (!cam.project(T_w_c.inverse() * a.p_w, &uv)) {
-      ++not_projected;
+    // Later observations with a ground-truth pose (the first one defines the point).
+    std::vector<std::pair<const FeatureObservation*, SE3d>> later;
+    for (size_t k = 1; k < a.obs.size(); ++k) {
+      SE3d T;
+      if (poseAt(a.obs[k].t_ns, &T)) later.emplace_back(&a.obs[k], T.inverse());
+      else ++no_pose;
+    }
+    double best_cost = 1e300;
+    for (int dy = -half; dy <= half; ++dy) {
+      for (int dx = -half; dx <= half; ++dx) {
+        const Eigen::Vector2d px = a.obs.front().pixel + 0.5 * Eigen::Vector2d(dx, dy);
+        const Vec3 dir = T_w_c0.so3() * cam.unprojectBearing(px);
+        double s = 0;
+        if (!caster.intersect(T_w_c0.translation(), dir, 1e-3, 1e3, &s)) continue;
+        const Vec3 p_w = T_w_c0.translation() + s * dir;
+        double cost = 0;
+        for (const auto& [obs, T_c_w] : later) {
+          Eigen::Vector2d uv;
+          cost += cam.project(T_c_w * p_w, &uv) ? std::min((uv - obs->pixel).norm(), o.max_error_px)
+                                                : o.max_error_px;
+        }
+        if (cost < best_cost) best_cost = cost, a.p_w = p_w, a.valid = true;
+      }
+    }
+    if (!a.valid) {
+      ++no_hit;
       continue;
     }
-    const double e = (uv - ob.pixel).norm();
-    if (det)
-      *det << ob.feature_id << "," << ob.t_ns << "," << toSeconds(ob.t_ns - a.t0) << ","
-           << ob.pixel.x() << "," << ob.pixel.y() << "," << uv.x() << "," << uv.y() << "\n";
-    if (e > o.max_error_px) ++far;
-    errs.push_back(e);
-    a.sum += e;
-    ++a.n;
+    for (const auto& [obs, T_c_w] : later) {
+      Eigen::Vector2d uv;
+      if (!cam.project(T_c_w * a.p_w, &uv)) {
+        ++not_projected;
+        continue;
+      }
+      const double e = (uv - obs->pixel).norm();
+      if (det)
+        *det << obs->feature_id << "," << obs->t_ns << "," << toSeconds(obs->t_ns - a.t0) << ","
+             << obs->pixel.x() << "," << obs->pixel.y() << "," << uv.x() << "," << uv.y() << "\n";
+      if (e > o.max_error_px) ++far;
+      errs.push_back(e);
+      a.sum += e;
+      ++a.n;
+    }
+    a.obs.clear();
+    a.obs.shrink_to_fit();
   }
   std::vector<double> life, track_mean;
   for (const auto& [id, a] : acc) {
@@ -153,6 +190,7 @@ int runEvalTracks(const EvalTracksOpts& o) {
   nlohmann::json j;
   j["dataset"] = o.dataset;
   j["tracks_file"] = o.tracks;
+  j["anchor"] = o.anchor;
   j["tracks"] = acc.size();
   j["observations"] = n_obs;
   j["evaluated_observations"] = errs.size();
@@ -197,6 +235,11 @@ void registerEvalTracks(CLI::App& app, std::shared_ptr<CommandResult> result) {
   auto o = std::make_shared<EvalTracksOpts>();
   cmd->add_option("--dataset", o->dataset, "Simulated ECD folder (gpeio simulate output)")->required();
   cmd->add_option("--tracks", o->tracks, "Track file (gpeio tracks v1)")->required();
+  cmd->add_option("--anchor", o->anchor,
+                  "Tracked surface point: best (of the ray hits of a 5x5 grid, 0.5 px apart, "
+                  "around the first observation: the best fit to the track) or first (the "
+                  "first observation's ray)")
+      ->capture_default_str();
   cmd->add_option("--out", o->out, "Output directory (track_accuracy.json)")->required();
   cmd->add_flag("--force", o->force, "Replace an existing track_accuracy.json");
   cmd->add_flag("--details", o->details, "Also write per-observation errors (track_errors.csv)");

@@ -3,6 +3,8 @@
 // (simulate -> run; then the eval step in-process with gpeio::eval), N runs at a time. One JSON row per finished run is appended to
 // DIR/results.jsonl; rerunning the same command resumes (runs with a row are skipped, partial
 // run folders are redone). Ctrl-C / SIGTERM stop the children; the results file stays valid.
+// --reeval repeats only the eval step of the finished runs (after a change of the evaluation;
+// the estimates are not recomputed) and rewrites results.jsonl / results.csv.
 #include <signal.h>
 #include <unistd.h>
 
@@ -41,7 +43,7 @@ struct McOptions {
   std::string study, out, shard, run_exe;
   int jobs = 0;
   long long max_runs = -1;
-  bool list = false, force = false;
+  bool list = false, force = false, reeval = false;
 };
 
 fs::path sourceDir() {
@@ -88,7 +90,7 @@ double jnum(const json& j, std::initializer_list<const char*> path) {
 json numOrNull(double v) { return std::isfinite(v) ? json(v) : json(); }
 
 /// The eval step in-process (same definitions and defaults as `gpeio eval`: SE(3) alignment on
-/// the first 5 s, nearest association, NEES with the covariance file). Saves one process
+/// the first 5 s, interpolated association, NEES with the covariance file). Saves one process
 /// start per run; errors go to eval.log like a child's would.
 ChildResult evalInProcess(const fs::path& gt, const fs::path& est, const fs::path& cov,
                           const fs::path& json_out, const fs::path& log) {
@@ -129,6 +131,80 @@ class Runner {
         run_exe_(o.run_exe.empty() ? exe_ : fs::absolute(o.run_exe).string()) {}
 
   /// Executes one run; returns false if it was cancelled (no row written).
+  /// Metrics of a run whose steps all succeeded, from its eval.json and run/run.json; marks
+  /// the run failed (unreadable eval.json) or diverged (position RMSE above the threshold).
+  json finishMetrics(const fs::path& rd, std::string* status_p, std::string* failed_step_p,
+                     std::string* reason_p) const {
+    std::string& status = *status_p;
+    std::string& failed_step = *failed_step_p;
+    std::string& reason = *reason_p;
+    const std::string ro = (rd / "run").string();
+    json metrics = json::object();
+    {
+      json e, rj;
+      try {
+        e = json::parse(std::ifstream(rd / "eval.json"));
+      } catch (const std::exception& ex) {
+        status = "failed", failed_step = "eval", reason = std::string("eval.json: ") + ex.what();
+      }
+      if (fs::exists(ro + "/run.json")) {
+        try {
+          rj = json::parse(std::ifstream(ro + "/run.json"));
+        } catch (const std::exception&) {
+        }
+      }
+      const double rmse = jnum(e, {"windowed", "trans_m", "rmse"});
+      metrics = {{"trans_rmse_m", numOrNull(rmse)},
+                 {"trans_mean_pct", numOrNull(jnum(e, {"windowed", "trans_mean_pct_of_length"}))},
+                 {"trans_rmse_pct", numOrNull(jnum(e, {"windowed", "trans_rmse_pct_of_length"}))},
+                 {"rot_rmse_deg", numOrNull(jnum(e, {"windowed", "rot_deg", "rmse"}))},
+                 {"ate_rmse_m", numOrNull(jnum(e, {"ate_all_se3", "trans_m", "rmse"}))},
+                 {"path_length_m", numOrNull(jnum(e, {"path_length_m"}))},
+                 {"nees_pos", numOrNull(jnum(e, {"nees", "mean_pos"}))},
+                 {"nees_ori", numOrNull(jnum(e, {"nees", "mean_ori"}))},
+                 {"nees_pose", numOrNull(jnum(e, {"nees", "mean_pose"}))},
+                 {"realtime_factor", numOrNull(jnum(rj, {"realtime_factor"}))},
+                 {"run_failures", numOrNull(jnum(rj, {"failures"}))}};
+      if (status == "ok" && !(rmse <= s_.diverge_threshold_m)) {
+        status = "diverged";
+        failed_step = "eval";
+        reason = std::isfinite(rmse) ? "position RMSE " + std::to_string(rmse) +
+                                           " m > diverge_threshold_m " +
+                                           std::to_string(s_.diverge_threshold_m)
+                                     : "position RMSE is not finite";
+      }
+    }
+    return metrics;
+  }
+
+  /// The eval step again on a finished run (row from results.jsonl): runs whose simulate and
+  /// run steps succeeded get fresh metrics and status; false if the run folder is gone.
+  bool reevaluate(json* row) const {
+    const std::string st = row->value("status", "");
+    if (st != "ok" && !(st == "diverged" || (st == "failed" && row->value("failed_step", "") == "eval")))
+      return true;  // simulate or run failed: nothing to evaluate
+    const fs::path rd = dir_ / row->value("run_dir", "");
+    const std::string ds = (rd / "dataset").string(), ro = (rd / "run").string();
+    if (!fs::exists(ro + "/trajectory.txt")) return false;
+    const std::string log = (rd / "eval.log").string();
+    const ChildResult c = evalInProcess(ds + "/groundtruth.txt", ro + "/trajectory.txt",
+                                        ro + "/covariance.txt", rd / "eval.json", log);
+    std::string status = "ok", failed_step, reason;
+    json metrics = json::object();
+    if (c.exit_code != 0) {
+      status = "failed", failed_step = "eval";
+      reason = "eval exit " + std::to_string(c.exit_code) + ": " + lastLine(log);
+    } else {
+      metrics = finishMetrics(rd, &status, &failed_step, &reason);
+    }
+    (*row)["steps"]["eval"] = {{"exit_code", c.exit_code}, {"wall_s", c.wall_s}};
+    (*row)["status"] = status;
+    (*row)["reason"] = reason;
+    (*row)["failed_step"] = failed_step;
+    (*row)["metrics"] = metrics;
+    return true;
+  }
+
   bool execute(const RunSpec& r, json* row) {
     const fs::path rd = dir_ / "runs" / r.id;
     fs::remove_all(rd);  // partial output of an interrupted attempt
@@ -184,40 +260,7 @@ class Runner {
       }
     }
     json metrics = json::object();
-    if (status == "ok") {
-      json e, rj;
-      try {
-        e = json::parse(std::ifstream(rd / "eval.json"));
-      } catch (const std::exception& ex) {
-        status = "failed", failed_step = "eval", reason = std::string("eval.json: ") + ex.what();
-      }
-      if (fs::exists(ro + "/run.json")) {
-        try {
-          rj = json::parse(std::ifstream(ro + "/run.json"));
-        } catch (const std::exception&) {
-        }
-      }
-      const double rmse = jnum(e, {"windowed", "trans_m", "rmse"});
-      metrics = {{"trans_rmse_m", numOrNull(rmse)},
-                 {"trans_mean_pct", numOrNull(jnum(e, {"windowed", "trans_mean_pct_of_length"}))},
-                 {"trans_rmse_pct", numOrNull(jnum(e, {"windowed", "trans_rmse_pct_of_length"}))},
-                 {"rot_rmse_deg", numOrNull(jnum(e, {"windowed", "rot_deg", "rmse"}))},
-                 {"ate_rmse_m", numOrNull(jnum(e, {"ate_all_se3", "trans_m", "rmse"}))},
-                 {"path_length_m", numOrNull(jnum(e, {"path_length_m"}))},
-                 {"nees_pos", numOrNull(jnum(e, {"nees", "mean_pos"}))},
-                 {"nees_ori", numOrNull(jnum(e, {"nees", "mean_ori"}))},
-                 {"nees_pose", numOrNull(jnum(e, {"nees", "mean_pose"}))},
-                 {"realtime_factor", numOrNull(jnum(rj, {"realtime_factor"}))},
-                 {"run_failures", numOrNull(jnum(rj, {"failures"}))}};
-      if (status == "ok" && !(rmse <= s_.diverge_threshold_m)) {
-        status = "diverged";
-        failed_step = "eval";
-        reason = std::isfinite(rmse) ? "position RMSE " + std::to_string(rmse) +
-                                           " m > diverge_threshold_m " +
-                                           std::to_string(s_.diverge_threshold_m)
-                                     : "position RMSE is not finite";
-      }
-    }
+    if (status == "ok") metrics = finishMetrics(rd, &status, &failed_step, &reason);
     (*row)["status"] = status;
     (*row)["reason"] = reason;
     (*row)["failed_step"] = failed_step;
@@ -287,6 +330,25 @@ int runMontecarlo(const McOptions& o) {
   }
   const std::string results = (dir / "results.jsonl").string();
   std::vector<json> rows = readResults(results, true);
+  if (o.reeval) {
+    Runner runner(o, s, hash, dir);
+    std::size_t k = 0, missing = 0;
+    std::string text;
+    for (json& row : rows) {
+      if (g_mc_cancel) break;
+      if (!runner.reevaluate(&row)) ++missing;
+      text += row.dump() + "\n";
+      ++k;
+      if (isatty(2)) std::fprintf(stderr, "\rgpeio montecarlo --reeval: %zu/%zu runs", k, rows.size());
+    }
+    if (isatty(2)) std::fprintf(stderr, "\n");
+    if (missing > 0)
+      std::cerr << "gpeio montecarlo: " << missing << " run folders without trajectory.txt kept their old rows\n";
+    writeFileAtomic(results, text);
+    writeResultsCsv((dir / "results.csv").string(), rows);
+    std::cerr << "gpeio montecarlo: re-evaluated " << rows.size() << " runs -> " << results << "\n";
+    return 0;
+  }
   std::set<std::string> done;
   for (const json& r : rows) done.insert(r["id"].get<std::string>());
   std::vector<const RunSpec*> todo;
@@ -405,6 +467,8 @@ void registerMontecarlo(CLI::App& app, std::shared_ptr<CommandResult> result) {
                   "Executable for the `run` step (default: this gpeio); called as EXE run ...");
   cmd->add_flag("--list", o->list, "Print the (sharded) run list and exit");
   cmd->add_flag("--force", o->force, "Discard existing results in --out and start over");
+  cmd->add_flag("--reeval", o->reeval,
+                "Repeat only the eval step of the finished runs in --out and rewrite the results");
   cmd->callback([o, result] { result->exit_code = runMontecarlo(*o); });
 }
 

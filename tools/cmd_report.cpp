@@ -29,7 +29,7 @@ namespace fs = std::filesystem;
 using json = nlohmann::json;
 
 struct ReportOptions {
-  std::string dir, out, generator, python = "/usr/bin/python3";
+  std::string dir, out, generator, python = "/usr/bin/python3", align = "posyaw";
   bool force = false;
 };
 
@@ -46,7 +46,8 @@ fs::path sourceDir() {
 /// Per-pose CSV of one run: aligned estimate and ground truth, errors in the ground-truth
 /// world frame, 1-sigma from the covariance (rotated the same way), NEES. Returns a summary.
 json gatherRun(const fs::path& run_dir, const fs::path& dataset, const fs::path& out,
-               const std::string& tag, std::vector<eval::NeesSample>* nees_out = nullptr) {
+               const std::string& tag, eval::AlignMethod align,
+               std::vector<eval::NeesSample>* nees_out = nullptr) {
   using namespace gpeio::eval;
   const fs::path gt_path = dataset / "groundtruth.txt";
   const auto gt = readPoseFile(gt_path.string());
@@ -55,6 +56,7 @@ json gatherRun(const fs::path& run_dir, const fs::path& dataset, const fs::path&
   const bool has_cov = fs::exists(run_dir / "covariance.txt");
   if (has_cov) cov = readCovarianceFile((run_dir / "covariance.txt").string());
   EvalConfig cfg;
+  cfg.alignment.method = align;
   const EvalResult r = evaluate(gt, est, cfg, has_cov ? &cov : nullptr);
   const Association as = associate(gt, est, cfg.association);
   const auto aligned = applyAlignment(r.windowed.alignment, as.est);
@@ -105,18 +107,19 @@ json gatherRun(const fs::path& run_dir, const fs::path& dataset, const fs::path&
           {"has_cov", has_cov},
           {"band3_1run", {b3.lo, b3.hi}},
           {"band6_1run", {b6.lo, b6.hi}},
-          {"align_window_s", toSeconds(cfg.alignment.window_ns)}};
+          {"align_window_s", toSeconds(cfg.alignment.window_ns)},
+          {"align", eval::toString(cfg.alignment.method)}};
 }
 
 json runSection(const fs::path& run_dir, const fs::path& out, const std::string& tag,
-                std::vector<eval::NeesSample>* nees = nullptr) {
+                eval::AlignMethod align, std::vector<eval::NeesSample>* nees = nullptr) {
   const json rj = json::parse(std::ifstream(run_dir / "run.json"));
   const fs::path dataset = rj.value("dataset", "");
   if (dataset.empty() || !fs::exists(dataset / "groundtruth.txt")) {
     throw std::runtime_error((run_dir / "run.json").string() + ": dataset '" + dataset.string() +
                              "' has no groundtruth.txt");
   }
-  json j = gatherRun(run_dir, dataset, out, tag, nees);
+  json j = gatherRun(run_dir, dataset, out, tag, align, nees);
   j["run"] = rj;
   j["run_dir"] = fs::absolute(run_dir).string();
   j["tag"] = tag;
@@ -127,7 +130,7 @@ json runSection(const fs::path& run_dir, const fs::path& out, const std::string&
 
 /// Study: results rows, one representative run per (scene, method) and the Monte-Carlo NEES
 /// of the first sweep point of each (scene, method) over its seeds.
-json studySection(const fs::path& dir, const fs::path& out) {
+json studySection(const fs::path& dir, const fs::path& out, eval::AlignMethod align) {
   json s = json::parse(std::ifstream(dir / "study.json"));
   auto rows = study::readResults((dir / "results.jsonl").string(), false);
   std::stable_sort(rows.begin(), rows.end(), [](const json& a, const json& b) {
@@ -157,7 +160,7 @@ json studySection(const fs::path& dir, const fs::path& out) {
       std::vector<eval::NeesSample> nees;
       try {
         const std::string tag = "run_" + r->value("id", "");
-        json sec = runSection(rd / "run", out, tag, &nees);
+        json sec = runSection(rd / "run", out, tag, align, &nees);
         if (ids.empty()) reps.push_back(sec);
         if (!nees.empty()) nees_runs.push_back(nees), ids.push_back(r->value("id", ""));
       } catch (const std::exception& e) {
@@ -207,15 +210,23 @@ int runReport(const ReportOptions& o) {
     std::cerr << "gpeio report: generator '" << gen.string() << "' not found (use --generator)\n";
     return 2;
   }
+  eval::AlignMethod align;
+  try {
+    align = eval::parseAlignMethod(o.align);
+  } catch (const std::exception& e) {
+    std::cerr << "gpeio report: --align: " << e.what() << "\n";
+    return 2;
+  }
   fs::create_directories(out);
-  json manifest = {{"format", "gpeio report manifest v1"}, {"source", fs::absolute(dir).string()}};
+  json manifest = {{"format", "gpeio report manifest v1"}, {"source", fs::absolute(dir).string()},
+                   {"align", eval::toString(align)}};
   if (fs::exists(dir / "study.json")) {
     manifest["mode"] = "study";
-    manifest.update(studySection(dir, out));
+    manifest.update(studySection(dir, out, align));
   } else if (fs::exists(dir / "run.json") || fs::exists(dir / "run" / "run.json")) {
     manifest["mode"] = "run";
     const fs::path rd = fs::exists(dir / "run.json") ? dir : dir / "run";
-    manifest["examples"] = json::array({runSection(rd, out, "run")});
+    manifest["examples"] = json::array({runSection(rd, out, "run", align)});
   } else {
     std::cerr << "gpeio report: '" << o.dir << "' is neither a run folder (run.json) nor a "
               << "study folder (study.json)\n";
@@ -246,6 +257,11 @@ void registerReport(CLI::App& app, std::shared_ptr<CommandResult> result) {
   cmd->add_option("--generator", o->generator,
                   "Plot generator script (default: <source>/reports/report/gpeio_report.py)");
   cmd->add_option("--python", o->python, "Python with matplotlib")->capture_default_str();
+  cmd->add_option("--align", o->align,
+                  "Alignment of the per-run plots and the NEES (first 5 s): posyaw (the gauge of "
+                  "visual-inertial odometry) or se3|sim3|none|se3-first|posyaw-first; the accuracy "
+                  "table keeps the study's eval (SE(3), the paper's protocol)")
+      ->capture_default_str();
   cmd->add_flag("--force", o->force, "Overwrite an existing report.md");
   cmd->callback([o, result] { result->exit_code = runReport(*o); });
 }

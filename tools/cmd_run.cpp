@@ -4,6 +4,8 @@
 //   trajectory.txt  TUM (t_s px py pz qx qy qz qw), one pose per grid knot, body frame
 //                   (or camera frame with --frame camera)
 //   covariance.txt  "gpeio pose covariance v1" of every trajectory pose (in the frame written)
+//   states.txt      per trajectory pose: world velocity of the body (IMU) frame and the
+//                   estimated accelerometer / gyroscope biases (t_s vx vy vz bax bay baz bgx bgy bgz)
 //   timing.csv      per step: preintegration / solve / marginalization / covariance times,
 //                   window knots, landmarks, factor counts, iterations, outliers
 //   failures.txt    detected failures (time, reason) and the restarts that followed
@@ -194,6 +196,7 @@ int runRun(const RunOptions& o) {
   };
   std::vector<StampedPose> traj;
   std::vector<eval::StampedCovariance> covs;
+  std::vector<NavState> states;
   auto collect = [&] {
     for (const auto& e : est.takeEstimates()) {
       SE3d T = e.state.T_w_b;
@@ -205,6 +208,7 @@ int runRun(const RunOptions& o) {
         P = A * P * A.transpose();
       }
       traj.push_back({e.state.t_ns, T});
+      states.push_back(e.state);
       if (e.has_covariance) covs.push_back({e.state.t_ns, P});
     }
   };
@@ -255,6 +259,18 @@ int runRun(const RunOptions& o) {
   io::writeTum((partial / "trajectory.txt").string(), traj);
   if (!o.no_covariance) eval::writeCovarianceFile((partial / "covariance.txt").string(), covs);
   writeTiming((partial / "timing.csv").string(), est.stats());
+  {
+    std::ofstream f(partial / "states.txt");
+    f << "# t_s vx vy vz bax bay baz bgx bgy bgz (world velocity of the body frame; biases)\n";
+    f << std::setprecision(12);
+    for (const NavState& s : states) {
+      f << std::fixed << std::setprecision(9) << toSeconds(s.t_ns) << std::defaultfloat
+        << std::setprecision(12);
+      for (const Vec3* v : {&s.v_w, &s.b_a, &s.b_g})
+        for (int i = 0; i < 3; ++i) f << ' ' << (*v)[i];
+      f << '\n';
+    }
+  }
   {
     std::ofstream f(partial / "failures.txt");
     f << "# t_s reason\n";

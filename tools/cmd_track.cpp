@@ -43,6 +43,8 @@ struct TrackOpts {
   double viz_tail_s = 0.3;
   double contrast_hint = 0.3;
   std::string solver = "linear";
+  bool no_verify = false, no_correct = false;
+  double verify_qdamp = -1, verify_qshift = -1, verify_qncc = -2, verify_ncc = -2, verify_offset = -1, reanchor = -1, max_deform = -1;
 };
 
 // Writes observations in t_ns order using the pipeline's time bound.
@@ -135,6 +137,16 @@ int runTrack(const TrackOpts& o) {
   else if (o.solver == "ceres") pc.tracker.solver = frontend::PatchSolver::Ceres;
   else if (o.solver != "linear")
     throw std::invalid_argument("--solver: expected linear, exact or ceres, got '" + o.solver + "'");
+  auto& vc = pc.tracker.verify;
+  vc.enabled = !o.no_verify;
+  vc.correct_position = !o.no_correct;
+  if (o.verify_ncc > -2) vc.min_ncc = o.verify_ncc;
+  if (o.verify_qncc > -2) vc.min_quadrant_ncc = o.verify_qncc;
+  if (o.verify_qshift >= 0) vc.max_quadrant_shift_px = o.verify_qshift;
+  if (o.verify_qdamp >= 0) vc.align.quadrant_damping = o.verify_qdamp;
+  if (o.verify_offset >= 0) vc.max_disagreement_px = o.verify_offset;
+  if (o.reanchor >= 0) vc.reanchor_deformation = o.reanchor;
+  if (o.max_deform >= 0) vc.max_deformation = o.max_deform;
   frontend::Pipeline fe(cam, pc);
   SortedTrackWriter writer(partial.string());
 
@@ -269,6 +281,12 @@ int runTrack(const TrackOpts& o) {
               (unsigned long long)st.tracks_rejected, (unsigned long long)st.tracks_released,
               (unsigned long long)st.tracker_updates, (unsigned long long)st.observations_out,
               writer.maxBuffered());
+  const auto& ts = fe.tracker().stats();
+  std::printf("  frame verification: %llu checks, dropped %llu (alignment/NCC) + %llu "
+              "(offset/deformation), %llu re-anchored, mean offset of kept %.3f px\n",
+              (unsigned long long)ts.frame_checks, (unsigned long long)ts.frame_dropped_ncc,
+              (unsigned long long)ts.frame_dropped_offset, (unsigned long long)ts.frame_reanchored,
+              ts.frame_mean_offset_px);
   std::printf("  wrote %s (%zu observations)%s\n", tracks_path.string().c_str(), writer.written(),
               o.viz ? (", viz PNGs in " + (out / "viz").string()).c_str() : "");
   return 0;
@@ -294,6 +312,23 @@ void registerTrack(CLI::App& app, std::shared_ptr<CommandResult> result) {
                   "Patch solver: linear (cached linearised model, default), exact (LM on the "
                   "exact cost), ceres");
   cmd->add_option("--viz-frames", o->viz_frames, "Number of visualised frames (6)");
+  cmd->add_flag("--no-verify", o->no_verify,
+                "Disable the frame verification (align each feature's patch to every frame)");
+  cmd->add_flag("--no-correct", o->no_correct,
+                "Frame verification only drops features; no position correction");
+  cmd->add_option("--verify-ncc", o->verify_ncc, "Frame verification: min NCC (0.95)");
+  cmd->add_option("--verify-quadrant-ncc", o->verify_qncc,
+                  "Frame verification: min NCC of each textured patch quadrant (-1 = off)");
+  cmd->add_option("--verify-quadrant-shift", o->verify_qshift,
+                  "Frame verification: max shift a patch quadrant pulls away, px (0.3)");
+  cmd->add_option("--verify-quadrant-damping", o->verify_qdamp,
+                  "Frame verification: damping of the quadrant shift (x trace/2; 0.1)");
+  cmd->add_option("--verify-offset", o->verify_offset,
+                  "Frame verification: max |frame - event| position, px (1.5)");
+  cmd->add_option("--reanchor", o->reanchor,
+                  "Frame verification: re-anchor the template beyond this deformation (0.05)");
+  cmd->add_option("--max-deform", o->max_deform,
+                  "Frame verification: drop beyond this deformation (0.6)");
   cmd->callback([o, result] { result->exit_code = runTrack(*o); });
 }
 

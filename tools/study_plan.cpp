@@ -3,6 +3,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -177,8 +178,25 @@ Study loadStudy(const std::string& path, const std::string& default_scene_dir) {
     }
     s.scene_paths.push_back(fs::absolute(p).lexically_normal().string());
   }
-  s.duration_s = number(path, root["duration_s"], "duration_s");
-  if (!(s.duration_s > 0)) failAt(path, root["duration_s"], "duration_s", "must be > 0");
+  const YAML::Node dur = root["duration_s"];
+  if (dur.IsMap()) {
+    for (const auto& kv : dur) {
+      const std::string name = kv.first.as<std::string>();
+      if (std::find(s.scene_names.begin(), s.scene_names.end(), name) == s.scene_names.end())
+        failAt(path, kv.first, "duration_s." + name, "not one of the study's scenes");
+    }
+    for (const std::string& name : s.scene_names) {
+      if (!dur[name]) failAt(path, dur, "duration_s", "no duration for scene '" + name + "'");
+      const double v = number(path, dur[name], "duration_s." + name);
+      if (!(v > 0)) failAt(path, dur[name], "duration_s." + name, "must be > 0");
+      s.scene_duration_s.push_back(v);
+    }
+    s.duration_s = *std::max_element(s.scene_duration_s.begin(), s.scene_duration_s.end());
+  } else {
+    s.duration_s = number(path, dur, "duration_s");
+    if (!(s.duration_s > 0)) failAt(path, dur, "duration_s", "must be > 0");
+    s.scene_duration_s.assign(s.scene_names.size(), s.duration_s);
+  }
   s.methods = stringList(path, root["methods"], "methods");
   for (size_t i = 0; i < s.methods.size(); ++i) {
     if (s.methods[i] != "ct-imu" && s.methods[i] != "gp-imu") {
@@ -347,7 +365,7 @@ std::vector<RunSpec> expandStudy(const Study& s) {
           r.input = s.input;
           r.init = s.init;
           r.seed = seed;
-          r.duration_s = s.duration_s;
+          r.duration_s = s.scene_duration_s.at(si);
           r.swept = point;
           r.simulate_sets = it->second;
           r.run_sets = run_sets;

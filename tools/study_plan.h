@@ -7,7 +7,8 @@
 //                                 file; default: <source tree>/scenes)
 //   scenes: [shapes, boxes]       required; a name (scene_dir/<name>.yaml) or a .yaml path
 //                                 (relative to the study file)
-//   duration_s: 2                 required; simulated seconds per run
+//   duration_s: 2                 required; simulated seconds per run, or one value per
+//                                 scene: {poster: 59.5, room: 40} (every scene listed)
 //   methods: [ct-imu, gp-imu]     required; passed to `gpeio run --method`
 //   seeds: [1, 2, 3]              required; or {first: 1, count: 5}
 //   input: ideal | events         ideal (default): `simulate --no-render` and the back-end
@@ -57,6 +58,7 @@ struct Study {
   std::vector<std::string> methods;
   std::vector<std::uint64_t> seeds;
   double duration_s = 0;
+  std::vector<double> scene_duration_s;  ///< per scene (same order as scene_names)
   std::string input = "ideal", init = "auto", sweep_mode = "grid";
   std::vector<std::pair<std::string, std::vector<std::string>>> sweeps;  ///< file order
   std::vector<Param> fixed;

@@ -47,12 +47,23 @@ def save(fig, out, name):
     return name
 
 
+ALIGN_NAMES = {"se3": "SE(3)", "posyaw": "yaw + position", "sim3": "Sim(3)", "none": "no alignment",
+               "se3-first": "SE(3) of the first pose", "posyaw-first": "yaw + position of the first pose"}
+
+
+def align_label(sec):
+    name = ALIGN_NAMES.get(sec.get("align", "se3"), sec.get("align", "se3"))
+    if sec.get("align", "se3").endswith("first") or sec.get("align") == "none":
+        return name
+    return f"{name} on first {sec.get('align_window_s', 5):g} s"
+
+
 def plot_run(sec, out):
     """Trajectory, error, NEES and timing plots of one run. Returns [(title, png)]."""
     tag = sec["tag"]
     d = read_csv(os.path.join(out, sec["errors_csv"]))
     method = sec.get("run", {}).get("method", "estimate")
-    label = f"{method} (aligned, SE(3) on first {sec.get('align_window_s', 5):g} s)"
+    label = f"{method} (aligned, {align_label(sec)})"
     t = d["t_s"]
     pngs = []
 
@@ -149,7 +160,7 @@ def run_summary(sec):
         f"| dataset | `{sec.get('run', {}).get('dataset', '?')}` |",
         f"| matched poses | {e['association']['n_matched']} over {e['association']['duration_s']:.2f} s |",
         f"| path length | {e['path_length_m']:.3f} m |",
-        f"| position RMSE (SE(3) on first {sec.get('align_window_s', 5):g} s) | {w['trans_m']['rmse']:.4f} m "
+        f"| position RMSE ({align_label(sec)}) | {w['trans_m']['rmse']:.4f} m "
         f"({w['trans_rmse_pct_of_length']:.2f} % of path) |",
         f"| mean position error | {w['trans_m']['mean']:.4f} m ({w['trans_mean_pct_of_length']:.2f} %) |",
         f"| rotation RMSE | {w['rot_deg']['rmse']:.3f} deg |",
@@ -262,7 +273,8 @@ def study_plots(man, out):
             a.set_ylabel("NEES")
             a.grid(alpha=0.3, which="both")
             a.legend(fontsize=7, loc="upper left")
-        axs[0].set_title(f"Monte-Carlo NEES over time: {scene}, {method}")
+        al = ALIGN_NAMES.get(man.get("align", "se3"), man.get("align", "se3"))
+        axs[0].set_title(f"Monte-Carlo NEES over time: {scene}, {method} ({al} alignment)")
         axs[1].set_xlabel("time since first pose [s]")
         pngs.append((f"Monte-Carlo NEES over time ({scene}, {method}, {mc['runs']} runs)",
                      save(fig, out, f"mcnees_{i}.png")))

@@ -21,13 +21,15 @@ TEST(Associate, NearestWithinMaxDt) {
     sp.t_ns += 2'000'000;  // 2 ms late: nearest is still gt[k]
     est.push_back(sp);
   }
-  const Association a = associate(gt, est);
+  AssociationConfig nearest;
+  nearest.method = AssociationMethod::Nearest;
+  const Association a = associate(gt, est, nearest);
   ASSERT_EQ(a.est.size(), est.size() - 1 + (gt.back().t_ns + 3'000'000 > est.back().t_ns));
   EXPECT_EQ(a.max_abs_dt_ns, 2'000'000);
   for (std::size_t k = 0; k < a.est.size(); ++k)
     EXPECT_LT((a.gt[k].T_w_b.translation() - a.est[k].T_w_b.translation()).norm(), 1e-15);
   // With a 1 ms tolerance nothing matches.
-  AssociationConfig tight;
+  AssociationConfig tight = nearest;
   tight.max_dt_ns = 1'000'000;
   EXPECT_EQ(associate(gt, est, tight).est.size(), 0u);
   EXPECT_EQ(associate(gt, est, tight).n_unmatched, est.size());
@@ -38,7 +40,7 @@ TEST(Associate, NearestWithinMaxDt) {
   StampedPose mid = gt[10];
   mid.t_ns = (gt[10].t_ns + gt[11].t_ns) / 2;
   ASSERT_EQ((gt[11].t_ns - gt[10].t_ns) % 2, 0);
-  const Association m = associate(gt, {mid});
+  const Association m = associate(gt, {mid}, nearest);
   ASSERT_EQ(m.gt.size(), 1u);
   EXPECT_LT((m.gt[0].T_w_b.translation() - gt[10].T_w_b.translation()).norm(), 1e-15);
 }
@@ -68,6 +70,32 @@ TEST(Associate, InterpolationIsExactForConstantVelocityAndRate) {
   // A gap larger than max_gap_ns is not bridged.
   std::vector<StampedPose> gappy = {gt[0], gt[50], gt[100]};
   EXPECT_EQ(associate(gappy, est, cfg).est.size(), 0u);
+}
+
+TEST(Associate, DefaultInterpolatesSoAnOffGridEstimateCarriesNoTimingError) {
+  // Ground truth at 200 Hz rotating at 2 rad/s; exact estimates 2 ms after every 10th sample
+  // (the GP-IMU grid starts 22 ms into the IMU). The default association interpolates: no
+  // error. The nearest sample is 2 ms away: a spurious 2 rad/s * 2 ms = 4 mrad.
+  std::vector<StampedPose> gt, est;
+  const Vec3 w(0.0, 2.0, 0.0);
+  for (int i = 0; i <= 400; ++i) {
+    const Timestamp t = i * 5'000'000LL;
+    gt.push_back({t, SE3d(SO3<double>::exp(w * toSeconds(t)), Vec3::Zero())});
+    if (i % 10 == 0 && i < 400) {
+      const Timestamp te = t + 2'000'000;
+      est.push_back({te, SE3d(SO3<double>::exp(w * toSeconds(te)), Vec3::Zero())});
+    }
+  }
+  const Association a = associate(gt, est);
+  ASSERT_EQ(a.est.size(), est.size());
+  AssociationConfig nearest;
+  nearest.method = AssociationMethod::Nearest;
+  const Association b = associate(gt, est, nearest);
+  ASSERT_EQ(b.est.size(), est.size());
+  for (std::size_t k = 0; k < est.size(); ++k) {
+    EXPECT_LT(a.gt[k].T_w_b.quat().angularDistance(a.est[k].T_w_b.quat()), 1e-9);
+    EXPECT_NEAR(b.gt[k].T_w_b.quat().angularDistance(b.est[k].T_w_b.quat()), 4e-3, 1e-9);
+  }
 }
 
 TEST(Associate, RejectsUnsortedInput) {

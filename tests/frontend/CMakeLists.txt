@@ -12,4 +12,8 @@ if(TARGET gpeio)
   add_test(NAME frontend.track_accuracy_shapes
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/track_accuracy.sh $<TARGET_FILE:gpeio> ${CMAKE_SOURCE_DIR})
   set_tests_properties(frontend.track_accuracy_shapes PROPERTIES LABELS "gate;frontend_accuracy;cli" TIMEOUT 300)
+  add_test(NAME frontend.eval_tracks_ideal
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/eval_tracks_ideal.sh $<TARGET_FILE:gpeio> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(frontend.eval_tracks_ideal PROPERTIES LABELS "frontend_accuracy;cli" TIMEOUT 300)
 endif()
+gpeio_add_test(test_frontend_frame_align SOURCES test_frame_align.cpp LIBS gpeio::frontend)

@@ -114,6 +114,9 @@ TEST(EventTracker, LosesFeaturesWhenTextureChanges) {
   // a patch showing the new texture still scores 0.6-0.75 (the change burst correlates with
   // the old template), so rpg_eklt's 0.6 keeps about 2/3 of them (measured): use 0.7 here.
   cfg.quality_threshold = 0.7;
+  // The event-side quality criterion alone (the frame verification would drop these features
+  // at the next frame too, as FrameMismatch: test_frame_align.cpp).
+  cfg.verify.enabled = false;
   const auto r = runScenario(s, cfg, fn);
   // Position of each feature just before the change.
   std::map<std::int64_t, Eigen::Vector2d> before;

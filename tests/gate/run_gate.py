@@ -89,11 +89,11 @@ def main():
             out2 = out + "_repeat"
             run(cmd[:cmd.index("--out") + 1] + [out2, "--force", "--quiet"],
                 os.path.join(a.work, f"run_{method}_repeat.log"))
-            for f in ("trajectory.txt", "covariance.txt"):
+            for f in ("trajectory.txt", "covariance.txt", "states.txt"):
                 if not filecmp.cmp(os.path.join(out, f), os.path.join(out2, f), shallow=False):
                     print(f"GATE FAIL determinism: {method} {f} differs between two runs")
                     return 1
-            print(f"{method:7s} determinism  identical trajectory.txt and covariance.txt")
+            print(f"{method:7s} determinism  identical trajectory.txt, covariance.txt and states.txt")
     json.dump(results, open(os.path.join(a.work, "gate_results.json"), "w"), indent=2)
     for f in failures:
         print("GATE FAIL " + f)

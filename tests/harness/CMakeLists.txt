@@ -6,6 +6,8 @@ set(_t ${CMAKE_CURRENT_SOURCE_DIR}/test_montecarlo.py)
 foreach(case
     Expansion.test_shards_partition_the_run_list
     Expansion.test_bad_study_names_the_key
+    Expansion.test_per_scene_duration
+    Reeval.test_reeval_repeats_only_the_eval_step
     ShardMerge.test_resume_then_two_shards_merged_equal_unsharded
     Resume.test_sigint_then_resume
     Failures.test_failing_diverging_timeout_recorded

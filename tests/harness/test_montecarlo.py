@@ -101,6 +101,24 @@ class Expansion(Base):
         ids6 = {l.split()[1] for l in self.mc(s2, "unused", "--list").stdout.splitlines()[1:]}
         self.assertTrue(set(ids) <= ids6)
 
+    def test_per_scene_duration(self):
+        body = SMALL.replace("count: 5", "count: 1")
+        p = os.path.join(self.tmp, "dur.yaml")
+        with open(p, "w") as f:
+            f.write(f"name: dur\nscene_dir: {SRC}/scenes\nduration_s: {{shapes: 1.5, boxes: 2}}\n"
+                    "input: ideal\n" + body)
+        lines = self.mc(p, "unused", "--list").stdout.splitlines()[1:]
+        self.assertEqual(len(lines), 4)
+        for l in lines:
+            want = "duration_s=1.5" if "scene=shapes" in l else "duration_s=2"
+            self.assertIn(want + ";", l)
+        with open(p, "w") as f:
+            f.write(f"name: dur\nscene_dir: {SRC}/scenes\nduration_s: {{shapes: 1.5}}\n"
+                    "input: ideal\n" + body)
+        r = self.mc(p, "unused", "--list", check=False)
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("no duration for scene 'boxes'", r.stderr)
+
     def test_bad_study_names_the_key(self):
         s = self.study("bad", SMALL + "sweeps:\n  events.C_poss: [0.2]\n")
         p = self.mc(s, os.path.join(self.tmp, "o"), check=False)
@@ -111,6 +129,29 @@ class Expansion(Base):
         self.assertNotEqual(p.returncode, 0)
         self.assertIn("bad2.yaml:", p.stderr)
         self.assertIn("no_such_param", p.stderr)
+
+
+class Reeval(Base):
+    def test_reeval_repeats_only_the_eval_step(self):
+        s = self.study("re", SMALL.replace("count: 5", "count: 2"))
+        out = os.path.join(self.tmp, "re")
+        self.mc(s, out)
+        before = rows_of(out)
+        n_calls = self.calls()
+        for r in before:  # forget the metrics: --reeval must restore them from the run folders
+            r["metrics"] = {}
+        with open(os.path.join(out, "results.jsonl"), "w") as f:
+            f.write("".join(json.dumps(r) + "\n" for r in before))
+        self.mc(s, out, "--reeval")
+        after = rows_of(out)
+        self.assertEqual(self.calls(), n_calls, "--reeval must not run the back-end again")
+        self.assertEqual(len(after), len(before))
+        fresh = rows_of(out)
+        self.mc(s, os.path.join(self.tmp, "re2"))
+        ref = {r["id"]: r for r in rows_of(os.path.join(self.tmp, "re2"))}
+        for r in fresh:
+            self.assertEqual(r["status"], ref[r["id"]]["status"])
+            self.assertEqual(r["metrics"], ref[r["id"]]["metrics"])
 
 
 class ShardMerge(Base):

@@ -18,6 +18,7 @@ const char* lossReasonName(LossReason r) {
     case LossReason::LeftImage: return "left_image";
     case LossReason::Diverged: return "diverged";
     case LossReason::Killed: return "killed";
+    case LossReason::FrameMismatch: return "frame_mismatch";
   }
   return "unknown";
 }
@@ -41,6 +42,7 @@ struct EventTracker::Impl {
   bool have_frame = false;
   Timestamp last_t = std::numeric_limits<Timestamp>::min();
   std::uint64_t event_counter = 0;
+  std::uint64_t frame_kept = 0;  // verified features kept (running mean of the offset)
   TrackerStats stats;
 
   // Thread pool: workers 1..n-1 run on their own threads, worker 0 on the caller's.
@@ -169,6 +171,36 @@ void EventTracker::addFrame(Timestamp t_ns, const ImageF& img) {
                                 " is " + std::to_string(img.width) + "x" +
                                 std::to_string(img.height) + ", expected " +
                                 std::to_string(I.width) + "x" + std::to_string(I.height));
+  I.templates.erase(std::remove_if(I.templates.begin(), I.templates.end(),
+                                   [](const auto& p) { return p.expired(); }),
+                    I.templates.end());
+  std::shared_ptr<const GradientImage> tmpl;
+  if (I.cfg.verify.enabled && I.numAlive() > 0) {
+    tmpl = makeLogGradient(img, I.cfg.log_eps, t_ns);
+    I.templates.push_back(tmpl);
+    double off_sum = 0;
+    const std::uint64_t checks0 = I.stats.frame_checks, drop0 = I.stats.frame_dropped_ncc +
+                                                                 I.stats.frame_dropped_offset;
+    for (auto& w : I.workers) w->verifyOnFrame(tmpl, t_ns, &I.stats, &off_sum);
+    const std::uint64_t kept = (I.stats.frame_checks - checks0) -
+                               (I.stats.frame_dropped_ncc + I.stats.frame_dropped_offset - drop0);
+    if (kept > 0) {
+      const double n_prev = double(I.frame_kept);
+      I.frame_kept += kept;
+      I.stats.frame_mean_offset_px =
+          (I.stats.frame_mean_offset_px * n_prev + off_sum) / double(I.frame_kept);
+    }
+    std::vector<LostFeature> lost;
+    for (auto& w : I.workers) {
+      lost.insert(lost.end(), w->lost.begin(), w->lost.end());
+      w->lost.clear();
+    }
+    std::sort(lost.begin(), lost.end(), [](const LostFeature& a, const LostFeature& b) {
+      return a.feature_id < b.feature_id;
+    });
+    I.out_lost.insert(I.out_lost.end(), lost.begin(), lost.end());
+    I.stats.lost += lost.size();
+  }
   const size_t alive = I.numAlive();
   const bool detect = !I.have_frame || (I.cfg.min_corners > 0 && alive < size_t(I.cfg.min_corners));
   I.have_frame = true;
@@ -179,18 +211,20 @@ void EventTracker::addFrame(Timestamp t_ns, const ImageF& img) {
   const auto corners = detectCorners(img, existing, I.cfg.max_corners - int(alive), I.half + 1,
                                      I.cfg.detector);
   if (corners.empty()) return;
-  auto tmpl = makeLogGradient(img, I.cfg.log_eps, t_ns);
-  I.templates.erase(std::remove_if(I.templates.begin(), I.templates.end(),
-                                   [](const auto& p) { return p.expired(); }),
-                    I.templates.end());
-  I.templates.push_back(tmpl);
+  if (!tmpl) {
+    tmpl = makeLogGradient(img, I.cfg.log_eps, t_ns);
+    I.templates.push_back(tmpl);
+  }
   for (const auto& c : corners) {
     auto f = std::make_unique<detail::TrackedFeature>();
     f->id = I.next_id++;
     f->tmpl = tmpl;
+    f->birth_tmpl = tmpl;
     f->c_ref = c;
     f->c = c;
+    f->birth_px = c;
     f->birth_t_ns = t_ns;
+    f->anchor_t_ns = t_ns;
     f->last_obs_t_ns = t_ns;
     f->ring.resize(size_t(I.cfg.batch_size));
     f->n_e = detail::initialBatchSize(*f, I.half, I.cfg);
@@ -251,8 +285,10 @@ std::vector<FeatureState> EventTracker::features() const {
       FeatureState s;
       s.feature_id = f.id;
       s.pixel = f.c;
-      s.birth_pixel = f.c_ref;
+      s.birth_pixel = f.birth_px;
       s.birth_t_ns = f.birth_t_ns;
+      s.anchor_pixel = f.c_ref;
+      s.anchor_t_ns = f.anchor_t_ns;
       s.theta = f.theta;
       s.phi = f.phi;
       s.quality = f.quality;

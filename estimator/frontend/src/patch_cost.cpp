@@ -14,10 +14,11 @@ std::shared_ptr<const GradientImage> makeLogGradient(const ImageF& img, double l
   if (img.empty() || img.width < 2 || img.height < 2)
     throw std::invalid_argument("makeLogGradient: empty or degenerate image");
   const int w = img.width, h = img.height;
-  std::vector<float> L(size_t(w) * h);
+  auto out = std::make_shared<GradientImage>();
+  std::vector<float>& L = out->L;
+  L.resize(size_t(w) * h);
   for (size_t i = 0; i < L.size(); ++i)
     L[i] = float(std::log(std::max(0.f, img.data[i]) + log_eps));
-  auto out = std::make_shared<GradientImage>();
   out->width = w;
   out->height = h;
   out->t_ns = t_ns;

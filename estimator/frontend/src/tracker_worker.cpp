@@ -204,7 +204,15 @@ bool TrackerWorker::update(int slot, std::uint64_t event_index, Timestamp trigge
   f.n_e = std::clamp(int(std::lround(n)), cfg_.min_batch_size, cfg_.batch_size);
   Timestamp t_obs = t0 + (t1 - t0) / 2;
   if (t_obs <= f.last_obs_t_ns) t_obs = f.last_obs_t_ns + 1;  // keep per-feature order strict
+  {  // track velocity (frame verification predicts the position at the frame time with it)
+    const double dt = double(t_obs - f.last_obs_t_ns) * 1e-9;
+    const Eigen::Vector2d v_inst = (f.c - (f.n_obs > 0 ? f.last_obs_c : f.birth_px)) / dt;
+    if (f.n_obs == 0) f.vel = v_inst;
+    else f.vel += (1 - std::exp(-dt / std::max(1e-6, cfg_.verify.velocity_tau_s))) * (v_inst - f.vel);
+  }
   f.last_obs_t_ns = t_obs;
+  f.last_obs_c = f.c;
+  ++f.n_obs;
   TrackUpdate u;
   u.feature_id = f.id;
   u.t_ns = t_obs;

@@ -24,7 +24,20 @@ struct TrackedFeature {
   bool bootstrapped = false;
   bool alive = true;
   Timestamp birth_t_ns = 0;
+  Eigen::Vector2d birth_px = Eigen::Vector2d::Zero();  ///< detected corner (c_ref at birth)
+  Timestamp anchor_t_ns = 0;                           ///< time of tmpl
   Timestamp last_obs_t_ns = 0;
+  Eigen::Vector2d last_obs_c = Eigen::Vector2d::Zero();  ///< pixel of the last observation
+  Eigen::Vector2d vel = Eigen::Vector2d::Zero();         ///< low-passed track velocity, px/s
+  std::uint64_t n_obs = 0;                               ///< observations emitted
+  // Frame verification (tracker_verify.cpp). The birth patch stays the reference (so a track
+  // sliding across an occlusion boundary keeps losing NCC); tmpl/c_ref (the event template)
+  // may be re-anchored to a later frame.
+  std::shared_ptr<const GradientImage> birth_tmpl;        ///< birth frame (with L)
+  FrameAlignTemplate falign;                             ///< cached birth patch
+  Eigen::Matrix2d A_last = Eigen::Matrix2d::Identity();  ///< birth offset -> image offset
+  double theta_last = 0;                                 ///< event theta when A_last was set
+  Eigen::Matrix2d A_anchor = Eigen::Matrix2d::Identity();  ///< A when tmpl was anchored
   std::vector<BufferedEvent> ring;  ///< capacity batch_size
   size_t head = 0;                  ///< next write position
   size_t count = 0;
@@ -53,6 +66,9 @@ class TrackerWorker {
   /// Processes events [0, n) of the chunk; base = global index of events[0].
   void process(const Event* events, size_t n, std::uint64_t base);
   void kill(std::int64_t id, Timestamp t_ns);
+  /// Frame verification of every alive feature (FrameVerifyConfig); frame: log image with L.
+  void verifyOnFrame(const std::shared_ptr<const GradientImage>& frame, Timestamp t_ns,
+                     TrackerStats* stats, double* offset_sum);
 
   std::vector<PendingUpdate> updates;
   std::vector<LostFeature> lost;

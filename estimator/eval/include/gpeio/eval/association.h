@@ -1,15 +1,18 @@
 // Time association of an estimated trajectory with ground truth.
+//   Interpolate (the default) : ground truth is interpolated at the estimate time between the
+//                 two bracketing samples (linear position, SLERP rotation) if they are at most
+//                 max_gap_ns apart (default 25 ms); estimates outside the ground-truth span or
+//                 across a larger gap are dropped. The default because the nearest sample can
+//                 be several ms from the estimate: the GP-IMU grid starts 22 ms after the first
+//                 IMU sample, 2 ms off a 200 Hz ground truth, which at 2 rad/s is a 0.2 deg
+//                 "error" (it made the orientation NEES of a 10 s shapes run 20.7 instead of 2.0).
 //   Nearest     : for each estimate time t (plus time_offset_ns), the ground-truth sample with
 //                 the smallest |t_gt - t| is used if that gap is <= max_dt_ns (default 10 ms,
 //                 evo's --t_max_diff); an exact tie goes to the earlier sample (numpy argmin, as
 //                 evo). A ground-truth sample may serve several estimates (as in evo). evo
 //                 iterates over whichever trajectory is shorter; this iterates over the estimate
 //                 (identical when the ground truth is the denser one, the usual case). Use it for
-//                 numbers compared with published ones.
-//   Interpolate : ground truth is interpolated at the estimate time between the two bracketing
-//                 samples (linear position, SLERP rotation) if they are at most max_gap_ns
-//                 apart (default 25 ms); estimates outside the ground-truth span or across a
-//                 larger gap are dropped. Use it with dense ground truth (simulator).
+//                 numbers compared with evo's (its default association).
 // Estimates that find no partner are dropped and counted.
 #pragma once
 
@@ -23,7 +26,7 @@ namespace gpeio::eval {
 enum class AssociationMethod { Nearest, Interpolate };
 
 struct AssociationConfig {
-  AssociationMethod method = AssociationMethod::Nearest;
+  AssociationMethod method = AssociationMethod::Interpolate;
   Timestamp max_dt_ns = 10'000'000;   ///< Nearest: largest accepted |t_gt - t_est|
   Timestamp max_gap_ns = 25'000'000;  ///< Interpolate: largest bracketing ground-truth gap
   Timestamp time_offset_ns = 0;       ///< added to estimate times before matching

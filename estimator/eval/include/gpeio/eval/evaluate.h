@@ -14,7 +14,7 @@
 namespace gpeio::eval {
 
 struct EvalConfig {
-  AssociationConfig association;  ///< default: nearest within 10 ms
+  AssociationConfig association;  ///< default: interpolated ground truth (gaps <= 25 ms)
   AlignmentConfig alignment;      ///< headline alignment; default SE(3) on the first 5 s
   RelativeErrorConfig relative;   ///< default 10..50 % of the path length
   bool compute_relative = true;

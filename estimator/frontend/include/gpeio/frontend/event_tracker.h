@@ -18,7 +18,9 @@
 //             (eq. 15) and emit an observation;
 //   loss      quality = 1 - cost/2 < quality_threshold, or the patch box leaves the image,
 //             or a step larger than half a patch (Diverged), or killFeature() (outlier
-//             rejection in the feature manager).
+//             rejection in the feature manager);
+//   frames    every later intensity frame verifies the feature (FrameVerifyConfig below:
+//             affine alignment of the birth patch, drop / correct / re-anchor the template).
 // Observation time: the midpoint of the first and last event of the batch used (rpg_eklt),
 // which is where the increment dE is centred in time. The trigger time (newest event) is kept
 // too. Per feature, observation times increase; across features, observations come out in
@@ -48,6 +50,7 @@
 #include "gpeio/core/image.h"
 #include "gpeio/core/types.h"
 #include "gpeio/frontend/detector.h"
+#include "gpeio/frontend/frame_align.h"
 #include "gpeio/frontend/patch_cost.h"
 #include "gpeio/frontend/patch_linear.h"
 
@@ -57,6 +60,37 @@ namespace gpeio::frontend {
 /// GaussNewton: LM re-sampling the exact B-spline cost at every evaluation (patch_cost.h);
 /// Ceres: the same exact cost through Ceres (the rpg_eklt way; speed baseline).
 enum class PatchSolver { Linearized, GaussNewton, Ceres };
+
+/// Frame-based verification (frame_align.h), run in addFrame on every frame for each feature
+/// that has produced an observation: the feature's anchor patch is aligned (affine + bias) to
+/// the new frame, starting from the event track extrapolated to the frame time
+/// (c + v (t_frame - t_last_obs), v = low-passed track velocity) and its rotation. Then
+///   drop     if the alignment fails, NCC < min_ncc (occlusion boundary, appearance change),
+///            the aligned position is more than max_disagreement_px from the prediction (the
+///            event track slid), the patch deformed by more than max_deformation, or one
+///            quadrant of the patch pulls away by more than max_quadrant_shift_px (two
+///            surfaces moving differently: a corner on an occlusion boundary);
+///   correct  otherwise (correct_position): position and rotation := the frame's;
+///   re-anchor when the deformation relative to the event template exceeds
+///            reanchor_deformation: the new frame becomes the event template (same id;
+///            c_ref := aligned position, theta := 0), so the event warp (translation +
+///            rotation) matches the patch again. The reference of the verification stays the
+///            birth patch, so re-anchoring never accumulates drift and a track that slides
+///            keeps losing NCC against it.
+/// Observations are still only produced by event updates. Defaults tuned on the simulated
+/// shapes / poster / boxes scenes (reports/frontend/tracking_accuracy.md).
+struct FrameVerifyConfig {
+  bool enabled = true;
+  double min_ncc = 0.95;
+  double min_quadrant_ncc = -1;        ///< also drop if a textured quadrant's NCC is below (off)
+  double max_quadrant_shift_px = 0.3;  ///< FrameAlignResult::max_quadrant_shift limit
+  double max_disagreement_px = 1.5;
+  double max_deformation = 0.6;        ///< singular values of A outside [0.4, 1.6]: drop
+  double reanchor_deformation = 0.05;  ///< re-anchor beyond 5 % scale/shear
+  bool correct_position = true;
+  double velocity_tau_s = 0.02;        ///< low-pass time constant of the track velocity
+  FrameAlignOptions align;
+};
 
 struct TrackerConfig {
   int patch_size = 25;            ///< P (odd); rpg_eklt 25
@@ -78,6 +112,7 @@ struct TrackerConfig {
   double relinearize_theta = 0.1;      ///< rad; rebuild the cached model when theta drifts more
                                        ///< (theta is noisy: 0.005 rebuilt on 86% of the updates)
   DetectorConfig detector;
+  FrameVerifyConfig verify;
 };
 
 /// One tracker update = one observation of a feature.
@@ -91,7 +126,8 @@ struct TrackUpdate {
   FeatureObservation observation() const;  ///< feature_id, t_ns, pixel (normalized left zero)
 };
 
-enum class LossReason { LowQuality, LeftImage, Diverged, Killed };
+/// FrameMismatch: dropped by the frame verification (FrameVerifyConfig).
+enum class LossReason { LowQuality, LeftImage, Diverged, Killed, FrameMismatch };
 const char* lossReasonName(LossReason r);
 
 struct LostFeature {
@@ -104,8 +140,10 @@ struct LostFeature {
 struct FeatureState {
   std::int64_t feature_id = 0;
   Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
-  Eigen::Vector2d birth_pixel = Eigen::Vector2d::Zero();
+  Eigen::Vector2d birth_pixel = Eigen::Vector2d::Zero();  ///< detected corner (birth frame)
   Timestamp birth_t_ns = 0;
+  Eigen::Vector2d anchor_pixel = Eigen::Vector2d::Zero();  ///< c_ref in the current template
+  Timestamp anchor_t_ns = 0;                                ///< time of the current template
   double theta = 0, phi = 0;
   float quality = 1;
   bool bootstrapped = false;
@@ -119,6 +157,11 @@ struct TrackerStats {
   std::uint64_t evaluations = 0;    ///< cost evaluations over all solves
   std::uint64_t born = 0;
   std::uint64_t lost = 0;
+  std::uint64_t frame_checks = 0;         ///< frame alignments run
+  std::uint64_t frame_dropped_ncc = 0;    ///< dropped: failed alignment or NCC < min_ncc
+  std::uint64_t frame_dropped_offset = 0; ///< dropped: disagreement or deformation too large
+  std::uint64_t frame_reanchored = 0;
+  double frame_mean_offset_px = 0;        ///< mean |aligned - predicted| of kept features
 };
 
 class EventTracker {

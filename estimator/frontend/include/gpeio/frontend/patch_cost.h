@@ -42,13 +42,14 @@ struct GradientImage {
   int height = 0;
   Timestamp t_ns = 0;
   std::vector<float> g;  ///< 2 * width * height values
+  std::vector<float> L;  ///< log(I + log_eps), width * height (frame alignment, frame_align.h)
   float gx(int x, int y) const { return g[2 * (size_t(y) * width + x)]; }
   float gy(int x, int y) const { return g[2 * (size_t(y) * width + x) + 1]; }
-  size_t bytes() const { return g.size() * sizeof(float); }
+  size_t bytes() const { return (g.size() + L.size()) * sizeof(float); }
 };
 
 /// Gradient of log(I + log_eps) with the 3x3 Sobel kernel divided by 8 (rpg_eklt), border
-/// replicated. Throws std::invalid_argument on an empty image.
+/// replicated; L keeps the log image itself. Throws std::invalid_argument on an empty image.
 std::shared_ptr<const GradientImage> makeLogGradient(const ImageF& intensity, double log_eps,
                                                      Timestamp t_ns);
 

@@ -1,0 +1,203 @@
+#include "gpeio/frontend/frame_align.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+
+namespace gpeio::frontend {
+
+namespace {
+
+// Bilinear sample of a row-major float image with `stride` values per pixel (channel ch).
+inline bool bilinear(const std::vector<float>& v, int w, int h, int stride, int ch, double x,
+                     double y, double* out) {
+  if (!(x >= 0 && y >= 0 && x <= w - 1.001 && y <= h - 1.001)) return false;
+  const int ix = int(x), iy = int(y);
+  const double fx = x - ix, fy = y - iy;
+  const float* r0 = &v[(size_t(iy) * w + ix) * stride + ch];
+  const float* r1 = r0 + size_t(w) * stride;
+  *out = (1 - fy) * ((1 - fx) * r0[0] + fx * r0[stride]) + fy * ((1 - fx) * r1[0] + fx * r1[stride]);
+  return true;
+}
+
+}  // namespace
+
+void buildFrameAlignTemplate(const GradientImage& a, const Eigen::Vector2d& c_ref, int half,
+                             FrameAlignTemplate* t) {
+  const int P = 2 * half + 1;
+  const size_t N = size_t(P) * P;
+  t->valid = false;
+  t->half = half;
+  t->c_ref = c_ref;
+  t->T.assign(N, 0.f);
+  t->gx.assign(N, 0.f);
+  t->gy.assign(N, 0.f);
+  if (a.L.size() != size_t(a.width) * a.height || a.g.size() != 2 * a.L.size()) return;
+  Eigen::Matrix<double, 7, 7> H = Eigen::Matrix<double, 7, 7>::Zero();
+  double s = 0, s2 = 0;
+  for (int j = 0; j < P; ++j)
+    for (int i = 0; i < P; ++i) {
+      const double x = i - half, y = j - half, px = c_ref.x() + x, py = c_ref.y() + y;
+      double T, gx, gy;
+      if (px < 1 || py < 1 || px > a.width - 2 || py > a.height - 2 ||
+          !bilinear(a.L, a.width, a.height, 1, 0, px, py, &T) ||
+          !bilinear(a.g, a.width, a.height, 2, 0, px, py, &gx) ||
+          !bilinear(a.g, a.width, a.height, 2, 1, px, py, &gy))
+        return;
+      const size_t k = size_t(j) * P + i;
+      t->T[k] = float(T);
+      t->gx[k] = float(gx);
+      t->gy[k] = float(gy);
+      s += T;
+      s2 += T * T;
+      const double sd[7] = {gx, gy, gx * x, gx * y, gy * x, gy * y, 1.0};
+      for (int r = 0; r < 7; ++r)
+        for (int c = r; c < 7; ++c) H(r, c) += sd[r] * sd[c];
+    }
+  for (int r = 0; r < 7; ++r)
+    for (int c = 0; c < r; ++c) H(r, c) = H(c, r);
+  t->mean_T = s / double(N);
+  t->var_T = s2 / double(N) - t->mean_T * t->mean_T;
+  if (!(t->var_T > 1e-8)) return;
+  Eigen::LDLT<Eigen::Matrix<double, 7, 7>> ldlt(H);
+  if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 1e-9 * H.trace())) return;
+  t->Hinv = ldlt.solve(Eigen::Matrix<double, 7, 7>::Identity());
+  t->valid = t->Hinv.allFinite();
+}
+
+FrameAlignResult alignToFrame(const FrameAlignTemplate& t, const GradientImage& f,
+                              const Eigen::Vector2d& c0, const Eigen::Matrix2d& A0,
+                              const FrameAlignOptions& opt) {
+  FrameAlignResult res;
+  res.c = c0;
+  res.A = A0;
+  if (!t.valid || f.L.size() != size_t(f.width) * f.height) return res;
+  const int half = t.half, P = 2 * half + 1;
+  const size_t N = size_t(P) * P;
+  std::vector<float> I(N);
+  // Samples the frame at W(x; c, A) into I; false if a point leaves the image.
+  auto sample = [&](const Eigen::Vector2d& c, const Eigen::Matrix2d& A) {
+    for (int j = 0; j < P; ++j) {
+      const double y = j - half;
+      for (int i = 0; i < P; ++i) {
+        const double x = i - half;
+        double v;
+        if (!bilinear(f.L, f.width, f.height, 1, 0, c.x() + A(0, 0) * x + A(0, 1) * y,
+                      c.y() + A(1, 0) * x + A(1, 1) * y, &v))
+          return false;
+        I[size_t(j) * P + i] = float(v);
+      }
+    }
+    return true;
+  };
+  Eigen::Vector2d c = c0;
+  Eigen::Matrix2d A = A0;
+  if (!sample(c, A)) {
+    res.out_of_image = true;
+    return res;
+  }
+  double b = 0;
+  for (size_t k = 0; k < N; ++k) b += I[k];
+  b = b / double(N) - t.mean_T;
+  bool converged = false;
+  for (int it = 0; it < opt.max_iterations; ++it) {
+    double g[7] = {0, 0, 0, 0, 0, 0, 0};
+    for (int j = 0; j < P; ++j) {
+      const double y = j - half;
+      for (int i = 0; i < P; ++i) {
+        const double x = i - half;
+        const size_t k = size_t(j) * P + i;
+        const double e = I[k] - b - t.T[k];
+        const double ex = t.gx[k] * e, ey = t.gy[k] * e;
+        g[0] += ex;
+        g[1] += ey;
+        g[2] += ex * x;
+        g[3] += ex * y;
+        g[4] += ey * x;
+        g[5] += ey * y;
+        g[6] += e;
+      }
+    }
+    const Eigen::Matrix<double, 7, 1> d = t.Hinv * Eigen::Map<Eigen::Matrix<double, 7, 1>>(g);
+    if (!d.allFinite()) return res;
+    Eigen::Matrix2d M;
+    M << 1 + d[2], d[3], d[4], 1 + d[5];
+    if (!(std::abs(M.determinant()) > 1e-3)) return res;
+    // Inverse composition: W(x; p) <- W(W(x; d)^-1; p).
+    const Eigen::Matrix2d An = A * M.inverse();
+    const Eigen::Vector2d cn = c - An * Eigen::Vector2d(d[0], d[1]);
+    const double step = (cn - c).norm(), dshape = d.segment<4>(2).norm();
+    c = cn;
+    A = An;
+    b += d[6];
+    ++res.iterations;
+    if ((c - c0).norm() > opt.max_shift_px) return res;
+    if (!sample(c, A)) {
+      res.out_of_image = true;
+      return res;
+    }
+    if (step < opt.step_tol_px && dshape < opt.shape_tol) {
+      converged = true;
+      break;
+    }
+  }
+  (void)converged;  // an unconverged solve is still scored by its NCC
+  double mI = 0;
+  for (size_t k = 0; k < N; ++k) mI += I[k];
+  mI /= double(N);
+  double sIT = 0, sII = 0, sTT = 0;
+  for (size_t k = 0; k < N; ++k) {
+    const double di = I[k] - mI, dt = t.T[k] - t.mean_T;
+    sIT += di * dt;
+    sII += di * di;
+    sTT += dt * dt;
+  }
+  // Quadrants (the centre row / column is shared by two of them).
+  for (int qy = 0; qy < 2; ++qy)
+    for (int qx = 0; qx < 2; ++qx) {
+      double n = 0, si = 0, st = 0, sii = 0, stt = 0, sit = 0;
+      double h00 = 0, h01 = 0, h11 = 0, g0 = 0, g1 = 0;
+      for (int j = qy * half; j <= qy * half + half; ++j)
+        for (int i = qx * half; i <= qx * half + half; ++i) {
+          const size_t k = size_t(j) * P + i;
+          const double vi = I[k], vt = t.T[k];
+          n += 1;
+          si += vi;
+          st += vt;
+          sii += vi * vi;
+          stt += vt * vt;
+          sit += vi * vt;
+          const double gx = t.gx[k], gy = t.gy[k], e = vi - b - vt;
+          h00 += gx * gx;
+          h01 += gx * gy;
+          h11 += gy * gy;
+          g0 += gx * e;
+          g1 += gy * e;
+        }
+      const double cii = sii - si * si / n, ctt = stt - st * st / n, cit = sit - si * st / n;
+      if (ctt < n * opt.min_quadrant_var) continue;  // flat quadrant: says nothing
+      const double q = cii > 1e-12 ? cit / std::sqrt(cii * ctt) : 0.0;
+      res.ncc_min_quadrant = std::min(res.ncc_min_quadrant, q);
+      const double lam = opt.quadrant_damping * 0.5 * (h00 + h11);
+      Eigen::Matrix2d Hq;
+      Hq << h00 + lam, h01, h01, h11 + lam;
+      if (Hq.determinant() > 1e-12)
+        res.max_quadrant_shift =
+            std::max(res.max_quadrant_shift, (Hq.inverse() * Eigen::Vector2d(g0, g1)).norm());
+    }
+  res.c = c;
+  res.A = A;
+  res.bias = b;
+  res.ncc = (sII > 1e-12 && sTT > 1e-12) ? sIT / std::sqrt(sII * sTT) : 0.0;
+  res.valid = true;
+  return res;
+}
+
+double affineDeformation(const Eigen::Matrix2d& A) {
+  const Eigen::Vector2d s = Eigen::JacobiSVD<Eigen::Matrix2d>(A).singularValues();
+  return std::max(std::abs(s[0] - 1), std::abs(s[1] - 1));
+}
+
+}  // namespace gpeio::frontend

@@ -1,0 +1,86 @@
+// Frame verification of the event tracker's features (FrameVerifyConfig in event_tracker.h).
+#include <Eigen/LU>
+#include <cmath>
+
+#include "tracker_worker.h"
+
+namespace gpeio::frontend::detail {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+inline double wrapAngle(double a) { return std::remainder(a, 2 * kPi); }
+inline Eigen::Matrix2d rot(double t) {
+  Eigen::Matrix2d R;
+  R << std::cos(t), -std::sin(t), std::sin(t), std::cos(t);
+  return R;
+}
+// theta of the rotation closest to R(theta)^T ~ A (polar decomposition of a 2x2 matrix).
+inline double eventTheta(const Eigen::Matrix2d& A) {
+  return std::atan2(A(0, 1) - A(1, 0), A(0, 0) + A(1, 1));
+}
+}  // namespace
+
+void TrackerWorker::verifyOnFrame(const std::shared_ptr<const GradientImage>& frame,
+                                  Timestamp t_ns, TrackerStats* stats, double* offset_sum) {
+  const FrameVerifyConfig& vc = cfg_.verify;
+  for (size_t slot = 0; slot < slots_.size(); ++slot) {
+    if (!slots_[slot] || !slots_[slot]->alive) continue;
+    TrackedFeature& f = *slots_[slot];
+    if (f.n_obs == 0 || !f.birth_tmpl || f.birth_tmpl.get() == frame.get()) continue;
+    if (!f.falign.valid) {
+      if (f.falign.half == half_) continue;  // built before and invalid: cannot be verified
+      buildFrameAlignTemplate(*f.birth_tmpl, f.birth_px, half_, &f.falign);
+      if (!f.falign.valid) continue;  // flat or border patch
+    }
+    const double dt = double(t_ns - f.last_obs_t_ns) * 1e-9;
+    const Eigen::Vector2d c_pred = f.c + f.vel * std::max(0.0, dt);
+    // Event warp: image offset u -> template offset R(theta) u; the image has rotated by
+    // theta - theta_last since A_last was measured.
+    const Eigen::Matrix2d A0 = rot(f.theta - f.theta_last).transpose() * f.A_last;
+    const FrameAlignResult r = alignToFrame(f.falign, *frame, c_pred, A0, vc.align);
+    ++stats->frame_checks;
+    if (!r.valid && r.out_of_image) continue;  // near the border: the event side decides
+    const double off = r.valid ? (r.c - c_pred).norm() : 1e9;
+    const double deform = r.valid ? affineDeformation(r.A) : 1e9;
+    if (!r.valid || r.ncc < vc.min_ncc || r.ncc_min_quadrant < vc.min_quadrant_ncc) {
+      ++stats->frame_dropped_ncc;
+      remove(int(slot), t_ns, LossReason::FrameMismatch);
+      continue;
+    }
+    if (off > vc.max_disagreement_px || deform > vc.max_deformation ||
+        r.max_quadrant_shift > vc.max_quadrant_shift_px) {
+      ++stats->frame_dropped_offset;
+      remove(int(slot), t_ns, LossReason::FrameMismatch);
+      continue;
+    }
+    *offset_sum += off;
+    if (r.c.x() < half_ || r.c.y() < half_ || r.c.x() > width_ - 1 - half_ ||
+        r.c.y() > height_ - 1 - half_)
+      continue;  // the event update will report LeftImage
+    // Patch shape relative to the event template: event-template offset -> image offset.
+    const Eigen::Matrix2d A_evt = r.A * f.A_anchor.inverse();
+    if (vc.correct_position) {
+      f.c = r.c;
+      f.theta = eventTheta(A_evt);
+    }
+    if (affineDeformation(A_evt) > vc.reanchor_deformation) {
+      // The new frame becomes the event template at the birth patch's aligned position; its
+      // frame is the image frame (theta = 0), the flow angle is re-expressed in it (template
+      // angle = image angle + theta).
+      f.phi = wrapAngle(f.phi - f.theta);
+      f.theta = 0;
+      f.c = r.c;
+      f.c_ref = r.c;
+      f.tmpl = frame;
+      f.anchor_t_ns = t_ns;
+      f.A_anchor = r.A;
+      f.lin.valid = false;
+      ++stats->frame_reanchored;
+    }
+    f.A_last = r.A;
+    f.theta_last = f.theta;
+    regrid(int(slot));
+  }
+}
+
+}  // namespace gpeio::frontend::detail
