@@ -4,8 +4,8 @@
 // measured in the same process is one log pass over an image of the same size (the events
 // helper's benchmarkEventStep baseline), so "x baseline" is machine-independent. On a loaded
 // machine wall time is inflated; "RTF (CPU)" divides by the process CPU time of the run
-// instead (main thread + llvmpipe's one rasteriser thread, which take turns), the figure a
-// quiet machine would show. A second table splits the render loop per stage (see
+// instead (all threads; llvmpipe rasterises in the calling thread, lp_num_threads = 0), the
+// figure a quiet machine would show. A second table splits the render loop per stage (see
 // SimulationTimings); --set moves e.g. a replay to its fast part (trajectory.start_s=50).
 #include <cmath>
 #include <cstdlib>
@@ -47,7 +47,7 @@ struct Row {
   double sim_s = 0, wall_s = 0, render_wall_s = 0, rtf = 0;
   std::uint64_t events = 0, renders = 0;
   double ms_per_sample = 0, baseline_ms = 0;
-  double cpu_s = 0;  ///< process CPU time of run() (all threads: llvmpipe's rasteriser too)
+  double cpu_s = 0;  ///< process CPU time of run() (all threads)
   sim::SimulationTimings tm;
 };
 
@@ -97,7 +97,7 @@ int runBench(const std::vector<std::string>& scenes, const std::string& scene_di
     for (const auto& [w, h] : sizes) {
       sim::SceneConfig s = base;
       resizeCamera(&s, w, h);
-      s.renderer.lp_num_threads = 1;  // single thread (first context decides, see renderer.h)
+      s.renderer.lp_num_threads = 0;  // single thread: llvmpipe rasterises in the caller
       sim::Simulator simulator(s);
       sim::SimulationOptions opt;
       opt.duration_ns = duration > 0 ? fromSeconds(duration) : 0;  // 0: scene / whole run

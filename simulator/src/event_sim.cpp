@@ -10,10 +10,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 
+#include "event_sim_math.h"
 #include "event_sim_rng.h"
 
 namespace gpeio::sim {
@@ -92,9 +94,17 @@ EventSimulator::EventSimulator(int width, int height, const EventSimConfig& conf
     cur_C_neg_ = C_neg_;
   }
   if (lowpass_on_) u_.resize(n);
-  if (refractory_on_) blind_until_.assign(n, kNeverBlind);
+  if (refractory_on_) {
+    blind_until_.assign(n, kNeverBlind);
+    blind_now_.assign(n, 0);
+  }
   ref_.resize(n);
   y_.resize(n);
+  blk_log_.resize(kBlock);
+  blk_y1_.resize(kBlock);
+  blk_ref0_.resize(kBlock);
+  blk_flag_.resize(kBlock);
+  blk_flagged_.resize(kBlock);
 }
 
 std::size_t EventSimulator::index(int x, int y) const {
@@ -122,10 +132,15 @@ void EventSimulator::validateImage(const ImageF& intensity, const char* what) co
   }
   const float* p = intensity.data.data();
   const std::size_t n = intensity.data.size();
-  bool ok = true;
+  // Finite and >= 0 (NaN fails) on the bits: +0 .. FLT_MAX are the patterns below
+  // 0x7F800000, plus -0 (0x80000000). Integer tests keep the loop vectorised.
+  std::uint32_t bad = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    ok &= (p[i] >= 0.f) & (p[i] <= std::numeric_limits<float>::max());  // false for NaN
+    std::uint32_t b;
+    std::memcpy(&b, p + i, sizeof b);
+    bad |= std::uint32_t(b >= 0x7F800000u) & std::uint32_t(b != 0x80000000u);
   }
+  const bool ok = bad == 0;
   if (!ok) {
     for (std::size_t i = 0; i < n; ++i) {
       if (!(p[i] >= 0.f && p[i] <= std::numeric_limits<float>::max())) {
@@ -156,13 +171,16 @@ void EventSimulator::reset(Timestamp t, const ImageF& intensity) {
   const std::size_t n = y_.size();
   const bool phase = leak_on_ && config_.randomize_leak_phase;
   for (std::size_t i = 0; i < n; ++i) {
-    const float L = std::log(eps + intensity.data[i]);
+    const float L = event_math::fastLog(eps + intensity.data[i]);  // the log of addSample
     y_[i] = L;
     ref_[i] = phase ? double(L) - event_rng::uniform01(rng_leak_) * C_pos_[i] : double(L);
     if (lowpass_on_) u_[i] = L;
     if (event_noise_on_) drawEventThresholds(i);
   }
-  if (refractory_on_) std::fill(blind_until_.begin(), blind_until_.end(), kNeverBlind);
+  if (refractory_on_) {
+    std::fill(blind_until_.begin(), blind_until_.end(), kNeverBlind);
+    std::fill(blind_now_.begin(), blind_now_.end(), std::uint8_t(0));
+  }
 
   t_reset_ = t;
   t_last_ = t;
@@ -218,117 +236,170 @@ void EventSimulator::addSample(Timestamp t, const ImageF& intensity, std::vector
 
 template <bool kLowpass, bool kLeak, bool kRefractory, bool kEventNoise>
 double EventSimulator::eventPass(const float* in, Timestamp t0, Timestamp t1) {
+  using event_math::fastExpNeg;
+  using event_math::fastLog;
   const double dt_s = double(t1 - t0) * 1e-9;
   const float eps = float(config_.log_eps);
   const std::size_t n = y_.size();
+  // Low-pass: x = dt / tau(I) = omega_dt b(I), b(I) = (255 I + 20) / 275, affine in I.
   const double omega_dt = kTwoPi * config_.cutoff_hz * dt_s;  // dt / tau at b(I) = 1
-  if constexpr (kLowpass) buildLowpassTable(omega_dt);
+  const float x_slope = float(omega_dt * 255.0 / 275.0), x_offset = float(omega_dt * 20.0 / 275.0);
   const float* cp = kEventNoise ? cur_C_pos_.data() : C_pos_.data();
   const float* cm = kEventNoise ? cur_C_neg_.data() : C_neg_.data();
+  const float* slope = kLeak ? leak_slope_.data() : nullptr;
+  float* u = kLowpass ? u_.data() : nullptr;
+  std::uint8_t* blind_now = kRefractory ? blind_now_.data() : nullptr;
   double* ref = ref_.data();
   double* yv = y_.data();
+  float* L = blk_log_.data();
+  double* Y1 = blk_y1_.data();
+  double* R0 = blk_ref0_.data();
+  std::uint8_t* flag = blk_flag_.data();
+  std::uint16_t* flagged = blk_flagged_.data();
   double max_dy = 0.0;
   const std::size_t n_shots = shots_.size();
   std::size_t shot_k = 0;
-  std::size_t next_shot_pixel = n_shots > 0 ? shots_[0].pixel : n;
 
-  for (std::size_t i = 0; i < n; ++i) {
-    const float L1 = std::log(eps + in[i]);
-    const double y0 = yv[i];
-    double y1 = L1;
+  for (std::size_t i0 = 0; i0 < n; i0 += kBlock) {
+    const std::size_t m = std::min(kBlock, n - i0);
+    const float* inb = in + i0;
+    double* refb = ref + i0;
+    const double* y0b = yv + i0;
+    const float* cpb = cp + i0;
+    const float* cmb = cm + i0;
+    // Stage 1 (branch-free loops that the compiler vectorises): new log level, low-pass,
+    // max |dy|, leak, and a conservative threshold pre-test in float.
+    for (std::size_t k = 0; k < m; ++k) L[k] = fastLog(eps + inb[k]);
     if constexpr (kLowpass) {
-      // Exact solution of dy/dt = (u - y)/tau for u linear from u0 to L1 over dt.
-      const double u0 = u_[i];
-      double a, g;
-      lowpassCoefficients(double(in[i]), omega_dt, &a, &g);
-      y1 = double(L1) - (double(L1) - u0) * g + (y0 - u0) * a;
-      u_[i] = L1;
-    }
-    max_dy = std::max(max_dy, std::abs(y1 - y0));
-    yv[i] = y1;
-
-    bool in_reset = false;
-    if constexpr (kRefractory) {
-      in_reset = blind_until_[i] > t0;
-      if (in_reset && blind_until_[i] >= t1 && i != next_shot_pixel) {
-        // Held in reset for the whole interval (common with a ms-long refractory period and
-        // sub-ms samples): the reference follows the input, no event (processPixel's result).
-        ref[i] = y1;
-        continue;
+      // Exact solution of dy/dt = (u - y)/tau for u linear from u0 to L1 over dt:
+      // y1 = L1 - (L1 - u0) g + (y0 - u0) a, a = exp(-x), g = (1 - a) / x, x = dt / tau(I).
+      float* ub = u + i0;
+      for (std::size_t k = 0; k < m; ++k) {
+        float a, g;
+        event_math::lowpassStep(x_offset + x_slope * inb[k], &a, &g);
+        const double u0 = ub[k], L1 = L[k];
+        Y1[k] = L1 - (L1 - u0) * double(g) + (y0b[k] - u0) * double(a);
+        ub[k] = L[k];
       }
+    } else {
+      for (std::size_t k = 0; k < m; ++k) Y1[k] = L[k];
     }
-    if (i != next_shot_pixel && !in_reset) {
-      const double ref1 = kLeak ? ref[i] - double(leak_slope_[i]) * dt_s : ref[i];
-      const double d1 = y1 - ref1;
-      if (d1 < double(cp[i]) && d1 > -double(cm[i])) {
-        if constexpr (kLeak) ref[i] = ref1;
-        continue;
+    {
+      double mx[4] = {max_dy, 0.0, 0.0, 0.0};  // independent chains (scalar maxsd)
+      std::size_t k = 0;
+      for (; k + 4 <= m; k += 4) {
+        for (int j = 0; j < 4; ++j) {
+          const double dy = std::abs(Y1[k + j] - y0b[k + j]);
+          mx[j] = mx[j] < dy ? dy : mx[j];
+        }
+      }
+      for (; k < m; ++k) {
+        const double dy = std::abs(Y1[k] - y0b[k]);
+        mx[0] = mx[0] < dy ? dy : mx[0];
+      }
+      max_dy = std::max(std::max(mx[0], mx[1]), std::max(mx[2], mx[3]));
+    }
+    // Shot arrivals and refractory pixels of this block take the general path.
+    if constexpr (kRefractory) {
+      std::copy(blind_now + i0, blind_now + i0 + m, flag);
+    } else {
+      std::fill(flag, flag + m, std::uint8_t(0));
+    }
+    for (std::size_t s = shot_k; s < n_shots && shots_[s].pixel < i0 + m; ++s) flag[shots_[s].pixel - i0] = 1;
+    std::copy(refb, refb + m, R0);
+    // Pre-test in float with a 1e-4 margin (the float rounding of d is < 1e-5 for |d| < 100;
+    // a larger |d| fails the test anyway), so the exact double test of stage 2 decides.
+    const float* slopeb = kLeak ? slope + i0 : nullptr;
+    for (std::size_t k = 0; k < m; ++k) {
+      const double r1 = kLeak ? refb[k] - double(slopeb[k]) * dt_s : refb[k];
+      if constexpr (kLeak) refb[k] = r1;
+      const float d1 = float(Y1[k] - r1);
+      flag[k] |= std::uint8_t((d1 >= cpb[k] - 1e-4f) | (d1 <= 1e-4f - cmb[k]));
+    }
+    // Stage 2: the flagged pixels, one by one (their indices first, without branches).
+    std::size_t n_flagged = 0;
+    for (std::size_t k = 0; k < m; ++k) {
+      flagged[n_flagged] = std::uint16_t(k);
+      n_flagged += flag[k];
+    }
+    for (std::size_t j = 0; j < n_flagged; ++j) {
+      const std::size_t k = flagged[j];
+      const std::size_t i = i0 + k;
+      const double y0 = yv[i], y1 = Y1[k];
+      ref[i] = R0[k];  // the reference at t0
+      std::size_t shot_end = shot_k;
+      while (shot_end < n_shots && shots_[shot_end].pixel == i) ++shot_end;
+      const bool has_shot = shot_end != shot_k;
+      if constexpr (kRefractory) {
+        if (blind_until_[i] >= t1 && !has_shot) {
+          // Held in reset for the whole interval (common with a ms-long refractory period and
+          // sub-ms samples): the reference follows the input, no event (processPixel's result).
+          ref[i] = y1;
+          blind_now[i] = std::uint8_t(blind_until_[i] > t1);
+          continue;
+        }
+      }
+      const bool in_reset = kRefractory && blind_until_[i] > t0;
+      if (!has_shot && !in_reset) {
+        const double ref1 = kLeak ? ref[i] - double(slope[i]) * dt_s : ref[i];
+        const double d1 = y1 - ref1;
+        const double c_pos = cp[i], c_neg = cm[i];
+        if (d1 < c_pos && d1 > -c_neg) {  // no threshold reached after all
+          ref[i] = ref1;
+          continue;
+        }
+        if constexpr (kRefractory) {
+          // One crossing whose refractory period outlasts the interval (the common case with
+          // a ms-long period): processPixel's arithmetic for it, inline. d runs linearly from
+          // da to db; after the event the pixel is held in reset, so the reference ends at y1.
+          const double da = y0 - ref[i];
+          const bool on = d1 >= c_pos;
+          const double level = on ? c_pos : -c_neg;
+          const double frac = std::min(1.0, std::max(0.0, (level - da) / (d1 - da)));
+          const double te = frac * dt_s;
+          const Timestamp te_ns = std::min(t1, std::max(t0 + 1, t0 + Timestamp(te * 1e9 + 0.5)));
+          const Timestamp blind = te_ns + config_.refractory_ns;
+          if (blind >= t1) {
+            raw_.push_back(RawEvent{te_ns, std::uint32_t(i), std::int8_t(on ? 1 : -1)});
+            if constexpr (kEventNoise) drawEventThresholds(i);
+            ref[i] = y1;
+            blind_until_[i] = blind;
+            blind_now[i] = std::uint8_t(blind > t1);
+            continue;
+          }
+        }
       }
       if constexpr (!kRefractory) {
-        // No reset and no shot: d is one straight line from d0 to d1 over the interval, so the
-        // crossings are where it meets d0-side levels acc + C, acc + C + C', ...
-        const double d0 = y0 - ref[i];
-        const double ns_per_d = double(t1 - t0) / (d1 - d0);
-        const bool on = d1 > 0.0;
-        const double sign = on ? 1.0 : -1.0;
-        const float* c_next = on ? cp : cm;
-        const double excess = sign * d1;  // > 0: how far past the reference d ends
-        double acc = 0.0;                 // thresholds crossed so far (positive)
-        for (double c = c_next[i]; excess >= acc + c; c = c_next[i]) {
-          acc += c;
-          const double te = (sign * acc - d0) * ns_per_d;
-          const Timestamp te_ns = std::min(t1, std::max(t0 + 1, t0 + Timestamp(te + 0.5)));
-          raw_.push_back(RawEvent{te_ns, std::uint32_t(i), std::int8_t(on ? 1 : -1)});
-          if constexpr (kEventNoise) drawEventThresholds(i);
+        if (!has_shot) {
+          // No reset and no shot: d is one straight line from d0 to d1 over the interval, so
+          // the crossings are where it meets d0-side levels acc + C, acc + C + C', ...
+          const double ref1 = kLeak ? ref[i] - double(slope[i]) * dt_s : ref[i];
+          const double d1 = y1 - ref1;
+          const double d0 = y0 - ref[i];
+          const double ns_per_d = double(t1 - t0) / (d1 - d0);
+          const bool on = d1 > 0.0;
+          const double sign = on ? 1.0 : -1.0;
+          const float* c_next = on ? cp : cm;
+          const double excess = sign * d1;  // > 0: how far past the reference d ends
+          double acc = 0.0;                 // thresholds crossed so far (positive)
+          for (double c = c_next[i]; excess >= acc + c; c = c_next[i]) {
+            acc += c;
+            const double te = (sign * acc - d0) * ns_per_d;
+            const Timestamp te_ns = std::min(t1, std::max(t0 + 1, t0 + Timestamp(te + 0.5)));
+            raw_.push_back(RawEvent{te_ns, std::uint32_t(i), std::int8_t(on ? 1 : -1)});
+            if constexpr (kEventNoise) drawEventThresholds(i);
+          }
+          ref[i] = ref1 + sign * acc;
+          continue;
         }
-        ref[i] = ref1 + sign * acc;
-        continue;
       }
+      processPixel(i, y0, y1, t0, t1, shots_.data() + shot_k, shots_.data() + shot_end);
+      shot_k = shot_end;
+      if constexpr (kRefractory) blind_now[i] = std::uint8_t(blind_until_[i] > t1);
     }
-    std::size_t shot_end = shot_k;
-    while (shot_end < n_shots && shots_[shot_end].pixel == i) ++shot_end;
-    processPixel(i, y0, y1, t0, t1, shots_.data() + shot_k, shots_.data() + shot_end);
-    shot_k = shot_end;
-    next_shot_pixel = shot_k < n_shots ? shots_[shot_k].pixel : n;
+    std::copy(Y1, Y1 + m, yv + i0);
   }
   return max_dy;
-}
-
-namespace {
-
-/// a = exp(-x), g = (1 - a) / x for x = omega_dt * b(I), b(I) = (255 I + 20) / 275.
-inline void lowpassExact(double intensity, double omega_dt, double* a, double* g) {
-  const double x = omega_dt * (255.0 * intensity + 20.0) / 275.0;  // dt / tau_i
-  *a = std::exp(-x);
-  *g = x > 1e-8 ? (1.0 - *a) / x : 1.0 - 0.5 * x;
-}
-
-}  // namespace
-
-void EventSimulator::buildLowpassTable(double omega_dt) {
-  // a and g are smooth in I: tabulate them once per sample (kLowpassTable + 1 exp calls instead
-  // of one per pixel) and interpolate linearly; the interpolation error is below
-  // (x / kLowpassTable)^2 / 8 ~ 1e-7 x^2, far below the float precision of the log image.
-  if (lowpass_table_omega_dt_ == omega_dt && !lowpass_a_.empty()) return;
-  lowpass_a_.resize(kLowpassTable + 1);
-  lowpass_g_.resize(kLowpassTable + 1);
-  for (int k = 0; k <= kLowpassTable; ++k) {
-    lowpassExact(double(k) / kLowpassTable, omega_dt, &lowpass_a_[k], &lowpass_g_[k]);
-  }
-  lowpass_table_omega_dt_ = omega_dt;
-}
-
-void EventSimulator::lowpassCoefficients(double intensity, double omega_dt, double* a,
-                                         double* g) const {
-  if (!(intensity <= 1.0)) {  // brighter than the table (allowed): exact
-    lowpassExact(intensity, omega_dt, a, g);
-    return;
-  }
-  const double f = intensity * kLowpassTable;
-  const int k = std::min(int(f), kLowpassTable - 1);
-  const double w = f - k;
-  *a = lowpass_a_[k] + w * (lowpass_a_[k + 1] - lowpass_a_[k]);
-  *g = lowpass_g_[k] + w * (lowpass_g_[k + 1] - lowpass_g_[k]);
 }
 
 template <int kMode>

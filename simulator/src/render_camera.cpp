@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <sstream>
 #include <stdexcept>
 
@@ -165,30 +166,119 @@ inline float depthAt(const float* p, int stride, float ax, float ay) {
 
 }  // namespace
 
-void applyRemap(const RemapPlan& plan, const std::vector<float>& gl_i,
-                const std::vector<float>& gl_d, ImageF& I, ImageF& D) {
+void applyRemapIntensity(const RemapPlan& plan, const std::vector<float>& gl_i, ImageF& I) {
   const int W = plan.out_width, H = plan.out_height, vw = plan.virt.width;
   if (I.width != W || I.height != H || I.data.size() != size_t(W) * H) I = ImageF(W, H);
-  if (D.width != W || D.height != H || D.data.size() != size_t(W) * H) D = ImageF(W, H);
   if (plan.identity) {
     for (int y = 0; y < H; ++y) {
       const size_t src = size_t(H - 1 - y) * W, dst = size_t(y) * W;
       std::copy(gl_i.begin() + src, gl_i.begin() + src + W, I.data.begin() + dst);
-      for (int x = 0; x < W; ++x) D.data[dst + x] = inverseToDepth(gl_d[src + x]);
     }
     return;
   }
   const int ss = plan.supersample * plan.supersample;
-  const float inv = 1.f / static_cast<float>(ss);
   const size_t n = size_t(W) * H;
+  const float* src = gl_i.data();
+  float* dst = I.data.data();
+  if (ss == 1) {
+    for (size_t i = 0; i < n; ++i) {
+      const Tap& t = plan.taps[i];
+      dst[i] = bilinear(src + t.idx, vw, t.ax, t.ay);
+    }
+    return;
+  }
+  const float inv = 1.f / static_cast<float>(ss);
   for (size_t i = 0; i < n; ++i) {
     float acc = 0.f;
     const Tap* t = &plan.taps[i * ss];
-    for (int k = 0; k < ss; ++k) acc += bilinear(&gl_i[t[k].idx], vw, t[k].ax, t[k].ay);
-    I.data[i] = acc * inv;
+    for (int k = 0; k < ss; ++k) acc += bilinear(src + t[k].idx, vw, t[k].ax, t[k].ay);
+    dst[i] = acc * inv;
+  }
+}
+
+void applyRemap(const RemapPlan& plan, const std::vector<float>& gl_i,
+                const std::vector<float>& gl_d, ImageF& I, ImageF& D) {
+  const int W = plan.out_width, H = plan.out_height, vw = plan.virt.width;
+  applyRemapIntensity(plan, gl_i, I);
+  if (D.width != W || D.height != H || D.data.size() != size_t(W) * H) D = ImageF(W, H);
+  if (plan.identity) {
+    for (int y = 0; y < H; ++y) {
+      const size_t src = size_t(H - 1 - y) * W, dst = size_t(y) * W;
+      for (int x = 0; x < W; ++x) D.data[dst + x] = inverseToDepth(gl_d[src + x]);
+    }
+    return;
+  }
+  const size_t n = size_t(W) * H;
+  for (size_t i = 0; i < n; ++i) {
     const Tap& c = plan.centres[i];
     D.data[i] = depthAt(&gl_d[c.idx], vw, c.ax, c.ay);
   }
+}
+
+std::vector<BufferRect> makeCellRects(const RemapPlan& plan, int cell) {
+  if (cell < 1) throw std::runtime_error("renderer: nearest-depth cell must be >= 1");
+  const int W = plan.out_width, H = plan.out_height, vw = plan.virt.width;
+  const int cols = (W + cell - 1) / cell, rows = (H + cell - 1) / cell;
+  std::vector<BufferRect> rects(size_t(cols) * rows);
+  std::vector<bool> seen(rects.size(), false);
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      const size_t ci = size_t(y / cell) * cols + size_t(x / cell);
+      if (plan.identity) {
+        // plain row flip: output pixel (x, y) is buffer pixel (x, H - 1 - y)
+        const int r = H - 1 - y;
+        BufferRect& b = rects[ci];
+        if (!seen[ci]) b = BufferRect{x, x, r, r};
+        b.x0 = std::min(b.x0, x);
+        b.x1 = std::max(b.x1, x);
+        b.row0 = std::min(b.row0, r);
+        b.row1 = std::max(b.row1, r);
+        seen[ci] = true;
+        continue;
+      }
+      // depthAt reads idx, idx + 1 (row r) and idx - vw, idx - vw + 1 (row r - 1)
+      const int idx = plan.centres[size_t(y) * W + x].idx;
+      const int r = idx / vw, c = idx % vw;
+      BufferRect& b = rects[ci];
+      if (!seen[ci]) b = BufferRect{c, c + 1, r - 1, r};
+      b.x0 = std::min(b.x0, c);
+      b.x1 = std::max(b.x1, c + 1);
+      b.row0 = std::min(b.row0, r - 1);
+      b.row1 = std::max(b.row1, r);
+      seen[ci] = true;
+    }
+  return rects;
+}
+
+void nearestFromInverseDepth(const RemapPlan& plan, const std::vector<BufferRect>& rects,
+                             const std::vector<float>& gl_d, NearestDepthGrid* near) {
+  const int cell = near->cell, vw = plan.virt.width;
+  near->cols = (plan.out_width + cell - 1) / cell;
+  near->rows = (plan.out_height + cell - 1) / cell;
+  if (rects.size() != size_t(near->cols) * near->rows)
+    throw std::runtime_error("renderer: nearest-depth cells do not match the plan");
+  near->z_min.resize(rects.size());
+  float w_all = 0.f;
+  for (size_t k = 0; k < rects.size(); ++k) {
+    const BufferRect& b = rects[k];
+    // w >= 0 (0 = background): compare the bits as integers (same order; a loop the
+    // compiler vectorises, unlike a float max under the default -ftrapping-math).
+    std::int32_t wb = 0;
+    for (int r = b.row0; r <= b.row1; ++r) {
+      const float* p = gl_d.data() + size_t(r) * vw;
+      for (int x = b.x0; x <= b.x1; ++x) {
+        std::int32_t v;
+        std::memcpy(&v, p + x, sizeof v);
+        wb = std::max(wb, v);
+      }
+    }
+    float w;
+    std::memcpy(&w, &wb, sizeof w);
+    // (1 - 2^-20): margin for the float rounding of depthAt's interpolation
+    near->z_min[k] = w > 0.f ? (1.f - 0x1p-20f) / w : 0.f;
+    w_all = std::max(w_all, w);
+  }
+  near->overall = w_all > 0.f ? (1.f - 0x1p-20f) / w_all : 0.f;
 }
 
 }  // namespace gpeio::sim::detail

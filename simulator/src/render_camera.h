@@ -14,6 +14,7 @@
 
 #include "gpeio/core/camera.h"
 #include "gpeio/core/image.h"
+#include "gpeio/sim/renderer.h"
 
 namespace gpeio::sim::detail {
 
@@ -47,6 +48,26 @@ struct RemapPlan {
 /// is too wide for a pinhole pre-render (|x/z| or |y/z| > 4, about 76 deg off-axis) or the
 /// virtual image would exceed 8192 px.
 RemapPlan makeRemapPlan(const CameraModel& camera, int supersample);
+
+/// Rectangle of a GL read-back (inclusive; row 0 = the bottom row, as in the buffer).
+struct BufferRect {
+  int x0 = 0, x1 = -1, row0 = 0, row1 = -1;
+};
+
+/// For each cell of cell x cell output pixels (row-major, ceil(W / cell) x ceil(H / cell)):
+/// the bounding rectangle of every virtual pixel that the centre taps of the cell's pixels
+/// read, so that the largest inverse depth over the rectangle bounds the nearest depth the
+/// full remap produces in the cell. Throws if cell < 1.
+std::vector<BufferRect> makeCellRects(const RemapPlan& plan, int cell);
+
+/// The intensity half of applyRemap (the same values).
+void applyRemapIntensity(const RemapPlan& plan, const std::vector<float>& gl_intensity,
+                         ImageF& intensity);
+
+/// Nearest depth per cell from the inverse-depth read-back (0 = background) over the cells'
+/// rectangles (from makeCellRects with near->cell): z_min = 1 / max w, 0 where max w = 0.
+void nearestFromInverseDepth(const RemapPlan& plan, const std::vector<BufferRect>& rects,
+                             const std::vector<float>& gl_depth, NearestDepthGrid* near);
 
 /// Resamples GL read-backs (virt.width x virt.height, bottom row first) into the output images.
 /// gl_depth holds inverse depth 1/z (0 = background); the output depth is z (0 = background).

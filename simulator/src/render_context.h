@@ -19,7 +19,8 @@ class GlContext {
 
 /// Creates a GL 3.3 core-profile OSMesa context (the default framebuffer is a tiny dummy:
 /// all rendering goes to FBOs). Sets GALLIUM_DRIVER=llvmpipe if unset and LP_NUM_THREADS
-/// from lp_num_threads (> 0) before the first context of the process. Throws on failure.
+/// from lp_num_threads (>= 0; 0 = no rasteriser thread) before the first context of the
+/// process. Throws on failure.
 std::unique_ptr<GlContext> makeOsmesaContext(int lp_num_threads);
 
 }  // namespace gpeio::sim::detail

@@ -24,7 +24,7 @@ class OsmesaContext final : public GlContext {
     std::lock_guard<std::mutex> lock(contextMutex());
     // Documented process-wide side effect: pick llvmpipe unless the user chose a driver.
     if (std::getenv("GALLIUM_DRIVER") == nullptr) setenv("GALLIUM_DRIVER", "llvmpipe", 0);
-    if (lp_num_threads > 0)
+    if (lp_num_threads >= 0)  // 0: llvmpipe rasterises in the calling thread
       setenv("LP_NUM_THREADS", std::to_string(lp_num_threads).c_str(), 1);
     const int attribs[] = {OSMESA_FORMAT,
                            OSMESA_RGBA,

@@ -4,6 +4,7 @@
 #include <GL/glext.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <map>
 #include <sstream>
@@ -114,6 +115,33 @@ GLuint compileShader(GLenum type, const char* src) {
 
 Eigen::Matrix4f toFloat(const Eigen::Matrix4d& m) { return m.cast<float>(); }
 
+/// All vertices of the part on one plane (to 1e-6 of its extent). One such part drawn alone
+/// cannot occlude itself, so the depth test (and its buffer) can be skipped: the image is the
+/// same, except where two of its triangles overlap (a degenerate mesh), where the last drawn
+/// wins instead of the first.
+bool isPlanar(const detail::SubMesh& part) {
+  const std::vector<float>& v = part.vertices;  // 8 floats per vertex, position first
+  const size_t n = v.size() / 8;
+  if (n < 3) return true;
+  const auto pos = [&](size_t i) { return Eigen::Vector3d(v[8 * i], v[8 * i + 1], v[8 * i + 2]); };
+  Eigen::Vector3d lo = pos(0), hi = pos(0);
+  for (size_t i = 1; i < n; ++i) {
+    lo = lo.cwiseMin(pos(i));
+    hi = hi.cwiseMax(pos(i));
+  }
+  const double extent = (hi - lo).norm();
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+  for (size_t t = 0; t + 2 < part.indices.size() && normal.norm() <= 1e-9 * extent * extent; t += 3) {
+    normal = (pos(part.indices[t + 1]) - pos(part.indices[t])).cross(pos(part.indices[t + 2]) - pos(part.indices[t]));
+  }
+  if (normal.norm() <= 1e-9 * extent * extent) return true;  // all triangles degenerate
+  normal.normalize();
+  const Eigen::Vector3d p0 = pos(part.indices[0]);
+  for (size_t i = 0; i < n; ++i)
+    if (std::abs(normal.dot(pos(i) - p0)) > 1e-6 * extent) return false;
+  return true;
+}
+
 class OsmesaRenderer final : public Renderer {
  public:
   OsmesaRenderer(const std::vector<MeshInstance>& meshes, const CameraModel& camera,
@@ -165,6 +193,10 @@ class OsmesaRenderer final : public Renderer {
       d.R_w_m = p.inst->T_w_m.rotationMatrix().cast<float>();
       draws_.push_back(d);
     }
+    // A single planar part (the poster and shapes scenes) needs no depth test (~5 % of the
+    // rasterisation time on llvmpipe).
+    depth_test_ = !(draws_.size() == 1 && pending.size() == 1 && isPlanar(*pending[0].part));
+    if (!depth_test_) glDisable(GL_DEPTH_TEST);
     checkGl("renderer set-up");
     read_i_.resize(size_t(plan_.virt.width) * plan_.virt.height);
     read_d_.resize(read_i_.size());
@@ -188,10 +220,36 @@ class OsmesaRenderer final : public Renderer {
   }
 
   void render(const SE3d& T_w_c, ImageF& intensity, ImageF& depth) override {
-    using Clock = std::chrono::steady_clock;
-    const auto seconds = [](Clock::time_point a, Clock::time_point b) {
-      return std::chrono::duration<double>(b - a).count();
-    };
+    drawAndRead(T_w_c);
+    const Clock::time_point c2 = Clock::now();
+    detail::applyRemap(plan_, read_i_, read_d_, intensity, depth);
+    timings_.remap_s += seconds(c2, Clock::now());
+    ++timings_.renders;
+  }
+
+  void renderNearest(const SE3d& T_w_c, ImageF& intensity, NearestDepthGrid* near) override {
+    if (near == nullptr) throw std::runtime_error("Renderer::renderNearest: null grid");
+    if (near->cell < 1) throw std::runtime_error("Renderer::renderNearest: NearestDepthGrid.cell must be >= 1");
+    if (near->cell != rects_cell_) {
+      cell_rects_ = detail::makeCellRects(plan_, near->cell);
+      rects_cell_ = near->cell;
+    }
+    drawAndRead(T_w_c);
+    const Clock::time_point c2 = Clock::now();
+    detail::applyRemapIntensity(plan_, read_i_, intensity);
+    detail::nearestFromInverseDepth(plan_, cell_rects_, read_d_, near);
+    timings_.remap_s += seconds(c2, Clock::now());
+    ++timings_.renders;
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  static double seconds(Clock::time_point a, Clock::time_point b) {
+    return std::chrono::duration<double>(b - a).count();
+  }
+
+  /// Rasterises the scene and reads intensity and inverse depth back into read_i_, read_d_.
+  void drawAndRead(const SE3d& T_w_c) {
     const Clock::time_point c0 = Clock::now();
     ctx_->makeCurrent();
     glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
@@ -199,7 +257,7 @@ class OsmesaRenderer final : public Renderer {
     const float bg[4] = {cfg_.background, 0, 0, 0}, zero[4] = {0, 0, 0, 0}, one = 1.f;
     glClearBufferfv(GL_COLOR, 0, bg);
     glClearBufferfv(GL_COLOR, 1, zero);
-    glClearBufferfv(GL_DEPTH, 0, &one);
+    if (depth_test_) glClearBufferfv(GL_DEPTH, 0, &one);
     glUseProgram(prog_);
     const Eigen::Matrix4d T_c_w = T_w_c.inverse().matrix();
     glBindVertexArray(0);
@@ -224,15 +282,11 @@ class OsmesaRenderer final : public Renderer {
     glReadBuffer(GL_COLOR_ATTACHMENT1);
     glReadPixels(0, 0, plan_.virt.width, plan_.virt.height, GL_RED, GL_FLOAT, read_d_.data());
     checkGl("render");
-    const Clock::time_point c2 = Clock::now();
-    detail::applyRemap(plan_, read_i_, read_d_, intensity, depth);
-    const Clock::time_point c3 = Clock::now();
-    ++timings_.renders;
     timings_.draw_s += seconds(c0, c1);
-    timings_.readback_s += seconds(c1, c2);
-    timings_.remap_s += seconds(c2, c3);
+    timings_.readback_s += seconds(c1, Clock::now());
   }
 
+ public:
   RenderTimings timings() const override { return timings_; }
 
   const CameraModel& camera() const override { return cam_; }
@@ -242,7 +296,8 @@ class OsmesaRenderer final : public Renderer {
     os << ctx_->description() << "; virtual pinhole " << plan_.virt.width << "x" << plan_.virt.height
        << " (fx " << plan_.virt.fx << "), output " << cam_.width << "x" << cam_.height
        << ", supersample " << cfg_.supersample << ", anisotropy " << anisotropy_
-       << ", exact magnification " << (cfg_.exact_magnification ? "on" : "off");
+       << ", exact magnification " << (cfg_.exact_magnification ? "on" : "off")
+       << (depth_test_ ? "" : ", single planar mesh: no depth test");
     return os.str();
   }
 
@@ -383,10 +438,13 @@ class OsmesaRenderer final : public Renderer {
   GLuint prog_ = 0, fbo_ = 0, rbs_[3] = {0, 0, 0};
   GLint loc_model_view_ = -1, loc_normal_ = -1, loc_albedo_ = -1, loc_has_tex_ = -1, loc_tex_size_ = -1;
   float anisotropy_ = 1.f;
+  bool depth_test_ = true;
   std::vector<GpuMesh> gpu_meshes_;
   std::vector<GLuint> textures_;
   std::vector<Draw> draws_;
   std::vector<float> read_i_, read_d_;
+  std::vector<detail::BufferRect> cell_rects_;  // for renderNearest, cell size rects_cell_
+  int rects_cell_ = 0;
   RenderTimings timings_;
 };
 

@@ -1,6 +1,8 @@
 // Adaptive sampling helpers: see gpeio/sim/sampling.h.
 #include "gpeio/sim/sampling.h"
 
+#include "event_sim_math.h"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -26,7 +28,7 @@ ImageF toLogImage(const ImageF& intensity, double log_eps) {
       os << "toLogImage: intensity " << v << " at index " << i << " (must be finite and >= 0)";
       fail(os.str());
     }
-    out.data[i] = std::log(eps + v);
+    out.data[i] = event_math::fastLog(eps + v);  // the event simulator's log
   }
   return out;
 }

@@ -24,7 +24,8 @@ double since(Clock::time_point t) {
 }
 
 /// Bound of the image motion (px/s) of a static scene seen by a camera with twist (w_c, v_c)
-/// whose nearest visible depth is z_min. At a pixel with undistorted normalised coordinates
+/// whose nearest visible depth is z_min (per grid point: the nearest depth of the 16 px cells
+/// within one grid step of it, see the NearestDepthGrid overload). At a pixel with undistorted normalised coordinates
 /// x = (x, y) and depth z, the point p = z (x, y, 1) moves as p' = -w_c x p - v_c, so
 ///   x' = A(x) w_c + B(x) v_c / z,   u' = K J_d(x) x'
 /// (J_d the distortion Jacobian, K = diag(fx, fy)). The rotational part does not depend on
@@ -37,8 +38,9 @@ double since(Clock::time_point t) {
 /// renders than the 1 px per sample the scenes ask for).
 class FlowBound {
  public:
+  static constexpr int kStep = 16;  // grid spacing (px) = the nearest-depth cell size
+
   explicit FlowBound(const CameraModel& cam) {
-    constexpr int kStep = 16;
     std::vector<int> xs, ys;
     for (int x = 0; x < cam.width; x += kStep) xs.push_back(x);
     if (xs.back() != cam.width - 1) xs.push_back(cam.width - 1);
@@ -57,16 +59,53 @@ class FlowBound {
         J.row(0) *= cam.fx;
         J.row(1) *= cam.fy;
         pt.J = J;
+        // Depth cells of every pixel within one grid step of the point (the grid squares
+        // around it): their nearest depth bounds the depth anywhere in those squares.
+        pt.cx0 = std::max(0, (x - kStep) / kStep);
+        pt.cx1 = std::min((cam.width - 1) / kStep, (x + kStep) / kStep);
+        pt.cy0 = std::max(0, (y - kStep) / kStep);
+        pt.cy1 = std::min((cam.height - 1) / kStep, (y + kStep) / kStep);
         points_.push_back(pt);
       }
     }
     if (points_.empty()) throw std::runtime_error("Simulator: no invertible pixel in the camera");
   }
 
+  /// Bound with the nearest depth of the whole image, z_min (0 = no geometry).
   double operator()(const Vec3& w_c, const Vec3& v_c, double z_min) const {
-    const double inv_z = z_min > 0 ? 1.0 / z_min : 0.0;
+    return evaluate(w_c, v_c, [&](const Point&) { return z_min; });
+  }
+
+  /// Bound with the nearest depth around each grid point (cells of kStep px, from
+  /// Renderer::renderNearest): the rotational flow does not depend on depth, the translational
+  /// part of a point only on the depths near it, so far parts of the scene (or where the
+  /// rotational flow is largest) are not charged with the nearest depth of the whole image.
+  double operator()(const Vec3& w_c, const Vec3& v_c, const NearestDepthGrid& near) const {
+    if (near.cell != kStep) throw std::logic_error("FlowBound: nearest-depth cells must be kStep px");
+    return evaluate(w_c, v_c, [&](const Point& pt) {
+      float z = 0;
+      for (int cy = pt.cy0; cy <= pt.cy1; ++cy)
+        for (int cx = pt.cx0; cx <= pt.cx1; ++cx) {
+          const float zc = near.at(cx, cy);
+          if (zc > 0 && (z == 0 || zc < z)) z = zc;
+        }
+      return double(z);
+    });
+  }
+
+ private:
+  struct Point {
+    Eigen::Vector2d xn;
+    Eigen::Matrix2d J;
+    int cx0 = 0, cx1 = 0, cy0 = 0, cy1 = 0;  // nearest-depth cells around the point
+  };
+
+  template <class ZminOf>
+  double evaluate(const Vec3& w_c, const Vec3& v_c, const ZminOf& zmin_of) const {
     double best = 0;
     for (const Point& pt : points_) {
+      const double z_min = zmin_of(pt);
+      const double inv_z = z_min > 0 ? 1.0 / z_min : 0.0;
       const Vec3 p(pt.xn.x(), pt.xn.y(), 1.0);
       const Vec3 pr = -w_c.cross(p);  // rotational p' at z = 1
       const Eigen::Vector2d rot(pr.x() - p.x() * pr.z(), pr.y() - p.y() * pr.z());
@@ -78,11 +117,6 @@ class FlowBound {
     return 1.05 * std::sqrt(best);
   }
 
- private:
-  struct Point {
-    Eigen::Vector2d xn;
-    Eigen::Matrix2d J;
-  };
   std::vector<Point> points_;
 };
 }  // namespace
@@ -152,13 +186,17 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
   if (scene_.frames_enabled) {
     frames = std::make_unique<FrameSimulator>(cam.width, cam.height, scene_.frames, t0);
   }
-  ImageF intensity, depth, frame_depth;
-  auto renderAt = [&](Timestamp t, ImageF& img, ImageF& dep) {
-    renderer->render(traj_->sample(t).T_w_b * scene_.calib.T_b_c, img, dep);
+  ImageF intensity, frame_depth;
+  NearestDepthGrid near;  // nearest depth per FlowBound cell of the last event sample
+  near.cell = FlowBound::kStep;
+  auto renderAt = [&](Timestamp t, ImageF& img) {
+    renderer->renderNearest(traj_->sample(t).T_w_b * scene_.calib.T_b_c, img, &near);
     ++out->num_renders;
   };
   const RenderFn frame_render = [&](Timestamp t, ImageF& img) {
-    renderAt(std::clamp(t, traj_->startTime(), traj_->endTime()), img, frame_depth);
+    const Timestamp tc = std::clamp(t, traj_->startTime(), traj_->endTime());
+    renderer->render(traj_->sample(tc).T_w_b * scene_.calib.T_b_c, img, frame_depth);
+    ++out->num_renders;
   };
   const FlowBound flow_bound(cam);
   const double C = std::min(scene_.events.C_pos, scene_.events.C_neg);
@@ -169,15 +207,11 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
     // camera-centre velocity in the camera frame: R_c_b (R_b_w v_w + omega_b x p_b_c)
     const Vec3 v_c = R_c_b * (s.T_w_b.so3().inverse() * s.v_w +
                               s.omega_b.cross(scene_.calib.T_b_c.translation()));
-    float zmin = 0;
-    for (float z : depth.data) {
-      if (z > 0 && (zmin == 0 || z < zmin)) zmin = z;
-    }
-    return flow_bound(w_c, v_c, zmin);
+    return flow_bound(w_c, v_c, near);
   };
 
   SimulationTimings& tm = out->timings;
-  renderAt(t0, intensity, depth);
+  renderAt(t0, intensity);
   events.reset(t0, intensity);
   std::vector<Event> batch;
   Timestamp t = t0, last_dt = 0;
@@ -205,7 +239,7 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
       c1 = Clock::now();
       tm.sink_s += std::chrono::duration<double>(c1 - f0).count();
     }
-    renderAt(t_next, intensity, depth);
+    renderAt(t_next, intensity);
     const Clock::time_point c2 = Clock::now();
     batch.clear();
     events.addSample(t_next, intensity, &batch);

@@ -136,10 +136,10 @@ class EventSimulator {
   template <int kMode>
   static constexpr EventPass passFor();
   static const EventPass kEventPasses[16];
-  /// Low-pass coefficients a = exp(-dt/tau(I)), g = (tau/dt)(1 - a) (tabulated over I in [0,1]).
-  static constexpr int kLowpassTable = 1024;
-  void buildLowpassTable(double omega_dt);
-  void lowpassCoefficients(double intensity, double omega_dt, double* a, double* g) const;
+  /// Pixels per block of the event pass: its branch-free stage (log, low-pass, leak, the
+  /// threshold test) runs over a block in vectorisable loops, then the few pixels of the block
+  /// that may fire (or are in refractory, or get a shot) take the general path.
+  static constexpr std::size_t kBlock = 512;
   /// Sorts raw_ by time (stable: ties stay in pixel order) and appends it to *out.
   void emitSorted(Timestamp t0, Timestamp t1, std::vector<Event>* out);
   /// Full event logic for one pixel over (t0, t1]: refractory, shots, leak, crossings.
@@ -159,8 +159,7 @@ class EventSimulator {
   std::vector<double> y_;                     // (filtered) log intensity at t_last_
   std::vector<float> u_;                      // unfiltered log intensity at t_last_ (low-pass)
   std::vector<Timestamp> blind_until_;        // end of the refractory period
-  std::vector<double> lowpass_a_, lowpass_g_; // low-pass coefficient tables (see .cpp)
-  double lowpass_table_omega_dt_ = -1.0;
+  std::vector<std::uint8_t> blind_now_;       // blind_until_ > t_last_ (refractory only)
 
   std::mt19937_64 rng_event_threshold_, rng_leak_, rng_shot_;
   double next_shot_s_ = 0.0;  // seconds since t_reset_ of the next shot-noise arrival
@@ -172,6 +171,11 @@ class EventSimulator {
 
   std::vector<Shot> shots_;     // scratch: shot arrivals of the current interval
   std::vector<RawEvent> raw_;   // scratch: events of the current interval
+  std::vector<float> blk_log_;  // scratch (kBlock): log intensity of the block
+  std::vector<double> blk_y1_;  // scratch (kBlock): new (filtered) log intensity of the block
+  std::vector<double> blk_ref0_;  // scratch (kBlock): reference levels of the block at t0
+  std::vector<std::uint8_t> blk_flag_;  // scratch (kBlock): pixel needs the general path
+  std::vector<std::uint16_t> blk_flagged_;  // scratch (kBlock): indices of the flagged pixels
   std::vector<std::uint64_t> keys_, keys_tmp_;  // scratch: radix-sort keys
 };
 

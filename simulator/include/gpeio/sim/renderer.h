@@ -29,7 +29,7 @@
 //
 // Environment (process-wide, documented side effect): before the first GL context is
 // created, GALLIUM_DRIVER is set to "llvmpipe" if it is unset (softpipe is 10x slower), and
-// LP_NUM_THREADS is set from RendererConfig::lp_num_threads (if > 0). Mesa creates its
+// LP_NUM_THREADS is set from RendererConfig::lp_num_threads (if >= 0). Mesa creates its
 // llvmpipe screen once per process, so only the first renderer's thread count takes effect.
 #pragma once
 
@@ -69,7 +69,24 @@ struct RendererConfig {
   float background = 0.0f;      ///< intensity where there is no geometry
   double z_near = 0.05;         ///< clip distances along the optical axis (m)
   double z_far = 200.0;
-  int lp_num_threads = 1;  ///< LP_NUM_THREADS for llvmpipe (first context only); 0 = leave env
+  /// LP_NUM_THREADS for llvmpipe (first context of the process only). 0 (default): llvmpipe
+  /// rasterises in the calling thread (no rasteriser thread, no hand-off at glFinish: ~25 %
+  /// less wall and ~10 % less CPU per render than 1 thread, measured on the poster replay);
+  /// n > 0: n rasteriser threads; -1: leave the environment as it is.
+  int lp_num_threads = 0;
+};
+
+/// Nearest depth per cell of the output image, the input of the simulator's flow bound
+/// (Renderer::renderNearest). Cell (cx, cy) covers output pixels [cx cell, (cx+1) cell) x
+/// [cy cell, (cy+1) cell) (the last row/column of cells may be partial). Every value is a
+/// lower bound of the depth the full render() returns over the cell (0 = no geometry there).
+struct NearestDepthGrid {
+  int cell = 16;                ///< cell size in output pixels (set by the caller, >= 1)
+  int cols = 0, rows = 0;       ///< ceil(width / cell), ceil(height / cell)
+  std::vector<float> z_min;     ///< rows x cols, row-major; 0 = no geometry in the cell
+  float overall = 0;            ///< min over the cells with geometry (0 = none)
+  /// z_min of cell (cx, cy) (no bounds check).
+  float at(int cx, int cy) const { return z_min[size_t(cy) * size_t(cols) + size_t(cx)]; }
 };
 
 /// Cumulative wall time of the stages of Renderer::render (for profiling; steady clock).
@@ -91,7 +108,15 @@ class Renderer {
   virtual std::string info() const { return {}; }
   /// Stage timings accumulated since construction (all zero if not measured).
   virtual RenderTimings timings() const { return {}; }
+  /// Like render(), but instead of the full depth image only the nearest depth per cell of
+  /// near->cell output pixels (lower bounds, see NearestDepthGrid), which a back-end can get
+  /// far more cheaply. intensity is identical to render()'s. The default implementation calls
+  /// render() and reduces its depth image. Throws on near == nullptr or near->cell < 1.
+  virtual void renderNearest(const SE3d& T_w_c, ImageF& intensity, NearestDepthGrid* near);
 };
+
+/// Fills *near (cols, rows, z_min, overall; near->cell is kept) from a depth image.
+void reduceNearestDepth(const ImageF& depth, NearestDepthGrid* near);
 
 /// OSMesa (llvmpipe) renderer. Throws std::runtime_error naming the file on a missing or
 /// unloadable mesh or texture, and on an unusable camera or config.

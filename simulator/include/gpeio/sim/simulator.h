@@ -7,8 +7,9 @@
 // choose dt = proposeSampleInterval(max |dL/dt| of the last interval, predicted max pixel
 // flow, min(C_pos, C_neg), sampling config, last dt), render at t + dt and add the sample.
 // The predicted flow is a bound of the image motion over a pixel grid from the camera twist
-// and z_min, the nearest depth of the last render (see FlowBound in simulator.cpp). APS frames are exposed (with their own renders) whenever the next frame's
-// mid-exposure time is reached. Everything is deterministic for a given scene and seed.
+// and the nearest depth of the last render around each grid point (16 px cells from
+// Renderer::renderNearest; see FlowBound in simulator.cpp). APS frames are exposed (with
+// their own renders) whenever the next frame's mid-exposure time is reached. Everything is deterministic for a given scene and seed.
 #pragma once
 
 #include <atomic>

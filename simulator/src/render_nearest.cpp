@@ -1,0 +1,38 @@
+// Renderer::renderNearest's default implementation and reduceNearestDepth (see renderer.h).
+#include <algorithm>
+#include <stdexcept>
+
+#include "gpeio/sim/renderer.h"
+
+namespace gpeio::sim {
+
+void reduceNearestDepth(const ImageF& depth, NearestDepthGrid* near) {
+  if (near == nullptr) throw std::runtime_error("reduceNearestDepth: null grid");
+  if (near->cell < 1) throw std::runtime_error("reduceNearestDepth: NearestDepthGrid.cell must be >= 1");
+  const int c = near->cell;
+  near->cols = (depth.width + c - 1) / c;
+  near->rows = (depth.height + c - 1) / c;
+  near->z_min.assign(size_t(near->cols) * size_t(near->rows), 0.f);
+  for (int y = 0; y < depth.height; ++y) {
+    const float* row = depth.data.data() + size_t(y) * size_t(depth.width);
+    float* cells = near->z_min.data() + size_t(y / c) * size_t(near->cols);
+    for (int x = 0; x < depth.width; ++x) {
+      const float z = row[x];
+      float& m = cells[x / c];
+      if (z > 0.f && (m == 0.f || z < m)) m = z;
+    }
+  }
+  near->overall = 0.f;
+  for (float z : near->z_min)
+    if (z > 0.f && (near->overall == 0.f || z < near->overall)) near->overall = z;
+}
+
+void Renderer::renderNearest(const SE3d& T_w_c, ImageF& intensity, NearestDepthGrid* near) {
+  if (near == nullptr) throw std::runtime_error("Renderer::renderNearest: null grid");
+  if (near->cell < 1) throw std::runtime_error("Renderer::renderNearest: NearestDepthGrid.cell must be >= 1");
+  ImageF depth;
+  render(T_w_c, intensity, depth);
+  reduceNearestDepth(depth, near);
+}
+
+}  // namespace gpeio::sim
