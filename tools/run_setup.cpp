@@ -61,6 +61,7 @@ const std::map<std::string, std::string>& overrideKeys() {
       {"prior_rows_per_factor", "marginalization prior split into factors of at least this many rows (default 90)"},
       {"solve_every_knots", "solve the window once every this many new knots (default 4)"},
       {"gp_visual_bias_jacobian", "GP-IMU: 1 = projection factors also optimise the knot bias (default 0)"},
+      {"warm_restart", "after vision loss, 1 = continue from the last state, 0 = initialise anew, -1 = 1 for GP-IMU and 0 for CT-IMU (default -1)"},
       {"init_sigma_tilt_moving", "roll/pitch prior sigma after a moving start, rad (default 0.05)"},
       {"max_landmarks", "landmarks optimised in the window at once, 0 = no cap (default 80)"},
       {"min_track_obs", "observations before a landmark is triangulated (default 4)"},
@@ -117,6 +118,11 @@ void applyOverride(backend::BackendConfig& cfg, const std::string& assignment) {
   else if (key == "prior_rows_per_factor") cfg.prior_rows_per_factor = parseInt(key, value);
   else if (key == "solve_every_knots") cfg.solve_every_knots = parseInt(key, value);
   else if (key == "gp_visual_bias_jacobian") cfg.gp_visual_bias_jacobian = parseInt(key, value) != 0;
+  else if (key == "warm_restart") {
+    cfg.warm_restart = parseInt(key, value);
+    if (cfg.warm_restart < -1 || cfg.warm_restart > 1)
+      throw std::invalid_argument("--set warm_restart: expected -1, 0 or 1, got '" + value + "'");
+  }
   else if (key == "init_sigma_tilt_moving") cfg.init_sigma_tilt_moving = parseNumber(key, value);
   else if (key == "max_landmarks") cfg.max_landmarks = parseInt(key, value);
   else if (key == "min_track_obs") cfg.min_track_obs = parseInt(key, value);

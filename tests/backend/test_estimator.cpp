@@ -118,6 +118,49 @@ TEST(Estimator, ReportsLostVisionAndRestarts) {
   }
 }
 
+// No observations from 2 s to 5.5 s (vision is declared lost once the window holds too few
+// landmarks for 1 s): the warm restart (default) continues from the
+// last state in the same world frame, so the estimates after the gap stay accurate without any
+// alignment; a cold restart (warm_restart = false) initialises a new frame (yaw 0 and position 0
+// at its first knot), which is far from the ground truth's.
+TEST(Estimator, WarmRestartAfterLostVisionKeepsTheWorldFrame) {
+  auto sc = test::makeScenario(Method::GpImu, 8.0, 0.5, true, 13);
+  sc.obs.erase(std::remove_if(sc.obs.begin(), sc.obs.end(),
+                              [](const FeatureObservation& o) {
+                                return o.t_ns > fromSeconds(2.0) && o.t_ns < fromSeconds(5.5);
+                              }),
+               sc.obs.end());
+  std::vector<double> after_err;
+  for (bool warm : {true, false}) {
+    auto cfg = sc.cfg;
+    cfg.init_mode = backend::InitMode::GroundTruth;
+    cfg.warm_restart = warm ? 1 : 0;
+    backend::Estimator est(cfg);
+    const auto out = test::runScenario(sc, est, true);
+    ASSERT_FALSE(est.failures().empty()) << "warm " << warm;
+    const auto& f = est.failures().front();
+    EXPECT_NE(f.what.find("vision lost"), std::string::npos) << f.what;
+    EXPECT_EQ(f.what.find("warm restart") != std::string::npos, warm) << f.what;
+    std::vector<backend::Estimate> after;
+    for (const auto& e : out) {
+      ASSERT_TRUE(e.state.T_w_b.translation().allFinite());
+      if (e.state.t_ns > f.t_ns) after.push_back(e);
+    }
+    ASSERT_GT(after.size(), 10u) << "warm " << warm << ": no estimates after the restart";
+    const Errors e = errorsVsTruth(sc, after, false);
+    std::cout << (warm ? "warm" : "cold") << " restart: pos RMS after it " << e.pos_rms
+              << " m, rot RMS " << e.rot_rms_deg << " deg over " << e.n << " knots\n";
+    after_err.push_back(e.pos_rms);
+    if (warm) {
+      // What is left is the drift of the 3.5 s without vision before the restart (measured
+      // 0.10 m, 0.27 deg); the cold restart's new frame is off by metres.
+      EXPECT_LT(e.pos_rms, 0.2);
+      EXPECT_LT(e.rot_rms_deg, 1.0);
+    }
+  }
+  EXPECT_GT(after_err[1], 10 * after_err[0]);
+}
+
 // Solving every 4 knots (the default) and at every knot: each knot gets exactly one estimate,
 // at the same times, with a covariance, and both are accurate; the GP-IMU factor that also
 // optimises the bias (gp_visual_bias_jacobian) is as accurate as the fixed-bias default.

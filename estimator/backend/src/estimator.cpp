@@ -248,7 +248,25 @@ void Estimator::solveWindow(StepStats st) {
     os << "vision lost: fewer than " << cfg_.min_landmarks << " landmarks for "
        << cfg_.vision_lost_s << " s up to t=" << toSeconds(t1) << " s";
     low_vision_knots_ = 0;
+    std::optional<NavState> warm;
+    const bool recent_warm = last_warm_restart_ns_ != std::numeric_limits<Timestamp>::min() &&
+                             toSeconds(t1 - last_warm_restart_ns_) < cfg_.warm_min_interval_s;
+    const bool warm_on = cfg_.warm_restart > 0 || (cfg_.warm_restart < 0 && cfg_.method == Method::GpImu);
+    if (warm_on && !knots_.empty() && !recent_warm) {
+      const Knot& k = *knots_.back();
+      NavState s;
+      s.t_ns = k.t_ns;
+      s.T_w_b = k.pose();
+      s.v_w = model_->worldVelocity(k);
+      s.b_a = k.b_a();
+      s.b_g = k.b_g();
+      if (s.T_w_b.translation().allFinite() && s.v_w.allFinite() && s.v_w.norm() < cfg_.max_speed) {
+        warm = s;
+        os << "; warm restart from the state at t=" << toSeconds(s.t_ns) << " s";
+      }
+    }
     restartAt(t1, os.str());
+    warm_state_ = warm;
     return;
   }
   const auto t_cov = std::chrono::steady_clock::now();
@@ -365,6 +383,7 @@ void Estimator::restartAt(Timestamp t_ns, const std::string& why) {
   knots_.clear();
   resetProblem();
   initialized_ = false;
+  warm_state_.reset();
   restart_after_ns_ = t_ns;
   // Observations before the restart are of no use any more.
   while (!pending_obs_.empty() && pending_obs_.front().t_ns < t_ns) pending_obs_.pop_front();

@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 
 #include "gpeio/backend/estimator.h"
 #include "gpeio/inertial/preintegration.h"
@@ -48,6 +49,21 @@ bool Estimator::tryInitialize() {
     if (imu_.back().t_ns < gt_init_->t_ns + margin) return false;
     startWindow(*gt_init_, 0.01, 0.01, 0.05);
     return true;
+  }
+  if (warm_state_) {
+    // Wait until vision is back: 2 min_landmarks distinct features observed after the loss.
+    std::set<std::int64_t> ids;
+    Timestamp t_back = 0;
+    for (const FeatureObservation& o : pending_obs_) {
+      if (o.t_ns < t0) continue;
+      if (ids.empty()) t_back = o.t_ns;
+      ids.insert(o.feature_id);
+      if (static_cast<int>(ids.size()) >= 2 * cfg_.min_landmarks) break;
+    }
+    if (static_cast<int>(ids.size()) < 2 * cfg_.min_landmarks) return false;
+    const Timestamp t_warm = std::max({t0, warm_state_->t_ns, t_back});
+    if (toSeconds(t_warm - warm_state_->t_ns) <= cfg_.warm_max_gap_s) return warmRestart(t_warm);
+    warm_state_.reset();  // too long without vision: the dead-reckoned state is not trusted
   }
   const Timestamp t_end = t0 + (cfg_.init_knots + init_extra_knots_) * cfg_.knot_dt_ns;
   if (imu_.back().t_ns < t_end + margin) return false;
@@ -226,6 +242,29 @@ bool Estimator::initializeMoving(Timestamp t0, Timestamp t_end, bool* low_excita
   s0.T_w_b = SE3d(R_w_b0, Vec3::Zero());
   s0.v_w = R_w_b0 * v0;
   startWindow(s0, cfg_.init_sigma_tilt_moving, 0.3, 0.02);
+  return true;
+}
+
+bool Estimator::warmRestart(Timestamp t0) {
+  const Timestamp margin = model_->imuMarginNs();
+  if (imu_.back().t_ns < t0 + margin) return false;
+  NavState s = *warm_state_;
+  if (t0 > s.t_ns) {
+    // Dead-reckon the saved state to t0 with its biases.
+    Preintegrator pre(cfg_.inertial.preintegration, s.b_a, s.b_g);
+    pre.integrate(imu_, s.t_ns, t0);
+    const PreintegratedImu p = pre.at(t0);
+    const Vec3& g = cfg_.inertial.gravity_w;
+    const SO3d R0 = s.T_w_b.so3();
+    const Vec3 p1 = s.T_w_b.translation() + s.v_w * p.dt + 0.5 * p.dt * p.dt * g + (R0 * p.dp);
+    s.v_w = s.v_w + g * p.dt + (R0 * p.dv);
+    s.T_w_b = SE3d(R0 * p.dR, p1);
+    s.t_ns = t0;
+  }
+  warm_state_.reset();
+  if (!s.T_w_b.translation().allFinite() || !s.v_w.allFinite()) return false;
+  last_warm_restart_ns_ = t0;
+  startWindow(s, cfg_.warm_sigma_tilt, cfg_.warm_sigma_velocity, cfg_.warm_sigma_bg);
   return true;
 }
 

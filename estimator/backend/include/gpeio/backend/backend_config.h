@@ -81,6 +81,25 @@ struct BackendConfig {
   double max_bias_gyro = 0.5;         ///< rad/s
   int min_landmarks = 6;              ///< fewer means vision is not constraining the window
   double vision_lost_s = 1.0;         ///< that long with fewer landmarks forces a restart
+  /// After "vision lost", start the new window from the last knot's state (pose, velocity,
+  /// biases; propagated with the IMU to the time vision returns, i.e. the first observation
+  /// once 2 min_landmarks features have been seen again) instead of a new initialisation:
+  /// the trajectory stays in the same world frame and needs no moving start in the fast
+  /// motion that usually caused the loss. A failed health check (divergence, NaN) or an IMU
+  /// gap still restarts from scratch.
+  /// -1 (default) = on for GP-IMU, off for CT-IMU; 0 = off; 1 = on. Measured on the whole
+  /// poster sequence: GP-IMU from events 8.7 m -> 0.12 m RMS (it loses vision because the
+  /// front-end does, and its state is good); CT-IMU on ideal tracks 0.29 / 0.43 m -> 0.49 /
+  /// 2.6 m (it loses vision because its WNOA interpolation cannot follow the motion, so its
+  /// last state is already off, and dead-reckoning it carries that on).
+  int warm_restart = -1;
+  double warm_max_gap_s = 3.0;        ///< vision back later than this: initialise anew instead
+  /// Vision lost again within this time of a warm restart: initialise anew (a chain of warm
+  /// restarts would accumulate the drift of every stretch without vision).
+  double warm_min_interval_s = 5.0;
+  double warm_sigma_tilt = 0.02;      ///< warm restart: roll/pitch prior, rad
+  double warm_sigma_velocity = 0.2;   ///< warm restart: velocity prior, m/s
+  double warm_sigma_bg = 0.005;       ///< warm restart: gyroscope-bias prior, rad/s
   double max_imu_gap_s = 0.05;        ///< a larger gap between IMU samples forces a restart
   double init_sigma_position = 1e-3;  ///< first-knot prior: position (gauge), m
   double init_sigma_yaw = 1e-3;       ///< first-knot prior: yaw (gauge), rad

@@ -94,6 +94,8 @@ class Estimator {
  private:
   // estimator_init.cpp
   bool tryInitialize();
+  /// The warm restart (BackendConfig::warm_restart): the saved state propagated to t0.
+  bool warmRestart(Timestamp t0);
   /// Sets *low_excitation when the solve collapsed for lack of acceleration (scale unobservable).
   bool initializeMoving(Timestamp t0, Timestamp t_end, bool* low_excitation);
   /// Median image motion (px) of the features between their first and last observation in
@@ -153,6 +155,8 @@ class Estimator {
 
   bool initialized_ = false;
   std::optional<NavState> gt_init_;
+  std::optional<NavState> warm_state_;  // last state before a "vision lost" restart
+  Timestamp last_warm_restart_ns_ = std::numeric_limits<Timestamp>::min();
   Timestamp restart_after_ns_ = std::numeric_limits<Timestamp>::min();
 
   ParameterArena arena_;  // before knots_ and landmarks_: they live in it
