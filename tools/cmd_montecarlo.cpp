@@ -130,49 +130,49 @@ class Runner {
       : o_(o), s_(s), hash_(std::move(hash)), dir_(std::move(dir)), exe_(selfExe()),
         run_exe_(o.run_exe.empty() ? exe_ : fs::absolute(o.run_exe).string()) {}
 
-  /// Executes one run; returns false if it was cancelled (no row written).
+  /// The eval step of run folder rd (in-process, writes rd/eval.json and rd/eval.log).
+  static ChildResult evalStep(const fs::path& rd) {
+    const fs::path ds = rd / "dataset", ro = rd / "run";
+    return evalInProcess(ds / "groundtruth.txt", ro / "trajectory.txt", ro / "covariance.txt",
+                         rd / "eval.json", rd / "eval.log");
+  }
+
   /// Metrics of a run whose steps all succeeded, from its eval.json and run/run.json; marks
   /// the run failed (unreadable eval.json) or diverged (position RMSE above the threshold).
   json finishMetrics(const fs::path& rd, std::string* status_p, std::string* failed_step_p,
                      std::string* reason_p) const {
-    std::string& status = *status_p;
-    std::string& failed_step = *failed_step_p;
-    std::string& reason = *reason_p;
-    const std::string ro = (rd / "run").string();
-    json metrics = json::object();
-    {
-      json e, rj;
+    json e, rj;
+    try {
+      e = json::parse(std::ifstream(rd / "eval.json"));
+    } catch (const std::exception& ex) {
+      *status_p = "failed", *failed_step_p = "eval", *reason_p = std::string("eval.json: ") + ex.what();
+    }
+    if (fs::exists(rd / "run" / "run.json")) {
       try {
-        e = json::parse(std::ifstream(rd / "eval.json"));
-      } catch (const std::exception& ex) {
-        status = "failed", failed_step = "eval", reason = std::string("eval.json: ") + ex.what();
+        rj = json::parse(std::ifstream(rd / "run" / "run.json"));
+      } catch (const std::exception&) {
       }
-      if (fs::exists(ro + "/run.json")) {
-        try {
-          rj = json::parse(std::ifstream(ro + "/run.json"));
-        } catch (const std::exception&) {
-        }
-      }
-      const double rmse = jnum(e, {"windowed", "trans_m", "rmse"});
-      metrics = {{"trans_rmse_m", numOrNull(rmse)},
-                 {"trans_mean_pct", numOrNull(jnum(e, {"windowed", "trans_mean_pct_of_length"}))},
-                 {"trans_rmse_pct", numOrNull(jnum(e, {"windowed", "trans_rmse_pct_of_length"}))},
-                 {"rot_rmse_deg", numOrNull(jnum(e, {"windowed", "rot_deg", "rmse"}))},
-                 {"ate_rmse_m", numOrNull(jnum(e, {"ate_all_se3", "trans_m", "rmse"}))},
-                 {"path_length_m", numOrNull(jnum(e, {"path_length_m"}))},
-                 {"nees_pos", numOrNull(jnum(e, {"nees", "mean_pos"}))},
-                 {"nees_ori", numOrNull(jnum(e, {"nees", "mean_ori"}))},
-                 {"nees_pose", numOrNull(jnum(e, {"nees", "mean_pose"}))},
-                 {"realtime_factor", numOrNull(jnum(rj, {"realtime_factor"}))},
-                 {"run_failures", numOrNull(jnum(rj, {"failures"}))}};
-      if (status == "ok" && !(rmse <= s_.diverge_threshold_m)) {
-        status = "diverged";
-        failed_step = "eval";
-        reason = std::isfinite(rmse) ? "position RMSE " + std::to_string(rmse) +
-                                           " m > diverge_threshold_m " +
-                                           std::to_string(s_.diverge_threshold_m)
-                                     : "position RMSE is not finite";
-      }
+    }
+    const double rmse = jnum(e, {"windowed", "trans_m", "rmse"});
+    const json metrics = {
+        {"trans_rmse_m", numOrNull(rmse)},
+        {"trans_mean_pct", numOrNull(jnum(e, {"windowed", "trans_mean_pct_of_length"}))},
+        {"trans_rmse_pct", numOrNull(jnum(e, {"windowed", "trans_rmse_pct_of_length"}))},
+        {"rot_rmse_deg", numOrNull(jnum(e, {"windowed", "rot_deg", "rmse"}))},
+        {"ate_rmse_m", numOrNull(jnum(e, {"ate_all_se3", "trans_m", "rmse"}))},
+        {"path_length_m", numOrNull(jnum(e, {"path_length_m"}))},
+        {"nees_pos", numOrNull(jnum(e, {"nees", "mean_pos"}))},
+        {"nees_ori", numOrNull(jnum(e, {"nees", "mean_ori"}))},
+        {"nees_pose", numOrNull(jnum(e, {"nees", "mean_pose"}))},
+        {"realtime_factor", numOrNull(jnum(rj, {"realtime_factor"}))},
+        {"run_failures", numOrNull(jnum(rj, {"failures"}))}};
+    if (*status_p == "ok" && !(rmse <= s_.diverge_threshold_m)) {
+      *status_p = "diverged";
+      *failed_step_p = "eval";
+      *reason_p = std::isfinite(rmse) ? "position RMSE " + std::to_string(rmse) +
+                                            " m > diverge_threshold_m " +
+                                            std::to_string(s_.diverge_threshold_m)
+                                      : "position RMSE is not finite";
     }
     return metrics;
   }
@@ -181,19 +181,17 @@ class Runner {
   /// run steps succeeded get fresh metrics and status; false if the run folder is gone.
   bool reevaluate(json* row) const {
     const std::string st = row->value("status", "");
-    if (st != "ok" && !(st == "diverged" || (st == "failed" && row->value("failed_step", "") == "eval")))
-      return true;  // simulate or run failed: nothing to evaluate
+    const bool run_succeeded =
+        st == "ok" || st == "diverged" || (st == "failed" && row->value("failed_step", "") == "eval");
+    if (!run_succeeded) return true;  // simulate or run failed: nothing to evaluate
     const fs::path rd = dir_ / row->value("run_dir", "");
-    const std::string ds = (rd / "dataset").string(), ro = (rd / "run").string();
-    if (!fs::exists(ro + "/trajectory.txt")) return false;
-    const std::string log = (rd / "eval.log").string();
-    const ChildResult c = evalInProcess(ds + "/groundtruth.txt", ro + "/trajectory.txt",
-                                        ro + "/covariance.txt", rd / "eval.json", log);
+    if (!fs::exists(rd / "run" / "trajectory.txt")) return false;
+    const ChildResult c = evalStep(rd);
     std::string status = "ok", failed_step, reason;
     json metrics = json::object();
     if (c.exit_code != 0) {
       status = "failed", failed_step = "eval";
-      reason = "eval exit " + std::to_string(c.exit_code) + ": " + lastLine(log);
+      reason = "eval exit " + std::to_string(c.exit_code) + ": " + lastLine((rd / "eval.log").string());
     } else {
       metrics = finishMetrics(rd, &status, &failed_step, &reason);
     }
@@ -205,6 +203,7 @@ class Runner {
     return true;
   }
 
+  /// Executes one run; returns false if it was cancelled (no row written).
   bool execute(const RunSpec& r, json* row) {
     const fs::path rd = dir_ / "runs" / r.id;
     fs::remove_all(rd);  // partial output of an interrupted attempt
@@ -236,9 +235,7 @@ class Runner {
       const std::string name = (*step)[1];
       const std::string log = (rd / (name + ".log")).string();
       const ChildResult c =
-          name == "eval" ? evalInProcess(ds + "/groundtruth.txt", ro + "/trajectory.txt",
-                                         ro + "/covariance.txt", rd / "eval.json", log)
-                         : runChild(*step, log, s_.timeout_s, &g_mc_cancel);
+          name == "eval" ? evalStep(rd) : runChild(*step, log, s_.timeout_s, &g_mc_cancel);
       steps[name] = {{"exit_code", c.exit_code}, {"wall_s", c.wall_s}};
       if (c.cancelled) return false;
       if (c.timed_out) {

@@ -262,7 +262,6 @@ int runRun(const RunOptions& o) {
   {
     std::ofstream f(partial / "states.txt");
     f << "# t_s vx vy vz bax bay baz bgx bgy bgz (world velocity of the body frame; biases)\n";
-    f << std::setprecision(12);
     for (const NavState& s : states) {
       f << std::fixed << std::setprecision(9) << toSeconds(s.t_ns) << std::defaultfloat
         << std::setprecision(12);

@@ -75,4 +75,7 @@ void nearestFromInverseDepth(const RemapPlan& plan, const std::vector<BufferRect
 void applyRemap(const RemapPlan& plan, const std::vector<float>& gl_intensity,
                 const std::vector<float>& gl_depth, ImageF& intensity, ImageF& depth);
 
+/// Throws (naming `who`) unless near is a usable grid (non-null, cell >= 1).
+void checkNearestGrid(const NearestDepthGrid* near, const char* who);
+
 }  // namespace gpeio::sim::detail

@@ -2,13 +2,20 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include <string>
+
 #include "gpeio/sim/renderer.h"
+#include "render_camera.h"
 
 namespace gpeio::sim {
 
+void detail::checkNearestGrid(const NearestDepthGrid* near, const char* who) {
+  if (near == nullptr) throw std::runtime_error(std::string(who) + ": null grid");
+  if (near->cell < 1) throw std::runtime_error(std::string(who) + ": NearestDepthGrid.cell must be >= 1");
+}
+
 void reduceNearestDepth(const ImageF& depth, NearestDepthGrid* near) {
-  if (near == nullptr) throw std::runtime_error("reduceNearestDepth: null grid");
-  if (near->cell < 1) throw std::runtime_error("reduceNearestDepth: NearestDepthGrid.cell must be >= 1");
+  detail::checkNearestGrid(near, "reduceNearestDepth");
   const int c = near->cell;
   near->cols = (depth.width + c - 1) / c;
   near->rows = (depth.height + c - 1) / c;
@@ -28,8 +35,7 @@ void reduceNearestDepth(const ImageF& depth, NearestDepthGrid* near) {
 }
 
 void Renderer::renderNearest(const SE3d& T_w_c, ImageF& intensity, NearestDepthGrid* near) {
-  if (near == nullptr) throw std::runtime_error("Renderer::renderNearest: null grid");
-  if (near->cell < 1) throw std::runtime_error("Renderer::renderNearest: NearestDepthGrid.cell must be >= 1");
+  detail::checkNearestGrid(near, "Renderer::renderNearest");
   ImageF depth;
   render(T_w_c, intensity, depth);
   reduceNearestDepth(depth, near);

@@ -228,8 +228,7 @@ class OsmesaRenderer final : public Renderer {
   }
 
   void renderNearest(const SE3d& T_w_c, ImageF& intensity, NearestDepthGrid* near) override {
-    if (near == nullptr) throw std::runtime_error("Renderer::renderNearest: null grid");
-    if (near->cell < 1) throw std::runtime_error("Renderer::renderNearest: NearestDepthGrid.cell must be >= 1");
+    detail::checkNearestGrid(near, "Renderer::renderNearest");
     if (near->cell != rects_cell_) {
       cell_rects_ = detail::makeCellRects(plan_, near->cell);
       rects_cell_ = near->cell;

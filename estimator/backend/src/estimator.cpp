@@ -253,13 +253,7 @@ void Estimator::solveWindow(StepStats st) {
                              toSeconds(t1 - last_warm_restart_ns_) < cfg_.warm_min_interval_s;
     const bool warm_on = cfg_.warm_restart > 0 || (cfg_.warm_restart < 0 && cfg_.method == Method::GpImu);
     if (warm_on && !knots_.empty() && !recent_warm) {
-      const Knot& k = *knots_.back();
-      NavState s;
-      s.t_ns = k.t_ns;
-      s.T_w_b = k.pose();
-      s.v_w = model_->worldVelocity(k);
-      s.b_a = k.b_a();
-      s.b_g = k.b_g();
+      const NavState s = knotState(*knots_.back());
       if (s.T_w_b.translation().allFinite() && s.v_w.allFinite() && s.v_w.norm() < cfg_.max_speed) {
         warm = s;
         os << "; warm restart from the state at t=" << toSeconds(s.t_ns) << " s";
@@ -389,6 +383,16 @@ void Estimator::restartAt(Timestamp t_ns, const std::string& why) {
   while (!pending_obs_.empty() && pending_obs_.front().t_ns < t_ns) pending_obs_.pop_front();
 }
 
+NavState Estimator::knotState(const Knot& k) const {
+  NavState s;
+  s.t_ns = k.t_ns;
+  s.T_w_b = k.pose();
+  s.v_w = model_->worldVelocity(k);
+  s.b_a = k.b_a();
+  s.b_g = k.b_g();
+  return s;
+}
+
 void Estimator::emitEstimates(int n) {
   const int nk = static_cast<int>(knots_.size());
   n = std::min(n, nk);
@@ -399,11 +403,7 @@ void Estimator::emitEstimates(int n) {
   for (int i = 0; i < n; ++i) {
     const Knot& k = *newest[i];
     Estimate e;
-    e.state.t_ns = k.t_ns;
-    e.state.T_w_b = k.pose();
-    e.state.v_w = model_->worldVelocity(k);
-    e.state.b_a = k.b_a();
-    e.state.b_g = k.b_g();
+    e.state = knotState(k);
     if (have_cov) {
       e.pose_cov = covs[i];
       e.has_covariance = true;

@@ -253,13 +253,7 @@ bool Estimator::warmRestart(Timestamp t0) {
     // Dead-reckon the saved state to t0 with its biases.
     Preintegrator pre(cfg_.inertial.preintegration, s.b_a, s.b_g);
     pre.integrate(imu_, s.t_ns, t0);
-    const PreintegratedImu p = pre.at(t0);
-    const Vec3& g = cfg_.inertial.gravity_w;
-    const SO3d R0 = s.T_w_b.so3();
-    const Vec3 p1 = s.T_w_b.translation() + s.v_w * p.dt + 0.5 * p.dt * p.dt * g + (R0 * p.dp);
-    s.v_w = s.v_w + g * p.dt + (R0 * p.dv);
-    s.T_w_b = SE3d(R0 * p.dR, p1);
-    s.t_ns = t0;
+    s = pre.at(t0).predict(s, cfg_.inertial.gravity_w);
   }
   warm_state_.reset();
   if (!s.T_w_b.translation().allFinite() || !s.v_w.allFinite()) return false;

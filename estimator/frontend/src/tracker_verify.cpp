@@ -7,8 +7,6 @@
 namespace gpeio::frontend::detail {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
-inline double wrapAngle(double a) { return std::remainder(a, 2 * kPi); }
 inline Eigen::Matrix2d rot(double t) {
   Eigen::Matrix2d R;
   R << std::cos(t), -std::sin(t), std::sin(t), std::cos(t);

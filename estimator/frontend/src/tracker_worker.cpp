@@ -5,11 +5,6 @@
 
 namespace gpeio::frontend::detail {
 
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-inline double wrapAngle(double a) { return std::remainder(a, 2 * kPi); }
-}  // namespace
-
 int initialBatchSize(const TrackedFeature& f, int half, const TrackerConfig& cfg) {
   const GradientImage& t = *f.tmpl;
   double s = 0;

@@ -1,6 +1,7 @@
 // Internal: per-feature state and one worker of the event tracker (features partitioned by id).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -8,6 +9,10 @@
 #include "gpeio/frontend/event_tracker.h"
 
 namespace gpeio::frontend::detail {
+
+constexpr double kPi = 3.14159265358979323846;
+/// Angle wrapped to [-pi, pi].
+inline double wrapAngle(double a) { return std::remainder(a, 2 * kPi); }
 
 struct BufferedEvent {
   Timestamp t_ns;

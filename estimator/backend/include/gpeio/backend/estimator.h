@@ -125,6 +125,7 @@ class Estimator {
   void addLandmarkToProblem(Landmark& l);
   void removeLandmark(std::int64_t key);
   void declareKnot(Marginalizer& m, Knot& k) const;
+  NavState knotState(const Knot& k) const;  ///< pose, world velocity and biases of a knot
   void addPriorTo(Marginalizer& m) const;  ///< the current prior (if any), for elimination
   /// A landmark in the problem with its observations; its block goes into remove and points.
   void addLandmarkTo(Marginalizer& m, const Landmark& l, std::set<double*>* remove,
