@@ -18,6 +18,9 @@ camera:
     position: [0.00674696422488, 0.0007279224709, 0.0342573613538]
     rotation: [-0.00466021, 0.00319084, 0.00610409, 0.99996542]
 renderer:
+  # backend: osmesa (default) = the GL path (the renderer the event thresholds were calibrated
+  # with and the committed studies used); cpu_planar (or auto) renders this single planar mesh
+  # on the CPU, 1.5-1.7x less CPU over the poster replay (simulator/README.md 2a)
   supersample: 1   # 2 costs ~7x per render on llvmpipe
 meshes:
   - mesh: assets/plane.obj

@@ -104,6 +104,12 @@ void loadCamera(MapReader r, SceneConfig* s) {
 }
 
 void loadRenderer(MapReader r, RendererConfig* c) {
+  const std::string backend = r.str("backend", rendererBackendName(c->backend));
+  try {
+    c->backend = rendererBackendFromName(backend);
+  } catch (const std::exception& e) {
+    r.fail("backend", e.what());
+  }
   c->supersample = static_cast<int>(r.integer("supersample", c->supersample, 1, 8));
   c->mipmaps = r.boolean("mipmaps", c->mipmaps);
   c->ambient = static_cast<float>(r.real("ambient", c->ambient, 0, 10));
@@ -382,6 +388,12 @@ static SceneConfig loadSceneTree(const std::string& path, YAML::Node root,
   loadCamera(r.sub("camera"), &s);
   loadRenderer(r.sub("renderer"), &s.renderer);
   loadMeshes(r, &s, base, options);
+  if (s.renderer.backend == RendererBackend::CpuPlanar) {
+    std::string why;
+    if (!cpuPlanarQualifies(s.meshes, s.renderer, &why))
+      r.sub("renderer").fail("backend", "cpu_planar cannot render this scene: " + why +
+                                            " (use auto or osmesa)");
+  }
   loadImu(r.sub("imu"), &s.imu);
   loadEvents(r.sub("events"), &s.events);
   loadSampling(r.sub("sampling"), &s.sampling);

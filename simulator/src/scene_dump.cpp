@@ -128,6 +128,7 @@ std::string sceneToYaml(const SceneConfig& s) {
 
   const RendererConfig& r = s.renderer;
   e << YAML::Key << "renderer" << YAML::Value << YAML::BeginMap;
+  kv(e, "backend", std::string(rendererBackendName(r.backend)));
   kv(e, "supersample", r.supersample);
   kv(e, "mipmaps", r.mipmaps);
   kv(e, "ambient", double(r.ambient));

@@ -180,7 +180,19 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
                            SimulationSink* sink, SimulationOutput* out) {
   const CameraModel& cam = scene_.calib.camera;
   const Clock::time_point start = Clock::now();
-  std::unique_ptr<Renderer> renderer = makeOsmesaRenderer(scene_.meshes, cam, scene_.renderer);
+  // One renderer (one back-end) for event samples and APS frames alike.
+  std::unique_ptr<Renderer> renderer;
+  const RendererBackend backend = selectRendererBackend(scene_.meshes, scene_.renderer);
+  try {
+    RendererConfig rc = scene_.renderer;
+    rc.backend = backend;
+    renderer = makeRenderer(scene_.meshes, cam, rc);
+  } catch (const std::exception& e) {
+    if (backend != RendererBackend::CpuPlanar) throw;
+    throw std::runtime_error(scene_.path + ": key 'renderer.backend' (cpu_planar): " + e.what());
+  }
+  out->renderer_backend = backend;
+  out->renderer_info = renderer->info();
   EventSimulator events(cam.width, cam.height, scene_.events);
   std::unique_ptr<FrameSimulator> frames;
   if (scene_.frames_enabled) {

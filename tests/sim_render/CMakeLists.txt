@@ -5,7 +5,8 @@ if(TARGET gpeio::simulator)
   find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)  # tests write texture files
   gpeio_add_test(test_sim_render
     SOURCES test_render_camera.cpp test_render_geometry.cpp test_render_images.cpp
-            test_render_assets.cpp test_render_nearest.cpp
+            test_render_assets.cpp test_render_nearest.cpp test_render_cpu_planar.cpp
+            test_render_planar_sampler.cpp
     LIBS gpeio::simulator ${OpenCV_LIBS}
     LABELS simulator
     TIMEOUT 120)

@@ -3,6 +3,7 @@
 // baseline in the same process (an empty scene: clear + float read-back + remap only).
 // Usage: bench_sim_render [frames=300] [supersample=1] [max_anisotropy=1] [pinhole_only=0]
 // Prints wall ms and process-CPU ms per frame (CPU time is meaningful on a loaded machine).
+// Single planar scenes (poster, shapes) are also rendered with the CPU planar back-end.
 #include <cstdio>
 #include <cstdlib>
 
@@ -87,6 +88,14 @@ int main(int argc, char** argv) {
       if (s.meshes.empty()) base = b.cpu_ms_per_frame;
       std::printf("  %-18s wall %7.3f ms/frame, cpu %7.3f ms/frame (x%.2f of baseline cpu)\n", s.name,
                   b.ms_per_frame, b.cpu_ms_per_frame, b.cpu_ms_per_frame / base);
+      if (s.meshes.size() == 1 && cpuPlanarQualifies(s.meshes, cfg)) {
+        // The CPU planar back-end on the same poses, same process: ratio to OSMesa.
+        auto c = makeCpuPlanarRenderer(s.meshes, cam, cfg);
+        benchmarkRender(*c, wobble(s.T0, 10));
+        const RenderBenchResult bc = benchmarkRender(*c, wobble(s.T0, frames));
+        std::printf("  %-18s wall %7.3f ms/frame, cpu %7.3f ms/frame (osmesa / cpu_planar cpu: x%.2f)\n",
+                    "  cpu_planar", bc.ms_per_frame, bc.cpu_ms_per_frame, b.cpu_ms_per_frame / bc.cpu_ms_per_frame);
+      }
     }
   }
   return 0;

@@ -1,6 +1,7 @@
 // Off-screen renderer of textured meshes into float intensity + linear depth images in the
-// (distorted) geometry of a CameraModel. The only implementation is OSMesa/llvmpipe (CPU,
-// headless); the GL context lives behind one small private class so an EGL back-end can
+// (distorted) geometry of a CameraModel. The general implementation is OSMesa/llvmpipe (CPU,
+// headless); a single planar mesh can instead be rendered by the CPU planar back-end (see
+// RendererBackend, makeRenderer), which reproduces the image formation below. The GL context lives behind one small private class so an EGL back-end can
 // replace it (OSMesa is removed in Mesa >= 25.1).
 //
 // Image formation
@@ -53,7 +54,25 @@ struct MeshInstance {
   float albedo = 1.0f;  ///< multiplies the texture (or is the constant grey without texture)
 };
 
+/// Which implementation renders (RendererConfig::backend, scene key renderer.backend).
+///   Auto:      CpuPlanar when the scene qualifies (cpuPlanarQualifies), else Osmesa (CpuPlanar
+///              is the faster one for every qualifying scene and camera measured, pinhole or
+///              distorted: reports/simulator/bench_sim.md, round 4).
+///   Osmesa:    the GL (llvmpipe) renderer, any scene.
+///   CpuPlanar: ray-plane intersection and float trilinear sampling on the CPU for a scene that
+///              is one planar, convex, affine-UV mesh (the poster and shapes scenes); an error
+///              for any other scene. See render_cpu_planar.cpp for what it reproduces.
+enum class RendererBackend { Auto, Osmesa, CpuPlanar };
+/// "auto", "osmesa", "cpu_planar".
+const char* rendererBackendName(RendererBackend b);
+/// Inverse of rendererBackendName; throws std::runtime_error listing the valid names.
+RendererBackend rendererBackendFromName(const std::string& name);
+
 struct RendererConfig {
+  /// Default Osmesa: the committed studies' datasets were made with it and the CPU back-end
+  /// changes the shapes front-end's track count (see simulator/README.md 2a); choose auto or
+  /// cpu_planar for speed (poster replay RTF 0.9 -> 1.3).
+  RendererBackend backend = RendererBackend::Osmesa;
   int supersample = 1;      ///< s x s samples per output pixel (box filter), >= 1
   bool mipmaps = true;      ///< trilinear mipmapping; false = bilinear on level 0 only
   float ambient = 1.0f;     ///< constant shading term
@@ -123,6 +142,36 @@ void reduceNearestDepth(const ImageF& depth, NearestDepthGrid* near);
 std::unique_ptr<Renderer> makeOsmesaRenderer(const std::vector<MeshInstance>& meshes,
                                              const CameraModel& camera,
                                              const RendererConfig& config = RendererConfig());
+
+/// CPU renderer of a single planar textured mesh (RendererBackend::CpuPlanar): for every
+/// output (distorted) pixel the ray of its precomputed bearing is intersected with the plane,
+/// the hit mapped to texture coordinates with the mesh's affine UV map and the texture sampled
+/// trilinearly in float with the GL LOD rule, the mip pyramid built as llvmpipe's
+/// glGenerateMipmap does; shading, background, clipping, depth (camera z) as the GL path.
+/// Throws std::runtime_error (with the reason) if cpuPlanarQualifies is false, and like
+/// makeOsmesaRenderer on missing files or an unusable camera.
+std::unique_ptr<Renderer> makeCpuPlanarRenderer(const std::vector<MeshInstance>& meshes,
+                                                const CameraModel& camera,
+                                                const RendererConfig& config = RendererConfig());
+
+/// True if the CPU planar back-end can render the scene the way the GL path does: exactly one
+/// mesh instance with one part, all vertices on one plane, one constant vertex normal (if
+/// config.diffuse > 0), a texture-coordinate map that is affine in the plane (if textured),
+/// triangles covering their convex hull (<= 32 edges) exactly once, max_anisotropy 1.
+/// Otherwise false with the reason in *why (if not null). Loads the mesh (throws on a
+/// missing/unloadable file).
+bool cpuPlanarQualifies(const std::vector<MeshInstance>& meshes, const RendererConfig& config,
+                        std::string* why = nullptr);
+
+/// The renderer config.backend selects (Auto: cpuPlanarQualifies ? CpuPlanar : Osmesa).
+/// Throws for CpuPlanar on a scene that does not qualify ("renderer.backend cpu_planar: ...").
+std::unique_ptr<Renderer> makeRenderer(const std::vector<MeshInstance>& meshes,
+                                       const CameraModel& camera,
+                                       const RendererConfig& config = RendererConfig());
+
+/// The back-end makeRenderer picks for these meshes and config (never Auto).
+RendererBackend selectRendererBackend(const std::vector<MeshInstance>& meshes,
+                                      const RendererConfig& config);
 
 /// A texture as the renderer uses it: linear grey in [0,1], row 0 = top of the image.
 /// spec is a file path or "procedural:<kind>:<seed>[:<size>]". Throws naming spec on failure.

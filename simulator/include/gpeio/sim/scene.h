@@ -6,8 +6,9 @@
 //   camera:     width, height (required), intrinsics [fx fy cx cy] (required),
 //               distortion_model none|radtan|equidistant, distortion [..], T_b_c <pose>,
 //               time_shift_s
-//   renderer:   supersample, mipmaps, ambient, diffuse, light_dir_w, background, z_near, z_far,
-//               max_anisotropy, lp_num_threads
+//   renderer:   backend osmesa (default)|auto|cpu_planar (see RendererBackend; cpu_planar on a scene that
+//               does not qualify is an error naming this key), supersample, mipmaps, ambient,
+//               diffuse, light_dir_w, background, z_near, z_far, max_anisotropy, lp_num_threads
 //   meshes:     list of {mesh (required, relative to the scene file), texture (file relative
 //               to the scene file, or procedural:<kind>:<seed>[:<size>]), pose <pose>, scale,
 //               albedo}

@@ -69,6 +69,8 @@ struct SimulationOutput {
   double wall_s = 0;          ///< whole run
   double render_wall_s = 0;   ///< inside the render loop (renders + events + frames)
   SimulationTimings timings;  ///< breakdown of render_wall_s
+  RendererBackend renderer_backend = RendererBackend::Auto;  ///< the one used (Auto: none)
+  std::string renderer_info;  ///< Renderer::info() of the renderer used (empty: none)
 };
 
 class Simulator {
