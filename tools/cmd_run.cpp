@@ -52,6 +52,7 @@ struct RunOptions {
   bool force = false, no_covariance = false, quiet = false;
   double max_duration_s = 0;
   double contrast_hint = 0.3;
+  int frontend_threads = 1;
 };
 
 /// Observations handed from the front-end thread to the back-end (main) thread.
@@ -150,6 +151,7 @@ int runRun(const RunOptions& o) {
     }
     frontend::PipelineConfig pc;
     pc.tracker.contrast_hint = o.contrast_hint;
+    pc.tracker.num_threads = o.frontend_threads;
     fe_thread = std::thread([&, cam, pc] {
       try {
         fe_stats = streamFrontend(data.folder, cam, pc, t_stop + 1, g_stop,
@@ -288,6 +290,8 @@ int runRun(const RunOptions& o) {
     j["frontend_observations"] = fe_stats.observations;
     j["frontend_busy_s"] = fe_stats.busy_s;
     j["frontend_cpu_s"] = fe_stats.cpu_s;
+    j["frontend_threads"] = o.frontend_threads;
+    j["frontend_reader_cpu_s"] = fe_stats.reader_cpu_s;
     const double fe_data = toSeconds(fe_stats.t_last_ns - fe_stats.t_first_ns);
     j["frontend_realtime_factor"] = fe_stats.cpu_s > 0 ? fe_data / fe_stats.cpu_s : 0.0;
   }
@@ -329,6 +333,9 @@ void registerRun(CLI::App& app, std::shared_ptr<CommandResult> result) {
                   "on the folder's events and frames, in a thread beside the back-end");
   cmd->add_option("--contrast-hint", o->contrast_hint,
                   "Front-end: the sensor's contrast threshold C if known (0.3)");
+  cmd->add_option("--frontend-threads", o->frontend_threads,
+                  "Front-end tracker threads (1; features split by id, identical output)")
+      ->check(CLI::Range(1, 64));
   cmd->add_option("--out", o->out, "Output folder (must not exist unless --force)")->required();
   cmd->add_option("--set", o->sets, "Back-end override key=value (repeatable); keys:" + keys);
   cmd->add_option("--init", o->init, "auto (from IMU + tracks) or gt (diagnosis only)");

@@ -282,6 +282,9 @@ int runTrack(const TrackOpts& o) {
               (unsigned long long)st.tracker_updates, (unsigned long long)st.observations_out,
               writer.maxBuffered());
   const auto& ts = fe.tracker().stats();
+  std::printf("  tracker: %llu patch events, %llu updates, %llu patch passes (model builds)\n",
+              (unsigned long long)ts.patch_events, (unsigned long long)ts.updates,
+              (unsigned long long)ts.evaluations);
   std::printf("  frame verification: %llu checks, dropped %llu (alignment/NCC) + %llu "
               "(offset/deformation), %llu re-anchored, mean offset of kept %.3f px\n",
               (unsigned long long)ts.frame_checks, (unsigned long long)ts.frame_dropped_ncc,

@@ -6,9 +6,14 @@
 
 #include <algorithm>
 #include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <exception>
 #include <filesystem>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
+#include <thread>
 
 #include "gpeio/frontend/image_io.h"
 
@@ -20,6 +25,74 @@ double threadCpuSeconds() {
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
+
+// Reads and parses events.txt in its own thread, a few batches ahead of the consumer, so
+// the text parsing overlaps the tracking. next() returns the batches in file order and
+// rethrows a reader error at the point of the stream where it happened.
+class BatchPrefetcher {
+ public:
+  BatchPrefetcher(const std::string& path, const io::EventReaderConfig& rc)
+      : reader_(path, rc), thread_([this] { run(); }) {}
+  ~BatchPrefetcher() { close(); }
+  bool next(std::vector<Event>& batch) {
+    std::unique_lock<std::mutex> lk(m_);
+    cv_.wait(lk, [&] { return !q_.empty() || finished_; });
+    if (q_.empty()) {
+      if (error_) {
+        auto e = error_;
+        error_ = nullptr;
+        std::rethrow_exception(e);
+      }
+      return false;
+    }
+    batch.swap(q_.front());
+    q_.pop_front();
+    cv_.notify_all();
+    return true;
+  }
+  /// Stops and joins the reader thread; returns its CPU time, s.
+  double close() {
+    {
+      std::lock_guard<std::mutex> lk(m_);
+      quit_ = true;
+    }
+    cv_.notify_all();
+    if (thread_.joinable()) thread_.join();
+    return cpu_s_;
+  }
+
+ private:
+  static constexpr std::size_t kDepth = 8;  // batches read ahead
+  void run() {
+    const double c0 = threadCpuSeconds();
+    try {
+      for (;;) {
+        std::vector<Event> b;
+        if (!reader_.next(b)) break;
+        std::unique_lock<std::mutex> lk(m_);
+        cv_.wait(lk, [&] { return q_.size() < kDepth || quit_; });
+        if (quit_) break;
+        q_.push_back(std::move(b));
+        cv_.notify_all();
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lk(m_);
+      error_ = std::current_exception();
+    }
+    std::lock_guard<std::mutex> lk(m_);
+    finished_ = true;
+    cpu_s_ = threadCpuSeconds() - c0;
+    cv_.notify_all();
+  }
+  io::EventReader reader_;
+  std::mutex m_;
+  std::condition_variable cv_;
+  std::deque<std::vector<Event>> q_;
+  std::exception_ptr error_;
+  bool finished_ = false, quit_ = false;
+  double cpu_s_ = 0;
+  std::thread thread_;  // last: starts after the members above exist
+};
 }  // namespace
 
 FrontendStreamStats streamFrontend(const io::EcdFolder& folder, const CameraModel& camera,
@@ -41,7 +114,7 @@ FrontendStreamStats streamFrontend(const io::EcdFolder& folder, const CameraMode
   rc.batch_size = 10000;
   rc.width = camera.width;
   rc.height = camera.height;
-  io::EventReader reader(folder.events, rc);
+  BatchPrefetcher reader(folder.events, rc);
 
   std::vector<FeatureObservation> pending;
   auto deliver = [&](Timestamp bound) {
@@ -95,7 +168,10 @@ FrontendStreamStats streamFrontend(const io::EcdFolder& folder, const CameraMode
   }
   timed([&] { fe.finish(); });
   deliver(std::numeric_limits<Timestamp>::max());
-  st.cpu_s = threadCpuSeconds() - cpu0;
+  st.reader_cpu_s = reader.close();
+  // This thread (worker 0, manager, frames), the reader thread (reading, parsing) and the
+  // tracker's worker threads.
+  st.cpu_s = threadCpuSeconds() - cpu0 + st.reader_cpu_s + fe.tracker().workerThreadsCpuSeconds();
   return st;
 }
 

@@ -1,5 +1,6 @@
 // The event front-end over an ECD folder, as a stream of time-sorted feature observations:
-// frames (images.txt) and events (events.txt, streamed) are fed in time order to a
+// frames (images.txt) and events (events.txt, streamed; read and parsed a few batches ahead
+// in a reader thread) are fed in time order to a
 // frontend::Pipeline; its pushed observations are held in a reorder buffer only until
 // Pipeline::outputTimeBound() says no earlier one can come, then handed to `sink` sorted by
 // (t_ns, feature_id) together with that bound. Used by `gpeio run` (in its own thread, beside
@@ -24,7 +25,8 @@ namespace gpeio::tools {
 struct FrontendStreamStats {
   std::uint64_t events = 0, frames = 0, observations = 0;
   double busy_s = 0;      ///< wall time spent inside the front-end (reading excluded)
-  double cpu_s = 0;       ///< thread CPU time of the front-end thread
+  double cpu_s = 0;         ///< CPU time of the front-end, reader and tracker worker threads
+  double reader_cpu_s = 0;  ///< of which the event reader thread (reading + parsing)
   Timestamp t_first_ns = 0, t_last_ns = 0;
 };
 

@@ -45,7 +45,8 @@ TEST(PatchLinear, EqualsExactCostAtLinearisationPoint) {
     EXPECT_LT((li.Jtr - ex.Jtr).norm(), 1e-4 * (1e-3 + ex.Jtr.norm()));
     EXPECT_NEAR(linearAbsSum(m, q), ex.abs_a_sum, 1e-4 * ex.abs_a_sum);
   }
-  // Sparse accumulation over a pixel list gives the dense result.
+  // Sparse accumulation over a pixel list (double sums) gives the dense result (vectorised
+  // float partial sums: relative rounding ~1e-7).
   std::vector<float> sparse(kP * kP, 0.f);
   std::vector<int> idx;
   for (int k = 0; k < kP * kP; k += 7) {
@@ -54,8 +55,9 @@ TEST(PatchLinear, EqualsExactCostAtLinearisationPoint) {
   }
   const LinearPatchData ds = accumulateLinearData(m, sparse.data(), idx.data(), int(idx.size()));
   const LinearPatchData dd = accumulateLinearData(m, sparse.data(), nullptr, 0);
-  EXPECT_LT((ds.Q - dd.Q).norm(), 1e-12 * (1 + dd.Q.norm()));
-  EXPECT_DOUBLE_EQ(ds.See, dd.See);
+  EXPECT_LT((ds.Q - dd.Q).norm(), 1e-6 * (1 + dd.Q.norm()));
+  EXPECT_NEAR(ds.See, dd.See, 1e-6 * dd.See);
+  EXPECT_GT(dd.See, 1.0);  // the comparison is not vacuous
 }
 
 TEST(PatchLinear, GradientMatchesNumericAndApproximatesExactCost) {

@@ -1,5 +1,8 @@
 #include "gpeio/frontend/event_tracker.h"
 
+#include <pthread.h>
+#include <time.h>
+
 #include <algorithm>
 #include <condition_variable>
 #include <limits>
@@ -329,6 +332,18 @@ size_t EventTracker::templateBytes() const {
   for (const auto& t : impl_->templates)
     if (auto p = t.lock()) n += p->bytes();
   return n;
+}
+
+double EventTracker::workerThreadsCpuSeconds() const {
+  double s = 0;
+  for (auto& t : impl_->threads) {
+    clockid_t cid;
+    timespec ts{};
+    if (pthread_getcpuclockid(const_cast<std::thread&>(t).native_handle(), &cid) == 0 &&
+        clock_gettime(cid, &ts) == 0)
+      s += double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+  }
+  return s;
 }
 
 const TrackerStats& EventTracker::stats() const { return impl_->stats; }

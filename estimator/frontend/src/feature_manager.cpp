@@ -10,6 +10,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <unordered_map>
 
 namespace gpeio::frontend {
@@ -31,14 +32,25 @@ bool fundamentalEightPoint(const std::vector<Eigen::Vector2d>& x1,
     return T;
   };
   const Eigen::Matrix3d T1 = normaliser(x1), T2 = normaliser(x2);
-  Eigen::MatrixXd A(n, 9);
-  for (size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d a = T1 * x1[i].homogeneous(), b = T2 * x2[i].homogeneous();
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) A(Eigen::Index(i), 3 * r + c) = b[r] * a[c];
+  // Null vector of the n x 9 design matrix; fixed size (no heap) for the minimal sample of
+  // RANSAC, dynamic otherwise.
+  auto nullVector = [&](auto& A) -> Eigen::Matrix<double, 9, 1> {
+    for (size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d a = T1 * x1[i].homogeneous(), b = T2 * x2[i].homogeneous();
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) A(Eigen::Index(i), 3 * r + c) = b[r] * a[c];
+    }
+    Eigen::JacobiSVD<std::decay_t<decltype(A)>> svd(A, Eigen::ComputeFullV);
+    return svd.matrixV().col(8);
+  };
+  Eigen::Matrix<double, 9, 1> f;
+  if (n == 8) {
+    Eigen::Matrix<double, 8, 9> A;
+    f = nullVector(A);
+  } else {
+    Eigen::MatrixXd A(n, 9);
+    f = nullVector(A);
   }
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
-  const Eigen::VectorXd f = svd.matrixV().col(8);
   Eigen::Matrix3d Fn;
   Fn << f[0], f[1], f[2], f[3], f[4], f[5], f[6], f[7], f[8];
   Eigen::JacobiSVD<Eigen::Matrix3d> s2(Fn, Eigen::ComputeFullU | Eigen::ComputeFullV);

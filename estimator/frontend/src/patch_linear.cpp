@@ -71,16 +71,35 @@ LinearPatchData accumulateLinearData(const LinearPatchModel& m, const float* dE,
                                      int n_idx) {
   const int N = (2 * m.half + 1) * (2 * m.half + 1);
   double q[8] = {0}, see = 0;
-  auto add = [&](int k) {
-    const double e = dE[k];
-    if (e == 0) return;
-    see += e * e;
-    for (int c = 0; c < 8; ++c) q[c] += e * m.b[c][size_t(k)];
-  };
   if (idx) {
-    for (int i = 0; i < n_idx; ++i) add(idx[i]);
+    for (int i = 0; i < n_idx; ++i) {
+      const double e = dE[idx[i]];
+      if (e == 0) continue;
+      see += e * e;
+      for (int c = 0; c < 8; ++c) q[c] += e * m.b[c][size_t(idx[i])];
+    }
   } else {
-    for (int k = 0; k < N; ++k) add(k);
+    // Dense: one pass with 4-lane float partial sums (Eigen packets), reduced in double;
+    // relative rounding ~1e-7.
+    using A4 = Eigen::Array4f;
+    using M4 = Eigen::Map<const A4>;
+    A4 acc[9];
+    for (auto& a : acc) a.setZero();
+    const float* b[8];
+    for (int c = 0; c < 8; ++c) b[c] = m.b[c].data();
+    int k = 0;
+    for (; k + 4 <= N; k += 4) {
+      const A4 e = M4(dE + k);
+      acc[8] += e * e;
+      for (int c = 0; c < 8; ++c) acc[c] += e * M4(b[c] + k);
+    }
+    for (int c = 0; c < 8; ++c) q[c] = double(acc[c][0]) + acc[c][1] + acc[c][2] + acc[c][3];
+    see = double(acc[8][0]) + acc[8][1] + acc[8][2] + acc[8][3];
+    for (; k < N; ++k) {
+      const double e = dE[k];
+      see += e * e;
+      for (int c = 0; c < 8; ++c) q[c] += e * b[c][k];
+    }
   }
   LinearPatchData d;
   for (int c = 0; c < 4; ++c) {
@@ -133,17 +152,14 @@ double linearAbsSum(const LinearPatchModel& m, const Eigen::Vector4d& q) {
     c0[j] = float(vx * z[j]);
     c1[j] = float(vy * z[j]);
   }
-  const size_t N = m.b[0].size();
-  const float *b0 = m.b[0].data(), *b1 = m.b[1].data(), *b2 = m.b[2].data(),
-              *b3 = m.b[3].data(), *b4 = m.b[4].data(), *b5 = m.b[5].data(),
-              *b6 = m.b[6].data(), *b7 = m.b[7].data();
-  float s = 0;
-  for (size_t k = 0; k < N; ++k) {
-    const float a = c0[0] * b0[k] + c0[1] * b1[k] + c0[2] * b2[k] + c0[3] * b3[k] +
-                    c1[0] * b4[k] + c1[1] * b5[k] + c1[2] * b6[k] + c1[3] * b7[k];
-    s += std::fabs(a);
-  }
-  return double(s);
+  const Eigen::Index N = Eigen::Index(m.b[0].size());
+  using MapA = Eigen::Map<const Eigen::ArrayXf>;
+  auto B = [&](int c) { return MapA(m.b[c].data(), N); };
+  // One vectorised pass (Eigen packets) over the 8 planes.
+  return double((c0[0] * B(0) + c0[1] * B(1) + c0[2] * B(2) + c0[3] * B(3) + c1[0] * B(4) +
+                 c1[1] * B(5) + c1[2] * B(6) + c1[3] * B(7))
+                    .abs()
+                    .sum());
 }
 
 bool bootstrapFlowAngleLinear(const LinearPatchModel& m, const LinearPatchData& d, double* phi) {

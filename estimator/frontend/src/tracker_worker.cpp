@@ -22,8 +22,13 @@ TrackerWorker::TrackerWorker(int width, int height, const TrackerConfig& cfg)
   cells_x_ = (width + cell_px_ - 1) / cell_px_;
   cells_y_ = (height + cell_px_ - 1) / cell_px_;
   cells_.resize(size_t(cells_x_) * cells_y_);
+  // Cell of every pixel row / column: no integer division per event.
+  cell_of_x_.resize(size_t(width));
+  for (int x = 0; x < width; ++x) cell_of_x_[size_t(x)] = x / cell_px_;
+  cell_of_y_.resize(size_t(height));
+  for (int y = 0; y < height; ++y) cell_of_y_[size_t(y)] = (y / cell_px_) * cells_x_;
   dE_.assign(size_t(cfg.patch_size) * cfg.patch_size, 0.f);
-  mark_.assign(dE_.size(), 0);
+  hist_.assign(size_t(cfg.patch_size + 1) * (cfg.patch_size + 1), 0.f);
 }
 
 size_t TrackerWorker::numAlive() const {
@@ -47,6 +52,7 @@ void TrackerWorker::addFeature(std::unique_ptr<TrackedFeature> f) {
   } else {
     slot = int(slots_.size());
     slots_.push_back(std::move(f));
+    centre_.emplace_back();
   }
   regrid(slot);
 }
@@ -64,6 +70,7 @@ void TrackerWorker::unregister(int slot) {
 
 void TrackerWorker::regrid(int slot) {
   TrackedFeature& f = *slots_[slot];
+  centre_[size_t(slot)] = {f.c.x(), f.c.y()};
   const double r = half_ + 1;
   const int x0 = std::clamp(int(std::floor((f.c.x() - r) / cell_px_)), 0, cells_x_ - 1);
   const int x1 = std::clamp(int(std::floor((f.c.x() + r) / cell_px_)), 0, cells_x_ - 1);
@@ -96,37 +103,41 @@ void TrackerWorker::kill(std::int64_t id, Timestamp t_ns) {
 
 int TrackerWorker::buildPatch(const TrackedFeature& f, int n, Timestamp* t_first,
                               Timestamp* t_last) {
-  for (const int k : nz_) {
-    dE_[size_t(k)] = 0.f;
-    mark_[size_t(k)] = 0;
-  }
-  nz_.clear();
-  const int P = cfg_.patch_size;
+  const int P = cfg_.patch_size, Q = P + 1;
   const int m = int(std::min<size_t>(size_t(n), f.count));
+  // Event pixels are integers, so every event of the batch has the same sub-pixel offset
+  // (fx, fy) from the patch grid: sum the polarities per pixel first (histogram over the
+  // grid cells ix, iy in [-1, P-1], exact small integers), then vote the histogram
+  // bilinearly into dE in one dense, vectorisable pass. The same dE as voting every event,
+  // up to the float rounding of the sums.
   const double ox = half_ - f.c.x(), oy = half_ - f.c.y();
-  auto vote = [&](int k, float w) {
-    dE_[size_t(k)] += w;
-    if (!mark_[size_t(k)]) {
-      mark_[size_t(k)] = 1;
-      nz_.push_back(k);
-    }
-  };
+  const double fox = std::floor(ox), foy = std::floor(oy);
+  const int hx0 = int(fox) + 1, hy0 = int(foy) + 1;  // histogram column = e.x + hx0
+  float* H = hist_.data();
+  std::fill(hist_.begin(), hist_.end(), 0.f);
   int used = 0;
+  const BufferedEvent* ring = f.ring.data();
   const size_t cap = f.ring.size();
   size_t pos = f.head;
   for (int i = 0; i < m; ++i) {
     pos = pos == 0 ? cap - 1 : pos - 1;
-    const BufferedEvent& e = f.ring[pos];
-    const double dx = e.x + ox, dy = e.y + oy;
-    const int ix = int(std::floor(dx)), iy = int(std::floor(dy));
-    if (ix < -1 || iy < -1 || ix >= P || iy >= P) continue;
-    const float fx = float(dx - ix), fy = float(dy - iy), p = float(e.p);
-    const bool x0 = ix >= 0, x1 = ix + 1 < P, y0 = iy >= 0, y1 = iy + 1 < P;
-    if (y0 && x0) vote(iy * P + ix, p * (1 - fx) * (1 - fy));
-    if (y0 && x1) vote(iy * P + ix + 1, p * fx * (1 - fy));
-    if (y1 && x0) vote((iy + 1) * P + ix, p * (1 - fx) * fy);
-    if (y1 && x1) vote((iy + 1) * P + ix + 1, p * fx * fy);
+    const BufferedEvent& e = ring[pos];
+    const int hx = e.x + hx0, hy = e.y + hy0;
+    if (unsigned(hx) > unsigned(P) || unsigned(hy) > unsigned(P)) continue;
+    H[hy * Q + hx] += float(e.p);
     ++used;
+  }
+  const float fx = float(ox - fox), fy = float(oy - foy);
+  const float w00 = (1 - fx) * (1 - fy), w10 = fx * (1 - fy), w01 = (1 - fx) * fy, w11 = fx * fy;
+  // dE(X, Y) = w00 H(X, Y) + w10 H(X-1, Y) + w01 H(X, Y-1) + w11 H(X-1, Y-1), H(ix, iy) at
+  // hist_[(iy + 1) Q + ix + 1].
+  float* dE = dE_.data();
+  for (int y = 0; y < P; ++y) {
+    const float* h0 = H + size_t(y) * Q;  // iy = y - 1
+    const float* h1 = h0 + Q;             // iy = y
+    float* out = dE + size_t(y) * P;
+    for (int x = 0; x < P; ++x)
+      out[x] = w00 * h1[x + 1] + w10 * h1[x] + w01 * h0[x + 1] + w11 * h0[x];
   }
   if (m > 0) {
     *t_last = f.newest(0).t_ns;
@@ -150,14 +161,14 @@ bool TrackerWorker::update(int slot, std::uint64_t event_index, Timestamp trigge
       ++evaluations;
     }
     q[2] = lm.theta0 + wrapAngle(f.theta - lm.theta0);
-    LinearPatchData d = accumulateLinearData(lm, dE_.data(), nz_.data(), int(nz_.size()));
+    LinearPatchData d = accumulateLinearData(lm, dE_.data(), nullptr, 0);
     if (!f.bootstrapped) {
       double phi;
       if (!bootstrapFlowAngleLinear(lm, d, &phi)) return false;
       q[3] = phi;
       f.bootstrapped = true;
     }
-    res = solvePatchLinear(*f.tmpl, &lm, &d, dE_.data(), nz_.data(), int(nz_.size()), q,
+    res = solvePatchLinear(*f.tmpl, &lm, &d, dE_.data(), nullptr, 0, q,
                            cfg_.solver_options, cfg_.linear_options);
     evaluations += std::uint64_t(res.evaluations - 1);
   } else {
@@ -225,12 +236,13 @@ void TrackerWorker::process(const Event* events, size_t n, std::uint64_t base) {
   const int upd_every = std::max(1, cfg_.update_every_n_events);
   for (size_t i = 0; i < n; ++i) {
     const Event& e = events[i];
-    const auto& list = cells_[size_t(e.y / cell_px_) * cells_x_ + e.x / cell_px_];
+    const auto& list = cells_[size_t(cell_of_y_[e.y] + cell_of_x_[e.x])];
     if (list.empty()) continue;
     touched_.clear();
     for (const int slot : list) {
+      const Centre& cc = centre_[size_t(slot)];  // contiguous: no TrackedFeature load
+      if (std::abs(e.x - cc.x) >= r || std::abs(e.y - cc.y) >= r) continue;
       TrackedFeature& f = *slots_[slot];
-      if (std::abs(e.x - f.c.x()) >= r || std::abs(e.y - f.c.y()) >= r) continue;
       f.ring[f.head] = {e.t_ns, std::int16_t(e.x), std::int16_t(e.y), e.polarity};
       if (++f.head == f.ring.size()) f.head = 0;
       if (f.count < f.ring.size()) ++f.count;

@@ -99,12 +99,16 @@ class TrackerWorker {
   TrackerConfig cfg_;
   int cell_px_, cells_x_, cells_y_;
   std::vector<std::vector<int>> cells_;
+  std::vector<int> cell_of_x_, cell_of_y_;  ///< x / cell_px, (y / cell_px) * cells_x
   std::vector<std::unique_ptr<TrackedFeature>> slots_;
+  struct Centre {
+    double x = 0, y = 0;
+  };
+  std::vector<Centre> centre_;  ///< slots_[s]->c as of the last regrid (event routing)
   std::vector<int> free_slots_;
-  std::vector<float> dE_;
-  std::vector<int> nz_;             ///< dE_ pixels written by the last buildPatch
-  std::vector<unsigned char> mark_;  ///< mark_[k]: k is in nz_
+  std::vector<float> dE_;            ///< P*P, dense (buildPatch)
   std::vector<int> touched_;
+  std::vector<float> hist_;          ///< polarity sum per pixel, (P+1)^2 (buildPatch)
 };
 
 /// Initial batch size before the flow angle is known: d * (2/pi) * sum ||grad L|| / contrast.

@@ -105,7 +105,7 @@ struct TrackerConfig {
   double log_eps = 1e-2;          ///< template is log(I + log_eps), I in [0, 1]
   int num_threads = 1;            ///< workers (the calling thread is one of them)
   int chunk_events = 4096;        ///< events per parallel chunk
-  int grid_cell_px = 16;          ///< routing grid cell size
+  int grid_cell_px = 8;           ///< routing grid cell size
   PatchSolver solver = PatchSolver::Linearized;
   PatchSolverOptions solver_options;
   LinearSolverOptions linear_options;  ///< Linearized only
@@ -201,6 +201,9 @@ class EventTracker {
   size_t templateBytes() const;
   const TrackerStats& stats() const;
   const TrackerConfig& config() const;
+  /// CPU time (s) used so far by the tracker's own worker threads (num_threads - 1 of them;
+  /// the calling thread's share is not included). 0 if the platform cannot tell.
+  double workerThreadsCpuSeconds() const;
 
  private:
   struct Impl;

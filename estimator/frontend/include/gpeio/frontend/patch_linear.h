@@ -50,8 +50,9 @@ struct LinearPatchData {
   Eigen::Matrix<double, 2, 4> Q = Eigen::Matrix<double, 2, 4>::Zero();
   double See = 0;
 };
-/// dE: P*P values (row-major). idx: the pixels where dE may be non-zero (n_idx of them), or
-/// nullptr for all pixels.
+/// dE: P*P values (row-major). idx: the pixels where dE may be non-zero (n_idx of them;
+/// double sums), or nullptr for all pixels (vectorised float partial sums, reduced in
+/// double: relative rounding ~1e-7; the tracker's path).
 LinearPatchData accumulateLinearData(const LinearPatchModel& m, const float* dE, const int* idx,
                                      int n_idx);
 
