@@ -7,6 +7,9 @@
 // instead (all threads; llvmpipe rasterises in the calling thread, lp_num_threads = 0), the
 // figure a quiet machine would show. A second table splits the render loop per stage (see
 // SimulationTimings); --set moves e.g. a replay to its fast part (trajectory.start_s=50).
+// --backend osmesa,cpu_planar runs every scene with each renderer back-end and adds a table
+// of same-process ratios against the first (a back-end a scene does not support is an error
+// for that scene, reported and skipped).
 #include <cmath>
 #include <cstdlib>
 #include <ctime>
@@ -42,7 +45,7 @@ void resizeCamera(sim::SceneConfig* s, int w, int h) {
 }
 
 struct Row {
-  std::string scene;
+  std::string scene, backend;
   int w = 0, h = 0;
   double sim_s = 0, wall_s = 0, render_wall_s = 0, rtf = 0;
   std::uint64_t events = 0, renders = 0;
@@ -69,7 +72,7 @@ std::vector<std::pair<int, int>> parseSizes(const std::vector<std::string>& spec
 
 int runBench(const std::vector<std::string>& scenes, const std::string& scene_dir, double duration,
              const std::string& out, const std::vector<std::pair<int, int>>& sizes,
-             const std::vector<std::string>& sets) {
+             const std::vector<std::string>& sets, const std::vector<std::string>& backends) {
   namespace fs = std::filesystem;
   if (!out.empty() && fs::exists(out)) {
     std::cerr << "gpeio bench-sim: '" << out << "' exists; remove it first\n";
@@ -95,18 +98,29 @@ int runBench(const std::vector<std::string>& scenes, const std::string& scene_di
       continue;
     }
     for (const auto& [w, h] : sizes) {
+      for (const std::string& backend : backends) {
       sim::SceneConfig s = base;
       resizeCamera(&s, w, h);
       s.renderer.lp_num_threads = 0;  // single thread: llvmpipe rasterises in the caller
+      s.renderer.backend = sim::rendererBackendFromName(backend);
       sim::Simulator simulator(s);
       sim::SimulationOptions opt;
       opt.duration_ns = duration > 0 ? fromSeconds(duration) : 0;  // 0: scene / whole run
       const std::clock_t cpu0 = std::clock();
-      const sim::SimulationOutput r = simulator.run(opt);
+      sim::SimulationOutput r;
+      try {
+        r = simulator.run(opt);
+      } catch (const std::exception& e) {
+        std::cerr << "gpeio bench-sim: skipping " << name << " with backend " << backend << ": "
+                  << e.what() << "\n";
+        continue;
+      }
       const double cpu_s = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
       const sim::EventStepBenchmark eb = sim::benchmarkEventStep(w, h, 50, s.events);
       Row row;
       row.scene = name;
+      row.backend = sim::rendererBackendName(r.renderer_backend);
+      if (backend == "auto") row.backend = "auto: " + row.backend;
       row.w = w;
       row.h = h;
       row.sim_s = toSeconds(r.t1_ns - r.t0_ns);
@@ -120,16 +134,18 @@ int runBench(const std::vector<std::string>& scenes, const std::string& scene_di
       row.tm = r.timings;
       row.cpu_s = cpu_s;
       rows.push_back(row);
-      std::cerr << "bench-sim: " << name << " " << w << "x" << h << " done (" << std::fixed
-                << std::setprecision(2) << r.wall_s << " s)\n";
+      std::cerr << "bench-sim: " << name << " " << w << "x" << h << " " << row.backend << " done ("
+                << std::fixed << std::setprecision(2) << r.wall_s << " s; " << r.renderer_info
+                << ")\n";
+      }
     }
   }
   std::ostringstream t;
-  t << "| scene | resolution | simulated s | wall s | RTF | CPU s | RTF (CPU) | renders | renders/s | "
+  t << "| scene | backend | resolution | simulated s | wall s | RTF | CPU s | RTF (CPU) | renders | renders/s | "
        "events | Mev/s (sim) | ms/sample | x baseline |\n"
-    << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Row& r : rows) {
-    t << "| " << r.scene << " | " << r.w << "x" << r.h << " | " << std::fixed
+    t << "| " << r.scene << " | " << r.backend << " | " << r.w << "x" << r.h << " | " << std::fixed
       << std::setprecision(1) << r.sim_s << " | " << std::setprecision(2) << r.wall_s << " | "
       << r.rtf << " | " << r.cpu_s << " | " << (r.cpu_s > 0 ? r.sim_s / r.cpu_s : 0) << " | "
       << r.renders << " | " << std::setprecision(0)
@@ -139,18 +155,43 @@ int runBench(const std::vector<std::string>& scenes, const std::string& scene_di
       << " |\n";
   }
   // Where the render-loop time goes (ms per event sample; frames and their renders apart).
-  t << "\n| scene | resolution | render ms | (draw | readback | remap) | events ms | "
+  t << "\n| scene | backend | resolution | render ms | (draw | readback | remap) | events ms | "
        "sampling ms | frames ms/sample | other ms |\n"
-    << "|---|---|---|---|---|---|---|---|\n";
+    << "|---|---|---|---|---|---|---|---|---|\n";
   for (const Row& r : rows) {
     const double n = r.renders > 0 ? double(r.renders) : 1.0;
     const double k = 1e3 / n;
     const double other = r.render_wall_s - r.tm.render_s - r.tm.events_s - r.tm.sampling_s -
                          r.tm.frames_s - r.tm.sink_s;
-    t << "| " << r.scene << " | " << r.w << "x" << r.h << " | " << std::fixed
+    t << "| " << r.scene << " | " << r.backend << " | " << r.w << "x" << r.h << " | " << std::fixed
       << std::setprecision(3) << r.tm.render_s * k << " | " << r.tm.draw_s * k << " | "
       << r.tm.readback_s * k << " | " << r.tm.remap_s * k << " | " << r.tm.events_s * k << " | "
       << r.tm.sampling_s * k << " | " << r.tm.frames_s * k << " | " << other * k << " |\n";
+  }
+  // Same-process ratios against the first back-end of the list (same scene and size).
+  if (backends.size() > 1) {
+    t << "\n| scene | resolution | backend vs " << backends[0]
+      << " | wall ratio | CPU ratio | ms/sample ratio | render ms ratio | events ratio |\n"
+      << "|---|---|---|---|---|---|---|---|\n";
+    for (size_t i = 0; i < rows.size(); ++i) {
+      const Row& b = rows[i];
+      const Row* a = nullptr;
+      for (size_t j = 0; j < i; ++j)
+        if (rows[j].scene == b.scene && rows[j].w == b.w && rows[j].h == b.h) {
+          a = &rows[j];
+          break;
+        }
+      if (!a) continue;
+      const auto ratio = [](double x, double y) { return y > 0 ? x / y : 0.0; };
+      t << "| " << b.scene << " | " << b.w << "x" << b.h << " | " << b.backend << " vs "
+        << a->backend << " | " << std::fixed << std::setprecision(3) << ratio(a->wall_s, b.wall_s)
+        << "x faster | " << ratio(a->cpu_s, b.cpu_s) << "x | "
+        << ratio(a->ms_per_sample, b.ms_per_sample) << "x | "
+        << ratio(a->tm.render_s / double(std::max<std::uint64_t>(1, a->renders)),
+                 b.tm.render_s / double(std::max<std::uint64_t>(1, b.renders)))
+        << "x | " << std::setprecision(5) << ratio(double(b.events), double(a->events))
+        << " |\n";
+    }
   }
   std::cout << t.str();
   if (!out.empty()) {
@@ -174,6 +215,12 @@ void registerBenchSim(CLI::App& app, std::shared_ptr<CommandResult> result) {
   auto sizes = std::make_shared<std::vector<std::string>>(
       std::vector<std::string>{"240x180", "346x260"});
   auto sets = std::make_shared<std::vector<std::string>>();
+  auto backends = std::make_shared<std::vector<std::string>>(std::vector<std::string>{"auto"});
+  cmd->add_option("--backend", *backends,
+                  "Renderer back-ends to run, in order (auto, osmesa, cpu_planar; e.g. "
+                  "osmesa,cpu_planar prints the ratio of each to the first, same process)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"auto", "osmesa", "cpu_planar"}));
   cmd->add_option("--sizes", *sizes, "Resolutions WxH (the scene camera is rescaled)")
       ->delimiter(',');
   cmd->add_option("--set", *sets,
@@ -187,7 +234,8 @@ void registerBenchSim(CLI::App& app, std::shared_ptr<CommandResult> result) {
   cmd->callback([=] {
 #ifdef GPEIO_HAVE_SIMULATOR
     try {
-      result->exit_code = runBench(*scenes, *dir, *duration, *out, parseSizes(*sizes), *sets);
+      result->exit_code =
+          runBench(*scenes, *dir, *duration, *out, parseSizes(*sizes), *sets, *backends);
     } catch (const std::exception& e) {
       std::cerr << e.what() << "\n";
       result->exit_code = 2;

@@ -51,7 +51,7 @@ const std::map<std::string, std::string>& overrideKeys() {
       {"knot_dt_s", "state grid spacing in seconds (default 0.05)"},
       {"pixel_sigma", "observation noise in pixels (default 0.5)"},
       {"huber_px", "Huber threshold in pixel standard deviations (default 1.5)"},
-      {"max_iterations", "solver iterations per step (default 6)"},
+      {"max_iterations", "cap on solver iterations per solve (default 30)"},
       {"max_obs_per_interval", "observations kept per feature and grid interval (default 3)"},
       {"imu_noise_scale", "multiply all four IMU noise densities the estimator assumes"},
       {"chi2_gate", "chi-square gate on whitened 2-D residuals (default 9.21)"},

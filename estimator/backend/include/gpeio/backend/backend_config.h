@@ -55,7 +55,14 @@ struct BackendConfig {
   /// between are predicted from the IMU and refined by the next solve; their estimates are
   /// output after it. Larger values trade output latency for speed.
   int solve_every_knots = 4;
-  int max_iterations = 6;
+  /// Cap on Gauss-Newton iterations per solve; a solve normally ends earlier, when the cost
+  /// changes by less than function_tolerance. A tight cap (6 before) left the window
+  /// unconverged whenever vision first enters it with the start's errors (static start:
+  /// 0.2-0.3 deg of yaw the covariance no longer allows) and after fast motion; the
+  /// marginalization then froze those errors into the prior. 30 costs no measurable CPU
+  /// (most solves stop at the tolerance) and cut the 10 s boxes position ANEES (6 seeds)
+  /// from 41 to 9 (GP-IMU) and 98 to 7 (CT-IMU).
+  int max_iterations = 30;
   int max_iterations_after_gating = 3;
   /// Ceres linear solver. DENSE_SCHUR: the reduced knot system is dense anyway once the
   /// marginalization prior couples the window. ITERATIVE_SCHUR (conjugate gradients with a
