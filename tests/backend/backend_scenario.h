@@ -19,8 +19,9 @@ struct Scenario {
 };
 
 inline Scenario makeScenario(backend::Method method, double duration_s, double pixel_sigma,
-                             bool imu_noise, std::uint64_t seed) {
+                             bool imu_noise, std::uint64_t seed, double aggressiveness = 0.6) {
   Scenario sc;
+  sc.motion = TestMotion(aggressiveness);
   CameraModel cam;
   cam.width = 240;
   cam.height = 180;

@@ -71,14 +71,39 @@ TEST_P(EstimatorTwins, InitialisesWithoutGroundTruthOnAMovingStart) {
   std::cout << backend::methodName(GetParam()) << " auto-init: pos RMS " << e.pos_rms
             << " m, rot RMS " << e.rot_rms_deg << " deg over " << e.n << " knots\n";
   EXPECT_LT(e.pos_rms, 0.1);
-  // CT-IMU measured 2.06 deg with the converged window (max_iterations 30; bound 2.0 before).
-  EXPECT_LT(e.rot_rms_deg, 2.5);
+  // CT-IMU measured 1.55 deg with the adaptive Qc (2.06 with the fixed Qc = 0.05 I).
+  EXPECT_LT(e.rot_rms_deg, 2.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Twins, EstimatorTwins, ::testing::Values(Method::CtImu, Method::GpImu),
                          [](const auto& info) {
                            return std::string(info.param == Method::CtImu ? "CtImu" : "GpImu");
                          });
+
+TEST(Estimator, CtImuAdaptiveQcFollowsAggressiveMotion) {
+  // Aggressive analytic motion (about 2.5 rad/s, angular accelerations up to ~7 rad/s^2): its
+  // twist PSD is ~1 rad^2/s^3, 20x the fixed Qc = 0.05 I. The fixed prior then fights the IMU
+  // factors; the adaptive Qc (max of the fixed one and the IMU's empirical PSD) does not.
+  const auto sc = test::makeScenario(Method::CtImu, 4.0, 0.5, true, 11, 1.5);
+  Errors e[2];
+  for (int adaptive = 0; adaptive < 2; ++adaptive) {
+    auto cfg = sc.cfg;
+    cfg.init_mode = backend::InitMode::GroundTruth;
+    cfg.inertial.wnoa.adaptive.enabled = adaptive == 1;
+    backend::Estimator est(cfg);
+    const auto out = test::runScenario(sc, est, true);
+    ASSERT_GT(out.size(), 60u);
+    e[adaptive] = errorsVsTruth(sc, out, false);
+    std::cout << "CT-IMU aggressive, adaptive Qc " << adaptive << ": pos RMS " << e[adaptive].pos_rms
+              << " m, rot RMS " << e[adaptive].rot_rms_deg << " deg, " << est.failures().size()
+              << " failures\n";
+  }
+  // Measured: adaptive 0.0130 m / 0.30 deg, fixed 0.0364 m / 0.61 deg.
+  EXPECT_LT(e[1].pos_rms, 0.02);
+  EXPECT_LT(e[1].rot_rms_deg, 0.45);
+  EXPECT_LT(e[1].pos_rms, 0.6 * e[0].pos_rms);
+  EXPECT_LT(e[1].rot_rms_deg, 0.7 * e[0].rot_rms_deg);
+}
 
 TEST(Estimator, SameInputGivesBitIdenticalTrajectory) {
   const auto sc = test::makeScenario(Method::GpImu, 2.0, 0.5, true, 11);

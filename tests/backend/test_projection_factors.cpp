@@ -56,6 +56,51 @@ TEST(ProjectionFactors, CtFactorJacobiansAndExactResidual) {
   EXPECT_TRUE(checker.Probe(pp, 1e-6, &res)) << res.error_log;
 }
 
+TEST(ProjectionFactors, CtFactorWithSharedSegmentCacheIsBitIdentical) {
+  // Two observations of one interval share a WnoaSegmentCache; every evaluation (with and
+  // without Jacobians, before and after the knots move) equals the uncached factor's exactly.
+  const test::TestMotion motion(1.0);
+  const ProjectionModel m = model();
+  const Timestamp t1 = fromSeconds(0.40), t2 = fromSeconds(0.45);
+  const WnoaInterpolator interp(t1, t2);
+  std::array<double, 7> T1, T2;
+  se3ToParams(motion.pose(0.40), T1.data());
+  se3ToParams(motion.pose(0.45), T2.data());
+  Vec6 w1 = motion.bodyTwist(0.40), w2 = motion.bodyTwist(0.45);
+  Vec3 l = motion.pose(0.43) * (m.T_b_c * Vec3(0.3, -0.2, 3.0));
+  const Eigen::Vector2d xn(0.1, -0.05);
+  auto cache = std::make_shared<WnoaSegmentCache>();
+  const Timestamp taus[2] = {fromSeconds(0.41), fromSeconds(0.437)};
+  std::vector<std::unique_ptr<CtProjectionFactor>> cached, plain;
+  for (Timestamp tau : taus) {
+    cached.push_back(std::make_unique<CtProjectionFactor>(m, interp.coefficients(tau), xn, cache));
+    plain.push_back(std::make_unique<CtProjectionFactor>(m, interp.coefficients(tau), xn));
+  }
+  const double* p[5] = {T1.data(), w1.data(), T2.data(), w2.data(), l.data()};
+  auto evaluate = [&](const CtProjectionFactor& f, bool jac) {
+    std::vector<double> out(2 + 2 * (7 + 6 + 7 + 6 + 3));
+    double* J[5] = {&out[2], &out[16], &out[28], &out[42], &out[54]};
+    EXPECT_TRUE(f.Evaluate(p, out.data(), jac ? J : nullptr));
+    if (!jac) out.resize(2);
+    return out;
+  };
+  for (int round = 0; round < 3; ++round) {
+    for (bool jac : {true, false, true})
+      for (int i = 0; i < 2; ++i)
+        EXPECT_EQ(evaluate(*cached[i], jac), evaluate(*plain[i], jac))
+            << "round " << round << " obs " << i << " jacobians " << jac;
+    // Move the knots (and the landmark, which is not part of the key).
+    se3ToParams(motion.pose(0.40) * SE3d::exp(Vec6::Constant(0.003 * (round + 1))), T1.data());
+    w2[4] += 0.01;
+    l[0] += 0.02;
+  }
+  SE3Manifold se3;
+  std::vector<const ceres::Manifold*> mans = {&se3, nullptr, &se3, nullptr, nullptr};
+  ceres::GradientChecker checker(cached[1].get(), &mans, ceres::NumericDiffOptions());
+  ceres::GradientChecker::ProbeResults res;
+  EXPECT_TRUE(checker.Probe(p, 1e-6, &res)) << res.error_log;
+}
+
 TEST(ProjectionFactors, PreintFactorJacobiansAndExactResidual) {
   const test::TestMotion motion(1.0);
   const ProjectionModel m = model();

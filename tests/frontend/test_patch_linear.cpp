@@ -32,7 +32,7 @@ TEST(PatchLinear, EqualsExactCostAtLinearisationPoint) {
   const auto dE = randomIncrement(5);
   LinearPatchModel m;
   buildLinearPatchModel(*g, c_ref, kHalf, d0, theta0, &m);
-  const LinearPatchData d = accumulateLinearData(m, dE.data(), nullptr, 0);
+  const LinearPatchData d = accumulateLinearData(m, dE.data());
   for (const double phi : {-2.0, 0.7, 2.9}) {
     const Eigen::Vector4d q(d0.x(), d0.y(), theta0, phi);
     const PatchEval ex = evaluatePatch(*g, c_ref, dE.data(), kHalf, q);
@@ -45,18 +45,20 @@ TEST(PatchLinear, EqualsExactCostAtLinearisationPoint) {
     EXPECT_LT((li.Jtr - ex.Jtr).norm(), 1e-4 * (1e-3 + ex.Jtr.norm()));
     EXPECT_NEAR(linearAbsSum(m, q), ex.abs_a_sum, 1e-4 * ex.abs_a_sum);
   }
-  // Sparse accumulation over a pixel list (double sums) gives the dense result (vectorised
-  // float partial sums: relative rounding ~1e-7).
-  std::vector<float> sparse(kP * kP, 0.f);
-  std::vector<int> idx;
-  for (int k = 0; k < kP * kP; k += 7) {
-    sparse[k] = dE[k];
-    idx.push_back(k);
+  // The vectorised float accumulation against plain double sums over every pixel.
+  const LinearPatchData dd = accumulateLinearData(m, dE.data());
+  Eigen::Matrix<double, 2, 4> Q_ref = Eigen::Matrix<double, 2, 4>::Zero();
+  double See_ref = 0;
+  for (int k = 0; k < kP * kP; ++k) {
+    const double e = dE[k];
+    See_ref += e * e;
+    for (int c = 0; c < 4; ++c) {
+      Q_ref(0, c) += e * m.b[c][size_t(k)];
+      Q_ref(1, c) += e * m.b[4 + c][size_t(k)];
+    }
   }
-  const LinearPatchData ds = accumulateLinearData(m, sparse.data(), idx.data(), int(idx.size()));
-  const LinearPatchData dd = accumulateLinearData(m, sparse.data(), nullptr, 0);
-  EXPECT_LT((ds.Q - dd.Q).norm(), 1e-6 * (1 + dd.Q.norm()));
-  EXPECT_NEAR(ds.See, dd.See, 1e-6 * dd.See);
+  EXPECT_LT((dd.Q - Q_ref).norm(), 1e-6 * (1 + Q_ref.norm()));
+  EXPECT_NEAR(dd.See, See_ref, 1e-6 * See_ref);
   EXPECT_GT(dd.See, 1.0);  // the comparison is not vacuous
 }
 
@@ -66,7 +68,7 @@ TEST(PatchLinear, GradientMatchesNumericAndApproximatesExactCost) {
   const auto dE = randomIncrement(11);
   LinearPatchModel m;
   buildLinearPatchModel(*g, c_ref, kHalf, Eigen::Vector2d::Zero(), 0.02, &m);
-  const LinearPatchData d = accumulateLinearData(m, dE.data(), nullptr, 0);
+  const LinearPatchData d = accumulateLinearData(m, dE.data());
   std::mt19937_64 rng(2);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   for (int trial = 0; trial < 4; ++trial) {
@@ -100,7 +102,7 @@ TEST(PatchLinear, SolverRecoversKnownWarpAndFlowAngle) {
   for (int k = 0; k < kP * kP; ++k) dE[k] = float(-(r[k] - 1.0 / kP) * 7.0);
   LinearPatchModel m;
   buildLinearPatchModel(*g, c_ref, kHalf, Eigen::Vector2d::Zero(), 0.0, &m);
-  LinearPatchData d = accumulateLinearData(m, dE.data(), nullptr, 0);
+  LinearPatchData d = accumulateLinearData(m, dE.data());
   double phi_boot = 0;
   ASSERT_TRUE(bootstrapFlowAngleLinear(m, d, &phi_boot));
   double phi_exact = 0;
@@ -113,7 +115,7 @@ TEST(PatchLinear, SolverRecoversKnownWarpAndFlowAngle) {
   lopt.trust_radius_px = 0.5;
   const Eigen::Vector4d q0(0, 0, 0, 2.1 + 0.35);
   const PatchSolveResult res =
-      solvePatchLinear(*g, &m, &d, dE.data(), nullptr, 0, q0, opt, lopt);
+      solvePatchLinear(*g, &m, &d, dE.data(), q0, opt, lopt);
   ASSERT_TRUE(res.valid);
   EXPECT_GE(res.evaluations, 2);  // 0.8 px away: at least one re-linearisation
   EXPECT_LT((res.q.head<2>() - q_true.head<2>()).norm(), 0.02);
@@ -122,7 +124,7 @@ TEST(PatchLinear, SolverRecoversKnownWarpAndFlowAngle) {
   EXPECT_GT(1.0 - res.cost / 2.0, 0.999);
   EXPECT_GT(res.abs_a_sum, 0.0);
   std::vector<float> zero(kP * kP, 0.f);
-  const LinearPatchData dz = accumulateLinearData(m, zero.data(), nullptr, 0);
+  const LinearPatchData dz = accumulateLinearData(m, zero.data());
   EXPECT_FALSE(evaluateLinearPatch(m, dz, q0).valid);
   EXPECT_FALSE(bootstrapFlowAngleLinear(m, dz, &phi_boot));
 }

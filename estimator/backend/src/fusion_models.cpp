@@ -4,8 +4,10 @@
 #include "gpeio/backend/fusion_model.h"
 #include "gpeio/backend/projection_factors.h"
 #include "gpeio/inertial/gp_preintegration.h"
+#include "gpeio/inertial/gyro_rate_factor.h"
 #include "gpeio/inertial/imu_factor.h"
 #include "gpeio/inertial/wnoa_factors.h"
+#include "gpeio/inertial/wnoa_qc.h"
 
 namespace gpeio::backend {
 
@@ -35,6 +37,11 @@ struct CtData final : IntervalData {
   CtData(const PreintegrationConfig& pc, const Vec3& ba, const Vec3& bg) : pre(pc, ba, bg) {}
   Preintegrator pre;
   Vec3 gyro_end = Vec3::Zero();
+  bool have_gyro_end = false;  ///< gyro_rate holds the end knot's gyro measurement
+  GyroRateMeasurement gyro_rate;
+  Mat6 Qc = Mat6::Identity();  ///< the WNOA prior's PSD on this interval
+  /// Shared by the interval's projection factors (one segment per evaluation pass).
+  std::shared_ptr<WnoaSegmentCache> segments = std::make_shared<WnoaSegmentCache>();
 };
 
 class CtImuModel final : public FusionModel {
@@ -57,7 +64,27 @@ class CtImuModel final : public FusionModel {
   void prepareInterval(Interval& iv, const ImuBuffer& imu, const Knot& a) const override {
     auto d = std::make_unique<CtData>(cfg_.inertial.preintegration, a.b_a(), a.b_g());
     d->pre.integrate(imu, iv.t0_ns, iv.t1_ns);
+    const WnoaConfig& w = cfg_.inertial.wnoa;
     d->gyro_end = gyroAt(imu, iv.t1_ns);
+    if (w.gyro_rate_factor) {
+      try {
+        d->gyro_rate = gyroRateAt(imu, iv.t1_ns, w.gyro_rate_half_window_ns,
+                                  cfg_.inertial.preintegration.noise);
+        d->gyro_end = d->gyro_rate.omega;
+        d->have_gyro_end = true;
+      } catch (const std::invalid_argument&) {
+        // No sample near the knot (an IMU gap, reported by the estimator): prior only.
+      }
+    }
+    d->Qc = w.Qc;
+    if (w.adaptive.enabled && !imu.empty()) {
+      const Timestamp history_ns = static_cast<Timestamp>(w.adaptive.window_s * 1e9);
+      const Timestamp begin = std::max(imu.front().t_ns, iv.t1_ns - history_ns);
+      if (begin < iv.t1_ns)
+        d->Qc = wnoaQcFromImu(imu, begin, iv.t1_ns, iv.t1_ns - iv.t0_ns, navState(*this, a),
+                              cfg_.inertial.gravity_w, cfg_.inertial.preintegration.noise, w.Qc,
+                              w.adaptive.scale);
+    }
     iv.data = std::move(d);
   }
   void predict(const Interval& iv, const Knot& a, Knot& b) const override {
@@ -75,15 +102,18 @@ class CtImuModel final : public FusionModel {
                    nullptr,
                    {a.T.data(), a.vel.data(), a.bias.data(), b.T.data(), b.vel.data(),
                     b.bias.data()}});
-    out.push_back({new WnoaPriorFactor(iv.t0_ns, iv.t1_ns, cfg_.inertial.wnoa.Qc),
+    out.push_back({new WnoaPriorFactor(iv.t0_ns, iv.t1_ns, d.Qc),
                    nullptr,
                    {a.T.data(), a.vel.data(), b.T.data(), b.vel.data()}});
+    if (d.have_gyro_end)
+      out.push_back({new GyroRateFactor(d.gyro_rate), nullptr, {b.vel.data(), b.bias.data()}});
     return out;
   }
   FactorSpec projectionFactor(const Interval& iv, Knot& a, Knot& b, Landmark& l,
                               const Observation& o) const override {
+    const auto& d = static_cast<const CtData&>(*iv.data);
     const WnoaInterpolator interp(iv.t0_ns, iv.t1_ns);
-    return {new CtProjectionFactor(proj_, interp.coefficients(o.t_ns), o.xn),
+    return {new CtProjectionFactor(proj_, interp.coefficients(o.t_ns), o.xn, d.segments),
             nullptr,
             {a.T.data(), a.vel.data(), b.T.data(), b.vel.data(), l.p_w.data()}};
   }

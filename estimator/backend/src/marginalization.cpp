@@ -327,16 +327,20 @@ std::unique_ptr<MarginalizationPrior> Marginalizer::marginalize(
   // dense columns, then subtract its Schur complement from the dense system.
   for (double* pt : points) {
     const int np = specs_.at(pt).tangentSize();
-    std::vector<int> cols;  // dense columns this point couples to
+    struct Span {
+      int local, global, size;  // columns [local, local + size) of Hpd = [global, ...) of H
+    };
+    std::vector<Span> spans;  // the dense blocks this point couples to, in order of appearance
     std::map<double*, int> local;
+    int d = 0;
     for (const Residual* res : by_point[pt])
       for (double* b : res->blocks) {
         if (b == pt || local.count(b)) continue;
-        local[b] = static_cast<int>(cols.size());
-        const int o = offset.at(b), n = specs_.at(b).tangentSize();
-        for (int k = 0; k < n; ++k) cols.push_back(o + k);
+        local[b] = d;
+        const int n = specs_.at(b).tangentSize();
+        spans.push_back({d, offset.at(b), n});
+        d += n;
       }
-    const int d = static_cast<int>(cols.size());
     Eigen::MatrixXd Hpp = Eigen::MatrixXd::Zero(np, np), Hpd = Eigen::MatrixXd::Zero(np, d);
     Eigen::VectorXd gpp = Eigen::VectorXd::Zero(np);
     for (const Residual* res : by_point[pt]) {
@@ -372,9 +376,12 @@ std::unique_ptr<MarginalizationPrior> Marginalizer::marginalize(
     const Eigen::VectorXd c = S * gpp;
     const Eigen::MatrixXd BtB = B.transpose() * B;
     const Eigen::VectorXd Btc = B.transpose() * c;
-    for (int a = 0; a < d; ++a) {
-      g[cols[a]] -= Btc[a];
-      for (int b2 = 0; b2 < d; ++b2) H(cols[a], cols[b2]) -= BtB(a, b2);
+    // Block by block (the same element-wise subtractions as a scalar loop, cache-friendly).
+    for (const Span& a : spans) {
+      g.segment(a.global, a.size) -= Btc.segment(a.local, a.size);
+      for (const Span& b2 : spans)
+        H.block(a.global, b2.global, a.size, b2.size) -=
+            BtB.block(a.local, b2.local, a.size, b2.size);
     }
   }
 

@@ -22,15 +22,33 @@ void writeSe3(const Mat26& J_tan, const double* x, double* out) {
 }
 }  // namespace
 
+namespace {
+WnoaSegment makeSegment(double const* const* p, bool with_jacobians) {
+  return WnoaSegment(se3FromParams(p[0]), Eigen::Map<const Vec6>(p[1]), se3FromParams(p[2]),
+                     Eigen::Map<const Vec6>(p[3]), with_jacobians);
+}
+}  // namespace
+
+WnoaSegment WnoaSegmentCache::get(double const* const* p, bool with_jacobians) {
+  std::array<double, 26> key;
+  std::copy(p[0], p[0] + 7, key.begin());
+  std::copy(p[1], p[1] + 6, key.begin() + 7);
+  std::copy(p[2], p[2] + 7, key.begin() + 13);
+  std::copy(p[3], p[3] + 6, key.begin() + 20);
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!segment_ || key != key_ || with_jacobians != with_jacobians_) {
+    segment_.emplace(makeSegment(p, with_jacobians));
+    key_ = key;
+    with_jacobians_ = with_jacobians;
+  }
+  return *segment_;
+}
+
 bool CtProjectionFactor::Evaluate(double const* const* p, double* residuals,
                                   double** jacobians) const {
-  const SE3d T1 = se3FromParams(p[0]);
-  const SE3d T2 = se3FromParams(p[2]);
-  const Vec6 w1 = Eigen::Map<const Vec6>(p[1]);
-  const Vec6 w2 = Eigen::Map<const Vec6>(p[3]);
   const Vec3 l(p[4][0], p[4][1], p[4][2]);
   const bool want = jacobians != nullptr;
-  const WnoaSegment seg(T1, w1, T2, w2, want);
+  const WnoaSegment seg = cache_ ? cache_->get(p, want) : makeSegment(p, want);
   SE3d T_tau;
   WnoaPoseJacobians Ji;
   seg.interpolate(c_, &T_tau, nullptr, want ? &Ji : nullptr);

@@ -67,39 +67,29 @@ void buildLinearPatchModel(const GradientImage& t, const Eigen::Vector2d& c_ref,
   m->valid = true;
 }
 
-LinearPatchData accumulateLinearData(const LinearPatchModel& m, const float* dE, const int* idx,
-                                     int n_idx) {
+LinearPatchData accumulateLinearData(const LinearPatchModel& m, const float* dE) {
   const int N = (2 * m.half + 1) * (2 * m.half + 1);
   double q[8] = {0}, see = 0;
-  if (idx) {
-    for (int i = 0; i < n_idx; ++i) {
-      const double e = dE[idx[i]];
-      if (e == 0) continue;
-      see += e * e;
-      for (int c = 0; c < 8; ++c) q[c] += e * m.b[c][size_t(idx[i])];
-    }
-  } else {
-    // Dense: one pass with 4-lane float partial sums (Eigen packets), reduced in double;
-    // relative rounding ~1e-7.
-    using A4 = Eigen::Array4f;
-    using M4 = Eigen::Map<const A4>;
-    A4 acc[9];
-    for (auto& a : acc) a.setZero();
-    const float* b[8];
-    for (int c = 0; c < 8; ++c) b[c] = m.b[c].data();
-    int k = 0;
-    for (; k + 4 <= N; k += 4) {
-      const A4 e = M4(dE + k);
-      acc[8] += e * e;
-      for (int c = 0; c < 8; ++c) acc[c] += e * M4(b[c] + k);
-    }
-    for (int c = 0; c < 8; ++c) q[c] = double(acc[c][0]) + acc[c][1] + acc[c][2] + acc[c][3];
-    see = double(acc[8][0]) + acc[8][1] + acc[8][2] + acc[8][3];
-    for (; k < N; ++k) {
-      const double e = dE[k];
-      see += e * e;
-      for (int c = 0; c < 8; ++c) q[c] += e * b[c][k];
-    }
+  // One pass with 4-lane float partial sums (Eigen packets), reduced in double; relative
+  // rounding ~1e-7.
+  using A4 = Eigen::Array4f;
+  using M4 = Eigen::Map<const A4>;
+  A4 acc[9];
+  for (auto& a : acc) a.setZero();
+  const float* b[8];
+  for (int c = 0; c < 8; ++c) b[c] = m.b[c].data();
+  int k = 0;
+  for (; k + 4 <= N; k += 4) {
+    const A4 e = M4(dE + k);
+    acc[8] += e * e;
+    for (int c = 0; c < 8; ++c) acc[c] += e * M4(b[c] + k);
+  }
+  for (int c = 0; c < 8; ++c) q[c] = double(acc[c][0]) + acc[c][1] + acc[c][2] + acc[c][3];
+  see = double(acc[8][0]) + acc[8][1] + acc[8][2] + acc[8][3];
+  for (; k < N; ++k) {
+    const double e = dE[k];
+    see += e * e;
+    for (int c = 0; c < 8; ++c) q[c] += e * b[c][k];
   }
   LinearPatchData d;
   for (int c = 0; c < 4; ++c) {
@@ -174,7 +164,7 @@ bool bootstrapFlowAngleLinear(const LinearPatchModel& m, const LinearPatchData& 
 }
 
 PatchSolveResult solvePatchLinear(const GradientImage& t, LinearPatchModel* m,
-                                  LinearPatchData* d, const float* dE, const int* idx, int n_idx,
+                                  LinearPatchData* d, const float* dE,
                                   const Eigen::Vector4d& q0, const PatchSolverOptions& opt,
                                   const LinearSolverOptions& lopt) {
   PatchSolveResult res;
@@ -203,7 +193,7 @@ PatchSolveResult solvePatchLinear(const GradientImage& t, LinearPatchModel* m,
         // Left the region where the first-order template model holds: rebuild it here.
         ++relin;
         buildLinearPatchModel(t, m->c_ref, m->half, res.q.head<2>(), res.q[2], m);
-        *d = accumulateLinearData(*m, dE, idx, n_idx);
+        *d = accumulateLinearData(*m, dE);
         ++res.evaluations;
         cur = evaluateLinearPatch(*m, *d, res.q);
         if (!cur.valid) return res;

@@ -161,14 +161,14 @@ bool TrackerWorker::update(int slot, std::uint64_t event_index, Timestamp trigge
       ++evaluations;
     }
     q[2] = lm.theta0 + wrapAngle(f.theta - lm.theta0);
-    LinearPatchData d = accumulateLinearData(lm, dE_.data(), nullptr, 0);
+    LinearPatchData d = accumulateLinearData(lm, dE_.data());
     if (!f.bootstrapped) {
       double phi;
       if (!bootstrapFlowAngleLinear(lm, d, &phi)) return false;
       q[3] = phi;
       f.bootstrapped = true;
     }
-    res = solvePatchLinear(*f.tmpl, &lm, &d, dE_.data(), nullptr, 0, q,
+    res = solvePatchLinear(*f.tmpl, &lm, &d, dE_.data(), q,
                            cfg_.solver_options, cfg_.linear_options);
     evaluations += std::uint64_t(res.evaluations - 1);
   } else {

@@ -50,11 +50,9 @@ struct LinearPatchData {
   Eigen::Matrix<double, 2, 4> Q = Eigen::Matrix<double, 2, 4>::Zero();
   double See = 0;
 };
-/// dE: P*P values (row-major). idx: the pixels where dE may be non-zero (n_idx of them;
-/// double sums), or nullptr for all pixels (vectorised float partial sums, reduced in
-/// double: relative rounding ~1e-7; the tracker's path).
-LinearPatchData accumulateLinearData(const LinearPatchModel& m, const float* dE, const int* idx,
-                                     int n_idx);
+/// dE: P*P values (row-major), every pixel (the tracker votes into a dense patch): one pass
+/// with vectorised float partial sums, reduced in double (relative rounding ~1e-7).
+LinearPatchData accumulateLinearData(const LinearPatchModel& m, const float* dE);
 
 /// Cost, J^T J and J^T r of the linearised model at q = [dx, dy, theta, phi] (same meaning and
 /// formulas as evaluatePatch; abs_a_sum is not filled, see linearAbsSum).
@@ -74,10 +72,10 @@ struct LinearSolverOptions {
 };
 
 /// LM on the linearised model from q0 (same acceptance and stopping rules as solvePatch).
-/// May rebuild *m (re-linearisation) and then needs dE again: dE/idx as for
-/// accumulateLinearData. res.evaluations counts model rebuilds + 1 (the passes over the patch).
+/// May rebuild *m (re-linearisation) and then needs dE again (as for accumulateLinearData).
+/// res.evaluations counts model rebuilds + 1 (the passes over the patch).
 PatchSolveResult solvePatchLinear(const GradientImage& tmpl, LinearPatchModel* m,
-                                  LinearPatchData* d, const float* dE, const int* idx, int n_idx,
+                                  LinearPatchData* d, const float* dE,
                                   const Eigen::Vector4d& q0, const PatchSolverOptions& opt,
                                   const LinearSolverOptions& lopt);
 

@@ -7,7 +7,8 @@
 //     (shared/data/ecd/calibration/davis_mpu6150.yaml): accelerometer_noise_density 0.1,
 //     accelerometer_random_walk 0.002, gyroscope_noise_density 0.05, gyroscope_random_walk
 //     4e-6, 1000 Hz. They are large compared with typical MEMS figures; they are kept as given.
-//   * WNOA power spectral density Qc = 0.05 * I(6) (as in the paper), knot spacing 0.05 s.
+//   * WNOA power spectral density Qc = 0.05 * I(6) (as in the paper), knot spacing 0.05 s;
+//     adaptive by default: per interval, max(Qc, the twist's empirical PSD from the IMU).
 //   * Integration scheme: midpoint (trapezoidal on the samples).
 #pragma once
 
@@ -30,12 +31,26 @@ struct PreintegrationConfig {
   IntegrationScheme scheme = IntegrationScheme::Midpoint;
 };
 
+/// Adaptive WNOA power spectral density (gpeio/inertial/wnoa_qc.h): each prior factor's Qc is
+/// the larger of the fixed Qc and the twist's empirical PSD over the IMU history.
+struct AdaptiveQcConfig {
+  bool enabled = true;     ///< off: every prior factor uses the fixed WnoaConfig::Qc
+  double window_s = 0.25;  ///< IMU history ending at the interval's end [s]
+  double scale = 1.0;      ///< multiplies the empirical PSD before the floor is applied
+};
+
 /// Configuration of the WNOA SE(3) prior and of the CT-IMU knot grid.
 struct WnoaConfig {
   /// Power spectral density of the white-noise generalised acceleration, 6x6, ordered like
   /// the body twist [v_b; omega_b] (translation first). Units: m^2/s^3 and rad^2/s^3.
   Mat6 Qc = 0.05 * Mat6::Identity();
   Timestamp knot_dt_ns = 50'000'000;  ///< spacing of the CT-IMU state grid (0.05 s)
+  /// Qc above is the floor when this is enabled (the default).
+  AdaptiveQcConfig adaptive{};
+  /// CT-IMU: tie each knot's angular rate to the gyroscope (GyroRateFactor, a line fitted to
+  /// the samples within +-gyro_rate_half_window_ns); false leaves it to the WNOA prior.
+  bool gyro_rate_factor = true;
+  Timestamp gyro_rate_half_window_ns = 2'000'000;
 };
 
 /// Everything the inertial module needs, bundled for the back-end configuration files.
