@@ -47,8 +47,8 @@ std::optional<NavState> groundTruthStateAt(const std::vector<io::GroundTruthStat
 const std::map<std::string, std::string>& overrideKeys() {
   static const std::map<std::string, std::string> keys = {
       {"qc_scale", "multiply the WNOA power spectral density Qc (default 0.05 I; the floor when adaptive)"},
-      {"qc_adaptive", "CT-IMU: 1 = each WNOA prior's Qc is max(Qc, the twist's PSD from the IMU), 0 = fixed Qc (default 1)"},
-      {"ct_gyro_rate", "CT-IMU: 1 = each knot's angular rate is tied to the gyroscope, 0 = WNOA prior only (default 1)"},
+      {"qc_adaptive", "CT-IMU: 1 = each WNOA prior's Qc is max(Qc, the twist's PSD from the IMU), 0 = fixed Qc (default 0)"},
+      {"ct_gyro_rate", "CT-IMU: 1 = each knot's angular rate is tied to the gyroscope, 0 = WNOA prior only (default 0)"},
       {"qc_adaptive_window_s", "CT-IMU: IMU history of the adaptive Qc in seconds (default 0.25)"},
       {"window_knots", "knots in the sliding window (default 40)"},
       {"knot_dt_s", "state grid spacing in seconds (default 0.05)"},
@@ -64,7 +64,7 @@ const std::map<std::string, std::string>& overrideKeys() {
       {"prior_rows_per_factor", "marginalization prior split into factors of at least this many rows (default 90)"},
       {"solve_every_knots", "solve the window once every this many new knots (default 4)"},
       {"gp_visual_bias_jacobian", "GP-IMU: 1 = projection factors also optimise the knot bias (default 0)"},
-      {"warm_restart", "after vision loss, 1 = continue from the last state, 0 = initialise anew, -1 = 1 for GP-IMU and 0 for CT-IMU (default 1)"},
+      {"warm_restart", "after vision loss, 1 = continue from the last state, 0 = initialise anew, -1 = 1 for GP-IMU and 0 for CT-IMU (default -1)"},
       {"init_sigma_tilt_moving", "roll/pitch prior sigma after a moving start, rad (default 0.05)"},
       {"max_landmarks", "landmarks optimised in the window at once, 0 = no cap (default 80)"},
       {"min_track_obs", "observations before a landmark is triangulated (default 4)"},

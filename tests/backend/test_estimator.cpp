@@ -71,8 +71,9 @@ TEST_P(EstimatorTwins, InitialisesWithoutGroundTruthOnAMovingStart) {
   std::cout << backend::methodName(GetParam()) << " auto-init: pos RMS " << e.pos_rms
             << " m, rot RMS " << e.rot_rms_deg << " deg over " << e.n << " knots\n";
   EXPECT_LT(e.pos_rms, 0.1);
-  // CT-IMU measured 1.55 deg with the adaptive Qc (2.06 with the fixed Qc = 0.05 I).
-  EXPECT_LT(e.rot_rms_deg, 2.0);
+  // CT-IMU measured 2.06 deg with the converged window (default fixed Qc; 1.57 with the
+  // opt-in adaptive Qc and gyro factor).
+  EXPECT_LT(e.rot_rms_deg, 2.5);
 }
 
 INSTANTIATE_TEST_SUITE_P(Twins, EstimatorTwins, ::testing::Values(Method::CtImu, Method::GpImu),

@@ -94,13 +94,13 @@ struct BackendConfig {
   /// the trajectory stays in the same world frame and needs no moving start in the fast
   /// motion that usually caused the loss. A failed health check (divergence, NaN) or an IMU
   /// gap still restarts from scratch.
-  /// 1 (default) = on; 0 = off; -1 = on for GP-IMU only (the default before the adaptive
-  /// WNOA Qc). Measured on the whole poster sequence: GP-IMU from events 8.7 m -> 0.12 m RMS
-  /// (it loses vision because the front-end does, and its state is good). CT-IMU with the
-  /// fixed Qc lost vision because its prior could not follow the motion, so its last state
-  /// was already off (ideal tracks 0.29 / 0.43 m -> 0.49 / 2.6 m with warm restarts); with
-  /// the adaptive Qc, ideal tracks, seed 1: 0.235 % -> 0.079 % of the path.
-  int warm_restart = 1;
+  /// -1 (default) = on for GP-IMU, off for CT-IMU; 0 = off; 1 = on. Measured on the whole
+  /// poster sequence: GP-IMU from events 8.7 m -> 0.12 m RMS (it loses vision because the
+  /// front-end does, and its state is good); CT-IMU on ideal tracks 0.29 / 0.43 m -> 0.49 /
+  /// 2.6 m (with the fixed Qc it loses vision because its WNOA prior cannot follow the motion,
+  /// so its last state is already off). With the opt-in adaptive Qc CT-IMU gains from it
+  /// (seed 1: 0.235 % -> 0.079 % of the path; reports/backend/adaptive_qc.md).
+  int warm_restart = -1;
   double warm_max_gap_s = 3.0;        ///< vision back later than this: initialise anew instead
   /// Vision lost again within this time of a warm restart: initialise anew (a chain of warm
   /// restarts would accumulate the drift of every stretch without vision).

@@ -8,7 +8,7 @@
 //     accelerometer_random_walk 0.002, gyroscope_noise_density 0.05, gyroscope_random_walk
 //     4e-6, 1000 Hz. They are large compared with typical MEMS figures; they are kept as given.
 //   * WNOA power spectral density Qc = 0.05 * I(6) (as in the paper), knot spacing 0.05 s;
-//     adaptive by default: per interval, max(Qc, the twist's empirical PSD from the IMU).
+//     optionally adaptive: per interval, max(Qc, the twist's empirical PSD from the IMU).
 //   * Integration scheme: midpoint (trapezoidal on the samples).
 #pragma once
 
@@ -32,9 +32,12 @@ struct PreintegrationConfig {
 };
 
 /// Adaptive WNOA power spectral density (gpeio/inertial/wnoa_qc.h): each prior factor's Qc is
-/// the larger of the fixed Qc and the twist's empirical PSD over the IMU history.
+/// the larger of the fixed Qc and the twist's empirical PSD over the IMU history. Opt-in: it
+/// makes CT-IMU follow poster_6dof's fast half, but without gyro_rate_factor 7 of 25 ten-second
+/// poster starts fail, and with it CT-IMU diverges at 2x-8x the DAVIS IMU noise
+/// (reports/backend/adaptive_qc.md).
 struct AdaptiveQcConfig {
-  bool enabled = true;     ///< off: every prior factor uses the fixed WnoaConfig::Qc
+  bool enabled = false;    ///< off: every prior factor uses the fixed WnoaConfig::Qc
   double window_s = 0.25;  ///< IMU history ending at the interval's end [s]
   double scale = 1.0;      ///< multiplies the empirical PSD before the floor is applied
 };
@@ -45,11 +48,12 @@ struct WnoaConfig {
   /// the body twist [v_b; omega_b] (translation first). Units: m^2/s^3 and rad^2/s^3.
   Mat6 Qc = 0.05 * Mat6::Identity();
   Timestamp knot_dt_ns = 50'000'000;  ///< spacing of the CT-IMU state grid (0.05 s)
-  /// Qc above is the floor when this is enabled (the default).
+  /// Qc above is the floor when this is enabled (opt-in).
   AdaptiveQcConfig adaptive{};
   /// CT-IMU: tie each knot's angular rate to the gyroscope (GyroRateFactor, a line fitted to
-  /// the samples within +-gyro_rate_half_window_ns); false leaves it to the WNOA prior.
-  bool gyro_rate_factor = true;
+  /// the samples within +-gyro_rate_half_window_ns); false (default) leaves it to the WNOA
+  /// prior. Opt-in, see AdaptiveQcConfig.
+  bool gyro_rate_factor = false;
   Timestamp gyro_rate_half_window_ns = 2'000'000;
 };
 
