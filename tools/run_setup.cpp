@@ -103,12 +103,7 @@ void applyOverride(backend::BackendConfig& cfg, const std::string& assignment) {
   if (key == "qc_scale") cfg.inertial.wnoa.Qc *= parseNumber(key, value);
   else if (key == "qc_adaptive") cfg.inertial.wnoa.adaptive.enabled = parseInt(key, value) != 0;
   else if (key == "ct_gyro_rate") cfg.inertial.wnoa.gyro_rate_factor = parseInt(key, value) != 0;
-  else if (key == "qc_adaptive_window_s") {
-    cfg.inertial.wnoa.adaptive.window_s = parseNumber(key, value);
-    if (!(cfg.inertial.wnoa.adaptive.window_s > 0.0))
-      throw std::invalid_argument("--set qc_adaptive_window_s: expected a positive number, got '" +
-                                  value + "'");
-  }
+  else if (key == "qc_adaptive_window_s") cfg.inertial.wnoa.adaptive.window_s = parseNumber(key, value);
   else if (key == "window_knots") cfg.window_knots = parseInt(key, value);
   else if (key == "knot_dt_s") cfg.knot_dt_ns = fromSeconds(parseNumber(key, value));
   else if (key == "pixel_sigma") cfg.pixel_sigma = parseNumber(key, value);

@@ -237,6 +237,12 @@ TEST(Estimator, RejectsBadInput) {
   cfg = sc.cfg;
   cfg.solve_every_knots = 0;
   EXPECT_THROW(backend::Estimator e3(cfg), std::invalid_argument);
+  cfg = sc.cfg;
+  cfg.inertial.wnoa.adaptive.window_s = 0;
+  EXPECT_THROW(backend::Estimator e4(cfg), std::invalid_argument);
+  cfg = sc.cfg;
+  cfg.inertial.wnoa.gyro_rate_half_window_ns = -1;
+  EXPECT_THROW(backend::Estimator e5(cfg), std::invalid_argument);
 }
 
 }  // namespace

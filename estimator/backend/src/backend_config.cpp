@@ -31,6 +31,10 @@ void BackendConfig::validate() const {
   if (init_max_knots < init_knots) bad("init_max_knots", "must be >= init_knots");
   if (!(calib.camera.fx > 0 && calib.camera.fy > 0)) bad("calib.camera", "has no valid focal length");
   if (!(inertial.preintegration.noise.rate_hz > 0)) bad("inertial noise rate_hz", "must be > 0");
+  if (!(inertial.wnoa.adaptive.window_s > 0)) bad("inertial.wnoa.adaptive.window_s", "must be > 0");
+  if (!(inertial.wnoa.adaptive.scale >= 0)) bad("inertial.wnoa.adaptive.scale", "must be >= 0");
+  if (inertial.wnoa.gyro_rate_half_window_ns < 0)
+    bad("inertial.wnoa.gyro_rate_half_window_ns", "must be >= 0");
 }
 
 }  // namespace gpeio::backend

@@ -20,9 +20,7 @@ void writeSe3(const Mat26& J_tan, const double* x, double* out) {
   Eigen::Map<RowMat27> J(out);
   J = J_tan * se3MinusJacobian(x);
 }
-}  // namespace
 
-namespace {
 WnoaSegment makeSegment(double const* const* p, bool with_jacobians) {
   return WnoaSegment(se3FromParams(p[0]), Eigen::Map<const Vec6>(p[1]), se3FromParams(p[2]),
                      Eigen::Map<const Vec6>(p[3]), with_jacobians);
