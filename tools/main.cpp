@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   gpeio::tools::registerBenchPreint(app, result);
   gpeio::tools::registerBenchInertial(app, result);
   gpeio::tools::registerBenchFrontend(app, result);
+  gpeio::tools::registerBenchBackend(app, result);
   gpeio::tools::registerMontecarlo(app, result);
   gpeio::tools::registerMerge(app, result);
   gpeio::tools::registerReport(app, result);

@@ -54,6 +54,8 @@ const std::map<std::string, std::string>& overrideKeys() {
       {"knot_dt_s", "state grid spacing in seconds (default 0.05)"},
       {"pixel_sigma", "observation noise in pixels (default 0.5)"},
       {"huber_px", "Huber threshold in pixel standard deviations (default 1.5)"},
+      {"ct_segment_cache", "CT-IMU: 1 = projection factors share the interval's WNOA segment (default; identical output)"},
+      {"whiten_distortion", "1 = pixel noise isotropic in the distorted image (default); 0 = f/sigma on the undistorted plane"},
       {"max_iterations", "cap on solver iterations per solve (default 30)"},
       {"max_obs_per_interval", "observations kept per feature and grid interval (default 3)"},
       {"imu_noise_scale", "multiply all four IMU noise densities the estimator assumes"},
@@ -63,6 +65,7 @@ const std::map<std::string, std::string>& overrideKeys() {
       {"linear_solver", "dense_schur, sparse_schur or iterative_schur (default dense_schur)"},
       {"prior_rows_per_factor", "marginalization prior split into factors of at least this many rows (default 90)"},
       {"solve_every_knots", "solve the window once every this many new knots (default 4)"},
+      {"gp_visual_bias_jacobian_start_s", "GP-IMU: projection factors optimise the knot bias for this many seconds after each (re)start (default 3)"},
       {"gp_visual_bias_jacobian", "GP-IMU: 1 = projection factors also optimise the knot bias (default 0)"},
       {"warm_restart", "after vision loss, 1 = continue from the last state, 0 = initialise anew, -1 = 1 for GP-IMU and 0 for CT-IMU (default -1)"},
       {"init_sigma_tilt_moving", "roll/pitch prior sigma after a moving start, rad (default 0.05)"},
@@ -108,6 +111,8 @@ void applyOverride(backend::BackendConfig& cfg, const std::string& assignment) {
   else if (key == "knot_dt_s") cfg.knot_dt_ns = fromSeconds(parseNumber(key, value));
   else if (key == "pixel_sigma") cfg.pixel_sigma = parseNumber(key, value);
   else if (key == "huber_px") cfg.huber_px = parseNumber(key, value);
+  else if (key == "whiten_distortion") cfg.whiten_distortion = parseInt(key, value) != 0;
+  else if (key == "ct_segment_cache") cfg.ct_segment_cache = parseInt(key, value) != 0;
   else if (key == "max_iterations") cfg.max_iterations = parseInt(key, value);
   else if (key == "max_obs_per_interval") cfg.max_obs_per_interval = parseInt(key, value);
   else if (key == "chi2_gate") cfg.chi2_gate = parseNumber(key, value);
@@ -124,6 +129,7 @@ void applyOverride(backend::BackendConfig& cfg, const std::string& assignment) {
   else if (key == "prior_rows_per_factor") cfg.prior_rows_per_factor = parseInt(key, value);
   else if (key == "solve_every_knots") cfg.solve_every_knots = parseInt(key, value);
   else if (key == "gp_visual_bias_jacobian") cfg.gp_visual_bias_jacobian = parseInt(key, value) != 0;
+  else if (key == "gp_visual_bias_jacobian_start_s") cfg.gp_visual_bias_jacobian_start_s = parseNumber(key, value);
   else if (key == "warm_restart") {
     cfg.warm_restart = parseInt(key, value);
     if (cfg.warm_restart < -1 || cfg.warm_restart > 1)

@@ -194,11 +194,15 @@ TEST(Estimator, WarmRestartAfterLostVisionKeepsTheWorldFrame) {
 TEST(Estimator, SolveCadenceAndBiasBlockGiveTheSameKnotsAndAccuracy) {
   const auto sc = test::makeScenario(Method::GpImu, 3.0, 0.5, true, 3);
   std::vector<std::vector<backend::Estimate>> outs;
-  for (int variant = 0; variant < 3; ++variant) {
+  std::vector<double> rot;
+  // Variants: 0 fixed-bias projection factors, 1 the same solved at every knot, 2 the bias
+  // block throughout, 3 the bias block for the first 1.5 s only (the default's mechanism).
+  for (int variant = 0; variant < 4; ++variant) {
     auto cfg = sc.cfg;
     cfg.init_mode = backend::InitMode::GroundTruth;
     cfg.solve_every_knots = variant == 1 ? 1 : 4;
     cfg.gp_visual_bias_jacobian = variant == 2;
+    cfg.gp_visual_bias_jacobian_start_s = variant == 3 ? 1.5 : 0.0;
     backend::Estimator est(cfg);
     est.setComputeCovariance(true);
     outs.push_back(test::runScenario(sc, est, true));
@@ -212,9 +216,14 @@ TEST(Estimator, SolveCadenceAndBiasBlockGiveTheSameKnotsAndAccuracy) {
     // (the factor does not see the bias), hence its larger error; the bias-Jacobian variant is
     // the most accurate.
     EXPECT_LT(e.rot_rms_deg, 0.7) << "variant " << variant;
+    rot.push_back(e.rot_rms_deg);
   }
+  // The bias block in the first 1.5 s alone gets the whole-run bias block's accuracy
+  // (measured 0.337 / 0.340 deg against 0.480 deg with fixed-bias factors throughout).
+  EXPECT_LT(rot[3], 0.8 * rot[0]);
+  EXPECT_LT(rot[2], 0.8 * rot[0]);
   ASSERT_GT(outs[0].size(), 50u);
-  for (int v = 1; v < 3; ++v) {
+  for (int v = 1; v < 4; ++v) {
     ASSERT_EQ(outs[v].size(), outs[0].size()) << "variant " << v;
     for (size_t i = 0; i < outs[0].size(); ++i)
       EXPECT_EQ(outs[v][i].state.t_ns, outs[0][i].state.t_ns) << "variant " << v << " pose " << i;
@@ -243,6 +252,9 @@ TEST(Estimator, RejectsBadInput) {
   cfg = sc.cfg;
   cfg.inertial.wnoa.gyro_rate_half_window_ns = -1;
   EXPECT_THROW(backend::Estimator e5(cfg), std::invalid_argument);
+  cfg = sc.cfg;
+  cfg.gp_visual_bias_jacobian_start_s = -1;
+  EXPECT_THROW(backend::Estimator e6(cfg), std::invalid_argument);
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 // the SE(3) manifold (ceres::GradientChecker), and zero residual on exact data.
 #include <ceres/gradient_checker.h>
 
+#include <iostream>
+
 #include "../inertial/test_motion.h"
 #include "gpeio/backend/projection_factors.h"
 #include "gpeio/core/manifolds.h"
@@ -164,6 +166,63 @@ TEST(ProjectionFactors, PreintFactorJacobiansAndExactResidual) {
   double r_moved[2];
   ASSERT_TRUE(fixed.Evaluate(pf, r_moved, nullptr));
   EXPECT_GT(std::hypot(r_moved[0] - r_fixed[0], r_moved[1] - r_fixed[1]), 1e-4);
+}
+
+TEST(ProjectionFactors, DistortionWhiteningGivesDistortedPixelResiduals) {
+  // W * (f / sigma) * (xn_pred - xn_meas) must equal the residual in the distorted image,
+  // (pixel(xn_pred) - pixel(xn_meas)) / sigma, to first order in the offset.
+  const CameraModel cam = test::ecdDavis240();
+  const double f = 0.5 * (cam.fx + cam.fy), sigma = 0.5;
+  double max_gain = 0;
+  for (const Eigen::Vector2d& uv : {Eigen::Vector2d(120, 100), Eigen::Vector2d(20, 15),
+                                   Eigen::Vector2d(230, 170), Eigen::Vector2d(5, 90)}) {
+    const Eigen::Vector2d xn = cam.undistortToNormalized(uv);
+    const Eigen::Matrix2d W = distortionWhitening(cam, xn, f);
+    for (const Eigen::Vector2d& d : {Eigen::Vector2d(1e-4, 0), Eigen::Vector2d(0, 1e-4),
+                                    Eigen::Vector2d(-7e-5, 6e-5)}) {
+      const Eigen::Vector2d dx = cam.distortNormalized(xn + d) - cam.distortNormalized(xn);
+      const Eigen::Vector2d r_pix(cam.fx * dx.x() / sigma, cam.fy * dx.y() / sigma);
+      const Eigen::Vector2d r_w = W * (f / sigma) * d;
+      EXPECT_NEAR((r_w - r_pix).norm(), 0, 1e-3 * r_pix.norm()) << uv.transpose();
+    }
+    // Information relative to the isotropic f/sigma model: below 1 off-centre (barrel).
+    max_gain = std::max(max_gain, 1.0 / std::sqrt((W.transpose() * W).determinant()));
+  }
+  // At the corners the isotropic model over-weights the information (det) by 2.05x.
+  std::cout << "largest information over-weighting of the isotropic model: " << max_gain << "\n";
+  EXPECT_GT(max_gain, 1.8);
+  // No distortion, equal focal lengths: identity.
+  CameraModel pin = cam;
+  pin.distortion = Distortion::None;
+  pin.fy = pin.fx;
+  EXPECT_NEAR((distortionWhitening(pin, Eigen::Vector2d(0.4, -0.3), pin.fx) -
+               Eigen::Matrix2d::Identity()).norm(), 0, 1e-15);
+}
+
+TEST(ProjectionFactors, CtFactorWithWhiteningJacobians) {
+  const test::TestMotion motion(1.0);
+  const ProjectionModel m = model();
+  const Timestamp t1 = fromSeconds(0.40), t2 = fromSeconds(0.45), tau = fromSeconds(0.42);
+  std::array<double, 7> T1, T2;
+  se3ToParams(motion.pose(0.40) * SE3d::exp(Vec6::Constant(0.01)), T1.data());
+  se3ToParams(motion.pose(0.45), T2.data());
+  Vec6 w1 = motion.bodyTwist(0.40), w2 = motion.bodyTwist(0.45);
+  const WnoaInterpolator interp(t1, t2);
+  const Vec3 l = motion.pose(0.42) * (m.T_b_c * Vec3(0.3, -0.2, 3.0));
+  const Eigen::Vector2d xn(0.5, -0.4);
+  const Eigen::Matrix2d W = distortionWhitening(test::ecdDavis240(), xn, 199.0);
+  CtProjectionFactor plain(m, interp.coefficients(tau), xn);
+  CtProjectionFactor whitened(m, interp.coefficients(tau), xn, nullptr, W);
+  const double* p[5] = {T1.data(), w1.data(), T2.data(), w2.data(), l.data()};
+  double r0[2], r1[2];
+  ASSERT_TRUE(plain.Evaluate(p, r0, nullptr));
+  ASSERT_TRUE(whitened.Evaluate(p, r1, nullptr));
+  EXPECT_NEAR((Eigen::Vector2d(r1[0], r1[1]) - W * Eigen::Vector2d(r0[0], r0[1])).norm(), 0, 1e-12);
+  SE3Manifold se3;
+  std::vector<const ceres::Manifold*> mans = {&se3, nullptr, &se3, nullptr, nullptr};
+  ceres::GradientChecker checker(&whitened, &mans, ceres::NumericDiffOptions());
+  ceres::GradientChecker::ProbeResults res;
+  EXPECT_TRUE(checker.Probe(p, 1e-6, &res)) << res.error_log;
 }
 
 TEST(ProjectionFactors, PointBehindCameraIsRejected) {

@@ -12,7 +12,8 @@ the gauge of visual-inertial odometry, roll and pitch stay as estimated; NEES wi
 covariance file). Checks per method: position RMS (m and % of path), orientation RMS (deg), and
 the time-averaged position and orientation NEES below a ceiling (3 dof each; a consistent
 estimator averages 3). Determinism: the first method is run a second time and its trajectory
-and covariance files must be byte-identical.
+and covariance files must be byte-identical. `gpeio bench-backend` runs 2 s of CT-IMU with and
+without the WNOA segment cache, whose trajectories must be identical.
 
 Exit 0 when every check passes, 1 when one fails (each failure printed as GATE FAIL ...), 2 on
 a setup error. With --expect-fail the meaning flips for the threshold checks (exit 0 when at
@@ -94,6 +95,17 @@ def main():
                     print(f"GATE FAIL determinism: {method} {f} differs between two runs")
                     return 1
             print(f"{method:7s} determinism  identical trajectory.txt, covariance.txt and states.txt")
+    if not a.expect_fail and "ct-imu" in th["methods"]:
+        # The benchmark program end to end (and CT-IMU's shared WNOA segment): 2 s of the same
+        # data with and without the segment cache must give identical trajectories.
+        log = os.path.join(a.work, "bench_backend.log")
+        run([a.gpeio, "bench-backend", "--dataset", data, "--tracks",
+             os.path.join(data, "tracks_ideal.txt"), "--method", "ct-imu", "--variant",
+             "ct_segment_cache=0", "--max-duration", "2", "--rounds", "1", "--no-covariance"], log)
+        if "trajectories identical: yes" not in open(log).read():
+            print("GATE FAIL bench-backend: ct_segment_cache=0 changed the CT-IMU trajectory")
+            return 1
+        print("ct-imu  bench-backend identical trajectory with and without the segment cache")
     json.dump(results, open(os.path.join(a.work, "gate_results.json"), "w"), indent=2)
     for f in failures:
         print("GATE FAIL " + f)

@@ -12,18 +12,7 @@ namespace gpeio {
 namespace {
 
 // The ECD DAVIS240C calibration (calib.txt of every slice; checked against the file below).
-CameraModel ecdCamera() {
-  CameraModel c;
-  c.width = 240;
-  c.height = 180;
-  c.fx = 199.092366542;
-  c.fy = 198.82882047;
-  c.cx = 132.192071378;
-  c.cy = 110.712660011;
-  c.distortion = Distortion::RadTan;
-  c.dist = {-0.368436311798, 0.150947243557, -0.000296130534385, -0.000759431726241, 0.0};
-  return c;
-}
+CameraModel ecdCamera() { return test::ecdDavis240(); }
 
 // Same intrinsics with typical fisheye (Kannala-Brandt) coefficients.
 CameraModel equidistantCamera() {

@@ -13,16 +13,10 @@ namespace gpeio::sim::testing {
 
 /// The ECD DAVIS240C intrinsics (calib.txt of the dataset), with or without its radtan.
 inline CameraModel ecdCamera(bool distorted) {
-  CameraModel c;
-  c.width = 240;
-  c.height = 180;
-  c.fx = 199.092366542;
-  c.fy = 198.82882047;
-  c.cx = 132.192071378;
-  c.cy = 110.712660011;
-  if (distorted) {
-    c.distortion = Distortion::RadTan;
-    c.dist = {-0.368436311798, 0.150947243557, -0.000296130534385, -0.000759431726241, 0.0};
+  CameraModel c = gpeio::test::ecdDavis240();
+  if (!distorted) {
+    c.distortion = Distortion::None;
+    c.dist = {};
   }
   return c;
 }

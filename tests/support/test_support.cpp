@@ -5,6 +5,20 @@
 
 namespace gpeio::test {
 
+CameraModel ecdDavis240() {
+  CameraModel c;
+  c.width = 240;
+  c.height = 180;
+  c.fx = 199.092366542;
+  c.fy = 198.82882047;
+  c.cx = 132.192071378;
+  c.cy = 110.712660011;
+  c.distortion = Distortion::RadTan;
+  c.dist = {-0.368436311798, 0.150947243557, -0.000296130534385, -0.000759431726241, 0.0};
+  return c;
+}
+
+
 std::optional<std::string> sharedDataDir() {
   const char* env = std::getenv("GPEIO_SHARED_DATA");
   const std::string dir = (env && *env) ? std::string(env) : std::string(GPEIO_DEFAULT_SHARED_DATA);

@@ -9,7 +9,13 @@
 #include <random>
 #include <string>
 
+#include "gpeio/core/camera.h"
+
 namespace gpeio::test {
+
+/// The ECD DAVIS240C calibration (calib.txt of the Event Camera Dataset slices): 240x180,
+/// radtan with strong barrel distortion (k1 = -0.368).
+CameraModel ecdDavis240();
 
 /// Root of the shared real-data fixtures: $GPEIO_SHARED_DATA or the configured default.
 /// Returns std::nullopt when the folder does not exist.

@@ -3,7 +3,7 @@
 # error exits on bad input.
 set(_gpeio $<TARGET_FILE:gpeio>)
 add_test(NAME cli.help COMMAND ${_gpeio} --help)
-foreach(cmd inspect bench-io demo eval simulate bench-sim bench-preint bench-inertial bench-frontend run track
+foreach(cmd inspect bench-io demo eval simulate bench-sim bench-preint bench-inertial bench-frontend bench-backend run track
     eval-tracks)
   add_test(NAME cli.help.${cmd} COMMAND ${_gpeio} ${cmd} --help)
   set_tests_properties(cli.help.${cmd} PROPERTIES LABELS cli)

@@ -23,6 +23,8 @@ void BackendConfig::validate() const {
   if (prior_rows_per_factor < 1) bad("prior_rows_per_factor", "must be >= 1");
   if (!(pixel_sigma > 0)) bad("pixel_sigma", "must be > 0");
   if (!(huber_px > 0)) bad("huber_px", "must be > 0");
+  if (!(gp_visual_bias_jacobian_start_s >= 0))
+    bad("gp_visual_bias_jacobian_start_s", "must be >= 0");
   if (max_obs_per_interval < 1) bad("max_obs_per_interval", "must be >= 1");
   if (!(chi2_gate > 0)) bad("chi2_gate", "must be > 0");
   if (min_track_obs < 2) bad("min_track_obs", "must be >= 2");

@@ -267,6 +267,7 @@ void Estimator::startWindow(const NavState& s0, double sigma_roll_pitch, double 
   resetProblem();
   knots_.clear();
   intervals_.clear();
+  model_->setStartTime(s0.t_ns);
   auto k = makeKnot(arena_);
   k->index = next_knot_index_++;
   k->t_ns = s0.t_ns;

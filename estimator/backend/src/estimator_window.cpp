@@ -42,6 +42,7 @@ void Estimator::attachObservations(const Interval& iv) {
     Observation o;
     o.t_ns = fo.t_ns;
     o.xn = fo.normalized;
+    if (cfg_.whiten_distortion) o.W = distortionWhitening(cfg_.calib.camera, o.xn, proj_.focal_px);
     o.interval = iv.index;
     l.obs.push_back(o);
     if (l.in_problem) addProjection(l, l.obs.back());

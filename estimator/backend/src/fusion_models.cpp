@@ -113,7 +113,8 @@ class CtImuModel final : public FusionModel {
                               const Observation& o) const override {
     const auto& d = static_cast<const CtData&>(*iv.data);
     const WnoaInterpolator interp(iv.t0_ns, iv.t1_ns);
-    return {new CtProjectionFactor(proj_, interp.coefficients(o.t_ns), o.xn, d.segments),
+    return {new CtProjectionFactor(proj_, interp.coefficients(o.t_ns), o.xn,
+                                   cfg_.ct_segment_cache ? d.segments : nullptr, o.W),
             nullptr,
             {a.T.data(), a.vel.data(), b.T.data(), b.vel.data(), l.p_w.data()}};
   }
@@ -174,7 +175,9 @@ class GpImuModel final : public FusionModel {
     GpQueryOptions qo;
     qo.covariance = cfg_.preint_pose_uncertainty;
     const GpPreintegratedImu q = d.gp.query(o.t_ns, qo);
-    Eigen::Matrix2d W = Eigen::Matrix2d::Identity();
+    // W = W_pose * o.W: the distortion whitening first (pixel noise -> I), then the pose's
+    // uncertainty projected through the whitened Jacobian.
+    Eigen::Matrix2d W = o.W;
     if (cfg_.preint_pose_uncertainty && q.has_covariance) {
       const Vec6 bias = Eigen::Map<const Vec6>(a.bias.data());
       const SE3d T_t = preintPose(q, cfg_.inertial.gravity_w, a.pose(), worldVelocity(a), bias);
@@ -182,10 +185,13 @@ class GpImuModel final : public FusionModel {
       Mat26 J_T;
       Mat23 J_l;
       if (projectLandmark(proj_, T_t, Vec3(l.p_w[0], l.p_w[1], l.p_w[2]), o.xn, &r, &J_T, &J_l))
-        W = poseUncertaintyWhitening(J_T, preintPoseCovariance(q));
+        W = poseUncertaintyWhitening(o.W * J_T, preintPoseCovariance(q)) * o.W;
     }
     const Vec3& g = cfg_.inertial.gravity_w;
-    if (cfg_.gp_visual_bias_jacobian)
+    const bool bias_block =
+        cfg_.gp_visual_bias_jacobian ||
+        toSeconds(o.t_ns - start_ns_) < cfg_.gp_visual_bias_jacobian_start_s;
+    if (bias_block)
       return {new PreintProjectionFactor(proj_, q, g, o.xn, W), nullptr,
               {a.T.data(), a.vel.data(), a.bias.data(), l.p_w.data()}};
     return {new PreintProjectionFactorFixedBias(proj_, q, g, o.xn, a.bias.data(), W), nullptr,

@@ -2,6 +2,15 @@
 
 namespace gpeio::backend {
 
+Eigen::Matrix2d distortionWhitening(const CameraModel& cam, const Eigen::Vector2d& xn,
+                                    double focal_px) {
+  Eigen::Matrix2d J;
+  cam.distortNormalized(xn, &J);
+  J.row(0) *= cam.fx / focal_px;
+  J.row(1) *= cam.fy / focal_px;
+  return J.allFinite() ? J : Eigen::Matrix2d::Identity();
+}
+
 bool projectLandmark(const ProjectionModel& model, const SE3d& T_w_b, const Vec3& l_w,
                      const Eigen::Vector2d& xn_meas, Eigen::Vector2d* residual, Mat26* J_T,
                      Mat23* J_l) {

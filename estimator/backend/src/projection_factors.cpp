@@ -55,9 +55,12 @@ bool CtProjectionFactor::Evaluate(double const* const* p, double* residuals,
   Mat23 J_l;
   if (!projectLandmark(model_, T_tau, l, xn_, &r, want ? &J_T : nullptr, want ? &J_l : nullptr))
     return false;
+  r = W_ * r;
   residuals[0] = r[0];
   residuals[1] = r[1];
   if (!want) return true;
+  J_T = W_ * J_T;
+  J_l = W_ * J_l;
   if (jacobians[0]) writeSe3(J_T * Ji.T1, p[0], jacobians[0]);
   if (jacobians[1]) put<RowMat26>(jacobians[1], J_T * Ji.w1);
   if (jacobians[2]) writeSe3(J_T * Ji.T2, p[2], jacobians[2]);

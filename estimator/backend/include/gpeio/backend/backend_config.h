@@ -34,6 +34,13 @@ struct BackendConfig {
   // Vision
   CameraImuCalib calib{};             ///< camera model and T_b_c
   double pixel_sigma = 0.5;           ///< observation noise (px)
+  /// The pixel noise is isotropic in the *distorted* image, where the tracker (and the
+  /// simulator) measure. The projection residual lives on the undistorted normalised plane,
+  /// so each observation is whitened by the distortion's 2x2 Jacobian at its measured point,
+  /// diag(fx, fy) dd/dxn / sigma_px (first order). false: the plain f_mean / sigma_px scale,
+  /// which over-weights the periphery of a strongly distorted lens (ECD DAVIS240C radtan
+  /// k1 = -0.37: up to 2.05x in information at the image corners).
+  bool whiten_distortion = true;
   double huber_px = 1.5;              ///< Huber threshold in pixel standard deviations
   /// GP-IMU: add the preintegrated pose's uncertainty at the observation time to the
   /// projection noise (see PreintProjectionFactor); false: pixel noise only.
@@ -42,6 +49,19 @@ struct BackendConfig {
   /// constant per solve (false, default; see PreintProjectionFactorFixedBias: about 3x less
   /// Schur work for a pose change of 5e-4 rad per 0.01 rad/s of gyro bias error).
   bool gp_visual_bias_jacobian = false;
+  /// GP-IMU: the bias block as above, but only for observations within this many seconds of
+  /// each (re)start, while the accelerometer bias and the tilt are still entangled
+  /// (0: never; gp_visual_bias_jacobian = true overrides it). With the fixed-bias factor
+  /// from the start, poster's accelerometer bias drifts while vision first enters the window
+  /// (seed 5: 0.46 m/s^2 and 2.7 deg of tilt in 2 s). 10 s poster, 8 seeds: ANEES position /
+  /// orientation 7.62 / 9.34 -> 4.03 / 5.37 and 0.164 -> 0.133 % of the path, the same as the
+  /// bias block throughout (4.17 / 5.65) at a cost limited to the first 3 s
+  /// (reports/backend/distortion_whitening.md).
+  double gp_visual_bias_jacobian_start_s = 3.0;
+  /// CT-IMU: the projection factors of one interval share one WNOA segment per evaluation
+  /// pass (WnoaSegmentCache; bit-identical output). false only to measure what it saves
+  /// (`gpeio bench-backend --variant ct_segment_cache=0`).
+  bool ct_segment_cache = true;
   int max_obs_per_interval = 3;       ///< per feature and grid interval (kept spread in time)
   double chi2_gate = 9.21;            ///< 99 % for 2 dof on whitened residuals
   int max_outliers_per_track = 3;     ///< a track with more gated observations is dropped

@@ -42,6 +42,12 @@ class FusionModel {
                                       const Observation& o) const = 0;
   /// Body pose at t in [a.t, b.t] with the current estimates.
   virtual SE3d poseAt(const Interval& iv, const Knot& a, const Knot& b, Timestamp t) const = 0;
+
+  /// The time of the window's first knot after the latest (re)start.
+  void setStartTime(Timestamp t0_ns) { start_ns_ = t0_ns; }
+
+ protected:
+  Timestamp start_ns_ = 0;
 };
 
 std::unique_ptr<FusionModel> makeFusionModel(const BackendConfig& cfg,

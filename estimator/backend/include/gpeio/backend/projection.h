@@ -4,9 +4,12 @@
 //
 // Residual (2): r = (f / sigma_px) * (pi(p_c) - xn_meas), with p_c = T_c_b * T_w_b(tau)^-1 * l_w,
 // pi(p) = (p.x/p.z, p.y/p.z), xn_meas the undistorted normalised measurement and f the mean
-// focal length, so r is in units of pixel standard deviations.
+// focal length, so r is in units of pixel standard deviations of an undistorted camera. The
+// factors apply each observation's distortion whitening W (distortionWhitening) on top, so
+// that W r is in pixel standard deviations of the distorted image, where the noise is.
 #pragma once
 
+#include "gpeio/core/camera.h"
 #include "gpeio/core/se3.h"
 
 namespace gpeio::backend {
@@ -20,6 +23,12 @@ struct ProjectionModel {
   double sigma_px = 0.5;    ///< measurement standard deviation in pixels
   double min_depth = 1e-3;  ///< points closer than this (camera z) are invalid
 };
+
+/// W with W r the residual in pixel standard deviations of the distorted image, to first
+/// order: W = diag(fx, fy) * d(distort)/d(xn) at xn, divided by focal_px (the scale that
+/// projectLandmark already applies). Identity for an undistorted camera with fx = fy.
+Eigen::Matrix2d distortionWhitening(const CameraModel& cam, const Eigen::Vector2d& xn,
+                                    double focal_px);
 
 /// Evaluates the whitened residual. J_T (right tangent of T_w_b(tau)) and J_l (landmark) may
 /// be null. Returns false if the point is behind the camera (residual left unchanged).

@@ -48,9 +48,11 @@ class WnoaSegmentCache {
 class CtProjectionFactor final : public ceres::SizedCostFunction<2, 7, 6, 7, 6, 3> {
  public:
   /// `cache` (optional) is shared by the factors of one interval (see WnoaSegmentCache).
+  /// `W` whitens the residual (W r, e.g. the observation's distortion whitening).
   CtProjectionFactor(const ProjectionModel& model, const WnoaInterpCoeffs& coeffs,
-                     const Eigen::Vector2d& xn, std::shared_ptr<WnoaSegmentCache> cache = nullptr)
-      : model_(model), c_(coeffs), xn_(xn), cache_(std::move(cache)) {}
+                     const Eigen::Vector2d& xn, std::shared_ptr<WnoaSegmentCache> cache = nullptr,
+                     const Eigen::Matrix2d& W = Eigen::Matrix2d::Identity())
+      : model_(model), c_(coeffs), xn_(xn), W_(W), cache_(std::move(cache)) {}
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
 
@@ -58,6 +60,7 @@ class CtProjectionFactor final : public ceres::SizedCostFunction<2, 7, 6, 7, 6, 
   ProjectionModel model_;
   WnoaInterpCoeffs c_;
   Eigen::Vector2d xn_;
+  Eigen::Matrix2d W_;
   std::shared_ptr<WnoaSegmentCache> cache_;
 };
 

@@ -92,6 +92,9 @@ struct Interval {
 struct Observation {
   Timestamp t_ns = 0;
   Eigen::Vector2d xn = Eigen::Vector2d::Zero();  ///< undistorted normalised coordinates
+  /// Whitening of the residual relative to the isotropic f_mean / sigma_px scale: the lens
+  /// distortion's pixel Jacobian at xn over f_mean (BackendConfig::whiten_distortion), else I.
+  Eigen::Matrix2d W = Eigen::Matrix2d::Identity();
   std::int64_t interval = -1;                   ///< interval index it belongs to
   ceres::ResidualBlockId residual = nullptr;    ///< null until it is in the problem
   FactorSpec spec;
