@@ -15,7 +15,6 @@
 #include "commands.h"
 
 #if GPEIO_HAVE_BACKEND
-#include "gpeio/backend/estimator.h"
 #include "gpeio/core/io/tracks.h"
 #include "run_setup.h"
 
@@ -52,15 +51,12 @@ RunResult runOnce(const backend::BackendConfig& cfg, const std::vector<ImuSample
   auto collect = [&] {
     for (const auto& e : est.takeEstimates()) r.traj.push_back({e.state.t_ns, e.state.T_w_b});
   };
-  for (const ImuSample& s : imu) {  // the feeding pattern of `gpeio run`
-    if (s.t_ns > t_stop) break;
-    est.addImu(s);
-    while (next < obs.size() && obs[next].t_ns <= s.t_ns) est.addObservation(obs[next++]);
-    if (s.t_ns % 10'000'000 < 1'000'000) {
-      est.update();
-      collect();
-    }
-  }
+  driveEstimator(
+      est, imu, t_stop, [] { return false; },
+      [&](Timestamp t) {
+        while (next < obs.size() && obs[next].t_ns <= t) est.addObservation(obs[next++]);
+      },
+      [&](Timestamp) { collect(); });
   est.finish();
   est.update();
   collect();
@@ -84,11 +80,7 @@ int runBench(const BenchOptions& o) {
   if (o.variant.empty()) throw std::invalid_argument("give at least one --variant key=value");
   if (o.rounds < 1) throw std::invalid_argument("--rounds must be >= 1");
   const RunDataset data = loadRunDataset(o.dataset);
-  backend::BackendConfig base;
-  base.method = backend::methodFromName(o.method);
-  base.calib = data.calib;
-  base.inertial.preintegration.noise = data.noise;
-  for (const auto& s : o.sets) applyOverride(base, s);
+  backend::BackendConfig base = backendConfigFor(data, o.method, o.sets);
   backend::BackendConfig var = base;
   for (const auto& s : o.variant) applyOverride(var, s);
   base.validate();

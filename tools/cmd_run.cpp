@@ -91,11 +91,7 @@ int runRun(const RunOptions& o) {
     throw std::invalid_argument("--init must be auto or gt, got '" + o.init + "'");
 
   const RunDataset data = loadRunDataset(o.dataset);
-  backend::BackendConfig cfg;
-  cfg.method = backend::methodFromName(o.method);
-  cfg.calib = data.calib;
-  cfg.inertial.preintegration.noise = data.noise;
-  for (const auto& s : o.sets) applyOverride(cfg, s);
+  backend::BackendConfig cfg = backendConfigFor(data, o.method, o.sets);
   if (o.init == "gt") {
     if (!data.first_gt)
       throw std::runtime_error(o.dataset + ": --init gt needs groundtruth_full.txt");
@@ -218,25 +214,21 @@ int runRun(const RunOptions& o) {
   auto old_handler = std::signal(SIGINT, onRunSigint);
   const auto wall0 = std::chrono::steady_clock::now();
   auto last_progress = wall0;
-  for (const ImuSample& s : data.imu) {
-    if (s.t_ns > t_stop || g_stop.load()) break;
-    est.addImu(s);
-    feedUpTo(s.t_ns);
-    if (s.t_ns % 10'000'000 < 1'000'000) {  // about every 10 ms of data
-      est.update();
-      collect();
-      const auto now = std::chrono::steady_clock::now();
-      if (!o.quiet && now - last_progress > std::chrono::seconds(1)) {
-        last_progress = now;
-        const double done = toSeconds(s.t_ns - t_first), total = toSeconds(t_stop - t_first);
-        const double wall = std::chrono::duration<double>(now - wall0).count();
-        std::cerr << "\r[run " << o.method << "] data " << std::fixed << std::setprecision(1)
-                  << done << "/" << total << " s, " << n_obs << " observations, "
-                  << traj.size() << " poses, ETA " << (done > 0 ? wall * (total - done) / done : 0)
-                  << " s   " << std::flush;
-      }
-    }
-  }
+  driveEstimator(
+      est, data.imu, t_stop, [] { return g_stop.load(); }, feedUpTo,
+      [&](Timestamp t_ns) {
+        collect();
+        const auto now = std::chrono::steady_clock::now();
+        if (!o.quiet && now - last_progress > std::chrono::seconds(1)) {
+          last_progress = now;
+          const double done = toSeconds(t_ns - t_first), total = toSeconds(t_stop - t_first);
+          const double wall = std::chrono::duration<double>(now - wall0).count();
+          std::cerr << "\r[run " << o.method << "] data " << std::fixed << std::setprecision(1)
+                    << done << "/" << total << " s, " << n_obs << " observations, "
+                    << traj.size() << " poses, ETA "
+                    << (done > 0 ? wall * (total - done) / done : 0) << " s   " << std::flush;
+        }
+      });
   const bool interrupted = g_stop.load();  // Ctrl-C (SIGINT) before the end of the data
   if (fe_thread.joinable()) {
     g_stop.store(true);  // the front-end stops reading; the back-end has what it needs

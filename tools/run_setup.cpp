@@ -147,6 +147,32 @@ void applyOverride(backend::BackendConfig& cfg, const std::string& assignment) {
     n.gyro_random_walk *= f;
   }
 }
+backend::BackendConfig backendConfigFor(const RunDataset& data, const std::string& method,
+                                        const std::vector<std::string>& sets) {
+  backend::BackendConfig cfg;
+  cfg.method = backend::methodFromName(method);
+  cfg.calib = data.calib;
+  cfg.inertial.preintegration.noise = data.noise;
+  for (const auto& s : sets) applyOverride(cfg, s);
+  return cfg;
+}
+
+bool driveEstimator(backend::Estimator& est, const std::vector<ImuSample>& imu, Timestamp t_stop,
+                    const std::function<bool()>& stop,
+                    const std::function<void(Timestamp)>& feed_up_to,
+                    const std::function<void(Timestamp)>& after_update) {
+  for (const ImuSample& s : imu) {
+    if (s.t_ns > t_stop) return true;
+    if (stop()) return false;
+    est.addImu(s);
+    feed_up_to(s.t_ns);
+    if (s.t_ns % 10'000'000 < 1'000'000) {  // about every 10 ms of data
+      est.update();
+      after_update(s.t_ns);
+    }
+  }
+  return true;
+}
 #endif
 
 }  // namespace gpeio::tools

@@ -12,7 +12,10 @@
 #include "gpeio/core/types.h"
 
 #if GPEIO_HAVE_BACKEND
+#include <functional>
+
 #include "gpeio/backend/backend_config.h"
+#include "gpeio/backend/estimator.h"
 #endif
 
 namespace gpeio::tools {
@@ -42,6 +45,21 @@ const std::map<std::string, std::string>& overrideKeys();
 /// Applies "key=value"; throws std::invalid_argument naming the key on an unknown key or a
 /// value that does not parse. The config is validated afterwards by the estimator.
 void applyOverride(backend::BackendConfig& cfg, const std::string& assignment);
+
+/// The back-end configuration `gpeio run` uses for a dataset: the method, the dataset's
+/// camera calibration and IMU noise, then the `--set` overrides in order.
+backend::BackendConfig backendConfigFor(const RunDataset& data, const std::string& method,
+                                        const std::vector<std::string>& sets);
+
+/// The feeding loop of `gpeio run` (and of bench-backend, so both run the same cadence): each
+/// IMU sample up to t_stop is added, then `feed_up_to(t)` adds the observations up to its
+/// time; about every 10 ms of data est.update() runs and `after_update(t)` is called.
+/// `stop()` is checked before each sample. Returns false if it stopped the loop. The caller
+/// calls est.finish() and the last update.
+bool driveEstimator(backend::Estimator& est, const std::vector<ImuSample>& imu, Timestamp t_stop,
+                    const std::function<bool()>& stop,
+                    const std::function<void(Timestamp)>& feed_up_to,
+                    const std::function<void(Timestamp)>& after_update);
 #endif
 
 }  // namespace gpeio::tools

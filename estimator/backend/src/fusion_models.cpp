@@ -37,7 +37,7 @@ struct CtData final : IntervalData {
   CtData(const PreintegrationConfig& pc, const Vec3& ba, const Vec3& bg) : pre(pc, ba, bg) {}
   Preintegrator pre;
   Vec3 gyro_end = Vec3::Zero();
-  bool have_gyro_end = false;  ///< gyro_rate holds the end knot's gyro measurement
+  bool have_gyro_rate = false;  ///< gyro_rate holds the end knot's gyro measurement
   GyroRateMeasurement gyro_rate;
   Mat6 Qc = Mat6::Identity();  ///< the WNOA prior's PSD on this interval
   /// Shared by the interval's projection factors (one segment per evaluation pass).
@@ -71,7 +71,7 @@ class CtImuModel final : public FusionModel {
         d->gyro_rate = gyroRateAt(imu, iv.t1_ns, w.gyro_rate_half_window_ns,
                                   cfg_.inertial.preintegration.noise);
         d->gyro_end = d->gyro_rate.omega;
-        d->have_gyro_end = true;
+        d->have_gyro_rate = true;
       } catch (const std::invalid_argument&) {
         // No sample near the knot (an IMU gap, reported by the estimator): prior only.
       }
@@ -105,7 +105,7 @@ class CtImuModel final : public FusionModel {
     out.push_back({new WnoaPriorFactor(iv.t0_ns, iv.t1_ns, d.Qc),
                    nullptr,
                    {a.T.data(), a.vel.data(), b.T.data(), b.vel.data()}});
-    if (d.have_gyro_end)
+    if (d.have_gyro_rate)
       out.push_back({new GyroRateFactor(d.gyro_rate), nullptr, {b.vel.data(), b.bias.data()}});
     return out;
   }

@@ -62,13 +62,10 @@ bool GyroRateFactor::Evaluate(double const* const* p, double* residuals,
   for (int i = 0; i < 3; ++i)
     residuals[i] = (p[0][3 + i] + p[1][3 + i] - m_.omega[i]) / m_.sigma[i];
   if (!jacobians) return true;
-  if (jacobians[0]) {
-    Eigen::Map<Eigen::Matrix<double, 3, 6, Eigen::RowMajor>> J(jacobians[0]);
-    J.setZero();
-    for (int i = 0; i < 3; ++i) J(i, 3 + i) = 1.0 / m_.sigma[i];
-  }
-  if (jacobians[1]) {
-    Eigen::Map<Eigen::Matrix<double, 3, 6, Eigen::RowMajor>> J(jacobians[1]);
+  // omega_b (varpi[3..5]) and b_g (bias[3..5]) enter the same way: identical Jacobians.
+  for (int k = 0; k < 2; ++k) {
+    if (!jacobians[k]) continue;
+    Eigen::Map<Eigen::Matrix<double, 3, 6, Eigen::RowMajor>> J(jacobians[k]);
     J.setZero();
     for (int i = 0; i < 3; ++i) J(i, 3 + i) = 1.0 / m_.sigma[i];
   }
