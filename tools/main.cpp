@@ -1,10 +1,20 @@
 // gpeio: event-inertial odometry with a unified Gaussian-process framework.
 // `gpeio --help` lists the subcommands; `gpeio <cmd> --help` documents each.
+#include <malloc.h>
+
 #include <iostream>
 
 #include "commands.h"
 
 int main(int argc, char** argv) {
+  // The back-end allocates and frees multi-megabyte dense matrices at every solve (Ceres'
+  // reduced system, the marginalization and covariance systems). With glibc's defaults those
+  // go to fresh mmap pages or are trimmed back to the kernel, so every solve page-faults them
+  // in again (5 % of a CT-IMU run's CPU in `perf`). Keep freed memory in the heap instead; the
+  // resident size stays at the peak working set. A process-wide setting, so it lives here in
+  // the executable, never in a library.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
   CLI::App app{
       "gpeio: asynchronous event-inertial odometry (CT-IMU and GP-IMU twins), its simulator "
       "and its verification harness"};

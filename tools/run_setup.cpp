@@ -57,12 +57,15 @@ const std::map<std::string, std::string>& overrideKeys() {
       {"ct_segment_cache", "CT-IMU: 1 = projection factors share the interval's WNOA segment (default; identical output)"},
       {"whiten_distortion", "1 = pixel noise isotropic in the distorted image (default); 0 = f/sigma on the undistorted plane"},
       {"max_iterations", "cap on solver iterations per solve (default 30)"},
+      {"max_iterations_after_gating", "iterations of a re-solve right after outliers were gated (default 0: none)"},
+      {"function_tolerance", "relative cost change that ends a solve (default 1e-4)"},
       {"max_obs_per_interval", "observations kept per feature and grid interval (default 3)"},
       {"imu_noise_scale", "multiply all four IMU noise densities the estimator assumes"},
       {"chi2_gate", "chi-square gate on whitened 2-D residuals (default 9.21)"},
       {"num_threads", "Ceres threads (default 1)"},
       {"min_parallax_deg", "triangulation: smallest ray angle accepted (default 1)"},
       {"linear_solver", "dense_schur, sparse_schur or iterative_schur (default dense_schur)"},
+      {"dense_linear_algebra", "dense factorisations (Ceres and marginalization): lapack or eigen (default lapack)"},
       {"prior_rows_per_factor", "marginalization prior split into factors of at least this many rows (default 90)"},
       {"solve_every_knots", "solve the window once every this many new knots (default 4)"},
       {"gp_visual_bias_jacobian_start_s", "GP-IMU: projection factors optimise the knot bias for this many seconds after each (re)start (default 3)"},
@@ -114,6 +117,8 @@ void applyOverride(backend::BackendConfig& cfg, const std::string& assignment) {
   else if (key == "whiten_distortion") cfg.whiten_distortion = parseInt(key, value) != 0;
   else if (key == "ct_segment_cache") cfg.ct_segment_cache = parseInt(key, value) != 0;
   else if (key == "max_iterations") cfg.max_iterations = parseInt(key, value);
+  else if (key == "max_iterations_after_gating") cfg.max_iterations_after_gating = parseInt(key, value);
+  else if (key == "function_tolerance") cfg.function_tolerance = parseNumber(key, value);
   else if (key == "max_obs_per_interval") cfg.max_obs_per_interval = parseInt(key, value);
   else if (key == "chi2_gate") cfg.chi2_gate = parseNumber(key, value);
   else if (key == "num_threads") cfg.num_threads = parseInt(key, value);
@@ -125,6 +130,11 @@ void applyOverride(backend::BackendConfig& cfg, const std::string& assignment) {
     else
       throw std::invalid_argument("--set linear_solver=" + value +
                                   ": expected dense_schur, sparse_schur or iterative_schur");
+  }
+  else if (key == "dense_linear_algebra") {
+    if (value == "eigen") cfg.dense_linear_algebra = ceres::EIGEN;
+    else if (value == "lapack") cfg.dense_linear_algebra = ceres::LAPACK;
+    else throw std::invalid_argument("--set dense_linear_algebra=" + value + ": expected eigen or lapack");
   }
   else if (key == "prior_rows_per_factor") cfg.prior_rows_per_factor = parseInt(key, value);
   else if (key == "solve_every_knots") cfg.solve_every_knots = parseInt(key, value);

@@ -255,6 +255,9 @@ TEST(Estimator, RejectsBadInput) {
   cfg = sc.cfg;
   cfg.gp_visual_bias_jacobian_start_s = -1;
   EXPECT_THROW(backend::Estimator e6(cfg), std::invalid_argument);
+  cfg = sc.cfg;
+  cfg.max_iterations_after_gating = -1;
+  EXPECT_THROW(backend::Estimator e7(cfg), std::invalid_argument);
 }
 
 }  // namespace

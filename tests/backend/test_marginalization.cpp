@@ -334,6 +334,72 @@ TEST(Marginalization, PointBlocksFirstAndPriorFastPathMatchDenseElimination) {
   for (auto* c : owned) delete c;
 }
 
+TEST(Marginalization, LapackAndEigenFactorisationsGiveTheSamePrior) {
+  // A 30-pose SE(3) chain with loop-like long factors, the first 10 poses removed: both dense
+  // factorisations (of H_mm and of the Schur complement) run at sizes where LAPACK's blocked
+  // code paths are used.
+  const int n = 30;
+  std::vector<std::array<double, 7>> T(n);
+  Vec6 step;
+  step << 0.2, -0.05, 0.03, 0.02, 0.05, -0.03;
+  SE3d pose;
+  for (int i = 0; i < n; ++i) {
+    se3ToParams(pose, T[i].data());
+    pose = pose * SE3d::exp(step);
+  }
+  std::vector<ceres::CostFunction*> owned;
+  Marginalizer m_eigen(DenseFactorization::Eigen), m_lapack(DenseFactorization::Lapack);
+  auto add = [&](ceres::CostFunction* f, std::vector<double*> blocks) {
+    owned.push_back(f);
+    m_eigen.addResidual(f, nullptr, blocks);
+    m_lapack.addResidual(f, nullptr, blocks);
+  };
+  for (auto& t : T) {
+    m_eigen.declareBlock({t.data(), 7, BlockKind::SE3});
+    m_lapack.declareBlock({t.data(), 7, BlockKind::SE3});
+  }
+  add(new ceres::AutoDiffCostFunction<PoseAbs, 6, 7>(new PoseAbs(SE3d(), 0.01)), {T[0].data()});
+  for (int i = 0; i + 1 < n; ++i)
+    for (int j = i + 1; j < std::min(n, i + 12); j += 1 + (i % 3)) {
+      const SE3d Z = se3FromParams(T[i].data()).inverse() * se3FromParams(T[j].data()) *
+                     SE3d::exp(Vec6::Constant(1e-3 * (i - j)));
+      add(new ceres::AutoDiffCostFunction<PoseRel, 6, 7, 7>(new PoseRel(Z, 0.05 + 0.01 * j)),
+          {T[i].data(), T[j].data()});
+    }
+  std::set<double*> rm;
+  for (int i = 0; i < 10; ++i) rm.insert(T[i].data());
+  const auto pe = m_eigen.marginalize(rm), pl = m_lapack.marginalize(rm);
+  ASSERT_TRUE(pe && pl);
+  ASSERT_EQ(pe->blocks().size(), pl->blocks().size());
+  EXPECT_GT(pe->information().rows(), 60);
+  EXPECT_LT((pe->information() - pl->information()).norm(), 1e-10 * pe->information().norm());
+  // Same residual (hence cost and gradient) away from the linearisation point.
+  for (int i = 10; i < n; ++i) {
+    std::array<double, 7> tmp;
+    se3ToParams(se3FromParams(T[i].data()) * SE3d::exp(step * 0.01 * (i % 4)), tmp.data());
+    T[i] = tmp;
+  }
+  const auto blocks = pe->parameterBlocks();
+  std::vector<const double*> params(blocks.begin(), blocks.end());
+  Eigen::VectorXd re(pe->num_residuals()), rl(pl->num_residuals());
+  ASSERT_TRUE(pe->Evaluate(params.data(), re.data(), nullptr));
+  ASSERT_TRUE(pl->Evaluate(params.data(), rl.data(), nullptr));
+  EXPECT_GT(re.norm(), 0.1);
+  EXPECT_LT((re - rl).norm(), 1e-9 * re.norm());
+  // Both square-root factors are upper triangular, so the row split touches blocks i..n only.
+  const auto fe = pe->rowFactors(6), fl = pl->rowFactors(6);
+  ASSERT_EQ(fe.size(), fl.size());
+  for (size_t k = 0; k < fe.size(); ++k) {
+    EXPECT_EQ(fe[k].blocks, fl[k].blocks);
+    // Row block k of the upper-triangular factor touches blocks k..n-1 only.
+    EXPECT_EQ(fl[k].blocks.front(), pl->blocks()[k].ptr);
+    EXPECT_LE(fl[k].blocks.size(), fl.size() - k);
+  }
+  for (const auto& f : fe) delete f.cost;
+  for (const auto& f : fl) delete f.cost;
+  for (auto* c : owned) delete c;
+}
+
 TEST(Marginalization, RejectsUndeclaredBlocks) {
   Marginalizer m;
   double x[3] = {0, 0, 0};

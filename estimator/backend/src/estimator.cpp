@@ -294,6 +294,7 @@ int Estimator::activeLandmarks() const {
 void Estimator::solve(ceres::Solver::Summary* summary, int max_iterations) {
   ceres::Solver::Options opt;
   opt.linear_solver_type = cfg_.linear_solver;
+  opt.dense_linear_algebra_library_type = cfg_.dense_linear_algebra;
   if (cfg_.linear_solver == ceres::ITERATIVE_SCHUR) opt.preconditioner_type = ceres::SCHUR_JACOBI;
   opt.max_num_iterations = max_iterations > 0 ? max_iterations : cfg_.max_iterations;
   opt.max_solver_time_in_seconds = cfg_.max_solver_time_s;

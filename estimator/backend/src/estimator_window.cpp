@@ -140,7 +140,7 @@ bool Estimator::poseCovariances(const std::vector<const Knot*>& wanted,
   // one) is eliminated by the Schur complement of the window's Gauss-Newton system at the
   // current estimate; the joint information of the wanted poses is inverted.
   if (knots_.empty() || wanted.empty()) return false;
-  Marginalizer m;
+  Marginalizer m(denseFactorization());
   std::set<double*> remove, points;
   for (const auto& k : knots_) {
     declareKnot(m, *k);
@@ -173,7 +173,7 @@ void Estimator::marginalizeOldest(int n) {
   if (n <= 0) return;
   const std::int64_t first_iv = intervals_.front().index, end_iv = first_iv + n;
   auto leaving = [&](const Observation& o) { return o.interval >= first_iv && o.interval < end_iv; };
-  Marginalizer m;
+  Marginalizer m(denseFactorization());
   for (auto& k : knots_) declareKnot(m, *k);
   std::set<double*> remove;
   for (int i = 0; i < n; ++i)

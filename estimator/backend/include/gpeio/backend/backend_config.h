@@ -83,11 +83,21 @@ struct BackendConfig {
   /// (most solves stop at the tolerance) and cut the 10 s boxes position ANEES (6 seeds)
   /// from 41 to 9 (GP-IMU) and 98 to 7 (CT-IMU).
   int max_iterations = 30;
-  int max_iterations_after_gating = 3;
+  /// Iterations of a second solve right after the chi-square gate removed outliers (0: none;
+  /// the next solve, one solve_every_knots later, absorbs the change). Session 8's A/B on 8
+  /// seeds of the four consistency scenes, both twins: 0 and 3 give the same accuracy and
+  /// ANEES within the seed noise (reports/backend/realtime.md); 0 saves one solve per step.
+  int max_iterations_after_gating = 0;
   /// Ceres linear solver. DENSE_SCHUR: the reduced knot system is dense anyway once the
   /// marginalization prior couples the window. ITERATIVE_SCHUR (conjugate gradients with a
   /// Schur-Jacobi preconditioner) never forms it. SPARSE_SCHUR for very long windows.
   ceres::LinearSolverType linear_solver = ceres::DENSE_SCHUR;
+  /// Dense factorisations: DENSE_SCHUR's reduced system (Ceres) and the marginalization and
+  /// covariance Schur complements (Marginalizer). LAPACK is the system's liblapack.so.3;
+  /// tools/setup.sh installs Debian's OpenBLAS (libopenblas0-serial, single-threaded, CPU
+  /// dispatch at run time), against which Eigen's baseline-x86-64 (SSE2) LLT is about 4x slower
+  /// on the 700-row systems of the window. With a slow reference LAPACK (ATLAS) choose EIGEN.
+  ceres::DenseLinearAlgebraLibraryType dense_linear_algebra = ceres::LAPACK;
   int prior_rows_per_factor = 90;  ///< marginalization prior split into factors of >= this many rows
   double function_tolerance = 1e-4;     ///< relative cost change that ends a solve
   /// Wall-clock cap per solve. Off by default: a wall-clock cap makes results depend on the

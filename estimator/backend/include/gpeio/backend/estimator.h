@@ -126,6 +126,10 @@ class Estimator {
   void removeLandmark(std::int64_t key);
   void declareKnot(Marginalizer& m, Knot& k) const;
   NavState knotState(const Knot& k) const;  ///< pose, world velocity and biases of a knot
+  DenseFactorization denseFactorization() const {
+    return cfg_.dense_linear_algebra == ceres::LAPACK ? DenseFactorization::Lapack
+                                                      : DenseFactorization::Eigen;
+  }
   void addPriorTo(Marginalizer& m) const;  ///< the current prior (if any), for elimination
   /// A landmark in the problem with its observations; its block goes into remove and points.
   void addLandmarkTo(Marginalizer& m, const Landmark& l, std::set<double*>* remove,

@@ -94,8 +94,14 @@ class MarginalizationPrior final : public ceres::CostFunction {
   Eigen::VectorXd b_;  // J^T r0
 };
 
+/// How the Marginalizer factorises its large dense systems: Eigen's LLT, or the system's
+/// LAPACK (dpotrf/dpotrs; faster where it is an optimised BLAS such as OpenBLAS). Both give
+/// the same result up to rounding.
+enum class DenseFactorization { Eigen, Lapack };
+
 class Marginalizer {
  public:
+  explicit Marginalizer(DenseFactorization dense = DenseFactorization::Eigen) : dense_(dense) {}
   /// Declares a parameter block (needed for every block of every added residual).
   void declareBlock(const BlockSpec& spec);
   /// Adds a residual block (the cost function and loss are not owned and must outlive
@@ -121,6 +127,7 @@ class Marginalizer {
     const ceres::LossFunction* loss;
     std::vector<double*> blocks;
   };
+  DenseFactorization dense_;
   std::map<double*, BlockSpec> specs_;
   std::vector<Residual> residuals_;
 };
