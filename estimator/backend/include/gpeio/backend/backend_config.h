@@ -95,8 +95,9 @@ struct BackendConfig {
   /// Dense factorisations: DENSE_SCHUR's reduced system (Ceres) and the marginalization and
   /// covariance Schur complements (Marginalizer). LAPACK is the system's liblapack.so.3;
   /// tools/setup.sh installs Debian's OpenBLAS (libopenblas0-serial, single-threaded, CPU
-  /// dispatch at run time), against which Eigen's baseline-x86-64 (SSE2) LLT is about 4x slower
-  /// on the 700-row systems of the window. With a slow reference LAPACK (ATLAS) choose EIGEN.
+  /// dispatch at run time; Eigen's LLT runs on SSE2 in this baseline-x86-64 build). LAPACK
+  /// alone cut CT-IMU's back-end CPU to 0.82x (reports/backend/realtime.md). With ATLAS as
+  /// the system LAPACK it was 1.19x instead: choose EIGEN there.
   ceres::DenseLinearAlgebraLibraryType dense_linear_algebra = ceres::LAPACK;
   int prior_rows_per_factor = 90;  ///< marginalization prior split into factors of >= this many rows
   double function_tolerance = 1e-4;     ///< relative cost change that ends a solve
