@@ -229,15 +229,7 @@ TEST(IoTum, RoundTripKeepsNanoseconds) {
 
 TEST(IoTracks, RoundTripSortsAndUndistorts) {
   const std::string d = test::makeTempDir("io_tracks");
-  CameraModel cam;
-  cam.width = 240;
-  cam.height = 180;
-  cam.fx = 199.092366542;
-  cam.fy = 198.82882047;
-  cam.cx = 132.192071378;
-  cam.cy = 110.712660011;
-  cam.distortion = Distortion::RadTan;
-  cam.dist = {-0.368436311798, 0.150947243557, -0.000296130534385, -0.000759431726241, 0};
+  const CameraModel cam = test::ecdDavis240();
   std::vector<FeatureObservation> obs(3);
   obs[0].t_ns = 2000; obs[0].feature_id = 1; obs[0].pixel = {10.25, 20.125};
   obs[1].t_ns = 1000; obs[1].feature_id = 2; obs[1].pixel = {100.1, 1.0 / 3.0};

@@ -7,17 +7,36 @@
 // dense_linear_algebra=lapack`.
 #pragma once
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
+
+#include "gpeio/backend/marginalization.h"
 
 namespace gpeio::backend::detail {
 
-/// A = L L^T in place: on success the lower triangle of *A holds L and the strict upper
-/// triangle is zero. Returns false when A is not numerically positive definite (then *A is
-/// unspecified). Uses LAPACK's dpotrf.
-bool lapackCholeskyInPlace(Eigen::MatrixXd* A);
+/// A = L L^T for a symmetric A (only its lower triangle is read), by Eigen's LLT or LAPACK's
+/// dpotrf/dpotrs, as `how` says.
+class DenseCholesky {
+ public:
+  DenseCholesky(const Eigen::MatrixXd& A, DenseFactorization how);
+  /// False when A is not numerically positive definite (then nothing else may be called).
+  bool ok() const { return ok_; }
+  /// B <- A^-1 B.
+  void solveInPlace(Eigen::MatrixXd* B) const;
+  /// A^-1 b.
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) const;
+  /// L^-1 b.
+  Eigen::VectorXd solveL(const Eigen::VectorXd& b) const;
+  /// L^T (upper triangular, zero below the diagonal).
+  Eigen::MatrixXd matrixU() const;
 
-/// Solves L L^T X = B in place (B is overwritten by X) for L from lapackCholeskyInPlace
-/// (LAPACK's dpotrs).
-void lapackCholeskySolveInPlace(const Eigen::MatrixXd& L, Eigen::MatrixXd* B);
+ private:
+  void lapackSolve(double* B, int rows, int nrhs, int ldb) const;  // dpotrs, in place
+
+  DenseFactorization how_;
+  bool ok_ = false;
+  Eigen::LLT<Eigen::MatrixXd> llt_;  // Eigen
+  Eigen::MatrixXd L_;                // LAPACK: L, strict upper triangle zero
+};
 
 }  // namespace gpeio::backend::detail

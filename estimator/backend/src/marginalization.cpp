@@ -390,33 +390,19 @@ std::unique_ptr<MarginalizationPrior> Marginalizer::marginalize(
   Eigen::MatrixXd Hs = H.bottomRightCorner(dim_k, dim_k);
   Eigen::VectorXd gs = g.tail(dim_k);
   if (dim_m > 0) {
-    // H_mm is block diagonal in practice (one knot, independent landmarks); LDLT is robust
-    // for the positive semi-definite case, with an eigen-decomposition fallback.
+    // H_mm is block diagonal in practice (one knot, independent landmarks): a Cholesky
+    // factorisation, with an eigen-decomposition fallback for the semi-definite case.
     const Eigen::MatrixXd Hmm = 0.5 * (H.topLeftCorner(dim_m, dim_m) +
                                        H.topLeftCorner(dim_m, dim_m).transpose());
     const Eigen::MatrixXd Hkm = H.block(dim_m, 0, dim_k, dim_m);
     Eigen::MatrixXd X;  // Hmm^-1 Hmk
     Eigen::VectorXd y;  // Hmm^-1 g_m
-    bool factored = false;
-    if (dense_ == DenseFactorization::Lapack) {
-      Eigen::MatrixXd L = Hmm;
-      if (detail::lapackCholeskyInPlace(&L)) {
-        X = Hkm.transpose();
-        detail::lapackCholeskySolveInPlace(L, &X);
-        Eigen::MatrixXd Y = g.head(dim_m);
-        detail::lapackCholeskySolveInPlace(L, &Y);
-        y = Y.col(0);
-        factored = true;
-      }
+    const detail::DenseCholesky chol(Hmm, dense_);
+    if (chol.ok()) {
+      X = Hkm.transpose();
+      chol.solveInPlace(&X);
+      y = chol.solve(g.head(dim_m));
     } else {
-      Eigen::LLT<Eigen::MatrixXd> llt(Hmm);
-      if (llt.info() == Eigen::Success) {
-        X = llt.solve(Hkm.transpose());
-        y = llt.solve(g.head(dim_m));
-        factored = true;
-      }
-    }
-    if (!factored) {
       Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Hmm);
       const double lmax = std::max(es.eigenvalues().maxCoeff(), 1e-300);
       Eigen::VectorXd inv = es.eigenvalues();
@@ -440,23 +426,12 @@ std::unique_ptr<MarginalizationPrior> Marginalizer::marginalize(
   Eigen::MatrixXd Hj = Hs;
   const double dmax = std::max(Hs.diagonal().cwiseAbs().maxCoeff(), 1e-300);
   for (int i = 0; i < Hj.rows(); ++i) Hj(i, i) += 1e-9 * std::abs(Hs(i, i)) + 1e-15 * dmax;
-  bool have_h = false;
-  if (dense_ == DenseFactorization::Lapack) {
-    Eigen::MatrixXd L = Hj;
-    if (detail::lapackCholeskyInPlace(&L)) {
-      r0 = L.triangularView<Eigen::Lower>().solve(gs);
-      J = L.transpose();  // upper triangular: L's strict upper triangle is zero
-      have_h = true;
-    }
+  const detail::DenseCholesky chol(Hj, dense_);
+  const bool have_h = chol.ok();
+  if (have_h) {
+    J = chol.matrixU();
+    r0 = chol.solveL(gs);
   } else {
-    Eigen::LLT<Eigen::MatrixXd> llt(Hj);
-    if (llt.info() == Eigen::Success) {
-      J = llt.matrixU();
-      r0 = llt.matrixL().solve(gs);
-      have_h = true;
-    }
-  }
-  if (!have_h) {
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Hs);
     const double lmax = std::max(es.eigenvalues().maxCoeff(), 1e-300);
     const Eigen::VectorXd s = es.eigenvalues();
