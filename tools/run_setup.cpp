@@ -51,9 +51,12 @@ const std::map<std::string, std::string>& overrideKeys() {
       {"ct_gyro_rate", "CT-IMU: 1 = each knot's angular rate is tied to the gyroscope, 0 = WNOA prior only (default 0)"},
       {"qc_adaptive_window_s", "CT-IMU: IMU history of the adaptive Qc in seconds (default 0.25)"},
       {"window_knots", "knots in the sliding window (default 40)"},
+      {"init_knots", "knots of data the initialiser uses (default 20, 1 s at the default grid)"},
+      {"init_max_knots", "knots the initialiser grows to while the scale is unobservable (default 100)"},
       {"knot_dt_s", "state grid spacing in seconds (default 0.05)"},
       {"pixel_sigma", "observation noise in pixels (default 0.5)"},
       {"huber_px", "Huber threshold in pixel standard deviations (default 1.5)"},
+      {"ct_gyro_rotation", "CT-IMU: 1 = each observation's rotation from the gyro (first knot carried to its time), 0 = WNOA interpolation (the paper)"},
       {"ct_segment_cache", "CT-IMU: 1 = projection factors share the interval's WNOA segment (default; identical output)"},
       {"whiten_distortion", "1 = pixel noise isotropic in the distorted image (default); 0 = f/sigma on the undistorted plane"},
       {"max_iterations", "cap on solver iterations per solve (default 30)"},
@@ -111,11 +114,14 @@ void applyOverride(backend::BackendConfig& cfg, const std::string& assignment) {
   else if (key == "ct_gyro_rate") cfg.inertial.wnoa.gyro_rate_factor = parseInt(key, value) != 0;
   else if (key == "qc_adaptive_window_s") cfg.inertial.wnoa.adaptive.window_s = parseNumber(key, value);
   else if (key == "window_knots") cfg.window_knots = parseInt(key, value);
+  else if (key == "init_knots") cfg.init_knots = parseInt(key, value);
+  else if (key == "init_max_knots") cfg.init_max_knots = parseInt(key, value);
   else if (key == "knot_dt_s") cfg.knot_dt_ns = fromSeconds(parseNumber(key, value));
   else if (key == "pixel_sigma") cfg.pixel_sigma = parseNumber(key, value);
   else if (key == "huber_px") cfg.huber_px = parseNumber(key, value);
   else if (key == "whiten_distortion") cfg.whiten_distortion = parseInt(key, value) != 0;
   else if (key == "ct_segment_cache") cfg.ct_segment_cache = parseInt(key, value) != 0;
+  else if (key == "ct_gyro_rotation") cfg.ct_gyro_rotation = parseInt(key, value) != 0;
   else if (key == "max_iterations") cfg.max_iterations = parseInt(key, value);
   else if (key == "max_iterations_after_gating") cfg.max_iterations_after_gating = parseInt(key, value);
   else if (key == "function_tolerance") cfg.function_tolerance = parseNumber(key, value);

@@ -3,6 +3,7 @@
 #include <ceres/gradient_checker.h>
 
 #include <iostream>
+#include <string>
 
 #include "../inertial/test_motion.h"
 #include "gpeio/backend/projection_factors.h"
@@ -25,37 +26,72 @@ Eigen::Vector2d measure(const ProjectionModel& m, const SE3d& T_w_b, const Vec3&
   return Eigen::Vector2d(p_c.x() / p_c.z(), p_c.y() / p_c.z());
 }
 
-TEST(ProjectionFactors, CtFactorJacobiansAndExactResidual) {
-  const test::TestMotion motion(1.0);
-  const ProjectionModel m = model();
-  const Timestamp t1 = fromSeconds(0.40), t2 = fromSeconds(0.45), tau = fromSeconds(0.43);
+/// One CT-IMU interval [0.40, 0.45] s of the test motion, its knots as Ceres parameters, the
+/// WNOA pose at tau = 0.43 s and a landmark seen from there.
+struct CtInterval {
+  test::TestMotion motion{1.0};
+  ProjectionModel m = model();
+  Timestamp tau = fromSeconds(0.43);
+  WnoaInterpolator interp{fromSeconds(0.40), fromSeconds(0.45)};
   std::array<double, 7> T1, T2;
-  se3ToParams(motion.pose(0.40), T1.data());
-  se3ToParams(motion.pose(0.45), T2.data());
   Vec6 w1 = motion.bodyTwist(0.40), w2 = motion.bodyTwist(0.45);
-  const WnoaInterpolator interp(t1, t2);
   SE3d T_tau;
-  interp.interpolate(tau, motion.pose(0.40), w1, motion.pose(0.45), w2, &T_tau, nullptr);
-  const Vec3 l = motion.pose(0.43) * (m.T_b_c * Vec3(0.3, -0.2, 3.0));
+  Vec3 l;
+  CtInterval() {
+    se3ToParams(motion.pose(0.40), T1.data());
+    se3ToParams(motion.pose(0.45), T2.data());
+    interp.interpolate(tau, motion.pose(0.40), w1, motion.pose(0.45), w2, &T_tau, nullptr);
+    l = motion.pose(0.43) * (m.T_b_c * Vec3(0.3, -0.2, 3.0));
+  }
+  double residualNorm(const CtProjectionFactor& f) const {
+    const double* p[5] = {T1.data(), w1.data(), T2.data(), w2.data(), l.data()};
+    double r[2];
+    EXPECT_TRUE(f.Evaluate(p, r, nullptr));
+    return std::hypot(r[0], r[1]);
+  }
+  /// ceres::GradientChecker at knots and landmark moved off the exact point.
+  bool jacobiansMatchNumeric(const CtProjectionFactor& f, std::string* log) const {
+    std::array<double, 7> T1p, T2p;
+    Vec6 d;
+    d << 0.01, -0.02, 0.005, 0.01, 0.02, -0.015;
+    se3ToParams(motion.pose(0.40) * SE3d::exp(d), T1p.data());
+    se3ToParams(motion.pose(0.45) * SE3d::exp(-d), T2p.data());
+    const Vec3 lp = l + Vec3(0.05, -0.03, 0.1);
+    SE3Manifold se3;
+    std::vector<const ceres::Manifold*> mans = {&se3, nullptr, &se3, nullptr, nullptr};
+    ceres::GradientChecker checker(&f, &mans, ceres::NumericDiffOptions());
+    ceres::GradientChecker::ProbeResults res;
+    const double* pp[5] = {T1p.data(), w1.data(), T2p.data(), w2.data(), lp.data()};
+    const bool ok = checker.Probe(pp, 1e-6, &res);
+    *log = res.error_log;
+    return ok;
+  }
+};
+
+TEST(ProjectionFactors, CtFactorJacobiansAndExactResidual) {
+  const CtInterval c;
   // Measurement consistent with the interpolated pose -> zero residual.
-  CtProjectionFactor f(m, interp.coefficients(tau), measure(m, T_tau, l));
-  const double* p[5] = {T1.data(), w1.data(), T2.data(), w2.data(), l.data()};
-  double r[2];
-  ASSERT_TRUE(f.Evaluate(p, r, nullptr));
-  EXPECT_NEAR(std::hypot(r[0], r[1]), 0, 1e-9);
-  // Jacobians at a perturbed point.
-  std::array<double, 7> T1p, T2p;
-  Vec6 d;
-  d << 0.01, -0.02, 0.005, 0.01, 0.02, -0.015;
-  se3ToParams(motion.pose(0.40) * SE3d::exp(d), T1p.data());
-  se3ToParams(motion.pose(0.45) * SE3d::exp(-d), T2p.data());
-  const Vec3 lp = l + Vec3(0.05, -0.03, 0.1);
-  SE3Manifold se3;
-  std::vector<const ceres::Manifold*> mans = {&se3, nullptr, &se3, nullptr, nullptr};
-  ceres::GradientChecker checker(&f, &mans, ceres::NumericDiffOptions());
-  ceres::GradientChecker::ProbeResults res;
-  const double* pp[5] = {T1p.data(), w1.data(), T2p.data(), w2.data(), lp.data()};
-  EXPECT_TRUE(checker.Probe(pp, 1e-6, &res)) << res.error_log;
+  const CtProjectionFactor f(c.m, c.interp.coefficients(c.tau), measure(c.m, c.T_tau, c.l));
+  EXPECT_NEAR(c.residualNorm(f), 0, 1e-9);
+  std::string log;
+  EXPECT_TRUE(c.jacobiansMatchNumeric(f, &log)) << log;
+}
+
+TEST(ProjectionFactors, CtFactorWithGyroRotation) {
+  // The body pose at the observation is (R_1 dR, p(tau)): a measurement made there gives a zero
+  // residual, the WNOA pose does not, and the Jacobians (rotation from the first knot only,
+  // position from the interpolation) match numeric differentiation.
+  const CtInterval c;
+  const SO3d dR = SO3d::exp(Vec3(0.2, -0.15, 0.1));
+  const SE3d T_obs(c.motion.pose(0.40).so3() * dR, c.T_tau.translation());
+  const Eigen::Vector2d xn = measure(c.m, T_obs, c.l);
+  const CtProjectionFactor f(c.m, c.interp.coefficients(c.tau), xn, nullptr,
+                             Eigen::Matrix2d::Identity(), dR);
+  const CtProjectionFactor wnoa(c.m, c.interp.coefficients(c.tau), xn);
+  EXPECT_NEAR(c.residualNorm(f), 0, 1e-9);
+  EXPECT_GT(c.residualNorm(wnoa), 1e-2);
+  std::string log;
+  EXPECT_TRUE(c.jacobiansMatchNumeric(f, &log)) << log;
 }
 
 TEST(ProjectionFactors, CtFactorWithSharedSegmentCacheIsBitIdentical) {

@@ -1,4 +1,5 @@
 // The CT-IMU and GP-IMU fusion modules (see fusion_model.h).
+#include <optional>
 #include <stdexcept>
 
 #include "gpeio/backend/fusion_model.h"
@@ -7,6 +8,7 @@
 #include "gpeio/inertial/gyro_rate_factor.h"
 #include "gpeio/inertial/imu_factor.h"
 #include "gpeio/inertial/wnoa_factors.h"
+#include "gpeio/inertial/interval_gyro_rotation.h"
 #include "gpeio/inertial/wnoa_qc.h"
 
 namespace gpeio::backend {
@@ -40,6 +42,8 @@ struct CtData final : IntervalData {
   bool have_gyro_rate = false;  ///< gyro_rate holds the end knot's gyro measurement
   GyroRateMeasurement gyro_rate;
   Mat6 Qc = Mat6::Identity();  ///< the WNOA prior's PSD on this interval
+  /// The gyro's rotation over the interval (ct_gyro_rotation).
+  std::optional<IntervalGyroRotation> gyro_rotation;
   /// Shared by the interval's projection factors (one segment per evaluation pass).
   std::shared_ptr<WnoaSegmentCache> segments = std::make_shared<WnoaSegmentCache>();
 };
@@ -77,6 +81,13 @@ class CtImuModel final : public FusionModel {
       }
     }
     d->Qc = w.Qc;
+    if (cfg_.ct_gyro_rotation) {
+      try {
+        d->gyro_rotation.emplace(imu, iv.t0_ns, iv.t1_ns, a.b_g());
+      } catch (const std::invalid_argument&) {
+        // The IMU does not cover the interval (a gap, reported by the estimator): pure WNOA.
+      }
+    }
     if (w.adaptive.enabled && !imu.empty()) {
       const Timestamp history_ns = static_cast<Timestamp>(w.adaptive.window_s * 1e9);
       const Timestamp begin = std::max(imu.front().t_ns, iv.t1_ns - history_ns);
@@ -113,8 +124,10 @@ class CtImuModel final : public FusionModel {
                               const Observation& o) const override {
     const auto& d = static_cast<const CtData&>(*iv.data);
     const WnoaInterpolator interp(iv.t0_ns, iv.t1_ns);
+    std::optional<SO3d> dR;
+    if (d.gyro_rotation) dR = d.gyro_rotation->at(o.t_ns);
     return {new CtProjectionFactor(proj_, interp.coefficients(o.t_ns), o.xn,
-                                   cfg_.ct_segment_cache ? d.segments : nullptr, o.W),
+                                   cfg_.ct_segment_cache ? d.segments : nullptr, o.W, dR),
             nullptr,
             {a.T.data(), a.vel.data(), b.T.data(), b.vel.data(), l.p_w.data()}};
   }
@@ -123,6 +136,8 @@ class CtImuModel final : public FusionModel {
     SE3d T;
     interp.interpolate(t, a.pose(), Eigen::Map<const Vec6>(a.vel.data()), b.pose(),
                        Eigen::Map<const Vec6>(b.vel.data()), &T, nullptr);
+    const auto& d = static_cast<const CtData&>(*iv.data);
+    if (d.gyro_rotation) T = SE3d(a.pose().so3() * d.gyro_rotation->at(t), T.translation());
     return T;
   }
 

@@ -50,10 +50,12 @@ bool CtProjectionFactor::Evaluate(double const* const* p, double* residuals,
   SE3d T_tau;
   WnoaPoseJacobians Ji;
   seg.interpolate(c_, &T_tau, nullptr, want ? &Ji : nullptr);
+  SE3d T_obs = T_tau;
+  if (gyro_rotation_) T_obs = SE3d(se3FromParams(p[0]).so3() * *gyro_rotation_, T_tau.translation());
   Eigen::Vector2d r;
   Mat26 J_T;
   Mat23 J_l;
-  if (!projectLandmark(model_, T_tau, l, xn_, &r, want ? &J_T : nullptr, want ? &J_l : nullptr))
+  if (!projectLandmark(model_, T_obs, l, xn_, &r, want ? &J_T : nullptr, want ? &J_l : nullptr))
     return false;
   r = W_ * r;
   residuals[0] = r[0];
@@ -61,6 +63,21 @@ bool CtProjectionFactor::Evaluate(double const* const* p, double* residuals,
   if (!want) return true;
   J_T = W_ * J_T;
   J_l = W_ * J_l;
+  if (gyro_rotation_) {
+    // Right tangent [rho; phi] of T_obs = (R_1 dR, p(tau)): the position moves with the
+    // interpolation, delta p_w = R_tau rho_tau, so rho = R_obs^T R_tau rho_tau; the rotation
+    // moves with the first knot only, R_1 Exp(phi_1) dR = R_obs Exp(dR^T phi_1).
+    const Mat3 A = T_obs.so3().matrix().transpose() * T_tau.so3().matrix();
+    const Eigen::Matrix<double, 2, 3> J_rho = J_T.leftCols<3>() * A;
+    Mat26 J1 = J_rho * Ji.T1.topRows<3>();
+    J1.rightCols<3>() += J_T.rightCols<3>() * gyro_rotation_->matrix().transpose();
+    if (jacobians[0]) writeSe3(J1, p[0], jacobians[0]);
+    if (jacobians[1]) put<RowMat26>(jacobians[1], J_rho * Ji.w1.topRows<3>());
+    if (jacobians[2]) writeSe3(J_rho * Ji.T2.topRows<3>(), p[2], jacobians[2]);
+    if (jacobians[3]) put<RowMat26>(jacobians[3], J_rho * Ji.w2.topRows<3>());
+    if (jacobians[4]) put<RowMat23>(jacobians[4], J_l);
+    return true;
+  }
   if (jacobians[0]) writeSe3(J_T * Ji.T1, p[0], jacobians[0]);
   if (jacobians[1]) put<RowMat26>(jacobians[1], J_T * Ji.w1);
   if (jacobians[2]) writeSe3(J_T * Ji.T2, p[2], jacobians[2]);

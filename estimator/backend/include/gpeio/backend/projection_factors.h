@@ -49,10 +49,15 @@ class CtProjectionFactor final : public ceres::SizedCostFunction<2, 7, 6, 7, 6, 
  public:
   /// `cache` (optional) is shared by the factors of one interval (see WnoaSegmentCache).
   /// `W` whitens the residual (W r, e.g. the observation's distortion whitening).
+  /// `gyro_rotation` dR (optional): the body rotation at the observation is R_1 dR, the first
+  /// knot's rotation carried by the gyro (IntervalGyroRotation), instead of the WNOA
+  /// interpolation's; the position stays the interpolation's. Without it the pose is T(tau).
   CtProjectionFactor(const ProjectionModel& model, const WnoaInterpCoeffs& coeffs,
                      const Eigen::Vector2d& xn, std::shared_ptr<WnoaSegmentCache> cache = nullptr,
-                     const Eigen::Matrix2d& W = Eigen::Matrix2d::Identity())
-      : model_(model), c_(coeffs), xn_(xn), W_(W), cache_(std::move(cache)) {}
+                     const Eigen::Matrix2d& W = Eigen::Matrix2d::Identity(),
+                     std::optional<SO3d> gyro_rotation = std::nullopt)
+      : model_(model), c_(coeffs), xn_(xn), W_(W), cache_(std::move(cache)),
+        gyro_rotation_(gyro_rotation) {}
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
 
@@ -62,6 +67,7 @@ class CtProjectionFactor final : public ceres::SizedCostFunction<2, 7, 6, 7, 6, 
   Eigen::Vector2d xn_;
   Eigen::Matrix2d W_;
   std::shared_ptr<WnoaSegmentCache> cache_;
+  std::optional<SO3d> gyro_rotation_;
 };
 
 /// Pose at the query time from a knot state and preintegrated increments, with the tangent
