@@ -62,6 +62,7 @@ const std::map<std::string, std::string>& overrideKeys() {
       {"max_iterations", "cap on solver iterations per solve (default 30)"},
       {"max_iterations_after_gating", "iterations of a re-solve right after outliers were gated (default 0: none)"},
       {"function_tolerance", "relative cost change that ends a solve (default 1e-4)"},
+      {"marginalize_obs_horizon_knots", "a marginalized landmark's observations beyond this many knots start a new landmark (default 0: all go into the prior)"},
       {"max_obs_per_interval", "observations kept per feature and grid interval (default 3)"},
       {"imu_noise_scale", "multiply all four IMU noise densities the estimator assumes"},
       {"chi2_gate", "chi-square gate on whitened 2-D residuals (default 9.21)"},
@@ -126,6 +127,7 @@ void applyOverride(backend::BackendConfig& cfg, const std::string& assignment) {
   else if (key == "max_iterations_after_gating") cfg.max_iterations_after_gating = parseInt(key, value);
   else if (key == "function_tolerance") cfg.function_tolerance = parseNumber(key, value);
   else if (key == "max_obs_per_interval") cfg.max_obs_per_interval = parseInt(key, value);
+  else if (key == "marginalize_obs_horizon_knots") cfg.marginalize_obs_horizon_knots = parseInt(key, value);
   else if (key == "chi2_gate") cfg.chi2_gate = parseNumber(key, value);
   else if (key == "num_threads") cfg.num_threads = parseInt(key, value);
   else if (key == "min_parallax_deg") cfg.triangulation.min_parallax_deg = parseNumber(key, value);

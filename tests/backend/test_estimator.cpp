@@ -232,6 +232,35 @@ TEST(Estimator, SolveCadenceAndBiasBlockGiveTheSameKnotsAndAccuracy) {
     EXPECT_TRUE(outs[0][i].has_covariance) << "pose " << i;
 }
 
+TEST(Estimator, MarginalizationHorizonKeepsTheWindowAccurate) {
+  // With marginalize_obs_horizon_knots, a landmark leaving with the oldest knot takes only its
+  // observations within the horizon into the prior; the later ones continue the feature as a
+  // new landmark. The estimate stays as accurate, and it differs from the default's (the
+  // option acts: each continued feature is triangulated afresh).
+  const auto sc = test::makeScenario(Method::GpImu, 4.0, 0.5, true, 3);
+  std::vector<std::vector<backend::Estimate>> outs;
+  for (int horizon : {0, 10}) {
+    auto cfg = sc.cfg;
+    cfg.init_mode = backend::InitMode::GroundTruth;
+    cfg.marginalize_obs_horizon_knots = horizon;
+    backend::Estimator est(cfg);
+    outs.push_back(test::runScenario(sc, est, true));
+    EXPECT_TRUE(est.failures().empty()) << "horizon " << horizon;
+    const Errors e = errorsVsTruth(sc, outs.back(), false);
+    std::cout << "horizon " << horizon << ": pos RMS " << e.pos_rms << " m, rot RMS "
+              << e.rot_rms_deg << " deg over " << e.n << " knots\n";
+    EXPECT_LT(e.pos_rms, 0.02) << "horizon " << horizon;
+    EXPECT_LT(e.rot_rms_deg, 0.5) << "horizon " << horizon;
+  }
+  ASSERT_EQ(outs[0].size(), outs[1].size());
+  ASSERT_GT(outs[0].size(), 60u);
+  double max_diff = 0;
+  for (size_t i = 0; i < outs[0].size(); ++i)
+    max_diff = std::max(max_diff, (outs[0][i].state.T_w_b.translation() -
+                                   outs[1][i].state.T_w_b.translation()).norm());
+  EXPECT_GT(max_diff, 1e-6);
+}
+
 TEST(Estimator, RejectsBadInput) {
   auto sc = test::makeScenario(Method::GpImu, 0.2, 0.5, false, 1);
   backend::Estimator est(sc.cfg);
@@ -258,6 +287,9 @@ TEST(Estimator, RejectsBadInput) {
   cfg = sc.cfg;
   cfg.max_iterations_after_gating = -1;
   EXPECT_THROW(backend::Estimator e7(cfg), std::invalid_argument);
+  cfg = sc.cfg;
+  cfg.marginalize_obs_horizon_knots = -1;
+  EXPECT_THROW(backend::Estimator e8(cfg), std::invalid_argument);
 }
 
 }  // namespace

@@ -26,6 +26,7 @@ void BackendConfig::validate() const {
   if (!(gp_visual_bias_jacobian_start_s >= 0))
     bad("gp_visual_bias_jacobian_start_s", "must be >= 0");
   if (max_obs_per_interval < 1) bad("max_obs_per_interval", "must be >= 1");
+  if (marginalize_obs_horizon_knots < 0) bad("marginalize_obs_horizon_knots", "must be >= 0");
   if (!(chi2_gate > 0)) bad("chi2_gate", "must be > 0");
   if (min_track_obs < 2) bad("min_track_obs", "must be >= 2");
   if (max_iterations < 1) bad("max_iterations", "must be >= 1");

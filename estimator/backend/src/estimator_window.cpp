@@ -11,7 +11,12 @@
 // block-diagonal (each landmark is still eliminated independently by the Schur step). Later
 // observations of a marginalized feature start a new landmark. The prior's Jacobian is fixed at
 // the marginalization point (first-estimate linearisation of the prior).
+// With marginalize_obs_horizon_knots = N > 0 (opt-in) a marginalized landmark takes only its
+// observations within N knots of the leaving one into the prior; the later ones continue the
+// feature as a new landmark (triangulated afresh), so the prior couples only the window's
+// oldest N knots (reports/backend/ct_gyro_rotation.md: less overconfident, less accurate).
 #include <algorithm>
+#include <limits>
 
 #include "gpeio/backend/estimator.h"
 #include "gpeio/core/manifolds.h"
@@ -125,11 +130,12 @@ void Estimator::addPriorTo(Marginalizer& m) const {
 }
 
 void Estimator::addLandmarkTo(Marginalizer& m, const Landmark& l, std::set<double*>* remove,
-                              std::set<double*>* points) const {
+                              std::set<double*>* points, std::int64_t before_interval) const {
   double* p = const_cast<double*>(l.p_w.data());
   m.declareBlock({p, 3, BlockKind::Euclidean});
   for (const Observation& o : l.obs)
-    if (o.residual) m.addResidual(o.spec.cost, o.spec.loss, o.spec.blocks);
+    if (o.residual && o.interval < before_interval)
+      m.addResidual(o.spec.cost, o.spec.loss, o.spec.blocks);
   remove->insert(p);
   points->insert(p);
 }
@@ -182,11 +188,16 @@ void Estimator::marginalizeOldest(int n) {
   for (int i = 0; i < n; ++i)
     for (const FactorSpec& f : intervals_[i].motion_specs) m.addResidual(f.cost, f.loss, f.blocks);
 
+  // A marginalized landmark takes its observations up to the horizon into the prior; the later
+  // ones (if a horizon is set) start a new landmark of the same feature.
+  const std::int64_t horizon_iv = cfg_.marginalize_obs_horizon_knots > 0
+                                      ? first_iv + std::max(n, cfg_.marginalize_obs_horizon_knots)
+                                      : std::numeric_limits<std::int64_t>::max();
   std::vector<std::int64_t> marginalized;
   std::set<double*> points;
   for (auto& [key, l] : landmarks_) {
     if (!l.in_problem || std::none_of(l.obs.begin(), l.obs.end(), leaving)) continue;
-    addLandmarkTo(m, l, &remove, &points);
+    addLandmarkTo(m, l, &remove, &points, horizon_iv);
     marginalized.push_back(key);
   }
   std::unique_ptr<MarginalizationPrior> next = m.marginalize(remove, points);
@@ -195,7 +206,25 @@ void Estimator::marginalizeOldest(int n) {
   // too (the old prior always touches the oldest knot: it was created when that knot was the
   // oldest kept one).
   for (std::int64_t key : marginalized) {
-    feature_to_landmark_.erase(landmarks_.at(key).feature_id);
+    Landmark& old = landmarks_.at(key);
+    std::vector<Observation> later;
+    for (Observation& o : old.obs)
+      if (o.interval >= horizon_iv) {
+        if (o.residual) problem_->RemoveResidualBlock(o.residual);
+        o.residual = nullptr;
+        o.spec = FactorSpec{};
+        later.push_back(o);
+      }
+    feature_to_landmark_.erase(old.feature_id);
+    if (!later.empty()) {
+      const std::int64_t fresh = next_landmark_key_++;
+      Landmark& l = landmarks_[fresh];
+      l.id = fresh;
+      l.feature_id = old.feature_id;
+      l.outliers = old.outliers;
+      l.obs = std::move(later);
+      feature_to_landmark_[l.feature_id] = fresh;
+    }
     removeLandmark(key);
   }
   // Explicit, ordered removal (see removeLandmark): the prior, then the motion factors of the

@@ -28,6 +28,10 @@ struct BackendConfig {
   Method method = Method::GpImu;
   Timestamp knot_dt_ns = 50'000'000;  ///< state grid spacing (0.05 s)
   int window_knots = 40;              ///< knots kept in the window before marginalization
+  /// A landmark marginalized with the oldest knot takes its observations within this many
+  /// knots of it into the prior; its later ones start a new landmark of the same feature
+  /// (0: all its observations go into the prior).
+  int marginalize_obs_horizon_knots = 0;
   InertialConfig inertial{};          ///< IMU noise, WNOA Qc, gravity
   GpPreintConfig gp{};                ///< GP-IMU preintegration (its noise is taken from inertial)
 

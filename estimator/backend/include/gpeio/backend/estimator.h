@@ -133,7 +133,8 @@ class Estimator {
   void addPriorTo(Marginalizer& m) const;  ///< the current prior (if any), for elimination
   /// A landmark in the problem with its observations; its block goes into remove and points.
   void addLandmarkTo(Marginalizer& m, const Landmark& l, std::set<double*>* remove,
-                     std::set<double*>* points) const;
+                     std::set<double*>* points,
+                     std::int64_t before_interval = std::numeric_limits<std::int64_t>::max()) const;
   void marginalizeOldest(int n);  ///< the n oldest knots at once
   void installPrior(std::unique_ptr<MarginalizationPrior> prior);  ///< replaces the current one
   void removePrior();
