@@ -47,6 +47,7 @@ std::optional<NavState> groundTruthStateAt(const std::vector<io::GroundTruthStat
 const std::map<std::string, std::string>& overrideKeys() {
   static const std::map<std::string, std::string> keys = {
       {"qc_scale", "multiply the WNOA power spectral density Qc (default 0.05 I; the floor when adaptive)"},
+      {"qc_rotation_scale", "multiply only the angular-rate block of the WNOA Qc (rad^2/s^3)"},
       {"qc_adaptive", "CT-IMU: 1 = each WNOA prior's Qc is max(Qc, the twist's PSD from the IMU), 0 = fixed Qc (default 0)"},
       {"ct_gyro_rate", "CT-IMU: 1 = each knot's angular rate is tied to the gyroscope, 0 = WNOA prior only (default 0)"},
       {"qc_adaptive_window_s", "CT-IMU: IMU history of the adaptive Qc in seconds (default 0.25)"},
@@ -111,6 +112,8 @@ void applyOverride(backend::BackendConfig& cfg, const std::string& assignment) {
     throw std::invalid_argument("--set: unknown key '" + key + "' (known:" + known + ")");
   }
   if (key == "qc_scale") cfg.inertial.wnoa.Qc *= parseNumber(key, value);
+  else if (key == "qc_rotation_scale")
+    cfg.inertial.wnoa.Qc.bottomRightCorner<3, 3>() *= parseNumber(key, value);
   else if (key == "qc_adaptive") cfg.inertial.wnoa.adaptive.enabled = parseInt(key, value) != 0;
   else if (key == "ct_gyro_rate") cfg.inertial.wnoa.gyro_rate_factor = parseInt(key, value) != 0;
   else if (key == "qc_adaptive_window_s") cfg.inertial.wnoa.adaptive.window_s = parseNumber(key, value);

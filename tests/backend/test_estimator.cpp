@@ -290,6 +290,9 @@ TEST(Estimator, RejectsBadInput) {
   cfg = sc.cfg;
   cfg.marginalize_obs_horizon_knots = -1;
   EXPECT_THROW(backend::Estimator e8(cfg), std::invalid_argument);
+  cfg = sc.cfg;
+  cfg.inertial.wnoa.Qc.bottomRightCorner<3, 3>() *= 0.0;  // --set qc_rotation_scale=0
+  EXPECT_THROW(backend::Estimator e9(cfg), std::invalid_argument);
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include <Eigen/Cholesky>
+
 namespace gpeio::backend {
 
 const char* methodName(Method m) { return m == Method::CtImu ? "ct-imu" : "gp-imu"; }
@@ -37,6 +39,12 @@ void BackendConfig::validate() const {
   if (!(calib.camera.fx > 0 && calib.camera.fy > 0)) bad("calib.camera", "has no valid focal length");
   if (!(inertial.preintegration.noise.rate_hz > 0)) bad("inertial noise rate_hz", "must be > 0");
   if (!(inertial.wnoa.adaptive.window_s > 0)) bad("inertial.wnoa.adaptive.window_s", "must be > 0");
+  {
+    const Mat6& Q = inertial.wnoa.Qc;
+    if (!Q.allFinite() || !Q.isApprox(Q.transpose()) ||
+        Eigen::LLT<Mat6>(Q).info() != Eigen::Success)
+      bad("inertial.wnoa.Qc", "must be symmetric positive definite (qc_scale, qc_rotation_scale > 0)");
+  }
   if (!(inertial.wnoa.adaptive.scale >= 0)) bad("inertial.wnoa.adaptive.scale", "must be >= 0");
   if (inertial.wnoa.gyro_rate_half_window_ns < 0)
     bad("inertial.wnoa.gyro_rate_half_window_ns", "must be >= 0");
