@@ -47,7 +47,7 @@ std::optional<NavState> groundTruthStateAt(const std::vector<io::GroundTruthStat
 const std::map<std::string, std::string>& overrideKeys() {
   static const std::map<std::string, std::string> keys = {
       {"qc_scale", "multiply the WNOA power spectral density Qc (default 0.05 I; the floor when adaptive)"},
-      {"qc_rotation_scale", "multiply only the angular-rate block of the WNOA Qc (rad^2/s^3)"},
+      {"qc_rotation_scale", "multiply only the angular-rate block of the WNOA Qc (default 1)"},
       {"qc_adaptive", "CT-IMU: 1 = each WNOA prior's Qc is max(Qc, the twist's PSD from the IMU), 0 = fixed Qc (default 0)"},
       {"ct_gyro_rate", "CT-IMU: 1 = each knot's angular rate is tied to the gyroscope, 0 = WNOA prior only (default 0)"},
       {"qc_adaptive_window_s", "CT-IMU: IMU history of the adaptive Qc in seconds (default 0.25)"},

@@ -7,8 +7,8 @@
 #include "gpeio/inertial/gp_preintegration.h"
 #include "gpeio/inertial/gyro_rate_factor.h"
 #include "gpeio/inertial/imu_factor.h"
-#include "gpeio/inertial/wnoa_factors.h"
 #include "gpeio/inertial/interval_gyro_rotation.h"
+#include "gpeio/inertial/wnoa_factors.h"
 #include "gpeio/inertial/wnoa_qc.h"
 
 namespace gpeio::backend {
