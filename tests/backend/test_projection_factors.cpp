@@ -85,13 +85,30 @@ TEST(ProjectionFactors, CtFactorWithGyroRotation) {
   const SO3d dR = SO3d::exp(Vec3(0.2, -0.15, 0.1));
   const SE3d T_obs(c.motion.pose(0.40).so3() * dR, c.T_tau.translation());
   const Eigen::Vector2d xn = measure(c.m, T_obs, c.l);
+  backend::GyroRotationAtObs g;
+  g.dR = dR;
   const CtProjectionFactor f(c.m, c.interp.coefficients(c.tau), xn, nullptr,
-                             Eigen::Matrix2d::Identity(), dR);
+                             Eigen::Matrix2d::Identity(), g);
   const CtProjectionFactor wnoa(c.m, c.interp.coefficients(c.tau), xn);
   EXPECT_NEAR(c.residualNorm(f), 0, 1e-9);
   EXPECT_GT(c.residualNorm(wnoa), 1e-2);
   std::string log;
   EXPECT_TRUE(c.jacobiansMatchNumeric(f, &log)) << log;
+  // The bias is read at each evaluation: dR was integrated with b_g_lin, the knot now holds
+  // b_g_lin + d, and the factor uses dR Exp(J_bg d).
+  std::array<double, 6> bias = {0, 0, 0, 0.011, -0.007, 0.004};
+  g.dR = dR * SO3d::exp(Vec3(0.002, 0.001, -0.003));
+  g.J_bg = -0.03 * Mat3::Identity();
+  g.b_g_lin = Vec3(0.001, 0.0, 0.002);
+  g.bias = bias.data();
+  const Vec3 d = Vec3(bias[3], bias[4], bias[5]) - g.b_g_lin;
+  EXPECT_LT((g.rotation().inverse() * g.dR * SO3d::exp(g.J_bg * d)).log().norm(), 1e-15);
+  const CtProjectionFactor fb(c.m, c.interp.coefficients(c.tau),
+                              measure(c.m, SE3d(c.motion.pose(0.40).so3() * g.rotation(),
+                                                c.T_tau.translation()), c.l),
+                              nullptr, Eigen::Matrix2d::Identity(), g);
+  EXPECT_NEAR(c.residualNorm(fb), 0, 1e-9);
+  EXPECT_TRUE(c.jacobiansMatchNumeric(fb, &log)) << log;
 }
 
 TEST(ProjectionFactors, CtFactorWithSharedSegmentCacheIsBitIdentical) {

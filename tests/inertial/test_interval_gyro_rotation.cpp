@@ -82,6 +82,23 @@ TEST(IntervalGyroRotation, IsExactOnAConstantRate) {
     EXPECT_LT((g.at(tau).inverse() * SO3d::exp(w * toSeconds(tau - 3 * kMs))).log().norm(), 1e-12);
 }
 
+TEST(IntervalGyroRotation, BiasJacobianMatchesReintegration) {
+  // dR(b_g + d) against a fresh integration with that bias, on and off the sample grid: the
+  // first-order update leaves O(|d|^2) (1e-8 rad for d = 1e-2 rad/s over 50 ms); without it
+  // the error is the full |J d| ~ 5e-4 rad.
+  const auto imu = gyroSamples(0, 200 * kMs, Vec3::Zero());
+  const Timestamp t1 = 100 * kMs + 300'000, t2 = 150 * kMs + 300'000;
+  const Vec3 b0(0.002, -0.001, 0.003), d(0.01, -0.006, 0.004);
+  const IntervalGyroRotation lin(imu, t1, t2, b0), exact(imu, t1, t2, b0 + d);
+  EXPECT_EQ(lin.biasLin(), b0);
+  for (Timestamp tau : {t1 + 10 * kMs, t1 + 27 * kMs + 450'000, t2}) {
+    const double first_order = (lin.at(tau, Vec3(b0 + d)).inverse() * exact.at(tau)).log().norm();
+    const double zeroth = (lin.at(tau).inverse() * exact.at(tau)).log().norm();
+    EXPECT_LT(first_order, 1e-7) << "tau " << tau;
+    EXPECT_GT(zeroth, 1e-4) << "tau " << tau;
+  }
+}
+
 TEST(IntervalGyroRotation, RejectsBadInput) {
   const auto imu = gyroSamples(100 * kMs, 200 * kMs, Vec3::Zero());
   EXPECT_THROW(IntervalGyroRotation(imu, 150 * kMs, 150 * kMs, Vec3::Zero()), std::invalid_argument);

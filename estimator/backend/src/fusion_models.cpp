@@ -124,8 +124,14 @@ class CtImuModel final : public FusionModel {
                               const Observation& o) const override {
     const auto& d = static_cast<const CtData&>(*iv.data);
     const WnoaInterpolator interp(iv.t0_ns, iv.t1_ns);
-    std::optional<SO3d> dR;
-    if (d.gyro_rotation) dR = d.gyro_rotation->at(o.t_ns);
+    std::optional<GyroRotationAtObs> dR;
+    if (d.gyro_rotation) {
+      GyroRotationAtObs g;
+      g.dR = d.gyro_rotation->at(o.t_ns, &g.J_bg);
+      g.b_g_lin = d.gyro_rotation->biasLin();
+      g.bias = a.bias.data();
+      dR = g;
+    }
     return {new CtProjectionFactor(proj_, interp.coefficients(o.t_ns), o.xn,
                                    cfg_.ct_segment_cache ? d.segments : nullptr, o.W, dR),
             nullptr,
@@ -137,7 +143,7 @@ class CtImuModel final : public FusionModel {
     interp.interpolate(t, a.pose(), Eigen::Map<const Vec6>(a.vel.data()), b.pose(),
                        Eigen::Map<const Vec6>(b.vel.data()), &T, nullptr);
     const auto& d = static_cast<const CtData&>(*iv.data);
-    if (d.gyro_rotation) T = SE3d(a.pose().so3() * d.gyro_rotation->at(t), T.translation());
+    if (d.gyro_rotation) T = SE3d(a.pose().so3() * d.gyro_rotation->at(t, a.b_g()), T.translation());
     return T;
   }
 

@@ -42,6 +42,12 @@ WnoaSegment WnoaSegmentCache::get(double const* const* p, bool with_jacobians) {
   return *segment_;
 }
 
+SO3d GyroRotationAtObs::rotation() const {
+  if (!bias) return dR;
+  const Vec3 b_g(bias[3], bias[4], bias[5]);
+  return dR * SO3d::exp(J_bg * (b_g - b_g_lin));
+}
+
 bool CtProjectionFactor::Evaluate(double const* const* p, double* residuals,
                                   double** jacobians) const {
   const Vec3 l(p[4][0], p[4][1], p[4][2]);
@@ -51,7 +57,11 @@ bool CtProjectionFactor::Evaluate(double const* const* p, double* residuals,
   WnoaPoseJacobians Ji;
   seg.interpolate(c_, &T_tau, nullptr, want ? &Ji : nullptr);
   SE3d T_obs = T_tau;
-  if (gyro_rotation_) T_obs = SE3d(se3FromParams(p[0]).so3() * *gyro_rotation_, T_tau.translation());
+  SO3d dR;
+  if (gyro_rotation_) {
+    dR = gyro_rotation_->rotation();
+    T_obs = SE3d(se3FromParams(p[0]).so3() * dR, T_tau.translation());
+  }
   Eigen::Vector2d r;
   Mat26 J_T;
   Mat23 J_l;
@@ -70,7 +80,7 @@ bool CtProjectionFactor::Evaluate(double const* const* p, double* residuals,
     const Mat3 A = T_obs.so3().matrix().transpose() * T_tau.so3().matrix();
     const Eigen::Matrix<double, 2, 3> J_rho = J_T.leftCols<3>() * A;
     Mat26 J1 = J_rho * Ji.T1.topRows<3>();
-    J1.rightCols<3>() += J_T.rightCols<3>() * gyro_rotation_->matrix().transpose();
+    J1.rightCols<3>() += J_T.rightCols<3>() * dR.matrix().transpose();
     if (jacobians[0]) writeSe3(J1, p[0], jacobians[0]);
     if (jacobians[1]) put<RowMat26>(jacobians[1], J_rho * Ji.w1.topRows<3>());
     if (jacobians[2]) writeSe3(J_rho * Ji.T2.topRows<3>(), p[2], jacobians[2]);

@@ -7,7 +7,8 @@
 namespace gpeio {
 
 IntervalGyroRotation::IntervalGyroRotation(const std::vector<ImuSample>& imu, Timestamp t1_ns,
-                                           Timestamp t2_ns, const Vec3& b_g) {
+                                           Timestamp t2_ns, const Vec3& b_g)
+    : b_g_(b_g) {
   if (t2_ns <= t1_ns) throw std::invalid_argument("IntervalGyroRotation: t2 <= t1");
   const auto byTime = [](const ImuSample& s, Timestamp t) { return s.t_ns < t; };
   // First sample at or after each end; a sample before it must exist unless it is the end.
@@ -33,20 +34,40 @@ IntervalGyroRotation::IntervalGyroRotation(const std::vector<ImuSample>& imu, Ti
   t_.push_back(t2_ns);
   w_.push_back(rate(hi, t2_ns));
   R_.reserve(t_.size());
+  J_.reserve(t_.size());
   R_.push_back(SO3d::Identity());
-  for (size_t k = 1; k < t_.size(); ++k)
-    R_.push_back(R_[k - 1] * SO3d::exp(0.5 * (w_[k - 1] + w_[k]) * toSeconds(t_[k] - t_[k - 1])));
+  J_.push_back(Mat3::Zero());
+  for (size_t k = 1; k < t_.size(); ++k) {
+    const double h = toSeconds(t_[k] - t_[k - 1]);
+    const Vec3 theta = 0.5 * (w_[k - 1] + w_[k]) * h;
+    const SO3d step = SO3d::exp(theta);
+    R_.push_back(R_[k - 1] * step);
+    // dR_k Exp(J_k d) Exp(theta - h d) ~= dR_k+1 Exp((step^T J_k - J_r(theta) h) d).
+    J_.push_back(step.matrix().transpose() * J_[k - 1] - SO3d::rightJacobian(theta) * h);
+  }
 }
 
-SO3d IntervalGyroRotation::at(Timestamp tau_ns) const {
+SO3d IntervalGyroRotation::at(Timestamp tau_ns, Mat3* J_bg) const {
   const Timestamp tau = std::clamp(tau_ns, t_.front(), t_.back());
   const size_t k = static_cast<size_t>(std::upper_bound(t_.begin(), t_.end(), tau) - t_.begin());
-  if (k >= t_.size()) return R_.back();
+  if (k >= t_.size()) {
+    if (J_bg) *J_bg = J_.back();
+    return R_.back();
+  }
   // Between t_[k-1] and t_[k] the rate is linear: the midpoint rule up to tau.
   const double h = toSeconds(t_[k] - t_[k - 1]);
   const double s = toSeconds(tau - t_[k - 1]);
   const Vec3 w_tau = w_[k - 1] + (s / h) * (w_[k] - w_[k - 1]);
-  return R_[k - 1] * SO3d::exp(0.5 * (w_[k - 1] + w_tau) * s);
+  const Vec3 theta = 0.5 * (w_[k - 1] + w_tau) * s;
+  const SO3d step = SO3d::exp(theta);
+  if (J_bg) *J_bg = step.matrix().transpose() * J_[k - 1] - SO3d::rightJacobian(theta) * s;
+  return R_[k - 1] * step;
+}
+
+SO3d IntervalGyroRotation::at(Timestamp tau_ns, const Vec3& b_g) const {
+  Mat3 J;
+  const SO3d R = at(tau_ns, &J);
+  return R * SO3d::exp(J * (b_g - b_g_));
 }
 
 }  // namespace gpeio

@@ -45,17 +45,30 @@ class WnoaSegmentCache {
   std::optional<WnoaSegment> segment_;
 };
 
+/// The body rotation of a CT-IMU observation from the gyro (BackendConfig::ct_gyro_rotation):
+/// R_obs = R_1 dR Exp(J_bg (b_g - b_g_lin)), dR and J_bg from IntervalGyroRotation at the
+/// observation time. `bias` (optional) points at the first knot's [b_a; b_g]: it is read at
+/// every evaluation, so a bias change since the interval was integrated reaches dR (to first
+/// order); the factor does not optimise it. Without it dR is used as is.
+struct GyroRotationAtObs {
+  SO3d dR;
+  Mat3 J_bg = Mat3::Zero();
+  Vec3 b_g_lin = Vec3::Zero();
+  const double* bias = nullptr;
+  SO3d rotation() const;
+};
+
 class CtProjectionFactor final : public ceres::SizedCostFunction<2, 7, 6, 7, 6, 3> {
  public:
   /// `cache` (optional) is shared by the factors of one interval (see WnoaSegmentCache).
   /// `W` whitens the residual (W r, e.g. the observation's distortion whitening).
-  /// `gyro_rotation` dR (optional): the body rotation at the observation is R_1 dR, the first
-  /// knot's rotation carried by the gyro (IntervalGyroRotation), instead of the WNOA
+  /// `gyro_rotation` (optional): the body rotation at the observation is R_1 dR, the first
+  /// knot's rotation carried by the gyro (GyroRotationAtObs), instead of the WNOA
   /// interpolation's; the position stays the interpolation's. Without it the pose is T(tau).
   CtProjectionFactor(const ProjectionModel& model, const WnoaInterpCoeffs& coeffs,
                      const Eigen::Vector2d& xn, std::shared_ptr<WnoaSegmentCache> cache = nullptr,
                      const Eigen::Matrix2d& W = Eigen::Matrix2d::Identity(),
-                     std::optional<SO3d> gyro_rotation = std::nullopt)
+                     std::optional<GyroRotationAtObs> gyro_rotation = std::nullopt)
       : model_(model), c_(coeffs), xn_(xn), W_(W), cache_(std::move(cache)),
         gyro_rotation_(gyro_rotation) {}
   bool Evaluate(double const* const* parameters, double* residuals,
@@ -67,7 +80,7 @@ class CtProjectionFactor final : public ceres::SizedCostFunction<2, 7, 6, 7, 6, 
   Eigen::Vector2d xn_;
   Eigen::Matrix2d W_;
   std::shared_ptr<WnoaSegmentCache> cache_;
-  std::optional<SO3d> gyro_rotation_;
+  std::optional<GyroRotationAtObs> gyro_rotation_;
 };
 
 /// Pose at the query time from a knot state and preintegrated increments, with the tangent

@@ -29,15 +29,21 @@ class IntervalGyroRotation {
   /// the samples (time-sorted) do not bracket both ends.
   IntervalGyroRotation(const std::vector<ImuSample>& imu, Timestamp t1_ns, Timestamp t2_ns,
                        const Vec3& b_g);
-  /// dR(tau), the rotation of b(tau) in b(t1); tau is clamped to [t1, t2].
-  SO3d at(Timestamp tau_ns) const;
+  /// dR(tau), the rotation of b(tau) in b(t1); tau is clamped to [t1, t2]. J_bg (optional)
+  /// receives d dR / d b_g in the right tangent: dR(b_g + d) ~= dR(b_g) Exp(J_bg d).
+  SO3d at(Timestamp tau_ns, Mat3* J_bg = nullptr) const;
+  /// dR(tau) for a gyro bias b_g other than the one integrated with, to first order.
+  SO3d at(Timestamp tau_ns, const Vec3& b_g) const;
+  const Vec3& biasLin() const { return b_g_; }
   Timestamp t1() const { return t_.front(); }
   Timestamp t2() const { return t_.back(); }
 
  private:
+  Vec3 b_g_;                  ///< the bias integrated with
   std::vector<Timestamp> t_;  ///< t1, the samples strictly inside, t2
   std::vector<Vec3> w_;       ///< bias-corrected rate at t_
   std::vector<SO3d> R_;       ///< dR(t_)
+  std::vector<Mat3> J_;       ///< d dR(t_) / d b_g
 };
 
 }  // namespace gpeio
