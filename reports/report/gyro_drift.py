@@ -15,8 +15,9 @@ import os
 
 import numpy as np
 
+from gauge_decomp import so3_log
 from tilt_nees import quat_to_R
-from wnoa_interp_error import so3_exp, so3_log
+from wnoa_interp_error import so3_exp
 
 
 def main():

@@ -23,6 +23,7 @@ import os
 
 import numpy as np
 
+from gauge_decomp import so3_log
 from tilt_nees import quat_to_R
 
 
@@ -36,13 +37,6 @@ def so3_exp(w):
         return np.eye(3) + hat(w)
     K = hat(w / a)
     return np.eye(3) + np.sin(a) * K + (1 - np.cos(a)) * K @ K
-
-
-def so3_log(R):
-    c = np.clip((np.trace(R) - 1) / 2, -1.0, 1.0)
-    a = np.arccos(c)
-    w = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
-    return 0.5 * w if a < 1e-9 else a / (2 * np.sin(a)) * w
 
 
 def V(w):
@@ -156,14 +150,12 @@ def track_residuals(d, gt, dt, every, t0, t1):
             xd, yd = x, y
         return np.array([fx * xd + cx, fy * yd + cy])
 
-    def gyro(t, b_g):
-        return np.array([np.interp(t, ti, imu[:, c]) for c in (4, 5, 6)]) - b_g
-
     def gyro_rotation(ta, tb, b_g):  # midpoint rule, rate linear between samples
-        ts = [ta] + [x for x in ti[(ti > ta) & (ti < tb)]] + [tb]
+        ts = np.concatenate([[ta], ti[(ti > ta) & (ti < tb)], [tb]])
+        w = np.stack([np.interp(ts, ti, imu[:, c]) for c in (4, 5, 6)], axis=1) - b_g
         R = np.eye(3)
-        for a, b in zip(ts[:-1], ts[1:]):
-            R = R @ so3_exp(0.5 * (gyro(a, b_g) + gyro(b, b_g)) * (b - a) * 1e-9)
+        for k in range(len(ts) - 1):
+            R = R @ so3_exp(0.5 * (w[k] + w[k + 1]) * (ts[k + 1] - ts[k]) * 1e-9)
         return R
 
     step = int(round(dt * 1e9 / (gt.t[1] - gt.t[0])))
