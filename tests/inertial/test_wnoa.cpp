@@ -1,10 +1,15 @@
 // WNOA SE(3) prior: zero residual on constant-twist motion, exact D term, Jacobians against
 // numeric differentiation, interpolation (coefficients, exactness, Jacobians), and the
-// twist -> world-velocity mapping used to couple WNOA states with the IMU factor.
+// twist -> world-velocity mapping used to couple WNOA states with the IMU factor; and the limit
+// of the interpolation on fast rotation that BackendConfig::ct_gyro_rotation works around.
 #include <ceres/gradient_checker.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <vector>
+
 #include "gpeio/core/manifolds.h"
+#include "gpeio/inertial/preintegration.h"
 #include "gpeio/inertial/wnoa.h"
 #include "gpeio/inertial/wnoa_factors.h"
 #include "test_motion.h"
@@ -267,6 +272,51 @@ TEST(Wnoa, InterpolationJacobiansMatchNumeric) {
 
 // v_w = R_w_b v_b: the time derivative of the position along exp(t varpi) and of the analytic
 // test motion, plus Jacobians vs numeric.
+/// A body rate with content well above a 20 Hz knot rate (a few rad/s changing within
+/// 10-20 ms, like the ECD poster_6dof trajectory).
+Vec3 fastRate(double t) {
+  return Vec3(3.0 * std::sin(2 * M_PI * 40 * t), 2.0 * std::cos(2 * M_PI * 25 * t) + 0.5,
+              1.0 + 4.0 * t);
+}
+
+/// Reference rotation of b(t) in b(t0): midpoint rate at 1 us steps (error ~1e-9 rad).
+SO3d fastRotation(double t0, double t) {
+  SO3d R;
+  const int n = static_cast<int>(std::lround((t - t0) / 1e-6));
+  const double h = (t - t0) / n;
+  for (int i = 0; i < n; ++i) R = R * SO3d::exp(fastRate(t0 + (i + 0.5) * h) * h);
+  return R;
+}
+
+TEST(Wnoa, CubicMissesAFastRotationThePreintegratedGyroFollows) {
+  // The rotation part of the WNOA interpolation through the TRUE knot rotations and rates is a
+  // cubic in the local variable; on this rate it is off by more than 1e-2 rad (2 px at
+  // f = 200 px) inside a 0.05 s interval. The interval's preintegrated gyro rotation (what
+  // ct_gyro_rotation uses, knots and queries off the 1 kHz grid) follows it to the midpoint
+  // rule's error.
+  constexpr Timestamp kMs = 1'000'000;
+  const Vec3 b_g(0.004, -0.003, 0.002);
+  std::vector<ImuSample> imu;
+  for (Timestamp t = 90 * kMs; t <= 160 * kMs; t += kMs)
+    imu.push_back({t, fastRate(toSeconds(t)) + b_g, Vec3(0, 0, 9.81)});
+  const Timestamp t1 = 100 * kMs + 300'000, t2 = 150 * kMs + 300'000;
+  Preintegrator pre(PreintegrationConfig{}, Vec3::Zero(), b_g);
+  pre.integrate(imu, t1, t2);
+  const double s1 = toSeconds(t1), s2 = toSeconds(t2);
+  const Vec3 phi21 = fastRotation(s1, s2).log();
+  double worst_gyro = 0, worst_cubic = 0;
+  for (Timestamp tau = t1; tau <= t2; tau += 2'500'000 + 100'000) {
+    const SO3d truth = fastRotation(s1, toSeconds(tau));
+    worst_gyro = std::max(worst_gyro, (pre.at(tau).dR.inverse() * truth).log().norm());
+    const WnoaInterpCoeffs c = WnoaInterpCoeffs::compute(toSeconds(tau) - s1, s2 - s1);
+    const SO3d cubic = SO3d::exp(c.lambda12 * fastRate(s1) + c.psi11 * phi21 +
+                                 c.psi12 * SO3d::rightJacobianInverse(phi21) * fastRate(s2));
+    worst_cubic = std::max(worst_cubic, (cubic.inverse() * truth).log().norm());
+  }
+  EXPECT_GT(worst_cubic, 1e-2);
+  EXPECT_LT(worst_gyro, 2e-4);
+}
+
 TEST(Wnoa, WorldVelocityFromTwist) {
   const Vec6 w = vec6(0.8, -0.3, 0.2, 0.5, 1.5, -0.7);
   const double h = 1e-6;

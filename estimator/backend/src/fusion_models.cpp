@@ -7,7 +7,6 @@
 #include "gpeio/inertial/gp_preintegration.h"
 #include "gpeio/inertial/gyro_rate_factor.h"
 #include "gpeio/inertial/imu_factor.h"
-#include "gpeio/inertial/interval_gyro_rotation.h"
 #include "gpeio/inertial/wnoa_factors.h"
 #include "gpeio/inertial/wnoa_qc.h"
 
@@ -42,8 +41,6 @@ struct CtData final : IntervalData {
   bool have_gyro_rate = false;  ///< gyro_rate holds the end knot's gyro measurement
   GyroRateMeasurement gyro_rate;
   Mat6 Qc = Mat6::Identity();  ///< the WNOA prior's PSD on this interval
-  /// The gyro's rotation over the interval (ct_gyro_rotation).
-  std::optional<IntervalGyroRotation> gyro_rotation;
   /// Shared by the interval's projection factors (one segment per evaluation pass).
   std::shared_ptr<WnoaSegmentCache> segments = std::make_shared<WnoaSegmentCache>();
 };
@@ -81,13 +78,6 @@ class CtImuModel final : public FusionModel {
       }
     }
     d->Qc = w.Qc;
-    if (cfg_.ct_gyro_rotation) {
-      try {
-        d->gyro_rotation.emplace(imu, iv.t0_ns, iv.t1_ns, a.b_g());
-      } catch (const std::invalid_argument&) {
-        // The IMU does not cover the interval (a gap, reported by the estimator): pure WNOA.
-      }
-    }
     if (w.adaptive.enabled && !imu.empty()) {
       const Timestamp history_ns = static_cast<Timestamp>(w.adaptive.window_s * 1e9);
       const Timestamp begin = std::max(imu.front().t_ns, iv.t1_ns - history_ns);
@@ -125,10 +115,14 @@ class CtImuModel final : public FusionModel {
     const auto& d = static_cast<const CtData&>(*iv.data);
     const WnoaInterpolator interp(iv.t0_ns, iv.t1_ns);
     std::optional<GyroRotationAtObs> dR;
-    if (d.gyro_rotation) {
+    if (cfg_.ct_gyro_rotation) {
+      // The interval's own preintegration at the observation time: its rotation increment and
+      // that increment's gyro-bias Jacobian.
+      const PreintegratedImu q = d.pre.at(o.t_ns);
       GyroRotationAtObs g;
-      g.dR = d.gyro_rotation->at(o.t_ns, &g.J_bg);
-      g.b_g_lin = d.gyro_rotation->biasLin();
+      g.dR = q.dR;
+      g.J_bg = q.dR_dbg();
+      g.b_g_lin = q.b_g_lin;
       g.bias = a.bias.data();
       dR = g;
     }
@@ -142,8 +136,10 @@ class CtImuModel final : public FusionModel {
     SE3d T;
     interp.interpolate(t, a.pose(), Eigen::Map<const Vec6>(a.vel.data()), b.pose(),
                        Eigen::Map<const Vec6>(b.vel.data()), &T, nullptr);
-    const auto& d = static_cast<const CtData&>(*iv.data);
-    if (d.gyro_rotation) T = SE3d(a.pose().so3() * d.gyro_rotation->at(t, a.b_g()), T.translation());
+    if (cfg_.ct_gyro_rotation) {
+      const auto& d = static_cast<const CtData&>(*iv.data);
+      T = SE3d(a.pose().so3() * d.pre.at(t).correctedRotation(a.b_g()), T.translation());
+    }
     return T;
   }
 

@@ -67,9 +67,10 @@ struct BackendConfig {
   /// (`gpeio bench-backend --variant ct_segment_cache=0`).
   bool ct_segment_cache = true;
   /// CT-IMU: each observation's body rotation is its interval's first knot rotation carried
-  /// by the gyro to the observation time (IntervalGyroRotation), its position the WNOA
-  /// interpolation's (reports/backend/ct_gyro_rotation.md). false: the paper's pure WNOA
-  /// interpolation of the whole pose.
+  /// by the gyro to the observation time (the interval's preintegrated rotation, bias-corrected
+  /// to first order), its position the WNOA interpolation's
+  /// (reports/backend/ct_gyro_rotation.md). false: the paper's pure WNOA interpolation of the
+  /// whole pose.
   bool ct_gyro_rotation = false;
   int max_obs_per_interval = 3;       ///< per feature and grid interval (kept spread in time)
   double chi2_gate = 9.21;            ///< 99 % for 2 dof on whitened residuals
