@@ -12,6 +12,7 @@
 //   run.json        summary: method, dataset, wall time, real-time factor, counts
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -293,6 +294,13 @@ int runRun(const RunOptions& o) {
   j["poses"] = traj.size();
   j["observations_read"] = n_obs;
   j["failures"] = est.failures().size();
+  if (const auto& d = est.firstEstimateDrift(); d.knots > 0)
+    j["fej_drift"] = {{"knots", d.knots},
+                      {"rot_rms_rad", std::sqrt(d.rot_sq_sum / d.knots)},
+                      {"rot_max_rad", d.rot_max},
+                      {"pos_rms_m", std::sqrt(d.pos_sq_sum / d.knots)},
+                      {"pos_max_m", d.pos_max}};
+  if (est.lowParallaxKept() > 0) j["marginalization_low_parallax_kept"] = est.lowParallaxKept();
   j["wall_s"] = wall_s;
   j["backend_s"] = solve_total;
   j["data_s"] = data_s;

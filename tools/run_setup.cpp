@@ -63,6 +63,8 @@ const std::map<std::string, std::string>& overrideKeys() {
       {"max_iterations", "cap on solver iterations per solve (default 30)"},
       {"max_iterations_after_gating", "iterations of a re-solve right after outliers were gated (default 0: none)"},
       {"function_tolerance", "relative cost change that ends a solve (default 1e-4)"},
+      {"fej", "first-estimate Jacobians for the blocks a marginalization prior touches: 0 off (default), 1 pose (+ GP-IMU's world velocity), 2 all of a knot's blocks"},
+      {"marginalize_min_parallax_deg", "a leaving landmark whose rays span less than this angle stays in the window and drops only its leaving observations (default 0: off)"},
       {"marginalize_obs_horizon_knots", "a marginalized landmark's observations beyond this many knots start a new landmark (default 0: all go into the prior)"},
       {"max_obs_per_interval", "observations kept per feature and grid interval (default 3)"},
       {"imu_noise_scale", "multiply all four IMU noise densities the estimator assumes"},
@@ -130,6 +132,8 @@ void applyOverride(backend::BackendConfig& cfg, const std::string& assignment) {
   else if (key == "max_iterations_after_gating") cfg.max_iterations_after_gating = parseInt(key, value);
   else if (key == "function_tolerance") cfg.function_tolerance = parseNumber(key, value);
   else if (key == "max_obs_per_interval") cfg.max_obs_per_interval = parseInt(key, value);
+  else if (key == "fej") cfg.fej = parseInt(key, value);
+  else if (key == "marginalize_min_parallax_deg") cfg.marginalize_min_parallax_deg = parseNumber(key, value);
   else if (key == "marginalize_obs_horizon_knots") cfg.marginalize_obs_horizon_knots = parseInt(key, value);
   else if (key == "chi2_gate") cfg.chi2_gate = parseNumber(key, value);
   else if (key == "num_threads") cfg.num_threads = parseInt(key, value);

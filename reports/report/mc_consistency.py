@@ -10,7 +10,10 @@ roll/pitch error into the orientation NEES).
       --out reports/results/consistency25/consistency.md
 
 Only runs with status "ok" enter. All seeds of a scene share one ground-truth trajectory (the
-seed drives the noise, not the motion); the script checks that and refuses otherwise.
+seed drives the noise, not the motion); the script checks that and refuses otherwise. A study
+with sweeps gets one row per (scene, method, swept values). --accuracy adds each group's mean
+over its runs of the position error (mean, % of the path) and the rotation RMS (deg), with the
+same alignment.
 """
 import argparse
 import collections
@@ -29,6 +32,8 @@ def main():
     ap.add_argument("--align", default="posyaw", help="gpeio eval --align (default posyaw)")
     ap.add_argument("--out", required=True, help="markdown file to write")
     ap.add_argument("--force", action="store_true", help="replace an existing --out")
+    ap.add_argument("--accuracy", action="store_true",
+                    help="add the runs' mean position error (%% of path) and rotation RMS")
     a = ap.parse_args()
     if os.path.exists(a.out) and not a.force:
         sys.exit(f"{a.out} exists (use --force to replace it)")
@@ -43,14 +48,18 @@ def main():
                 r = json.loads(line)
             except json.JSONDecodeError as e:
                 sys.exit(f"{rows_path}:{n}: not JSON ({e})")
-            key = (r["scene"], r["method"])
+            params = r.get("params") or {}
+            label = r["method"] + "".join(f" {k}={v}" for k, v in sorted(params.items()))
+            key = (r["scene"], label)
             if r.get("status") != "ok":
                 skipped[key] += 1
                 continue
             groups.setdefault(key, []).append(r)
 
     out = ["| scene | method | runs | band (95 %) | ANEES position | steps in band | "
-           "ANEES orientation | steps in band |", "|---|---|---|---|---|---|---|---|"]
+           "ANEES orientation | steps in band |" +
+           (" mean position error | rotation RMS |" if a.accuracy else ""),
+           "|---|---|---|---|---|---|---|---|" + ("---|---|" if a.accuracy else "")]
     summary = []
     with tempfile.TemporaryDirectory() as tmp:
         for (scene, method), runs in groups.items():
@@ -75,11 +84,29 @@ def main():
                 sys.exit(f"gpeio eval failed for {scene}/{method}: {p.stderr.strip()}")
             with open(js) as f:
                 m = json.load(f)["mc_nees"]
+            acc = {}
+            if a.accuracy:
+                pct, rot = [], []
+                for i, (e, c) in enumerate(zip(ests, covs)):
+                    ji = os.path.join(tmp, f"{scene}_{method}_{i}.json")
+                    p = subprocess.run([a.gpeio, "eval", "--gt", gts[i], "--align", a.align,
+                                        "--no-relative", "--json", ji, "--est", e],
+                                       capture_output=True, text=True)
+                    if p.returncode != 0:
+                        sys.exit(f"gpeio eval failed for {e}: {p.stderr.strip()}")
+                    with open(ji) as f:
+                        w = json.load(f)["windowed"]
+                    pct.append(w["trans_mean_pct_of_length"])
+                    rot.append(w["rot_deg"]["rmse"])
+                acc = {"mean_trans_mean_pct": sum(pct) / len(pct),
+                       "mean_rot_rmse_deg": sum(rot) / len(rot)}
             lo, hi = m["band3"]
             out.append(f"| {scene} | {method} | {m['runs']} | [{lo:.2f}, {hi:.2f}] | "
                        f"{m['mean_pos']:.2f} | {100 * m['frac_pos_in_band']:.0f} % | "
-                       f"{m['mean_ori']:.2f} | {100 * m['frac_ori_in_band']:.0f} % |")
-            summary.append({"scene": scene, "method": method, **m,
+                       f"{m['mean_ori']:.2f} | {100 * m['frac_ori_in_band']:.0f} % |" +
+                       (f" {acc['mean_trans_mean_pct']:.3f} % | {acc['mean_rot_rmse_deg']:.2f} deg |"
+                        if acc else ""))
+            summary.append({"scene": scene, "method": method, **m, **acc,
                             "not_ok_runs": skipped[(scene, method)]})
     text = ["# Monte-Carlo consistency", "",
             f"Study `{a.study}`; `gpeio eval --align {a.align}` (first 5 s) over every seed's "

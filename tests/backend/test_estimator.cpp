@@ -1,5 +1,9 @@
 // End-to-end back-end tests on a synthetic scenario (both twins): accuracy with ground-truth
-// and with automatic initialisation, bounded window, input validation.
+// and with automatic initialisation, bounded window, the opt-in marginalization variants
+// (observation horizon, first-estimate Jacobians, low-parallax landmarks), input validation.
+#include <algorithm>
+#include <functional>
+
 #include "backend_scenario.h"
 #include "test_support.h"
 
@@ -80,6 +84,15 @@ INSTANTIATE_TEST_SUITE_P(Twins, EstimatorTwins, ::testing::Values(Method::CtImu,
                          [](const auto& info) {
                            return std::string(info.param == Method::CtImu ? "CtImu" : "GpImu");
                          });
+
+/// Largest position difference between two runs' estimates of the same times.
+double maxPositionDifference(const std::vector<backend::Estimate>& a,
+                             const std::vector<backend::Estimate>& b) {
+  double d = 0;
+  for (size_t i = 0; i < std::min(a.size(), b.size()); ++i)
+    d = std::max(d, (a[i].state.T_w_b.translation() - b[i].state.T_w_b.translation()).norm());
+  return d;
+}
 
 TEST(Estimator, CtImuAdaptiveQcFollowsAggressiveMotion) {
   // Aggressive analytic motion (about 2.5 rad/s, angular accelerations up to ~7 rad/s^2): its
@@ -232,6 +245,31 @@ TEST(Estimator, SolveCadenceAndBiasBlockGiveTheSameKnotsAndAccuracy) {
     EXPECT_TRUE(outs[0][i].has_covariance) << "pose " << i;
 }
 
+/// One ground-truth-initialised run of a variant of the scenario's configuration, with
+/// covariance output: no failure, and within 2 cm and 0.5 deg of the truth.
+struct VariantRun {
+  std::vector<backend::Estimate> out;
+  std::int64_t low_parallax_kept = 0;
+};
+VariantRun runVariant(const test::Scenario& sc, const std::string& what,
+                      const std::function<void(backend::BackendConfig&)>& set) {
+  auto cfg = sc.cfg;
+  cfg.init_mode = backend::InitMode::GroundTruth;
+  set(cfg);
+  backend::Estimator est(cfg);
+  est.setComputeCovariance(true);
+  VariantRun r;
+  r.out = test::runScenario(sc, est, true);
+  r.low_parallax_kept = est.lowParallaxKept();
+  EXPECT_TRUE(est.failures().empty()) << what;
+  const Errors e = errorsVsTruth(sc, r.out, false);
+  std::cout << what << ": pos RMS " << e.pos_rms << " m, rot RMS " << e.rot_rms_deg
+            << " deg over " << e.n << " knots\n";
+  EXPECT_LT(e.pos_rms, 0.02) << what;
+  EXPECT_LT(e.rot_rms_deg, 0.5) << what;
+  return r;
+}
+
 TEST(Estimator, MarginalizationHorizonKeepsTheWindowAccurate) {
   // With marginalize_obs_horizon_knots, a landmark leaving with the oldest knot takes only its
   // observations within the horizon into the prior; the later ones continue the feature as a
@@ -239,26 +277,58 @@ TEST(Estimator, MarginalizationHorizonKeepsTheWindowAccurate) {
   // option acts: each continued feature is triangulated afresh).
   const auto sc = test::makeScenario(Method::GpImu, 4.0, 0.5, true, 3);
   std::vector<std::vector<backend::Estimate>> outs;
-  for (int horizon : {0, 10}) {
-    auto cfg = sc.cfg;
-    cfg.init_mode = backend::InitMode::GroundTruth;
-    cfg.marginalize_obs_horizon_knots = horizon;
-    backend::Estimator est(cfg);
-    outs.push_back(test::runScenario(sc, est, true));
-    EXPECT_TRUE(est.failures().empty()) << "horizon " << horizon;
-    const Errors e = errorsVsTruth(sc, outs.back(), false);
-    std::cout << "horizon " << horizon << ": pos RMS " << e.pos_rms << " m, rot RMS "
-              << e.rot_rms_deg << " deg over " << e.n << " knots\n";
-    EXPECT_LT(e.pos_rms, 0.02) << "horizon " << horizon;
-    EXPECT_LT(e.rot_rms_deg, 0.5) << "horizon " << horizon;
-  }
+  for (int horizon : {0, 10})
+    outs.push_back(runVariant(sc, "horizon " + std::to_string(horizon), [&](auto& cfg) {
+                     cfg.marginalize_obs_horizon_knots = horizon;
+                   }).out);
   ASSERT_EQ(outs[0].size(), outs[1].size());
   ASSERT_GT(outs[0].size(), 60u);
-  double max_diff = 0;
-  for (size_t i = 0; i < outs[0].size(); ++i)
-    max_diff = std::max(max_diff, (outs[0][i].state.T_w_b.translation() -
-                                   outs[1][i].state.T_w_b.translation()).norm());
-  EXPECT_GT(max_diff, 1e-6);
+  EXPECT_GT(maxPositionDifference(outs[0], outs[1]), 1e-6);
+}
+
+TEST(Estimator, FirstEstimateJacobiansKeepTheWindowAccurate) {
+  // fej = 1 and 2 (first-estimate Jacobians on the blocks the prior touches) act (the estimate
+  // differs from the default's) and keep both twins as accurate. The printed yaw standard
+  // deviation of the last pose with a covariance shows the information FEJ removes.
+  for (Method method : {Method::GpImu, Method::CtImu}) {
+    const auto sc = test::makeScenario(method, 4.0, 0.5, true, 3);
+    std::vector<std::vector<backend::Estimate>> outs;
+    for (int fej : {0, 1, 2}) {
+      const std::string what = std::string(backend::methodName(method)) + " fej " + std::to_string(fej);
+      outs.push_back(runVariant(sc, what, [&](auto& cfg) { cfg.fej = fej; }).out);
+      auto with_cov = std::find_if(outs.back().rbegin(), outs.back().rend(),
+                                   [](const backend::Estimate& x) { return x.has_covariance; });
+      ASSERT_TRUE(with_cov != outs.back().rend()) << what;
+      // Yaw: the world z component of the right-perturbation rotation (tangent [rho; phi]).
+      const Vec3 z_b = with_cov->state.T_w_b.so3().inverse() * Vec3::UnitZ();
+      std::cout << what << ": last yaw sigma "
+                << std::sqrt(z_b.dot(with_cov->pose_cov.bottomRightCorner<3, 3>() * z_b)) * 180 / M_PI
+                << " deg\n";
+    }
+    for (int v = 1; v < 3; ++v) {
+      ASSERT_EQ(outs[v].size(), outs[0].size());
+      EXPECT_GT(maxPositionDifference(outs[0], outs[v]), 1e-7)
+          << backend::methodName(method) << " fej " << v << " did not act";
+    }
+  }
+}
+
+TEST(Estimator, LowParallaxLandmarksStayInTheWindow) {
+  // With marginalize_min_parallax_deg, a landmark leaving with the oldest knot while its rays
+  // span less than the angle stays in the window and drops only its leaving observations. The
+  // option acts (landmarks are kept, the estimate differs) and both twins stay accurate.
+  for (Method method : {Method::GpImu, Method::CtImu}) {
+    const auto sc = test::makeScenario(method, 4.0, 0.5, true, 3);
+    std::vector<VariantRun> runs;
+    for (double deg : {0.0, 10.0})
+      runs.push_back(runVariant(
+          sc, std::string(backend::methodName(method)) + " min parallax " + std::to_string(deg),
+          [&](auto& cfg) { cfg.marginalize_min_parallax_deg = deg; }));
+    EXPECT_EQ(runs[0].low_parallax_kept, 0);
+    EXPECT_GT(runs[1].low_parallax_kept, 0) << backend::methodName(method);
+    ASSERT_EQ(runs[0].out.size(), runs[1].out.size());
+    EXPECT_GT(maxPositionDifference(runs[0].out, runs[1].out), 1e-7) << backend::methodName(method);
+  }
 }
 
 TEST(Estimator, RejectsBadInput) {
@@ -290,6 +360,12 @@ TEST(Estimator, RejectsBadInput) {
   cfg = sc.cfg;
   cfg.marginalize_obs_horizon_knots = -1;
   EXPECT_THROW(backend::Estimator e8(cfg), std::invalid_argument);
+  cfg = sc.cfg;
+  cfg.fej = 3;
+  EXPECT_THROW(backend::Estimator e10(cfg), std::invalid_argument);
+  cfg = sc.cfg;
+  cfg.marginalize_min_parallax_deg = -1;
+  EXPECT_THROW(backend::Estimator e11(cfg), std::invalid_argument);
   cfg = sc.cfg;
   cfg.inertial.wnoa.Qc.bottomRightCorner<3, 3>() *= 0.0;  // --set qc_rotation_scale=0
   EXPECT_THROW(backend::Estimator e9(cfg), std::invalid_argument);

@@ -29,6 +29,9 @@ void BackendConfig::validate() const {
     bad("gp_visual_bias_jacobian_start_s", "must be >= 0");
   if (max_obs_per_interval < 1) bad("max_obs_per_interval", "must be >= 1");
   if (marginalize_obs_horizon_knots < 0) bad("marginalize_obs_horizon_knots", "must be >= 0");
+  if (fej < 0 || fej > 2) bad("fej", "must be 0, 1 or 2");
+  if (!(marginalize_min_parallax_deg >= 0 && marginalize_min_parallax_deg < 180))
+    bad("marginalize_min_parallax_deg", "must be in [0, 180)");
   if (!(chi2_gate > 0)) bad("chi2_gate", "must be > 0");
   if (min_track_obs < 2) bad("min_track_obs", "must be >= 2");
   if (max_iterations < 1) bad("max_iterations", "must be >= 1");

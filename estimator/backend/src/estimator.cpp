@@ -42,6 +42,7 @@ void Estimator::resetProblem() {
   problem_ = std::make_unique<ceres::Problem>(po);  // deletes the old prior's row factors
   prior_.reset();
   prior_ids_.clear();
+  first_estimates_.clear();  // after the problem: its factors point into it
 }
 
 void Estimator::removePrior() {
@@ -198,7 +199,8 @@ bool Estimator::step() {
   addKnotBlocks(*b);
   Knot& bref = *b;
   knots_.push_back(std::move(b));
-  for (FactorSpec& f : model_->motionFactors(iv, a, bref)) {
+  for (FactorSpec f : model_->motionFactors(iv, a, bref)) {
+    f = withFirstEstimates(f);
     iv.motion_factors.push_back(problem_->AddResidualBlock(f.cost, f.loss, f.blocks));
     iv.motion_specs.push_back(f);
   }

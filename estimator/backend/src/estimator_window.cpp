@@ -15,10 +15,16 @@
 // observations within N knots of the leaving one into the prior; the later ones continue the
 // feature as a new landmark (triangulated afresh), so the prior couples only the window's
 // oldest N knots (reports/backend/ct_gyro_rotation.md: less overconfident, less accurate).
+// With fej > 0 (opt-in, first_estimate.h) every factor on a knot the prior touches takes its
+// Jacobians at the knot's first estimate (its value when it first entered a prior) and the
+// prior is rebased onto those points, so all share one gauge null space
+// (reports/backend/fej.md: no measurable gain, 1.13-1.15x the back-end CPU).
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "gpeio/backend/estimator.h"
+#include "gpeio/backend/first_estimate.h"
 #include "gpeio/core/manifolds.h"
 
 namespace gpeio::backend {
@@ -59,7 +65,7 @@ void Estimator::addProjection(Landmark& l, Observation& o) {
   Knot* a = knotByIndex(o.interval);
   Knot* b = knotByIndex(o.interval + 1);
   if (!iv || !a || !b) return;
-  o.spec = model_->projectionFactor(*iv, *a, *b, l, o);
+  o.spec = withFirstEstimates(model_->projectionFactor(*iv, *a, *b, l, o));
   o.spec.loss = huber_.get();
   o.residual = problem_->AddResidualBlock(o.spec.cost, o.spec.loss, o.spec.blocks);
 }
@@ -193,13 +199,20 @@ void Estimator::marginalizeOldest(int n) {
   const std::int64_t horizon_iv = cfg_.marginalize_obs_horizon_knots > 0
                                       ? first_iv + std::max(n, cfg_.marginalize_obs_horizon_knots)
                                       : std::numeric_limits<std::int64_t>::max();
-  std::vector<std::int64_t> marginalized;
+  std::vector<std::int64_t> marginalized, kept_low_parallax;
   std::set<double*> points;
   for (auto& [key, l] : landmarks_) {
     if (!l.in_problem || std::none_of(l.obs.begin(), l.obs.end(), leaving)) continue;
+    if (cfg_.marginalize_min_parallax_deg > 0 &&
+        !std::all_of(l.obs.begin(), l.obs.end(), leaving) &&
+        landmarkParallaxDeg(l) < cfg_.marginalize_min_parallax_deg) {
+      kept_low_parallax.push_back(key);  // stays; its leaving observations are dropped below
+      continue;
+    }
     addLandmarkTo(m, l, &remove, &points, horizon_iv);
     marginalized.push_back(key);
   }
+  low_parallax_kept_ += static_cast<std::int64_t>(kept_low_parallax.size());
   std::unique_ptr<MarginalizationPrior> next = m.marginalize(remove, points);
 
   // Remove the marginalized landmarks and the leaving knots; every residual touching them goes
@@ -227,6 +240,14 @@ void Estimator::marginalizeOldest(int n) {
     }
     removeLandmark(key);
   }
+  // Landmarks kept for low parallax: their residuals on the leaving knots go first (the
+  // observations themselves are erased with every landmark's leaving ones below).
+  for (std::int64_t key : kept_low_parallax)
+    for (Observation& o : landmarks_.at(key).obs)
+      if (leaving(o) && o.residual) {
+        problem_->RemoveResidualBlock(o.residual);
+        o.residual = nullptr;
+      }
   // Explicit, ordered removal (see removeLandmark): the prior, then the motion factors of the
   // leaving intervals, then the knots' blocks.
   removePrior();
@@ -250,10 +271,98 @@ void Estimator::marginalizeOldest(int n) {
     }
   }
   for (int i = 0; i < n; ++i) {
+    auto fe = first_estimates_.find(knots_.front()->index);
+    if (fe != first_estimates_.end()) {
+      if (fe->second.T_set) {
+        const SE3d T_fe = se3FromParams(fe->second.T.data()), T = knots_.front()->pose();
+        const double rot = (T_fe.so3().inverse() * T.so3()).log().norm();
+        const double pos = (T.translation() - T_fe.translation()).norm();
+        ++fe_drift_.knots;
+        fe_drift_.rot_sq_sum += rot * rot;
+        fe_drift_.pos_sq_sum += pos * pos;
+        fe_drift_.rot_max = std::max(fe_drift_.rot_max, rot);
+        fe_drift_.pos_max = std::max(fe_drift_.pos_max, pos);
+      }
+      first_estimates_.erase(fe);  // its factors are gone
+    }
     intervals_.pop_front();
     knots_.pop_front();
   }
-  installPrior(std::move(next));
+  installPrior(onFirstEstimates(std::move(next)));
+}
+
+double Estimator::landmarkParallaxDeg(const Landmark& l) const {
+  const Vec3 p(l.p_w[0], l.p_w[1], l.p_w[2]);
+  std::vector<Vec3> dirs;
+  for (const Observation& o : l.obs) {
+    if (!o.residual) continue;
+    const auto T_w_b = poseAt(o.t_ns);
+    if (T_w_b) dirs.push_back((p - (*T_w_b * cfg_.calib.T_b_c).translation()).normalized());
+  }
+  double max_cos = 1.0;
+  for (size_t i = 1; i < dirs.size(); ++i)
+    max_cos = std::min({max_cos, dirs[0].dot(dirs[i]), dirs.back().dot(dirs[i - 1])});
+  return std::acos(std::clamp(max_cos, -1.0, 1.0)) * 180.0 / M_PI;
+}
+
+namespace {
+/// Where a knot block's first estimate lives (value and flag), or nothing when the block gets
+/// none at this fej level (see BackendConfig::fej).
+struct KnotFirstEstimateRef {
+  double* value = nullptr;
+  bool* set = nullptr;
+  BlockKind kind = BlockKind::Euclidean;
+  int size = 0;
+  FirstEstimateSlot slot() const { return {value, set, kind, size}; }
+};
+KnotFirstEstimateRef knotFirstEstimate(const Knot& k, KnotFirstEstimate& fe, const double* block,
+                                       int fej, bool world_velocity) {
+  if (block == k.T.data()) return {fe.T.data(), &fe.T_set, BlockKind::SE3, 7};
+  if (block == k.vel.data() && (world_velocity || fej >= 2))
+    return {fe.vel.data(), &fe.vel_set, BlockKind::Euclidean, world_velocity ? 3 : 6};
+  if (block == k.bias.data() && fej >= 2)
+    return {fe.bias.data(), &fe.bias_set, BlockKind::Euclidean, 6};
+  return {};
+}
+}  // namespace
+
+FactorSpec Estimator::withFirstEstimates(FactorSpec f) {
+  if (cfg_.fej <= 0) return f;
+  const bool world_velocity = cfg_.method == Method::GpImu;
+  std::vector<FirstEstimateSlot> slots(f.blocks.size());
+  for (size_t i = 0; i < f.blocks.size(); ++i)
+    for (auto& k : knots_) {
+      const KnotFirstEstimateRef r = knotFirstEstimate(*k, first_estimates_[k->index],
+                                                       f.blocks[i], cfg_.fej, world_velocity);
+      if (r.set) {
+        slots[i] = r.slot();
+        break;
+      }
+    }
+  f.cost = new FirstEstimateCost(std::unique_ptr<ceres::CostFunction>(f.cost), std::move(slots));
+  return f;
+}
+
+std::unique_ptr<MarginalizationPrior> Estimator::onFirstEstimates(
+    std::unique_ptr<MarginalizationPrior> prior) {
+  if (cfg_.fej <= 0 || !prior) return prior;
+  const bool world_velocity = cfg_.method == Method::GpImu;
+  const auto& blocks = prior->blocks();
+  std::vector<const double*> x_fe(blocks.size(), nullptr);
+  for (size_t i = 0; i < blocks.size(); ++i)
+    for (auto& k : knots_) {
+      const KnotFirstEstimateRef r = knotFirstEstimate(*k, first_estimates_[k->index],
+                                                       blocks[i].ptr, cfg_.fej, world_velocity);
+      if (!r.set) continue;
+      if (!*r.set) {  // enters a prior for the first time: its first estimate is the prior's x0
+        const std::vector<double>& x0 = prior->linearizationPoint(i);
+        std::copy(x0.begin(), x0.end(), r.value);
+        *r.set = true;
+      }
+      x_fe[i] = r.value;
+      break;
+    }
+  return prior->rebased(x_fe);
 }
 
 }  // namespace gpeio::backend

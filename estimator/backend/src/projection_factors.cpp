@@ -34,12 +34,19 @@ WnoaSegment WnoaSegmentCache::get(double const* const* p, bool with_jacobians) {
   std::copy(p[2], p[2] + 7, key.begin() + 13);
   std::copy(p[3], p[3] + 6, key.begin() + 20);
   std::lock_guard<std::mutex> lock(mutex_);
-  if (!segment_ || key != key_ || with_jacobians != with_jacobians_) {
-    segment_.emplace(makeSegment(p, with_jacobians));
-    key_ = key;
-    with_jacobians_ = with_jacobians;
+  for (int i = 0; i < 2; ++i) {
+    const Entry& e = entries_[i];
+    if (e.segment && e.key == key && e.with_jacobians == with_jacobians) {
+      oldest_ = 1 - i;
+      return *e.segment;
+    }
   }
-  return *segment_;
+  Entry& e = entries_[oldest_];
+  e.segment.emplace(makeSegment(p, with_jacobians));
+  e.key = key;
+  e.with_jacobians = with_jacobians;
+  oldest_ = 1 - oldest_;
+  return *e.segment;
 }
 
 SO3d GyroRotationAtObs::rotation() const {

@@ -32,6 +32,16 @@ struct BackendConfig {
   /// knots of it into the prior; its later ones start a new landmark of the same feature
   /// (0: all its observations go into the prior).
   int marginalize_obs_horizon_knots = 0;
+  /// First-estimate Jacobians (first_estimate.h) for the blocks a marginalization prior
+  /// touches: 0 off; 1 the blocks the gauge acts on (pose; GP-IMU's world velocity); 2 every
+  /// block of such a knot (biases and CT-IMU's body twist too).
+  int fej = 0;
+  /// A landmark that would leave with the oldest knot while its rays (to its current estimate,
+  /// from the cameras of its observations in the window) span less than this angle stays in
+  /// the window instead, and only its observations of the leaving interval are dropped (not
+  /// marginalized): a poorly conditioned landmark is not frozen into the prior at its current
+  /// depth. 0: off (every such landmark is marginalized).
+  double marginalize_min_parallax_deg = 0;
   InertialConfig inertial{};          ///< IMU noise, WNOA Qc, gravity
   GpPreintConfig gp{};                ///< GP-IMU preintegration (its noise is taken from inertial)
 

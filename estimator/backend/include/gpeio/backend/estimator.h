@@ -49,6 +49,14 @@ struct StepStats {
 };
 
 /// A reported failure (divergence, no features, IMU gap) and the restart that followed.
+/// BackendConfig::fej: how far the knots' poses moved between entering a marginalization prior
+/// (their first estimate) and leaving the window, T = T_fe Exp([rho; phi]).
+struct FirstEstimateDrift {
+  int knots = 0;
+  double rot_sq_sum = 0, rot_max = 0;  ///< |phi|, rad
+  double pos_sq_sum = 0, pos_max = 0;  ///< |translation(T) - translation(T_fe)|, m
+};
+
 struct FailureEvent {
   Timestamp t_ns = 0;
   std::string what;
@@ -81,6 +89,10 @@ class Estimator {
   std::vector<Estimate> takeRequested();
   const std::vector<StepStats>& stats() const { return stats_; }
   const std::vector<FailureEvent>& failures() const { return failures_; }
+  const FirstEstimateDrift& firstEstimateDrift() const { return fe_drift_; }
+  /// Landmarks kept in the window at a marginalization for low parallax
+  /// (BackendConfig::marginalize_min_parallax_deg), summed over the run.
+  std::int64_t lowParallaxKept() const { return low_parallax_kept_; }
   bool initialized() const { return initialized_; }
   const BackendConfig& config() const { return cfg_; }
   /// Body pose at t if t lies inside the current window (current estimates).
@@ -136,6 +148,15 @@ class Estimator {
                      std::set<double*>* points,
                      std::int64_t before_interval = std::numeric_limits<std::int64_t>::max()) const;
   void marginalizeOldest(int n);  ///< the n oldest knots at once
+  /// Largest angle (deg) between the rays from the cameras of a landmark's observations in the
+  /// problem to its current estimate (first and last ray against all others).
+  double landmarkParallaxDeg(const Landmark& l) const;
+  /// BackendConfig::fej > 0: the factor wrapped in a FirstEstimateCost reading the first
+  /// estimates of the knots it touches (unchanged otherwise).
+  FactorSpec withFirstEstimates(FactorSpec f);
+  /// BackendConfig::fej > 0: records the first estimate of every block of `prior` that has
+  /// none yet (its current value) and returns the prior rebased onto the first estimates.
+  std::unique_ptr<MarginalizationPrior> onFirstEstimates(std::unique_ptr<MarginalizationPrior> prior);
   void installPrior(std::unique_ptr<MarginalizationPrior> prior);  ///< replaces the current one
   void removePrior();
   /// Marginal covariances of the poses of `knots` (all in the window), in their order.
@@ -174,6 +195,10 @@ class Estimator {
   // The current prior; problem_ holds its row factors (prior_ids_), which point into it.
   std::unique_ptr<MarginalizationPrior> prior_;
   std::vector<ceres::ResidualBlockId> prior_ids_;
+  // BackendConfig::fej: by knot index (map nodes keep their addresses: factors point to them).
+  std::map<std::int64_t, KnotFirstEstimate> first_estimates_;
+  FirstEstimateDrift fe_drift_;
+  std::int64_t low_parallax_kept_ = 0;
   std::int64_t next_knot_index_ = 0;
 
   std::vector<Estimate> estimates_, requested_out_;

@@ -32,17 +32,23 @@ namespace gpeio::backend {
 /// the window builds each segment once, not once per observation (building it was 14 % of a
 /// CT-IMU run's CPU). Keyed on the 26 parameter values themselves (not pointers: Ceres also
 /// evaluates at candidate points in its own buffers), so results are bit-identical to
-/// building the segment every time. Thread-safe.
+/// building the segment every time. It holds the two segments last built: with first-estimate
+/// Jacobians (BackendConfig::fej) every Jacobian evaluation asks for the current values
+/// (residual) and then for the first estimates (Jacobians). Thread-safe.
 class WnoaSegmentCache {
  public:
   /// The segment of p[0] = T_a, p[1] = varpi_a, p[2] = T_b, p[3] = varpi_b.
   WnoaSegment get(double const* const* p, bool with_jacobians);
 
  private:
+  struct Entry {
+    std::array<double, 26> key{};
+    bool with_jacobians = false;
+    std::optional<WnoaSegment> segment;
+  };
   std::mutex mutex_;
-  std::array<double, 26> key_{};
-  bool with_jacobians_ = false;
-  std::optional<WnoaSegment> segment_;
+  std::array<Entry, 2> entries_;
+  int oldest_ = 0;  // the entry the next miss replaces
 };
 
 /// The body rotation of a CT-IMU observation from the gyro (BackendConfig::ct_gyro_rotation):

@@ -31,6 +31,17 @@ struct Knot {
   Vec3 b_g() const { return Vec3(bias[3], bias[4], bias[5]); }
 };
 
+/// First estimates of a knot's blocks (BackendConfig::fej): their values when the knot first
+/// entered a marginalization prior; each block's flag says whether it is in use. Kept by the
+/// estimator beside the knots (not inside them, so the parameter arena's layout and hence the
+/// default's rounding are those without FEJ).
+struct KnotFirstEstimate {
+  std::array<double, 7> T{0, 0, 0, 0, 0, 0, 1};
+  std::array<double, 6> vel{};
+  std::array<double, 6> bias{};
+  bool T_set = false, vel_set = false, bias_set = false;
+};
+
 /// Memory for the window's parameter blocks. Ceres orders parameter blocks inside a
 /// linear-solver group by address, so the floating-point result of a solve depends on the
 /// relative addresses of the blocks. Knots and landmarks are therefore allocated from this

@@ -1,0 +1,17 @@
+# First-estimate Jacobians (issue 5): both twins on every shipped scene, 10 s, 8 seeds, ideal
+# tracks, DAVIS IMU noise, automatic initialisation, default back-end except backend.fej
+# (0 = off, the default; 1 = pose and GP-IMU's world velocity; 2 = every block of a knot in
+# the prior). Report: reports/backend/fej.md.
+#   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/fej.yaml --out DIR --jobs 2
+#   /usr/bin/python3 reports/report/mc_consistency.py --study DIR --gpeio build/tools/gpeio --accuracy --out reports/results/fej/consistency.md
+name: fej
+description: FEJ A/B, both twins x 4 scenes x 8 seeds, 10 s, ideal tracks, fej 0 / 1 / 2
+scenes: [shapes, poster, boxes, room]
+duration_s: 10
+methods: [ct-imu, gp-imu]
+seeds: {first: 1, count: 8}
+input: ideal
+sweeps:
+  backend.fej: [0, 1, 2]
+timeout_s: 1200
+diverge_threshold_m: 5

@@ -1,0 +1,18 @@
+# First-estimate Jacobians on whole sequences (issue 5): both twins on poster and boxes,
+# 59.5 s, 2 seeds, ideal tracks, default back-end except backend.fej (0 / 1) and
+# backend.marginalize_obs_horizon_knots (0 / 20), all four combinations. Report:
+# reports/backend/fej.md (yaw: reports/report/gauge_decomp.py on each run folder).
+#   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/fej_whole.yaml --out DIR --jobs 2
+#   /usr/bin/python3 reports/report/mc_consistency.py --study DIR --gpeio build/tools/gpeio --accuracy --out reports/results/fej/whole.md
+name: fej_whole
+description: whole 59.5 s poster and boxes, both twins, 2 seeds, fej 0 / 1 x horizon 0 / 20
+scenes: [poster, boxes]
+duration_s: 59.5
+methods: [ct-imu, gp-imu]
+seeds: {first: 1, count: 2}
+input: ideal
+sweeps:
+  backend.fej: [0, 1]
+  backend.marginalize_obs_horizon_knots: [0, 20]
+timeout_s: 1800
+diverge_threshold_m: 5

@@ -1,0 +1,17 @@
+# Keeping low-parallax landmarks out of the marginalization prior (issue 5): both twins on every
+# shipped scene, 10 s, 8 seeds, ideal tracks, DAVIS IMU noise, automatic initialisation,
+# default back-end except backend.marginalize_min_parallax_deg (0 = off, the default).
+# Report: reports/backend/fej.md.
+#   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/parallax.yaml --out DIR --jobs 2
+#   /usr/bin/python3 reports/report/mc_consistency.py --study DIR --gpeio build/tools/gpeio --accuracy --out reports/results/fej/parallax.md
+name: parallax
+description: low-parallax landmarks stay in the window, both twins x 4 scenes x 8 seeds, 10 s
+scenes: [shapes, poster, boxes, room]
+duration_s: 10
+methods: [ct-imu, gp-imu]
+seeds: {first: 1, count: 8}
+input: ideal
+sweeps:
+  backend.marginalize_min_parallax_deg: [0, 20]
+timeout_s: 1200
+diverge_threshold_m: 5

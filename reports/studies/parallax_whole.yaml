@@ -1,0 +1,17 @@
+# Keeping low-parallax landmarks out of the marginalization prior on whole sequences (issue 5):
+# both twins on poster and boxes (59.5 s) and the room flight (40 s), 2 seeds, ideal tracks,
+# default back-end except backend.marginalize_min_parallax_deg (0 = off, the default; 20; 30).
+# Report: reports/backend/fej.md (yaw: reports/report/gauge_decomp.py on the run folders).
+#   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/parallax_whole.yaml --out DIR --jobs 2
+#   /usr/bin/python3 reports/report/mc_consistency.py --study DIR --gpeio build/tools/gpeio --accuracy --out reports/results/fej/parallax_whole.md
+name: parallax_whole
+description: whole poster, boxes and room, both twins, 2 seeds, min parallax 0 / 20 / 30 deg
+scenes: [poster, boxes, room]
+duration_s: {poster: 59.5, boxes: 59.5, room: 40}
+methods: [ct-imu, gp-imu]
+seeds: {first: 1, count: 2}
+input: ideal
+sweeps:
+  backend.marginalize_min_parallax_deg: [0, 20, 30]
+timeout_s: 1800
+diverge_threshold_m: 5
