@@ -25,6 +25,7 @@
 
 #include "gpeio/backend/estimator.h"
 #include "gpeio/backend/first_estimate.h"
+#include "gpeio/backend/triangulation.h"
 #include "gpeio/core/manifolds.h"
 
 namespace gpeio::backend {
@@ -299,10 +300,7 @@ double Estimator::landmarkParallaxDeg(const Landmark& l) const {
     const auto T_w_b = poseAt(o.t_ns);
     if (T_w_b) dirs.push_back((p - (*T_w_b * cfg_.calib.T_b_c).translation()).normalized());
   }
-  double max_cos = 1.0;
-  for (size_t i = 1; i < dirs.size(); ++i)
-    max_cos = std::min({max_cos, dirs[0].dot(dirs[i]), dirs.back().dot(dirs[i - 1])});
-  return std::acos(std::clamp(max_cos, -1.0, 1.0)) * 180.0 / M_PI;
+  return maxRayAngleDeg(dirs);
 }
 
 namespace {

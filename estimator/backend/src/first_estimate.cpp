@@ -49,7 +49,7 @@ bool FirstEstimateCost::Evaluate(double const* const* parameters, double* residu
       jac[i] = jacobians[i];
     }
   }
-  Eigen::VectorXd r_fe(m);
+  Eigen::VectorXd r_fe(m);  // the residual at the first estimates: not used, Ceres needs room
   if (!inner_->Evaluate(at.data(), r_fe.data(), jac.data())) return false;
   for (size_t i = 0; i < n; ++i) {
     if (!jacobians[i] || !slots_[i].active() || slots_[i].kind == BlockKind::Euclidean) continue;

@@ -51,8 +51,7 @@ WnoaSegment WnoaSegmentCache::get(double const* const* p, bool with_jacobians) {
 
 SO3d GyroRotationAtObs::rotation() const {
   if (!bias) return dR;
-  const Vec3 b_g(bias[3], bias[4], bias[5]);
-  return dR * SO3d::exp(J_bg * (b_g - b_g_lin));
+  return PreintegratedImu::correctRotation(dR, J_bg, b_g_lin, Vec3(bias[3], bias[4], bias[5]));
 }
 
 bool CtProjectionFactor::Evaluate(double const* const* p, double* residuals,

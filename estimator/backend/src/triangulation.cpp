@@ -1,10 +1,20 @@
 #include "gpeio/backend/triangulation.h"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 #include <string>
 
 namespace gpeio::backend {
+
+double maxRayAngleDeg(const std::vector<Vec3>& unit_dirs) {
+  double max_cos = 1.0;
+  for (size_t i = 1; i < unit_dirs.size(); ++i) {
+    max_cos = std::min(max_cos, unit_dirs[0].dot(unit_dirs[i]));
+    max_cos = std::min(max_cos, unit_dirs.back().dot(unit_dirs[i - 1]));
+  }
+  return std::acos(std::clamp(max_cos, -1.0, 1.0)) * 180.0 / M_PI;
+}
 
 std::optional<TriangulationResult> triangulate(const std::vector<RayObservation>& obs,
                                                const TriangulationConfig& cfg,
@@ -26,13 +36,7 @@ std::optional<TriangulationResult> triangulate(const std::vector<RayObservation>
     A += P;
     b += P * o.T_w_c.translation();
   }
-  // Parallax: the largest angle between any ray and the first/last ones (cheap and sufficient).
-  double max_cos = 1.0;
-  for (size_t i = 1; i < dirs.size(); ++i) {
-    max_cos = std::min(max_cos, dirs[0].dot(dirs[i]));
-    max_cos = std::min(max_cos, dirs.back().dot(dirs[i - 1]));
-  }
-  const double parallax_deg = std::acos(std::clamp(max_cos, -1.0, 1.0)) * 180.0 / M_PI;
+  const double parallax_deg = maxRayAngleDeg(dirs);
   if (parallax_deg < cfg.min_parallax_deg) return fail("insufficient parallax");
   Eigen::LDLT<Eigen::Matrix3d> ldlt(A);
   if (ldlt.info() != Eigen::Success) return fail("degenerate ray geometry");

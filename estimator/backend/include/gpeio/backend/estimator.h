@@ -48,7 +48,6 @@ struct StepStats {
   double final_cost = 0;
 };
 
-/// A reported failure (divergence, no features, IMU gap) and the restart that followed.
 /// BackendConfig::fej: how far the knots' poses moved between entering a marginalization prior
 /// (their first estimate) and leaving the window, T = T_fe Exp([rho; phi]).
 struct FirstEstimateDrift {
@@ -57,6 +56,7 @@ struct FirstEstimateDrift {
   double pos_sq_sum = 0, pos_max = 0;  ///< |translation(T) - translation(T_fe)|, m
 };
 
+/// A reported failure (divergence, no features, IMU gap) and the restart that followed.
 struct FailureEvent {
   Timestamp t_ns = 0;
   std::string what;
@@ -149,7 +149,7 @@ class Estimator {
                      std::int64_t before_interval = std::numeric_limits<std::int64_t>::max()) const;
   void marginalizeOldest(int n);  ///< the n oldest knots at once
   /// Largest angle (deg) between the rays from the cameras of a landmark's observations in the
-  /// problem to its current estimate (first and last ray against all others).
+  /// problem to its current estimate (maxRayAngleDeg).
   double landmarkParallaxDeg(const Landmark& l) const;
   /// BackendConfig::fej > 0: the factor wrapped in a FirstEstimateCost reading the first
   /// estimates of the knots it touches (unchanged otherwise).

@@ -51,7 +51,6 @@ class FirstEstimateCost final : public ceres::CostFunction {
                     std::vector<FirstEstimateSlot> slots);
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
-  const ceres::CostFunction& inner() const { return *inner_; }
 
  private:
   std::unique_ptr<ceres::CostFunction> inner_;

@@ -53,10 +53,11 @@ class WnoaSegmentCache {
 
 /// The body rotation of a CT-IMU observation from the gyro (BackendConfig::ct_gyro_rotation):
 /// R_obs = R_1 dR Exp(J_bg (b_g - b_g_lin)), dR and J_bg = dR_dbg() of the interval's
-/// preintegration at the observation time (PreintegratedImu::correctedRotation, kept here as
-/// the three quantities it needs rather than the whole PreintegratedImu per factor). `bias` (optional) points at the first knot's [b_a; b_g]: it is read at
-/// every evaluation, so a bias change since the interval was integrated reaches dR (to first
-/// order); the factor does not optimise it. Without it dR is used as is.
+/// preintegration at the observation time (PreintegratedImu::correctRotation, kept here as the
+/// three quantities it needs rather than the whole PreintegratedImu per factor). `bias`
+/// (optional) points at the first knot's [b_a; b_g]: it is read at every evaluation, so a bias
+/// change since the interval was integrated reaches dR (to first order); the factor does not
+/// optimise it. Without it dR is used as is.
 struct GyroRotationAtObs {
   SO3d dR;
   Mat3 J_bg = Mat3::Zero();

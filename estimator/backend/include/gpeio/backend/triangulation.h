@@ -33,6 +33,10 @@ struct TriangulationResult {
   double rms_px = 0;
 };
 
+/// Largest angle (deg) between unit rays, taken as the first and the last ray against all the
+/// others (cheap and sufficient for a parallax check); 0 for fewer than two rays.
+double maxRayAngleDeg(const std::vector<Vec3>& unit_dirs);
+
 /// Returns the point, or std::nullopt when a check fails; `why` receives the reason.
 std::optional<TriangulationResult> triangulate(const std::vector<RayObservation>& obs,
                                                const TriangulationConfig& cfg,

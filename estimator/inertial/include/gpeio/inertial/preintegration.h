@@ -55,7 +55,15 @@ struct PreintegratedImu {
   Mat3 dp_dbg() const { return bias_jacobian.block<3, 3>(6, 3); }
 
   /// First-order bias-corrected increments for a new bias (Forster eq. 44).
-  SO3d correctedRotation(const Vec3& b_g) const { return dR * SO3d::exp(dR_dbg() * (b_g - b_g_lin)); }
+  SO3d correctedRotation(const Vec3& b_g) const {
+    return correctRotation(dR, dR_dbg(), b_g_lin, b_g);
+  }
+  /// The rotation correction alone, for a caller that keeps only these three quantities of a
+  /// PreintegratedImu: dR Exp(dR_dbg (b_g - b_g_lin)).
+  static SO3d correctRotation(const SO3d& dR, const Mat3& dR_dbg, const Vec3& b_g_lin,
+                              const Vec3& b_g) {
+    return dR * SO3d::exp(dR_dbg * (b_g - b_g_lin));
+  }
   Vec3 correctedVelocity(const Vec3& b_a, const Vec3& b_g) const {
     return dv + dv_dba() * (b_a - b_a_lin) + dv_dbg() * (b_g - b_g_lin);
   }
