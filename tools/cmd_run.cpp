@@ -50,7 +50,7 @@ extern "C" void onRunSigint(int) { g_stop.store(true); }
 struct RunOptions {
   std::string dataset, method = "gp-imu", tracks, out, init = "auto", frame = "body";
   std::vector<std::string> sets;
-  bool force = false, no_covariance = false, quiet = false;
+  bool force = false, no_covariance = false, quiet = false, landmark_truth = false;
   double max_duration_s = 0;
   double contrast_hint = 0.3;
   int frontend_threads = 1;
@@ -90,6 +90,8 @@ int runRun(const RunOptions& o) {
     throw std::invalid_argument("--frame must be body or camera, got '" + o.frame + "'");
   if (o.init != "auto" && o.init != "gt")
     throw std::invalid_argument("--init must be auto or gt, got '" + o.init + "'");
+  if (o.landmark_truth && o.init != "gt")
+    throw std::invalid_argument("--landmark-truth needs --init gt (the truth's world frame)");
 
   const RunDataset data = loadRunDataset(o.dataset);
   backend::BackendConfig cfg = backendConfigFor(data, o.method, o.sets);
@@ -119,6 +121,16 @@ int runRun(const RunOptions& o) {
   backend::Estimator est(cfg);
   est.setComputeCovariance(!o.no_covariance);
   if (data.first_gt && o.init == "gt") est.setInitialState(*data.first_gt);
+  if (cfg.landmark_truth_init && !o.landmark_truth)
+    throw std::invalid_argument("--set landmark_truth_init=1 needs --landmark-truth");
+  if (o.landmark_truth) {
+    if (data.folder.landmarks.empty())
+      throw std::runtime_error((fs::path(o.dataset) / "landmarks.txt").string() +
+                               ": missing; --landmark-truth needs the simulator's landmarks");
+    std::map<std::int64_t, Vec3> truth;
+    for (const io::Landmark& l : io::readLandmarks(data.folder.landmarks)) truth[l.id] = l.p_w;
+    est.setLandmarkTruth(std::move(truth));
+  }
 
   const Timestamp t_first = data.imu.front().t_ns, t_last = data.imu.back().t_ns;
   const Timestamp t_stop =
@@ -301,6 +313,27 @@ int runRun(const RunOptions& o) {
                       {"pos_rms_m", std::sqrt(d.pos_sq_sum / d.knots)},
                       {"pos_max_m", d.pos_max}};
   if (est.lowParallaxKept() > 0) j["marginalization_low_parallax_kept"] = est.lowParallaxKept();
+  if (o.landmark_truth) {
+    auto sum = [](const backend::LandmarkDepthErrors::Sum& s) {
+      nlohmann::json r = {{"n", s.n}};
+      if (s.n > 0) {
+        r["mean"] = s.sum / s.n;
+        r["rms"] = std::sqrt(s.sq_sum / s.n);
+      }
+      return r;
+    };
+    j["landmark_relative_depth_error"] = {{"marginalized", sum(est.landmarkDepthErrors().marginalized)},
+                                          {"into_prior", sum(est.landmarkDepthErrors().into_prior)}};
+  }
+  if (cfg.low_parallax_into_prior) {
+    int most = 0;
+    double sum = 0;
+    for (const auto& s : est.stats()) {
+      most = std::max(most, s.prior_landmarks);
+      sum += s.prior_landmarks;
+    }
+    j["prior_landmarks"] = {{"max", most}, {"mean", est.stats().empty() ? 0.0 : sum / est.stats().size()}};
+  }
   j["wall_s"] = wall_s;
   j["backend_s"] = solve_total;
   j["data_s"] = data_s;
@@ -342,6 +375,9 @@ void registerRun(CLI::App& app, std::shared_ptr<CommandResult> result) {
   cmd->add_option("--frame", o->frame, "Pose frame written: body (IMU, default) or camera");
   cmd->add_option("--max-duration", o->max_duration_s, "Stop after this many seconds of data");
   cmd->add_flag("--no-covariance", o->no_covariance, "Skip the marginal covariance (faster)");
+  cmd->add_flag("--landmark-truth", o->landmark_truth,
+                "Diagnosis only, with --init gt: read the dataset's landmarks.txt; run.json gets "
+                "the landmarks' depth errors (and --set landmark_truth_init=1 starts them there)");
   cmd->add_flag("--force", o->force, "Replace an existing output folder");
   cmd->add_flag("--quiet", o->quiet, "No progress line");
   cmd->callback([o, result] {

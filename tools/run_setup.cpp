@@ -65,6 +65,9 @@ const std::map<std::string, std::string>& overrideKeys() {
       {"function_tolerance", "relative cost change that ends a solve (default 1e-4)"},
       {"fej", "first-estimate Jacobians for the blocks a marginalization prior touches: 0 off (default), 1 pose (+ GP-IMU's world velocity), 2 all of a knot's blocks"},
       {"marginalize_min_parallax_deg", "a leaving landmark whose rays span less than this angle stays in the window and drops only its leaving observations (default 0: off)"},
+      {"low_parallax_into_prior", "with marginalize_min_parallax_deg: 1 = the kept landmark's leaving observations go into the prior, with the landmark as a prior block (default 0: dropped)"},
+      {"landmark_inverse_depth", "1 = landmark blocks hold world-anchored inverse depth (anchor: the camera of the first observation) instead of the world point (default 0)"},
+      {"landmark_truth_init", "diagnosis only, with gpeio run --landmark-truth: 1 = a triangulated landmark starts at its true point (default 0)"},
       {"marginalize_obs_horizon_knots", "a marginalized landmark's observations beyond this many knots start a new landmark (default 0: all go into the prior)"},
       {"max_obs_per_interval", "observations kept per feature and grid interval (default 3)"},
       {"imu_noise_scale", "multiply all four IMU noise densities the estimator assumes"},
@@ -134,6 +137,9 @@ void applyOverride(backend::BackendConfig& cfg, const std::string& assignment) {
   else if (key == "max_obs_per_interval") cfg.max_obs_per_interval = parseInt(key, value);
   else if (key == "fej") cfg.fej = parseInt(key, value);
   else if (key == "marginalize_min_parallax_deg") cfg.marginalize_min_parallax_deg = parseNumber(key, value);
+  else if (key == "low_parallax_into_prior") cfg.low_parallax_into_prior = parseInt(key, value) != 0;
+  else if (key == "landmark_inverse_depth") cfg.landmark_inverse_depth = parseInt(key, value) != 0;
+  else if (key == "landmark_truth_init") cfg.landmark_truth_init = parseInt(key, value) != 0;
   else if (key == "marginalize_obs_horizon_knots") cfg.marginalize_obs_horizon_knots = parseInt(key, value);
   else if (key == "chi2_gate") cfg.chi2_gate = parseNumber(key, value);
   else if (key == "num_threads") cfg.num_threads = parseInt(key, value);

@@ -250,6 +250,7 @@ TEST(Estimator, SolveCadenceAndBiasBlockGiveTheSameKnotsAndAccuracy) {
 struct VariantRun {
   std::vector<backend::Estimate> out;
   std::int64_t low_parallax_kept = 0;
+  int prior_landmarks_max = 0;  ///< most landmarks a prior touched after a step
 };
 VariantRun runVariant(const test::Scenario& sc, const std::string& what,
                       const std::function<void(backend::BackendConfig&)>& set) {
@@ -261,6 +262,7 @@ VariantRun runVariant(const test::Scenario& sc, const std::string& what,
   VariantRun r;
   r.out = test::runScenario(sc, est, true);
   r.low_parallax_kept = est.lowParallaxKept();
+  for (const auto& s : est.stats()) r.prior_landmarks_max = std::max(r.prior_landmarks_max, s.prior_landmarks);
   EXPECT_TRUE(est.failures().empty()) << what;
   const Errors e = errorsVsTruth(sc, r.out, false);
   std::cout << what << ": pos RMS " << e.pos_rms << " m, rot RMS " << e.rot_rms_deg
@@ -268,6 +270,16 @@ VariantRun runVariant(const test::Scenario& sc, const std::string& what,
   EXPECT_LT(e.pos_rms, 0.02) << what;
   EXPECT_LT(e.rot_rms_deg, 0.5) << what;
   return r;
+}
+
+/// Variant b acts: the same poses as a, a different estimate.
+void expectDiffers(const VariantRun& a, const VariantRun& b, const std::string& what) {
+  ASSERT_EQ(a.out.size(), b.out.size()) << what;
+  EXPECT_GT(maxPositionDifference(a.out, b.out), 1e-7) << what;
+}
+
+void expectCovarianceOnEveryPose(const VariantRun& r, const std::string& what) {
+  for (size_t i = 1; i < r.out.size(); ++i) EXPECT_TRUE(r.out[i].has_covariance) << what << " pose " << i;
 }
 
 TEST(Estimator, MarginalizationHorizonKeepsTheWindowAccurate) {
@@ -326,9 +338,100 @@ TEST(Estimator, LowParallaxLandmarksStayInTheWindow) {
           [&](auto& cfg) { cfg.marginalize_min_parallax_deg = deg; }));
     EXPECT_EQ(runs[0].low_parallax_kept, 0);
     EXPECT_GT(runs[1].low_parallax_kept, 0) << backend::methodName(method);
-    ASSERT_EQ(runs[0].out.size(), runs[1].out.size());
-    EXPECT_GT(maxPositionDifference(runs[0].out, runs[1].out), 1e-7) << backend::methodName(method);
+    expectDiffers(runs[0], runs[1], backend::methodName(method));
   }
+}
+
+TEST(Estimator, LowParallaxLandmarksEnterThePrior) {
+  // With low_parallax_into_prior, a landmark kept for low parallax marginalizes its leaving
+  // observations into the prior and becomes one of the prior's blocks, instead of dropping
+  // them. The option acts (landmarks enter the prior, the estimate differs from dropping) and
+  // both twins stay accurate (runVariant) with a covariance on every emitted pose.
+  for (Method method : {Method::GpImu, Method::CtImu}) {
+    const auto sc = test::makeScenario(method, 4.0, 0.5, true, 3);
+    std::vector<VariantRun> runs;
+    for (bool into_prior : {false, true})
+      runs.push_back(runVariant(
+          sc, std::string(backend::methodName(method)) + (into_prior ? " into prior" : " dropped"),
+          [&](auto& cfg) {
+            cfg.marginalize_min_parallax_deg = 10.0;
+            cfg.low_parallax_into_prior = into_prior;
+          }));
+    EXPECT_EQ(runs[0].prior_landmarks_max, 0);
+    EXPECT_GT(runs[1].prior_landmarks_max, 0) << backend::methodName(method);
+    EXPECT_GT(runs[1].low_parallax_kept, 0) << backend::methodName(method);
+    expectDiffers(runs[0], runs[1], backend::methodName(method));
+    expectCovarianceOnEveryPose(runs[1], backend::methodName(method));
+  }
+}
+
+TEST(Estimator, InverseDepthLandmarksKeepTheWindowAccurate) {
+  // landmark_inverse_depth (inverse_depth.h) acts (the estimate differs from world points,
+  // the same landmarks by other coordinates) and keeps both twins as accurate, alone and with
+  // low-parallax landmarks in the prior, with a covariance on every emitted pose.
+  for (Method method : {Method::GpImu, Method::CtImu}) {
+    const auto sc = test::makeScenario(method, 4.0, 0.5, true, 3);
+    std::vector<VariantRun> runs;
+    for (int v = 0; v < 3; ++v)
+      runs.push_back(runVariant(
+          sc, std::string(backend::methodName(method)) + " inverse depth variant " + std::to_string(v),
+          [&](auto& cfg) {
+            cfg.landmark_inverse_depth = v > 0;
+            cfg.marginalize_min_parallax_deg = v == 2 ? 10.0 : 0.0;
+            cfg.low_parallax_into_prior = v == 2;
+          }));
+    EXPECT_GT(runs[2].prior_landmarks_max, 0) << backend::methodName(method);
+    expectDiffers(runs[0], runs[1], backend::methodName(method));
+    expectCovarianceOnEveryPose(runs[2], backend::methodName(method));
+  }
+}
+
+TEST(Estimator, FirstEstimatesOfPriorLandmarks) {
+  // fej = 1 with low_parallax_into_prior: the landmarks the prior touches get first estimates
+  // too. It acts (differs from the same run without FEJ) and both twins stay accurate.
+  for (Method method : {Method::GpImu, Method::CtImu}) {
+    const auto sc = test::makeScenario(method, 4.0, 0.5, true, 3);
+    std::vector<VariantRun> runs;
+    for (int fej : {0, 1})
+      runs.push_back(runVariant(
+          sc, std::string(backend::methodName(method)) + " into prior, fej " + std::to_string(fej),
+          [&](auto& cfg) {
+            cfg.marginalize_min_parallax_deg = 10.0;
+            cfg.low_parallax_into_prior = true;
+            cfg.landmark_inverse_depth = true;
+            cfg.fej = fej;
+          }));
+    EXPECT_GT(runs[1].prior_landmarks_max, 0);
+    expectDiffers(runs[0], runs[1], backend::methodName(method));
+  }
+}
+
+TEST(Estimator, LandmarkTruthDiagnosis) {
+  // setLandmarkTruth (diagnosis only): the depth errors of marginalized landmarks are counted.
+  // With landmark_truth_init the landmarks start at their true points instead of their
+  // triangulation; the window's solves move them to what the data say, so the depth errors at
+  // marginalization are the same to 10 % (the triangulated start does not bias them).
+  const auto sc = test::makeScenario(Method::GpImu, 4.0, 0.5, true, 3);
+  std::map<std::int64_t, Vec3> truth;
+  for (size_t i = 0; i < sc.landmarks.size(); ++i) truth[static_cast<std::int64_t>(i)] = sc.landmarks[i];
+  double rms[2] = {0, 0};
+  for (int init = 0; init < 2; ++init) {
+    auto cfg = sc.cfg;
+    cfg.init_mode = backend::InitMode::GroundTruth;
+    cfg.landmark_truth_init = init == 1;
+    backend::Estimator est(cfg);
+    est.setLandmarkTruth(truth);
+    test::runScenario(sc, est, false);
+    EXPECT_TRUE(est.failures().empty());
+    const auto& e = est.landmarkDepthErrors().marginalized;
+    ASSERT_GT(e.n, 20) << "truth init " << init;
+    EXPECT_EQ(est.landmarkDepthErrors().into_prior.n, 0);  // low_parallax_into_prior is off
+    rms[init] = std::sqrt(e.sq_sum / e.n);
+    std::cout << "truth init " << init << ": " << e.n << " marginalized, relative depth error mean "
+              << e.sum / e.n << ", RMS " << rms[init] << "\n";
+  }
+  EXPECT_GT(rms[0], 1e-3);
+  EXPECT_NEAR(rms[1], rms[0], 0.1 * rms[0]);
 }
 
 TEST(Estimator, RejectsBadInput) {
@@ -366,6 +469,12 @@ TEST(Estimator, RejectsBadInput) {
   cfg = sc.cfg;
   cfg.marginalize_min_parallax_deg = -1;
   EXPECT_THROW(backend::Estimator e11(cfg), std::invalid_argument);
+  cfg = sc.cfg;
+  cfg.low_parallax_into_prior = true;  // without marginalize_min_parallax_deg
+  EXPECT_THROW(backend::Estimator e12(cfg), std::invalid_argument);
+  cfg = sc.cfg;
+  cfg.landmark_truth_init = true;  // without the ground-truth initialisation
+  EXPECT_THROW(backend::Estimator e13(cfg), std::invalid_argument);
   cfg = sc.cfg;
   cfg.inertial.wnoa.Qc.bottomRightCorner<3, 3>() *= 0.0;  // --set qc_rotation_scale=0
   EXPECT_THROW(backend::Estimator e9(cfg), std::invalid_argument);

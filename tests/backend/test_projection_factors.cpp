@@ -6,6 +6,7 @@
 #include <string>
 
 #include "../inertial/test_motion.h"
+#include "gpeio/backend/inverse_depth.h"
 #include "gpeio/backend/projection_factors.h"
 #include "gpeio/core/manifolds.h"
 #include "test_support.h"
@@ -75,6 +76,55 @@ TEST(ProjectionFactors, CtFactorJacobiansAndExactResidual) {
   EXPECT_NEAR(c.residualNorm(f), 0, 1e-9);
   std::string log;
   EXPECT_TRUE(c.jacobiansMatchNumeric(f, &log)) << log;
+}
+
+TEST(ProjectionFactors, InverseDepthLandmarkJacobians) {
+  // A landmark block in world-anchored inverse depth (inverse_depth.h): the parameters round-
+  // trip through the point, a point behind the anchor has none, the wrapped factor gives the
+  // inner factor's residual at p_w(u), and its Jacobians (the landmark's through dp_w/du)
+  // match numeric differentiation away from the exact point.
+  const CtInterval c;
+  LandmarkAnchor anchor;
+  const SE3d T_w_a = c.motion.pose(0.38) * c.m.T_b_c;
+  anchor.p_w_a = T_w_a.translation();
+  anchor.R_w_a = T_w_a.so3().matrix();
+  Vec3 u;
+  ASSERT_TRUE(anchor.parameters(c.l, u.data()));
+  EXPECT_NEAR((anchor.point(u.data()) - c.l).norm(), 0, 1e-12);
+  Vec3 behind_u;
+  EXPECT_FALSE(anchor.parameters(anchor.p_w_a - 2.0 * anchor.R_w_a.col(2), behind_u.data()));
+  Mat3 dp_du;
+  anchor.point(u.data(), &dp_du);
+  for (int i = 0; i < 3; ++i) {  // dp_w/du against central differences
+    Vec3 up = u, um = u;
+    up[i] += 1e-6;
+    um[i] -= 1e-6;
+    EXPECT_NEAR((dp_du.col(i) - (anchor.point(up.data()) - anchor.point(um.data())) / 2e-6).norm(), 0, 1e-6);
+  }
+
+  const Eigen::Vector2d xn = measure(c.m, c.T_tau, c.l) + Eigen::Vector2d(0.002, -0.001);
+  auto* inner = new CtProjectionFactor(c.m, c.interp.coefficients(c.tau), xn);
+  const InverseDepthCost f(std::unique_ptr<ceres::CostFunction>(inner), 4, anchor);
+  double r_inner[2], r[2];
+  const double* p_inner[5] = {c.T1.data(), c.w1.data(), c.T2.data(), c.w2.data(), c.l.data()};
+  const double* p[5] = {c.T1.data(), c.w1.data(), c.T2.data(), c.w2.data(), u.data()};
+  ASSERT_TRUE(inner->Evaluate(p_inner, r_inner, nullptr));
+  ASSERT_TRUE(f.Evaluate(p, r, nullptr));
+  EXPECT_NEAR(r[0], r_inner[0], 1e-9);
+  EXPECT_NEAR(r[1], r_inner[1], 1e-9);
+  EXPECT_GT(std::hypot(r[0], r[1]), 1e-3);  // the measurement is off: a non-trivial residual
+
+  const Vec3 u_off = u + Vec3(0.01, -0.02, 0.05 * u.z());
+  SE3Manifold se3;
+  std::vector<const ceres::Manifold*> mans = {&se3, nullptr, &se3, nullptr, nullptr};
+  ceres::GradientChecker checker(&f, &mans, ceres::NumericDiffOptions());
+  ceres::GradientChecker::ProbeResults res;
+  const double* pp[5] = {c.T1.data(), c.w1.data(), c.T2.data(), c.w2.data(), u_off.data()};
+  EXPECT_TRUE(checker.Probe(pp, 1e-6, &res)) << res.error_log;
+  // A zero inverse depth (a point at infinity) is not evaluated.
+  const Vec3 u_inf(u.x(), u.y(), 0.0);
+  const double* p_inf[5] = {c.T1.data(), c.w1.data(), c.T2.data(), c.w2.data(), u_inf.data()};
+  EXPECT_FALSE(f.Evaluate(p_inf, r, nullptr));
 }
 
 TEST(ProjectionFactors, CtFactorWithGyroRotation) {

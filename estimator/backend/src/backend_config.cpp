@@ -32,6 +32,10 @@ void BackendConfig::validate() const {
   if (fej < 0 || fej > 2) bad("fej", "must be 0, 1 or 2");
   if (!(marginalize_min_parallax_deg >= 0 && marginalize_min_parallax_deg < 180))
     bad("marginalize_min_parallax_deg", "must be in [0, 180)");
+  if (low_parallax_into_prior && !(marginalize_min_parallax_deg > 0))
+    bad("low_parallax_into_prior", "needs marginalize_min_parallax_deg > 0");
+  if (landmark_truth_init && init_mode != InitMode::GroundTruth)
+    bad("landmark_truth_init", "needs the ground-truth initialisation (the truth's world frame)");
   if (!(chi2_gate > 0)) bad("chi2_gate", "must be > 0");
   if (min_track_obs < 2) bad("min_track_obs", "must be >= 2");
   if (max_iterations < 1) bad("max_iterations", "must be >= 1");

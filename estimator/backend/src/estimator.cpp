@@ -43,6 +43,7 @@ void Estimator::resetProblem() {
   prior_.reset();
   prior_ids_.clear();
   first_estimates_.clear();  // after the problem: its factors point into it
+  landmark_first_estimates_.clear();
 }
 
 void Estimator::removePrior() {
@@ -97,6 +98,10 @@ void Estimator::addObservation(const FeatureObservation& o) {
 }
 
 void Estimator::setInitialState(const NavState& s) { gt_init_ = s; }
+
+void Estimator::setLandmarkTruth(std::map<std::int64_t, Vec3> p_w_by_feature) {
+  landmark_truth_ = std::move(p_w_by_feature);
+}
 
 void Estimator::requestTimes(const std::vector<Timestamp>& t_ns) {
   requested_.insert(requested_.end(), t_ns.begin(), t_ns.end());
@@ -280,6 +285,7 @@ void Estimator::solveWindow(StepStats st) {
   for (const auto& [id, l] : landmarks_) {
     if (!l.in_problem) continue;
     ++st.landmarks;
+    st.prior_landmarks += l.in_prior ? 1 : 0;
     for (const Observation& o : l.obs) st.projection_factors += o.residual ? 1 : 0;
   }
   for (const Interval& i : intervals_) st.motion_factors += static_cast<int>(i.motion_factors.size());
@@ -306,7 +312,8 @@ void Estimator::solve(ceres::Solver::Summary* summary, int max_iterations) {
   opt.function_tolerance = cfg_.function_tolerance;
   auto* ordering = new ceres::ParameterBlockOrdering;
   for (auto& [id, l] : landmarks_)
-    if (l.in_problem) ordering->AddElementToGroup(l.p_w.data(), 0);
+    // A landmark the prior touches shares residuals with others: not in the independent set.
+    if (l.in_problem) ordering->AddElementToGroup(l.p_w.data(), l.in_prior ? 1 : 0);
   for (auto& k : knots_) {
     ordering->AddElementToGroup(k->T.data(), 1);
     ordering->AddElementToGroup(k->vel.data(), 1);
@@ -335,7 +342,9 @@ int Estimator::rejectOutliers() {
         ++removed;
       }
     }
-    if (l.outliers > cfg_.max_outliers_per_track) drop.push_back(id);
+    // A landmark the prior touches keeps its block (the prior needs it) and loses only the
+    // gated observations.
+    if (l.outliers > cfg_.max_outliers_per_track && !l.in_prior) drop.push_back(id);
   }
   for (std::int64_t key : drop) {
     feature_to_landmark_.erase(landmarks_.at(key).feature_id);
@@ -375,6 +384,7 @@ void Estimator::restartAt(Timestamp t_ns, const std::string& why) {
   failures_.push_back({t_ns, why});
   unsolved_knots_ = 0;
   landmarks_.clear();
+  anchors_.clear();
   feature_to_landmark_.clear();
   intervals_.clear();
   knots_.clear();

@@ -19,6 +19,10 @@
 // Jacobians at the knot's first estimate (its value when it first entered a prior) and the
 // prior is rebased onto those points, so all share one gauge null space
 // (reports/backend/fej.md: no measurable gain, 1.13-1.15x the back-end CPU).
+// With marginalize_min_parallax_deg = D > 0 (opt-in) a leaving landmark whose rays span less
+// than D stays in the window; its leaving observations are dropped, or, with
+// low_parallax_into_prior, marginalized into the prior with the landmark kept as a prior
+// block (then eliminated densely, in the Ceres ordering's second group, when it later leaves).
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -66,7 +70,13 @@ void Estimator::addProjection(Landmark& l, Observation& o) {
   Knot* a = knotByIndex(o.interval);
   Knot* b = knotByIndex(o.interval + 1);
   if (!iv || !a || !b) return;
-  o.spec = withFirstEstimates(model_->projectionFactor(*iv, *a, *b, l, o));
+  FactorSpec f = model_->projectionFactor(*iv, *a, *b, l, o, landmarkPoint(l));
+  if (auto anchor = anchors_.find(l.id); anchor != anchors_.end()) {
+    const auto at = std::find(f.blocks.begin(), f.blocks.end(), l.p_w.data());
+    f.cost = new InverseDepthCost(std::unique_ptr<ceres::CostFunction>(f.cost),
+                                  static_cast<int>(at - f.blocks.begin()), anchor->second);
+  }
+  o.spec = withFirstEstimates(f, &l);
   o.spec.loss = huber_.get();
   o.residual = problem_->AddResidualBlock(o.spec.cost, o.spec.loss, o.spec.blocks);
 }
@@ -91,9 +101,20 @@ void Estimator::tryTriangulate() {
       const auto T_w_b = poseAt(o.t_ns);
       if (T_w_b) rays.push_back({*T_w_b * cfg_.calib.T_b_c, o.xn});
     }
-    const auto res = triangulate(rays, tc);
+    auto res = triangulate(rays, tc);
     if (!res) continue;
+    if (cfg_.landmark_truth_init)
+      if (auto truth = landmark_truth_.find(l.feature_id); truth != landmark_truth_.end())
+        res->p_w = truth->second;
     l.p_w = {res->p_w.x(), res->p_w.y(), res->p_w.z()};
+    if (cfg_.landmark_inverse_depth) {
+      // Anchored at the camera of its first observation (rays[0]), as now estimated.
+      LandmarkAnchor anchor;
+      anchor.p_w_a = rays.front().T_w_c.translation();
+      anchor.R_w_a = rays.front().T_w_c.so3().matrix();
+      if (!anchor.parameters(res->p_w, l.p_w.data())) continue;
+      anchors_[l.id] = anchor;
+    }
     l.triangulated = true;
     addLandmarkToProblem(l);
     ++active;
@@ -110,6 +131,7 @@ void Estimator::addLandmarkToProblem(Landmark& l) {
 void Estimator::removeLandmark(std::int64_t key) {
   auto it = landmarks_.find(key);
   if (it == landmarks_.end()) return;
+  anchors_.erase(key);
   if (it->second.in_problem) {
     // Residuals first, in observation order: RemoveParameterBlock would remove them in the
     // order of a pointer-hashed set, and the problem's residual order (hence the rounding of
@@ -121,6 +143,7 @@ void Estimator::removeLandmark(std::int64_t key) {
       }
     problem_->RemoveParameterBlock(it->second.p_w.data());
   }
+  landmark_first_estimates_.erase(key);  // after its factors: they point into it
   landmarks_.erase(it);
 }
 
@@ -143,8 +166,9 @@ void Estimator::addLandmarkTo(Marginalizer& m, const Landmark& l, std::set<doubl
   for (const Observation& o : l.obs)
     if (o.residual && o.interval < before_interval)
       m.addResidual(o.spec.cost, o.spec.loss, o.spec.blocks);
-  remove->insert(p);
-  points->insert(p);
+  if (remove) remove->insert(p);
+  // A landmark the prior touches shares a residual with other landmarks: eliminated densely.
+  if (remove && points && !l.in_prior) points->insert(p);
 }
 
 bool Estimator::poseCovariances(const std::vector<const Knot*>& wanted,
@@ -212,9 +236,22 @@ void Estimator::marginalizeOldest(int n) {
     }
     addLandmarkTo(m, l, &remove, &points, horizon_iv);
     marginalized.push_back(key);
+    if (const auto e = relativeDepthError(l)) depth_errors_.marginalized.add(*e);
   }
   low_parallax_kept_ += static_cast<std::int64_t>(kept_low_parallax.size());
+  // low_parallax_into_prior: a kept landmark's leaving observations go into the prior, the
+  // landmark staying as one of its blocks.
+  if (cfg_.low_parallax_into_prior)
+    for (std::int64_t key : kept_low_parallax) {
+      Landmark& l = landmarks_.at(key);
+      addLandmarkTo(m, l, nullptr, nullptr, end_iv);
+      if (!l.in_prior)
+        if (const auto e = relativeDepthError(l)) depth_errors_.into_prior.add(*e);
+      l.in_prior = true;
+    }
   std::unique_ptr<MarginalizationPrior> next = m.marginalize(remove, points);
+  // The old prior may touch a landmark removed below (its row factors would go with it).
+  if (cfg_.low_parallax_into_prior) removePrior();
 
   // Remove the marginalized landmarks and the leaving knots; every residual touching them goes
   // too (the old prior always touches the oldest knot: it was created when that knot was the
@@ -266,6 +303,8 @@ void Estimator::marginalizeOldest(int n) {
     if (obs.empty()) {
       feature_to_landmark_.erase(it->second.feature_id);
       if (it->second.in_problem) problem_->RemoveParameterBlock(it->second.p_w.data());
+      anchors_.erase(it->first);
+      landmark_first_estimates_.erase(it->first);
       it = landmarks_.erase(it);
     } else {
       ++it;
@@ -293,7 +332,7 @@ void Estimator::marginalizeOldest(int n) {
 }
 
 double Estimator::landmarkParallaxDeg(const Landmark& l) const {
-  const Vec3 p(l.p_w[0], l.p_w[1], l.p_w[2]);
+  const Vec3 p = landmarkPoint(l);
   std::vector<Vec3> dirs;
   for (const Observation& o : l.obs) {
     if (!o.residual) continue;
@@ -301,6 +340,27 @@ double Estimator::landmarkParallaxDeg(const Landmark& l) const {
     if (T_w_b) dirs.push_back((p - (*T_w_b * cfg_.calib.T_b_c).translation()).normalized());
   }
   return maxRayAngleDeg(dirs);
+}
+
+Vec3 Estimator::landmarkPoint(const Landmark& l) const {
+  const auto anchor = anchors_.find(l.id);
+  if (anchor == anchors_.end()) return Vec3(l.p_w[0], l.p_w[1], l.p_w[2]);
+  return anchor->second.point(l.p_w.data());
+}
+
+std::optional<double> Estimator::relativeDepthError(const Landmark& l) const {
+  const auto truth = landmark_truth_.find(l.feature_id);
+  if (truth == landmark_truth_.end()) return std::nullopt;
+  for (auto o = l.obs.rbegin(); o != l.obs.rend(); ++o) {
+    if (!o->residual) continue;
+    const auto T_w_b = poseAt(o->t_ns);
+    if (!T_w_b) continue;
+    const Vec3 c = (*T_w_b * cfg_.calib.T_b_c).translation();
+    const double d_true = (truth->second - c).norm();
+    if (!(d_true > 0)) return std::nullopt;
+    return ((landmarkPoint(l) - c).norm() - d_true) / d_true;
+  }
+  return std::nullopt;
 }
 
 namespace {
@@ -324,11 +384,16 @@ KnotFirstEstimateRef knotFirstEstimate(const Knot& k, KnotFirstEstimate& fe, con
 }
 }  // namespace
 
-FactorSpec Estimator::withFirstEstimates(FactorSpec f) {
+FactorSpec Estimator::withFirstEstimates(FactorSpec f, const Landmark* l) {
   if (cfg_.fej <= 0) return f;
   const bool world_velocity = cfg_.method == Method::GpImu;
   std::vector<FirstEstimateSlot> slots(f.blocks.size());
-  for (size_t i = 0; i < f.blocks.size(); ++i)
+  for (size_t i = 0; i < f.blocks.size(); ++i) {
+    if (l && cfg_.low_parallax_into_prior && f.blocks[i] == l->p_w.data()) {
+      LandmarkFirstEstimate& fe = landmark_first_estimates_[l->id];
+      slots[i] = {fe.p.data(), &fe.set, BlockKind::Euclidean, 3};
+      continue;
+    }
     for (auto& k : knots_) {
       const KnotFirstEstimateRef r = knotFirstEstimate(*k, first_estimates_[k->index],
                                                        f.blocks[i], cfg_.fej, world_velocity);
@@ -337,6 +402,7 @@ FactorSpec Estimator::withFirstEstimates(FactorSpec f) {
         break;
       }
     }
+  }
   f.cost = new FirstEstimateCost(std::unique_ptr<ceres::CostFunction>(f.cost), std::move(slots));
   return f;
 }
@@ -347,19 +413,32 @@ std::unique_ptr<MarginalizationPrior> Estimator::onFirstEstimates(
   const bool world_velocity = cfg_.method == Method::GpImu;
   const auto& blocks = prior->blocks();
   std::vector<const double*> x_fe(blocks.size(), nullptr);
-  for (size_t i = 0; i < blocks.size(); ++i)
+  // A block entering a prior for the first time gets the prior's x0 as its first estimate.
+  auto take = [&](size_t i, double* value, bool* set) {
+    if (!*set) {
+      const std::vector<double>& x0 = prior->linearizationPoint(i);
+      std::copy(x0.begin(), x0.end(), value);
+      *set = true;
+    }
+    x_fe[i] = value;
+  };
+  std::map<const double*, std::int64_t> prior_landmarks;  // block -> key
+  for (const auto& [key, l] : landmarks_)
+    if (l.in_prior) prior_landmarks[l.p_w.data()] = key;
+  for (size_t i = 0; i < blocks.size(); ++i) {
+    if (auto lm = prior_landmarks.find(blocks[i].ptr); lm != prior_landmarks.end()) {
+      LandmarkFirstEstimate& fe = landmark_first_estimates_[lm->second];
+      take(i, fe.p.data(), &fe.set);
+      continue;
+    }
     for (auto& k : knots_) {
       const KnotFirstEstimateRef r = knotFirstEstimate(*k, first_estimates_[k->index],
                                                        blocks[i].ptr, cfg_.fej, world_velocity);
       if (!r.set) continue;
-      if (!*r.set) {  // enters a prior for the first time: its first estimate is the prior's x0
-        const std::vector<double>& x0 = prior->linearizationPoint(i);
-        std::copy(x0.begin(), x0.end(), r.value);
-        *r.set = true;
-      }
-      x_fe[i] = r.value;
+      take(i, r.value, r.set);
       break;
     }
+  }
   return prior->rebased(x_fe);
 }
 

@@ -111,7 +111,7 @@ class CtImuModel final : public FusionModel {
     return out;
   }
   FactorSpec projectionFactor(const Interval& iv, Knot& a, Knot& b, Landmark& l,
-                              const Observation& o) const override {
+                              const Observation& o, const Vec3&) const override {
     const auto& d = static_cast<const CtData&>(*iv.data);
     const WnoaInterpolator interp(iv.t0_ns, iv.t1_ns);
     std::optional<GyroRotationAtObs> dR;
@@ -187,7 +187,7 @@ class GpImuModel final : public FusionModel {
              {a.T.data(), a.vel.data(), a.bias.data(), b.T.data(), b.vel.data(), b.bias.data()}}};
   }
   FactorSpec projectionFactor(const Interval& iv, Knot& a, Knot&, Landmark& l,
-                              const Observation& o) const override {
+                              const Observation& o, const Vec3& p_w) const override {
     const auto& d = static_cast<const GpData&>(*iv.data);
     GpQueryOptions qo;
     qo.covariance = cfg_.preint_pose_uncertainty;
@@ -201,7 +201,7 @@ class GpImuModel final : public FusionModel {
       Eigen::Vector2d r;
       Mat26 J_T;
       Mat23 J_l;
-      if (projectLandmark(proj_, T_t, Vec3(l.p_w[0], l.p_w[1], l.p_w[2]), o.xn, &r, &J_T, &J_l))
+      if (projectLandmark(proj_, T_t, p_w, o.xn, &r, &J_T, &J_l))
         W = poseUncertaintyWhitening(o.W * J_T, preintPoseCovariance(q)) * o.W;
     }
     const Vec3& g = cfg_.inertial.gravity_w;

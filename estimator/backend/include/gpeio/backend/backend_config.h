@@ -34,7 +34,9 @@ struct BackendConfig {
   int marginalize_obs_horizon_knots = 0;
   /// First-estimate Jacobians (first_estimate.h) for the blocks a marginalization prior
   /// touches: 0 off; 1 the blocks the gauge acts on (pose; GP-IMU's world velocity); 2 every
-  /// block of such a knot (biases and CT-IMU's body twist too).
+  /// block of such a knot (biases and CT-IMU's body twist too). With low_parallax_into_prior
+  /// (either level) a landmark the prior touches gets one too: its projection factors all take
+  /// their landmark Jacobian at its value when it first entered the prior.
   int fej = 0;
   /// A landmark that would leave with the oldest knot while its rays (to its current estimate,
   /// from the cameras of its observations in the window) span less than this angle stays in
@@ -42,6 +44,17 @@ struct BackendConfig {
   /// marginalized): a poorly conditioned landmark is not frozen into the prior at its current
   /// depth. 0: off (every such landmark is marginalized).
   double marginalize_min_parallax_deg = 0;
+  /// With marginalize_min_parallax_deg > 0: such a landmark's leaving observations are
+  /// marginalized into the prior with the landmark kept as a prior block (false: dropped).
+  /// Its rotation information stays, its depth keeps being estimated, and it is eliminated
+  /// once its rays span the angle or it leaves the window.
+  bool low_parallax_into_prior = false;
+  /// Landmark blocks hold world-anchored inverse depth (inverse_depth.h) instead of the world
+  /// point: more linear in a poorly known depth, for the prior that keeps it.
+  bool landmark_inverse_depth = false;
+  /// Diagnosis only: a triangulated landmark starts at its true point
+  /// (Estimator::setLandmarkTruth; needs InitMode::GroundTruth for the same world frame).
+  bool landmark_truth_init = false;
   InertialConfig inertial{};          ///< IMU noise, WNOA Qc, gravity
   GpPreintConfig gp{};                ///< GP-IMU preintegration (its noise is taken from inertial)
 

@@ -24,6 +24,7 @@
 
 #include "gpeio/backend/backend_config.h"
 #include "gpeio/backend/fusion_model.h"
+#include "gpeio/backend/inverse_depth.h"
 #include "gpeio/backend/marginalization.h"
 
 namespace gpeio::backend {
@@ -43,6 +44,7 @@ struct StepStats {
   Timestamp t_ns = 0;
   double t_preint_s = 0, t_solve_s = 0, t_marg_s = 0, t_cov_s = 0, t_total_s = 0;
   int knots = 0, landmarks = 0, projection_factors = 0, motion_factors = 0;
+  int prior_landmarks = 0;  ///< landmarks the prior touches (BackendConfig::low_parallax_into_prior)
   int solver_iterations = 0;
   int outliers_removed = 0;
   double final_cost = 0;
@@ -54,6 +56,19 @@ struct FirstEstimateDrift {
   int knots = 0;
   double rot_sq_sum = 0, rot_max = 0;  ///< |phi|, rad
   double pos_sq_sum = 0, pos_max = 0;  ///< |translation(T) - translation(T_fe)|, m
+};
+
+/// Diagnosis with the true landmark positions (Estimator::setLandmarkTruth): the relative depth
+/// error (d_est - d_true) / d_true of landmarks as they leave the window's free variables,
+/// the depth measured from the camera of their last observation in the window.
+struct LandmarkDepthErrors {
+  struct Sum {
+    int n = 0;
+    double sum = 0, sq_sum = 0;  ///< of the relative depth error
+    void add(double e) { ++n, sum += e, sq_sum += e * e; }
+  };
+  Sum marginalized;  ///< eliminated by a marginalization
+  Sum into_prior;    ///< kept for low parallax, leaving observations into the prior (first time)
 };
 
 /// A reported failure (divergence, no features, IMU gap) and the restart that followed.
@@ -77,6 +92,11 @@ class Estimator {
   void addObservation(const FeatureObservation& o);
   /// Ground-truth first state, used only with InitMode::GroundTruth.
   void setInitialState(const NavState& s);
+  /// Diagnosis only: the true world points of the features, by feature id, in the frame of a
+  /// ground-truth initialisation. Enables landmarkDepthErrors(); with
+  /// BackendConfig::landmark_truth_init a triangulated landmark starts at its true point.
+  void setLandmarkTruth(std::map<std::int64_t, Vec3> p_w_by_feature);
+  const LandmarkDepthErrors& landmarkDepthErrors() const { return depth_errors_; }
   /// Times at which poses are wanted besides the grid (each answered once its interval is solved).
   void requestTimes(const std::vector<Timestamp>& t_ns);
   /// Marks the end of the data: lets the last knots be processed without waiting for more.
@@ -99,7 +119,13 @@ class Estimator {
   std::optional<SE3d> poseAt(Timestamp t_ns) const;
   /// Read access for tests and reports.
   const std::deque<KnotPtr>& knots() const { return knots_; }
+  /// The window's landmarks; with BackendConfig::landmark_inverse_depth a triangulated one's
+  /// p_w holds its inverse-depth parameters, so read its point through landmarkPoint().
   const LandmarkMap& landmarks() const { return landmarks_; }
+  /// A landmark's world point (its block holds it, or its inverse-depth parameters).
+  Vec3 landmarkPoint(const Landmark& l) const;
+  /// Relative depth error of l against its true point (setLandmarkTruth), if known.
+  std::optional<double> relativeDepthError(const Landmark& l) const;
   /// Compute the marginal covariance of every new estimate (costs time).
   void setComputeCovariance(bool on) { compute_cov_ = on; }
 
@@ -143,7 +169,8 @@ class Estimator {
                                                       : DenseFactorization::Eigen;
   }
   void addPriorTo(Marginalizer& m) const;  ///< the current prior (if any), for elimination
-  /// A landmark in the problem with its observations; its block goes into remove and points.
+  /// A landmark in the problem with its observations before before_interval; its block goes
+  /// into remove (if given) and into points (if given, and unless the prior touches it).
   void addLandmarkTo(Marginalizer& m, const Landmark& l, std::set<double*>* remove,
                      std::set<double*>* points,
                      std::int64_t before_interval = std::numeric_limits<std::int64_t>::max()) const;
@@ -153,7 +180,9 @@ class Estimator {
   double landmarkParallaxDeg(const Landmark& l) const;
   /// BackendConfig::fej > 0: the factor wrapped in a FirstEstimateCost reading the first
   /// estimates of the knots it touches (unchanged otherwise).
-  FactorSpec withFirstEstimates(FactorSpec f);
+  /// l: the landmark of a projection factor (its block gets a first estimate when it enters
+  /// the prior, with low_parallax_into_prior).
+  FactorSpec withFirstEstimates(FactorSpec f, const Landmark* l = nullptr);
   /// BackendConfig::fej > 0: records the first estimate of every block of `prior` that has
   /// none yet (its current value) and returns the prior rebased onto the first estimates.
   std::unique_ptr<MarginalizationPrior> onFirstEstimates(std::unique_ptr<MarginalizationPrior> prior);
@@ -197,8 +226,13 @@ class Estimator {
   std::vector<ceres::ResidualBlockId> prior_ids_;
   // BackendConfig::fej: by knot index (map nodes keep their addresses: factors point to them).
   std::map<std::int64_t, KnotFirstEstimate> first_estimates_;
+  std::map<std::int64_t, LandmarkFirstEstimate> landmark_first_estimates_;  // by landmark key
   FirstEstimateDrift fe_drift_;
   std::int64_t low_parallax_kept_ = 0;
+  // BackendConfig::landmark_inverse_depth: each triangulated landmark's anchor, by key.
+  std::map<std::int64_t, LandmarkAnchor> anchors_;
+  std::map<std::int64_t, Vec3> landmark_truth_;  // by feature id (diagnosis)
+  LandmarkDepthErrors depth_errors_;
   std::int64_t next_knot_index_ = 0;
 
   std::vector<Estimate> estimates_, requested_out_;

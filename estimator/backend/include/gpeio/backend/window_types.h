@@ -42,6 +42,13 @@ struct KnotFirstEstimate {
   bool T_set = false, vel_set = false, bias_set = false;
 };
 
+/// First estimate of a landmark block the prior touches (BackendConfig::fej with
+/// low_parallax_into_prior): its value when it first entered a prior.
+struct LandmarkFirstEstimate {
+  std::array<double, 3> p{};
+  bool set = false;
+};
+
 /// Memory for the window's parameter blocks. Ceres orders parameter blocks inside a
 /// linear-solver group by address, so the floating-point result of a solve depends on the
 /// relative addresses of the blocks. Knots and landmarks are therefore allocated from this
@@ -118,6 +125,10 @@ struct Landmark {
   std::array<double, 3> p_w{};
   bool triangulated = false;
   bool in_problem = false;
+  /// A marginalization prior touches its block (BackendConfig::low_parallax_into_prior): it
+  /// is eliminated densely, never dropped as an outlier track, and stays in the window until
+  /// it is marginalized.
+  bool in_prior = false;
   int outliers = 0;
   std::vector<Observation> obs;  ///< time-ordered
 };

@@ -1,0 +1,26 @@
+# Low-parallax landmarks marginalized into the prior as prior blocks, on 10 s runs
+# (issue 5): both twins on every shipped scene, 10 s, 8 seeds, ideal
+# tracks, default back-end except backend.marginalize_min_parallax_deg = 20 and
+# backend.low_parallax_into_prior (0: the kept landmark's leaving observations are dropped, as
+# in parallax.yaml; 1: they go into the prior with the landmark as a prior block), and the
+# latter with backend.landmark_inverse_depth = 1 (world-anchored inverse-depth landmarks),
+# and that with backend.fej = 1 (first estimates for the knots and the prior's landmarks).
+# Report: reports/backend/fej.md.
+#   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/parallax_prior.yaml --out DIR --jobs 2
+#   /usr/bin/python3 reports/report/mc_consistency.py --study DIR --gpeio build/tools/gpeio --accuracy --out reports/results/fej/parallax_prior.md
+name: parallax_prior
+description: both twins x 4 scenes x 8 seeds, 10 s, min parallax 20 deg, leaving observations dropped / into the prior / into the prior with inverse depth / and FEJ
+scenes: [shapes, poster, boxes, room]
+duration_s: 10
+methods: [ct-imu, gp-imu]
+seeds: {first: 1, count: 8}
+input: ideal
+set:
+  backend.marginalize_min_parallax_deg: 20
+sweep_mode: one_at_a_time
+sweeps:
+  backend.low_parallax_into_prior: [0, 1]
+  backend.low_parallax_into_prior+backend.landmark_inverse_depth: [1]
+  backend.low_parallax_into_prior+backend.landmark_inverse_depth+backend.fej: [1]
+timeout_s: 1200
+diverge_threshold_m: 5
