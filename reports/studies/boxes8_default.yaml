@@ -1,0 +1,14 @@
+# The default back-end on the whole boxes sequence over 8 seeds, the reference of
+# parallax_prior_boxes8.yaml (issue 5): GP-IMU, boxes, 59.5 s, ideal tracks.
+#   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/boxes8_default.yaml --out DIR --jobs 2
+#   /usr/bin/python3 reports/report/mc_consistency.py --study DIR --gpeio build/tools/gpeio --accuracy --out reports/results/fej/boxes8_default.md
+#   /usr/bin/python3 reports/report/gauge_decomp.py "DIR/runs/boxes_gp-imu_s*" --times 10 30 59
+name: boxes8_default
+description: whole boxes, GP-IMU, 8 seeds, default back-end
+scenes: [boxes]
+duration_s: 59.5
+methods: [gp-imu]
+seeds: {first: 1, count: 8}
+input: ideal
+timeout_s: 1800
+diverge_threshold_m: 5

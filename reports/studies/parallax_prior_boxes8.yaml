@@ -1,0 +1,20 @@
+# The whole-boxes comparison of reports/backend/fej.md's session 11 over 8 seeds instead of 2 (issue 5):
+# GP-IMU, boxes, 59.5 s, ideal tracks, default back-end except
+# backend.marginalize_min_parallax_deg = 20 with the leaving observations dropped
+# (low_parallax_into_prior = 0) or kept in the prior with inverse-depth landmarks (both = 1).
+#   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/parallax_prior_boxes8.yaml --out DIR --jobs 2
+#   /usr/bin/python3 reports/report/mc_consistency.py --study DIR --gpeio build/tools/gpeio --accuracy --out reports/results/fej/parallax_prior_boxes8.md
+#   /usr/bin/python3 reports/report/gauge_decomp.py "DIR/runs/boxes_gp-imu_<variant>_s*" --times 10 30 59
+name: parallax_prior_boxes8
+description: whole boxes, GP-IMU, 8 seeds, min parallax 20 deg, leaving observations dropped / into the prior with inverse depth
+scenes: [boxes]
+duration_s: 59.5
+methods: [gp-imu]
+seeds: {first: 1, count: 8}
+input: ideal
+set:
+  backend.marginalize_min_parallax_deg: 20
+sweeps:
+  backend.low_parallax_into_prior+backend.landmark_inverse_depth: [0, 1]
+timeout_s: 1800
+diverge_threshold_m: 5
