@@ -314,7 +314,7 @@ int runRun(const RunOptions& o) {
                       {"pos_max_m", d.pos_max}};
   if (est.lowParallaxKept() > 0) j["marginalization_low_parallax_kept"] = est.lowParallaxKept();
   if (o.landmark_truth) {
-    auto sum = [](const backend::LandmarkDepthErrors::Sum& s) {
+    auto summary = [](const backend::LandmarkDepthErrors::Sum& s) {
       nlohmann::json r = {{"n", s.n}};
       if (s.n > 0) {
         r["mean"] = s.sum / s.n;
@@ -322,8 +322,8 @@ int runRun(const RunOptions& o) {
       }
       return r;
     };
-    j["landmark_relative_depth_error"] = {{"marginalized", sum(est.landmarkDepthErrors().marginalized)},
-                                          {"into_prior", sum(est.landmarkDepthErrors().into_prior)}};
+    j["landmark_relative_depth_error"] = {{"marginalized", summary(est.landmarkDepthErrors().marginalized)},
+                                          {"into_prior", summary(est.landmarkDepthErrors().into_prior)}};
   }
   if (cfg.low_parallax_into_prior) {
     int most = 0;

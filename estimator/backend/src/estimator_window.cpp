@@ -131,7 +131,6 @@ void Estimator::addLandmarkToProblem(Landmark& l) {
 void Estimator::removeLandmark(std::int64_t key) {
   auto it = landmarks_.find(key);
   if (it == landmarks_.end()) return;
-  anchors_.erase(key);
   if (it->second.in_problem) {
     // Residuals first, in observation order: RemoveParameterBlock would remove them in the
     // order of a pointer-hashed set, and the problem's residual order (hence the rounding of
@@ -143,8 +142,13 @@ void Estimator::removeLandmark(std::int64_t key) {
       }
     problem_->RemoveParameterBlock(it->second.p_w.data());
   }
-  landmark_first_estimates_.erase(key);  // after its factors: they point into it
+  eraseLandmarkExtras(key);
   landmarks_.erase(it);
+}
+
+void Estimator::eraseLandmarkExtras(std::int64_t key) {
+  anchors_.erase(key);
+  landmark_first_estimates_.erase(key);  // after its factors: they point into it
 }
 
 void Estimator::declareKnot(Marginalizer& m, Knot& k) const {
@@ -303,8 +307,7 @@ void Estimator::marginalizeOldest(int n) {
     if (obs.empty()) {
       feature_to_landmark_.erase(it->second.feature_id);
       if (it->second.in_problem) problem_->RemoveParameterBlock(it->second.p_w.data());
-      anchors_.erase(it->first);
-      landmark_first_estimates_.erase(it->first);
+      eraseLandmarkExtras(it->first);
       it = landmarks_.erase(it);
     } else {
       ++it;

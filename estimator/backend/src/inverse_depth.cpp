@@ -1,6 +1,7 @@
 #include "gpeio/backend/inverse_depth.h"
 
-#include <vector>
+#include <array>
+#include <stdexcept>
 
 namespace gpeio::backend {
 
@@ -29,6 +30,9 @@ InverseDepthCost::InverseDepthCost(std::unique_ptr<ceres::CostFunction> inner, i
     : inner_(std::move(inner)), block_(landmark_block), anchor_(anchor) {
   *mutable_parameter_block_sizes() = inner_->parameter_block_sizes();
   set_num_residuals(inner_->num_residuals());
+  if (parameter_block_sizes().size() > kMaxBlocks || num_residuals() > kMaxResiduals ||
+      landmark_block < 0 || landmark_block >= static_cast<int>(parameter_block_sizes().size()))
+    throw std::invalid_argument("InverseDepthCost: unsupported inner cost shape");
 }
 
 bool InverseDepthCost::Evaluate(double const* const* parameters, double* residuals,
@@ -38,17 +42,16 @@ bool InverseDepthCost::Evaluate(double const* const* parameters, double* residua
   if (!(parameters[block_][2] != 0.0)) return false;  // a point at infinity has no p_w
   Mat3 dp_du;
   const Vec3 p_w = anchor_.point(parameters[block_], jacobians && jacobians[block_] ? &dp_du : nullptr);
-  std::vector<const double*> params(parameters, parameters + sizes.size());
+  // Fixed-size scratch (no allocation per evaluation): the inner Jacobian of the landmark
+  // block goes to J_p, then through d p_w / d u.
+  std::array<const double*, kMaxBlocks> params;
+  std::copy(parameters, parameters + sizes.size(), params.begin());
   params[block_] = p_w.data();
-  // The inner Jacobian of the landmark block goes to scratch, then through d p_w / d u.
-  std::vector<double> J_p;
-  std::vector<double*> jac;
+  std::array<double, 3 * kMaxResiduals> J_p;
+  std::array<double*, kMaxBlocks> jac;
   if (jacobians) {
-    jac.assign(jacobians, jacobians + sizes.size());
-    if (jacobians[block_]) {
-      J_p.resize(static_cast<size_t>(nr) * 3);
-      jac[block_] = J_p.data();
-    }
+    std::copy(jacobians, jacobians + sizes.size(), jac.begin());
+    if (jacobians[block_]) jac[block_] = J_p.data();
   }
   if (!inner_->Evaluate(params.data(), residuals, jacobians ? jac.data() : nullptr)) return false;
   if (jacobians && jacobians[block_]) {

@@ -162,6 +162,9 @@ class Estimator {
   void tryTriangulate();
   void addLandmarkToProblem(Landmark& l);
   void removeLandmark(std::int64_t key);
+  /// A leaving landmark's entries in the maps kept beside it (anchor, first estimate), once
+  /// its factors are gone.
+  void eraseLandmarkExtras(std::int64_t key);
   void declareKnot(Marginalizer& m, Knot& k) const;
   NavState knotState(const Knot& k) const;  ///< pose, world velocity and biases of a knot
   DenseFactorization denseFactorization() const {

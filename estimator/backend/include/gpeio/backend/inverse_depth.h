@@ -14,6 +14,7 @@
 
 #include <ceres/ceres.h>
 
+#include <cstddef>
 #include <memory>
 
 #include "gpeio/core/types.h"
@@ -35,6 +36,9 @@ struct LandmarkAnchor {
 /// Jacobian is carried by d p_w / d u.
 class InverseDepthCost final : public ceres::CostFunction {
  public:
+  static constexpr std::size_t kMaxBlocks = 8;  ///< of the inner cost (projection factors: 3-5)
+  static constexpr int kMaxResiduals = 4;       ///< of the inner cost (projection factors: 2)
+  /// Throws std::invalid_argument for an inner cost beyond those sizes.
   InverseDepthCost(std::unique_ptr<ceres::CostFunction> inner, int landmark_block,
                    const LandmarkAnchor& anchor);
   bool Evaluate(double const* const* parameters, double* residuals,
