@@ -63,6 +63,8 @@ const std::map<std::string, std::string>& overrideKeys() {
       {"max_iterations", "cap on solver iterations per solve (default 30)"},
       {"max_iterations_after_gating", "iterations of a re-solve right after outliers were gated (default 0: none)"},
       {"function_tolerance", "relative cost change that ends a solve (default 1e-4)"},
+      {"absolute_cost_tolerance", "absolute cost change that ends a solve (default 0: off)"},
+      {"initial_trust_region_radius", "Levenberg-Marquardt initial trust region (default 1e8; Ceres: 1e4)"},
       {"fej", "first-estimate Jacobians for the blocks a marginalization prior touches: 0 off (default), 1 pose (+ GP-IMU's world velocity), 2 all of a knot's blocks"},
       {"marginalize_min_parallax_deg", "a leaving landmark whose rays span less than this angle stays in the window and drops only its leaving observations (default 0: off)"},
       {"low_parallax_into_prior", "with marginalize_min_parallax_deg: 1 = the kept landmark's leaving observations go into the prior, with the landmark as a prior block (default 0: dropped)"},
@@ -134,6 +136,9 @@ void applyOverride(backend::BackendConfig& cfg, const std::string& assignment) {
   else if (key == "max_iterations") cfg.max_iterations = parseInt(key, value);
   else if (key == "max_iterations_after_gating") cfg.max_iterations_after_gating = parseInt(key, value);
   else if (key == "function_tolerance") cfg.function_tolerance = parseNumber(key, value);
+  else if (key == "absolute_cost_tolerance") cfg.absolute_cost_tolerance = parseNumber(key, value);
+  else if (key == "initial_trust_region_radius")
+    cfg.initial_trust_region_radius = parseNumber(key, value);
   else if (key == "max_obs_per_interval") cfg.max_obs_per_interval = parseInt(key, value);
   else if (key == "fej") cfg.fej = parseInt(key, value);
   else if (key == "marginalize_min_parallax_deg") cfg.marginalize_min_parallax_deg = parseNumber(key, value);

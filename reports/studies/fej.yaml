@@ -11,6 +11,8 @@ duration_s: 10
 methods: [ct-imu, gp-imu]
 seeds: {first: 1, count: 8}
 input: ideal
+set:
+  backend.initial_trust_region_radius: 1e4  # the default before session 12: reproduces the committed results
 sweeps:
   backend.fej: [0, 1, 2]
 timeout_s: 1200

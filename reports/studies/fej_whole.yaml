@@ -11,6 +11,8 @@ duration_s: 59.5
 methods: [ct-imu, gp-imu]
 seeds: {first: 1, count: 2}
 input: ideal
+set:
+  backend.initial_trust_region_radius: 1e4  # the default before session 12: reproduces the committed results
 sweeps:
   backend.fej: [0, 1]
   backend.marginalize_obs_horizon_knots: [0, 20]

@@ -10,6 +10,8 @@ duration_s: 10
 methods: [gp-imu]
 seeds: {first: 1, count: 25}
 input: ideal
+set:
+  backend.initial_trust_region_radius: 1e4  # the default before session 12: reproduces the committed results
 sweeps:
   backend.marginalize_min_parallax_deg: [0, 20]
 timeout_s: 1200

@@ -16,6 +16,7 @@ methods: [ct-imu, gp-imu]
 seeds: {first: 1, count: 8}
 input: ideal
 set:
+  backend.initial_trust_region_radius: 1e4  # the default before session 12: reproduces the committed results
   backend.marginalize_min_parallax_deg: 20
 sweep_mode: one_at_a_time
 sweeps:

@@ -13,6 +13,7 @@ methods: [gp-imu]
 seeds: {first: 1, count: 8}
 input: ideal
 set:
+  backend.initial_trust_region_radius: 1e4  # the default before session 12: reproduces the committed results
   backend.marginalize_min_parallax_deg: 20
 sweeps:
   backend.low_parallax_into_prior+backend.landmark_inverse_depth: [0, 1]

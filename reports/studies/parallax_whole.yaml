@@ -11,6 +11,8 @@ duration_s: {poster: 59.5, boxes: 59.5, room: 40}
 methods: [ct-imu, gp-imu]
 seeds: {first: 1, count: 2}
 input: ideal
+set:
+  backend.initial_trust_region_radius: 1e4  # the default before session 12: reproduces the committed results
 sweeps:
   backend.marginalize_min_parallax_deg: [0, 20, 30]
 timeout_s: 1800

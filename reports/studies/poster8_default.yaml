@@ -10,5 +10,7 @@ duration_s: 59.5
 methods: [gp-imu]
 seeds: {first: 1, count: 8}
 input: ideal
+set:
+  backend.initial_trust_region_radius: 1e4  # the default before session 12: reproduces the committed results
 timeout_s: 1800
 diverge_threshold_m: 5

@@ -3,6 +3,9 @@
 // (observation horizon, first-estimate Jacobians, low-parallax landmarks), input validation.
 #include <algorithm>
 #include <functional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "backend_scenario.h"
 #include "test_support.h"
@@ -224,17 +227,19 @@ TEST(Estimator, SolveCadenceAndBiasBlockGiveTheSameKnotsAndAccuracy) {
     std::cout << "variant " << variant << ": pos RMS " << e.pos_rms << " m, rot RMS "
               << e.rot_rms_deg << " deg over " << e.n << " knots\n";
     EXPECT_LT(e.pos_rms, 0.02) << "variant " << variant;
-    // Measured with the converged window (max_iterations 30): 0.48 / 0.60 / 0.34 deg. Solving
+    // Measured (initial trust region 1e8): 0.44 / 0.52 / 0.41 / 0.40 deg. Solving
     // at every knot with the fixed-bias factor converges further towards a drifted gyro bias
-    // (the factor does not see the bias), hence its larger error; the bias-Jacobian variant is
+    // (the factor does not see the bias), hence its larger error; the bias-Jacobian variants are
     // the most accurate.
     EXPECT_LT(e.rot_rms_deg, 0.7) << "variant " << variant;
     rot.push_back(e.rot_rms_deg);
   }
-  // The bias block in the first 1.5 s alone gets the whole-run bias block's accuracy
-  // (measured 0.337 / 0.340 deg against 0.480 deg with fixed-bias factors throughout).
-  EXPECT_LT(rot[3], 0.8 * rot[0]);
-  EXPECT_LT(rot[2], 0.8 * rot[0]);
+  // The bias block in the first 1.5 s alone gets the whole-run bias block's accuracy. Measured
+  // 0.400 / 0.410 deg against 0.444 deg with fixed-bias factors throughout (initial trust
+  // region 1e8; with Ceres' 1e4 the windows converged less and it was 0.337 / 0.340 / 0.480).
+  EXPECT_LT(rot[3], 0.95 * rot[0]);
+  EXPECT_LT(rot[2], 0.95 * rot[0]);
+  EXPECT_LT(std::abs(rot[3] - rot[2]), 0.1 * rot[2]);
   ASSERT_GT(outs[0].size(), 50u);
   for (int v = 1; v < 4; ++v) {
     ASSERT_EQ(outs[v].size(), outs[0].size()) << "variant " << v;
@@ -442,42 +447,39 @@ TEST(Estimator, RejectsBadInput) {
   ImuSample bad = sc.imu[2];
   bad.gyro.x() = std::nan("");
   EXPECT_THROW(est.addImu(bad), std::invalid_argument);
-  backend::BackendConfig cfg = sc.cfg;
-  cfg.window_knots = 1;
-  EXPECT_THROW(backend::Estimator e2(cfg), std::invalid_argument);
-  cfg = sc.cfg;
-  cfg.solve_every_knots = 0;
-  EXPECT_THROW(backend::Estimator e3(cfg), std::invalid_argument);
-  cfg = sc.cfg;
-  cfg.inertial.wnoa.adaptive.window_s = 0;
-  EXPECT_THROW(backend::Estimator e4(cfg), std::invalid_argument);
-  cfg = sc.cfg;
-  cfg.inertial.wnoa.gyro_rate_half_window_ns = -1;
-  EXPECT_THROW(backend::Estimator e5(cfg), std::invalid_argument);
-  cfg = sc.cfg;
-  cfg.gp_visual_bias_jacobian_start_s = -1;
-  EXPECT_THROW(backend::Estimator e6(cfg), std::invalid_argument);
-  cfg = sc.cfg;
-  cfg.max_iterations_after_gating = -1;
-  EXPECT_THROW(backend::Estimator e7(cfg), std::invalid_argument);
-  cfg = sc.cfg;
-  cfg.marginalize_obs_horizon_knots = -1;
-  EXPECT_THROW(backend::Estimator e8(cfg), std::invalid_argument);
-  cfg = sc.cfg;
-  cfg.fej = 3;
-  EXPECT_THROW(backend::Estimator e10(cfg), std::invalid_argument);
-  cfg = sc.cfg;
-  cfg.marginalize_min_parallax_deg = -1;
-  EXPECT_THROW(backend::Estimator e11(cfg), std::invalid_argument);
-  cfg = sc.cfg;
-  cfg.low_parallax_into_prior = true;  // without marginalize_min_parallax_deg
-  EXPECT_THROW(backend::Estimator e12(cfg), std::invalid_argument);
-  cfg = sc.cfg;
-  cfg.landmark_truth_init = true;  // without the ground-truth initialisation
-  EXPECT_THROW(backend::Estimator e13(cfg), std::invalid_argument);
-  cfg = sc.cfg;
-  cfg.inertial.wnoa.Qc.bottomRightCorner<3, 3>() *= 0.0;  // --set qc_rotation_scale=0
-  EXPECT_THROW(backend::Estimator e9(cfg), std::invalid_argument);
+  // Each invalid setting is refused with an error that names it.
+  using Set = std::function<void(backend::BackendConfig&)>;
+  const std::vector<std::pair<std::string, Set>> invalid = {
+      {"window_knots", [](auto& c) { c.window_knots = 1; }},
+      {"solve_every_knots", [](auto& c) { c.solve_every_knots = 0; }},
+      {"inertial.wnoa.adaptive.window_s", [](auto& c) { c.inertial.wnoa.adaptive.window_s = 0; }},
+      {"inertial.wnoa.gyro_rate_half_window_ns",
+       [](auto& c) { c.inertial.wnoa.gyro_rate_half_window_ns = -1; }},
+      {"gp_visual_bias_jacobian_start_s", [](auto& c) { c.gp_visual_bias_jacobian_start_s = -1; }},
+      {"max_iterations_after_gating", [](auto& c) { c.max_iterations_after_gating = -1; }},
+      {"marginalize_obs_horizon_knots", [](auto& c) { c.marginalize_obs_horizon_knots = -1; }},
+      {"fej", [](auto& c) { c.fej = 3; }},
+      {"marginalize_min_parallax_deg", [](auto& c) { c.marginalize_min_parallax_deg = -1; }},
+      // without marginalize_min_parallax_deg
+      {"low_parallax_into_prior", [](auto& c) { c.low_parallax_into_prior = true; }},
+      // without the ground-truth initialisation
+      {"landmark_truth_init", [](auto& c) { c.landmark_truth_init = true; }},
+      {"initial_trust_region_radius", [](auto& c) { c.initial_trust_region_radius = 0; }},
+      {"absolute_cost_tolerance", [](auto& c) { c.absolute_cost_tolerance = -1; }},
+      // --set qc_rotation_scale=0
+      {"inertial.wnoa.Qc",
+       [](backend::BackendConfig& c) { c.inertial.wnoa.Qc.bottomRightCorner<3, 3>() *= 0.0; }},
+  };
+  for (const auto& [what, set] : invalid) {
+    backend::BackendConfig cfg = sc.cfg;
+    set(cfg);
+    try {
+      backend::Estimator rejected(cfg);
+      ADD_FAILURE() << what << ": accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "gpeio/backend/solver_options.h"
 #include "gpeio/core/manifolds.h"
 
 namespace gpeio::backend {
@@ -300,16 +301,8 @@ int Estimator::activeLandmarks() const {
 }
 
 void Estimator::solve(ceres::Solver::Summary* summary, int max_iterations) {
-  ceres::Solver::Options opt;
-  opt.linear_solver_type = cfg_.linear_solver;
-  opt.dense_linear_algebra_library_type = cfg_.dense_linear_algebra;
-  if (cfg_.linear_solver == ceres::ITERATIVE_SCHUR) opt.preconditioner_type = ceres::SCHUR_JACOBI;
-  opt.max_num_iterations = max_iterations > 0 ? max_iterations : cfg_.max_iterations;
-  opt.max_solver_time_in_seconds = cfg_.max_solver_time_s;
-  opt.num_threads = cfg_.num_threads;
-  opt.minimizer_progress_to_stdout = false;
-  opt.logging_type = ceres::SILENT;
-  opt.function_tolerance = cfg_.function_tolerance;
+  AbsoluteCostTolerance absolute(cfg_.absolute_cost_tolerance);
+  ceres::Solver::Options opt = windowSolverOptions(cfg_, max_iterations, &absolute);
   auto* ordering = new ceres::ParameterBlockOrdering;
   for (auto& [id, l] : landmarks_)
     // A landmark the prior touches shares residuals with others: not in the independent set.

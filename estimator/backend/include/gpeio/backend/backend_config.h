@@ -134,6 +134,21 @@ struct BackendConfig {
   ceres::DenseLinearAlgebraLibraryType dense_linear_algebra = ceres::LAPACK;
   int prior_rows_per_factor = 90;  ///< marginalization prior split into factors of >= this many rows
   double function_tolerance = 1e-4;     ///< relative cost change that ends a solve
+  /// Absolute cost change (cost = half the whitened chi-square) that ends a solve, on top of
+  /// function_tolerance (0: off). The relative tolerance scales with the window's cost (a few
+  /// thousand): 1e-4 stops a solve whose last step still lowered the cost by ~0.4, i.e. up to
+  /// about one sigma from the optimum along a weak direction such as yaw. Off by default: with
+  /// initial_trust_region_radius 1e8 the weak directions converge within the relative test.
+  double absolute_cost_tolerance = 0;
+  /// Levenberg-Marquardt's initial trust-region radius for every solve. Ceres' default, 1e4,
+  /// damps by 1e-4 of the (Jacobi-scaled) Hessian's diagonal, far above the curvature of the
+  /// window's weak directions (yaw, position, scale: the prior's information against thousands
+  /// of projections), so a solve stopped by function_tolerance after ~3 steps left them
+  /// unconverged and the marginalization froze the error into the prior: the whole-sequence
+  /// yaw drift of sessions 9-11. 1e8 (session 12, reports/backend/trust_region.md): whole
+  /// poster GP-IMU over 8 seeds, ANEES 9.11 / 9.19 -> 2.68 / 5.31, 0.015 % -> 0.007 % of the
+  /// path, with fewer iterations. Rejected steps still shrink the region as usual.
+  double initial_trust_region_radius = 1e8;
   /// Wall-clock cap per solve. Off by default: a wall-clock cap makes results depend on the
   /// machine load (runs must be deterministic); set it for a hard real-time budget.
   double max_solver_time_s = 1e6;

@@ -1,0 +1,21 @@
+# A solve ended by an absolute cost change instead of the relative function tolerance, on top
+# of the default initial trust region 1e8 (issue 5, reports/backend/trust_region.md): both twins
+# on every shipped scene, 10 s, 8 seeds (consistency25's first 8), ideal tracks. The relative
+# test is switched off (function_tolerance 1e-12); a solve ends when a step lowers the cost
+# (half the whitened chi-square) by less than absolute_cost_tolerance, or at 30 iterations.
+# The reference is consistency25.yaml's seeds 1-8 (the default, relative 1e-4).
+#   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/absolute_tolerance.yaml --out DIR --jobs 2
+#   /usr/bin/python3 reports/report/mc_consistency.py --study DIR --gpeio build/tools/gpeio --accuracy --out reports/results/trust_region/absolute_tolerance.md
+name: absolute_tolerance
+description: both twins x 4 scenes x 8 seeds, 10 s, solves ended by an absolute cost change of 0.01 or 0.1
+scenes: [shapes, poster, boxes, room]
+duration_s: 10
+methods: [ct-imu, gp-imu]
+seeds: {first: 1, count: 8}
+input: ideal
+set:
+  backend.function_tolerance: 1e-12
+sweeps:
+  backend.absolute_cost_tolerance: [0.01, 0.1]
+timeout_s: 1200
+diverge_threshold_m: 5

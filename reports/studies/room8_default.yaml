@@ -1,0 +1,16 @@
+# The default back-end on the room flight over 8 seeds, the reference of
+# parallax_prior_room8.yaml (issue 5): both twins, room, 40 s, ideal tracks.
+#   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/room8_default.yaml --out DIR --jobs 2
+#   /usr/bin/python3 reports/report/mc_consistency.py --study DIR --gpeio build/tools/gpeio --accuracy --out reports/results/fej/room8_default.md
+#   /usr/bin/python3 reports/report/gauge_decomp.py "DIR/runs/room_<method>_s*" --times 10 20 39
+name: room8_default
+description: the room flight (40 s), both twins, 8 seeds, default back-end
+scenes: [room]
+duration_s: 40
+methods: [ct-imu, gp-imu]
+seeds: {first: 1, count: 8}
+input: ideal
+set:
+  backend.initial_trust_region_radius: 1e4  # the default before session 12: reproduces the committed results
+timeout_s: 1800
+diverge_threshold_m: 5
