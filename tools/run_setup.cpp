@@ -84,6 +84,7 @@ const std::map<std::string, std::string>& overrideKeys() {
       {"gp_visual_bias_jacobian", "GP-IMU: 1 = projection factors also optimise the knot bias (default 0)"},
       {"warm_restart", "after vision loss, 1 = continue from the last state, 0 = initialise anew, -1 = 1 for GP-IMU and 0 for CT-IMU (default -1)"},
       {"init_sigma_tilt_moving", "roll/pitch prior sigma after a moving start, rad (default 0.05)"},
+      {"init_sigma_ba", "first-knot accelerometer-bias prior sigma, m/s^2 (default 0.2)"},
       {"max_landmarks", "landmarks optimised in the window at once, 0 = no cap (default 80)"},
       {"min_track_obs", "observations before a landmark is triangulated (default 4)"},
   };
@@ -172,6 +173,7 @@ void applyOverride(backend::BackendConfig& cfg, const std::string& assignment) {
       throw std::invalid_argument("--set warm_restart: expected -1, 0 or 1, got '" + value + "'");
   }
   else if (key == "init_sigma_tilt_moving") cfg.init_sigma_tilt_moving = parseNumber(key, value);
+  else if (key == "init_sigma_ba") cfg.init_sigma_ba = parseNumber(key, value);
   else if (key == "max_landmarks") cfg.max_landmarks = parseInt(key, value);
   else if (key == "min_track_obs") cfg.min_track_obs = parseInt(key, value);
   else if (key == "imu_noise_scale") {

@@ -466,6 +466,7 @@ TEST(Estimator, RejectsBadInput) {
       {"landmark_truth_init", [](auto& c) { c.landmark_truth_init = true; }},
       {"initial_trust_region_radius", [](auto& c) { c.initial_trust_region_radius = 0; }},
       {"absolute_cost_tolerance", [](auto& c) { c.absolute_cost_tolerance = -1; }},
+      {"init_sigma_ba", [](auto& c) { c.init_sigma_ba = 0; }},
       // --set qc_rotation_scale=0
       {"inertial.wnoa.Qc",
        [](backend::BackendConfig& c) { c.inertial.wnoa.Qc.bottomRightCorner<3, 3>() *= 0.0; }},

@@ -41,6 +41,7 @@ void BackendConfig::validate() const {
   if (max_iterations < 1) bad("max_iterations", "must be >= 1");
   if (!(function_tolerance > 0 && function_tolerance < 1)) bad("function_tolerance", "must be in (0, 1)");
   if (!(absolute_cost_tolerance >= 0)) bad("absolute_cost_tolerance", "must be >= 0");
+  if (!(init_sigma_ba > 0)) bad("init_sigma_ba", "must be > 0");
   if (!(initial_trust_region_radius > 0)) bad("initial_trust_region_radius", "must be > 0");
   if (max_iterations_after_gating < 0) bad("max_iterations_after_gating", "must be >= 0");
   if (init_knots < 2) bad("init_knots", "must be >= 2");

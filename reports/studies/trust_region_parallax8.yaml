@@ -1,0 +1,21 @@
+# Session 11's best whole-sequence option (low-parallax landmarks into the prior with
+# inverse depth) against the session 12 solver (issue 5, reports/backend/trust_region.md):
+# GP-IMU on the whole poster sequence (59.5 s) and both twins on the room flight (40 s), 8
+# seeds, ideal tracks, default back-end (initial trust region 1e8) except
+# marginalize_min_parallax_deg = 20, low_parallax_into_prior = 1, landmark_inverse_depth = 1.
+# The references are trust_region_whole.yaml and trust_region_room8.yaml (the same seeds).
+#   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/trust_region_parallax8.yaml --out DIR --jobs 2
+#   /usr/bin/python3 reports/report/mc_consistency.py --study DIR --gpeio build/tools/gpeio --accuracy --out reports/results/trust_region/parallax8.md
+name: trust_region_parallax8
+description: whole poster (GP-IMU) and room (both twins), 8 seeds, min parallax 20 deg into the prior with inverse depth, initial trust region 1e8
+scenes: [poster, room]
+duration_s: {poster: 59.5, room: 40}
+methods: [ct-imu, gp-imu]
+seeds: {first: 1, count: 8}
+input: ideal
+set:
+  backend.marginalize_min_parallax_deg: 20
+  backend.low_parallax_into_prior: 1
+  backend.landmark_inverse_depth: 1
+timeout_s: 1800
+diverge_threshold_m: 5
