@@ -465,6 +465,7 @@ TEST(Estimator, RejectsBadInput) {
       // without the ground-truth initialisation
       {"landmark_truth_init", [](auto& c) { c.landmark_truth_init = true; }},
       {"initial_trust_region_radius", [](auto& c) { c.initial_trust_region_radius = 0; }},
+      {"initial_trust_region_radius", [](auto& c) { c.initial_trust_region_radius = 1e17; }},
       {"absolute_cost_tolerance", [](auto& c) { c.absolute_cost_tolerance = -1; }},
       {"init_sigma_ba", [](auto& c) { c.init_sigma_ba = 0; }},
       // --set qc_rotation_scale=0
