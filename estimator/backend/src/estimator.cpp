@@ -162,6 +162,12 @@ std::optional<SE3d> Estimator::poseAt(Timestamp t) const {
   return std::nullopt;
 }
 
+std::optional<SE3d> Estimator::cameraPoseAt(Timestamp t) const {
+  const auto T_w_b = poseAt(t);
+  if (!T_w_b) return std::nullopt;
+  return *T_w_b * cfg_.calib.T_b_c;
+}
+
 void Estimator::addKnotBlocks(Knot& k) {
   problem_->AddParameterBlock(k.T.data(), 7, se3_manifold_.get());
   problem_->AddParameterBlock(k.vel.data(), model_->velocitySize());

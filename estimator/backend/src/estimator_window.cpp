@@ -98,8 +98,7 @@ void Estimator::tryTriangulate() {
     std::vector<RayObservation> rays;
     rays.reserve(l.obs.size());
     for (const Observation& o : l.obs) {
-      const auto T_w_b = poseAt(o.t_ns);
-      if (T_w_b) rays.push_back({*T_w_b * cfg_.calib.T_b_c, o.xn});
+      if (const auto T_w_c = cameraPoseAt(o.t_ns)) rays.push_back({*T_w_c, o.xn});
     }
     auto res = triangulate(rays, tc);
     if (!res) continue;
@@ -339,8 +338,8 @@ double Estimator::landmarkParallaxDeg(const Landmark& l) const {
   std::vector<Vec3> dirs;
   for (const Observation& o : l.obs) {
     if (!o.residual) continue;
-    const auto T_w_b = poseAt(o.t_ns);
-    if (T_w_b) dirs.push_back((p - (*T_w_b * cfg_.calib.T_b_c).translation()).normalized());
+    if (const auto T_w_c = cameraPoseAt(o.t_ns))
+      dirs.push_back((p - T_w_c->translation()).normalized());
   }
   return maxRayAngleDeg(dirs);
 }
@@ -356,9 +355,9 @@ std::optional<double> Estimator::relativeDepthError(const Landmark& l) const {
   if (truth == landmark_truth_.end()) return std::nullopt;
   for (auto o = l.obs.rbegin(); o != l.obs.rend(); ++o) {
     if (!o->residual) continue;
-    const auto T_w_b = poseAt(o->t_ns);
-    if (!T_w_b) continue;
-    const Vec3 c = (*T_w_b * cfg_.calib.T_b_c).translation();
+    const auto T_w_c = cameraPoseAt(o->t_ns);
+    if (!T_w_c) continue;
+    const Vec3 c = T_w_c->translation();
     const double d_true = (truth->second - c).norm();
     if (!(d_true > 0)) return std::nullopt;
     return ((landmarkPoint(l) - c).norm() - d_true) / d_true;

@@ -117,6 +117,8 @@ class Estimator {
   const BackendConfig& config() const { return cfg_; }
   /// Body pose at t if t lies inside the current window (current estimates).
   std::optional<SE3d> poseAt(Timestamp t_ns) const;
+  /// Camera pose T_w_c = poseAt(t) * T_b_c, when poseAt(t) has one.
+  std::optional<SE3d> cameraPoseAt(Timestamp t_ns) const;
   /// Read access for tests and reports.
   const std::deque<KnotPtr>& knots() const { return knots_; }
   /// The window's landmarks; with BackendConfig::landmark_inverse_depth a triangulated one's
