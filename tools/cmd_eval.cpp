@@ -18,7 +18,8 @@ namespace gpeio::tools {
 namespace {
 
 struct EvalOptions {
-  std::string gt, gt_format = "auto", est_format = "auto", align = "se3", assoc = "interp";
+  std::string gt, gt_format = "auto", est_format = "auto", align = "se3", assoc = "interp",
+              nees_align = "gauge";
   std::vector<std::string> est, cov;
   double window_s = 5.0, min_extent = 0.05, max_dt_s = 0.01, max_gap_s = 0.025, t_offset_s = 0.0;
   std::vector<double> rel_pct = {10, 20, 30, 40, 50}, rel_m;
@@ -45,7 +46,11 @@ int runEval(const EvalOptions& o) {
   cfg.alignment.allow_fallback = !o.no_fallback;
   if (o.assoc == "nearest") cfg.association.method = AssociationMethod::Nearest;
   else if (o.assoc == "interp") cfg.association.method = AssociationMethod::Interpolate;
-  else throw std::runtime_error("--assoc must be nearest or interp, got '" + o.assoc + "'");
+  else if (o.assoc == "linear") cfg.association.method = AssociationMethod::Linear;
+  else throw std::runtime_error("--assoc must be nearest, interp or linear, got '" + o.assoc + "'");
+  if (o.nees_align == "gauge") cfg.nees_alignment = NeesAlignment::Gauge;
+  else if (o.nees_align == "same") cfg.nees_alignment = NeesAlignment::Headline;
+  else throw std::runtime_error("--nees-align must be gauge or same, got '" + o.nees_align + "'");
   cfg.association.max_dt_ns = fromSeconds(o.max_dt_s);
   cfg.association.max_gap_ns = fromSeconds(o.max_gap_s);
   cfg.association.time_offset_ns = fromSeconds(o.t_offset_s);
@@ -53,11 +58,15 @@ int runEval(const EvalOptions& o) {
   cfg.relative.lengths_m = o.rel_m;
   cfg.compute_relative = !o.no_relative;
 
-  const auto gt = readPoseFile(o.gt, parsePoseFileFormat(o.gt_format));
+  const GroundTruthTrajectory truth = readGroundTruthFile(o.gt, parsePoseFileFormat(o.gt_format));
+  const auto& gt = truth.poses;
   std::cout << "ground truth: " << o.gt << " (" << gt.size() << " poses, format "
             << toString(o.gt_format == "auto" ? detectPoseFileFormat(o.gt)
                                               : parsePoseFileFormat(o.gt_format))
-            << ")\nalignment: " << o.align;
+            << ")\nassociation: "
+            << associationName(cfg.association.method, truth.ratesOrNull() != nullptr)
+            << (truth.rates.empty() ? "" : " (the ground truth carries v_w and omega_b)")
+            << "\nalignment: " << o.align;
   if (o.window_s > 0) std::cout << " fitted on the first " << o.window_s << " s\n";
   else std::cout << " fitted on all poses\n";
   nlohmann::json runs = nlohmann::json::array();
@@ -66,7 +75,8 @@ int runEval(const EvalOptions& o) {
     const auto est = readPoseFile(o.est[i], parsePoseFileFormat(o.est_format));
     std::vector<StampedCovariance> cov;
     if (!o.cov.empty()) cov = readCovarianceFile(o.cov[i]);
-    const EvalResult r = evaluate(gt, est, cfg, o.cov.empty() ? nullptr : &cov);
+    const EvalResult r =
+        evaluate(gt, est, cfg, o.cov.empty() ? nullptr : &cov, truth.ratesOrNull());
     std::cout << "\n=== estimate " << o.est[i] << " ===\n" << toText(r);
     auto j = nlohmann::json::parse(toJson(r, o.per_pose));
     j["estimate_file"] = o.est[i];
@@ -125,10 +135,17 @@ void registerEval(CLI::App& app, std::shared_ptr<CommandResult> result) {
   cmd->add_option("--align", o->align, "se3|posyaw|sim3|none|se3-first|posyaw-first")->capture_default_str();
   cmd->add_option("--align-window", o->window_s, "Alignment window from the first matched pose [s]; <= 0: all poses")->capture_default_str();
   cmd->add_option("--min-extent", o->min_extent, "Position spread [m] below which a position-only fit is degenerate")->capture_default_str();
+  cmd->add_option("--nees-align", o->nees_align,
+                  "gauge|same: NEES under yaw + position (posyaw, or posyaw-first for se3-first) "
+                  "whatever --align is, or under --align itself")
+      ->capture_default_str();
   cmd->add_flag("--no-fallback", o->no_fallback, "Fail instead of falling back to an orientation-based fit");
-  cmd->add_option("--assoc", o->assoc, "nearest|interp")->capture_default_str();
+  cmd->add_option("--assoc", o->assoc,
+                  "nearest|interp|linear: interp is cubic Hermite when the ground truth carries "
+                  "velocities (groundtruth_full.txt), else linear/SLERP; linear forces linear/SLERP")
+      ->capture_default_str();
   cmd->add_option("--max-dt", o->max_dt_s, "nearest: max |t_gt - t_est| [s]")->capture_default_str();
-  cmd->add_option("--max-gap", o->max_gap_s, "interp: max ground-truth gap bridged [s]")->capture_default_str();
+  cmd->add_option("--max-gap", o->max_gap_s, "interp, linear: max ground-truth gap bridged [s]")->capture_default_str();
   cmd->add_option("--t-offset", o->t_offset_s, "Added to estimate times before matching [s]")->capture_default_str();
   cmd->add_option("--rel-pct", o->rel_pct, "Relative-error lengths, % of the path length")->delimiter(',');
   cmd->add_option("--rel-lengths", o->rel_m, "Relative-error lengths in metres (overrides --rel-pct)")->delimiter(',');

@@ -90,7 +90,8 @@ double jnum(const json& j, std::initializer_list<const char*> path) {
 json numOrNull(double v) { return std::isfinite(v) ? json(v) : json(); }
 
 /// The eval step in-process (same definitions and defaults as `gpeio eval`: SE(3) alignment on
-/// the first 5 s, interpolated association, NEES with the covariance file). Saves one process
+/// the first 5 s, interpolated association (Hermite with groundtruth_full.txt), NEES with the
+/// covariance file). Saves one process
 /// start per run; errors go to eval.log like a child's would.
 ChildResult evalInProcess(const fs::path& gt, const fs::path& est, const fs::path& cov,
                           const fs::path& json_out, const fs::path& log) {
@@ -98,12 +99,13 @@ ChildResult evalInProcess(const fs::path& gt, const fs::path& est, const fs::pat
   const auto t0 = std::chrono::steady_clock::now();
 #if GPEIO_HAVE_EVAL
   try {
-    const auto g = eval::readPoseFile(gt.string());
+    const eval::GroundTruthTrajectory g = eval::readGroundTruthFile(gt.string());
     const auto e = eval::readPoseFile(est.string());
     std::vector<eval::StampedCovariance> cv;
     const bool has_cov = fs::exists(cov);
     if (has_cov) cv = eval::readCovarianceFile(cov.string());
-    const eval::EvalResult r = eval::evaluate(g, e, eval::EvalConfig{}, has_cov ? &cv : nullptr);
+    const eval::EvalResult r = eval::evaluate(g.poses, e, eval::EvalConfig{},
+                                              has_cov ? &cv : nullptr, g.ratesOrNull());
     auto j = json::parse(eval::toJson(r, false));
     j["estimate_file"] = est.string();
     j["ground_truth_file"] = gt.string();
@@ -130,11 +132,15 @@ class Runner {
       : o_(o), s_(s), hash_(std::move(hash)), dir_(std::move(dir)), exe_(selfExe()),
         run_exe_(o.run_exe.empty() ? exe_ : fs::absolute(o.run_exe).string()) {}
 
-  /// The eval step of run folder rd (in-process, writes rd/eval.json and rd/eval.log).
+  /// The eval step of run folder rd (in-process, writes rd/eval.json and rd/eval.log). The
+  /// simulator's groundtruth_full.txt (same poses as groundtruth.txt, plus velocities) gives
+  /// the Hermite-interpolated association.
   static ChildResult evalStep(const fs::path& rd) {
     const fs::path ds = rd / "dataset", ro = rd / "run";
-    return evalInProcess(ds / "groundtruth.txt", ro / "trajectory.txt", ro / "covariance.txt",
-                         rd / "eval.json", rd / "eval.log");
+    const fs::path gt = fs::exists(ds / "groundtruth_full.txt") ? ds / "groundtruth_full.txt"
+                                                                 : ds / "groundtruth.txt";
+    return evalInProcess(gt, ro / "trajectory.txt", ro / "covariance.txt", rd / "eval.json",
+                         rd / "eval.log");
   }
 
   /// Metrics of a run whose steps all succeeded, from its eval.json and run/run.json; marks

@@ -49,16 +49,21 @@ json gatherRun(const fs::path& run_dir, const fs::path& dataset, const fs::path&
                const std::string& tag, eval::AlignMethod align,
                std::vector<eval::NeesSample>* nees_out = nullptr) {
   using namespace gpeio::eval;
-  const fs::path gt_path = dataset / "groundtruth.txt";
-  const auto gt = readPoseFile(gt_path.string());
+  // groundtruth_full.txt (the simulator's; same poses plus velocities) gives the Hermite
+  // association, as in gpeio montecarlo.
+  const fs::path gt_path = fs::exists(dataset / "groundtruth_full.txt")
+                               ? dataset / "groundtruth_full.txt"
+                               : dataset / "groundtruth.txt";
+  const GroundTruthTrajectory truth = readGroundTruthFile(gt_path.string());
+  const auto& gt = truth.poses;
   const auto est = readPoseFile((run_dir / "trajectory.txt").string());
   std::vector<StampedCovariance> cov;
   const bool has_cov = fs::exists(run_dir / "covariance.txt");
   if (has_cov) cov = readCovarianceFile((run_dir / "covariance.txt").string());
   EvalConfig cfg;
   cfg.alignment.method = align;
-  const EvalResult r = evaluate(gt, est, cfg, has_cov ? &cov : nullptr);
-  const Association as = associate(gt, est, cfg.association);
+  const EvalResult r = evaluate(gt, est, cfg, has_cov ? &cov : nullptr, truth.ratesOrNull());
+  const Association as = associate(gt, est, cfg.association, truth.ratesOrNull());
   const auto aligned = applyAlignment(r.windowed.alignment, as.est);
   std::map<Timestamp, const Mat6*> cov_at;
   for (const auto& c : cov) cov_at[c.t_ns] = &c.P;

@@ -4,7 +4,10 @@ and orientation averaged over the study's seeds at each output step (gpeio eval 
 estimates and covariances), its 95 % chi-square band for that many runs, the time average, and
 the fraction of steps inside the band. The alignment is yaw + position on the first 5 s by
 default (the gauge of visual-inertial odometry; an SE(3) fit would move the alignment's own
-roll/pitch error into the orientation NEES).
+roll/pitch error into the orientation NEES). The ground truth is the dataset's
+groundtruth_full.txt where it exists (its velocities make `gpeio eval` interpolate by cubic
+Hermite), else groundtruth.txt; --assoc linear reproduces the tables made before 2026-12-22,
+which interpolated linearly / by SLERP.
 
   /usr/bin/python3 reports/report/mc_consistency.py --study DIR --gpeio build/tools/gpeio \\
       --out reports/results/consistency25/consistency.md
@@ -30,6 +33,8 @@ def main():
     ap.add_argument("--study", required=True, help="gpeio montecarlo output folder")
     ap.add_argument("--gpeio", required=True, help="gpeio executable")
     ap.add_argument("--align", default="posyaw", help="gpeio eval --align (default posyaw)")
+    ap.add_argument("--assoc", default="interp", choices=["interp", "linear", "nearest"],
+                    help="gpeio eval --assoc (default interp: Hermite with groundtruth_full.txt)")
     ap.add_argument("--out", required=True, help="markdown file to write")
     ap.add_argument("--force", action="store_true", help="replace an existing --out")
     ap.add_argument("--accuracy", action="store_true",
@@ -64,19 +69,23 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         for (scene, method), runs in groups.items():
             runs.sort(key=lambda r: r["seed"])
-            gts, ests, covs = [], [], []
+            gts, poses, ests, covs = [], [], [], []
             for r in runs:
                 d = os.path.join(a.study, r["run_dir"])
-                gts.append(os.path.join(d, "dataset", "groundtruth.txt"))
+                full = os.path.join(d, "dataset", "groundtruth_full.txt")
+                poses.append(os.path.join(d, "dataset", "groundtruth.txt"))
+                # groundtruth_full.txt also holds the seed's own bias walk, so the check that
+                # the seeds share one motion compares groundtruth.txt.
+                gts.append(full if os.path.isfile(full) else poses[-1])
                 ests.append(os.path.join(d, "run", "trajectory.txt"))
                 covs.append(os.path.join(d, "run", "covariance.txt"))
-            for g in gts[1:]:
-                if not filecmp.cmp(gts[0], g, shallow=False):
-                    sys.exit(f"{g}: differs from {gts[0]}: the seeds of {scene} do not share one "
+            for g in poses[1:]:
+                if not filecmp.cmp(poses[0], g, shallow=False):
+                    sys.exit(f"{g}: differs from {poses[0]}: the seeds of {scene} do not share one "
                              "trajectory, a per-step Monte-Carlo NEES is undefined")
             js = os.path.join(tmp, f"{scene}_{method}.json")
-            cmd = [a.gpeio, "eval", "--gt", gts[0], "--align", a.align, "--no-relative",
-                   "--json", js]
+            cmd = [a.gpeio, "eval", "--gt", gts[0], "--align", a.align, "--assoc", a.assoc,
+                   "--no-relative", "--json", js]
             for e, c in zip(ests, covs):
                 cmd += ["--est", e, "--cov", c]
             p = subprocess.run(cmd, capture_output=True, text=True)
@@ -90,7 +99,8 @@ def main():
                 for i, (e, c) in enumerate(zip(ests, covs)):
                     ji = os.path.join(tmp, f"{scene}_{method}_{i}.json")
                     p = subprocess.run([a.gpeio, "eval", "--gt", gts[i], "--align", a.align,
-                                        "--no-relative", "--json", ji, "--est", e],
+                                        "--assoc", a.assoc, "--no-relative", "--json", ji,
+                                        "--est", e],
                                        capture_output=True, text=True)
                     if p.returncode != 0:
                         sys.exit(f"gpeio eval failed for {e}: {p.stderr.strip()}")
@@ -109,7 +119,8 @@ def main():
             summary.append({"scene": scene, "method": method, **m, **acc,
                             "not_ok_runs": skipped[(scene, method)]})
     text = ["# Monte-Carlo consistency", "",
-            f"Study `{a.study}`; `gpeio eval --align {a.align}` (first 5 s) over every seed's "
+            f"Study `{a.study}`; `gpeio eval --align {a.align} --assoc {a.assoc}` (first 5 s; "
+            f"ground truth {os.path.basename(gts[0]) if groups else '-'}) over every seed's "
             "estimate and covariance; NEES averaged over the runs at each output step, then over "
             "time (ANEES). Expected value 3 for both (3 dof). A value above the band means the "
             "estimator is overconfident by that ratio.", ""] + out

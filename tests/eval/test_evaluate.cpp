@@ -1,6 +1,8 @@
 // End-to-end evaluate(): association modes, windowed vs whole alignment, NEES frames, JSON.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <random>
 
@@ -98,6 +100,111 @@ TEST(Associate, DefaultInterpolatesSoAnOffGridEstimateCarriesNoTimingError) {
   }
 }
 
+// Analytic motion with angular acceleration (exact pose and rates): theta(t) sinusoids,
+// R = Exp(theta), omega_b = Jr(theta) theta_dot, peaks about 9 rad/s and 90 rad/s^2.
+struct SinusoidMotion {
+  static Vec3 theta(double t) {
+    return Vec3(0.5 * std::sin(18.0 * t), 0.3 * std::sin(11.0 * t + 1.0), 0.4 * std::sin(7.0 * t + 2.0));
+  }
+  static Vec3 thetaDot(double t) {
+    return Vec3(9.0 * std::cos(18.0 * t), 3.3 * std::cos(11.0 * t + 1.0), 2.8 * std::cos(7.0 * t + 2.0));
+  }
+  static SE3d pose(double t) {
+    return SE3d(SO3d::exp(theta(t)), Vec3(std::sin(5.0 * t), 0.5 * std::cos(3.0 * t), 0.2 * t));
+  }
+  static PoseRate rate(double t) {
+    PoseRate r;
+    r.v_w = Vec3(5.0 * std::cos(5.0 * t), -1.5 * std::sin(3.0 * t), 0.2);
+    r.omega_b = SO3d::rightJacobian(theta(t)) * thetaDot(t);
+    return r;
+  }
+};
+
+struct InterpolationErrors {
+  double rot = 0, pos = 0;
+};
+
+/// Largest error of the ground truth associate() builds at exact estimates 2 ms off a 200 Hz
+/// ground truth of SinusoidMotion.
+InterpolationErrors interpolationErrors(const AssociationConfig& cfg, bool with_rates,
+                                        std::string* name) {
+  std::vector<StampedPose> gt, est;
+  std::vector<PoseRate> rates;
+  for (int i = 0; i <= 200; ++i) {
+    const Timestamp t = i * 5'000'000LL;
+    gt.push_back({t, SinusoidMotion::pose(toSeconds(t))});
+    rates.push_back(SinusoidMotion::rate(toSeconds(t)));
+    if (i < 200) est.push_back({t + 2'000'000, SinusoidMotion::pose(toSeconds(t + 2'000'000))});
+  }
+  const Association a = associate(gt, est, cfg, with_rates ? &rates : nullptr);
+  EXPECT_EQ(a.est.size(), est.size());
+  *name = associationName(cfg.method, with_rates);
+  EXPECT_EQ(a.hermite, *name == "hermite");
+  InterpolationErrors e;
+  for (std::size_t k = 0; k < a.est.size(); ++k) {
+    e.rot = std::max(e.rot, (a.gt[k].T_w_b.so3().inverse() * a.est[k].T_w_b.so3()).log().norm());
+    e.pos = std::max(e.pos, (a.gt[k].T_w_b.translation() - a.est[k].T_w_b.translation()).norm());
+  }
+  return e;
+}
+
+TEST(Associate, HermiteWithRatesRemovesTheSlerpError) {
+  // Linear/SLERP errs by u(1-u)/2 dt^2 times the acceleration: at 2 ms off a 5 ms grid and
+  // 90 rad/s^2 about 3e-4 rad, the size of a converged estimator's tilt sigma. With the
+  // samples' velocities the default interpolates by cubic Hermite, exact to O(dt^4).
+  AssociationConfig interp, linear;
+  linear.method = AssociationMethod::Linear;
+  std::string name;
+  const InterpolationErrors h = interpolationErrors(interp, true, &name);
+  EXPECT_EQ(name, "hermite");
+  const InterpolationErrors l = interpolationErrors(interp, false, &name);
+  EXPECT_EQ(name, "linear");
+  const InterpolationErrors forced = interpolationErrors(linear, true, &name);
+  EXPECT_EQ(name, "linear");
+  std::printf("[assoc] max error hermite %.2e rad %.2e m, linear %.2e rad %.2e m\n", h.rot, h.pos,
+              l.rot, l.pos);
+  EXPECT_GT(l.rot, 1e-4);
+  EXPECT_GT(l.pos, 1e-5);
+  EXPECT_LT(h.rot, 1e-3 * l.rot);
+  EXPECT_LT(h.pos, 1e-3 * l.pos);
+  EXPECT_EQ(forced.rot, l.rot);  // Linear ignores the rates
+  EXPECT_EQ(forced.pos, l.pos);
+}
+
+TEST(Associate, HermiteMeetsTheSamplesAndTheirRates) {
+  const double ta = 0.31, tb = 0.32;
+  const StampedPose a{fromSeconds(ta), SinusoidMotion::pose(ta)};
+  const StampedPose b{fromSeconds(tb), SinusoidMotion::pose(tb)};
+  const PoseRate ra = SinusoidMotion::rate(ta), rb = SinusoidMotion::rate(tb);
+  auto at = [&](Timestamp t) { return interpolatePoseHermite(a, ra, b, rb, t); };
+  EXPECT_LT((at(a.t_ns).so3().inverse() * a.T_w_b.so3()).log().norm(), 1e-12);
+  EXPECT_LT((at(b.t_ns).so3().inverse() * b.T_w_b.so3()).log().norm(), 1e-12);
+  EXPECT_LT((at(b.t_ns).translation() - b.T_w_b.translation()).norm(), 1e-12);
+  // One-sided differences at both ends give the samples' body rate and world velocity.
+  const Timestamp h = 1000;  // 1 us
+  const double hs = toSeconds(h);
+  const Vec3 w_a = (a.T_w_b.so3().inverse() * at(a.t_ns + h).so3()).log() / hs;
+  const Vec3 w_b = (at(b.t_ns - h).so3().inverse() * b.T_w_b.so3()).log() / hs;
+  const Vec3 v_a = (at(a.t_ns + h).translation() - a.T_w_b.translation()) / hs;
+  EXPECT_LT((w_a - ra.omega_b).norm(), 1e-3 * ra.omega_b.norm());
+  EXPECT_LT((w_b - rb.omega_b).norm(), 1e-3 * rb.omega_b.norm());
+  EXPECT_LT((v_a - ra.v_w).norm(), 1e-3 * ra.v_w.norm());
+}
+
+TEST(Associate, RejectsRatesThatDoNotFitTheGroundTruth) {
+  const auto gt = makeTrajectory(1.0, 10.0);
+  std::vector<PoseRate> rates(gt.size() - 1);
+  EXPECT_THROW(associate(gt, gt, {}, &rates), std::invalid_argument);
+  rates.resize(gt.size());
+  rates[3].omega_b.y() = std::nan("");
+  try {
+    associate(gt, gt, {}, &rates);
+    ADD_FAILURE() << "a NaN rate was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("index 3"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Associate, RejectsUnsortedInput) {
   auto gt = makeTrajectory(1.0, 10.0);
   std::swap(gt[2], gt[3]);
@@ -159,10 +266,12 @@ TEST(Evaluate, NeesUsesGroundTruthMappedIntoTheEstimateFrame) {
     cov.push_back({sp.t_ns, P});
   }
   EvalConfig cfg;
+  cfg.nees_alignment = NeesAlignment::Headline;  // T_est_gt is a full rotation, not a gauge
   const EvalResult r = evaluate(gt, est, cfg, &cov);
   ASSERT_TRUE(r.has_nees);
   ASSERT_EQ(r.nees.size(), gt.size());
   EXPECT_EQ(r.nees_missing, 0u);
+  EXPECT_EQ(r.nees_alignment.method_used, r.windowed.alignment.method_used);
   const Mat6 Pinv = P.inverse();
   for (std::size_t k = 0; k < gt.size(); ++k) {
     EXPECT_NEAR(r.nees[k].pose, xis[k].dot(Pinv * xis[k]), 1e-6 * (1 + xis[k].dot(Pinv * xis[k])));
@@ -170,6 +279,73 @@ TEST(Evaluate, NeesUsesGroundTruthMappedIntoTheEstimateFrame) {
     EXPECT_NEAR(r.nees[k].ori, phi.dot(P.bottomRightCorner<3, 3>().inverse() * phi), 1e-6);
   }
   EXPECT_GT(r.nees_summary.mean_pose, 2.0);  // about 6 * (7/12) with 5 of 12 s error-free
+}
+
+TEST(Evaluate, GaugeNeesIgnoresTheEarlyTiltAnSe3FitCarries) {
+  // The estimate lives in a frame that differs from the ground truth's by yaw and position
+  // (the VIO gauge). In its first 5 s its whole trajectory is tilted by 0.02 rad about the
+  // centroid of those poses (an early gravity error, inside its covariance then); after 5 s the
+  // tilt is corrected and the remaining error is small and consistent with P. The SE(3) fit on
+  // the first 5 s takes the early tilt for the frame difference and moves it onto every later
+  // pose; the gauge alignment (yaw + position) does not.
+  const auto gt = makeTrajectory(12.0, 20.0);
+  const SE3d T_est_gt(SO3d::exp(Vec3(0, 0, 0.7)), Vec3(0.3, -1.0, 0.2));
+  Vec3 c = Vec3::Zero();
+  int n_early = 0;
+  for (const auto& sp : gt)
+    if (sp.t_ns <= 5 * kSToNs) c += sp.T_w_b.translation(), ++n_early;
+  c /= n_early;
+  const SE3d T_tilt = SE3d(SO3d(), c) * SE3d(SO3d::exp(Vec3(0.02, 0, 0)), Vec3::Zero()) *
+                      SE3d(SO3d(), -c);
+  Mat6 P_late = Mat6::Identity();
+  P_late.topLeftCorner<3, 3>() *= 0.01 * 0.01;
+  P_late.bottomRightCorner<3, 3>() *= 0.002 * 0.002;
+  const Mat6 P_early = 100.0 * P_late;  // 1 m and 0.02 rad sigma
+  const Mat6 L = P_late.llt().matrixL();
+  std::mt19937_64 rng(43);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  std::vector<StampedPose> est = gt;
+  std::vector<StampedCovariance> cov;
+  double exact_late = 0;
+  int n_late = 0;
+  for (auto& sp : est) {
+    if (sp.t_ns <= 5 * kSToNs) {
+      sp.T_w_b = T_est_gt * T_tilt * sp.T_w_b;
+      cov.push_back({sp.t_ns, P_early});
+      continue;
+    }
+    Vec6 z;
+    for (int i = 0; i < 6; ++i) z(i) = n01(rng);
+    const Vec6 xi = L * z;
+    exact_late += xi.tail<3>().dot(P_late.bottomRightCorner<3, 3>().inverse() * xi.tail<3>());
+    ++n_late;
+    sp.T_w_b = T_est_gt * sp.T_w_b * SE3d::exp(-xi);
+    cov.push_back({sp.t_ns, P_late});
+  }
+  exact_late /= n_late;
+  auto lateOrientationNees = [&](NeesAlignment mode, std::string* used) {
+    EvalConfig cfg;  // headline: SE(3) on the first 5 s
+    cfg.nees_alignment = mode;
+    const EvalResult r = evaluate(gt, est, cfg, &cov);
+    *used = r.nees_alignment.method_used;
+    double m = 0;
+    for (const auto& s : r.nees)
+      if (s.t_ns > 5 * kSToNs) m += s.ori / n_late;
+    return m;
+  };
+  std::string gauge_used, same_used;
+  const double gauge = lateOrientationNees(NeesAlignment::Gauge, &gauge_used);
+  const double same = lateOrientationNees(NeesAlignment::Headline, &same_used);
+  std::printf("[eval] orientation NEES after 5 s: exact %.2f, gauge (%s) %.2f, se3 (%s) %.2f\n",
+              exact_late, gauge_used.c_str(), gauge, same_used.c_str(), same);
+  EXPECT_EQ(gauge_used.rfind("posyaw", 0), 0u) << gauge_used;
+  EXPECT_EQ(same_used.rfind("se3", 0), 0u) << same_used;
+  EXPECT_NEAR(gauge, exact_late, 0.25 * exact_late);
+  EXPECT_GT(same, 10 * exact_late);  // (0.02 / 0.002)^2 = 100 per step from the carried tilt
+  EXPECT_EQ(neesAlignMethod(AlignMethod::SE3FirstPose, NeesAlignment::Gauge),
+            AlignMethod::PosYawFirstPose);
+  EXPECT_EQ(neesAlignMethod(AlignMethod::None, NeesAlignment::Gauge), AlignMethod::None);
+  EXPECT_EQ(neesAlignMethod(AlignMethod::Sim3, NeesAlignment::Headline), AlignMethod::Sim3);
 }
 
 TEST(Evaluate, JsonAndTextCarryTheNumbers) {
@@ -181,6 +357,8 @@ TEST(Evaluate, JsonAndTextCarryTheNumbers) {
   const EvalResult r = evaluate(gt, est, cfg);
   const auto j = nlohmann::json::parse(toJson(r, true));
   EXPECT_EQ(j["format"], "gpeio eval v1");
+  EXPECT_EQ(j["association"]["method"], "linear");  // no rates given
+  EXPECT_FALSE(j.contains("nees"));  // no covariance given
   EXPECT_NEAR(j["windowed"]["trans_m"]["rmse"].get<double>(), 0.01, 1e-12);
   EXPECT_EQ(j["windowed"]["trans_per_pose_m"].size(), gt.size());
   EXPECT_EQ(j["association"]["n_matched"].get<std::size_t>(), gt.size());

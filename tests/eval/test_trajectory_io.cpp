@@ -70,13 +70,21 @@ TEST(PoseFile, SimulatorGroundTruthFullAndCsv) {
   const std::string path = writeText(dir, "groundtruth_full.txt",
       "# t_ns px py pz qx qy qz qw vx vy vz wx wy wz bax bay baz bgx bgy bgz\n"
       "0 1 2 3 0 0 0 1 0 0 0 0 0 0 0 0 0 0 0 0\n"
-      "1000000 1 2 3.5 0 0 1 0 0 0 0 0 0 0 0 0 0 0 0 0\n");
+      "1000000 1 2 3.5 0 0 1 0 0.5 -1 0.25 2 0 -3 0 0 0 0 0 0\n");
   EXPECT_EQ(detectPoseFileFormat(path), PoseFileFormat::GroundTruthFull);
   const auto v = readPoseFile(path);
   ASSERT_EQ(v.size(), 2u);
   EXPECT_EQ(v[1].t_ns, 1000000);
   EXPECT_DOUBLE_EQ(v[1].T_w_b.quat().z(), 1.0);
   EXPECT_DOUBLE_EQ(v[1].T_w_b.translation().z(), 3.5);
+  // The same file as ground truth keeps its velocities (for the Hermite association).
+  const GroundTruthTrajectory g = readGroundTruthFile(path);
+  ASSERT_EQ(g.poses.size(), 2u);
+  ASSERT_EQ(g.rates.size(), 2u);
+  ASSERT_NE(g.ratesOrNull(), nullptr);
+  EXPECT_EQ(g.rates[1].v_w, Vec3(0.5, -1, 0.25));
+  EXPECT_EQ(g.rates[1].omega_b, Vec3(2, 0, -3));
+  EXPECT_EQ(g.poses[1].T_w_b.translation(), v[1].T_w_b.translation());
   const std::string csv = writeText(dir, "traj.csv",
       "# timestamp, x, y, z, qx, qy, qz, qw\n0,1,2,3,0,0,0,1\n5000000,1,2,4,0,1,0,0\n");
   EXPECT_EQ(detectPoseFileFormat(csv), PoseFileFormat::Csv);
@@ -84,6 +92,10 @@ TEST(PoseFile, SimulatorGroundTruthFullAndCsv) {
   ASSERT_EQ(c.size(), 2u);
   EXPECT_EQ(c[1].t_ns, 5000000);
   EXPECT_DOUBLE_EQ(c[1].T_w_b.quat().y(), 1.0);
+  const GroundTruthTrajectory gc = readGroundTruthFile(csv);  // a format without velocities
+  EXPECT_EQ(gc.poses.size(), 2u);
+  EXPECT_TRUE(gc.rates.empty());
+  EXPECT_EQ(gc.ratesOrNull(), nullptr);
 }
 
 TEST(PoseFile, ErrorsNameFileAndLine) {

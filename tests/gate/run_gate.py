@@ -7,7 +7,8 @@ against the thresholds recorded in tests/gate/thresholds.json.
 
 Steps: `gpeio simulate --no-render` (IMU, ground truth, tracks_ideal.txt; the thresholds file's
 "sim_set" entries are passed as --set), `gpeio run` for each method (automatic
-initialisation), `gpeio eval` (alignment fitted on the first 5 s, by default yaw + position:
+initialisation), `gpeio eval` against groundtruth_full.txt (its velocities give the Hermite
+association; alignment fitted on the first 5 s, by default yaw + position:
 the gauge of visual-inertial odometry, roll and pitch stay as estimated; NEES with the
 covariance file). Checks per method: position RMS (m and % of path), orientation RMS (deg), and
 the time-averaged position and orientation NEES below a ceiling (3 dof each; a consistent
@@ -67,7 +68,7 @@ def main():
                "--method", method, "--out", out, "--force", "--quiet"]
         run(cmd, os.path.join(a.work, f"run_{method}.log"))
         ev = os.path.join(a.work, f"eval_{method}.json")
-        run([a.gpeio, "eval", "--gt", os.path.join(data, "groundtruth.txt"), "--est",
+        run([a.gpeio, "eval", "--gt", os.path.join(data, "groundtruth_full.txt"), "--est",
              os.path.join(out, "trajectory.txt"), "--cov", os.path.join(out, "covariance.txt"),
              "--json", ev, "--force", "--no-relative", "--align", th.get("align", "posyaw")], os.path.join(a.work, f"eval_{method}.log"))
         r = json.load(open(ev))

@@ -16,7 +16,42 @@ void checkSorted(const std::vector<StampedPose>& v, const char* what) {
                                   std::to_string(i));
 }
 
+void checkRates(const std::vector<PoseRate>& rates, std::size_t n) {
+  if (rates.size() != n)
+    throw std::invalid_argument("associate: " + std::to_string(rates.size()) +
+                                " ground-truth rates for " + std::to_string(n) + " poses");
+  for (std::size_t i = 0; i < n; ++i)
+    if (!rates[i].v_w.allFinite() || !rates[i].omega_b.allFinite())
+      throw std::invalid_argument("associate: non-finite ground-truth rate at index " +
+                                  std::to_string(i));
+}
+
 }  // namespace
+
+const char* associationName(AssociationMethod method, bool have_rates) {
+  switch (method) {
+    case AssociationMethod::Nearest: return "nearest";
+    case AssociationMethod::Interpolate: return have_rates ? "hermite" : "linear";
+    case AssociationMethod::Linear: return "linear";
+  }
+  return "?";
+}
+
+SE3d interpolatePoseHermite(const StampedPose& a, const PoseRate& rate_a, const StampedPose& b,
+                            const PoseRate& rate_b, Timestamp t_ns) {
+  if (b.t_ns == a.t_ns) return a.T_w_b;
+  const double dt = toSeconds(b.t_ns - a.t_ns);
+  const double u = static_cast<double>(t_ns - a.t_ns) / static_cast<double>(b.t_ns - a.t_ns);
+  const double u2 = u * u, u3 = u2 * u;
+  const double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2,
+               h11 = u3 - u2;
+  const Vec3 p = h00 * a.T_w_b.translation() + h10 * dt * rate_a.v_w +
+                 h01 * b.T_w_b.translation() + h11 * dt * rate_b.v_w;
+  const Vec3 phi = (a.T_w_b.so3().inverse() * b.T_w_b.so3()).log();
+  const Vec3 tangent = h10 * dt * rate_a.omega_b + h01 * phi +
+                       h11 * dt * (SO3d::rightJacobianInverse(phi) * rate_b.omega_b);
+  return SE3d(a.T_w_b.so3() * SO3d::exp(tangent), p);
+}
 
 SE3d interpolatePose(const StampedPose& a, const StampedPose& b, Timestamp t_ns) {
   if (b.t_ns == a.t_ns) return a.T_w_b;
@@ -27,11 +62,13 @@ SE3d interpolatePose(const StampedPose& a, const StampedPose& b, Timestamp t_ns)
 }
 
 Association associate(const std::vector<StampedPose>& gt, const std::vector<StampedPose>& est,
-                      const AssociationConfig& cfg) {
+                      const AssociationConfig& cfg, const std::vector<PoseRate>* gt_rates) {
   checkSorted(gt, "ground truth");
   checkSorted(est, "estimate");
+  if (gt_rates != nullptr) checkRates(*gt_rates, gt.size());
   Association out;
   out.n_est_total = est.size();
+  out.hermite = cfg.method == AssociationMethod::Interpolate && gt_rates != nullptr;
   auto lessT = [](const StampedPose& p, Timestamp t) { return p.t_ns < t; };
   for (std::size_t i = 0; i < est.size(); ++i) {
     const Timestamp t = est[i].t_ns + cfg.time_offset_ns;
@@ -62,7 +99,12 @@ Association associate(const std::vector<StampedPose>& gt, const std::vector<Stam
         const auto prev = std::prev(it);
         const Timestamp gap = it->t_ns - prev->t_ns;
         if (gap <= cfg.max_gap_ns) {
-          g.T_w_b = interpolatePose(*prev, *it, t);
+          if (out.hermite) {
+            const auto i = static_cast<std::size_t>(it - gt.begin());
+            g.T_w_b = interpolatePoseHermite(*prev, (*gt_rates)[i - 1], *it, (*gt_rates)[i], t);
+          } else {
+            g.T_w_b = interpolatePose(*prev, *it, t);
+          }
           ok = true;
           used_dt = gap;
         }

@@ -20,12 +20,22 @@ AbsoluteResult absoluteResult(const std::vector<StampedPose>& gt,
   return r;
 }
 
+AlignMethod neesAlignMethod(AlignMethod headline, NeesAlignment mode) {
+  if (mode == NeesAlignment::Headline) return headline;
+  switch (headline) {
+    case AlignMethod::SE3:
+    case AlignMethod::Sim3: return AlignMethod::PosYaw;
+    case AlignMethod::SE3FirstPose: return AlignMethod::PosYawFirstPose;
+    default: return headline;
+  }
+}
+
 EvalResult evaluate(const std::vector<StampedPose>& gt, const std::vector<StampedPose>& est,
-                    const EvalConfig& cfg, const std::vector<StampedCovariance>* cov) {
+                    const EvalConfig& cfg, const std::vector<StampedCovariance>* cov,
+                    const std::vector<PoseRate>* gt_rates) {
   EvalResult r;
-  const Association a = associate(gt, est, cfg.association);
-  r.association_method =
-      cfg.association.method == AssociationMethod::Nearest ? "nearest" : "interpolate";
+  const Association a = associate(gt, est, cfg.association, gt_rates);
+  r.association_method = associationName(cfg.association.method, gt_rates != nullptr);
   r.n_est = est.size();
   r.n_gt = gt.size();
   r.n_matched = a.est.size();
@@ -64,10 +74,15 @@ EvalResult evaluate(const std::vector<StampedPose>& gt, const std::vector<Stampe
     }
   }
   if (cov != nullptr) {
+    AlignmentConfig nees_cfg = cfg.alignment;
+    nees_cfg.method = neesAlignMethod(cfg.alignment.method, cfg.nees_alignment);
+    r.nees_alignment = nees_cfg.method == cfg.alignment.method
+                           ? r.windowed.alignment
+                           : alignTrajectory(a.gt, a.est, nees_cfg);
     std::vector<StampedPose> gt_in_est(a.gt.size());
     for (std::size_t k = 0; k < a.gt.size(); ++k) {
       gt_in_est[k].t_ns = a.gt[k].t_ns;
-      gt_in_est[k].T_w_b = r.windowed.alignment.gtToEstimateFrame(a.gt[k].T_w_b);
+      gt_in_est[k].T_w_b = r.nees_alignment.gtToEstimateFrame(a.gt[k].T_w_b);
     }
     r.nees = computeNees(gt_in_est, a.est, *cov, &r.nees_missing);
     r.nees_summary = summarizeNees(r.nees);

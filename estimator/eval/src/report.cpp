@@ -89,7 +89,8 @@ std::string toJson(const EvalResult& r, bool per_pose) {
   if (r.has_nees) {
     j["nees"] = {{"n_steps", r.nees_summary.n_steps}, {"n_missing_cov", r.nees_missing},
                  {"mean_pos", r.nees_summary.mean_pos}, {"mean_ori", r.nees_summary.mean_ori},
-                 {"mean_pose", r.nees_summary.mean_pose}};
+                 {"mean_pose", r.nees_summary.mean_pose},
+                 {"alignment", r.nees_alignment.method_used}};
     if (per_pose) {
       json t = json::array(), p = json::array(), o = json::array(), x = json::array();
       for (const auto& s : r.nees) t.push_back(s.t_ns), p.push_back(s.pos), o.push_back(s.ori), x.push_back(s.pose);
@@ -140,7 +141,8 @@ std::string toText(const EvalResult& r) {
     o << "\nNEES (single run, time-averaged over " << r.nees_summary.n_steps << " poses, "
       << r.nees_missing << " without covariance): position " << fmt("%.3f", r.nees_summary.mean_pos)
       << " (expect 3), orientation " << fmt("%.3f", r.nees_summary.mean_ori)
-      << " (expect 3), pose " << fmt("%.3f", r.nees_summary.mean_pose) << " (expect 6)\n";
+      << " (expect 3), pose " << fmt("%.3f", r.nees_summary.mean_pose) << " (expect 6); "
+      << "alignment " << r.nees_alignment.method_used << "\n";
   }
   return o.str();
 }

@@ -116,6 +116,21 @@ std::vector<StampedPose> readPoseFile(const std::string& path, PoseFileFormat fo
   return out;
 }
 
+GroundTruthTrajectory readGroundTruthFile(const std::string& path, PoseFileFormat format) {
+  if (format == PoseFileFormat::Auto) format = detectPoseFileFormat(path);
+  GroundTruthTrajectory out;
+  if (format != PoseFileFormat::GroundTruthFull) {
+    out.poses = readPoseFile(path, format);
+    return out;
+  }
+  for (const auto& r : io::readGroundTruthFull(path)) {
+    out.poses.push_back({r.state.t_ns, r.state.T_w_b});
+    out.rates.push_back({r.state.v_w, r.omega_b});
+  }
+  if (out.poses.empty()) throw std::runtime_error(path + ": no poses in file");
+  return out;
+}
+
 std::vector<StampedCovariance> readCovarianceFile(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open file");

@@ -1,5 +1,5 @@
 // One-call trajectory evaluation: association, alignment, absolute and relative errors, NEES.
-// See /work/notes/eval_definitions.md (README "Evaluation metrics") for the exact definitions.
+// The exact definitions are in the README, section "Evaluation metrics".
 #pragma once
 
 #include <string>
@@ -13,9 +13,23 @@
 
 namespace gpeio::eval {
 
+/// The alignment the NEES is computed under.
+///   Gauge (default): yaw + position, the gauge of visual-inertial odometry, on the headline's
+///     window. It is the headline alignment itself unless that one also rotates roll/pitch:
+///     SE3 and Sim3 become PosYaw, SE3FirstPose becomes PosYawFirstPose. An SE(3) fit on the
+///     first 5 s carries the early estimate's tilt error (up to a degree, and inside its
+///     covariance then) onto the whole run, where the tilt is known to a few hundredths of a
+///     degree: it made one 59.5 s poster run's orientation NEES 1591 instead of 2.2.
+///   Headline: the headline alignment, whatever it is.
+enum class NeesAlignment { Gauge, Headline };
+
+/// The alignment method NEES uses for a headline method under `mode`.
+AlignMethod neesAlignMethod(AlignMethod headline, NeesAlignment mode);
+
 struct EvalConfig {
   AssociationConfig association;  ///< default: interpolated ground truth (gaps <= 25 ms)
   AlignmentConfig alignment;      ///< headline alignment; default SE(3) on the first 5 s
+  NeesAlignment nees_alignment = NeesAlignment::Gauge;
   RelativeErrorConfig relative;   ///< default 10..50 % of the path length
   bool compute_relative = true;
 };
@@ -30,7 +44,7 @@ struct AbsoluteResult {
 };
 
 struct EvalResult {
-  std::string association_method;
+  std::string association_method;  ///< "nearest", "hermite" or "linear"
   std::size_t n_est = 0, n_gt = 0, n_matched = 0, n_unmatched = 0;
   Timestamp t_first_ns = 0, t_last_ns = 0;  ///< matched span (estimate times + offset)
   Timestamp max_abs_dt_ns = 0;
@@ -43,13 +57,17 @@ struct EvalResult {
   std::vector<RelativeError> relative;
   bool has_nees = false;
   std::size_t nees_missing = 0;      ///< matched poses without a covariance line
-  std::vector<NeesSample> nees;      ///< ground truth mapped into the estimate frame by `windowed`
+  AlignmentResult nees_alignment;    ///< the fit the NEES uses (EvalConfig::nees_alignment)
+  std::vector<NeesSample> nees;      ///< ground truth mapped into the estimate frame by it
   NeesSummary nees_summary;
 };
 
-/// Throws std::invalid_argument when nothing can be matched (message says why).
+/// Throws std::invalid_argument when nothing can be matched (message says why). gt_rates: the
+/// ground truth's velocities, one per sample (GroundTruthTrajectory::ratesOrNull()); with them
+/// the default association interpolates by cubic Hermite.
 EvalResult evaluate(const std::vector<StampedPose>& gt, const std::vector<StampedPose>& est,
-                    const EvalConfig& cfg, const std::vector<StampedCovariance>* cov = nullptr);
+                    const EvalConfig& cfg, const std::vector<StampedCovariance>* cov = nullptr,
+                    const std::vector<PoseRate>* gt_rates = nullptr);
 
 /// Absolute errors of matched pairs under a given alignment (percentages w.r.t. path_length_m).
 AbsoluteResult absoluteResult(const std::vector<StampedPose>& gt,

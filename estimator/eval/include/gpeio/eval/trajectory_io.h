@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "gpeio/core/types.h"
+#include "gpeio/eval/association.h"
 
 namespace gpeio::eval {
 
@@ -29,6 +30,17 @@ PoseFileFormat detectPoseFileFormat(const std::string& path);
 /// Reads T_w_b poses, strictly increasing in time.
 std::vector<StampedPose> readPoseFile(const std::string& path,
                                       PoseFileFormat format = PoseFileFormat::Auto);
+
+/// A ground-truth trajectory and the sample rates its format carries: GroundTruthFull holds
+/// v_w and omega_b (rates has one entry per pose); the other formats hold none (rates empty;
+/// EuRoC's velocity alone does not define a rotation interpolant).
+struct GroundTruthTrajectory {
+  std::vector<StampedPose> poses;
+  std::vector<PoseRate> rates;
+  const std::vector<PoseRate>* ratesOrNull() const { return rates.empty() ? nullptr : &rates; }
+};
+GroundTruthTrajectory readGroundTruthFile(const std::string& path,
+                                          PoseFileFormat format = PoseFileFormat::Auto);
 
 /// 6x6 covariance of the right perturbation xi = [rho; phi] of T_w_b at t_ns
 /// (T_true = T_est * Exp(xi), xi ~ N(0, P)).
