@@ -136,8 +136,8 @@ void registerEval(CLI::App& app, std::shared_ptr<CommandResult> result) {
   cmd->add_option("--align-window", o->window_s, "Alignment window from the first matched pose [s]; <= 0: all poses")->capture_default_str();
   cmd->add_option("--min-extent", o->min_extent, "Position spread [m] below which a position-only fit is degenerate")->capture_default_str();
   cmd->add_option("--nees-align", o->nees_align,
-                  "gauge|same: NEES under yaw + position (posyaw, or posyaw-first for se3-first) "
-                  "whatever --align is, or under --align itself")
+                  "gauge|same: NEES under the first pose's yaw and position (posyaw-first; none "
+                  "stays none), the estimator's gauge, or under --align itself")
       ->capture_default_str();
   cmd->add_flag("--no-fallback", o->no_fallback, "Fail instead of falling back to an orientation-based fit");
   cmd->add_option("--assoc", o->assoc,

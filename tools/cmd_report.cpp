@@ -29,7 +29,7 @@ namespace fs = std::filesystem;
 using json = nlohmann::json;
 
 struct ReportOptions {
-  std::string dir, out, generator, python = "/usr/bin/python3", align = "posyaw";
+  std::string dir, out, generator, python = "/usr/bin/python3", align = "posyaw-first";
   bool force = false;
 };
 
@@ -62,6 +62,7 @@ json gatherRun(const fs::path& run_dir, const fs::path& dataset, const fs::path&
   if (has_cov) cov = readCovarianceFile((run_dir / "covariance.txt").string());
   EvalConfig cfg;
   cfg.alignment.method = align;
+  cfg.nees_alignment = NeesAlignment::Headline;  // the plots' errors, sigmas and NEES agree
   const EvalResult r = evaluate(gt, est, cfg, has_cov ? &cov : nullptr, truth.ratesOrNull());
   const Association as = associate(gt, est, cfg.association, truth.ratesOrNull());
   const auto aligned = applyAlignment(r.windowed.alignment, as.est);
@@ -263,9 +264,10 @@ void registerReport(CLI::App& app, std::shared_ptr<CommandResult> result) {
                   "Plot generator script (default: <source>/reports/report/gpeio_report.py)");
   cmd->add_option("--python", o->python, "Python with matplotlib")->capture_default_str();
   cmd->add_option("--align", o->align,
-                  "Alignment of the per-run plots and the NEES (first 5 s): posyaw (the gauge of "
-                  "visual-inertial odometry) or se3|sim3|none|se3-first|posyaw-first; the accuracy "
-                  "table keeps the study's eval (SE(3), the paper's protocol)")
+                  "Alignment of the per-run plots and the NEES: posyaw-first (the first pose's "
+                  "yaw and position, the estimator's gauge, so errors and sigmas agree) or "
+                  "posyaw|se3|sim3|none|se3-first (fitted on the first 5 s); the accuracy table "
+                  "keeps the study's eval (SE(3), the paper's protocol)")
       ->capture_default_str();
   cmd->add_flag("--force", o->force, "Overwrite an existing report.md");
   cmd->callback([o, result] { result->exit_code = runReport(*o); });

@@ -9,7 +9,7 @@ found (reports/backend/convergence.md).
 Each run folder holds dataset/groundtruth_full.txt, run/trajectory.txt and run/covariance.txt
 (a `gpeio montecarlo` run). Errors are the body-frame right perturbation T_true = T_est Exp(xi),
 xi = [rho; phi], as covariance.txt defines it; yaw = phi projected on the world up axis seen in
-the body frame, tilt = the rest of phi. Ground truth is interpolated (slerp) at the estimate
+the body frame, tilt = the rest of phi. Ground truth is interpolated (cubic Hermite with its velocities, as gpeio eval; --interp linear for SLERP) at the estimate
 times. Printed: RMS yaw error over runs and mean yaw sigma, mean tilt error / sigma and its
 2-dof NEES, mean position error / sigma (mm) and its 3-dof NEES, the 3-dof orientation NEES.
 """
@@ -19,6 +19,7 @@ import os
 
 import numpy as np
 
+from nees_blocks import interpolate
 from tilt_nees import load_cov, quat_to_R
 
 
@@ -29,18 +30,7 @@ def so3_log(R):
     return 0.5 * w if a < 1e-9 else a / (2 * np.sin(a)) * w
 
 
-def slerp(q0, q1, u):
-    if np.dot(q0, q1) < 0:
-        q1 = -q1
-    d = np.clip(np.dot(q0, q1), -1.0, 1.0)
-    if d > 0.9995:
-        q = q0 + u * (q1 - q0)
-        return q / np.linalg.norm(q)
-    th = np.arccos(d)
-    return (np.sin((1 - u) * th) * q0 + np.sin(u * th) * q1) / np.sin(th)
-
-
-def run_rows(r, times):
+def run_rows(r, times, hermite):
     est = np.loadtxt(os.path.join(r, "run", "trajectory.txt"))
     gt = np.loadtxt(os.path.join(r, "dataset", "groundtruth_full.txt"))
     cov = load_cov(os.path.join(r, "run", "covariance.txt"))
@@ -48,10 +38,7 @@ def run_rows(r, times):
     tg = gt[:, 0] * 1e-9
 
     def gt_at(t):
-        j = min(max(int(np.searchsorted(tg, t)), 1), len(tg) - 1)
-        u = (t - tg[j - 1]) / (tg[j] - tg[j - 1])
-        p = (1 - u) * gt[j - 1, 1:4] + u * gt[j, 1:4]
-        return quat_to_R(slerp(gt[j - 1, 4:8], gt[j, 4:8], u)), p
+        return interpolate(gt, t, hermite)
 
     Rg0, pg0 = gt_at(est[0, 0])
     Re0, pe0 = quat_to_R(est[0, 4:8]), est[0, 1:4]
@@ -85,8 +72,11 @@ def main():
     ap.add_argument("runs", help="glob of run folders (quote it)")
     ap.add_argument("--times", nargs="+", type=float, default=[0.5, 1, 1.5, 1.9, 2.1, 3, 5, 9.9],
                     help="seconds after the first estimate")
+    ap.add_argument("--interp", choices=["hermite", "linear"], default="hermite",
+                    help="ground-truth interpolant (linear = SLERP, used before 2026-12-22)")
     a = ap.parse_args()
-    A = [x for x in (run_rows(r, a.times) for r in sorted(glob.glob(a.runs))) if x is not None]
+    A = [x for x in (run_rows(r, a.times, a.interp == "hermite") for r in sorted(glob.glob(a.runs)))
+         if x is not None]
     if not A:
         raise SystemExit(f"no complete run folder matches {a.runs}")
     A = np.array(A)

@@ -168,7 +168,8 @@ def run_summary(sec):
     ]
     if "nees" in e:
         n = e["nees"]
-        lines.append(f"| ANEES position / orientation / pose | {n['mean_pos']:.2f} / {n['mean_ori']:.2f} / "
+        lines.append(f"| ANEES position / orientation / pose ({align_label(sec)}) | "
+                     f"{n['mean_pos']:.2f} / {n['mean_ori']:.2f} / "
                      f"{n['mean_pose']:.2f} (expected 3 / 3 / 6) |")
     r = sec.get("run", {})
     if "realtime_factor" in r:

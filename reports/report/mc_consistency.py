@@ -2,9 +2,11 @@
 """Monte-Carlo consistency table of a study: for every (scene, method), the NEES of position
 and orientation averaged over the study's seeds at each output step (gpeio eval with all runs'
 estimates and covariances), its 95 % chi-square band for that many runs, the time average, and
-the fraction of steps inside the band. The alignment is yaw + position on the first 5 s by
-default (the gauge of visual-inertial odometry; an SE(3) fit would move the alignment's own
-roll/pitch error into the orientation NEES). The ground truth is the dataset's
+the fraction of steps inside the band. The alignment (of the NEES and of the accuracy
+columns alike) is yaw + position fitted on the first 5 s by default (an SE(3) fit would move
+its own roll/pitch error into the orientation NEES); --align posyaw-first aligns the first
+pose's yaw and position only, the estimator's own gauge, which its covariance is relative to
+(a fit adds an error of its own that no covariance holds). The ground truth is the dataset's
 groundtruth_full.txt where it exists (its velocities make `gpeio eval` interpolate by cubic
 Hermite), else groundtruth.txt; --assoc linear reproduces the tables made before 2026-12-22,
 which interpolated linearly / by SLERP.
@@ -32,7 +34,10 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--study", required=True, help="gpeio montecarlo output folder")
     ap.add_argument("--gpeio", required=True, help="gpeio executable")
-    ap.add_argument("--align", default="posyaw", help="gpeio eval --align (default posyaw)")
+    ap.add_argument("--align", default="posyaw",
+                    help="gpeio eval --align of both the NEES and the accuracy (default posyaw, "
+                         "fitted on the first 5 s; posyaw-first: the first pose, the estimator's "
+                         "gauge, the alignment its covariance is relative to)")
     ap.add_argument("--assoc", default="interp", choices=["interp", "linear", "nearest"],
                     help="gpeio eval --assoc (default interp: Hermite with groundtruth_full.txt)")
     ap.add_argument("--out", required=True, help="markdown file to write")
@@ -84,8 +89,8 @@ def main():
                     sys.exit(f"{g}: differs from {poses[0]}: the seeds of {scene} do not share one "
                              "trajectory, a per-step Monte-Carlo NEES is undefined")
             js = os.path.join(tmp, f"{scene}_{method}.json")
-            cmd = [a.gpeio, "eval", "--gt", gts[0], "--align", a.align, "--assoc", a.assoc,
-                   "--no-relative", "--json", js]
+            cmd = [a.gpeio, "eval", "--gt", gts[0], "--align", a.align, "--nees-align", "same",
+                   "--assoc", a.assoc, "--no-relative", "--json", js]
             for e, c in zip(ests, covs):
                 cmd += ["--est", e, "--cov", c]
             p = subprocess.run(cmd, capture_output=True, text=True)

@@ -8,7 +8,7 @@ angular rate: where an orientation excess comes from (reports/eval/ground_truth_
 Each run folder holds dataset/groundtruth_full.txt (t_ns p q v_w omega_b biases),
 run/trajectory.txt and run/covariance.txt (a `gpeio montecarlo` run). The alignment is
 `gpeio eval --align posyaw` on the first 5 s (the fit gpeio computes; only its transform is
-used). The ground truth is interpolated at each estimate time (plus --t-offset seconds) by cubic
+used; --align posyaw-first fits the first pose only, the estimator's own gauge). The ground truth is interpolated at each estimate time (plus --t-offset seconds) by cubic
 Hermite with its velocities (as `gpeio eval` does) or by linear position / SLERP rotation.
 Errors are the body-frame right perturbation T_true = T_est Exp([rho; phi]) of covariance.txt;
 yaw is phi along the world up axis seen in the body frame (1 dof), tilt the rest (2 dof).
@@ -74,10 +74,10 @@ def interpolate(gt, t, hermite):
     return R0 @ so3_exp(tangent), p
 
 
-def alignment(gpeio, gt_path, est_path):
+def alignment(gpeio, gt_path, est_path, method):
     with tempfile.TemporaryDirectory() as td:
         js = os.path.join(td, "e.json")
-        subprocess.run([gpeio, "eval", "--gt", gt_path, "--est", est_path, "--align", "posyaw",
+        subprocess.run([gpeio, "eval", "--gt", gt_path, "--est", est_path, "--align", method,
                         "--no-relative", "--json", js], check=True, stdout=subprocess.DEVNULL)
         al = json.load(open(js))["windowed"]["alignment"]
     return quat_to_R(al["q_gt_est_xyzw"]), np.array(al["t_gt_est_xyz"])
@@ -89,6 +89,8 @@ def main():
     ap.add_argument("--gpeio", required=True)
     ap.add_argument("--block", type=float, default=10.0, help="block length [s]")
     ap.add_argument("--interp", choices=["hermite", "linear"], default="hermite")
+    ap.add_argument("--align", choices=["posyaw", "posyaw-first"], default="posyaw",
+                    help="gpeio eval --align: yaw + position on the first 5 s or the first pose")
     ap.add_argument("--t-offset", type=float, default=0.0, help="added to estimate times [s]")
     a = ap.parse_args()
     runs = sorted(r for pat in a.runs for r in glob.glob(pat))
@@ -98,7 +100,7 @@ def main():
     for r in runs:
         gt_path = os.path.join(r, "dataset", "groundtruth_full.txt")
         est_path = os.path.join(r, "run", "trajectory.txt")
-        Ra, ta = alignment(a.gpeio, gt_path, est_path)
+        Ra, ta = alignment(a.gpeio, gt_path, est_path, a.align)
         gt = np.loadtxt(gt_path)
         est = np.loadtxt(est_path)
         cov = load_cov(os.path.join(r, "run", "covariance.txt"))
@@ -123,7 +125,8 @@ def main():
     tg = gt[:, 0] * 1e-9
     rate = np.array([np.linalg.norm(so3_log(quat_to_R(gt[i - 1, 4:8]).T @ quat_to_R(gt[i, 4:8])))
                      / (tg[i] - tg[i - 1]) for i in range(1, len(gt))])
-    print(f"# {len(runs)} runs, interpolation {a.interp}, t-offset {a.t_offset} s")
+    print(f"# {len(runs)} runs, alignment {a.align}, interpolation {a.interp}, "
+          f"t-offset {a.t_offset} s")
     print("| block (s) | rate (rad/s) | yaw (1) | tilt (2) | orientation (3) | position (3) | "
           "yaw sigma (deg) | tilt sigma (deg) |")
     print("|---|---|---|---|---|---|---|---|")

@@ -6,7 +6,8 @@
 Each argument is a run folder of `gpeio montecarlo` (dataset/groundtruth_full.txt beside
 run/trajectory.txt and run/covariance.txt) or a folder with those two sub-folders. Tilt is the
 angle between the world's up axis seen in the estimated body frame and in the true one, so it
-needs no alignment (yaw and position are the gauge). Its covariance is the orientation block
+needs no alignment (yaw and position are the gauge); the ground truth is interpolated by cubic Hermite
+with its velocities, as gpeio eval does. Its covariance is the orientation block
 of covariance.txt (right perturbation, body frame) projected on the plane orthogonal to the
 estimated up axis; NEES has 2 dof (expected 2).
 """
@@ -46,6 +47,7 @@ def main():
     ap.add_argument("--times", nargs="+", type=float, default=[0.5, 1, 1.5, 2, 3, 4, 5, 7, 9.9],
                     help="seconds after the first estimate")
     a = ap.parse_args()
+    from nees_blocks import interpolate  # here: nees_blocks imports this module
     for r in a.runs:
         est = np.loadtxt(os.path.join(r, "run", "trajectory.txt"))
         gt = np.loadtxt(os.path.join(r, "dataset", "groundtruth_full.txt"))
@@ -56,14 +58,10 @@ def main():
         for t in a.times:
             i = int(np.argmin(abs(est[:, 0] - (est[0, 0] + t))))
             te = est[i, 0]
-            j = int(np.searchsorted(tg, te))
-            j = min(max(j, 1), len(tg) - 1)
-            u = (te - tg[j - 1]) / (tg[j] - tg[j - 1])
-            if min(abs(tg[j - 1] - te), abs(tg[j] - te)) > 0.006:
+            if te < tg[0] or te > tg[-1]:
                 continue
-            # up axis in the true body frame, interpolated between the two samples
-            zg = (1 - u) * quat_to_R(gt[j - 1, 4:8]).T[:, 2] + u * quat_to_R(gt[j, 4:8]).T[:, 2]
-            zg /= np.linalg.norm(zg)
+            # up axis in the true body frame at te (cubic Hermite, as gpeio eval)
+            zg = interpolate(gt, te, True)[0].T[:, 2]
             ze = quat_to_R(est[i, 4:8]).T[:, 2]
             d = np.cross(ze, zg)  # body-frame rotation (axis * sin) taking ze to zg
             k = int(keys[np.argmin(abs(keys - int(round(te * 1e9))))])

@@ -281,71 +281,119 @@ TEST(Evaluate, NeesUsesGroundTruthMappedIntoTheEstimateFrame) {
   EXPECT_GT(r.nees_summary.mean_pose, 2.0);  // about 6 * (7/12) with 5 of 12 s error-free
 }
 
-TEST(Evaluate, GaugeNeesIgnoresTheEarlyTiltAnSe3FitCarries) {
+TEST(Evaluate, GaugeNeesUsesTheFirstPoseNotAFitThatCarriesTheEarlyTilt) {
   // The estimate lives in a frame that differs from the ground truth's by yaw and position
-  // (the VIO gauge). In its first 5 s its whole trajectory is tilted by 0.02 rad about the
-  // centroid of those poses (an early gravity error, inside its covariance then); after 5 s the
-  // tilt is corrected and the remaining error is small and consistent with P. The SE(3) fit on
-  // the first 5 s takes the early tilt for the frame difference and moves it onto every later
-  // pose; the gauge alignment (yaw + position) does not.
+  // (the VIO gauge), and its first pose is exact there (the estimator pins it). Over its first
+  // 5 s the trajectory is tilted by 0.02 rad about that first pose (an early gravity error,
+  // inside its covariance then); after 5 s the tilt is corrected and the remaining error is
+  // small and consistent with P. The gauge alignment (the first pose's yaw and position) maps
+  // the ground truth exactly; the SE(3) fit on the first 5 s takes the early tilt for the frame
+  // difference and moves it onto every later pose.
   const auto gt = makeTrajectory(12.0, 20.0);
   const SE3d T_est_gt(SO3d::exp(Vec3(0, 0, 0.7)), Vec3(0.3, -1.0, 0.2));
-  Vec3 c = Vec3::Zero();
-  int n_early = 0;
-  for (const auto& sp : gt)
-    if (sp.t_ns <= 5 * kSToNs) c += sp.T_w_b.translation(), ++n_early;
-  c /= n_early;
-  const SE3d T_tilt = SE3d(SO3d(), c) * SE3d(SO3d::exp(Vec3(0.02, 0, 0)), Vec3::Zero()) *
-                      SE3d(SO3d(), -c);
+  const Vec3 p0 = gt.front().T_w_b.translation();
+  const SE3d T_tilt = SE3d(SO3d(), p0) * SE3d(SO3d::exp(Vec3(0.02, 0, 0)), Vec3::Zero()) *
+                      SE3d(SO3d(), -p0);
   Mat6 P_late = Mat6::Identity();
   P_late.topLeftCorner<3, 3>() *= 0.01 * 0.01;
   P_late.bottomRightCorner<3, 3>() *= 0.002 * 0.002;
-  const Mat6 P_early = 100.0 * P_late;  // 1 m and 0.02 rad sigma
+  const Mat6 P_early = 100.0 * P_late;  // 0.1 m and 0.02 rad sigma
   const Mat6 L = P_late.llt().matrixL();
   std::mt19937_64 rng(43);
   std::normal_distribution<double> n01(0.0, 1.0);
   std::vector<StampedPose> est = gt;
   std::vector<StampedCovariance> cov;
-  double exact_late = 0;
-  int n_late = 0;
+  std::vector<Vec6> xis;
   for (auto& sp : est) {
+    Vec6 xi = Vec6::Zero();
     if (sp.t_ns <= 5 * kSToNs) {
       sp.T_w_b = T_est_gt * T_tilt * sp.T_w_b;
       cov.push_back({sp.t_ns, P_early});
-      continue;
+    } else {
+      Vec6 z;
+      for (int i = 0; i < 6; ++i) z(i) = n01(rng);
+      xi = L * z;
+      sp.T_w_b = T_est_gt * sp.T_w_b * SE3d::exp(-xi);
+      cov.push_back({sp.t_ns, P_late});
     }
-    Vec6 z;
-    for (int i = 0; i < 6; ++i) z(i) = n01(rng);
-    const Vec6 xi = L * z;
-    exact_late += xi.tail<3>().dot(P_late.bottomRightCorner<3, 3>().inverse() * xi.tail<3>());
-    ++n_late;
-    sp.T_w_b = T_est_gt * sp.T_w_b * SE3d::exp(-xi);
-    cov.push_back({sp.t_ns, P_late});
+    xis.push_back(xi);
   }
-  exact_late /= n_late;
-  auto lateOrientationNees = [&](NeesAlignment mode, std::string* used) {
+  auto evalWith = [&](NeesAlignment mode) {
     EvalConfig cfg;  // headline: SE(3) on the first 5 s
     cfg.nees_alignment = mode;
-    const EvalResult r = evaluate(gt, est, cfg, &cov);
-    *used = r.nees_alignment.method_used;
-    double m = 0;
-    for (const auto& s : r.nees)
-      if (s.t_ns > 5 * kSToNs) m += s.ori / n_late;
-    return m;
+    return evaluate(gt, est, cfg, &cov);
   };
-  std::string gauge_used, same_used;
-  const double gauge = lateOrientationNees(NeesAlignment::Gauge, &gauge_used);
-  const double same = lateOrientationNees(NeesAlignment::Headline, &same_used);
-  std::printf("[eval] orientation NEES after 5 s: exact %.2f, gauge (%s) %.2f, se3 (%s) %.2f\n",
-              exact_late, gauge_used.c_str(), gauge, same_used.c_str(), same);
-  EXPECT_EQ(gauge_used.rfind("posyaw", 0), 0u) << gauge_used;
-  EXPECT_EQ(same_used.rfind("se3", 0), 0u) << same_used;
-  EXPECT_NEAR(gauge, exact_late, 0.25 * exact_late);
-  EXPECT_GT(same, 10 * exact_late);  // (0.02 / 0.002)^2 = 100 per step from the carried tilt
-  EXPECT_EQ(neesAlignMethod(AlignMethod::SE3FirstPose, NeesAlignment::Gauge),
+  const EvalResult gauge = evalWith(NeesAlignment::Gauge);
+  const EvalResult same = evalWith(NeesAlignment::Headline);
+  EXPECT_EQ(gauge.nees_alignment.method_used.rfind("posyaw-first", 0), 0u)
+      << gauge.nees_alignment.method_used;
+  EXPECT_EQ(same.nees_alignment.method_used.rfind("se3", 0), 0u) << same.nees_alignment.method_used;
+  ASSERT_EQ(gauge.nees.size(), gt.size());
+  const Mat6 Pinv = P_late.inverse();
+  double exact = 0, g = 0, h = 0;
+  int n_late = 0;
+  for (std::size_t k = 0; k < gt.size(); ++k) {
+    if (gt[k].t_ns <= 5 * kSToNs) continue;
+    EXPECT_NEAR(gauge.nees[k].pose, xis[k].dot(Pinv * xis[k]), 1e-6 * (1 + xis[k].dot(Pinv * xis[k])));
+    const Vec3 phi = xis[k].tail<3>();
+    exact += phi.dot(P_late.bottomRightCorner<3, 3>().inverse() * phi);
+    g += gauge.nees[k].ori;
+    h += same.nees[k].ori;
+    ++n_late;
+  }
+  std::printf("[eval] orientation NEES after 5 s: exact %.2f, gauge %.2f, se3 fit %.2f\n",
+              exact / n_late, g / n_late, h / n_late);
+  EXPECT_NEAR(g, exact, 1e-6 * exact);
+  EXPECT_GT(h, 10 * exact);  // (0.02 / 0.002)^2 = 100 per step from the carried tilt
+  EXPECT_EQ(neesAlignMethod(AlignMethod::SE3, NeesAlignment::Gauge), AlignMethod::PosYawFirstPose);
+  EXPECT_EQ(neesAlignMethod(AlignMethod::PosYaw, NeesAlignment::Gauge),
             AlignMethod::PosYawFirstPose);
   EXPECT_EQ(neesAlignMethod(AlignMethod::None, NeesAlignment::Gauge), AlignMethod::None);
   EXPECT_EQ(neesAlignMethod(AlignMethod::Sim3, NeesAlignment::Headline), AlignMethod::Sim3);
+}
+
+TEST(Evaluate, AFittedAlignmentInflatesTheNees) {
+  // README "5. NEES": 25 runs of 15 s at 20 Hz whose poses carry independent errors with
+  // sigma_p = 2 cm and sigma_phi = 0.01 rad (consistent covariances), in the ground truth's
+  // frame. Without alignment the Monte-Carlo NEES is at its expectation; a 5 s SE(3) fit has an
+  // error of its own that no covariance holds, and inflates it.
+  const auto gt = makeTrajectory(15.0, 20.0);
+  Mat6 P = Mat6::Identity();
+  P.topLeftCorner<3, 3>() *= 0.02 * 0.02;
+  P.bottomRightCorner<3, 3>() *= 0.01 * 0.01;
+  const Mat6 L = P.llt().matrixL();
+  std::mt19937_64 rng(47);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  std::vector<std::vector<NeesSample>> none_runs, se3_runs;
+  for (int run = 0; run < 25; ++run) {
+    std::vector<StampedPose> est = gt;
+    std::vector<StampedCovariance> cov;
+    for (auto& sp : est) {
+      Vec6 z;
+      for (int i = 0; i < 6; ++i) z(i) = n01(rng);
+      sp.T_w_b = sp.T_w_b * SE3d::exp(-(L * z));
+      cov.push_back({sp.t_ns, P});
+    }
+    EvalConfig cfg;
+    cfg.compute_relative = false;
+    cfg.nees_alignment = NeesAlignment::Headline;
+    cfg.alignment.method = AlignMethod::None;
+    none_runs.push_back(evaluate(gt, est, cfg, &cov).nees);
+    cfg.alignment.method = AlignMethod::SE3;  // first 5 s
+    se3_runs.push_back(evaluate(gt, est, cfg, &cov).nees);
+  }
+  const MonteCarloNees none = monteCarloNees(none_runs), se3 = monteCarloNees(se3_runs);
+  std::printf("[eval] 25 runs: no alignment %.2f / %.2f / %.2f (%.0f %% of steps in band), "
+              "5 s SE(3) %.2f / %.2f / %.2f (%.0f %%)\n",
+              none.mean_pos, none.mean_ori, none.mean_pose, 100 * none.frac_pose_in_band,
+              se3.mean_pos, se3.mean_ori, se3.mean_pose, 100 * se3.frac_pose_in_band);
+  const NeesBand grand3 = neesBand(3, 25 * static_cast<int>(gt.size()), 0.99);
+  EXPECT_GT(none.mean_pos, grand3.lo);
+  EXPECT_LT(none.mean_pos, grand3.hi);
+  EXPECT_GT(none.mean_ori, grand3.lo);
+  EXPECT_LT(none.mean_ori, grand3.hi);
+  EXPECT_GT(se3.mean_pose, none.mean_pose + 0.3);
+  EXPECT_LT(se3.frac_pose_in_band, none.frac_pose_in_band);
 }
 
 TEST(Evaluate, JsonAndTextCarryTheNumbers) {

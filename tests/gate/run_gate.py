@@ -8,9 +8,9 @@ against the thresholds recorded in tests/gate/thresholds.json.
 Steps: `gpeio simulate --no-render` (IMU, ground truth, tracks_ideal.txt; the thresholds file's
 "sim_set" entries are passed as --set), `gpeio run` for each method (automatic
 initialisation), `gpeio eval` against groundtruth_full.txt (its velocities give the Hermite
-association; alignment fitted on the first 5 s, by default yaw + position:
-the gauge of visual-inertial odometry, roll and pitch stay as estimated; NEES with the
-covariance file). Checks per method: position RMS (m and % of path), orientation RMS (deg), and
+association; accuracy after yaw + position fitted on the first 5 s by default, roll and
+pitch stay as estimated; NEES with the covariance file under eval's default gauge, the first
+pose's yaw and position). Checks per method: position RMS (m and % of path), orientation RMS (deg), and
 the time-averaged position and orientation NEES below a ceiling (3 dof each; a consistent
 estimator averages 3). Determinism: the first method is run a second time and its trajectory
 and covariance files must be byte-identical. `gpeio bench-backend` runs 2 s of CT-IMU with and

@@ -21,13 +21,8 @@ AbsoluteResult absoluteResult(const std::vector<StampedPose>& gt,
 }
 
 AlignMethod neesAlignMethod(AlignMethod headline, NeesAlignment mode) {
-  if (mode == NeesAlignment::Headline) return headline;
-  switch (headline) {
-    case AlignMethod::SE3:
-    case AlignMethod::Sim3: return AlignMethod::PosYaw;
-    case AlignMethod::SE3FirstPose: return AlignMethod::PosYawFirstPose;
-    default: return headline;
-  }
+  if (mode == NeesAlignment::Headline || headline == AlignMethod::None) return headline;
+  return AlignMethod::PosYawFirstPose;
 }
 
 EvalResult evaluate(const std::vector<StampedPose>& gt, const std::vector<StampedPose>& est,

@@ -14,12 +14,14 @@
 namespace gpeio::eval {
 
 /// The alignment the NEES is computed under.
-///   Gauge (default): yaw + position, the gauge of visual-inertial odometry, on the headline's
-///     window. It is the headline alignment itself unless that one also rotates roll/pitch:
-///     SE3 and Sim3 become PosYaw, SE3FirstPose becomes PosYawFirstPose. An SE(3) fit on the
-///     first 5 s carries the early estimate's tilt error (up to a degree, and inside its
-///     covariance then) onto the whole run, where the tilt is known to a few hundredths of a
-///     degree: it made one 59.5 s poster run's orientation NEES 1591 instead of 2.2.
+///   Gauge (default): the yaw and position of the first matched pose (PosYawFirstPose), the
+///     gauge a visual-inertial estimator fixes at its first state (gpeio holds its first knot's
+///     yaw and position to 1 mrad and 1 mm), so that its covariance is relative to that pose.
+///     With a headline of None it is None. A fit over a window adds an error of its own that
+///     no covariance holds: on the room flight (8 whole runs) yaw + position on the first 5 s
+///     gives GP-IMU an orientation ANEES of 6.81, the first pose 2.72, and an SE(3) fit also
+///     carries the early tilt error onto the whole run (one 59.5 s poster run: 1591 against
+///     3.9).
 ///   Headline: the headline alignment, whatever it is.
 enum class NeesAlignment { Gauge, Headline };
 

@@ -1,0 +1,21 @@
+# CT-IMU's opt-in remedies for the poster motion against the converged solver of session 12
+# (issue 5; adaptive_qc.md, ct_gyro_rotation.md and realtime.md measured them with the old
+# trust region), one at a time: the WNOA Qc from the IMU's twist with the gyro rate factor,
+# the observation's rotation from the gyro, and a stronger rotation PSD. 10 s poster, 8 seeds;
+# the default-grid reference is consistency25's seeds 1-8.
+#   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/ct_poster_remedies.yaml --out DIR --jobs 2
+#   /usr/bin/python3 reports/report/mc_consistency.py --study DIR --gpeio build/tools/gpeio --accuracy --align posyaw-first --out reports/results/ct_fine_grid/poster_remedies.md
+name: ct_poster_remedies
+description: CT-IMU on 10 s poster, 8 seeds, qc_adaptive+ct_gyro_rate, ct_gyro_rotation, qc_rotation_scale 100, one at a time
+scenes: [poster]
+duration_s: 10
+methods: [ct-imu]
+seeds: {first: 1, count: 8}
+input: ideal
+sweep_mode: one_at_a_time
+sweeps:
+  backend.qc_adaptive+backend.ct_gyro_rate: [1]
+  backend.ct_gyro_rotation: [1]
+  backend.qc_rotation_scale: [100]
+timeout_s: 1200
+diverge_threshold_m: 5
