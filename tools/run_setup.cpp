@@ -52,8 +52,8 @@ const std::map<std::string, std::string>& overrideKeys() {
       {"ct_gyro_rate", "CT-IMU: 1 = each knot's angular rate is tied to the gyroscope, 0 = WNOA prior only (default 0)"},
       {"qc_adaptive_window_s", "CT-IMU: IMU history of the adaptive Qc in seconds (default 0.25)"},
       {"window_knots", "knots in the sliding window (default 40)"},
-      {"init_knots", "knots of data the initialiser uses (default 20, 1 s at the default grid)"},
-      {"init_max_knots", "knots the initialiser grows to while the scale is unobservable (default 100)"},
+      {"init_window_s", "seconds of data the initialiser uses (default 1)"},
+      {"init_max_window_s", "seconds the initialiser grows to while the scale is unobservable (default 5)"},
       {"knot_dt_s", "state grid spacing in seconds (default 0.05)"},
       {"pixel_sigma", "observation noise in pixels (default 0.5)"},
       {"huber_px", "Huber threshold in pixel standard deviations (default 1.5)"},
@@ -126,8 +126,8 @@ void applyOverride(backend::BackendConfig& cfg, const std::string& assignment) {
   else if (key == "ct_gyro_rate") cfg.inertial.wnoa.gyro_rate_factor = parseInt(key, value) != 0;
   else if (key == "qc_adaptive_window_s") cfg.inertial.wnoa.adaptive.window_s = parseNumber(key, value);
   else if (key == "window_knots") cfg.window_knots = parseInt(key, value);
-  else if (key == "init_knots") cfg.init_knots = parseInt(key, value);
-  else if (key == "init_max_knots") cfg.init_max_knots = parseInt(key, value);
+  else if (key == "init_window_s") cfg.init_window_s = parseNumber(key, value);
+  else if (key == "init_max_window_s") cfg.init_max_window_s = parseNumber(key, value);
   else if (key == "knot_dt_s") cfg.knot_dt_ns = fromSeconds(parseNumber(key, value));
   else if (key == "pixel_sigma") cfg.pixel_sigma = parseNumber(key, value);
   else if (key == "huber_px") cfg.huber_px = parseNumber(key, value);

@@ -124,7 +124,8 @@ def main():
             summary.append({"scene": scene, "method": method, **m, **acc,
                             "not_ok_runs": skipped[(scene, method)]})
     text = ["# Monte-Carlo consistency", "",
-            f"Study `{a.study}`; `gpeio eval --align {a.align} --assoc {a.assoc}` (first 5 s; "
+            f"Study `{a.study}`; `gpeio eval --align {a.align} --assoc {a.assoc}` "
+            f"({'the first pose' if a.align.endswith('-first') else 'first 5 s'}; "
             f"ground truth {os.path.basename(gts[0]) if groups else '-'}) over every seed's "
             "estimate and covariance; NEES averaged over the runs at each output step, then over "
             "time (ANEES). Expected value 3 for both (3 dof). A value above the band means the "

@@ -15,5 +15,9 @@ set:
   knot_dt_s: 0.025
   window_knots: 60
   backend.solve_every_knots: 8
+  # the initialiser's window as it was in knots (20 / 100 of 0.025 s) when this ran; since
+  # session 13 it is in seconds (default 1 s / 5 s, ct_fine_grid_init.yaml)
+  backend.init_window_s: 0.5
+  backend.init_max_window_s: 2.5
 timeout_s: 1200
 diverge_threshold_m: 5

@@ -1,7 +1,9 @@
 # CT-IMU on the 0.025 s grid of ct_fine_grid.yaml with the initialiser's window kept at its
-# default duration (init_knots 40 = 1 s, init_max_knots 200 = 5 s, instead of 20 and 100
-# knots = 0.5 and 2.5 s): on the fine grid 3 of 8 10 s poster runs lost vision at 2.4 s.
-# 10 s poster and boxes, 8 seeds (issue 5).
+# default duration (1 s, grown to 5 s; ct_fine_grid.yaml ran with 0.5 s / 2.5 s, the default's
+# 20 / 100 knots on this grid): on the fine grid 3 of 8 10 s poster runs lost vision at 2.4 s.
+# When this ran the window was counted in knots (init_knots=40 init_max_knots=200); since
+# session 13 it is in seconds and these are the defaults. 10 s poster and boxes, 8 seeds
+# (issue 5).
 #   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/ct_fine_grid_init.yaml --out DIR --jobs 2
 #   /usr/bin/python3 reports/report/mc_consistency.py --study DIR --gpeio build/tools/gpeio --accuracy --align posyaw-first --out reports/results/ct_fine_grid/fine_grid_init.md
 name: ct_fine_grid_init
@@ -15,7 +17,7 @@ set:
   knot_dt_s: 0.025
   window_knots: 60
   backend.solve_every_knots: 8
-  backend.init_knots: 40
-  backend.init_max_knots: 200
+  backend.init_window_s: 1
+  backend.init_max_window_s: 5
 timeout_s: 1200
 diverge_threshold_m: 5

@@ -439,6 +439,22 @@ TEST(Estimator, LandmarkTruthDiagnosis) {
   EXPECT_NEAR(rms[1], rms[0], 0.1 * rms[0]);
 }
 
+TEST(BackendConfig, InitialiserWindowIsInSecondsWhateverTheGrid) {
+  // Counted in knots, the initialiser's 1 s / 5 s halved on a 0.025 s grid, and 3 of 8
+  // ten-second poster runs then lost vision at 2.4 s (reports/backend/ct_fine_grid.md).
+  backend::BackendConfig cfg;
+  EXPECT_EQ(cfg.initKnots(), 20);
+  EXPECT_EQ(cfg.initMaxKnots(), 100);
+  cfg.knot_dt_ns = 25'000'000;
+  EXPECT_EQ(cfg.initKnots(), 40);
+  EXPECT_EQ(cfg.initMaxKnots(), 200);
+  cfg.knot_dt_ns = 30'000'000;  // 33.3 and 166.7 knots: rounded
+  EXPECT_EQ(cfg.initKnots(), 33);
+  EXPECT_EQ(cfg.initMaxKnots(), 167);
+  cfg.init_max_window_s = cfg.init_window_s;
+  EXPECT_EQ(cfg.initMaxKnots(), cfg.initKnots());
+}
+
 TEST(Estimator, RejectsBadInput) {
   auto sc = test::makeScenario(Method::GpImu, 0.2, 0.5, false, 1);
   backend::Estimator est(sc.cfg);
@@ -468,6 +484,9 @@ TEST(Estimator, RejectsBadInput) {
       {"initial_trust_region_radius", [](auto& c) { c.initial_trust_region_radius = 1e17; }},
       {"absolute_cost_tolerance", [](auto& c) { c.absolute_cost_tolerance = -1; }},
       {"init_sigma_ba", [](auto& c) { c.init_sigma_ba = 0; }},
+      {"init_window_s", [](auto& c) { c.init_window_s = 0.04; }},  // one knot of 0.05 s
+      {"init_window_s", [](auto& c) { c.init_window_s = std::nan(""); }},
+      {"init_max_window_s", [](auto& c) { c.init_max_window_s = 0.5; }},  // below the 1 s
       // --set qc_rotation_scale=0
       {"inertial.wnoa.Qc",
        [](backend::BackendConfig& c) { c.inertial.wnoa.Qc.bottomRightCorner<3, 3>() *= 0.0; }},

@@ -1,5 +1,7 @@
 #include "gpeio/backend/backend_config.h"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include <Eigen/Cholesky>
@@ -12,6 +14,17 @@ Method methodFromName(const std::string& name) {
   if (name == "ct-imu") return Method::CtImu;
   if (name == "gp-imu") return Method::GpImu;
   throw std::invalid_argument("unknown method '" + name + "' (expected ct-imu or gp-imu)");
+}
+
+namespace {
+int knotsIn(double seconds, Timestamp knot_dt_ns) {
+  return static_cast<int>(std::llround(seconds * 1e9 / static_cast<double>(knot_dt_ns)));
+}
+}  // namespace
+
+int BackendConfig::initKnots() const { return knotsIn(init_window_s, knot_dt_ns); }
+int BackendConfig::initMaxKnots() const {
+  return std::max(initKnots(), knotsIn(init_max_window_s, knot_dt_ns));
 }
 
 void BackendConfig::validate() const {
@@ -46,8 +59,10 @@ void BackendConfig::validate() const {
   if (!(initial_trust_region_radius > 0 && initial_trust_region_radius <= 1e16))
     bad("initial_trust_region_radius", "must be in (0, 1e16] (Ceres' max_trust_region_radius)");
   if (max_iterations_after_gating < 0) bad("max_iterations_after_gating", "must be >= 0");
-  if (init_knots < 2) bad("init_knots", "must be >= 2");
-  if (init_max_knots < init_knots) bad("init_max_knots", "must be >= init_knots");
+  if (!(init_window_s > 0) || init_window_s > 1e3 || initKnots() < 2)
+    bad("init_window_s", "must cover at least 2 knots and be at most 1000 s");
+  if (!(init_max_window_s >= init_window_s) || init_max_window_s > 1e3)
+    bad("init_max_window_s", "must be >= init_window_s and at most 1000 s");
   if (!(calib.camera.fx > 0 && calib.camera.fy > 0)) bad("calib.camera", "has no valid focal length");
   if (!(inertial.preintegration.noise.rate_hz > 0)) bad("inertial noise rate_hz", "must be > 0");
   if (!(inertial.wnoa.adaptive.window_s > 0)) bad("inertial.wnoa.adaptive.window_s", "must be > 0");

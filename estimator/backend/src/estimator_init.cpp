@@ -65,7 +65,8 @@ bool Estimator::tryInitialize() {
     if (toSeconds(t_warm - warm_state_->t_ns) <= cfg_.warm_max_gap_s) return warmRestart(t_warm);
     warm_state_.reset();  // too long without vision: the dead-reckoned state is not trusted
   }
-  const Timestamp t_end = t0 + (cfg_.init_knots + init_extra_knots_) * cfg_.knot_dt_ns;
+  const int init_knots = cfg_.initKnots(), init_max_knots = cfg_.initMaxKnots();
+  const Timestamp t_end = t0 + (init_knots + init_extra_knots_) * cfg_.knot_dt_ns;
   if (imu_.back().t_ns < t_end + margin) return false;
   // Static check on the first 0.5 s.
   Vec3 mg = Vec3::Zero(), ma = Vec3::Zero(), sg = Vec3::Zero(), sa = Vec3::Zero();
@@ -99,10 +100,9 @@ bool Estimator::tryInitialize() {
     return true;
   }
   // Too little acceleration for the metric scale: use a longer window from the same start
-  // (up to init_max_knots). Otherwise (too few features yet) slide the window forward.
-  if (low_excitation && cfg_.init_knots + init_extra_knots_ < cfg_.init_max_knots) {
-    init_extra_knots_ = std::min(init_extra_knots_ + cfg_.init_knots / 2,
-                                 cfg_.init_max_knots - cfg_.init_knots);
+  // (up to init_max_window_s). Otherwise (too few features yet) slide the window forward.
+  if (low_excitation && init_knots + init_extra_knots_ < init_max_knots) {
+    init_extra_knots_ = std::min(init_extra_knots_ + init_knots / 2, init_max_knots - init_knots);
     return false;
   }
   init_extra_knots_ = 0;

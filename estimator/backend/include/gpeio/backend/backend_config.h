@@ -156,8 +156,12 @@ struct BackendConfig {
 
   // Initialisation and failure handling
   InitMode init_mode = InitMode::Auto;
-  int init_knots = 20;                ///< knots (1 s) of data used by the initialiser
-  int init_max_knots = 100;           ///< grown up to this (5 s) while the scale is unobservable
+  /// Seconds of data the initialiser uses, and the length it grows to while the scale is
+  /// unobservable. In seconds, not knots, so that a finer grid keeps them (session 13: counted
+  /// in knots they halved on the 0.025 s grid, and 3 of 8 10 s poster runs lost vision at
+  /// 2.4 s). Rounded to whole knots (initKnots(), initMaxKnots()).
+  double init_window_s = 1.0;
+  double init_max_window_s = 5.0;
   double static_gyro_std = 0.02;      ///< rad/s: below this (and accel), the start is static
   double static_accel_std = 0.15;     ///< m/s^2
   double static_max_flow_px = 2.0;    ///< and features moving less than this over 0.5 s
@@ -198,6 +202,10 @@ struct BackendConfig {
 
   /// Throws std::invalid_argument naming the first bad field.
   void validate() const;
+  /// init_window_s and init_max_window_s in knots of knot_dt_ns (rounded, >= 2 and >=
+  /// initKnots() respectively).
+  int initKnots() const;
+  int initMaxKnots() const;
 };
 
 }  // namespace gpeio::backend

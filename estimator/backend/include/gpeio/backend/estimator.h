@@ -212,7 +212,7 @@ class Estimator {
   int low_vision_knots_ = 0;  // consecutive knots of a full window with too few landmarks
   int unsolved_knots_ = 0;    // knots added since the last solve
   double pending_preint_s_ = 0, pending_total_s_ = 0;  // their time, for the next stats row
-  int init_extra_knots_ = 0;  // initialisation window grown beyond init_knots (low excitation)
+  int init_extra_knots_ = 0;  // initialisation window grown beyond initKnots() (low excitation)
 
   bool initialized_ = false;
   std::optional<NavState> gt_init_;
