@@ -1,0 +1,17 @@
+# CT-IMU on the default 0.05 s grid with the adaptive WNOA Qc alone (qc_adaptive=1, no gyro
+# rate factor), against the converged solver: 10 s poster, boxes and room, 8 seeds (the
+# consistency25 datasets of seeds 1-8), and the whole poster sequence, 4 seeds. On the
+# 0.025 s grid it makes whole poster accurate and consistent (ct_fine_grid_qc_whole.yaml).
+#   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/ct_qc_adaptive.yaml --out DIR --jobs 2
+#   /usr/bin/python3 reports/report/mc_consistency.py --study DIR --gpeio build/tools/gpeio --accuracy --align posyaw-first --out reports/results/ct_fine_grid/qc_adaptive_default_grid.md
+name: ct_qc_adaptive
+description: CT-IMU, default grid, adaptive Qc, 10 s poster, boxes, room (8 seeds) and whole poster (4 seeds)
+scenes: [poster, boxes, room]
+duration_s: 10
+methods: [ct-imu]
+seeds: {first: 1, count: 8}
+input: ideal
+set:
+  backend.qc_adaptive: 1
+timeout_s: 1200
+diverge_threshold_m: 5

@@ -1,0 +1,20 @@
+# imu_noise_sweep.yaml's protocol for CT-IMU with the adaptive WNOA Qc (qc_adaptive=1): 8 s
+# of poster, IMU noise 0.5x-8x DAVIS, seeds 1-2. Session 6 saw the adaptive Qc with the gyro
+# rate factor diverge at 2x-8x noise (adaptive_qc.md); this is the adaptive Qc alone with the
+# converged solver. Reference: imu_noise_sweep's CT-IMU rows.
+#   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/ct_qc_adaptive_noise.yaml --out DIR --jobs 2
+#   /usr/bin/python3 reports/report/mc_consistency.py --study DIR --gpeio build/tools/gpeio --accuracy --align posyaw-first --out reports/results/ct_fine_grid/qc_adaptive_noise.md
+name: ct_qc_adaptive_noise
+description: CT-IMU, adaptive Qc, accuracy and NEES vs IMU noise scale (0.5x-8x DAVIS), poster 8 s
+scenes: [poster]
+duration_s: 8
+methods: [ct-imu]
+seeds: {first: 1, count: 2}
+input: ideal
+sweeps:
+  imu_noise_scale: [0.5, 1, 2, 4, 8]
+set:
+  tracks.num_landmarks: 100
+  backend.qc_adaptive: 1
+timeout_s: 1200
+diverge_threshold_m: 5
