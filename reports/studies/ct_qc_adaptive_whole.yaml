@@ -1,13 +1,13 @@
 # ct_qc_adaptive.yaml (default grid, adaptive WNOA Qc alone) on the whole poster sequence,
-# 4 seeds; the 0.025 s grid's result is ct_fine_grid_qc_whole.yaml.
+# 8 seeds; the 0.025 s grid's result is ct_fine_grid_qc_whole.yaml.
 #   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/ct_qc_adaptive_whole.yaml --out DIR --jobs 2
 #   /usr/bin/python3 reports/report/mc_consistency.py --study DIR --gpeio build/tools/gpeio --accuracy --align posyaw-first --out reports/results/ct_fine_grid/qc_adaptive_default_grid_whole.md
 name: ct_qc_adaptive_whole
-description: CT-IMU, default grid, adaptive Qc, whole poster, 4 seeds
+description: CT-IMU, default grid, adaptive Qc, whole poster, 8 seeds
 scenes: [poster]
 duration_s: 59.5
 methods: [ct-imu]
-seeds: {first: 1, count: 4}
+seeds: {first: 1, count: 8}
 input: ideal
 set:
   backend.qc_adaptive: 1
