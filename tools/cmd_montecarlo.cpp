@@ -132,15 +132,12 @@ class Runner {
       : o_(o), s_(s), hash_(std::move(hash)), dir_(std::move(dir)), exe_(selfExe()),
         run_exe_(o.run_exe.empty() ? exe_ : fs::absolute(o.run_exe).string()) {}
 
-  /// The eval step of run folder rd (in-process, writes rd/eval.json and rd/eval.log). The
-  /// simulator's groundtruth_full.txt (same poses as groundtruth.txt, plus velocities) gives
-  /// the Hermite-interpolated association.
+  /// The eval step of run folder rd (in-process, writes rd/eval.json and rd/eval.log), against
+  /// datasetGroundTruth (groundtruth_full.txt: the Hermite association).
   static ChildResult evalStep(const fs::path& rd) {
-    const fs::path ds = rd / "dataset", ro = rd / "run";
-    const fs::path gt = fs::exists(ds / "groundtruth_full.txt") ? ds / "groundtruth_full.txt"
-                                                                 : ds / "groundtruth.txt";
-    return evalInProcess(gt, ro / "trajectory.txt", ro / "covariance.txt", rd / "eval.json",
-                         rd / "eval.log");
+    const fs::path ro = rd / "run";
+    return evalInProcess(datasetGroundTruth((rd / "dataset").string()), ro / "trajectory.txt",
+                         ro / "covariance.txt", rd / "eval.json", rd / "eval.log");
   }
 
   /// Metrics of a run whose steps all succeeded, from its eval.json and run/run.json; marks

@@ -49,12 +49,8 @@ json gatherRun(const fs::path& run_dir, const fs::path& dataset, const fs::path&
                const std::string& tag, eval::AlignMethod align,
                std::vector<eval::NeesSample>* nees_out = nullptr) {
   using namespace gpeio::eval;
-  // groundtruth_full.txt (the simulator's; same poses plus velocities) gives the Hermite
-  // association, as in gpeio montecarlo.
-  const fs::path gt_path = fs::exists(dataset / "groundtruth_full.txt")
-                               ? dataset / "groundtruth_full.txt"
-                               : dataset / "groundtruth.txt";
-  const GroundTruthTrajectory truth = readGroundTruthFile(gt_path.string());
+  // The same ground truth as gpeio montecarlo's eval step (Hermite with groundtruth_full.txt).
+  const GroundTruthTrajectory truth = readGroundTruthFile(study::datasetGroundTruth(dataset.string()));
   const auto& gt = truth.poses;
   const auto est = readPoseFile((run_dir / "trajectory.txt").string());
   std::vector<StampedCovariance> cov;

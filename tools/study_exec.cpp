@@ -86,6 +86,12 @@ ChildResult runChild(const std::vector<std::string>& argv, const std::string& lo
   return res;
 }
 
+std::string datasetGroundTruth(const std::string& dataset_dir) {
+  const std::filesystem::path d(dataset_dir);
+  const auto full = d / "groundtruth_full.txt";
+  return (std::filesystem::exists(full) ? full : d / "groundtruth.txt").string();
+}
+
 std::string lastLine(const std::string& path, std::size_t max_chars) {
   std::ifstream f(path);
   std::string line, last;

@@ -24,6 +24,11 @@ struct ChildResult {
 ChildResult runChild(const std::vector<std::string>& argv, const std::string& log_path,
                      double timeout_s, const std::atomic<bool>* cancel);
 
+/// The ground-truth file of a dataset folder for evaluation: groundtruth_full.txt (the
+/// simulator's: the same poses plus velocities, which give the Hermite association) when it
+/// exists, else groundtruth.txt.
+std::string datasetGroundTruth(const std::string& dataset_dir);
+
 /// Last non-empty line of a text file (for failure reasons), at most max_chars.
 std::string lastLine(const std::string& path, std::size_t max_chars = 300);
 

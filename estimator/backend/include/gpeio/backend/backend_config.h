@@ -146,8 +146,9 @@ struct BackendConfig {
   /// of projections), so a solve stopped by function_tolerance after ~3 steps left them
   /// unconverged and the marginalization froze the error into the prior: the whole-sequence
   /// yaw drift of sessions 9-11. 1e8 (session 12, reports/backend/trust_region.md): whole
-  /// poster GP-IMU over 8 seeds, ANEES 9.11 / 9.19 -> 2.68 / 5.31, 0.015 % -> 0.007 % of the
-  /// path, with fewer iterations. Rejected steps still shrink the region as usual.
+  /// poster GP-IMU over 8 seeds, ANEES 9.10 / 6.89 -> 2.68 / 3.02 (Hermite-interpolated ground
+  /// truth of session 13), 0.015 % -> 0.007 % of the path, with fewer iterations. Rejected
+  /// steps still shrink the region as usual.
   double initial_trust_region_radius = 1e8;
   /// Wall-clock cap per solve. Off by default: a wall-clock cap makes results depend on the
   /// machine load (runs must be deterministic); set it for a hard real-time budget.
