@@ -48,8 +48,9 @@ const std::map<std::string, std::string>& overrideKeys() {
   static const std::map<std::string, std::string> keys = {
       {"qc_scale", "multiply the WNOA power spectral density Qc (default 0.05 I; the floor when adaptive)"},
       {"qc_rotation_scale", "multiply only the angular-rate block of the WNOA Qc (default 1)"},
-      {"qc_adaptive", "CT-IMU: 1 = each WNOA prior's Qc is max(Qc, the twist's PSD from the IMU), 0 = fixed Qc (default 0)"},
+      {"qc_adaptive", "CT-IMU: 1 = each WNOA prior's Qc is max(Qc, the twist's PSD from the IMU), 0 = fixed Qc, the paper's (default 1)"},
       {"ct_gyro_rate", "CT-IMU: 1 = each knot's angular rate is tied to the gyroscope, 0 = WNOA prior only (default 0)"},
+      {"qc_adaptive_scale", "CT-IMU: multiply the adaptive Qc's empirical PSD before the floor (default 1)"},
       {"qc_adaptive_window_s", "CT-IMU: IMU history of the adaptive Qc in seconds (default 0.25)"},
       {"window_knots", "knots in the sliding window (default 40)"},
       {"init_window_s", "seconds of data the initialiser uses (default 1)"},
@@ -58,6 +59,7 @@ const std::map<std::string, std::string>& overrideKeys() {
       {"pixel_sigma", "observation noise in pixels (default 0.5)"},
       {"huber_px", "Huber threshold in pixel standard deviations (default 1.5)"},
       {"ct_gyro_rotation", "CT-IMU: 1 = each observation's rotation from the gyro (first knot carried to its time), 0 = WNOA interpolation (the paper)"},
+      {"ct_interp_uncertainty", "CT-IMU: scale of the WNOA interpolation's covariance at the observation time added to the projection noise; 1 = the GP posterior, 0 = pixel noise only (default 1)"},
       {"ct_segment_cache", "CT-IMU: 1 = projection factors share the interval's WNOA segment (default; identical output)"},
       {"whiten_distortion", "1 = pixel noise isotropic in the distorted image (default); 0 = f/sigma on the undistorted plane"},
       {"max_iterations", "cap on solver iterations per solve (default 30)"},
@@ -124,6 +126,7 @@ void applyOverride(backend::BackendConfig& cfg, const std::string& assignment) {
     cfg.inertial.wnoa.Qc.bottomRightCorner<3, 3>() *= parseNumber(key, value);
   else if (key == "qc_adaptive") cfg.inertial.wnoa.adaptive.enabled = parseInt(key, value) != 0;
   else if (key == "ct_gyro_rate") cfg.inertial.wnoa.gyro_rate_factor = parseInt(key, value) != 0;
+  else if (key == "qc_adaptive_scale") cfg.inertial.wnoa.adaptive.scale = parseNumber(key, value);
   else if (key == "qc_adaptive_window_s") cfg.inertial.wnoa.adaptive.window_s = parseNumber(key, value);
   else if (key == "window_knots") cfg.window_knots = parseInt(key, value);
   else if (key == "init_window_s") cfg.init_window_s = parseNumber(key, value);
@@ -134,6 +137,7 @@ void applyOverride(backend::BackendConfig& cfg, const std::string& assignment) {
   else if (key == "whiten_distortion") cfg.whiten_distortion = parseInt(key, value) != 0;
   else if (key == "ct_segment_cache") cfg.ct_segment_cache = parseInt(key, value) != 0;
   else if (key == "ct_gyro_rotation") cfg.ct_gyro_rotation = parseInt(key, value) != 0;
+  else if (key == "ct_interp_uncertainty") cfg.ct_interp_uncertainty = parseNumber(key, value);
   else if (key == "max_iterations") cfg.max_iterations = parseInt(key, value);
   else if (key == "max_iterations_after_gating") cfg.max_iterations_after_gating = parseInt(key, value);
   else if (key == "function_tolerance") cfg.function_tolerance = parseNumber(key, value);

@@ -14,6 +14,9 @@ methods: [ct-imu, gp-imu]
 seeds: {first: 1, count: 8}
 input: ideal
 set:
+  # pinned to the CT-IMU defaults of the measurement (before 2026-12-22: fixed Qc, pixel noise only)
+  backend.qc_adaptive: 0
+  backend.ct_interp_uncertainty: 0
   backend.init_sigma_ba: 0.05
 timeout_s: 1200
 diverge_threshold_m: 5

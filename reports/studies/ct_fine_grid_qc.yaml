@@ -12,6 +12,8 @@ methods: [ct-imu]
 seeds: {first: 1, count: 8}
 input: ideal
 set:
+  # pinned to the CT-IMU defaults of the measurement (before 2026-12-22: fixed Qc, pixel noise only)
+  backend.ct_interp_uncertainty: 0
   knot_dt_s: 0.025
   window_knots: 60
   backend.solve_every_knots: 8

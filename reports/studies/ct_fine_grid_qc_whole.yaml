@@ -16,6 +16,8 @@ sweeps:
   backend.qc_adaptive: [1]
   backend.qc_adaptive+backend.ct_gyro_rate: [1]
 set:
+  # pinned to the CT-IMU defaults of the measurement (before 2026-12-22: fixed Qc, pixel noise only)
+  backend.ct_interp_uncertainty: 0
   knot_dt_s: 0.025
   window_knots: 60
   backend.solve_every_knots: 8

@@ -17,5 +17,10 @@ sweeps:
   backend.qc_adaptive+backend.ct_gyro_rate: [1]
   backend.ct_gyro_rotation: [1]
   backend.qc_rotation_scale: [100]
+set:
+  # pinned to the CT-IMU defaults of the measurement (before 2026-12-22: fixed Qc, pixel noise
+  # only). One at a time, the ct_gyro_rotation and qc_rotation_scale runs take qc_adaptive's
+  # default, 1 since 2026-12-22: their committed figures are commit ad37dac's.
+  backend.ct_interp_uncertainty: 0
 timeout_s: 1200
 diverge_threshold_m: 5

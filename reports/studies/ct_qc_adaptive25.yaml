@@ -13,6 +13,8 @@ methods: [ct-imu]
 seeds: {first: 1, count: 25}
 input: ideal
 set:
+  # pinned to the CT-IMU defaults of the measurement (before 2026-12-22: fixed Qc, pixel noise only)
+  backend.ct_interp_uncertainty: 0
   backend.qc_adaptive: 1
 timeout_s: 1200
 diverge_threshold_m: 5

@@ -14,6 +14,8 @@ input: ideal
 sweeps:
   imu_noise_scale: [0.5, 1, 2, 4, 8]
 set:
+  # pinned to the CT-IMU defaults of the measurement (before 2026-12-22: fixed Qc, pixel noise only)
+  backend.ct_interp_uncertainty: 0
   tracks.num_landmarks: 100
   backend.qc_adaptive: 1
 timeout_s: 1200

@@ -12,6 +12,9 @@ methods: [ct-imu, gp-imu]
 seeds: {first: 1, count: 2}
 input: ideal
 set:
+  # pinned to the CT-IMU defaults of the measurement (before 2026-12-22: fixed Qc, pixel noise only)
+  backend.qc_adaptive: 0
+  backend.ct_interp_uncertainty: 0
   backend.initial_trust_region_radius: 1e4  # the default before session 12: reproduces the committed results
 sweeps:
   backend.marginalize_min_parallax_deg: [0, 20, 30]

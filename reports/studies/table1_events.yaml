@@ -14,5 +14,9 @@ duration_s: {shapes: 10, poster: 59.5, boxes: 59.5, room: 40}
 methods: [ct-imu, gp-imu]
 seeds: {first: 1, count: 1}
 input: events
+set:
+  # pinned to the CT-IMU defaults of the measurement (before 2026-12-22: fixed Qc, pixel noise only)
+  backend.qc_adaptive: 0
+  backend.ct_interp_uncertainty: 0
 timeout_s: 3600
 diverge_threshold_m: 10

@@ -13,6 +13,9 @@ methods: [ct-imu, gp-imu]
 seeds: {first: 1, count: 25}
 input: ideal
 set:
+  # pinned to the CT-IMU defaults of the measurement (before 2026-12-22: fixed Qc, pixel noise only)
+  backend.qc_adaptive: 0
+  backend.ct_interp_uncertainty: 0
   backend.marginalize_min_parallax_deg: 20
   backend.low_parallax_into_prior: 1
   backend.landmark_inverse_depth: 1

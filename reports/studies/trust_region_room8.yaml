@@ -14,4 +14,7 @@ input: ideal
 timeout_s: 1800
 diverge_threshold_m: 5
 set:
+  # pinned to the CT-IMU defaults of the measurement (before 2026-12-22: fixed Qc, pixel noise only)
+  backend.qc_adaptive: 0
+  backend.ct_interp_uncertainty: 0
   backend.initial_trust_region_radius: 1e8

@@ -78,8 +78,8 @@ TEST_P(EstimatorTwins, InitialisesWithoutGroundTruthOnAMovingStart) {
   std::cout << backend::methodName(GetParam()) << " auto-init: pos RMS " << e.pos_rms
             << " m, rot RMS " << e.rot_rms_deg << " deg over " << e.n << " knots\n";
   EXPECT_LT(e.pos_rms, 0.1);
-  // CT-IMU measured 2.06 deg with the converged window (default fixed Qc; 1.57 with the
-  // opt-in adaptive Qc and gyro factor).
+  // CT-IMU measured 1.48 deg with the defaults (adaptive Qc, interpolation covariance); 2.06
+  // with the paper's fixed Qc.
   EXPECT_LT(e.rot_rms_deg, 2.5);
 }
 
@@ -115,7 +115,8 @@ TEST(Estimator, CtImuAdaptiveQcFollowsAggressiveMotion) {
               << " m, rot RMS " << e[adaptive].rot_rms_deg << " deg, " << est.failures().size()
               << " failures\n";
   }
-  // Measured: adaptive 0.0130 m / 0.30 deg, fixed 0.0364 m / 0.61 deg.
+  // Measured (both with the default interpolation covariance): adaptive 0.0122 m / 0.27 deg,
+  // fixed 0.0346 m / 0.61 deg.
   EXPECT_LT(e[1].pos_rms, 0.02);
   EXPECT_LT(e[1].rot_rms_deg, 0.45);
   EXPECT_LT(e[1].pos_rms, 0.6 * e[0].pos_rms);
@@ -196,7 +197,7 @@ TEST(Estimator, WarmRestartAfterLostVisionKeepsTheWorldFrame) {
     after_err.push_back(e.pos_rms);
     if (warm) {
       // What is left is the drift of the 3.5 s without vision before the restart (measured
-      // 0.10 m, 0.27 deg); the cold restart's new frame is off by metres.
+      // 0.09 m, 0.58 deg); the cold restart's new frame is off by metres.
       EXPECT_LT(e.pos_rms, 0.2);
       EXPECT_LT(e.rot_rms_deg, 1.0);
     }

@@ -1,11 +1,13 @@
 // WNOA SE(3) prior: zero residual on constant-twist motion, exact D term, Jacobians against
-// numeric differentiation, interpolation (coefficients, exactness, Jacobians), and the
-// twist -> world-velocity mapping used to couple WNOA states with the IMU factor; and the limit
-// of the interpolation on fast rotation that BackendConfig::ct_gyro_rotation works around.
+// numeric differentiation, interpolation (coefficients, exactness, Jacobians, its posterior
+// covariance), and the twist -> world-velocity mapping used to couple WNOA states with the IMU
+// factor; and the limit of the interpolation on fast rotation that
+// BackendConfig::ct_gyro_rotation works around.
 #include <ceres/gradient_checker.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "gpeio/core/manifolds.h"
@@ -166,18 +168,27 @@ TEST(Wnoa, PriorFactorCeresGradientCheck) {
   EXPECT_LT((r - factor.sqrtInformation() * e).norm(), 1e-12 * r.norm());
 }
 
+/// The WNOA transition matrix Phi(t) = [I, t I; 0, I] (12x12).
+Mat12 wnoaTransition(double t) {
+  Mat12 P = Mat12::Identity();
+  P.topRightCorner<6, 6>() = t * Mat6::Identity();
+  return P;
+}
+
+/// A Qc with distinct axes and one off-diagonal term; `omega_scale` scales the rotation axes.
+Mat6 testQc(double omega_scale) {
+  Mat6 Qc = Mat6::Identity();
+  Qc.diagonal() << 0.3, 0.05, 1.0, 0.02 * omega_scale, 0.5 * omega_scale, 0.07 * omega_scale;
+  Qc(0, 3) = Qc(3, 0) = 0.01;
+  return Qc;
+}
+
 // Psi = Q(tau) Phi(dt - tau)^T Q(dt)^-1, Lambda = Phi(tau) - Psi Phi(dt) with a non-trivial
 // Qc: the 12x12 blocks are the scalar coefficients times I (Qc cancels).
 TEST(Wnoa, InterpolationCoefficientsMatchMatrixForm) {
-  Mat6 Qc = Mat6::Identity();
-  Qc.diagonal() << 0.3, 0.05, 1.0, 0.02, 0.5, 0.07;
-  Qc(0, 3) = Qc(3, 0) = 0.01;
+  const Mat6 Qc = testQc(1.0);
   const double dt = 0.05;
-  const auto Phi = [](double t) {
-    Mat12 P = Mat12::Identity();
-    P.topRightCorner<6, 6>() = t * Mat6::Identity();
-    return P;
-  };
+  const auto Phi = wnoaTransition;
   for (double tau : {0.0, 0.013, 0.025, 0.04, 0.05}) {
     Mat12 Qt = Mat12::Zero();
     if (tau > 0) Qt = wnoaCovariance(tau, Qc);
@@ -194,6 +205,58 @@ TEST(Wnoa, InterpolationCoefficientsMatchMatrixForm) {
     EXPECT_LT((Lambda.bottomLeftCorner<6, 6>() - c.lambda21 * I).norm(), 1e-9);
     EXPECT_LT((Lambda.bottomRightCorner<6, 6>() - c.lambda22 * I).norm(), 1e-9);
   }
+}
+
+TEST(Wnoa, InterpolationCovarianceIsThePosteriorBetweenTheKnots) {
+  const Mat6 Qc = testQc(400.0);  // poster-like rotation PSD
+  const double dt = 0.05;
+  const auto Phi = wnoaTransition;
+  // The closed form against the block conditional of the linear process (Barfoot 2014):
+  // Q(tau) - Q(tau) Phi(dt - tau)^T Q(dt)^-1 Phi(dt - tau) Q(tau), its xi block.
+  for (double tau : {0.0, 0.004, 0.013, 0.025, 0.04, 0.05}) {
+    Mat12 Qt = Mat12::Zero();
+    if (tau > 0) Qt = wnoaCovariance(tau, Qc);
+    const Mat12 post = Qt - Qt * Phi(dt - tau).transpose() * wnoaCovariance(dt, Qc).inverse() *
+                                Phi(dt - tau) * Qt;
+    const Mat6 P = wnoaInterpolationCovariance(tau, dt, Qc);
+    EXPECT_LT((P - post.topLeftCorner<6, 6>()).norm(), 1e-12 * Qc.norm()) << tau;
+  }
+  EXPECT_LT((wnoaInterpolationCovariance(0.025, dt, Qc) - dt * dt * dt / 192 * Qc).norm(), 1e-15);
+  // Monte Carlo on one axis: sample the process through [0, tau, dt] from a known start and
+  // compare the spread of x(tau) about the interpolation (the coefficients of
+  // WnoaInterpCoeffs) with P. Seeded; 20000 draws give the variance to about 1 %.
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n01;
+  const double qc = 200.0;
+  for (double tau : {0.01, 0.025, 0.037}) {
+    const WnoaInterpCoeffs c = WnoaInterpCoeffs::compute(tau, dt);
+    // Exact discretisation of d^2x/dt^2 = w over h: [x, x'] += [h x', 0] + chol(qc Q(h)) e.
+    const auto draw = [&](double h, double* x, double* v) {
+      const double l11 = std::sqrt(qc * h * h * h / 3);
+      const double l21 = qc * h * h / 2 / l11;
+      const double l22 = std::sqrt(qc * h - l21 * l21);
+      const double e0 = n01(rng);
+      const double e1 = n01(rng);
+      *x += h * *v + l11 * e0;
+      *v += l21 * e0 + l22 * e1;
+    };
+    double sum2 = 0;
+    const int n = 20000;
+    for (int i = 0; i < n; ++i) {
+      const double x1 = 0.0, v1 = 1.3;
+      double x = x1, v = v1;
+      draw(tau, &x, &v);
+      const double x_tau = x;
+      draw(dt - tau, &x, &v);
+      const double mean = c.lambda11 * x1 + c.lambda12 * v1 + c.psi11 * x + c.psi12 * v;
+      sum2 += (x_tau - mean) * (x_tau - mean);
+    }
+    const double expected = wnoaInterpolationCovariance(tau, dt, qc * Mat6::Identity())(0, 0);
+    EXPECT_NEAR(sum2 / n / expected, 1.0, 0.04) << tau;
+  }
+  EXPECT_THROW(wnoaInterpolationCovariance(0.06, dt, Qc), std::runtime_error);
+  EXPECT_THROW(wnoaInterpolationCovariance(-1e-3, dt, Qc), std::runtime_error);
+  EXPECT_THROW(wnoaInterpolationCovariance(0.0, 0.0, Qc), std::runtime_error);
 }
 
 TEST(Wnoa, InterpolationExactOnConstantTwistAndAtKnots) {

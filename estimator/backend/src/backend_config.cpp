@@ -41,6 +41,8 @@ void BackendConfig::validate() const {
   if (!(gp_visual_bias_jacobian_start_s >= 0))
     bad("gp_visual_bias_jacobian_start_s", "must be >= 0");
   if (max_obs_per_interval < 1) bad("max_obs_per_interval", "must be >= 1");
+  if (!(ct_interp_uncertainty >= 0 && ct_interp_uncertainty <= 1e6))
+    bad("ct_interp_uncertainty", "must be in [0, 1e6] (0: off, 1: the WNOA posterior)");
   if (marginalize_obs_horizon_knots < 0) bad("marginalize_obs_horizon_knots", "must be >= 0");
   if (fej < 0 || fej > 2) bad("fej", "must be 0, 1 or 2");
   if (!(marginalize_min_parallax_deg >= 0 && marginalize_min_parallax_deg < 180))

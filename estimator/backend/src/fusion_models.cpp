@@ -111,9 +111,12 @@ class CtImuModel final : public FusionModel {
     return out;
   }
   FactorSpec projectionFactor(const Interval& iv, Knot& a, Knot& b, Landmark& l,
-                              const Observation& o, const Vec3&) const override {
+                              const Observation& o, const Vec3& p_w) const override {
     const auto& d = static_cast<const CtData&>(*iv.data);
     const WnoaInterpolator interp(iv.t0_ns, iv.t1_ns);
+    Eigen::Matrix2d W = o.W;
+    if (cfg_.ct_interp_uncertainty > 0 && !cfg_.ct_gyro_rotation)
+      W = interpolationWhitening(iv, a, b, d, o, p_w);
     std::optional<GyroRotationAtObs> dR;
     if (cfg_.ct_gyro_rotation) {
       // The interval's own preintegration at the observation time: its rotation increment and
@@ -127,7 +130,7 @@ class CtImuModel final : public FusionModel {
       dR = g;
     }
     return {new CtProjectionFactor(proj_, interp.coefficients(o.t_ns), o.xn,
-                                   cfg_.ct_segment_cache ? d.segments : nullptr, o.W, dR),
+                                   cfg_.ct_segment_cache ? d.segments : nullptr, W, dR),
             nullptr,
             {a.T.data(), a.vel.data(), b.T.data(), b.vel.data(), l.p_w.data()}};
   }
@@ -144,6 +147,30 @@ class CtImuModel final : public FusionModel {
   }
 
  private:
+  /// W = W_interp * o.W with W_interp^T W_interp = (I + J P J^T)^-1: J the distortion-whitened
+  /// projection Jacobian at the interpolated pose, P the WNOA interpolation covariance of the
+  /// interval's Qc carried from xi(tau) to the pose's right tangent (T1 Exp(xi + dxi) =
+  /// T(tau) Exp(J_r(xi) dxi)). The current knots and landmark give J, once, as for GP-IMU.
+  Eigen::Matrix2d interpolationWhitening(const Interval& iv, const Knot& a, const Knot& b,
+                                         const CtData& d, const Observation& o,
+                                         const Vec3& p_w) const {
+    const WnoaInterpolator interp(iv.t0_ns, iv.t1_ns);
+    SE3d T_tau;
+    interp.interpolate(o.t_ns, a.pose(), Eigen::Map<const Vec6>(a.vel.data()), b.pose(),
+                       Eigen::Map<const Vec6>(b.vel.data()), &T_tau, nullptr);
+    const Vec6 xi = (a.pose().inverse() * T_tau).log();
+    const Mat6 Jr = SE3d::rightJacobian(xi);
+    const Mat6 P = cfg_.ct_interp_uncertainty * Jr *
+                   wnoaInterpolationCovariance(toSeconds(o.t_ns - iv.t0_ns),
+                                               toSeconds(iv.t1_ns - iv.t0_ns), d.Qc) *
+                   Jr.transpose();
+    Eigen::Vector2d r;
+    Mat26 J_T;
+    Mat23 J_l;
+    if (!projectLandmark(proj_, T_tau, p_w, o.xn, &r, &J_T, &J_l)) return o.W;
+    return poseUncertaintyWhitening(o.W * J_T, P) * o.W;
+  }
+
   BackendConfig cfg_;
   ProjectionModel proj_;
 };

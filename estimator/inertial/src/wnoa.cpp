@@ -160,6 +160,15 @@ Vec12 wnoaPriorResidual(const SE3d& T1, const Vec6& w1, const SE3d& T2, const Ve
   return e;
 }
 
+Mat6 wnoaInterpolationCovariance(double tau, double dt, const Mat6& Qc) {
+  checkDt(dt, "wnoaInterpolationCovariance");
+  if (!(tau >= 0 && tau <= dt))
+    throw std::runtime_error("wnoaInterpolationCovariance: tau' = " + std::to_string(tau) +
+                                " s is outside [0, " + std::to_string(dt) + "] s");
+  const double r = dt - tau;
+  return (tau * tau * tau * r * r * r / (3.0 * dt * dt * dt)) * Qc;
+}
+
 WnoaInterpCoeffs WnoaInterpCoeffs::compute(double tau, double dt) {
   checkDt(dt, "WnoaInterpCoeffs");
   const double s = tau / dt;

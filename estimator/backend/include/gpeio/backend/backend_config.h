@@ -95,6 +95,16 @@ struct BackendConfig {
   /// (reports/backend/ct_gyro_rotation.md). false: the paper's pure WNOA interpolation of the
   /// whole pose.
   bool ct_gyro_rotation = false;
+  /// CT-IMU: add the WNOA interpolation's own uncertainty at the observation time
+  /// (wnoaInterpolationCovariance with the interval's Qc, carried to the pose's right tangent),
+  /// times this scale, to the projection noise: the twin of preint_pose_uncertainty (same
+  /// whitening, evaluated once when the factor is made). Not with ct_gyro_rotation.
+  /// 0: pixel noise only (the paper); 1 (default): the WNOA posterior; other values for
+  /// diagnosis. With the adaptive Qc it matters where the motion is fast: 10 s poster, 8 seeds,
+  /// ANEES position / orientation 5.12 / 5.34 -> 4.29 / 4.43 and 0.300 -> 0.203 % of the path;
+  /// boxes and room (Qc at its floor, where P is below 1e-7 rad^2) do not change
+  /// (reports/backend/ct_interp_uncertainty.md).
+  double ct_interp_uncertainty = 1.0;
   int max_obs_per_interval = 3;       ///< per feature and grid interval (kept spread in time)
   double chi2_gate = 9.21;            ///< 99 % for 2 dof on whitened residuals
   int max_outliers_per_track = 3;     ///< a track with more gated observations is dropped

@@ -32,12 +32,14 @@ struct PreintegrationConfig {
 };
 
 /// Adaptive WNOA power spectral density (gpeio/inertial/wnoa_qc.h): each prior factor's Qc is
-/// the larger of the fixed Qc and the twist's empirical PSD over the IMU history. Opt-in: it
-/// makes CT-IMU follow poster_6dof's fast half, but without gyro_rate_factor 7 of 25 ten-second
-/// poster starts fail, and with it CT-IMU diverges at 2x-8x the DAVIS IMU noise
-/// (reports/backend/adaptive_qc.md).
+/// the larger of the fixed Qc and the twist's empirical PSD over the IMU history. On by default
+/// since 2026-12-22: with the converged solver it makes CT-IMU follow poster_6dof's fast half
+/// (whole poster, 8 seeds: 0.028 % of the path against 0.395 % with 21 restarts over 2 seeds)
+/// without a restart in 142 runs, and leaves smooth motion at the floor
+/// (reports/backend/ct_fine_grid.md; session 6's failed starts, reports/backend/adaptive_qc.md,
+/// were the damped solver's).
 struct AdaptiveQcConfig {
-  bool enabled = false;    ///< off: every prior factor uses the fixed WnoaConfig::Qc
+  bool enabled = true;     ///< off: every prior factor uses the fixed WnoaConfig::Qc (the paper)
   double window_s = 0.25;  ///< IMU history ending at the interval's end [s]
   double scale = 1.0;      ///< multiplies the empirical PSD before the floor is applied
 };
@@ -48,7 +50,7 @@ struct WnoaConfig {
   /// the body twist [v_b; omega_b] (translation first). Units: m^2/s^3 and rad^2/s^3.
   Mat6 Qc = 0.05 * Mat6::Identity();
   Timestamp knot_dt_ns = 50'000'000;  ///< spacing of the CT-IMU state grid (0.05 s)
-  /// Qc above is the floor when this is enabled (opt-in).
+  /// Qc above is the floor when this is enabled (the default).
   AdaptiveQcConfig adaptive{};
   /// CT-IMU: tie each knot's angular rate to the gyroscope (GyroRateFactor, a line fitted to
   /// the samples within +-gyro_rate_half_window_ns); false (default) leaves it to the WNOA

@@ -76,6 +76,15 @@ struct WnoaInterpCoeffs {
   static WnoaInterpCoeffs compute(double tau_from_t1, double dt);
 };
 
+/// Covariance of the local pose variable xi(tau) between two knots GIVEN both knots' states
+/// (the WNOA posterior of the interpolation, Barfoot 2014 sec. 3.4):
+///   P(tau) = [Q(tau') - Q(tau') Phi(t2, tau)^T Q(Dt)^-1 Phi(t2, tau) Q(tau')]_xi
+///          = tau'^3 (Dt - tau')^3 / (3 Dt^3) Qc,
+/// zero at the knots and Dt^3/192 Qc at mid-interval. The interpolated pose is the posterior
+/// mean; this is how far the true pose may lie from it when the motion follows the prior
+/// with this Qc. Throws if dt <= 0 or tau' is outside [0, dt].
+Mat6 wnoaInterpolationCovariance(double tau_from_t1, double dt, const Mat6& Qc);
+
 /// Jacobians of the interpolated pose T(tau) (its right tangent) with respect to the two
 /// knots (right tangent of T1, T2; plain varpi1, varpi2).
 struct WnoaPoseJacobians {

@@ -1,0 +1,24 @@
+# CT-IMU with its defaults since 2026-12-22 (adaptive Qc, interpolation covariance) on 10 s
+# poster, 8 seeds (the consistency25 datasets of seeds 1-8), and one change at a time: the
+# interpolation covariance x3, the adaptive Qc's PSD x2, its IMU history 0.1 s, a 60-knot
+# window, first-estimate Jacobians on the poses. The reference is ct_interp_uncertainty.yaml's
+# poster rows; the ground-truth start is ct_interp_variants_gtinit.yaml.
+#   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/ct_interp_variants.yaml --out DIR --jobs 2
+#   /usr/bin/python3 reports/report/mc_consistency.py --study DIR --gpeio build/tools/gpeio --accuracy --align posyaw-first --out reports/results/ct_fine_grid/interp_variants.md
+#   /usr/bin/python3 reports/report/nees_blocks.py --gpeio build/tools/gpeio --block 2 --align posyaw-first "DIR/runs/poster_ct-imu_*ct_interp_uncertainty=3*"
+name: ct_interp_variants
+description: CT-IMU defaults on 10 s poster, 8 seeds, one change at a time
+scenes: [poster]
+duration_s: 10
+methods: [ct-imu]
+seeds: {first: 1, count: 8}
+input: ideal
+sweep_mode: one_at_a_time
+sweeps:
+  backend.ct_interp_uncertainty: [3]
+  backend.qc_adaptive_scale: [2]
+  backend.qc_adaptive_window_s: [0.1]
+  window_knots: [60]
+  backend.fej: [1]
+timeout_s: 1200
+diverge_threshold_m: 5

@@ -1,0 +1,14 @@
+# CT-IMU with its defaults since 2026-12-22 on 10 s poster, 8 seeds, started from the ground
+# truth (diagnosis: the start-up's share of the overconfidence; see ct_interp_variants.yaml).
+#   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/ct_interp_variants_gtinit.yaml --out DIR --jobs 2
+#   /usr/bin/python3 reports/report/mc_consistency.py --study DIR --gpeio build/tools/gpeio --accuracy --align posyaw-first --out reports/results/ct_fine_grid/interp_gtinit.md
+name: ct_interp_variants_gtinit
+description: CT-IMU defaults on 10 s poster, 8 seeds, ground-truth start
+scenes: [poster]
+duration_s: 10
+methods: [ct-imu]
+seeds: {first: 1, count: 8}
+input: ideal
+init: gt
+timeout_s: 1200
+diverge_threshold_m: 5
