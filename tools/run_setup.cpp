@@ -60,6 +60,7 @@ const std::map<std::string, std::string>& overrideKeys() {
       {"huber_px", "Huber threshold in pixel standard deviations (default 1.5)"},
       {"ct_gyro_rotation", "CT-IMU: 1 = each observation's rotation from the gyro (first knot carried to its time), 0 = WNOA interpolation (the paper)"},
       {"ct_interp_uncertainty", "CT-IMU: scale of the WNOA interpolation's covariance at the observation time added to the projection noise; 1 = the GP posterior, 0 = pixel noise only (default 1)"},
+      {"ct_interp_shared", "CT-IMU: 1 = a landmark's k observations in one interval each get k times the interpolation covariance (one shared error), 0 = each P (default 1)"},
       {"ct_segment_cache", "CT-IMU: 1 = projection factors share the interval's WNOA segment (default; identical output)"},
       {"whiten_distortion", "1 = pixel noise isotropic in the distorted image (default); 0 = f/sigma on the undistorted plane"},
       {"max_iterations", "cap on solver iterations per solve (default 30)"},
@@ -137,6 +138,7 @@ void applyOverride(backend::BackendConfig& cfg, const std::string& assignment) {
   else if (key == "whiten_distortion") cfg.whiten_distortion = parseInt(key, value) != 0;
   else if (key == "ct_segment_cache") cfg.ct_segment_cache = parseInt(key, value) != 0;
   else if (key == "ct_gyro_rotation") cfg.ct_gyro_rotation = parseInt(key, value) != 0;
+  else if (key == "ct_interp_shared") cfg.ct_interp_shared = parseInt(key, value) != 0;
   else if (key == "ct_interp_uncertainty") cfg.ct_interp_uncertainty = parseNumber(key, value);
   else if (key == "max_iterations") cfg.max_iterations = parseInt(key, value);
   else if (key == "max_iterations_after_gating") cfg.max_iterations_after_gating = parseInt(key, value);

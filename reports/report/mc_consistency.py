@@ -44,7 +44,18 @@ def main():
     ap.add_argument("--force", action="store_true", help="replace an existing --out")
     ap.add_argument("--accuracy", action="store_true",
                     help="add the runs' mean position error (%% of path) and rotation RMS")
+    ap.add_argument("--seeds", metavar="FIRST-LAST",
+                    help="only the runs whose seed lies in [FIRST, LAST], e.g. 1-8 (default: all)")
     a = ap.parse_args()
+    seed_range = None
+    if a.seeds:
+        try:
+            lo, hi = (int(x) for x in a.seeds.split("-"))
+        except ValueError:
+            sys.exit(f"--seeds {a.seeds!r}: expected FIRST-LAST, e.g. 1-8")
+        if lo > hi:
+            sys.exit(f"--seeds {a.seeds!r}: FIRST is above LAST")
+        seed_range = (lo, hi)
     if os.path.exists(a.out) and not a.force:
         sys.exit(f"{a.out} exists (use --force to replace it)")
     rows_path = os.path.join(a.study, "results.jsonl")
@@ -58,6 +69,8 @@ def main():
                 r = json.loads(line)
             except json.JSONDecodeError as e:
                 sys.exit(f"{rows_path}:{n}: not JSON ({e})")
+            if seed_range and not seed_range[0] <= int(r["seed"]) <= seed_range[1]:
+                continue
             params = r.get("params") or {}
             label = r["method"] + "".join(f" {k}={v}" for k, v in sorted(params.items()))
             key = (r["scene"], label)
@@ -124,7 +137,8 @@ def main():
             summary.append({"scene": scene, "method": method, **m, **acc,
                             "not_ok_runs": skipped[(scene, method)]})
     text = ["# Monte-Carlo consistency", "",
-            f"Study `{a.study}`; `gpeio eval --align {a.align} --assoc {a.assoc}` "
+            f"Study `{a.study}`" + (f" (seeds {a.seeds})" if a.seeds else "") +
+            f"; `gpeio eval --align {a.align} --assoc {a.assoc}` "
             f"({'the first pose' if a.align.endswith('-first') else 'first 5 s'}; "
             f"ground truth {os.path.basename(gts[0]) if groups else '-'}) over every seed's "
             "estimate and covariance; NEES averaged over the runs at each output step, then over "

@@ -11,6 +11,8 @@ methods: [ct-imu]
 seeds: {first: 1, count: 8}
 input: ideal
 set:
+  # pinned: measured before ct_interp_shared became the default (session 14)
+  backend.ct_interp_shared: 0
   backend.qc_adaptive: 1
   backend.ct_interp_uncertainty: 1
 timeout_s: 1800

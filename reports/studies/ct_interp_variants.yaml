@@ -20,5 +20,8 @@ sweeps:
   backend.qc_adaptive_window_s: [0.1]
   window_knots: [60]
   backend.fej: [1]
+set:
+  # pinned: measured before ct_interp_shared became the default (session 14)
+  backend.ct_interp_shared: 0
 timeout_s: 1200
 diverge_threshold_m: 5

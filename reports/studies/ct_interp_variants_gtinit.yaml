@@ -10,5 +10,8 @@ methods: [ct-imu]
 seeds: {first: 1, count: 8}
 input: ideal
 init: gt
+set:
+  # pinned: measured before ct_interp_shared became the default (session 14)
+  backend.ct_interp_shared: 0
 timeout_s: 1200
 diverge_threshold_m: 5

@@ -142,6 +142,42 @@ TEST(Estimator, SameInputGivesBitIdenticalTrajectory) {
   }
 }
 
+// ct_interp_shared counts a landmark's observations in each interval: with one observation per
+// feature and interval (k = 1 everywhere) it must give bit for bit the per-observation output,
+// with three it must inflate (a larger pose covariance where the adaptive Qc is large).
+TEST(Estimator, CtInterpSharedCountsEachLandmarksObservationsInTheInterval) {
+  const auto sc = test::makeScenario(Method::CtImu, 3.0, 0.5, true, 11, 1.5);
+  const auto run = [&](int max_obs, bool shared) {
+    auto cfg = sc.cfg;
+    cfg.init_mode = backend::InitMode::GroundTruth;
+    cfg.max_obs_per_interval = max_obs;
+    cfg.ct_interp_shared = shared;
+    backend::Estimator est(cfg);
+    est.setComputeCovariance(true);
+    return test::runScenario(sc, est, true);
+  };
+  const auto one_off = run(1, false), one_on = run(1, true);
+  ASSERT_EQ(one_off.size(), one_on.size());
+  ASSERT_GT(one_off.size(), 40u);
+  for (size_t i = 0; i < one_off.size(); ++i) {
+    EXPECT_EQ(one_off[i].state.T_w_b.translation(), one_on[i].state.T_w_b.translation()) << i;
+    EXPECT_EQ(one_off[i].pose_cov, one_on[i].pose_cov) << i;
+  }
+  const auto three_off = run(3, false), three_on = run(3, true);
+  ASSERT_EQ(three_off.size(), three_on.size());
+  double trace_off = 0, trace_on = 0;
+  for (size_t i = 0; i < three_off.size(); ++i) {
+    trace_off += three_off[i].pose_cov.bottomRightCorner<3, 3>().trace();
+    trace_on += three_on[i].pose_cov.bottomRightCorner<3, 3>().trace();
+  }
+  std::cout << "CT-IMU aggressive, 3 obs per interval: orientation covariance trace sum "
+            << trace_off << " (per observation) against " << trace_on << " (shared)\n";
+  EXPECT_GT(trace_on, trace_off);
+  const Errors e = errorsVsTruth(sc, three_on, false);
+  EXPECT_LT(e.pos_rms, 0.02);
+  EXPECT_LT(e.rot_rms_deg, 0.45);
+}
+
 TEST(Estimator, ReportsLostVisionAndRestarts) {
   auto sc = test::makeScenario(Method::GpImu, 5.0, 0.5, true, 13);
   // Observations stop after 2 s (e.g. the camera is covered): the IMU alone must not be

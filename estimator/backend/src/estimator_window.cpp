@@ -26,6 +26,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include "gpeio/backend/estimator.h"
 #include "gpeio/backend/first_estimate.h"
@@ -36,6 +38,10 @@ namespace gpeio::backend {
 
 void Estimator::attachObservations(const Interval& iv) {
   const Timestamp min_gap = cfg_.knot_dt_ns / std::max(1, cfg_.max_obs_per_interval);
+  // The factors of landmarks already in the problem are made once all of the interval's
+  // observations are attached (each knows how many its landmark has in the interval), in
+  // arrival order: the same order of residual blocks as adding each on arrival.
+  std::vector<std::pair<Landmark*, std::size_t>> to_add;
   while (!pending_obs_.empty() && pending_obs_.front().t_ns < iv.t1_ns) {
     const FeatureObservation fo = pending_obs_.front();
     pending_obs_.pop_front();
@@ -61,8 +67,9 @@ void Estimator::attachObservations(const Interval& iv) {
     if (cfg_.whiten_distortion) o.W = distortionWhitening(cfg_.calib.camera, o.xn, proj_.focal_px);
     o.interval = iv.index;
     l.obs.push_back(o);
-    if (l.in_problem) addProjection(l, l.obs.back());
+    if (l.in_problem) to_add.emplace_back(&l, l.obs.size() - 1);
   }
+  for (const auto& [l, index] : to_add) addProjection(*l, l->obs[index]);
 }
 
 void Estimator::addProjection(Landmark& l, Observation& o) {
@@ -70,6 +77,8 @@ void Estimator::addProjection(Landmark& l, Observation& o) {
   Knot* a = knotByIndex(o.interval);
   Knot* b = knotByIndex(o.interval + 1);
   if (!iv || !a || !b) return;
+  o.interval_count = static_cast<int>(std::count_if(
+      l.obs.begin(), l.obs.end(), [&](const Observation& x) { return x.interval == o.interval; }));
   FactorSpec f = model_->projectionFactor(*iv, *a, *b, l, o, landmarkPoint(l));
   if (auto anchor = anchors_.find(l.id); anchor != anchors_.end()) {
     const auto at = std::find(f.blocks.begin(), f.blocks.end(), l.p_w.data());

@@ -160,7 +160,8 @@ class CtImuModel final : public FusionModel {
                        Eigen::Map<const Vec6>(b.vel.data()), &T_tau, nullptr);
     const Vec6 xi = (a.pose().inverse() * T_tau).log();
     const Mat6 Jr = SE3d::rightJacobian(xi);
-    const Mat6 P = cfg_.ct_interp_uncertainty * Jr *
+    const double shared = cfg_.ct_interp_shared ? std::max(1, o.interval_count) : 1;
+    const Mat6 P = shared * cfg_.ct_interp_uncertainty * Jr *
                    wnoaInterpolationCovariance(toSeconds(o.t_ns - iv.t0_ns),
                                                toSeconds(iv.t1_ns - iv.t0_ns), d.Qc) *
                    Jr.transpose();

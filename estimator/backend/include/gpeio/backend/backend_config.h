@@ -105,6 +105,13 @@ struct BackendConfig {
   /// boxes and room (Qc at its floor, where P is below 1e-7 rad^2) do not change
   /// (reports/backend/ct_interp_uncertainty.md).
   double ct_interp_uncertainty = 1.0;
+  /// CT-IMU: a landmark's k observations in one interval share one interpolation error (their
+  /// times are a few ms apart), so each gets k times the interpolation covariance: for fully
+  /// correlated errors, k observations with k P together carry the information of one
+  /// observation of the error (1 / (P + sigma^2 / k)), where k independent ones with P would
+  /// count it k times. true (default): k P; false: P for each. Whole poster, 8 seeds: ANEES
+  /// 3.68 / 5.75 -> 3.52 / 4.66 and 0.012 -> 0.010 % (reports/backend/ct_interp_uncertainty.md).
+  bool ct_interp_shared = true;
   int max_obs_per_interval = 3;       ///< per feature and grid interval (kept spread in time)
   double chi2_gate = 9.21;            ///< 99 % for 2 dof on whitened residuals
   int max_outliers_per_track = 3;     ///< a track with more gated observations is dropped

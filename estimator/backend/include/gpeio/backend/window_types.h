@@ -114,6 +114,9 @@ struct Observation {
   /// distortion's pixel Jacobian at xn over f_mean (BackendConfig::whiten_distortion), else I.
   Eigen::Matrix2d W = Eigen::Matrix2d::Identity();
   std::int64_t interval = -1;                   ///< interval index it belongs to
+  /// Observations of its landmark in its interval when its factor was made (itself included;
+  /// BackendConfig::ct_interp_shared).
+  int interval_count = 1;
   ceres::ResidualBlockId residual = nullptr;    ///< null until it is in the problem
   FactorSpec spec;
   bool outlier = false;
