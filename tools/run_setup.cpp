@@ -51,6 +51,7 @@ const std::map<std::string, std::string>& overrideKeys() {
       {"qc_adaptive", "CT-IMU: 1 = each WNOA prior's Qc is max(Qc, the twist's PSD from the IMU), 0 = fixed Qc, the paper's (default 1)"},
       {"ct_gyro_rate", "CT-IMU: 1 = each knot's angular rate is tied to the gyroscope, 0 = WNOA prior only (default 0)"},
       {"qc_adaptive_scale", "CT-IMU: multiply the adaptive Qc's empirical PSD before the floor (default 1)"},
+      {"qc_adaptive_lag_s", "CT-IMU: lag of the adaptive Qc's twist differences in seconds, 0 = the knot spacing (default 0.01)"},
       {"qc_adaptive_window_s", "CT-IMU: IMU history of the adaptive Qc in seconds (default 0.25)"},
       {"window_knots", "knots in the sliding window (default 40)"},
       {"init_window_s", "seconds of data the initialiser uses (default 1)"},
@@ -128,6 +129,7 @@ void applyOverride(backend::BackendConfig& cfg, const std::string& assignment) {
   else if (key == "qc_adaptive") cfg.inertial.wnoa.adaptive.enabled = parseInt(key, value) != 0;
   else if (key == "ct_gyro_rate") cfg.inertial.wnoa.gyro_rate_factor = parseInt(key, value) != 0;
   else if (key == "qc_adaptive_scale") cfg.inertial.wnoa.adaptive.scale = parseNumber(key, value);
+  else if (key == "qc_adaptive_lag_s") cfg.inertial.wnoa.adaptive.lag_s = parseNumber(key, value);
   else if (key == "qc_adaptive_window_s") cfg.inertial.wnoa.adaptive.window_s = parseNumber(key, value);
   else if (key == "window_knots") cfg.window_knots = parseInt(key, value);
   else if (key == "init_window_s") cfg.init_window_s = parseNumber(key, value);

@@ -16,6 +16,7 @@ sweeps:
   backend.qc_adaptive: [1]
   backend.qc_adaptive+backend.ct_gyro_rate: [1]
 set:
+  backend.qc_adaptive_lag_s: 0  # pinned: the knot spacing, the default before session 14's end
   # pinned to the CT-IMU defaults of the measurement (before 2026-12-22: fixed Qc, pixel noise only)
   backend.ct_interp_uncertainty: 0
   knot_dt_s: 0.025

@@ -12,6 +12,7 @@ methods: [ct-imu]
 seeds: {first: 1, count: 8}
 input: ideal
 set:
+  backend.qc_adaptive_lag_s: 0  # pinned: the knot spacing, the default before session 14's end
   backend.ct_interp_shared: 1
   backend.qc_adaptive: 1
   backend.ct_interp_uncertainty: 1

@@ -11,6 +11,7 @@ methods: [ct-imu]
 seeds: {first: 1, count: 8}
 input: ideal
 set:
+  backend.qc_adaptive_lag_s: 0  # pinned: the knot spacing, the default before session 14's end
   # pinned: measured before ct_interp_shared became the default (session 14)
   backend.ct_interp_shared: 0
   backend.qc_adaptive: 1

@@ -21,6 +21,7 @@ sweeps:
   window_knots: [60]
   backend.fej: [1]
 set:
+  backend.qc_adaptive_lag_s: 0  # pinned: the knot spacing, the default before session 14's end
   # pinned: measured before ct_interp_shared became the default (session 14)
   backend.ct_interp_shared: 0
 timeout_s: 1200

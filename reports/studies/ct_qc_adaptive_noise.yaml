@@ -14,6 +14,7 @@ input: ideal
 sweeps:
   imu_noise_scale: [0.5, 1, 2, 4, 8]
 set:
+  backend.qc_adaptive_lag_s: 0  # pinned: the knot spacing, the default before session 14's end
   # pinned to the CT-IMU defaults of the measurement (before 2026-12-22: fixed Qc, pixel noise only)
   backend.ct_interp_uncertainty: 0
   tracks.num_landmarks: 100

@@ -13,6 +13,7 @@ methods: [ct-imu, gp-imu]
 seeds: {first: 1, count: 8}
 input: ideal
 set:
+  backend.qc_adaptive_lag_s: 0  # pinned: the knot spacing, the default before session 14's end
   backend.max_obs_per_interval: 1
 timeout_s: 1200
 diverge_threshold_m: 5

@@ -10,6 +10,7 @@ methods: [ct-imu]
 seeds: {first: 1, count: 4}
 input: ideal
 set:
+  backend.qc_adaptive_lag_s: 0  # pinned: the knot spacing, the default before session 14's end
   backend.max_obs_per_interval: 1
 timeout_s: 1800
 diverge_threshold_m: 5

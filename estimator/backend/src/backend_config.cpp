@@ -68,6 +68,8 @@ void BackendConfig::validate() const {
   if (!(calib.camera.fx > 0 && calib.camera.fy > 0)) bad("calib.camera", "has no valid focal length");
   if (!(inertial.preintegration.noise.rate_hz > 0)) bad("inertial noise rate_hz", "must be > 0");
   if (!(inertial.wnoa.adaptive.window_s > 0)) bad("inertial.wnoa.adaptive.window_s", "must be > 0");
+  if (const auto& q = inertial.wnoa.adaptive; !(q.lag_s >= 0 && q.lag_s < q.window_s))
+    bad("inertial.wnoa.adaptive.lag_s", "must be >= 0 (0: the knot spacing) and below window_s");
   {
     const Mat6& Q = inertial.wnoa.Qc;
     if (!Q.allFinite() || !Q.isApprox(Q.transpose()) ||

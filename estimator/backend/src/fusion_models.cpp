@@ -82,7 +82,10 @@ class CtImuModel final : public FusionModel {
       const Timestamp history_ns = static_cast<Timestamp>(w.adaptive.window_s * 1e9);
       const Timestamp begin = std::max(imu.front().t_ns, iv.t1_ns - history_ns);
       if (begin < iv.t1_ns)
-        d->Qc = wnoaQcFromImu(imu, begin, iv.t1_ns, iv.t1_ns - iv.t0_ns, navState(*this, a),
+        d->Qc = wnoaQcFromImu(imu, begin, iv.t1_ns,
+                              w.adaptive.lag_s > 0 ? fromSeconds(w.adaptive.lag_s)
+                                                   : iv.t1_ns - iv.t0_ns,
+                              navState(*this, a),
                               cfg_.inertial.gravity_w, cfg_.inertial.preintegration.noise, w.Qc,
                               w.adaptive.scale);
     }

@@ -42,6 +42,12 @@ struct AdaptiveQcConfig {
   bool enabled = true;     ///< off: every prior factor uses the fixed WnoaConfig::Qc (the paper)
   double window_s = 0.25;  ///< IMU history ending at the interval's end [s]
   double scale = 1.0;      ///< multiplies the empirical PSD before the floor is applied
+  /// Lag of the twist differences [s]; 0: the interval's length (the knot spacing). The PSD
+  /// of a true random walk does not depend on it; a motion rougher than the knot spacing
+  /// shows more at a shorter lag, and the interpolation between knots misses that roughness
+  /// (10 s poster, 8 seeds: ANEES 4.09 / 4.06 at 0.05 s, 3.19 / 3.13 at 0.01 s;
+  /// reports/backend/ct_interp_uncertainty.md, part 3).
+  double lag_s = 0.01;
 };
 
 /// Configuration of the WNOA SE(3) prior and of the CT-IMU knot grid.
