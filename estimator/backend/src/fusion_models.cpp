@@ -157,10 +157,7 @@ class CtImuModel final : public FusionModel {
   Eigen::Matrix2d interpolationWhitening(const Interval& iv, const Knot& a, const Knot& b,
                                          const CtData& d, const Observation& o,
                                          const Vec3& p_w) const {
-    const WnoaInterpolator interp(iv.t0_ns, iv.t1_ns);
-    SE3d T_tau;
-    interp.interpolate(o.t_ns, a.pose(), Eigen::Map<const Vec6>(a.vel.data()), b.pose(),
-                       Eigen::Map<const Vec6>(b.vel.data()), &T_tau, nullptr);
+    const SE3d T_tau = poseAt(iv, a, b, o.t_ns);  // the WNOA pose (not with ct_gyro_rotation)
     const Vec6 xi = (a.pose().inverse() * T_tau).log();
     const Mat6 Jr = SE3d::rightJacobian(xi);
     const double shared = cfg_.ct_interp_shared ? std::max(1, o.interval_count) : 1;
@@ -168,11 +165,7 @@ class CtImuModel final : public FusionModel {
                    wnoaInterpolationCovariance(toSeconds(o.t_ns - iv.t0_ns),
                                                toSeconds(iv.t1_ns - iv.t0_ns), d.Qc) *
                    Jr.transpose();
-    Eigen::Vector2d r;
-    Mat26 J_T;
-    Mat23 J_l;
-    if (!projectLandmark(proj_, T_tau, p_w, o.xn, &r, &J_T, &J_l)) return o.W;
-    return poseUncertaintyWhitening(o.W * J_T, P) * o.W;
+    return observationWhitening(proj_, T_tau, p_w, o.xn, o.W, P);
   }
 
   BackendConfig cfg_;
@@ -229,11 +222,7 @@ class GpImuModel final : public FusionModel {
     if (cfg_.preint_pose_uncertainty && q.has_covariance) {
       const Vec6 bias = Eigen::Map<const Vec6>(a.bias.data());
       const SE3d T_t = preintPose(q, cfg_.inertial.gravity_w, a.pose(), worldVelocity(a), bias);
-      Eigen::Vector2d r;
-      Mat26 J_T;
-      Mat23 J_l;
-      if (projectLandmark(proj_, T_t, p_w, o.xn, &r, &J_T, &J_l))
-        W = poseUncertaintyWhitening(o.W * J_T, preintPoseCovariance(q)) * o.W;
+      W = observationWhitening(proj_, T_t, p_w, o.xn, o.W, preintPoseCovariance(q));
     }
     const Vec3& g = cfg_.inertial.gravity_w;
     const bool bias_block =

@@ -149,6 +149,16 @@ Eigen::Matrix2d poseUncertaintyWhitening(const Mat26& J_T, const Mat6& Sigma) {
   return llt.matrixL().solve(Eigen::Matrix2d::Identity());
 }
 
+Eigen::Matrix2d observationWhitening(const ProjectionModel& model, const SE3d& T_w_b,
+                                     const Vec3& l_w, const Eigen::Vector2d& xn,
+                                     const Eigen::Matrix2d& W, const Mat6& Sigma) {
+  Eigen::Vector2d r;
+  Mat26 J_T;
+  Mat23 J_l;
+  if (!projectLandmark(model, T_w_b, l_w, xn, &r, &J_T, &J_l)) return W;
+  return poseUncertaintyWhitening(W * J_T, Sigma) * W;
+}
+
 bool PreintProjectionFactor::Evaluate(double const* const* p, double* residuals,
                                       double** jacobians) const {
   const SE3d T_a = se3FromParams(p[0]);

@@ -104,6 +104,13 @@ Mat6 preintPoseCovariance(const PreintegratedImu& pim);
 /// W with W^T W = (I + J_T Sigma J_T^T)^-1 (J_T: whitened 2x6 projection Jacobian).
 Eigen::Matrix2d poseUncertaintyWhitening(const Mat26& J_T, const Mat6& Sigma);
 
+/// The whitening of an observation whose pose T_w_b is uncertain by Sigma (right tangent):
+/// poseUncertaintyWhitening(W J_T, Sigma) W, J_T the projection Jacobian of l_w at T_w_b and
+/// W the observation's own whitening (pixel noise -> I). W alone if l_w is behind the camera.
+Eigen::Matrix2d observationWhitening(const ProjectionModel& model, const SE3d& T_w_b,
+                                     const Vec3& l_w, const Eigen::Vector2d& xn,
+                                     const Eigen::Matrix2d& W, const Mat6& Sigma);
+
 class PreintProjectionFactor final : public ceres::SizedCostFunction<2, 7, 3, 6, 3> {
  public:
   PreintProjectionFactor(const ProjectionModel& model, const PreintegratedImu& pim,
