@@ -89,6 +89,8 @@ const std::map<std::string, std::string>& overrideKeys() {
       {"warm_restart", "after vision loss, 1 = continue from the last state, 0 = initialise anew, -1 = 1 for GP-IMU and 0 for CT-IMU (default -1)"},
       {"init_sigma_tilt_moving", "roll/pitch prior sigma after a moving start, rad (default 0.05)"},
       {"init_sigma_ba", "first-knot accelerometer-bias prior sigma, m/s^2 (default 0.2)"},
+      {"init_sigma_position", "first-knot position prior sigma (the gauge), m (default 1e-5)"},
+      {"init_sigma_yaw", "first-knot yaw prior sigma (the gauge), rad (default 1e-5)"},
       {"max_landmarks", "landmarks optimised in the window at once, 0 = no cap (default 80)"},
       {"min_track_obs", "observations before a landmark is triangulated (default 4)"},
   };
@@ -182,6 +184,8 @@ void applyOverride(backend::BackendConfig& cfg, const std::string& assignment) {
   }
   else if (key == "init_sigma_tilt_moving") cfg.init_sigma_tilt_moving = parseNumber(key, value);
   else if (key == "init_sigma_ba") cfg.init_sigma_ba = parseNumber(key, value);
+  else if (key == "init_sigma_position") cfg.init_sigma_position = parseNumber(key, value);
+  else if (key == "init_sigma_yaw") cfg.init_sigma_yaw = parseNumber(key, value);
   else if (key == "max_landmarks") cfg.max_landmarks = parseInt(key, value);
   else if (key == "min_track_obs") cfg.min_track_obs = parseInt(key, value);
   else if (key == "imu_noise_scale") {

@@ -12,6 +12,9 @@ methods: [gp-imu]
 seeds: {first: 1, count: 8}
 input: ideal
 set:
+  # pinned: the 1e-3 gauge prior, the default before 2026-12-23 (reports/backend/gauge_prior.md)
+  backend.init_sigma_position: 1e-3
+  backend.init_sigma_yaw: 1e-3
   backend.function_tolerance: 1e-12
 sweeps:
   backend.absolute_cost_tolerance: [0.01, 0.1]

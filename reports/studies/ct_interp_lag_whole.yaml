@@ -12,6 +12,9 @@ methods: [ct-imu]
 seeds: {first: 1, count: 8}
 input: ideal
 set:
+  # pinned: the 1e-3 gauge prior, the default before 2026-12-23 (reports/backend/gauge_prior.md)
+  backend.init_sigma_position: 1e-3
+  backend.init_sigma_yaw: 1e-3
   backend.qc_adaptive_lag_s: 0.01
   backend.ct_interp_shared: 1
   backend.qc_adaptive: 1

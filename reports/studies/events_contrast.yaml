@@ -13,3 +13,7 @@ sweeps:
   events.sigma_C: [0.0, 0.03, 0.1]
   events.leak_rate_hz: [0.1, 1.0, 5.0]
 timeout_s: 3600
+set:
+  # pinned: the 1e-3 gauge prior, the default before 2026-12-23 (reports/backend/gauge_prior.md)
+  backend.init_sigma_position: 1e-3
+  backend.init_sigma_yaw: 1e-3

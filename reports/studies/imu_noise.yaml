@@ -8,3 +8,7 @@ seeds: {first: 1, count: 5}
 input: ideal
 sweeps:
   imu_noise_scale: [0.5, 1, 2, 4]
+set:
+  # pinned: the 1e-3 gauge prior, the default before 2026-12-23 (reports/backend/gauge_prior.md)
+  backend.init_sigma_position: 1e-3
+  backend.init_sigma_yaw: 1e-3

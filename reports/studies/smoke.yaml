@@ -11,6 +11,9 @@ methods: [ct-imu, gp-imu]
 seeds: {first: 1, count: 5}
 input: ideal
 set:
+  # pinned: the 1e-3 gauge prior, the default before 2026-12-23 (reports/backend/gauge_prior.md)
+  backend.init_sigma_position: 1e-3
+  backend.init_sigma_yaw: 1e-3
   tracks.num_landmarks: 40
   tracks.max_rate_hz: 40
 timeout_s: 600

@@ -12,3 +12,7 @@ sweeps:
   tracks.pixel_sigma: [0.25, 0.5, 1.0, 2.0]
   qc_scale: [0.1, 1, 10]
   window_knots: [10, 20, 40]
+set:
+  # pinned: the 1e-3 gauge prior, the default before 2026-12-23 (reports/backend/gauge_prior.md)
+  backend.init_sigma_position: 1e-3
+  backend.init_sigma_yaw: 1e-3

@@ -16,3 +16,7 @@ sweeps:
   backend.gp_visual_bias_jacobian_start_s: [0, 1.5]
 timeout_s: 1800
 diverge_threshold_m: 5
+set:
+  # pinned: the 1e-3 gauge prior, the default before 2026-12-23 (reports/backend/gauge_prior.md)
+  backend.init_sigma_position: 1e-3
+  backend.init_sigma_yaw: 1e-3

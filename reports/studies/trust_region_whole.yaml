@@ -13,6 +13,9 @@ methods: [gp-imu]
 seeds: {first: 1, count: 8}
 input: ideal
 set:
+  # pinned: the 1e-3 gauge prior, the default before 2026-12-23 (reports/backend/gauge_prior.md)
+  backend.init_sigma_position: 1e-3
+  backend.init_sigma_yaw: 1e-3
   backend.initial_trust_region_radius: 1e8
 timeout_s: 1800
 diverge_threshold_m: 5

@@ -45,8 +45,18 @@ ImuSimulator::ImuSimulator(const Trajectory& traj, const ImuSimConfig& cfg, Time
   sigma_g_ = n.gyro_noise_density / std::sqrt(dt);
   sigma_ba_ = n.accel_random_walk * std::sqrt(dt);
   sigma_bg_ = n.gyro_random_walk * std::sqrt(dt);
+  if (!(cfg.b_a0_sigma >= 0) || !(cfg.b_g0_sigma >= 0))
+    throw std::invalid_argument("ImuSimulator: initial bias sigmas must be >= 0");
   b_a_ = cfg.b_a0;
   b_g_ = cfg.b_g0;
+  if (cfg.add_noise) {
+    std::mt19937_64 rng_a0(deriveSeed(cfg.seed, 5)), rng_g0(deriveSeed(cfg.seed, 6));
+    std::normal_distribution<double> n01;
+    if (cfg.b_a0_sigma > 0)
+      for (int i = 0; i < 3; ++i) b_a_[i] += cfg.b_a0_sigma * n01(rng_a0);
+    if (cfg.b_g0_sigma > 0)
+      for (int i = 0; i < 3; ++i) b_g_[i] += cfg.b_g0_sigma * n01(rng_g0);
+  }
   rng_a_.seed(deriveSeed(cfg.seed, 1));
   rng_g_.seed(deriveSeed(cfg.seed, 2));
   rng_ba_.seed(deriveSeed(cfg.seed, 3));

@@ -154,6 +154,8 @@ void loadImu(MapReader r, ImuSimConfig* c) {
   c->noise.gyro_random_walk = r.real("gyroscope_random_walk", c->noise.gyro_random_walk, 0, 100);
   c->b_a0 = r.vec3("initial_accel_bias", c->b_a0);
   c->b_g0 = r.vec3("initial_gyro_bias", c->b_g0);
+  c->b_a0_sigma = r.real("initial_accel_bias_sigma", c->b_a0_sigma, 0, 100);
+  c->b_g0_sigma = r.real("initial_gyro_bias_sigma", c->b_g0_sigma, 0, 100);
   c->gravity = r.real("gravity", c->gravity, 0, 100);
   c->add_noise = r.boolean("add_noise", c->add_noise);
   r.done();

@@ -162,6 +162,8 @@ std::string sceneToYaml(const SceneConfig& s) {
   kv(e, "gyroscope_random_walk", i.noise.gyro_random_walk);
   emitVec(e, "initial_accel_bias", i.b_a0);
   emitVec(e, "initial_gyro_bias", i.b_g0);
+  kv(e, "initial_accel_bias_sigma", i.b_a0_sigma);
+  kv(e, "initial_gyro_bias_sigma", i.b_g0_sigma);
   kv(e, "gravity", i.gravity);
   kv(e, "add_noise", i.add_noise);
   e << YAML::EndMap;

@@ -216,6 +216,7 @@ TEST(Estimator, WarmRestartAfterLostVisionKeepsTheWorldFrame) {
     cfg.init_mode = backend::InitMode::GroundTruth;
     cfg.warm_restart = warm ? 1 : 0;
     backend::Estimator est(cfg);
+    est.setComputeCovariance(true);
     const auto out = test::runScenario(sc, est, true);
     ASSERT_FALSE(est.failures().empty()) << "warm " << warm;
     const auto& f = est.failures().front();
@@ -236,6 +237,23 @@ TEST(Estimator, WarmRestartAfterLostVisionKeepsTheWorldFrame) {
       // 0.09 m, 0.58 deg); the cold restart's new frame is off by metres.
       EXPECT_LT(e.pos_rms, 0.2);
       EXPECT_LT(e.rot_rms_deg, 1.0);
+      // The restart's first-knot prior carries that drift (the lost window's pose covariance
+      // plus the dead reckoning's), so the covariances after it cover the error: position
+      // and yaw are not re-pinned as a gauge at the restarted pose.
+      double nees_pos = 0;
+      int n_cov = 0;
+      for (const auto& a : after) {
+        if (!a.has_covariance) continue;
+        const Vec3 err =
+            sc.motion.pose(toSeconds(a.state.t_ns)).translation() - a.state.T_w_b.translation();
+        const Mat3 R = a.state.T_w_b.rotationMatrix();
+        const Mat3 P_w = R * a.pose_cov.topLeftCorner<3, 3>() * R.transpose();
+        nees_pos += err.dot(P_w.ldlt().solve(err));
+        ++n_cov;
+      }
+      ASSERT_GT(n_cov, 10);
+      std::cout << "warm restart: mean position NEES after it " << nees_pos / n_cov << "\n";
+      EXPECT_LT(nees_pos / n_cov, 3.0);
     }
   }
   EXPECT_GT(after_err[1], 10 * after_err[0]);
@@ -524,6 +542,8 @@ TEST(Estimator, RejectsBadInput) {
       {"initial_trust_region_radius", [](auto& c) { c.initial_trust_region_radius = 1e17; }},
       {"absolute_cost_tolerance", [](auto& c) { c.absolute_cost_tolerance = -1; }},
       {"init_sigma_ba", [](auto& c) { c.init_sigma_ba = 0; }},
+      {"init_sigma_position", [](auto& c) { c.init_sigma_position = 0; }},
+      {"init_sigma_yaw", [](auto& c) { c.init_sigma_yaw = -1; }},
       {"init_window_s", [](auto& c) { c.init_window_s = 0.04; }},  // one knot of 0.05 s
       {"init_window_s", [](auto& c) { c.init_window_s = std::nan(""); }},
       {"init_max_window_s", [](auto& c) { c.init_max_window_s = 0.5; }},  // below the 1 s

@@ -179,5 +179,61 @@ TEST(ImuSim, SameSeedSameSamplesDifferentSeedDifferent) {
   EXPECT_NE(deriveSeed(1, 1), deriveSeed(2, 1));
 }
 
+TEST(ImuSim, InitialBiasIsDrawnPerSeedFromItsSigma) {
+  // Over a Monte-Carlo study the true initial bias must be a draw from the prior the
+  // estimator states, not one fixed value: b_0 = b_a0 + sigma N(0, I), one draw per seed, the
+  // same for the same seed, and the noise streams untouched by it.
+  const SplineSE3 traj = randomSpline(6, 12, 200'000'000, 4);
+  ImuSimConfig cfg;
+  cfg.b_a0 = Vec3(0.05, -0.03, 0.08);
+  cfg.b_g0 = Vec3(0.002, -0.003, 0.001);
+  cfg.noise.accel_random_walk = cfg.noise.gyro_random_walk = 0;
+  auto first_bias = [&](const ImuSimConfig& c) {
+    std::vector<ImuGroundTruth> b;
+    simulateImu(traj, c, 0, kSToNs / 100, &b);
+    return b.front();
+  };
+  // sigma 0 keeps b_a0 / b_g0 exactly (the scenes' default).
+  EXPECT_EQ(first_bias(cfg).b_a, cfg.b_a0);
+  EXPECT_EQ(first_bias(cfg).b_g, cfg.b_g0);
+  ImuSimConfig drawn = cfg;
+  drawn.b_a0_sigma = 0.2;
+  drawn.b_g0_sigma = 0.005;
+  // The same seed gives the same draw; the white noise is the same as without the draw.
+  drawn.seed = cfg.seed = 7;
+  std::vector<ImuGroundTruth> b1, b2;
+  const auto s1 = simulateImu(traj, drawn, 0, kSToNs / 100, &b1);
+  const auto s2 = simulateImu(traj, drawn, 0, kSToNs / 100, &b2);
+  const auto s0 = simulateImu(traj, cfg, 0, kSToNs / 100);
+  EXPECT_EQ(b1.front().b_a, b2.front().b_a);
+  for (size_t i = 0; i < s1.size(); ++i) {
+    EXPECT_EQ(s1[i].accel, s2[i].accel);
+    EXPECT_NEAR((s1[i].accel - s0[i].accel - (b1.front().b_a - cfg.b_a0)).norm(), 0, 1e-12);
+    EXPECT_NEAR((s1[i].gyro - s0[i].gyro - (b1.front().b_g - cfg.b_g0)).norm(), 0, 1e-12);
+  }
+  // Over 600 seeds the draws have mean b_a0 and the stated spread (each axis), and the accel
+  // and gyro draws are independent of each other.
+  const int n = 600;
+  Vec3 ma = Vec3::Zero(), va = Vec3::Zero(), mg = Vec3::Zero(), vg = Vec3::Zero();
+  double cross = 0;
+  for (int k = 1; k <= n; ++k) {
+    drawn.seed = static_cast<std::uint64_t>(k);
+    const ImuGroundTruth b = first_bias(drawn);
+    const Vec3 za = (b.b_a - cfg.b_a0) / drawn.b_a0_sigma, zg = (b.b_g - cfg.b_g0) / drawn.b_g0_sigma;
+    ma += za, va += za.cwiseAbs2(), mg += zg, vg += zg.cwiseAbs2();
+    cross += za.x() * zg.x();
+  }
+  for (int i = 0; i < 3; ++i) {
+    // Standard errors: mean 1/sqrt(600) = 0.041, variance sqrt(2/600) = 0.058; 4 sigma.
+    EXPECT_NEAR(ma[i] / n, 0, 0.17) << "axis " << i;
+    EXPECT_NEAR(mg[i] / n, 0, 0.17) << "axis " << i;
+    EXPECT_NEAR(va[i] / n, 1, 0.23) << "axis " << i;
+    EXPECT_NEAR(vg[i] / n, 1, 0.23) << "axis " << i;
+  }
+  EXPECT_NEAR(cross / n, 0, 0.17);
+  drawn.b_a0_sigma = -1;
+  EXPECT_THROW(first_bias(drawn), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace gpeio::sim

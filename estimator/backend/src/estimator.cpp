@@ -263,6 +263,7 @@ void Estimator::solveWindow(StepStats st) {
        << cfg_.vision_lost_s << " s up to t=" << toSeconds(t1) << " s";
     low_vision_knots_ = 0;
     std::optional<NavState> warm;
+    std::optional<Mat6> warm_cov;
     const bool recent_warm = last_warm_restart_ns_ != std::numeric_limits<Timestamp>::min() &&
                              toSeconds(t1 - last_warm_restart_ns_) < cfg_.warm_min_interval_s;
     const bool warm_on = cfg_.warm_restart > 0 || (cfg_.warm_restart < 0 && cfg_.method == Method::GpImu);
@@ -270,11 +271,15 @@ void Estimator::solveWindow(StepStats st) {
       const NavState s = knotState(*knots_.back());
       if (s.T_w_b.translation().allFinite() && s.v_w.allFinite() && s.v_w.norm() < cfg_.max_speed) {
         warm = s;
+        // Its pose covariance carries the drift so far into the new window's first-knot prior.
+        std::vector<Mat6> covs;
+        if (poseCovariances({knots_.back().get()}, &covs)) warm_cov = covs.front();
         os << "; warm restart from the state at t=" << toSeconds(s.t_ns) << " s";
       }
     }
     restartAt(t1, os.str());
     warm_state_ = warm;
+    warm_cov_ = warm_cov;
     return;
   }
   const auto t_cov = std::chrono::steady_clock::now();
@@ -390,6 +395,7 @@ void Estimator::restartAt(Timestamp t_ns, const std::string& why) {
   resetProblem();
   initialized_ = false;
   warm_state_.reset();
+  warm_cov_.reset();
   restart_after_ns_ = t_ns;
   // Observations before the restart are of no use any more.
   while (!pending_obs_.empty() && pending_obs_.front().t_ns < t_ns) pending_obs_.pop_front();

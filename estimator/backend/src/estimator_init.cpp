@@ -10,9 +10,12 @@
 // d(t) = dR(t) R_b_c xn, every observation of landmark L gives d x (L - c(t)) = 0, linear in
 // (v0, g0, L). The solution is re-solved with |g0| fixed to 9.81, then the world frame is
 // chosen with z against gravity and zero yaw at b0.
-// The first knot gets a prior (position and yaw tight: they are the gauge; roll, pitch,
-// velocity and biases with the initialiser's uncertainty), expressed as a
-// MarginalizationPrior so it is carried by the marginalization like any other prior.
+// The first knot gets a prior (position and yaw pinned at init_sigma_position / _yaw: they
+// are the gauge; roll, pitch, velocity and biases with the initialiser's uncertainty),
+// expressed as a MarginalizationPrior so it is carried by the marginalization like any other
+// prior. A warm restart is not a new gauge: its position and yaw carry the lost window's pose
+// covariance and the dead reckoning's growth.
+#include <Eigen/Cholesky>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
@@ -64,6 +67,7 @@ bool Estimator::tryInitialize() {
     const Timestamp t_warm = std::max({t0, warm_state_->t_ns, t_back});
     if (toSeconds(t_warm - warm_state_->t_ns) <= cfg_.warm_max_gap_s) return warmRestart(t_warm);
     warm_state_.reset();  // too long without vision: the dead-reckoned state is not trusted
+    warm_cov_.reset();
   }
   const int init_knots = cfg_.initKnots(), init_max_knots = cfg_.initMaxKnots();
   const Timestamp t_end = t0 + (init_knots + init_extra_knots_) * cfg_.knot_dt_ns;
@@ -255,15 +259,32 @@ bool Estimator::warmRestart(Timestamp t0) {
     pre.integrate(imu_, s.t_ns, t0);
     s = pre.at(t0).predict(s, cfg_.inertial.gravity_w);
   }
+  const std::optional<Mat6> cov = warm_cov_;
+  const double gap_s = toSeconds(t0 - warm_state_->t_ns);
+  const Mat3 R_saved = warm_state_->T_w_b.rotationMatrix();
   warm_state_.reset();
+  warm_cov_.reset();
   if (!s.T_w_b.translation().allFinite() || !s.v_w.allFinite()) return false;
   last_warm_restart_ns_ = t0;
-  startWindow(s, cfg_.warm_sigma_tilt, cfg_.warm_sigma_velocity, cfg_.warm_sigma_bg);
+  // Position and yaw are not the gauge here: they carry the drift of the window that lost
+  // vision (its last pose covariance, in the world frame) and of the dead reckoning since
+  // (the velocity and gyro-bias priors times the gap).
+  const double grow_p = gap_s * cfg_.warm_sigma_velocity, grow_yaw = gap_s * cfg_.warm_sigma_bg;
+  const double sp = cfg_.init_sigma_position, sy = cfg_.init_sigma_yaw;
+  Mat3 P_pos = Mat3::Identity() * (sp * sp + grow_p * grow_p);
+  double var_yaw = sy * sy + grow_yaw * grow_yaw;
+  if (cov && cov->allFinite()) {
+    // T_true = T Exp([rho; phi]): world position error R rho, world rotation error R phi.
+    P_pos += R_saved * cov->topLeftCorner<3, 3>() * R_saved.transpose();
+    var_yaw += (R_saved * cov->bottomRightCorner<3, 3>() * R_saved.transpose())(2, 2);
+  }
+  startWindow(s, cfg_.warm_sigma_tilt, cfg_.warm_sigma_velocity, cfg_.warm_sigma_bg, &P_pos,
+              var_yaw);
   return true;
 }
 
 void Estimator::startWindow(const NavState& s0, double sigma_roll_pitch, double sigma_vel,
-                            double sigma_bg) {
+                            double sigma_bg, const Mat3* position_cov_w, double yaw_var) {
   resetProblem();
   knots_.clear();
   intervals_.clear();
@@ -290,8 +311,16 @@ void Estimator::startWindow(const NavState& s0, double sigma_roll_pitch, double 
   const int n = 6 + nv + 6;
   Eigen::MatrixXd J = Eigen::MatrixXd::Zero(n, n);
   const Mat3 R0 = s0.T_w_b.rotationMatrix();
-  J.block<3, 3>(0, 0) = R0 / cfg_.init_sigma_position;                      // world position
-  const Eigen::Vector3d w_rot(1 / sigma_roll_pitch, 1 / sigma_roll_pitch, 1 / cfg_.init_sigma_yaw);
+  // World position R0 rho, whitened: by 1 / init_sigma_position, or by L^-1 with L L^T the
+  // given covariance.
+  Eigen::LLT<Mat3> llt_pos;
+  if (position_cov_w) llt_pos.compute(*position_cov_w);
+  if (position_cov_w && llt_pos.info() == Eigen::Success)
+    J.block<3, 3>(0, 0) = llt_pos.matrixL().solve(R0);
+  else
+    J.block<3, 3>(0, 0) = R0 / cfg_.init_sigma_position;
+  const double sigma_yaw = yaw_var > 0 ? std::sqrt(yaw_var) : cfg_.init_sigma_yaw;
+  const Eigen::Vector3d w_rot(1 / sigma_roll_pitch, 1 / sigma_roll_pitch, 1 / sigma_yaw);
   J.block<3, 3>(3, 3) = w_rot.asDiagonal() * R0;                            // world roll/pitch/yaw
   J.block(6, 6, nv, nv) = Eigen::MatrixXd::Identity(nv, nv) / sigma_vel;
   if (nv == 6) J.block<3, 3>(9, 9) = Mat3::Identity() / cfg_.init_sigma_omega;

@@ -447,7 +447,7 @@ std::unique_ptr<MarginalizationPrior> Marginalizer::marginalize(
   Hs = 0.5 * (Hs + Hs.transpose());
   // Square-root factor J with J^T J = Hs and r0 with J^T r0 = gs. Hs is positive definite in
   // exact arithmetic once the gauge prior is in, but its condition number (vision information
-  // vs the 1e-3 gauge prior) can defeat a plain LLT; a relative jitter of 1e-9 on the diagonal
+  // vs the 1e-5 gauge prior) can defeat a plain LLT; a relative jitter of 1e-9 on the diagonal
   // (far below any physical information) makes it factorise. The eigen-decomposition (about
   // 10x the cost) remains the fallback for a truly singular Hs.
   Eigen::MatrixXd J;

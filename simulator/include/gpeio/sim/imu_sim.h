@@ -5,9 +5,13 @@
 //   gyro_n  = omega_b(t_n)                              + b_g,n + sigma_g,d * N(0, I)
 // White noise (Kalibr discretisation): sigma_d = sigma_c / sqrt(dt) = sigma_c * sqrt(rate),
 // sigma_c = *_noise_density. Biases: b_0 = b_a0 / b_g0, b_{n+1} = b_n + sigma_b sqrt(dt) N(0, I),
-// sigma_b = *_random_walk. The rate used is ImuSimConfig::rate_hz (ImuNoise::rate_hz is ignored
+// sigma_b = *_random_walk. With initial_*_bias_sigma > 0 (and add_noise), b_0 is drawn once
+// per seed: b_0 = b_a0 + initial_accel_bias_sigma N(0, I) (gyro likewise), so that over a
+// Monte-Carlo study the true initial bias is a draw from a stated prior and not one fixed
+// value. The rate used is ImuSimConfig::rate_hz (ImuNoise::rate_hz is ignored
 // here; callers keep the two equal). Accel noise, gyro noise, accel bias walk and gyro bias
-// walk use four separate std::mt19937_64 streams seeded by deriveSeed(seed, 1..4).
+// walk use four separate std::mt19937_64 streams seeded by deriveSeed(seed, 1..4); the initial
+// accel and gyro bias draws use streams 5 and 6.
 #pragma once
 
 #include <cstdint>
@@ -26,6 +30,8 @@ struct ImuSimConfig {
   ImuNoise noise;                    ///< Kalibr continuous-time densities
   Vec3 b_a0 = Vec3::Zero();          ///< initial accelerometer bias, m/s^2
   Vec3 b_g0 = Vec3::Zero();          ///< initial gyroscope bias, rad/s
+  double b_a0_sigma = 0;             ///< per-seed spread of the initial accel bias, m/s^2 (0: b_a0)
+  double b_g0_sigma = 0;             ///< per-seed spread of the initial gyro bias, rad/s (0: b_g0)
   double rate_hz = 1000;             ///< sample rate, Hz (> 0)
   std::uint64_t seed = 1;            ///< master seed of the four noise streams
   double gravity = 9.81;             ///< m/s^2, along -z of the world

@@ -14,7 +14,8 @@
 //               albedo}
 //   imu:        rate_hz, accelerometer_noise_density, accelerometer_random_walk,
 //               gyroscope_noise_density, gyroscope_random_walk, initial_accel_bias [3],
-//               initial_gyro_bias [3], gravity, add_noise
+//               initial_gyro_bias [3], initial_accel_bias_sigma, initial_gyro_bias_sigma
+//               (per-seed draws about the initial biases, default 0), gravity, add_noise
 //   events:     the EventSimConfig fields (C_pos, C_neg, sigma_C, sigma_C_event, refractory_ns,
 //               log_eps, leak_rate_hz, shot_noise_rate_hz, cutoff_hz, min_C,
 //               leak_rate_sigma_decades, randomize_leak_phase)

@@ -210,8 +210,13 @@ struct BackendConfig {
   double warm_sigma_velocity = 0.2;   ///< warm restart: velocity prior, m/s
   double warm_sigma_bg = 0.005;       ///< warm restart: gyroscope-bias prior, rad/s
   double max_imu_gap_s = 0.05;        ///< a larger gap between IMU samples forces a restart
-  double init_sigma_position = 1e-3;  ///< first-knot prior: position (gauge), m
-  double init_sigma_yaw = 1e-3;       ///< first-knot prior: yaw (gauge), rad
+  /// First-knot prior on position and yaw: they are the gauge (unobservable), so the prior
+  /// pins them, and the pose covariances are those relative to the first pose, which is what
+  /// an evaluation aligned on the first pose (posyaw-first) measures. At 1e-3 (before
+  /// 2026-12-23) the prior's own spread was up to 45 % of the position covariance on 10 s
+  /// runs with mm-level errors (reports/backend/gauge_prior.md).
+  double init_sigma_position = 1e-5;  ///< m
+  double init_sigma_yaw = 1e-5;       ///< rad
   double init_sigma_omega = 0.1;      ///< first-knot prior: CT-IMU angular rate, rad/s
   double init_sigma_ba = 0.2;         ///< first-knot prior: accelerometer bias, m/s^2
   /// First-knot prior on roll and pitch after a moving start (rad): the linear solve's gravity

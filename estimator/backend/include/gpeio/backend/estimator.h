@@ -141,8 +141,10 @@ class Estimator {
   /// Median image motion (px) of the features between their first and last observation in
   /// [t0, t1] (0 without features).
   double medianFeatureMotionPx(Timestamp t0, Timestamp t1) const;
+  /// The first knot's prior. Position and yaw get the gauge's init_sigma_position / _yaw, or,
+  /// after a warm restart, the world-frame position covariance and yaw variance given.
   void startWindow(const NavState& s0, double sigma_roll_pitch, double sigma_vel,
-                   double sigma_bg);
+                   double sigma_bg, const Mat3* position_cov_w = nullptr, double yaw_var = 0);
   // estimator.cpp
   void resetProblem();
   bool step();                     ///< adds the next knot; solves every solve_every_knots
@@ -217,6 +219,7 @@ class Estimator {
   bool initialized_ = false;
   std::optional<NavState> gt_init_;
   std::optional<NavState> warm_state_;  // last state before a "vision lost" restart
+  std::optional<Mat6> warm_cov_;        // its pose covariance (right perturbation), if computed
   Timestamp last_warm_restart_ns_ = std::numeric_limits<Timestamp>::min();
   Timestamp restart_after_ns_ = std::numeric_limits<Timestamp>::min();
 

@@ -16,7 +16,7 @@ namespace gpeio::eval {
 /// The alignment the NEES is computed under.
 ///   Gauge (default): the yaw and position of the first matched pose (PosYawFirstPose), the
 ///     gauge a visual-inertial estimator fixes at its first state (gpeio holds its first knot's
-///     yaw and position to 1 mrad and 1 mm), so that its covariance is relative to that pose.
+///     yaw and position to 1e-5 rad and 1e-5 m), so that its covariance is relative to that pose.
 ///     With a headline of None it is None. A fit over a window adds an error of its own that
 ///     no covariance holds: on the room flight (8 whole runs) yaw + position on the first 5 s
 ///     gives GP-IMU an orientation ANEES of 6.81, the first pose 2.72, and an SE(3) fit also
