@@ -6,7 +6,8 @@
 #   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/table1_events.yaml --out DIR --jobs 2
 #   gpeio report DIR --out reports/results/table1_events
 # The ideal-track figures to compare with are reports/results/whole_sequences, whole_room and
-# consistency25 (shapes).
+# consistency25 (shapes). Re-run with session 15's defaults (both twins; CT-IMU's adaptive Qc,
+# interpolation covariance and 10 ms lag of session 14, the 1e-5 gauge prior).
 name: table1_events
 description: both twins from simulated events (front-end + back-end), whole sequences
 scenes: [shapes, poster, boxes, room]
@@ -14,13 +15,5 @@ duration_s: {shapes: 10, poster: 59.5, boxes: 59.5, room: 40}
 methods: [ct-imu, gp-imu]
 seeds: {first: 1, count: 1}
 input: events
-set:
-  # pinned: the 1e-3 gauge prior, the default before 2026-12-23 (reports/backend/gauge_prior.md)
-  backend.init_sigma_position: 1e-3
-  backend.init_sigma_yaw: 1e-3
-  backend.qc_adaptive_lag_s: 0  # pinned: the knot spacing, the default before session 14's end
-  # pinned to the CT-IMU defaults of the measurement (before 2026-12-22: fixed Qc, pixel noise only)
-  backend.qc_adaptive: 0
-  backend.ct_interp_uncertainty: 0
 timeout_s: 3600
 diverge_threshold_m: 10

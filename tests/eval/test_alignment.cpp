@@ -219,6 +219,49 @@ TEST(AlignTrajectory, StraightLineWindowIsDegenerateForSe3ButNotForYaw) {
   EXPECT_LT((a.T_gt_est.rotationMatrix() - Mat3::Identity()).norm(), 1e-12);
 }
 
+TEST(AlignTrajectory, PositionFitOnAThinWindowIsCheckedAgainstTheOrientations) {
+  // A thin window: an ellipse of semi-axes 0.2 m (x) and 0.08 m (y), flat in z, like the
+  // slow first 5 s of poster_6dof (principal spreads 0.17 / 0.05 / 0.01 m); its second
+  // spread, 0.057 m, passes the 0.05 m degeneracy rule. The estimate's orientations are exact
+  // and its position error is a correlated step of c = 3 mm in z across the thin axis,
+  // e_z = c sign(y). The SE(3) fit tilts about x to absorb part of it: for a uniform phase it
+  // turns by 4c / (pi b) (2.7 deg here) and leaves a residual of c sqrt(1 - 8 / pi^2). The
+  // orientations say the rotation is the identity, so the check reports the whole tilt, which
+  // every later pose would carry.
+  const double a_m = 0.2, b_m = 0.08, c = 0.003;
+  std::vector<StampedPose> gt, est;
+  const int n = 4000;
+  for (int i = 0; i < n; ++i) {
+    const double th = 2 * M_PI * (i + 0.5) / n;
+    StampedPose sp;
+    sp.t_ns = i * 1'000'000LL;  // 4 s, inside the 5 s window
+    sp.T_w_b = SE3d(SO3d::exp(Vec3(0, 0, th)), Vec3(a_m * std::cos(th), b_m * std::sin(th), 1.0));
+    gt.push_back(sp);
+    sp.T_w_b.translation().z() += c * (std::sin(th) > 0 ? 1.0 : -1.0);
+    est.push_back(sp);
+  }
+  AlignmentConfig cfg;  // SE3 on the first 5 s
+  const AlignmentResult al = alignTrajectory(gt, est, cfg);
+  ASSERT_FALSE(al.fallback);
+  EXPECT_NEAR(al.fit_residual_m, c * std::sqrt(1 - 8 / (M_PI * M_PI)), 1e-5);
+  const double tilt_deg = al.T_gt_est.so3().log().norm() * 180 / M_PI;
+  EXPECT_NEAR(tilt_deg, 4 * c / (M_PI * b_m) * 180 / M_PI, 0.01);
+  EXPECT_NEAR(al.rotation_vs_orientations_deg, tilt_deg, 1e-9);
+  EXPECT_GT(al.rotation_vs_orientations_deg, 1.0);  // gpeio eval warns about this fit
+  // With exact positions the position fit and the orientations agree.
+  EXPECT_LT(alignTrajectory(gt, gt, cfg).rotation_vs_orientations_deg, 1e-6);
+  // PosYaw cannot tilt: a z-only error leaves yaw exact, the residual is the error itself.
+  cfg.method = AlignMethod::PosYaw;
+  const AlignmentResult ay = alignTrajectory(gt, est, cfg);
+  EXPECT_NEAR(ay.fit_residual_m, c, 1e-9);
+  EXPECT_LT(ay.rotation_vs_orientations_deg, 1e-6);
+  // First-pose alignments and None fit no positions: nothing to check.
+  for (AlignMethod m : {AlignMethod::None, AlignMethod::SE3FirstPose, AlignMethod::PosYawFirstPose}) {
+    cfg.method = m;
+    EXPECT_EQ(alignTrajectory(gt, est, cfg).rotation_vs_orientations_deg, 0.0);
+  }
+}
+
 TEST(AlignTrajectory, RejectsBadInput) {
   AlignmentConfig cfg;
   EXPECT_THROW(alignTrajectory({}, {}, cfg), std::invalid_argument);

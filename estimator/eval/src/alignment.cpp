@@ -2,7 +2,9 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -189,6 +191,16 @@ AlignmentResult alignTrajectory(const std::vector<StampedPose>& gt,
   }
   const bool sim = cfg.method == AlignMethod::Sim3;
   const Similarity S = umeyama(src, dst, sim, yaw);
+  double ss = 0;
+  for (std::size_t k = 0; k < n; ++k) ss += (dst[k] - (S.s * S.R * src[k] + S.t)).squaredNorm();
+  r.fit_residual_m = std::sqrt(ss / static_cast<double>(n));
+  // The rotation the window's orientations give (see the header).
+  Mat3 M = Mat3::Zero();
+  for (std::size_t k = 0; k < n; ++k)
+    M += gt[k].T_w_b.rotationMatrix() * est[k].T_w_b.rotationMatrix().transpose();
+  const Mat3 R_orient = yaw ? rotZ(bestYaw(M)) : projectToSO3(M);
+  r.rotation_vs_orientations_deg =
+      SO3<double>::fromMatrix(R_orient.transpose() * S.R).log().norm() * 180.0 / M_PI;
   return finish(S.R, S.t, S.s, n, yaw ? "posyaw-umeyama" : (sim ? "sim3-umeyama" : "se3-umeyama"));
 }
 

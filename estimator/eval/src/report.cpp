@@ -29,7 +29,9 @@ json alignJson(const AlignmentResult& a) {
           {"t_begin_ns", a.t_begin_ns},
           {"t_end_ns", a.t_end_ns},
           {"principal_std_m", {a.principal_std_m(0), a.principal_std_m(1), a.principal_std_m(2)}},
-          {"horizontal_std_m", a.horizontal_std_m}};
+          {"horizontal_std_m", a.horizontal_std_m},
+          {"fit_residual_m", a.fit_residual_m},
+          {"rotation_vs_orientations_deg", a.rotation_vs_orientations_deg}};
 }
 
 json absJson(const AbsoluteResult& r, bool per_pose) {
@@ -62,7 +64,16 @@ void absRow(std::ostringstream& o, const char* label, const AbsoluteResult& r) {
     << fmt("%.3f", toSeconds(r.alignment.t_begin_ns)) << ", "
     << fmt("%.3f", toSeconds(r.alignment.t_end_ns)) << "] s";
   if (r.alignment.scale != 1.0) o << ", scale " << fmt("%.5f", r.alignment.scale);
+  if (r.alignment.rotation_vs_orientations_deg > 0)
+    o << ", " << fmt("%.2f", r.alignment.rotation_vs_orientations_deg)
+      << " deg from the orientations' rotation";
   o << "\n";
+  if (r.alignment.rotation_vs_orientations_deg > 1.0)
+    o << "  " << std::string(26, ' ') << " WARNING: the position fit's rotation is "
+      << fmt("%.1f", r.alignment.rotation_vs_orientations_deg)
+      << " deg from the one the window's orientations give (a window too small for its"
+         " position errors, or orientations off); rotation errors of that size after this"
+         " alignment may be the fit's own\n";
   if (r.alignment.fallback) o << "  " << std::string(26, ' ') << " FALLBACK: " << r.alignment.note << "\n";
 }
 

@@ -23,6 +23,16 @@
 // Then (if allow_fallback) a pose-based fit over the same window is used instead: the rotation
 // is the chordal mean of R_gt,k R_est,k^T over the window (projected to SO(3), or to its best
 // yaw for PosYaw), scale 1, and t = mean(p_gt) - R mean(p_est). AlignmentResult says so.
+//
+// Rotation check of a position fit (SE3, Sim3, PosYaw on more than one pose): a window that
+// passes the rule above can still fix its rotation poorly when its spread is small against the
+// estimate's own position errors there (the slow first 5 s of poster_6dof span 0.17 x 0.05 x
+// 0.01 m). The fit's rotation then follows those errors, and every later pose carries the
+// tilt or yaw it put in. rotation_vs_orientations_deg is the angle between the fit's R and the
+// rotation the window's orientations give, the chordal mean of R_gt,k R_est,k^T projected to
+// SO(3) (to its best yaw for PosYaw): the rotation error the fit adds as far as the
+// orientations, which a visual-inertial estimate has to a fraction of a degree, can tell.
+// fit_residual_m is the fit's position residual RMS.
 #pragma once
 
 #include <string>
@@ -57,6 +67,8 @@ struct AlignmentResult {
   Timestamp t_begin_ns = 0, t_end_ns = 0;  ///< window actually used
   Vec3 principal_std_m = Vec3::Zero();     ///< sigma_1..3 of the window's gt positions
   double horizontal_std_m = 0.0;           ///< sigma_xy
+  double fit_residual_m = 0.0;             ///< RMS of p_gt - (s R p_est + t) over the window
+  double rotation_vs_orientations_deg = 0.0;  ///< see above (0: not a multi-pose position fit)
 
   Vec3 applyToPoint(const Vec3& p_est) const;
   SE3d applyToPose(const SE3d& T_w_b_est) const;  ///< (s R p + t, R R_est)
