@@ -91,6 +91,7 @@ const std::map<std::string, std::string>& overrideKeys() {
       {"init_sigma_ba", "first-knot accelerometer-bias prior sigma, m/s^2 (default 0.2)"},
       {"init_sigma_position", "first-knot position prior sigma (the gauge), m (default 1e-5)"},
       {"init_sigma_yaw", "first-knot yaw prior sigma (the gauge), rad (default 1e-5)"},
+      {"static_sigma_accel", "static start: sigma of R^T g + b_a from the mean specific force, m/s^2; 0 = independent tilt and bias priors (default 0.02)"},
       {"max_landmarks", "landmarks optimised in the window at once, 0 = no cap (default 80)"},
       {"min_track_obs", "observations before a landmark is triangulated (default 4)"},
   };
@@ -186,6 +187,7 @@ void applyOverride(backend::BackendConfig& cfg, const std::string& assignment) {
   else if (key == "init_sigma_ba") cfg.init_sigma_ba = parseNumber(key, value);
   else if (key == "init_sigma_position") cfg.init_sigma_position = parseNumber(key, value);
   else if (key == "init_sigma_yaw") cfg.init_sigma_yaw = parseNumber(key, value);
+  else if (key == "static_sigma_accel") cfg.static_sigma_accel = parseNumber(key, value);
   else if (key == "max_landmarks") cfg.max_landmarks = parseInt(key, value);
   else if (key == "min_track_obs") cfg.min_track_obs = parseInt(key, value);
   else if (key == "imu_noise_scale") {

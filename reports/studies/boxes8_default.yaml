@@ -14,6 +14,7 @@ set:
   # pinned: the 1e-3 gauge prior, the default before 2026-12-23 (reports/backend/gauge_prior.md)
   backend.init_sigma_position: 1e-3
   backend.init_sigma_yaw: 1e-3
+  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start (before 2026-12-23)
   backend.initial_trust_region_radius: 1e4  # the default before session 12: reproduces the committed results
 timeout_s: 1800
 diverge_threshold_m: 5

@@ -259,6 +259,56 @@ TEST(Estimator, WarmRestartAfterLostVisionKeepsTheWorldFrame) {
   EXPECT_GT(after_err[1], 10 * after_err[0]);
 }
 
+// A static start (a hover) cannot tell tilt from the horizontal accelerometer bias, but the
+// mean specific force knows their sum: the acceleration the IMU then implies. With the two
+// tied (static_sigma_accel, default 0.02 m/s^2) the position sigma of the first second stays
+// near the velocity prior's; with independent priors (0) it grew as if the body could
+// accelerate by g times the tilt sigma plus the bias sigma (0.28 m/s^2). No vision here: the
+// IMU alone, at rest, with a 0.11 m/s^2 horizontal bias that tilts the start by 0.65 deg.
+TEST(Estimator, StaticStartTiesTiltToTheAccelerometerBias) {
+  auto sc = test::makeScenario(Method::GpImu, 2.0, 0.5, false, 5);
+  sc.obs.clear();
+  const SO3d R_w_b = SO3d::exp(Vec3(0.1, -0.2, 0.3));
+  const Vec3 b_a(0.1, -0.05, 0.03), b_g(0.002, -0.001, 0.001);
+  sc.imu.clear();
+  for (Timestamp t = 0; t <= fromSeconds(2.1); t += 1'000'000) {
+    ImuSample s;
+    s.t_ns = t;
+    s.accel = R_w_b.inverse() * Vec3(0, 0, 9.81) + b_a;
+    s.gyro = b_g;
+    sc.imu.push_back(s);
+  }
+  sc.imu = test::addImuNoise(sc.imu, sc.cfg.inertial.preintegration.noise, 9);
+  std::vector<double> sigma_1s;
+  for (double tie : {0.02, 0.0}) {
+    auto cfg = sc.cfg;
+    cfg.static_sigma_accel = tie;
+    backend::Estimator est(cfg);
+    est.setComputeCovariance(true);
+    const auto out = test::runScenario(sc, est, false);
+    ASSERT_FALSE(out.empty());
+    const Vec3 p0 = out.front().state.T_w_b.translation();
+    double sigma = 0, nees = 0;
+    int n = 0;
+    for (const auto& e : out) {
+      const double t = toSeconds(e.state.t_ns - out.front().state.t_ns);
+      if (!e.has_covariance || t < 0.9 || t > 1.0) continue;
+      const Mat3 R = e.state.T_w_b.rotationMatrix();
+      const Mat3 P_w = R * e.pose_cov.topLeftCorner<3, 3>() * R.transpose();
+      const Vec3 err = e.state.T_w_b.translation() - p0;  // the truth does not move
+      sigma = std::sqrt(P_w.trace());
+      nees += err.dot(P_w.ldlt().solve(err));
+      ++n;
+    }
+    ASSERT_GT(n, 0) << "tie " << tie;
+    std::cout << "static_sigma_accel " << tie << ": position sigma at 1 s " << sigma
+              << " m, mean NEES over 0.9-1 s " << nees / n << "\n";
+    sigma_1s.push_back(sigma);
+    EXPECT_LT(nees / n, 11.3) << "tie " << tie;  // 3 dof, 99 %
+  }
+  EXPECT_LT(sigma_1s[0], 0.5 * sigma_1s[1]);
+}
+
 // Solving every 4 knots (the default) and at every knot: each knot gets exactly one estimate,
 // at the same times, with a covariance, and both are accurate; the GP-IMU factor that also
 // optimises the bias (gp_visual_bias_jacobian) is as accurate as the fixed-bias default.
@@ -544,6 +594,7 @@ TEST(Estimator, RejectsBadInput) {
       {"init_sigma_ba", [](auto& c) { c.init_sigma_ba = 0; }},
       {"init_sigma_position", [](auto& c) { c.init_sigma_position = 0; }},
       {"init_sigma_yaw", [](auto& c) { c.init_sigma_yaw = -1; }},
+      {"static_sigma_accel", [](auto& c) { c.static_sigma_accel = -0.1; }},
       {"init_window_s", [](auto& c) { c.init_window_s = 0.04; }},  // one knot of 0.05 s
       {"init_window_s", [](auto& c) { c.init_window_s = std::nan(""); }},
       {"init_max_window_s", [](auto& c) { c.init_max_window_s = 0.5; }},  // below the 1 s

@@ -59,6 +59,7 @@ void BackendConfig::validate() const {
   if (!(init_sigma_ba > 0)) bad("init_sigma_ba", "must be > 0");
   if (!(init_sigma_position > 0)) bad("init_sigma_position", "must be > 0");
   if (!(init_sigma_yaw > 0)) bad("init_sigma_yaw", "must be > 0");
+  if (!(static_sigma_accel >= 0)) bad("static_sigma_accel", "must be >= 0");
   // Ceres refuses a solve whose initial region exceeds its max_trust_region_radius (1e16).
   if (!(initial_trust_region_radius > 0 && initial_trust_region_radius <= 1e16))
     bad("initial_trust_region_radius", "must be in (0, 1e16] (Ceres' max_trust_region_radius)");

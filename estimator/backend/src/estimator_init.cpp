@@ -2,8 +2,10 @@
 //
 // Static start (gyro and accelerometer standard deviations below the config thresholds over
 // the first 0.5 s, and the features' median image motion over that time below
-// static_max_flow_px, since a constant-velocity start looks static to the IMU): gravity direction from the mean specific force, zero velocity, gyro bias =
-// mean gyro, accelerometer bias 0.
+// static_max_flow_px, since a constant-velocity start looks static to the IMU): gravity
+// direction from the mean specific force, zero velocity, gyro bias = mean gyro, accelerometer
+// bias along that direction = |mean specific force| - g (0 across it). The prior ties roll and
+// pitch to the bias through the mean specific force (BackendConfig::static_sigma_accel).
 // Moving start: a closed-form linear solve in the frame of the first body pose b0 (Kaiser et
 // al. 2017 / Martinelli 2014 style). With gyro-integrated rotations dR(t) and preintegrated
 // dp(t) (bias 0), camera centre c(t) = v0 t + g0 t^2/2 + dp(t) + dR(t) p_b_c and ray
@@ -95,7 +97,14 @@ bool Estimator::tryInitialize() {
     s0.t_ns = t0;
     s0.T_w_b = SE3d(gravityAlignedRotation(ma), Vec3::Zero());
     s0.b_g = mg;
-    startWindow(s0, 0.02, 0.05, 0.005);
+    if (cfg_.static_sigma_accel > 0) {
+      // The mean specific force's magnitude beyond |g| is the vertical accelerometer bias; its
+      // direction gave the tilt, which is off by the horizontal bias / g, tied to it below.
+      s0.b_a = (ma.norm() - cfg_.inertial.gravity_w.norm()) * ma.normalized();
+      startWindow(s0, 0.02, 0.05, 0.005, nullptr, 0, &ma);
+    } else {
+      startWindow(s0, 0.02, 0.05, 0.005);
+    }
     return true;
   }
   bool low_excitation = false;
@@ -284,7 +293,8 @@ bool Estimator::warmRestart(Timestamp t0) {
 }
 
 void Estimator::startWindow(const NavState& s0, double sigma_roll_pitch, double sigma_vel,
-                            double sigma_bg, const Mat3* position_cov_w, double yaw_var) {
+                            double sigma_bg, const Mat3* position_cov_w, double yaw_var,
+                            const Vec3* static_f_b) {
   resetProblem();
   knots_.clear();
   intervals_.clear();
@@ -326,6 +336,27 @@ void Estimator::startWindow(const NavState& s0, double sigma_roll_pitch, double 
   if (nv == 6) J.block<3, 3>(9, 9) = Mat3::Identity() / cfg_.init_sigma_omega;
   J.block<3, 3>(6 + nv, 6 + nv) = Mat3::Identity() / cfg_.init_sigma_ba;
   J.block<3, 3>(9 + nv, 9 + nv) = Mat3::Identity() / sigma_bg;
+  if (static_f_b) {
+    // Static start: f = R^T g_up + b_a with R = R0 Exp(phi) gives
+    //   f - f0 = [R0^T g_up]x phi + d b_a    (to first order; f0 = R0^T g_up + b_a0 = f),
+    // three rows of sigma static_sigma_accel in place of the roll and pitch rows. The tilt's
+    // marginal stays about b_a's sigma / g, but the acceleration the IMU then implies,
+    // R (f - b_a) + g, is known to static_sigma_accel: a hover cannot separate tilt from bias,
+    // and with independent priors its position sigma grew as if it could accelerate by both.
+    Eigen::MatrixXd Jr(n + 3, n);
+    Jr.topRows(n) = J;
+    Jr.row(3).setZero();
+    Jr.row(4).setZero();
+    Jr.bottomRows(3).setZero();
+    const Vec3 g_up_b = R0.transpose() * (-cfg_.inertial.gravity_w);
+    Jr.block<3, 3>(n, 3) = hat<double>(g_up_b) / cfg_.static_sigma_accel;
+    Jr.block<3, 3>(n, 6 + nv) = Mat3::Identity() / cfg_.static_sigma_accel;
+    const Eigen::MatrixXd H = Jr.transpose() * Jr;
+    const Eigen::LLT<Eigen::MatrixXd> llt(H);
+    if (llt.info() != Eigen::Success)
+      throw std::logic_error("startWindow: the static start's prior is not positive definite");
+    J = llt.matrixU();
+  }
   std::vector<BlockSpec> blocks = {{k->T.data(), 7, BlockKind::SE3},
                                    {k->vel.data(), nv, BlockKind::Euclidean},
                                    {k->bias.data(), 6, BlockKind::Euclidean}};

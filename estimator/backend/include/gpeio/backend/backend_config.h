@@ -183,6 +183,11 @@ struct BackendConfig {
   double static_gyro_std = 0.02;      ///< rad/s: below this (and accel), the start is static
   double static_accel_std = 0.15;     ///< m/s^2
   double static_max_flow_px = 2.0;    ///< and features moving less than this over 0.5 s
+  /// Static start: the mean specific force of its 0.5 s measures R^T g + b_a (tilt and
+  /// accelerometer bias together: a hover cannot tell them apart, but their sum is known) to
+  /// this sigma, m/s^2: the mean acceleration a "static" start may still have. 0: tilt and
+  /// bias get independent priors (the behaviour before 2026-12-23).
+  double static_sigma_accel = 0.02;
   double init_min_median_depth_m = 0.3;  ///< moving start: reject a scale-collapsed solve
   double max_speed = 20.0;            ///< m/s: faster means divergence
   double max_bias_accel = 2.0;        ///< m/s^2

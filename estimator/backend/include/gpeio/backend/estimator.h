@@ -142,9 +142,13 @@ class Estimator {
   /// [t0, t1] (0 without features).
   double medianFeatureMotionPx(Timestamp t0, Timestamp t1) const;
   /// The first knot's prior. Position and yaw get the gauge's init_sigma_position / _yaw, or,
-  /// after a warm restart, the world-frame position covariance and yaw variance given.
+  /// after a warm restart, the world-frame position covariance and yaw variance given. With
+  /// static_f_b (a static start's mean specific force, body frame) roll and pitch are tied to
+  /// the accelerometer bias through f = R^T g_up + b_a (sigma static_sigma_accel) instead of
+  /// getting sigma_roll_pitch alone.
   void startWindow(const NavState& s0, double sigma_roll_pitch, double sigma_vel,
-                   double sigma_bg, const Mat3* position_cov_w = nullptr, double yaw_var = 0);
+                   double sigma_bg, const Mat3* position_cov_w = nullptr, double yaw_var = 0,
+                   const Vec3* static_f_b = nullptr);
   // estimator.cpp
   void resetProblem();
   bool step();                     ///< adds the next knot; solves every solve_every_knots
