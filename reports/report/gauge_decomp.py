@@ -30,6 +30,17 @@ def so3_log(R):
     return 0.5 * w if a < 1e-9 else a / (2 * np.sin(a)) * w
 
 
+def first_pose_posyaw(gt, est, hermite=True):
+    """(Rz, t) with p_gt ~= Rz p_est + t: the yaw and position of the first estimate (the
+    estimator's gauge), for groundtruth_full rows gt and TUM rows est."""
+    Rg0, pg0 = interpolate(gt, est[0, 0], hermite)
+    Re0, pe0 = quat_to_R(est[0, 4:8]), est[0, 1:4]
+    M = Rg0 @ Re0.T  # yaw of R_gt0 R_est0^T
+    psi = np.arctan2(M[1, 0] - M[0, 1], M[0, 0] + M[1, 1])
+    Rz = np.array([[np.cos(psi), -np.sin(psi), 0], [np.sin(psi), np.cos(psi), 0], [0, 0, 1]])
+    return Rz, pg0 - Rz @ pe0
+
+
 def run_rows(r, times, hermite):
     est = np.loadtxt(os.path.join(r, "run", "trajectory.txt"))
     gt = np.loadtxt(os.path.join(r, "dataset", "groundtruth_full.txt"))
@@ -40,12 +51,7 @@ def run_rows(r, times, hermite):
     def gt_at(t):
         return interpolate(gt, t, hermite)
 
-    Rg0, pg0 = gt_at(est[0, 0])
-    Re0, pe0 = quat_to_R(est[0, 4:8]), est[0, 1:4]
-    M = Rg0 @ Re0.T  # yaw of R_gt0 R_est0^T
-    psi = np.arctan2(M[1, 0] - M[0, 1], M[0, 0] + M[1, 1])
-    Rz = np.array([[np.cos(psi), -np.sin(psi), 0], [np.sin(psi), np.cos(psi), 0], [0, 0, 1]])
-    t_al = pg0 - Rz @ pe0
+    Rz, t_al = first_pose_posyaw(gt, est, hermite)
     rows = []
     for T in times:
         i = int(np.argmin(abs(est[:, 0] - (est[0, 0] + T))))

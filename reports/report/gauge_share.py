@@ -28,7 +28,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from gauge_decomp import so3_log  # noqa: E402
+from gauge_decomp import first_pose_posyaw, so3_log  # noqa: E402
 from nees_blocks import interpolate  # noqa: E402
 from tilt_nees import load_cov, quat_to_R  # noqa: E402
 
@@ -37,11 +37,8 @@ def run_means(r, sp, sy):
     est = np.loadtxt(os.path.join(r, "run", "trajectory.txt"), ndmin=2)
     gt = np.loadtxt(os.path.join(r, "dataset", "groundtruth_full.txt"), ndmin=2)
     cov = load_cov(os.path.join(r, "run", "covariance.txt"))
-    Rg0, pg0 = interpolate(gt, est[0, 0], True)
-    Re0, pe0 = quat_to_R(est[0, 4:8]), est[0, 1:4]
-    M = Rg0 @ Re0.T
-    psi = np.arctan2(M[1, 0] - M[0, 1], M[0, 0] + M[1, 1])
-    Rz = np.array([[np.cos(psi), -np.sin(psi), 0], [np.sin(psi), np.cos(psi), 0], [0, 0, 1]])
+    Rz, t_al = first_pose_posyaw(gt, est)
+    pe0 = est[0, 1:4]
     Sg = np.diag([sp ** 2] * 3 + [sy ** 2])
     ez = np.array([0.0, 0.0, 1.0])
     rows = []
@@ -53,7 +50,7 @@ def run_means(r, sp, sy):
         Re, pe = quat_to_R(row[4:8]), row[1:4]
         Rg, pg = interpolate(gt, row[0], True)
         # The ground truth in the estimate's world (first-pose yaw and position).
-        rho = Re.T @ (Rz.T @ (pg - pg0) + pe0 - pe)
+        rho = Re.T @ (Rz.T @ (pg - t_al) - pe)
         phi = so3_log(Re.T @ (Rz.T @ Rg))
         G = np.zeros((6, 4))
         G[:3, :3] = Re.T

@@ -20,6 +20,14 @@ struct Errors {
   int n = 0;
 };
 
+/// Position NEES of an estimate against a true position, its covariance taken to the world.
+double positionNees(const backend::Estimate& e, const Vec3& p_true) {
+  const Mat3 R = e.state.T_w_b.rotationMatrix();
+  const Mat3 P_w = R * e.pose_cov.topLeftCorner<3, 3>() * R.transpose();
+  const Vec3 err = p_true - e.state.T_w_b.translation();
+  return err.dot(P_w.ldlt().solve(err));
+}
+
 Errors errorsVsTruth(const test::Scenario& sc, const std::vector<backend::Estimate>& est,
                      bool align_first) {
   Errors e;
@@ -244,11 +252,7 @@ TEST(Estimator, WarmRestartAfterLostVisionKeepsTheWorldFrame) {
       int n_cov = 0;
       for (const auto& a : after) {
         if (!a.has_covariance) continue;
-        const Vec3 err =
-            sc.motion.pose(toSeconds(a.state.t_ns)).translation() - a.state.T_w_b.translation();
-        const Mat3 R = a.state.T_w_b.rotationMatrix();
-        const Mat3 P_w = R * a.pose_cov.topLeftCorner<3, 3>() * R.transpose();
-        nees_pos += err.dot(P_w.ldlt().solve(err));
+        nees_pos += positionNees(a, sc.motion.pose(toSeconds(a.state.t_ns)).translation());
         ++n_cov;
       }
       ASSERT_GT(n_cov, 10);
@@ -293,11 +297,8 @@ TEST(Estimator, StaticStartTiesTiltToTheAccelerometerBias) {
     for (const auto& e : out) {
       const double t = toSeconds(e.state.t_ns - out.front().state.t_ns);
       if (!e.has_covariance || t < 0.9 || t > 1.0) continue;
-      const Mat3 R = e.state.T_w_b.rotationMatrix();
-      const Mat3 P_w = R * e.pose_cov.topLeftCorner<3, 3>() * R.transpose();
-      const Vec3 err = e.state.T_w_b.translation() - p0;  // the truth does not move
-      sigma = std::sqrt(P_w.trace());
-      nees += err.dot(P_w.ldlt().solve(err));
+      sigma = std::sqrt(e.pose_cov.topLeftCorner<3, 3>().trace());  // the trace is frame-free
+      nees += positionNees(e, p0);  // the truth does not move
       ++n;
     }
     ASSERT_GT(n, 0) << "tie " << tie;

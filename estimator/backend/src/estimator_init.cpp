@@ -97,14 +97,11 @@ bool Estimator::tryInitialize() {
     s0.t_ns = t0;
     s0.T_w_b = SE3d(gravityAlignedRotation(ma), Vec3::Zero());
     s0.b_g = mg;
-    if (cfg_.static_sigma_accel > 0) {
-      // The mean specific force's magnitude beyond |g| is the vertical accelerometer bias; its
-      // direction gave the tilt, which is off by the horizontal bias / g, tied to it below.
-      s0.b_a = (ma.norm() - cfg_.inertial.gravity_w.norm()) * ma.normalized();
-      startWindow(s0, 0.02, 0.05, 0.005, nullptr, 0, &ma);
-    } else {
-      startWindow(s0, 0.02, 0.05, 0.005);
-    }
+    const bool tie = cfg_.static_sigma_accel > 0;
+    // The mean specific force's magnitude beyond |g| is the vertical accelerometer bias; its
+    // direction gave the tilt, which is off by the horizontal bias / g, tied to it in the prior.
+    if (tie) s0.b_a = (ma.norm() - cfg_.inertial.gravity_w.norm()) * ma.normalized();
+    startWindow(s0, 0.02, 0.05, 0.005, nullptr, 0, tie ? &ma : nullptr);
     return true;
   }
   bool low_excitation = false;

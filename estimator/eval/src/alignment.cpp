@@ -61,6 +61,16 @@ Mat3 projectToSO3(const Mat3& M) {
   return svd.matrixU() * S * svd.matrixV().transpose();
 }
 
+/// The rotation the first n orientations give: the chordal mean of R_gt,k R_est,k^T,
+/// projected to SO(3), or to its best yaw.
+Mat3 orientationRotation(const std::vector<StampedPose>& gt, const std::vector<StampedPose>& est,
+                         std::size_t n, bool yaw_only) {
+  Mat3 M = Mat3::Zero();
+  for (std::size_t k = 0; k < n; ++k)
+    M += gt[k].T_w_b.rotationMatrix() * est[k].T_w_b.rotationMatrix().transpose();
+  return yaw_only ? rotZ(bestYaw(M)) : projectToSO3(M);
+}
+
 }  // namespace
 
 Similarity umeyama(const std::vector<Vec3>& src, const std::vector<Vec3>& dst, bool with_scale,
@@ -167,16 +177,14 @@ AlignmentResult alignTrajectory(const std::vector<StampedPose>& gt,
       throw std::invalid_argument("alignTrajectory: ill-conditioned " +
                                   std::string(toString(cfg.method)) + " fit: " + why.str());
     // Pose-based fallback: rotation from the orientations, translation from the centroids.
-    Mat3 M = Mat3::Zero();
     Vec3 mg = Vec3::Zero(), me = Vec3::Zero();
     for (std::size_t k = 0; k < n; ++k) {
-      M += gt[k].T_w_b.rotationMatrix() * est[k].T_w_b.rotationMatrix().transpose();
       mg += gt[k].T_w_b.translation();
       me += est[k].T_w_b.translation();
     }
     mg /= static_cast<double>(n);
     me /= static_cast<double>(n);
-    const Mat3 R = yaw ? rotZ(bestYaw(M)) : projectToSO3(M);
+    const Mat3 R = orientationRotation(gt, est, n, yaw);
     r.fallback = true;
     r.note = why.str() + "; used orientation+centroid fit" +
              (cfg.method == AlignMethod::Sim3 ? " with scale fixed to 1" : "");
@@ -194,10 +202,7 @@ AlignmentResult alignTrajectory(const std::vector<StampedPose>& gt,
   for (std::size_t k = 0; k < n; ++k) ss += (dst[k] - (S.s * S.R * src[k] + S.t)).squaredNorm();
   r.fit_residual_m = std::sqrt(ss / static_cast<double>(n));
   // The rotation the window's orientations give (see the header).
-  Mat3 M = Mat3::Zero();
-  for (std::size_t k = 0; k < n; ++k)
-    M += gt[k].T_w_b.rotationMatrix() * est[k].T_w_b.rotationMatrix().transpose();
-  const Mat3 R_orient = yaw ? rotZ(bestYaw(M)) : projectToSO3(M);
+  const Mat3 R_orient = orientationRotation(gt, est, n, yaw);
   r.rotation_vs_orientations_deg =
       SO3<double>::fromMatrix(R_orient.transpose() * S.R).log().norm() * 180.0 / M_PI;
   return finish(S.R, S.t, S.s, n, yaw ? "posyaw-umeyama" : (sim ? "sim3-umeyama" : "se3-umeyama"));
