@@ -1,9 +1,16 @@
 // End-to-end back-end tests on a synthetic scenario (both twins): accuracy with ground-truth
 // and with automatic initialisation, bounded window, the opt-in marginalization variants
-// (observation horizon, first-estimate Jacobians, low-parallax landmarks), input validation.
+// (observation horizon, first-estimate Jacobians, low-parallax landmarks), IMU gaps and the
+// restart back-off, input validation.
 #include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <functional>
+#include <iostream>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -103,6 +110,116 @@ double maxPositionDifference(const std::vector<backend::Estimate>& a,
   for (size_t i = 0; i < std::min(a.size(), b.size()); ++i)
     d = std::max(d, (a[i].state.T_w_b.translation() - b[i].state.T_w_b.translation()).norm());
   return d;
+}
+
+/// Ends the test process with a message if `body` has not returned within `limit_s` (a hang
+/// would otherwise hold the suite until CTest's timeout).
+void withinSeconds(double limit_s, const std::function<void()>& body) {
+  std::atomic<bool> done{false};
+  std::thread watchdog([&] {
+    const auto t_end = std::chrono::steady_clock::now() + std::chrono::duration<double>(limit_s);
+    while (!done && std::chrono::steady_clock::now() < t_end)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (!done) {
+      std::fprintf(stderr, "did not finish within %.0f s: the estimator hangs\n", limit_s);
+      std::_Exit(1);
+    }
+  });
+  struct Join {
+    std::atomic<bool>& done;
+    std::thread& t;
+    ~Join() {
+      done = true;
+      t.join();
+    }
+  } join{done, watchdog};
+  body();
+}
+
+/// The scenario's IMU without the samples in (t0_s, t1_s).
+void dropImu(test::Scenario& sc, double t0_s, double t1_s) {
+  sc.imu.erase(std::remove_if(sc.imu.begin(), sc.imu.end(),
+                              [&](const ImuSample& s) {
+                                return s.t_ns > fromSeconds(t0_s) && s.t_ns < fromSeconds(t1_s);
+                              }),
+               sc.imu.end());
+}
+
+// One dropped IMU packet (100 ms) in the middle of the data, with seconds of data after it: the
+// gap is reported once, at its time, and the window starts again after it, warm from the last
+// state (the dead reckoning crosses the gap), so the estimates go on in the same world frame.
+// The gap check used to meet the same gap again at the restarted window's first knot, forever.
+TEST_P(EstimatorTwins, AnImuGapIsReportedOnceAndTheTrajectoryGoesOnInTheSameWorldFrame) {
+  auto sc = test::makeScenario(GetParam(), 6.0, 0.5, true, 13);
+  dropImu(sc, 2.0, 2.1);
+  sc.cfg.init_mode = backend::InitMode::GroundTruth;
+  backend::Estimator est(sc.cfg);
+  est.setComputeCovariance(true);
+  std::vector<backend::Estimate> out;
+  withinSeconds(120, [&] { out = test::runScenario(sc, est, true); });
+  ASSERT_EQ(est.failures().size(), 1u);
+  const auto& f = est.failures().front();
+  EXPECT_NE(f.what.find("IMU gap of 0.1"), std::string::npos) << f.what;
+  EXPECT_NE(f.what.find("warm restart"), std::string::npos) << f.what;
+  EXPECT_GE(f.t_ns, fromSeconds(2.09));
+  EXPECT_LE(f.t_ns, fromSeconds(2.11));
+  std::vector<backend::Estimate> after;
+  for (const auto& e : out) {
+    ASSERT_TRUE(e.state.T_w_b.translation().allFinite());
+    if (e.state.t_ns > f.t_ns) after.push_back(e);
+  }
+  ASSERT_GT(after.size(), 40u) << "no estimates after the gap";
+  EXPECT_GE(after.back().state.t_ns, fromSeconds(5.5));
+  const Errors e = errorsVsTruth(sc, after, false);  // no alignment: the same world frame
+  std::cout << "after the IMU gap: pos RMS " << e.pos_rms << " m, rot RMS " << e.rot_rms_deg
+            << " deg over " << e.n << " knots\n";
+  // Measured: CT-IMU 0.027 m / 0.95 deg, GP-IMU 0.017 m / 0.35 deg (without the gap 0.007 m /
+  // 0.27 deg and 0.006 m / 0.26 deg): the dead reckoning's 1-2 deg tilt error after the gap
+  // is inside its prior and the accelerometer takes it out within about 1.5 s.
+  EXPECT_LT(e.pos_rms, 0.05);
+  EXPECT_LT(e.rot_rms_deg, 1.5);
+}
+
+// With the warm restart off the gap still ends in one report and a new initialisation after
+// it (a new world frame), never in a loop.
+TEST(Estimator, AnImuGapWithoutWarmRestartInitialisesAnewAfterIt) {
+  auto sc = test::makeScenario(Method::GpImu, 6.0, 0.5, true, 13);
+  dropImu(sc, 2.0, 2.1);
+  sc.cfg.warm_restart = 0;
+  backend::Estimator est(sc.cfg);
+  std::vector<backend::Estimate> out;
+  withinSeconds(120, [&] { out = test::runScenario(sc, est, false); });
+  ASSERT_EQ(est.failures().size(), 1u);
+  EXPECT_NE(est.failures().front().what.find("IMU gap"), std::string::npos);
+  EXPECT_EQ(est.failures().front().what.find("warm restart"), std::string::npos);
+  int after = 0;
+  for (const auto& e : out) after += e.state.t_ns > est.failures().front().t_ns ? 1 : 0;
+  EXPECT_GT(after, 20);
+}
+
+// Data that keep failing (a 60 ms IMU gap every 0.5 s for 20 s, 40 gaps): the restarts back
+// off (each attempt waits twice as long as the last, up to restart_backoff_max_s), so the run
+// ends, no restart repeats an earlier one's time, and far fewer restarts than gaps are made.
+TEST(Estimator, RestartsBackOffWhenTheDataKeepFailing) {
+  auto sc = test::makeScenario(Method::GpImu, 20.0, 0.5, true, 13);
+  for (double t = 0.7; t < 20.0; t += 0.5) dropImu(sc, t, t + 0.06);
+  sc.cfg.init_mode = backend::InitMode::GroundTruth;
+  backend::Estimator est(sc.cfg);
+  std::vector<backend::Estimate> out;
+  withinSeconds(240, [&] { out = test::runScenario(sc, est, true); });
+  const auto& fs = est.failures();
+  ASSERT_GE(fs.size(), 2u);
+  bool backed_off = false;
+  for (size_t i = 0; i < fs.size(); ++i) {
+    if (i > 0) {
+      EXPECT_GT(fs[i].t_ns, fs[i - 1].t_ns) << fs[i].what;
+    }
+    backed_off = backed_off || fs[i].what.find("the next attempt waits") != std::string::npos;
+  }
+  EXPECT_TRUE(backed_off);
+  std::cout << fs.size() << " restarts for 39 gaps; last: " << fs.back().what << "\n";
+  EXPECT_LE(fs.size(), 20u);
+  for (const auto& e : out) ASSERT_TRUE(e.state.T_w_b.translation().allFinite());
 }
 
 TEST(Estimator, CtImuAdaptiveQcFollowsAggressiveMotion) {
@@ -596,6 +713,11 @@ TEST(Estimator, RejectsBadInput) {
       {"init_sigma_position", [](auto& c) { c.init_sigma_position = 0; }},
       {"init_sigma_yaw", [](auto& c) { c.init_sigma_yaw = -1; }},
       {"static_sigma_accel", [](auto& c) { c.static_sigma_accel = -0.1; }},
+      {"max_imu_gap_s", [](auto& c) { c.max_imu_gap_s = 0; }},
+      {"imu_gap_sigma_accel", [](auto& c) { c.imu_gap_sigma_accel = std::nan(""); }},
+      {"imu_gap_sigma_rate", [](auto& c) { c.imu_gap_sigma_rate = -1; }},
+      {"restart_backoff_window_s", [](auto& c) { c.restart_backoff_window_s = -1; }},
+      {"restart_backoff_max_s", [](auto& c) { c.restart_backoff_max_s = 0; }},
       {"init_window_s", [](auto& c) { c.init_window_s = 0.04; }},  // one knot of 0.05 s
       {"init_window_s", [](auto& c) { c.init_window_s = std::nan(""); }},
       {"init_max_window_s", [](auto& c) { c.init_max_window_s = 0.5; }},  // below the 1 s

@@ -63,6 +63,15 @@ void BackendConfig::validate() const {
   // Ceres refuses a solve whose initial region exceeds its max_trust_region_radius (1e16).
   if (!(initial_trust_region_radius > 0 && initial_trust_region_radius <= 1e16))
     bad("initial_trust_region_radius", "must be in (0, 1e16] (Ceres' max_trust_region_radius)");
+  if (!(max_imu_gap_s > 0 && max_imu_gap_s <= 10)) bad("max_imu_gap_s", "must be in (0, 10] s");
+  if (!(imu_gap_sigma_accel > 0 && imu_gap_sigma_accel <= 1e3))
+    bad("imu_gap_sigma_accel", "must be in (0, 1000] m/s^2");
+  if (!(imu_gap_sigma_rate > 0 && imu_gap_sigma_rate <= 1e2))
+    bad("imu_gap_sigma_rate", "must be in (0, 100] rad/s");
+  if (!(restart_backoff_window_s >= 0 && restart_backoff_window_s <= 1e3))
+    bad("restart_backoff_window_s", "must be in [0, 1000] s");
+  if (!(restart_backoff_max_s > 0 && restart_backoff_max_s <= 1e3))
+    bad("restart_backoff_max_s", "must be in (0, 1000] s");
   if (max_iterations_after_gating < 0) bad("max_iterations_after_gating", "must be >= 0");
   if (!(init_window_s > 0) || init_window_s > 1e3 || initKnots() < 2)
     bad("init_window_s", "must cover at least 2 knots and be at most 1000 s");

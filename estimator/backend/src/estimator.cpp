@@ -3,6 +3,7 @@
 // estimator_window.cpp.
 #include "gpeio/backend/estimator.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -10,6 +11,7 @@
 
 #include "gpeio/backend/solver_options.h"
 #include "gpeio/core/manifolds.h"
+#include "gpeio/inertial/preintegration.h"
 
 namespace gpeio::backend {
 
@@ -180,14 +182,13 @@ bool Estimator::step() {
   const Timestamp t1 = a.t_ns + cfg_.knot_dt_ns;
   const Timestamp need = t1 + model_->imuMarginNs();
   if (imu_.empty() || imu_.back().t_ns < need) return false;  // also after finish()
-  // IMU gap inside the new interval: report and restart after it.
-  for (size_t i = 1; i < imu_.size() && imu_[i - 1].t_ns <= t1; ++i) {
-    if (imu_[i].t_ns < a.t_ns) continue;
+  // An IMU gap that ends inside the new interval or its IMU margin: report it and restart
+  // after it. A gap that ends at knot a ended before the interval (a window restarted after it
+  // starts there).
+  for (size_t i = 1; i < imu_.size() && imu_[i - 1].t_ns < need; ++i) {
+    if (imu_[i].t_ns <= a.t_ns) continue;
     if (toSeconds(imu_[i].t_ns - imu_[i - 1].t_ns) > cfg_.max_imu_gap_s) {
-      std::ostringstream os;
-      os << "IMU gap of " << toSeconds(imu_[i].t_ns - imu_[i - 1].t_ns) << " s at t="
-         << toSeconds(imu_[i - 1].t_ns) << " s";
-      restartAt(imu_[i].t_ns, os.str());
+      restartAfterImuGap(imu_[i - 1].t_ns, imu_[i].t_ns);
       return true;
     }
   }
@@ -264,19 +265,8 @@ void Estimator::solveWindow(StepStats st) {
     low_vision_knots_ = 0;
     std::optional<NavState> warm;
     std::optional<Mat6> warm_cov;
-    const bool recent_warm = last_warm_restart_ns_ != std::numeric_limits<Timestamp>::min() &&
-                             toSeconds(t1 - last_warm_restart_ns_) < cfg_.warm_min_interval_s;
     const bool warm_on = cfg_.warm_restart > 0 || (cfg_.warm_restart < 0 && cfg_.method == Method::GpImu);
-    if (warm_on && !knots_.empty() && !recent_warm) {
-      const NavState s = knotState(*knots_.back());
-      if (s.T_w_b.translation().allFinite() && s.v_w.allFinite() && s.v_w.norm() < cfg_.max_speed) {
-        warm = s;
-        // Its pose covariance carries the drift so far into the new window's first-knot prior.
-        std::vector<Mat6> covs;
-        if (poseCovariances({knots_.back().get()}, &covs)) warm_cov = covs.front();
-        os << "; warm restart from the state at t=" << toSeconds(s.t_ns) << " s";
-      }
-    }
+    if (warm_on) newestWarmState(t1, &warm, &warm_cov, os);
     restartAt(t1, os.str());
     warm_state_ = warm;
     warm_cov_ = warm_cov;
@@ -384,8 +374,69 @@ bool Estimator::healthy(std::string* why) const {
   return true;
 }
 
+bool Estimator::newestWarmState(Timestamp t, std::optional<NavState>* s, std::optional<Mat6>* cov,
+                                std::ostream& why) const {
+  const bool recent_warm = last_warm_restart_ns_ != std::numeric_limits<Timestamp>::min() &&
+                           toSeconds(t - last_warm_restart_ns_) < cfg_.warm_min_interval_s;
+  if (knots_.empty() || recent_warm) return false;
+  const NavState x = knotState(*knots_.back());
+  if (!x.T_w_b.translation().allFinite() || !x.v_w.allFinite() || !(x.v_w.norm() < cfg_.max_speed))
+    return false;
+  *s = x;
+  // Its pose covariance carries the drift so far into the new window's first-knot prior.
+  std::vector<Mat6> covs;
+  if (poseCovariances({knots_.back().get()}, &covs)) *cov = covs.front();
+  why << "; warm restart from the state at t=" << toSeconds(x.t_ns) << " s";
+  return true;
+}
+
+void Estimator::restartAfterImuGap(Timestamp t_before, Timestamp t_after) {
+  const double gap_s = toSeconds(t_after - t_before);
+  std::ostringstream os;
+  os << "IMU gap of " << gap_s << " s at t=" << toSeconds(t_before) << " s";
+  std::optional<NavState> warm;
+  std::optional<Mat6> warm_cov;
+  if (cfg_.warm_restart != 0 && gap_s <= cfg_.warm_max_gap_s &&
+      newestWarmState(t_after, &warm, &warm_cov, os)) {
+    // Dead-reckoned across the gap now (on the straight line between the samples either side),
+    // so that nothing after the restart needs a sample from before the gap.
+    Preintegrator pre(cfg_.inertial.preintegration, warm->b_a, warm->b_g);
+    pre.integrate(imu_, warm->t_ns, t_after);
+    warm = pre.at(t_after).predict(*warm, cfg_.inertial.gravity_w);
+  }
+  restartAt(t_after, os.str());
+  // The windows after the gap fit their IMU models (GP-IMU's regression, CT-IMU's adaptive Qc)
+  // to samples after it only.
+  const auto first_after = std::lower_bound(
+      imu_.begin(), imu_.end(), t_after, [](const ImuSample& s, Timestamp t) { return s.t_ns < t; });
+  imu_.erase(imu_.begin(), first_after);
+  warm_state_ = warm;
+  warm_cov_ = warm_cov;
+  warm_imu_gap_s_ = warm ? gap_s : 0.0;
+}
+
 void Estimator::restartAt(Timestamp t_ns, const std::string& why) {
-  failures_.push_back({t_ns, why});
+  // A failure soon after the previous restart (the same cause met again, or data that cannot
+  // be used): the next attempt waits a back-off that doubles each time, so no failure is
+  // re-entered at the same time and the restarts per second of data stay bounded.
+  const Timestamp requested = t_ns;
+  const bool rapid = last_restart_ns_ != std::numeric_limits<Timestamp>::min() &&
+                     t_ns < last_restart_ns_ + fromSeconds(cfg_.restart_backoff_window_s);
+  std::string what = why;
+  if (rapid) {
+    restart_backoff_ns_ = restart_backoff_ns_ == 0
+                              ? cfg_.knot_dt_ns
+                              : std::min(2 * restart_backoff_ns_, fromSeconds(cfg_.restart_backoff_max_s));
+    t_ns = std::max(t_ns, last_restart_ns_) + restart_backoff_ns_;
+    std::ostringstream os;
+    os << why << "; again within " << cfg_.restart_backoff_window_s
+       << " s of the last restart: the next attempt waits until t=" << toSeconds(t_ns) << " s";
+    what = os.str();
+  } else {
+    restart_backoff_ns_ = 0;
+  }
+  last_restart_ns_ = std::max(requested, t_ns);
+  failures_.push_back({requested, what});
   unsolved_knots_ = 0;
   landmarks_.clear();
   anchors_.clear();
@@ -396,6 +447,7 @@ void Estimator::restartAt(Timestamp t_ns, const std::string& why) {
   initialized_ = false;
   warm_state_.reset();
   warm_cov_.reset();
+  warm_imu_gap_s_ = 0;
   restart_after_ns_ = t_ns;
   // Observations before the restart are of no use any more.
   while (!pending_obs_.empty() && pending_obs_.front().t_ns < t_ns) pending_obs_.pop_front();

@@ -23,6 +23,7 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <utility>
 
 #include "gpeio/backend/estimator.h"
 #include "gpeio/inertial/preintegration.h"
@@ -69,6 +70,7 @@ bool Estimator::tryInitialize() {
     const Timestamp t_warm = std::max({t0, warm_state_->t_ns, t_back});
     if (toSeconds(t_warm - warm_state_->t_ns) <= cfg_.warm_max_gap_s) return warmRestart(t_warm);
     warm_state_.reset();  // too long without vision: the dead-reckoned state is not trusted
+    warm_imu_gap_s_ = 0;
     warm_cov_.reset();
   }
   const int init_knots = cfg_.initKnots(), init_max_knots = cfg_.initMaxKnots();
@@ -270,6 +272,7 @@ bool Estimator::warmRestart(Timestamp t0) {
   const Mat3 R_saved = warm_state_->T_w_b.rotationMatrix();
   warm_state_.reset();
   warm_cov_.reset();
+  const double g = std::exchange(warm_imu_gap_s_, 0.0);  // the IMU gap crossed, if any
   if (!s.T_w_b.translation().allFinite() || !s.v_w.allFinite()) return false;
   last_warm_restart_ns_ = t0;
   // Position and yaw are not the gauge here: they carry the drift of the window that lost
@@ -277,15 +280,19 @@ bool Estimator::warmRestart(Timestamp t0) {
   // (the velocity and gyro-bias priors times the gap).
   const double grow_p = gap_s * cfg_.warm_sigma_velocity, grow_yaw = gap_s * cfg_.warm_sigma_bg;
   const double sp = cfg_.init_sigma_position, sy = cfg_.init_sigma_yaw;
-  Mat3 P_pos = Mat3::Identity() * (sp * sp + grow_p * grow_p);
-  double var_yaw = sy * sy + grow_yaw * grow_yaw;
+  // Across an IMU gap g the dead reckoning follows the straight line between the samples either
+  // side; the true motion leaves it by imu_gap_sigma_accel / _rate (backend_config.h).
+  const double gap_p = 0.5 * cfg_.imu_gap_sigma_accel * g * g, gap_v = cfg_.imu_gap_sigma_accel * g;
+  const double gap_r = cfg_.imu_gap_sigma_rate * g;
+  Mat3 P_pos = Mat3::Identity() * (sp * sp + grow_p * grow_p + gap_p * gap_p);
+  double var_yaw = sy * sy + grow_yaw * grow_yaw + gap_r * gap_r;
   if (cov && cov->allFinite()) {
     // T_true = T Exp([rho; phi]): world position error R rho, world rotation error R phi.
     P_pos += R_saved * cov->topLeftCorner<3, 3>() * R_saved.transpose();
     var_yaw += (R_saved * cov->bottomRightCorner<3, 3>() * R_saved.transpose())(2, 2);
   }
-  startWindow(s, cfg_.warm_sigma_tilt, cfg_.warm_sigma_velocity, cfg_.warm_sigma_bg, &P_pos,
-              var_yaw);
+  startWindow(s, std::hypot(cfg_.warm_sigma_tilt, gap_r), std::hypot(cfg_.warm_sigma_velocity, gap_v),
+              cfg_.warm_sigma_bg, &P_pos, var_yaw);
   return true;
 }
 

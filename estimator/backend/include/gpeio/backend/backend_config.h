@@ -215,6 +215,19 @@ struct BackendConfig {
   double warm_sigma_velocity = 0.2;   ///< warm restart: velocity prior, m/s
   double warm_sigma_bg = 0.005;       ///< warm restart: gyroscope-bias prior, rad/s
   double max_imu_gap_s = 0.05;        ///< a larger gap between IMU samples forces a restart
+  /// After an IMU gap of at most warm_max_gap_s (and warm_restart not 0, for both twins: the
+  /// state before a gap is as good as any), the new window starts from the last knot's state,
+  /// dead-reckoned across the gap on the straight line between the samples either side of it.
+  /// The true specific force and angular rate leave that line by these 1-sigma amounts, so the
+  /// start's prior grows by them: position 0.5 a g^2, velocity a g, rotation w g for a gap g.
+  double imu_gap_sigma_accel = 1.0;   ///< m/s^2
+  double imu_gap_sigma_rate = 0.2;    ///< rad/s
+  /// A failure within restart_backoff_window_s of data after the previous restart moves the
+  /// next attempt on by a back-off that doubles with each such failure (from one knot up to
+  /// restart_backoff_max_s) and starts again at one knot after a quiet stretch: the same
+  /// failure is never re-entered at the same time, and restarts per second of data are bounded.
+  double restart_backoff_window_s = 1.0;
+  double restart_backoff_max_s = 8.0;
   /// First-knot prior on position and yaw: they are the gauge (unobservable), so the prior
   /// pins them, and the pose covariances are those relative to the first pose, which is what
   /// an evaluation aligned on the first pose (posyaw-first) measures. At 1e-3 (before

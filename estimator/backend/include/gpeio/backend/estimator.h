@@ -15,6 +15,7 @@
 
 #include <deque>
 #include <limits>
+#include <iosfwd>
 #include <map>
 #include <memory>
 #include <optional>
@@ -158,7 +159,17 @@ class Estimator {
   int rejectOutliers();
   bool healthy(std::string* why) const;
   int activeLandmarks() const;  ///< landmarks currently optimised (in the problem)
+  /// Reports `why` and starts again from scratch at t_ns, or later by the back-off
+  /// (BackendConfig::restart_backoff_window_s), which the report then names.
   void restartAt(Timestamp t_ns, const std::string& why);
+  /// For a warm restart at t: the newest knot's state and pose covariance (when computable),
+  /// with a note appended to `why`; false when the last warm restart was within
+  /// warm_min_interval_s or the state is not usable.
+  bool newestWarmState(Timestamp t, std::optional<NavState>* s, std::optional<Mat6>* cov,
+                       std::ostream& why) const;
+  /// The IMU has no samples between t_before and t_after: restart after the gap, warm from the
+  /// newest knot when the gap is short enough (BackendConfig::imu_gap_sigma_accel).
+  void restartAfterImuGap(Timestamp t_before, Timestamp t_after);
   void emitEstimates(int n);  ///< the n newest knots (and requested times inside them)
   void trimBuffers();
   Interval* intervalByIndex(std::int64_t idx);
@@ -222,10 +233,13 @@ class Estimator {
 
   bool initialized_ = false;
   std::optional<NavState> gt_init_;
-  std::optional<NavState> warm_state_;  // last state before a "vision lost" restart
+  std::optional<NavState> warm_state_;  // last state before a "vision lost" or IMU-gap restart
   std::optional<Mat6> warm_cov_;        // its pose covariance (right perturbation), if computed
   Timestamp last_warm_restart_ns_ = std::numeric_limits<Timestamp>::min();
   Timestamp restart_after_ns_ = std::numeric_limits<Timestamp>::min();
+  Timestamp last_restart_ns_ = std::numeric_limits<Timestamp>::min();  // its requested time
+  Timestamp restart_backoff_ns_ = 0;  // the next rapid failure's back-off (0: none yet)
+  double warm_imu_gap_s_ = 0;  // the IMU gap the warm state is dead-reckoned across (0: none)
 
   ParameterArena arena_;  // before knots_ and landmarks_: they live in it
   std::deque<KnotPtr> knots_;
