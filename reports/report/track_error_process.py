@@ -19,6 +19,8 @@ Measured, per scene:
 - outliers (|e| above --outlier-px): their fraction and where they are (within --border-px of
   the image border; on tracks whose error stays above the threshold for their last quarter,
   i.e. slid tracks; or isolated);
+- the time lag of the observations: the least-squares lag in e = -lag v, v the true image
+  velocity (a track stamped later than the events that placed it);
 - the rate of observations per track per second the tracker emits, the rate the back-end keeps
   (its sub-sampling: at most max_obs_per_interval per track and knot interval, at least
   knot_dt / max_obs_per_interval apart; defaults 3 and 50 ms), and how many of those are
@@ -229,6 +231,20 @@ def analyse(name, dataset, evaldir, a):
         k = bisect.bisect_right(frames, o[0]) - 1
         if k >= 0:
             since.append(((o[0] - frames[k]) * 1e-9, math.hypot(o[4], o[5])))
+    # Time lag: e = -lag * (true image velocity), least squares over inliers (the velocity from
+    # the truth two observations either side, 2-50 ms apart).
+    sev = svv = 0.0
+    for obs in tracks.values():
+        for i in range(2, len(obs) - 2):
+            dt = (obs[i + 2][0] - obs[i - 2][0]) * 1e-9
+            if not (0.002 < dt <= 0.05) or math.hypot(obs[i][4], obs[i][5]) > a.outlier_px:
+                continue
+            gt = lambda o: (o[2] - o[4], o[3] - o[5])
+            g0, g1 = gt(obs[i - 2]), gt(obs[i + 2])
+            vu, vv = (g1[0] - g0[0]) / dt, (g1[1] - g0[1]) / dt
+            sev += obs[i][4] * vu + obs[i][5] * vv
+            svv += vu * vu + vv * vv
+    lag_ms = -sev / svv * 1e3 if svv > 0 else float("nan")
     # Outliers and where they are.
     out_obs = [(tid, o) for tid, obs in tracks.items() for o in obs if math.hypot(o[4], o[5]) > a.outlier_px]
     slid_tracks = set()
@@ -246,7 +262,7 @@ def analyse(name, dataset, evaldir, a):
                 neff_rate_med=med(neff_rates), inflation=inflation,
                 age=binned_rms(age_vals, AGE_BINS_S), since=binned_rms(since, SINCE_FRAME_BINS_S),
                 out_frac=len(out_obs) / n, out_border=n_border, out_slid=n_slid, out_iso=n_iso,
-                out_n=len(out_obs), slid_tracks=len(slid_tracks), size=(w, h),
+                out_n=len(out_obs), slid_tracks=len(slid_tracks), size=(w, h), lag_ms=lag_ms,
                 frame_dt=(frames[-1] - frames[0]) * 1e-9 / max(1, len(frames) - 1))
 
 
@@ -300,13 +316,15 @@ def main():
     if a.command:
         L.append("Inputs made by:\n\n```\n" + a.command.strip() + "\n```\n")
     L.append("## Summary\n")
-    L.append("| scene | tracks | obs | mean e (u, v) px | sigma per axis px | per-track bias share | outliers | tracker obs/track/s | kept by the back-end /track/s | independent /track/s |")
-    L.append("|---|---:|---:|---|---:|---:|---:|---:|---:|---:|")
+    L.append("| scene | tracks | obs | mean e (u, v) px | sigma per axis px | per-track bias share | time lag ms | outliers | tracker obs/track/s | kept by the back-end /track/s | independent /track/s |")
+    L.append("|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|")
     for r in results:
         L.append(f"| {r['name']} | {r['tracks']} | {r['obs']} | {fmt(r['mu'][0], 3)}, {fmt(r['mu'][1], 3)} | "
-                 f"{fmt(r['sigma_axis'], 3)} | {fmt(r['track_bias_share'])} | {100 * r['out_frac']:.2f} % | "
+                 f"{fmt(r['sigma_axis'], 3)} | {fmt(r['track_bias_share'])} | {fmt(r['lag_ms'])} | {100 * r['out_frac']:.2f} % | "
                  f"{fmt(r['rate_med'], 0)} | {fmt(r['kept_rate_med'], 1)} | {fmt(r['neff_rate_med'], 1)} |")
-    L.append("\nRates are medians over tracks that live at least 0.1 s. 'Independent' is the kept rate "
+    L.append("\nThe time lag is the least-squares fit of e = -lag v over the inliers, v the true image velocity: "
+             "a positive lag means a track reports where its point was that long before its time stamp.\n")
+    L.append("Rates are medians over tracks that live at least 0.1 s. 'Independent' is the kept rate "
              "divided, per track, by 1 + 2 sum_k (1 - k/m) rho(k dt) for its m kept observations dt apart "
              "(the variance of a mean of correlated observations); the last column of the autocorrelation "
              "table is kept / independent over all tracks.\n")
