@@ -150,14 +150,21 @@ def plot_run(sec, out):
     return pngs
 
 
-def run_summary(sec):
+def rel(path, base):
+    """A path as seen from the report's folder: committed reports must not name the machine."""
+    if not isinstance(path, str) or not os.path.isabs(path) or not base:
+        return path
+    return os.path.relpath(path, base)
+
+
+def run_summary(sec, base=None):
     e = sec["eval"]
     w = e["windowed"]
     lines = [
         "| metric | value |",
         "|---|---|",
         f"| method | {sec.get('run', {}).get('method', '?')} |",
-        f"| dataset | `{sec.get('run', {}).get('dataset', '?')}` |",
+        f"| dataset | `{rel(sec.get('run', {}).get('dataset', '?'), base)}` |",
         f"| matched poses | {e['association']['n_matched']} over {e['association']['duration_s']:.2f} s |",
         f"| path length | {e['path_length_m']:.3f} m |",
         f"| position RMSE ({align_label(sec)}) | {w['trans_m']['rmse']:.4f} m "
@@ -300,7 +307,7 @@ def main():
         md.append(f"# Study report: {st.get('name')}\n")
         if st.get("description"):
             md.append(st["description"] + "\n")
-        md.append(f"Source: `{man['source']}` (study hash {st.get('study_hash')}, shard {st.get('shard')}). "
+        md.append(f"Source: the study folder `{rel(man['source'], out)}` (study hash {st.get('study_hash')}, shard {st.get('shard')}). "
                   f"Scenes {', '.join(st.get('scenes', []))}; methods {', '.join(st.get('methods', []))}; "
                   f"seeds {st.get('seeds')}; sweeps {json.dumps(st.get('sweeps', {}))} ({st.get('sweep_mode')}).\n")
         smd, pngs = study_plots(man, out)
@@ -309,11 +316,11 @@ def main():
             md.append(f"### {title}\n\n![{title}]({png})\n")
     else:
         md.append("# Run report\n")
-        md.append(f"Source: `{man['source']}`.\n")
+        md.append(f"Source: the run folder `{rel(man['source'], out)}`.\n")
     for sec in man.get("examples", []):
         md.append(f"## Run {sec['tag']}\n")
-        md.append(f"Run folder `{sec['run_dir']}`.\n")
-        md.append(run_summary(sec) + "\n")
+        md.append(f"Run folder `{rel(sec['run_dir'], out)}`.\n")
+        md.append(run_summary(sec, out) + "\n")
         for title, png in plot_run(sec, out):
             md.append(f"### {title}\n\n![{title}]({png})\n")
     with open(os.path.join(out, "report.md"), "w") as f:

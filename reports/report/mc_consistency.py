@@ -30,6 +30,21 @@ import sys
 import tempfile
 
 
+def study_label(study):
+    """The study's file (relative to the repository when inside it) and hash, not the machine's
+    folder, so a committed table names what anyone can rerun."""
+    try:
+        with open(os.path.join(study, "study.json")) as f:
+            sj = json.load(f)
+    except (OSError, json.JSONDecodeError):
+        return f"folder `{os.path.basename(os.path.normpath(study))}`"
+    sf = sj.get("study_file", "")
+    repo = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    if os.path.isabs(sf):
+        sf = os.path.relpath(sf, repo) if sf.startswith(repo + os.sep) else os.path.basename(sf)
+    return f"`{sf}` (study hash {sj.get('study_hash')})"
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--study", required=True, help="gpeio montecarlo output folder")
@@ -137,7 +152,7 @@ def main():
             summary.append({"scene": scene, "method": method, **m, **acc,
                             "not_ok_runs": skipped[(scene, method)]})
     text = ["# Monte-Carlo consistency", "",
-            f"Study `{a.study}`" + (f" (seeds {a.seeds})" if a.seeds else "") +
+            f"Study {study_label(a.study)}" + (f" (seeds {a.seeds})" if a.seeds else "") +
             f"; `gpeio eval --align {a.align} --assoc {a.assoc}` "
             f"({'the first pose' if a.align.endswith('-first') else 'first 5 s'}; "
             f"ground truth {os.path.basename(gts[0]) if groups else '-'}) over every seed's "

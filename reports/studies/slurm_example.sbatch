@@ -1,9 +1,9 @@
 #!/bin/bash
 # Slurm job array: one montecarlo shard per array task, then one merge job.
-#   sbatch --array=0-15 reports/studies/slurm_example.sbatch reports/studies/imu_noise.yaml /scratch/$USER/imu_noise
+#   sbatch --array=0-15 reports/studies/slurm_example.sbatch reports/studies/imu_noise.yaml mc/imu_noise
 #   # when all tasks are done:
-#   gpeio merge --out /scratch/$USER/imu_noise/merged /scratch/$USER/imu_noise/shard_*
-#   gpeio report /scratch/$USER/imu_noise/merged
+#   gpeio merge --out mc/imu_noise/merged mc/imu_noise/shard_*
+#   gpeio report mc/imu_noise/merged
 # Shards are deterministic (run index % N == I), so a task that is re-queued or re-submitted
 # resumes its own shard: finished runs (a row in results.jsonl) are skipped.
 #SBATCH --job-name=gpeio-mc
@@ -19,7 +19,7 @@ GPEIO=${GPEIO:-gpeio}
 N=${SLURM_ARRAY_TASK_COUNT:?submit with --array=0-(N-1)}
 I=${SLURM_ARRAY_TASK_ID:?}
 # poster/room scenes read textures from the shared data folder
-export GPEIO_SHARED_DATA=${GPEIO_SHARED_DATA:-/work/shared/data}
+export GPEIO_SHARED_DATA=${GPEIO_SHARED_DATA:-$PWD/../shared/data}
 # SIGTERM (time limit, preemption) stops the children cleanly; rerun resumes.
 exec "$GPEIO" montecarlo --study "$STUDY" --out "$OUT/shard_$I" --shard "$I/$N" \
      --jobs "${SLURM_CPUS_PER_TASK:-1}"
