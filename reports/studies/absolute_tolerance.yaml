@@ -1,5 +1,5 @@
 # A solve ended by an absolute cost change instead of the relative function tolerance, on top
-# of the default initial trust region 1e8 (issue 5, reports/backend/trust_region.md): both twins
+# of the default initial trust region 1e8 (reports/backend/trust_region.md): both twins
 # on every shipped scene, 10 s, 8 seeds (consistency25's first 8), ideal tracks. The relative
 # test is switched off (function_tolerance 1e-12); a solve ends when a step lowers the cost
 # (half the whitened chi-square) by less than absolute_cost_tolerance, or at 30 iterations.
@@ -14,12 +14,12 @@ methods: [ct-imu, gp-imu]
 seeds: {first: 1, count: 8}
 input: ideal
 set:
-  # pinned: the 1e-3 gauge prior, the default before 2026-12-23 (reports/backend/gauge_prior.md)
+  # pinned: the 1e-3 gauge prior the committed results were measured with (reports/backend/gauge_prior.md)
   backend.init_sigma_position: 1e-3
   backend.init_sigma_yaw: 1e-3
-  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start (before 2026-12-23)
-  backend.qc_adaptive_lag_s: 0  # pinned: the knot spacing, the default before session 14's end
-  # pinned to the CT-IMU defaults of the measurement (before 2026-12-22: fixed Qc, pixel noise only)
+  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start, as measured
+  backend.qc_adaptive_lag_s: 0  # pinned: the knot spacing as the adaptive Qc's lag, as measured
+  # pinned to the CT-IMU settings of the measurement (fixed Qc, pixel noise only)
   backend.qc_adaptive: 0
   backend.ct_interp_uncertainty: 0
   backend.function_tolerance: 1e-12

@@ -12,10 +12,10 @@ methods: [gp-imu]
 seeds: {first: 1, count: 8}
 input: ideal
 set:
-  # pinned: the 1e-3 gauge prior, the default before 2026-12-23 (reports/backend/gauge_prior.md)
+  # pinned: the 1e-3 gauge prior the committed results were measured with (reports/backend/gauge_prior.md)
   backend.init_sigma_position: 1e-3
   backend.init_sigma_yaw: 1e-3
-  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start (before 2026-12-23)
+  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start, as measured
   backend.function_tolerance: 1e-12
 sweeps:
   backend.absolute_cost_tolerance: [0.01, 0.1]

@@ -1,4 +1,4 @@
-# The first knot's accelerometer-bias prior against the simulated bias (issue 5,
+# The first knot's accelerometer-bias prior against the simulated bias (
 # reports/backend/trust_region.md): the scenes fix the true initial accelerometer bias
 # (shapes [0.05, -0.03, 0.08] m/s^2, about 0.3 sigma of the default 0.2 prior per axis), so over
 # noise seeds the truth is not drawn from the prior and a poorly observed bias can make the
@@ -14,12 +14,12 @@ methods: [ct-imu, gp-imu]
 seeds: {first: 1, count: 8}
 input: ideal
 set:
-  # pinned: the 1e-3 gauge prior, the default before 2026-12-23 (reports/backend/gauge_prior.md)
+  # pinned: the 1e-3 gauge prior the committed results were measured with (reports/backend/gauge_prior.md)
   backend.init_sigma_position: 1e-3
   backend.init_sigma_yaw: 1e-3
-  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start (before 2026-12-23)
-  backend.qc_adaptive_lag_s: 0  # pinned: the knot spacing, the default before session 14's end
-  # pinned to the CT-IMU defaults of the measurement (before 2026-12-22: fixed Qc, pixel noise only)
+  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start, as measured
+  backend.qc_adaptive_lag_s: 0  # pinned: the knot spacing as the adaptive Qc's lag, as measured
+  # pinned to the CT-IMU settings of the measurement (fixed Qc, pixel noise only)
   backend.qc_adaptive: 0
   backend.ct_interp_uncertainty: 0
   backend.init_sigma_ba: 0.05

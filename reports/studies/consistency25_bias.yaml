@@ -1,5 +1,5 @@
 # consistency25 with the truth's initial IMU biases drawn per seed from the estimator's prior
-# (issue 5, reports/backend/gauge_prior.md). The scenes fix one initial bias each (shapes
+# (reports/backend/gauge_prior.md). The scenes fix one initial bias each (shapes
 # [0.05, -0.03, 0.08] m/s^2, about 0.3 sigma of the first knot's 0.2 m/s^2 prior), so over
 # consistency25's noise seeds the truth is one draw, not a sample of the prior, and the
 # directions the start cannot resolve (tilt against accelerometer bias while the room flight

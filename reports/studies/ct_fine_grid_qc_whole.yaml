@@ -16,12 +16,12 @@ sweeps:
   backend.qc_adaptive: [1]
   backend.qc_adaptive+backend.ct_gyro_rate: [1]
 set:
-  # pinned: the 1e-3 gauge prior, the default before 2026-12-23 (reports/backend/gauge_prior.md)
+  # pinned: the 1e-3 gauge prior the committed results were measured with (reports/backend/gauge_prior.md)
   backend.init_sigma_position: 1e-3
   backend.init_sigma_yaw: 1e-3
-  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start (before 2026-12-23)
-  backend.qc_adaptive_lag_s: 0  # pinned: the knot spacing, the default before session 14's end
-  # pinned to the CT-IMU defaults of the measurement (before 2026-12-22: fixed Qc, pixel noise only)
+  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start, as measured
+  backend.qc_adaptive_lag_s: 0  # pinned: the knot spacing as the adaptive Qc's lag, as measured
+  # pinned to the CT-IMU settings of the measurement (fixed Qc, pixel noise only)
   backend.ct_interp_uncertainty: 0
   knot_dt_s: 0.025
   window_knots: 60

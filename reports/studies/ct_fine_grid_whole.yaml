@@ -1,5 +1,5 @@
 # CT-IMU on a 0.025 s grid (as ct_fine_grid.yaml) over whole sequences: poster and boxes
-# (59.5 s), the room flight (40 s), 4 seeds (issue 5: CT-IMU's whole-poster failure on the
+# (59.5 s), the room flight (40 s), 4 seeds (CT-IMU's whole-poster failure on the
 # default grid). References: trust_region_whole / trust_region_room8 / whole_sequences.
 #   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/ct_fine_grid_whole.yaml --out DIR --jobs 2
 #   /usr/bin/python3 reports/report/mc_consistency.py --study DIR --gpeio build/tools/gpeio --accuracy --align posyaw-first --out reports/results/ct_fine_grid/whole.md
@@ -11,19 +11,19 @@ methods: [ct-imu]
 seeds: {first: 1, count: 4}
 input: ideal
 set:
-  # pinned: the 1e-3 gauge prior, the default before 2026-12-23 (reports/backend/gauge_prior.md)
+  # pinned: the 1e-3 gauge prior the committed results were measured with (reports/backend/gauge_prior.md)
   backend.init_sigma_position: 1e-3
   backend.init_sigma_yaw: 1e-3
-  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start (before 2026-12-23)
-  backend.qc_adaptive_lag_s: 0  # pinned: the knot spacing, the default before session 14's end
-  # pinned to the CT-IMU defaults of the measurement (before 2026-12-22: fixed Qc, pixel noise only)
+  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start, as measured
+  backend.qc_adaptive_lag_s: 0  # pinned: the knot spacing as the adaptive Qc's lag, as measured
+  # pinned to the CT-IMU settings of the measurement (fixed Qc, pixel noise only)
   backend.qc_adaptive: 0
   backend.ct_interp_uncertainty: 0
   knot_dt_s: 0.025
   window_knots: 60
   backend.solve_every_knots: 8
-  # the initialiser's window as it was in knots (20 / 100 of 0.025 s) when this ran; since
-  # session 13 it is in seconds (default 1 s / 5 s, ct_fine_grid_init.yaml)
+  # the initialiser's window of the measurement, 20 / 100 knots of 0.025 s (the defaults are
+  # 1 s / 5 s, ct_fine_grid_init.yaml)
   backend.init_window_s: 0.5
   backend.init_max_window_s: 2.5
 timeout_s: 1800

@@ -1,4 +1,4 @@
-# CT-IMU with its final defaults of session 14, pinned here: the adaptive WNOA Qc measured at
+# CT-IMU with today's CT defaults, pinned here: the adaptive WNOA Qc measured at
 # a 0.01 s lag (qc_adaptive_lag_s), the interpolation covariance, shared by a landmark's
 # observations in one interval. Whole poster sequence (59.5 s), 8 seeds, ideal tracks. The
 # reference at the knot spacing's lag is ct_interp_shared_whole.yaml.
@@ -12,10 +12,10 @@ methods: [ct-imu]
 seeds: {first: 1, count: 8}
 input: ideal
 set:
-  # pinned: the 1e-3 gauge prior, the default before 2026-12-23 (reports/backend/gauge_prior.md)
+  # pinned: the 1e-3 gauge prior the committed results were measured with (reports/backend/gauge_prior.md)
   backend.init_sigma_position: 1e-3
   backend.init_sigma_yaw: 1e-3
-  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start (before 2026-12-23)
+  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start, as measured
   backend.qc_adaptive_lag_s: 0.01
   backend.ct_interp_shared: 1
   backend.qc_adaptive: 1

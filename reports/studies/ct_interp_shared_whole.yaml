@@ -1,4 +1,4 @@
-# CT-IMU with its defaults since session 14, pinned here: the adaptive WNOA Qc, the
+# CT-IMU with the adaptive-Qc defaults, pinned here: the adaptive WNOA Qc, the
 # interpolation covariance, shared by a landmark's observations in one interval
 # (ct_interp_shared). Whole poster sequence (59.5 s), 8 seeds, ideal tracks. The reference
 # without the sharing is ct_interp_uncertainty_whole.yaml.
@@ -12,11 +12,11 @@ methods: [ct-imu]
 seeds: {first: 1, count: 8}
 input: ideal
 set:
-  # pinned: the 1e-3 gauge prior, the default before 2026-12-23 (reports/backend/gauge_prior.md)
+  # pinned: the 1e-3 gauge prior the committed results were measured with (reports/backend/gauge_prior.md)
   backend.init_sigma_position: 1e-3
   backend.init_sigma_yaw: 1e-3
-  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start (before 2026-12-23)
-  backend.qc_adaptive_lag_s: 0  # pinned: the knot spacing, the default before session 14's end
+  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start, as measured
+  backend.qc_adaptive_lag_s: 0  # pinned: the knot spacing as the adaptive Qc's lag, as measured
   backend.ct_interp_shared: 1
   backend.qc_adaptive: 1
   backend.ct_interp_uncertainty: 1

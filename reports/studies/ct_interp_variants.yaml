@@ -1,4 +1,4 @@
-# CT-IMU with its defaults since 2026-12-22 (adaptive Qc, interpolation covariance) on 10 s
+# CT-IMU with its defaults (adaptive Qc, interpolation covariance) on 10 s
 # poster, 8 seeds (the consistency25 datasets of seeds 1-8), and one change at a time: the
 # interpolation covariance x3, the adaptive Qc's PSD x2, its IMU history 0.1 s, a 60-knot
 # window, first-estimate Jacobians on the poses. The reference is ct_interp_uncertainty.yaml's
@@ -21,12 +21,12 @@ sweeps:
   window_knots: [60]
   backend.fej: [1]
 set:
-  # pinned: the 1e-3 gauge prior, the default before 2026-12-23 (reports/backend/gauge_prior.md)
+  # pinned: the 1e-3 gauge prior the committed results were measured with (reports/backend/gauge_prior.md)
   backend.init_sigma_position: 1e-3
   backend.init_sigma_yaw: 1e-3
-  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start (before 2026-12-23)
-  backend.qc_adaptive_lag_s: 0  # pinned: the knot spacing, the default before session 14's end
-  # pinned: measured before ct_interp_shared became the default (session 14)
+  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start, as measured
+  backend.qc_adaptive_lag_s: 0  # pinned: the knot spacing as the adaptive Qc's lag, as measured
+  # pinned: measured without the per-landmark sharing
   backend.ct_interp_shared: 0
 timeout_s: 1200
 diverge_threshold_m: 5

@@ -1,5 +1,5 @@
 # imu_noise_sweep.yaml's protocol for CT-IMU with the adaptive WNOA Qc (qc_adaptive=1): 8 s
-# of poster, IMU noise 0.5x-8x DAVIS, seeds 1-2. Session 6 saw the adaptive Qc with the gyro
+# of poster, IMU noise 0.5x-8x DAVIS, seeds 1-2. With the damped solver the adaptive Qc with the gyro
 # rate factor diverge at 2x-8x noise (adaptive_qc.md); this is the adaptive Qc alone with the
 # converged solver. Reference: imu_noise_sweep's CT-IMU rows.
 #   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/ct_qc_adaptive_noise.yaml --out DIR --jobs 2
@@ -14,12 +14,12 @@ input: ideal
 sweeps:
   imu_noise_scale: [0.5, 1, 2, 4, 8]
 set:
-  # pinned: the 1e-3 gauge prior, the default before 2026-12-23 (reports/backend/gauge_prior.md)
+  # pinned: the 1e-3 gauge prior the committed results were measured with (reports/backend/gauge_prior.md)
   backend.init_sigma_position: 1e-3
   backend.init_sigma_yaw: 1e-3
-  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start (before 2026-12-23)
-  backend.qc_adaptive_lag_s: 0  # pinned: the knot spacing, the default before session 14's end
-  # pinned to the CT-IMU defaults of the measurement (before 2026-12-22: fixed Qc, pixel noise only)
+  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start, as measured
+  backend.qc_adaptive_lag_s: 0  # pinned: the knot spacing as the adaptive Qc's lag, as measured
+  # pinned to the CT-IMU settings of the measurement (fixed Qc, pixel noise only)
   backend.ct_interp_uncertainty: 0
   tracks.num_landmarks: 100
   backend.qc_adaptive: 1

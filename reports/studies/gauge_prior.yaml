@@ -1,13 +1,13 @@
-# The first knot's gauge prior at its old 1e-3 (m, rad) against the new 1e-5 default (issue 5,
+# The first knot's gauge prior at 1e-3 (m, rad) against the 1e-5 default (
 # reports/backend/gauge_prior.md): shapes and room, where 10 s runs have mm-level position
 # errors, both twins, 8 seeds (consistency25's first 8). gauge_share.py on these runs gives
 # the prior's share of each covariance and the NEES with it removed; consistency25's seeds 1-8
-# (new default) are the runs with the prior pinned.
+# (default) are the runs with the prior pinned.
 #   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/gauge_prior.yaml --out DIR --jobs 2
 #   /usr/bin/python3 reports/report/gauge_share.py "DIR/runs/shapes_gp-imu_s*"
 #   /usr/bin/python3 reports/report/mc_consistency.py --study DIR --gpeio build/tools/gpeio --accuracy --align posyaw-first --out reports/results/gauge_prior/gauge_1e-3.md
 name: gauge_prior
-description: shapes and room, 10 s, both twins, 8 seeds, gauge prior 1e-3 (the old default)
+description: shapes and room, 10 s, both twins, 8 seeds, gauge prior 1e-3 instead of the default 1e-5
 scenes: [shapes, room]
 duration_s: 10
 methods: [ct-imu, gp-imu]
@@ -16,6 +16,6 @@ input: ideal
 set:
   backend.init_sigma_position: 1e-3
   backend.init_sigma_yaw: 1e-3
-  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start (before 2026-12-23)
+  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start, as measured
 timeout_s: 1200
 diverge_threshold_m: 5

@@ -1,4 +1,4 @@
-# The whole-poster yaw of reports/backend/fej.md's session 11 over 8 seeds instead of 2 (issue 5):
+# The whole-poster yaw of reports/backend/fej.md (2 seeds) over 8 seeds instead of 2:
 # GP-IMU, poster, 59.5 s, ideal tracks, default back-end except
 # backend.marginalize_min_parallax_deg = 20 with the leaving observations dropped
 # (low_parallax_into_prior = 0) or kept in the prior with inverse-depth landmarks (both = 1).
@@ -13,11 +13,11 @@ methods: [gp-imu]
 seeds: {first: 1, count: 8}
 input: ideal
 set:
-  # pinned: the 1e-3 gauge prior, the default before 2026-12-23 (reports/backend/gauge_prior.md)
+  # pinned: the 1e-3 gauge prior the committed results were measured with (reports/backend/gauge_prior.md)
   backend.init_sigma_position: 1e-3
   backend.init_sigma_yaw: 1e-3
-  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start (before 2026-12-23)
-  backend.initial_trust_region_radius: 1e4  # the default before session 12: reproduces the committed results
+  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start, as measured
+  backend.initial_trust_region_radius: 1e4  # Ceres' default radius, the solver of the committed results
   backend.marginalize_min_parallax_deg: 20
 sweeps:
   backend.low_parallax_into_prior+backend.landmark_inverse_depth: [0, 1]

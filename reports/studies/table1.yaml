@@ -1,6 +1,6 @@
 # Table-I-style accuracy of both twins on the shipped scenes, ideal feature tracks (ground-truth
 # projections + 0.5 px noise at asynchronous times), DAVIS IMU noise, automatic initialisation.
-# 10 s per run (the CI machine's session budget; longer runs: raise duration_s), 3 seeds,
+# 10 s per run (a short CI budget; longer runs: raise duration_s), 3 seeds,
 # 100 landmarks per scene (the scenes' default is 200).
 #   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/table1.yaml --out DIR --jobs 2
 #   gpeio report DIR --out DIR/report
@@ -13,10 +13,10 @@ methods: [ct-imu, gp-imu]
 seeds: {first: 1, count: 3}
 input: ideal
 set:
-  # pinned: the 1e-3 gauge prior, the default before 2026-12-23 (reports/backend/gauge_prior.md)
+  # pinned: the 1e-3 gauge prior the committed results were measured with (reports/backend/gauge_prior.md)
   backend.init_sigma_position: 1e-3
   backend.init_sigma_yaw: 1e-3
-  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start (before 2026-12-23)
+  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start, as measured
   tracks.num_landmarks: 100
 timeout_s: 1200
 diverge_threshold_m: 5

@@ -1,4 +1,4 @@
-# End-to-end Table I (issue 6): the whole pipeline from simulated events. Each run renders the
+# End-to-end Table I: the whole pipeline from simulated events. Each run renders the
 # scene (events, APS frames, IMU), then `gpeio run` runs the EKLT-style front-end on the events
 # and frames in a thread beside the back-end (no ideal tracks). Whole sequences: shapes 10 s,
 # poster and boxes 59.5 s, room 40 s of its 41.5 s flight. One seed (the poster dataset alone
@@ -6,8 +6,8 @@
 #   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/table1_events.yaml --out DIR --jobs 2
 #   gpeio report DIR --out reports/results/table1_events
 # The ideal-track figures to compare with are reports/results/whole_sequences, whole_room and
-# consistency25 (shapes). Re-run with session 15's defaults (both twins; CT-IMU's adaptive Qc,
-# interpolation covariance and 10 ms lag of session 14, the 1e-5 gauge prior).
+# consistency25 (shapes). Every default (both twins; CT-IMU's adaptive Qc, interpolation
+# covariance and 10 ms lag; the 1e-5 gauge prior).
 name: table1_events
 description: both twins from simulated events (front-end + back-end), whole sequences
 scenes: [shapes, poster, boxes, room]

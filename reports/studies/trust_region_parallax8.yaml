@@ -1,5 +1,5 @@
-# Session 11's best whole-sequence option (low-parallax landmarks into the prior with
-# inverse depth) against the session 12 solver (issue 5, reports/backend/trust_region.md):
+# The best whole-sequence option of reports/backend/fej.md (low-parallax landmarks into the
+# prior with inverse depth) against the converged solver (trust region 1e8) (reports/backend/trust_region.md):
 # GP-IMU on the whole poster sequence (59.5 s) and both twins on the room flight (40 s), 8
 # seeds, ideal tracks, default back-end (initial trust region 1e8) except
 # marginalize_min_parallax_deg = 20, low_parallax_into_prior = 1, landmark_inverse_depth = 1.
@@ -14,12 +14,12 @@ methods: [ct-imu, gp-imu]
 seeds: {first: 1, count: 8}
 input: ideal
 set:
-  # pinned: the 1e-3 gauge prior, the default before 2026-12-23 (reports/backend/gauge_prior.md)
+  # pinned: the 1e-3 gauge prior the committed results were measured with (reports/backend/gauge_prior.md)
   backend.init_sigma_position: 1e-3
   backend.init_sigma_yaw: 1e-3
-  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start (before 2026-12-23)
-  backend.qc_adaptive_lag_s: 0  # pinned: the knot spacing, the default before session 14's end
-  # pinned to the CT-IMU defaults of the measurement (before 2026-12-22: fixed Qc, pixel noise only)
+  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start, as measured
+  backend.qc_adaptive_lag_s: 0  # pinned: the knot spacing as the adaptive Qc's lag, as measured
+  # pinned to the CT-IMU settings of the measurement (fixed Qc, pixel noise only)
   backend.qc_adaptive: 0
   backend.ct_interp_uncertainty: 0
   backend.marginalize_min_parallax_deg: 20

@@ -1,5 +1,5 @@
-# GP-IMU's start on the room flight (issue 5, reports/backend/trust_region.md): with the new
-# solver its orientation NEES is 9.6-10.1 in the first 10 s and 5.2-5.9 later. Is it the
+# GP-IMU's start on the room flight (reports/backend/trust_region.md): with trust
+# region 1e8 its orientation NEES is 9.6-10.1 in the first 10 s and 5.2-5.9 later. Is it the
 # projection factors' bias block of the first 3 s (gp_visual_bias_jacobian_start_s)? GP-IMU,
 # room, 40 s, 8 seeds, ideal tracks, default back-end except that window: 0 (no bias block) or
 # 1.5 s. The reference is trust_region_room8.yaml (3 s, the default).
@@ -17,7 +17,7 @@ sweeps:
 timeout_s: 1800
 diverge_threshold_m: 5
 set:
-  # pinned: the 1e-3 gauge prior, the default before 2026-12-23 (reports/backend/gauge_prior.md)
+  # pinned: the 1e-3 gauge prior the committed results were measured with (reports/backend/gauge_prior.md)
   backend.init_sigma_position: 1e-3
   backend.init_sigma_yaw: 1e-3
-  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start (before 2026-12-23)
+  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start, as measured

@@ -1,5 +1,5 @@
 # Whole poster (59.5 s, the real ECD poster_6dof motion), both twins, 8 seeds, ideal tracks,
-# default settings (issue 5, reports/backend/gauge_prior.md): whole-sequence consistency with
+# default settings (reports/backend/gauge_prior.md): whole-sequence consistency with
 # the pinned gauge (init_sigma 1e-5), where whole_sequences has 2 seeds.
 #   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/whole_poster8.yaml --out DIR --jobs 2
 #   /usr/bin/python3 reports/report/mc_consistency.py --study DIR --gpeio build/tools/gpeio --accuracy --align posyaw-first --out reports/results/gauge_prior/whole_poster8.md

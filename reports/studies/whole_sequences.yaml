@@ -1,4 +1,4 @@
-# Whole sequences (issue 5): both twins on poster (real ECD poster_6dof motion, its whole 59.5 s) and
+# Whole sequences: both twins on poster (real ECD poster_6dof motion, its whole 59.5 s) and
 # boxes (59.5 s of a circle around textured boxes), ideal tracks (ground-truth projections + 0.5 px
 # noise at asynchronous times), DAVIS IMU noise, automatic initialisation, default back-end
 # (window 40 knots, solve every 4 knots). 2 seeds. The room flight (40 s) is whole_room.yaml.

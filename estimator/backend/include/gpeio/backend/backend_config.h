@@ -134,7 +134,7 @@ struct BackendConfig {
   /// from 41 to 9 (GP-IMU) and 98 to 7 (CT-IMU).
   int max_iterations = 30;
   /// Iterations of a second solve right after the chi-square gate removed outliers (0: none;
-  /// the next solve, one solve_every_knots later, absorbs the change). Session 8's A/B on 8
+  /// the next solve, one solve_every_knots later, absorbs the change). An A/B on 8
   /// seeds of the four consistency scenes, both twins: 0 and 3 give the same accuracy and
   /// ANEES within the seed noise (reports/backend/realtime.md); 0 saves one solve per step.
   int max_iterations_after_gating = 0;
@@ -162,9 +162,9 @@ struct BackendConfig {
   /// window's weak directions (yaw, position, scale: the prior's information against thousands
   /// of projections), so a solve stopped by function_tolerance after ~3 steps left them
   /// unconverged and the marginalization froze the error into the prior: the whole-sequence
-  /// yaw drift of sessions 9-11. 1e8 (session 12, reports/backend/trust_region.md): whole
+  /// whole-sequence yaw drift. With 1e8 (reports/backend/trust_region.md): whole
   /// poster GP-IMU over 8 seeds, ANEES 9.10 / 6.89 -> 2.68 / 3.02 (Hermite-interpolated ground
-  /// truth of session 13), 0.015 % -> 0.007 % of the path, with fewer iterations. Rejected
+  /// truth), 0.015 % -> 0.007 % of the path, with fewer iterations. Rejected
   /// steps still shrink the region as usual.
   double initial_trust_region_radius = 1e8;
   /// Wall-clock cap per solve. Off by default: a wall-clock cap makes results depend on the
@@ -175,7 +175,7 @@ struct BackendConfig {
   // Initialisation and failure handling
   InitMode init_mode = InitMode::Auto;
   /// Seconds of data the initialiser uses, and the length it grows to while the scale is
-  /// unobservable. In seconds, not knots, so that a finer grid keeps them (session 13: counted
+  /// unobservable. In seconds, not knots, so that a finer grid keeps them (counted
   /// in knots they halved on the 0.025 s grid, and 3 of 8 10 s poster runs lost vision at
   /// 2.4 s). Rounded to whole knots (initKnots(), initMaxKnots()).
   double init_window_s = 1.0;

@@ -1,4 +1,4 @@
-// Frame-based verification of event-tracked features (issue 6): at each intensity frame, the
+// Frame-based verification of event-tracked features: at each intensity frame, the
 // feature's template patch (log intensity of its anchor frame, P x P around c_ref) is aligned
 // to the new frame by inverse-compositional Gauss-Newton (Baker & Matthews 2004) with an affine
 // warp and an additive log-intensity bias (a global brightness gain):

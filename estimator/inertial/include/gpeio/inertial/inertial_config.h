@@ -33,10 +33,10 @@ struct PreintegrationConfig {
 
 /// Adaptive WNOA power spectral density (gpeio/inertial/wnoa_qc.h): each prior factor's Qc is
 /// the larger of the fixed Qc and the twist's empirical PSD over the IMU history. On by default
-/// since 2026-12-22: with the converged solver it makes CT-IMU follow poster_6dof's fast half
+/// because with the converged solver it makes CT-IMU follow poster_6dof's fast half
 /// (whole poster, 8 seeds: 0.028 % of the path against 0.395 % with 21 restarts over 2 seeds)
 /// without a restart in 142 runs, and leaves smooth motion at the floor
-/// (reports/backend/ct_fine_grid.md; session 6's failed starts, reports/backend/adaptive_qc.md,
+/// (reports/backend/ct_fine_grid.md; the failed starts of reports/backend/adaptive_qc.md
 /// were the damped solver's).
 struct AdaptiveQcConfig {
   bool enabled = true;     ///< off: every prior factor uses the fixed WnoaConfig::Qc (the paper)
