@@ -151,7 +151,7 @@ def plot_run(sec, out):
 
 
 def rel(path, base):
-    """A path as seen from the report's folder: committed reports must not name the machine."""
+    """A path relative to the study (or run) folder: committed reports must not name the machine."""
     if not isinstance(path, str) or not os.path.isabs(path) or not base:
         return path
     return os.path.relpath(path, base)
@@ -301,13 +301,14 @@ def main():
     mpath = sys.argv[1]
     man = json.load(open(mpath))
     out = os.path.dirname(os.path.abspath(mpath))
+    base = man.get("source")  # paths in the report are relative to the study or run folder
     md = []
     if man["mode"] == "study":
         st = man["study"]
         md.append(f"# Study report: {st.get('name')}\n")
         if st.get("description"):
             md.append(st["description"] + "\n")
-        md.append(f"Source: the study folder `{rel(man['source'], out)}` (study hash {st.get('study_hash')}, shard {st.get('shard')}). "
+        md.append(f"Source: a study folder, the base of the paths below (study hash {st.get('study_hash')}, shard {st.get('shard')}). "
                   f"Scenes {', '.join(st.get('scenes', []))}; methods {', '.join(st.get('methods', []))}; "
                   f"seeds {st.get('seeds')}; sweeps {json.dumps(st.get('sweeps', {}))} ({st.get('sweep_mode')}).\n")
         smd, pngs = study_plots(man, out)
@@ -316,11 +317,11 @@ def main():
             md.append(f"### {title}\n\n![{title}]({png})\n")
     else:
         md.append("# Run report\n")
-        md.append(f"Source: the run folder `{rel(man['source'], out)}`.\n")
+        md.append("Source: a run folder, the base of the paths below.\n")
     for sec in man.get("examples", []):
         md.append(f"## Run {sec['tag']}\n")
-        md.append(f"Run folder `{rel(sec['run_dir'], out)}`.\n")
-        md.append(run_summary(sec, out) + "\n")
+        md.append(f"Run folder `{rel(sec['run_dir'], base)}`.\n")
+        md.append(run_summary(sec, base) + "\n")
         for title, png in plot_run(sec, out):
             md.append(f"### {title}\n\n![{title}]({png})\n")
     with open(os.path.join(out, "report.md"), "w") as f:
