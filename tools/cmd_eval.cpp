@@ -1,6 +1,6 @@
 // gpeio eval: trajectory accuracy (aligned absolute errors, ATE, relative errors) and, given
 // covariance files, NEES consistency of one or several (Monte-Carlo) runs against ground truth.
-// Definitions: README "Evaluation metrics" (gpeio/eval/evaluate.h).
+// Definitions: estimator/eval/README.md (gpeio/eval/evaluate.h).
 #include <filesystem>
 #include <fstream>
 #include <iostream>

@@ -1,5 +1,5 @@
 // One-call trajectory evaluation: association, alignment, absolute and relative errors, NEES.
-// The exact definitions are in the README, section "Evaluation metrics".
+// The exact definitions are in estimator/eval/README.md.
 #pragma once
 
 #include <string>
