@@ -230,7 +230,7 @@ struct BackendConfig {
   double restart_backoff_max_s = 8.0;
   /// First-knot prior on position and yaw: they are the gauge (unobservable), so the prior
   /// pins them, and the pose covariances are those relative to the first pose, which is what
-  /// an evaluation aligned on the first pose (posyaw-first) measures. At 1e-3 (before
+  /// an evaluation aligned on the first pose (posyaw-first) measures. At 1e-3 (measured
   /// 2026-12-23) the prior's own spread was up to 45 % of the position covariance on 10 s
   /// runs with mm-level errors (reports/backend/gauge_prior.md).
   double init_sigma_position = 1e-5;  ///< m
