@@ -353,7 +353,7 @@ TEST(Evaluate, GaugeNeesUsesTheFirstPoseNotAFitThatCarriesTheEarlyTilt) {
 }
 
 TEST(Evaluate, AFittedAlignmentInflatesTheNees) {
-  // estimator/eval/README.md "5. NEES": 25 runs of 15 s at 20 Hz whose poses carry independent errors with
+  // estimator/eval/README.md "5.": 25 runs of 15 s at 20 Hz whose poses carry independent errors with
   // sigma_p = 2 cm and sigma_phi = 0.01 rad (consistent covariances), in the ground truth's
   // frame. Without alignment the Monte-Carlo NEES is at its expectation; a 5 s SE(3) fit has an
   // error of its own that no covariance holds, and inflates it.
