@@ -13,6 +13,7 @@ foreach(case
     Failures.test_failing_diverging_timeout_recorded
     SceneSet.test_simulate_set_and_imu_noise_scale
     Report.test_study_and_run_reports
+    Report.test_report_names_paths_relative_to_the_study_folder
     E2E.test_real_run)
   string(REGEX REPLACE "^([A-Za-z]+)\\.test_" "\\1." _name ${case})
   string(TOLOWER "harness.${_name}" _name)

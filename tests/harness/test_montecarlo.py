@@ -297,6 +297,18 @@ class Report(Base):
         self.assertEqual(p.returncode, 0, p.stderr)
         self.assertIn("position RMSE", open(os.path.join(self.tmp, "single", "report.md")).read())
 
+    def test_report_names_paths_relative_to_the_study_folder(self):
+        # a committed report must not carry the machine's folders
+        s = self.study("rel", "scenes: [shapes]\nmethods: [gp-imu]\nseeds: [1]\n", duration=2)
+        out = os.path.join(self.tmp, "mc")
+        self.mc(s, out)
+        p = subprocess.run([GPEIO, "report", out], capture_output=True, text=True)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        md = open(os.path.join(out, "report", "report.md")).read()
+        self.assertNotIn(self.tmp, md)
+        r = rows_of(out)[0]
+        self.assertIn(f"Run folder `{os.path.relpath(os.path.join(out, r['run_dir'], 'run'), out)}`", md)
+
 
 class E2E(Base):
     def test_real_run(self):
