@@ -1,6 +1,7 @@
 // gpeio run: the back-end (CT-IMU or GP-IMU twin) over a dataset folder, from a feature-track
 // file (--tracks) or from the event front-end. Writes, into OUT (via OUT.partial, renamed
-// when complete, so an interrupted run never looks finished):
+// when complete, so an interrupted run never looks finished; every write is checked, a failed
+// one, e.g. a full disk, exits 74 naming the file):
 //   trajectory.txt  TUM (t_s px py pz qx qy qz qw), one pose per grid knot, body frame
 //                   (or camera frame with --frame camera)
 //   covariance.txt  "gpeio pose covariance v1" of every trajectory pose (in the frame written)
@@ -10,6 +11,12 @@
 //                   window knots, landmarks, factor counts, iterations, outliers
 //   failures.txt    detected failures (time, reason) and the restarts that followed
 //   run.json        summary: method, dataset, wall time, real-time factor, counts
+// SIGINT / SIGTERM stop the run within a second: what was estimated is written to OUT.partial
+// (run.json says "interrupted": true), OUT is left as it was, exit 130. With --force an
+// existing OUT is replaced only by a complete new run (swapped in at the end).
+#include <fcntl.h>
+#include <stdio.h>
+
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -31,6 +38,7 @@
 
 #if GPEIO_HAVE_BACKEND && GPEIO_HAVE_EVAL
 #include "gpeio/backend/estimator.h"
+#include "gpeio/core/io/output_file.h"
 #include "gpeio/core/io/tracks.h"
 #include "gpeio/core/io/tum.h"
 #include "gpeio/eval/trajectory_io.h"
@@ -45,7 +53,62 @@ namespace gpeio::tools {
 namespace {
 
 std::atomic<bool> g_stop{false};
-extern "C" void onRunSigint(int) { g_stop.store(true); }
+std::atomic<int> g_stop_signal{0};
+// SA_RESETHAND: a second Ctrl-C ends the process at once (OUT is still untouched).
+extern "C" void onRunSignal(int sig) {
+  g_stop_signal.store(sig);
+  g_stop.store(true);
+}
+
+/// SIGINT and SIGTERM set g_stop while the run is in progress; the old handlers come back after.
+class StopSignals {
+ public:
+  StopSignals() {
+    g_stop.store(false);
+    g_stop_signal.store(0);
+    struct sigaction sa {};
+    sa.sa_handler = onRunSignal;
+    sa.sa_flags = SA_RESETHAND;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  struct sigaction old_int_ {}, old_term_ {};
+};
+
+/// Waits on cv until pred() or g_stop, waking every 100 ms (a signal handler cannot notify).
+template <typename Pred>
+void waitOrStop(std::condition_variable& cv, std::unique_lock<std::mutex>& lk, Pred pred) {
+  while (!pred() && !g_stop.load()) cv.wait_for(lk, std::chrono::milliseconds(100));
+}
+
+/// Moves the complete folder `partial` to `out`. An existing `out` (--force) is exchanged
+/// atomically with it and then removed, so at every instant `out` is one complete run.
+void swapIntoPlace(const std::filesystem::path& partial, const std::filesystem::path& out) {
+  namespace fs = std::filesystem;
+  if (!fs::exists(out)) {
+    fs::rename(partial, out);
+    return;
+  }
+  if (::renameat2(AT_FDCWD, partial.c_str(), AT_FDCWD, out.c_str(), RENAME_EXCHANGE) != 0) {
+    // file systems without RENAME_EXCHANGE: move the old run aside first
+    const fs::path aside = out.string() + ".replaced";
+    fs::remove_all(aside);
+    fs::rename(out, aside);
+    fs::rename(partial, out);
+    fs::remove_all(aside);
+    return;
+  }
+  fs::remove_all(partial);  // now the previous run
+}
 
 struct RunOptions {
   std::string dataset, method = "gp-imu", tracks, out, init = "auto", frame = "body";
@@ -67,7 +130,8 @@ struct ObservationQueue {
 };
 
 void writeTiming(const std::string& path, const std::vector<backend::StepStats>& st) {
-  std::ofstream f(path);
+  io::OutputFile file(path);
+  std::ostream& f = file.stream();
   f << "t_s,preint_s,solve_s,marg_s,cov_s,total_s,knots,landmarks,projection_factors,"
        "motion_factors,iterations,outliers\n";
   f << std::setprecision(9);
@@ -76,7 +140,7 @@ void writeTiming(const std::string& path, const std::vector<backend::StepStats>&
       << ',' << s.t_cov_s << ',' << s.t_total_s << ',' << s.knots << ',' << s.landmarks << ','
       << s.projection_factors << ',' << s.motion_factors << ',' << s.solver_iterations << ','
       << s.outliers_removed << '\n';
-  if (!f) throw std::runtime_error(path + ": write failed");
+  file.commit();
 }
 
 int runRun(const RunOptions& o) {
@@ -135,7 +199,7 @@ int runRun(const RunOptions& o) {
   const Timestamp t_first = data.imu.front().t_ns, t_last = data.imu.back().t_ns;
   const Timestamp t_stop =
       o.max_duration_s > 0 ? std::min(t_last, t_first + fromSeconds(o.max_duration_s)) : t_last;
-  g_stop.store(false);
+  const StopSignals stop_signals;
 
   // Observation source: the track file, or the front-end in its own thread.
   std::unique_ptr<io::TrackReader> reader;
@@ -168,9 +232,8 @@ int runRun(const RunOptions& o) {
                                     // Back-pressure: memory stays bounded when the back-end
                                     // is the slower thread.
                                     std::unique_lock<std::mutex> lk(queue.m);
-                                    queue.cv.wait(lk, [&] {
-                                      return queue.q.size() < 200000 || g_stop.load();
-                                    });
+                                    waitOrStop(queue.cv, lk,
+                                               [&] { return queue.q.size() < 200000; });
                                     queue.q.insert(queue.q.end(), obs.begin(), obs.end());
                                     queue.complete_before = bound;
                                     queue.cv.notify_all();
@@ -197,7 +260,8 @@ int runRun(const RunOptions& o) {
       return;
     }
     std::unique_lock<std::mutex> lk(queue.m);
-    queue.cv.wait(lk, [&] { return queue.done || queue.complete_before > t; });
+    waitOrStop(queue.cv, lk, [&] { return queue.done || queue.complete_before > t; });
+    if (g_stop.load()) return;  // the loop stops at its next sample
     while (!queue.q.empty() && queue.q.front().t_ns <= t) {
       est.addObservation(queue.q.front());
       queue.q.pop_front();
@@ -224,12 +288,13 @@ int runRun(const RunOptions& o) {
     }
   };
 
-  auto old_handler = std::signal(SIGINT, onRunSigint);
+  Timestamp t_reached = t_first;
   const auto wall0 = std::chrono::steady_clock::now();
   auto last_progress = wall0;
   driveEstimator(
       est, data.imu, t_stop, [] { return g_stop.load(); }, feedUpTo,
       [&](Timestamp t_ns) {
+        t_reached = t_ns;
         collect();
         const auto now = std::chrono::steady_clock::now();
         if (!o.quiet && now - last_progress > std::chrono::seconds(1)) {
@@ -242,7 +307,8 @@ int runRun(const RunOptions& o) {
                     << (done > 0 ? wall * (total - done) / done : 0) << " s   " << std::flush;
         }
       });
-  const bool interrupted = g_stop.load();  // Ctrl-C (SIGINT) before the end of the data
+  // g_stop also ends the front-end thread below; only a signal makes the run incomplete
+  const auto interruptedBySignal = [] { return g_stop_signal.load() != 0; };
   if (fe_thread.joinable()) {
     g_stop.store(true);  // the front-end stops reading; the back-end has what it needs
     {
@@ -255,98 +321,122 @@ int runRun(const RunOptions& o) {
   est.finish();
   est.update();
   collect();
-  std::signal(SIGINT, old_handler);
   if (!queue.error.empty()) throw std::runtime_error("front-end: " + queue.error);
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   if (!o.quiet) std::cerr << "\n";
 
-  if (fs::exists(partial)) fs::remove_all(partial);
+  if (fs::exists(partial)) {
+    std::cerr << "gpeio run: replacing the incomplete output of an earlier run in "
+              << partial.string() << "\n";
+    fs::remove_all(partial);
+  }
   fs::create_directories(partial);
-  io::writeTum((partial / "trajectory.txt").string(), traj);
-  if (!o.no_covariance) eval::writeCovarianceFile((partial / "covariance.txt").string(), covs);
-  writeTiming((partial / "timing.csv").string(), est.stats());
-  {
-    std::ofstream f(partial / "states.txt");
-    f << "# t_s vx vy vz bax bay baz bgx bgy bgz (world velocity of the body frame; biases)\n";
-    for (const NavState& s : states) {
-      f << std::fixed << std::setprecision(9) << toSeconds(s.t_ns) << std::defaultfloat
-        << std::setprecision(12);
-      for (const Vec3* v : {&s.v_w, &s.b_a, &s.b_g})
-        for (int i = 0; i < 3; ++i) f << ' ' << (*v)[i];
-      f << '\n';
-    }
-  }
-  {
-    std::ofstream f(partial / "failures.txt");
-    f << "# t_s reason\n";
-    for (const auto& fl : est.failures()) f << toSeconds(fl.t_ns) << ' ' << fl.what << '\n';
-  }
   double solve_total = 0;
   for (const auto& s : est.stats()) solve_total += s.t_total_s;
   const double data_s = traj.size() > 1 ? toSeconds(traj.back().t_ns - traj.front().t_ns) : 0.0;
-  nlohmann::json j;
-  j["method"] = o.method;
-  j["dataset"] = fs::absolute(o.dataset).string();
-  j["tracks"] = use_frontend ? std::string("front-end") : fs::absolute(tracks).string();
-  if (use_frontend) {
-    j["frontend_events"] = fe_stats.events;
-    j["frontend_frames"] = fe_stats.frames;
-    j["frontend_observations"] = fe_stats.observations;
-    j["frontend_busy_s"] = fe_stats.busy_s;
-    j["frontend_cpu_s"] = fe_stats.cpu_s;
-    j["frontend_threads"] = o.frontend_threads;
-    j["frontend_reader_cpu_s"] = fe_stats.reader_cpu_s;
-    const double fe_data = toSeconds(fe_stats.t_last_ns - fe_stats.t_first_ns);
-    j["frontend_realtime_factor"] = fe_stats.cpu_s > 0 ? fe_data / fe_stats.cpu_s : 0.0;
-  }
-  j["frame"] = o.frame;
-  j["init"] = o.init;
-  j["overrides"] = o.sets;
-  j["poses"] = traj.size();
-  j["observations_read"] = n_obs;
-  j["failures"] = est.failures().size();
-  if (const auto& d = est.firstEstimateDrift(); d.knots > 0)
-    j["fej_drift"] = {{"knots", d.knots},
-                      {"rot_rms_rad", std::sqrt(d.rot_sq_sum / d.knots)},
-                      {"rot_max_rad", d.rot_max},
-                      {"pos_rms_m", std::sqrt(d.pos_sq_sum / d.knots)},
-                      {"pos_max_m", d.pos_max}};
-  if (est.lowParallaxKept() > 0) j["marginalization_low_parallax_kept"] = est.lowParallaxKept();
-  if (o.landmark_truth) {
-    auto summary = [](const backend::LandmarkDepthErrors::Sum& s) {
-      nlohmann::json r = {{"n", s.n}};
-      if (s.n > 0) {
-        r["mean"] = s.sum / s.n;
-        r["rms"] = std::sqrt(s.sq_sum / s.n);
+  bool interrupted = interruptedBySignal();
+  const auto left = [&] {
+    return "incomplete output left in " + partial.string() + "; " + o.out +
+           (fs::exists(out) ? " left as it was" : " not created");
+  };
+  try {
+    io::writeTum((partial / "trajectory.txt").string(), traj);
+    if (!o.no_covariance) eval::writeCovarianceFile((partial / "covariance.txt").string(), covs);
+    writeTiming((partial / "timing.csv").string(), est.stats());
+    {
+      io::OutputFile file((partial / "states.txt").string());
+      std::ostream& f = file.stream();
+      f << "# t_s vx vy vz bax bay baz bgx bgy bgz (world velocity of the body frame; biases)\n";
+      for (const NavState& s : states) {
+        f << std::fixed << std::setprecision(9) << toSeconds(s.t_ns) << std::defaultfloat
+          << std::setprecision(12);
+        for (const Vec3* v : {&s.v_w, &s.b_a, &s.b_g})
+          for (int i = 0; i < 3; ++i) f << ' ' << (*v)[i];
+        f << '\n';
       }
-      return r;
-    };
-    j["landmark_relative_depth_error"] = {{"marginalized", summary(est.landmarkDepthErrors().marginalized)},
-                                          {"into_prior", summary(est.landmarkDepthErrors().into_prior)}};
-  }
-  if (cfg.low_parallax_into_prior) {
-    int most = 0;
-    double sum = 0;
-    for (const auto& s : est.stats()) {
-      most = std::max(most, s.prior_landmarks);
-      sum += s.prior_landmarks;
+      file.commit();
     }
-    j["prior_landmarks"] = {{"max", most}, {"mean", est.stats().empty() ? 0.0 : sum / est.stats().size()}};
+    {
+      io::OutputFile file((partial / "failures.txt").string());
+      std::ostream& f = file.stream();
+      f << "# t_s reason\n";
+      for (const auto& fl : est.failures()) f << toSeconds(fl.t_ns) << ' ' << fl.what << '\n';
+      file.commit();
+    }
+    nlohmann::json j;
+    j["method"] = o.method;
+    j["dataset"] = fs::absolute(o.dataset).string();
+    j["tracks"] = use_frontend ? std::string("front-end") : fs::absolute(tracks).string();
+    if (use_frontend) {
+      j["frontend_events"] = fe_stats.events;
+      j["frontend_frames"] = fe_stats.frames;
+      j["frontend_observations"] = fe_stats.observations;
+      j["frontend_busy_s"] = fe_stats.busy_s;
+      j["frontend_cpu_s"] = fe_stats.cpu_s;
+      j["frontend_threads"] = o.frontend_threads;
+      j["frontend_reader_cpu_s"] = fe_stats.reader_cpu_s;
+      const double fe_data = toSeconds(fe_stats.t_last_ns - fe_stats.t_first_ns);
+      j["frontend_realtime_factor"] = fe_stats.cpu_s > 0 ? fe_data / fe_stats.cpu_s : 0.0;
+    }
+    j["frame"] = o.frame;
+    j["init"] = o.init;
+    j["overrides"] = o.sets;
+    j["poses"] = traj.size();
+    j["observations_read"] = n_obs;
+    j["failures"] = est.failures().size();
+    if (const auto& d = est.firstEstimateDrift(); d.knots > 0)
+      j["fej_drift"] = {{"knots", d.knots},
+                        {"rot_rms_rad", std::sqrt(d.rot_sq_sum / d.knots)},
+                        {"rot_max_rad", d.rot_max},
+                        {"pos_rms_m", std::sqrt(d.pos_sq_sum / d.knots)},
+                        {"pos_max_m", d.pos_max}};
+    if (est.lowParallaxKept() > 0) j["marginalization_low_parallax_kept"] = est.lowParallaxKept();
+    if (o.landmark_truth) {
+      auto summary = [](const backend::LandmarkDepthErrors::Sum& s) {
+        nlohmann::json r = {{"n", s.n}};
+        if (s.n > 0) {
+          r["mean"] = s.sum / s.n;
+          r["rms"] = std::sqrt(s.sq_sum / s.n);
+        }
+        return r;
+      };
+      j["landmark_relative_depth_error"] = {{"marginalized", summary(est.landmarkDepthErrors().marginalized)},
+                                            {"into_prior", summary(est.landmarkDepthErrors().into_prior)}};
+    }
+    if (cfg.low_parallax_into_prior) {
+      int most = 0;
+      double sum = 0;
+      for (const auto& s : est.stats()) {
+        most = std::max(most, s.prior_landmarks);
+        sum += s.prior_landmarks;
+      }
+      j["prior_landmarks"] = {{"max", most}, {"mean", est.stats().empty() ? 0.0 : sum / est.stats().size()}};
+    }
+    j["wall_s"] = wall_s;
+    j["backend_s"] = solve_total;
+    j["data_s"] = data_s;
+    j["realtime_factor"] = wall_s > 0 ? data_s / wall_s : 0.0;
+    j["backend_realtime_factor"] = solve_total > 0 ? data_s / solve_total : 0.0;
+    interrupted = interruptedBySignal();  // a signal while writing: still not complete
+    j["interrupted"] = interrupted;
+    io::writeTextFile((partial / "run.json").string(), j.dump(2) + "\n");
+  } catch (const io::OutputError& e) {
+    std::cerr << "gpeio run: " << e.what() << "\ngpeio run: " << left() << "\n";
+    return 74;  // EX_IOERR: an output could not be written
   }
-  j["wall_s"] = wall_s;
-  j["backend_s"] = solve_total;
-  j["data_s"] = data_s;
-  j["realtime_factor"] = wall_s > 0 ? data_s / wall_s : 0.0;
-  j["backend_realtime_factor"] = solve_total > 0 ? data_s / solve_total : 0.0;
-  j["interrupted"] = interrupted;
-  std::ofstream(partial / "run.json") << j.dump(2) << "\n";
-  if (fs::exists(out)) fs::remove_all(out);
-  fs::rename(partial, out);
+  if (interrupted) {
+    std::cerr << "gpeio run: interrupted by "
+              << (g_stop_signal.load() == SIGTERM ? "SIGTERM" : "SIGINT") << " at "
+              << std::setprecision(4) << toSeconds(t_reached - t_first) << " s of "
+              << toSeconds(t_stop - t_first) << " s of data (" << traj.size()
+              << " poses); " << left() << "\n";
+    return 130;
+  }
+  swapIntoPlace(partial, out);
   std::cout << "gpeio run: " << traj.size() << " poses over " << std::setprecision(4) << data_s
             << " s in " << wall_s << " s wall (" << (wall_s > 0 ? data_s / wall_s : 0)
             << "x real time), " << est.failures().size() << " failures -> " << o.out << "\n";
-  if (interrupted) return 130;
   return traj.empty() ? 3 : 0;
 }
 

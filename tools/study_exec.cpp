@@ -18,6 +18,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "gpeio/core/io/output_file.h"
+
 namespace gpeio::tools::study {
 
 using json = nlohmann::json;
@@ -138,25 +140,13 @@ std::vector<json> readResults(const std::string& path, bool repair) {
 }
 
 void appendResult(const std::string& path, const json& row) {
-  const std::string line = row.dump() + "\n";
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-  if (fd < 0) throw std::runtime_error(path + ": cannot open: " + std::strerror(errno));
-  const ssize_t n = ::write(fd, line.data(), line.size());  // one write: O_APPEND keeps it whole
-  ::fsync(fd);
-  ::close(fd);
-  if (n != static_cast<ssize_t>(line.size())) throw std::runtime_error(path + ": write failed");
+  io::OutputFile f(path, io::OutputFile::Mode::Append);  // a failed append is cut back off
+  f.write(row.dump() + "\n");
+  f.commit();
 }
 
 void writeFileAtomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::trunc);
-    if (!f) throw std::runtime_error(tmp + ": cannot open for writing");
-    f << text;
-    f.flush();
-    if (!f) throw std::runtime_error(tmp + ": write failed");
-  }
-  std::filesystem::rename(tmp, path);
+  io::writeTextFile(path, text);
 }
 
 namespace {

@@ -35,14 +35,16 @@ std::string lastLine(const std::string& path, std::size_t max_chars = 300);
 /// Reads DIR/results.jsonl rows. A line that is not valid JSON (a write cut by a crash) is
 /// dropped with a warning on stderr; with repair the file is rewritten without it.
 std::vector<nlohmann::json> readResults(const std::string& path, bool repair);
-/// Appends one row as a single line and flushes it to disk.
+/// Appends one row as a single line and flushes it to disk; throws io::OutputError naming
+/// the file when it cannot (the file is left as it was before the append).
 void appendResult(const std::string& path, const nlohmann::json& row);
-/// Rewrites path (via path.tmp + rename) with rows (sorted by "index") as JSON lines.
+/// Rewrites path (via path.partial + rename) with rows (sorted by "index") as JSON lines.
 void writeResultsJsonl(const std::string& path, std::vector<nlohmann::json> rows);
 /// results.csv: fixed columns, one column per parameter, metrics (rows sorted by "index").
 void writeResultsCsv(const std::string& path, std::vector<nlohmann::json> rows);
 
-/// Writes text to path atomically (path.tmp + rename); throws naming the file on failure.
+/// Writes text to path atomically (path.partial + rename, io::writeTextFile); throws
+/// io::OutputError naming the file on failure.
 void writeFileAtomic(const std::string& path, const std::string& text);
 
 }  // namespace gpeio::tools::study

@@ -116,6 +116,21 @@ TEST(PoseFile, ErrorsNameFileAndLine) {
             PoseFileFormat::GroundTruthFull);
 }
 
+TEST(CovarianceFile, AFullDiskIsAnErrorNamingTheFile) {
+  const std::string path = test::makeTempDir("eval_cov_full") + "/covariance.txt";
+  std::filesystem::create_symlink("/dev/full", path + ".partial");  // where the bytes go first
+  std::vector<StampedCovariance> covs(3);
+  for (int k = 0; k < 3; ++k) covs[k] = {1000 + k, Mat6::Identity()};
+  try {
+    writeCovarianceFile(path, covs);
+    ADD_FAILURE() << "a full disk must be an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ": "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("No space left on device"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(path));
+}
+
 TEST(CovarianceFile, RoundTripAndFormat) {
   const std::string dir = test::makeTempDir("eval_cov");
   std::mt19937_64 rng(8);

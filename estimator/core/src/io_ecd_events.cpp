@@ -161,23 +161,17 @@ std::vector<Event> readEvents(const std::string& path, const EventReaderConfig& 
 
 EventWriter::EventWriter(const std::string& path, bool overwrite)
     : path_(path),
-      f_(openForWrite(path, overwrite)),
+      f_(std::make_unique<OutputFile>(path, overwrite ? OutputFile::Mode::Replace
+                                                      : OutputFile::Mode::Create)),
       buf_(1 << 20),
       last_t_(std::numeric_limits<Timestamp>::min()) {}
 
-EventWriter::~EventWriter() {
-  if (f_) {
-    try {
-      close();
-    } catch (...) {
-    }
-  }
-}
+EventWriter::~EventWriter() = default;
 
 void EventWriter::flush() {
-  if (used_ && std::fwrite(buf_.data(), 1, used_, f_.get()) != used_)
-    throw std::runtime_error(path_ + ": write failed");
+  const std::size_t n = used_;
   used_ = 0;
+  f_->write(std::string_view(buf_.data(), n));
 }
 
 void EventWriter::write(const Event* events, std::size_t n) {
@@ -208,13 +202,9 @@ void EventWriter::write(const Event* events, std::size_t n) {
 
 void EventWriter::close() {
   if (!f_) return;
-  try {
-    flush();
-  } catch (...) {
-    std::fclose(f_.release());
-    throw;
-  }
-  closeWritten(f_, path_);
+  flush();
+  f_->commit();
+  f_.reset();
 }
 
 void writeEvents(const std::string& path, const std::vector<Event>& events, bool overwrite) {

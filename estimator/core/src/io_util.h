@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <string>
 
+#include "gpeio/core/io/output_file.h"
 #include "gpeio/core/io/text.h"
 
 namespace gpeio::io::detail {
@@ -42,21 +43,16 @@ inline void checkTimeOrder(const LineReader& lr, Timestamp t, Timestamp* last, b
   *last = t;
 }
 
-/// Buffered text writer over openForWrite(); close() reports write errors.
+/// Buffered text writer over OutputFile (PATH.partial, renamed at close(); every write checked).
 class TextOut {
  public:
-  TextOut(const std::string& path, bool overwrite) : path_(path), f_(openForWrite(path, overwrite)) {}
-  ~TextOut() {
-    if (f_) std::fclose(f_.release());
-  }
+  TextOut(const std::string& path, bool overwrite)
+      : f_(path, overwrite ? OutputFile::Mode::Replace : OutputFile::Mode::Create) {}
   TextOut& str(std::string_view s) {
-    std::fwrite(s.data(), 1, s.size(), f_.get());
+    f_.write(s);
     return *this;
   }
-  TextOut& ch(char c) {
-    std::fputc(c, f_.get());
-    return *this;
-  }
+  TextOut& ch(char c) { return str(std::string_view(&c, 1)); }
   TextOut& num(double v) {
     char b[40];
     return str(std::string_view(b, static_cast<std::size_t>(formatDouble(v, b))));
@@ -71,11 +67,10 @@ class TextOut {
     for (Eigen::Index i = 0; i < v.size(); ++i) ch(sep).num(v[i]);
     return *this;
   }
-  void close() { closeWritten(f_, path_); }
+  void close() { f_.commit(); }
 
  private:
-  std::string path_;
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f_;
+  OutputFile f_;
 };
 
 inline std::string parentDir(const std::string& path) {

@@ -12,6 +12,7 @@
 #include "gpeio/core/io/detect.h"
 #include "gpeio/core/io/ecd.h"
 #include "gpeio/core/io/euroc.h"
+#include "gpeio/core/io/output_file.h"
 #include "gpeio/core/io/tum.h"
 
 namespace gpeio::eval {
@@ -169,8 +170,8 @@ void writeCovarianceFile(const std::string& path, const std::vector<StampedCovar
                          bool overwrite) {
   if (!overwrite && std::filesystem::exists(path))
     throw std::runtime_error(path + ": exists (refusing to overwrite)");
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(path + ": cannot open for writing");
+  io::OutputFile file(path);
+  std::ostream& out = file.stream();
   out << "# gpeio pose covariance v1\n"
       << "# t_ns, then the upper triangle (row by row) of the 6x6 covariance of xi = [rho; phi],"
          " T_true = T_est * Exp(xi)\n"
@@ -181,7 +182,7 @@ void writeCovarianceFile(const std::string& path, const std::vector<StampedCovar
       for (int col = r; col < 6; ++col) out << ' ' << c.P(r, col);
     out << '\n';
   }
-  if (!out) throw std::runtime_error(path + ": write failed");
+  file.commit();
 }
 
 }  // namespace gpeio::eval

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "gpeio/core/camera.h"
+#include "gpeio/core/io/output_file.h"
 #include "gpeio/core/io/text.h"
 #include "gpeio/core/types.h"
 
@@ -81,7 +82,7 @@ std::vector<Event> readEvents(const std::string& path, const EventReaderConfig& 
 class EventWriter {
  public:
   explicit EventWriter(const std::string& path, bool overwrite = false);
-  ~EventWriter();  ///< closes silently; call close() to see write errors
+  ~EventWriter();  ///< without close(): the file is not written (OutputFile)
   EventWriter(const EventWriter&) = delete;
   EventWriter& operator=(const EventWriter&) = delete;
   void write(const Event* events, std::size_t n);
@@ -92,7 +93,7 @@ class EventWriter {
  private:
   void flush();
   std::string path_;
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f_;
+  std::unique_ptr<OutputFile> f_;
   std::vector<char> buf_;
   std::size_t used_ = 0;
   std::uint64_t count_ = 0;
