@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "gpeio/core/io/output_file.h"
 
 #if GPEIO_HAVE_EVAL
 #include "gpeio/eval/evaluate.h"
@@ -109,10 +110,7 @@ int runEval(const EvalOptions& o) {
     out["mc_nees"] = nlohmann::json::parse(toJson(mc, o.per_pose));
   }
   if (!o.json_out.empty()) {
-    std::ofstream f(o.json_out);
-    if (!f) throw std::runtime_error(o.json_out + ": cannot open for writing");
-    f << out.dump(2) << "\n";
-    if (!f) throw std::runtime_error(o.json_out + ": write failed");
+    io::writeTextFile(o.json_out, out.dump(2) + "\n");  // complete or not there
     std::cout << "\nwrote " << o.json_out << "\n";
   }
   return 0;

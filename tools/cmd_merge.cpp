@@ -9,6 +9,7 @@
 #include <map>
 
 #include "commands.h"
+#include "gpeio/core/io/output_file.h"
 #include "study_exec.h"
 
 namespace gpeio::tools {
@@ -67,12 +68,14 @@ int runMerge(const std::string& out, const std::vector<std::string>& inputs, boo
       source[id] = fs::absolute(in).lexically_normal().string();
     }
   }
-  if (fs::exists(out)) fs::remove_all(out);
-  fs::create_directories(fs::path(out) / "runs");
+  // built in OUT.partial and swapped in when complete (an existing OUT stays until then)
+  const fs::path part = out + ".partial";
+  fs::remove_all(part);
+  fs::create_directories(part / "runs");
   std::vector<json> rows;
   for (auto& [id, row] : chosen) {
     const fs::path target = fs::path(source[id]) / "runs" / id;
-    if (fs::exists(target)) fs::create_directory_symlink(target, fs::path(out) / "runs" / id);
+    if (fs::exists(target)) fs::create_directory_symlink(target, part / "runs" / id);
     row["merged_from"] = source[id];
     rows.push_back(row);
   }
@@ -82,9 +85,10 @@ int runMerge(const std::string& out, const std::vector<std::string>& inputs, boo
   for (const auto& in : inputs) merged["merged_from"].push_back(fs::absolute(in).lexically_normal().string());
   merged["runs"] = json::array();
   for (const auto& [idx, r] : specs) merged["runs"].push_back(r);
-  study::writeFileAtomic((fs::path(out) / "study.json").string(), merged.dump(2) + "\n");
-  study::writeResultsJsonl((fs::path(out) / "results.jsonl").string(), rows);
-  study::writeResultsCsv((fs::path(out) / "results.csv").string(), rows);
+  study::writeFileAtomic((part / "study.json").string(), merged.dump(2) + "\n");
+  study::writeResultsJsonl((part / "results.jsonl").string(), rows);
+  study::writeResultsCsv((part / "results.csv").string(), rows);
+  io::commitDirectory(part.string(), out);
   const std::size_t total = first.value("n_runs_total", std::size_t{0});
   std::cout << "gpeio merge: " << rows.size() << " of " << total << " runs of study '"
             << first.value("name", "?") << "' from " << inputs.size() << " folders";

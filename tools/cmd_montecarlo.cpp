@@ -3,6 +3,9 @@
 // (simulate -> run; then the eval step in-process with gpeio::eval), N runs at a time. One JSON row per finished run is appended to
 // DIR/results.jsonl; rerunning the same command resumes (runs with a row are skipped, partial
 // run folders are redone). Ctrl-C / SIGTERM stop the children; the results file stays valid.
+// An output that cannot be written (a full disk: a results.jsonl append, a run folder file, or
+// a step exiting 74) stops the study with a message naming the file and exit 74; that run gets
+// no row, so rerunning the same command redoes it.
 // --reeval repeats only the eval step of the finished runs (after a change of the evaluation;
 // the estimates are not recomputed) and rewrites results.jsonl / results.csv.
 #include <signal.h>
@@ -21,6 +24,7 @@
 #include <thread>
 
 #include "commands.h"
+#include "gpeio/core/io/output_file.h"
 #include "study_exec.h"
 #include "study_plan.h"
 
@@ -37,6 +41,11 @@ using json = nlohmann::json;
 using namespace study;
 
 std::atomic<bool> g_mc_cancel{false};
+constexpr int kExitOutputError = 74;  // EX_IOERR: gpeio's exit code for an unwritable output
+/// A step (child process) that exited kExitOutputError: stops the study like io::OutputError.
+struct StepOutputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 extern "C" void onMcSignal(int) { g_mc_cancel.store(true); }
 
 struct McOptions {
@@ -111,15 +120,17 @@ ChildResult evalInProcess(const fs::path& gt, const fs::path& est, const fs::pat
     j["ground_truth_file"] = gt.string();
     if (has_cov) j["covariance_file"] = cov.string();
     writeFileAtomic(json_out.string(), j.dump(2) + "\n");
-    std::ofstream(log) << eval::toText(r);
+    io::writeTextFile(log.string(), eval::toText(r));
     c.exit_code = 0;
+  } catch (const io::OutputError&) {
+    throw;  // the study stops (a full disk), the run is not recorded as failed
   } catch (const std::exception& ex) {
-    std::ofstream(log) << "gpeio eval: error: " << ex.what() << "\n";
+    io::writeTextFile(log.string(), std::string("gpeio eval: error: ") + ex.what() + "\n");
     c.exit_code = 1;
   }
 #else
   (void)gt, (void)est, (void)cov, (void)json_out;
-  std::ofstream(log) << "gpeio eval: this build has no gpeio::eval library\n";
+  io::writeTextFile(log.string(), "gpeio eval: this build has no gpeio::eval library\n");
   c.exit_code = 2;
 #endif
   c.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -211,7 +222,7 @@ class Runner {
     const fs::path rd = dir_ / "runs" / r.id;
     fs::remove_all(rd);  // partial output of an interrupted attempt
     fs::create_directories(rd);
-    std::ofstream(rd / "spec.json") << specJson(r).dump(2) << "\n";
+    io::writeTextFile((rd / "spec.json").string(), specJson(r).dump(2) + "\n");
     const auto t0 = std::chrono::steady_clock::now();
     *row = specJson(r);
     row->erase("simulate_sets");
@@ -241,6 +252,8 @@ class Runner {
           name == "eval" ? evalStep(rd) : runChild(*step, log, s_.timeout_s, &g_mc_cancel);
       steps[name] = {{"exit_code", c.exit_code}, {"wall_s", c.wall_s}};
       if (c.cancelled) return false;
+      if (c.exit_code == kExitOutputError)
+        throw StepOutputError(name + " could not write its output (exit 74): " + lastLine(log));
       if (c.timed_out) {
         status = "timeout";
         reason = name + " exceeded timeout_s = " + std::to_string(s_.timeout_s) + " s";
@@ -384,7 +397,7 @@ int runMontecarlo(const McOptions& o) {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, &old_int);
   sigaction(SIGTERM, &sa, &old_term);
-  bool limited = false;
+  bool limited = false, output_error = false;
   std::string error;
   const auto worker = [&] {
     for (;;) {
@@ -406,14 +419,24 @@ int runMontecarlo(const McOptions& o) {
         complete = runner.execute(*r, &row);
       } catch (const std::exception& e) {
         std::lock_guard<std::mutex> lk(mu);
-        error = r->id + ": " + e.what();
+        if (error.empty()) error = r->id + ": " + e.what();
+        output_error = output_error || dynamic_cast<const io::OutputError*>(&e) ||
+                       dynamic_cast<const StepOutputError*>(&e);
+        g_mc_cancel = true;  // the other runs stop too: the next write would fail the same way
         --running;
         return;
       }
       std::lock_guard<std::mutex> lk(mu);
       --running;
       if (!complete) continue;
-      appendResult(results, row);
+      try {
+        appendResult(results, row);
+      } catch (const io::OutputError& e) {
+        if (error.empty()) error = std::string(e.what()) + " (run " + r->id + " not recorded)";
+        output_error = true;
+        g_mc_cancel = true;
+        return;
+      }
       rows.push_back(row);
       ++finished;
       ++session_done;
@@ -431,11 +454,13 @@ int runMontecarlo(const McOptions& o) {
   sigaction(SIGINT, &old_int, nullptr);
   sigaction(SIGTERM, &old_term, nullptr);
   if (tty || session_done == 0) progress(true);  // non-tty: the last completion printed it
-  writeResultsCsv((dir / "results.csv").string(), rows);
   if (!error.empty()) {
-    std::cerr << "gpeio montecarlo: error: " << error << "\n";
-    return 1;
+    std::cerr << "gpeio montecarlo: error: " << error << "\n"
+              << "gpeio montecarlo: " << finished << "/" << total
+              << " runs recorded; rerun the same command to resume\n";
+    return output_error ? kExitOutputError : 1;
   }
+  writeResultsCsv((dir / "results.csv").string(), rows);
   if (g_mc_cancel) {
     std::cerr << "gpeio montecarlo: interrupted: " << finished << "/" << total
               << " runs done; rerun the same command to resume\n";

@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "gpeio/core/io/output_file.h"
 #include "study_exec.h"
 
 #if GPEIO_HAVE_EVAL
@@ -67,8 +68,8 @@ json gatherRun(const fs::path& run_dir, const fs::path& dataset, const fs::path&
   std::map<Timestamp, NeesSample> nees_at;
   for (const auto& n : r.nees) nees_at[n.t_ns] = n;
   const std::string csv = tag + "_errors.csv";
-  std::ofstream f(out / csv);
-  if (!f) throw std::runtime_error((out / csv).string() + ": cannot open for writing");
+  io::OutputFile file((out / csv).string());
+  std::ostream& f = file.stream();
   f << "t_s,est_x,est_y,est_z,gt_x,gt_y,gt_z,err_x,err_y,err_z,err_norm,sig_x,sig_y,sig_z,"
        "err_yaw_deg,sig_yaw_deg,err_rot_deg,nees_pos,nees_ori,nees_pose\n";
   const double deg = 180.0 / M_PI;
@@ -99,7 +100,7 @@ json gatherRun(const fs::path& run_dir, const fs::path& dataset, const fs::path&
     if (n != nees_at.end()) f << n->second.pos << "," << n->second.ori << "," << n->second.pose << "\n";
     else f << ",,\n";
   }
-  if (!f) throw std::runtime_error((out / csv).string() + ": write failed");
+  file.commit();
   if (nees_out) *nees_out = r.nees;
   json j = json::parse(toJson(r, false));
   const NeesBand b3 = neesBand(3, 1), b6 = neesBand(6, 1);
@@ -165,6 +166,8 @@ json studySection(const fs::path& dir, const fs::path& out, eval::AlignMethod al
         json sec = runSection(rd / "run", out, tag, align, &nees);
         if (ids.empty()) reps.push_back(sec);
         if (!nees.empty()) nees_runs.push_back(nees), ids.push_back(r->value("id", ""));
+      } catch (const io::OutputError&) {
+        throw;  // a full disk stops the report; an unreadable run is only skipped
       } catch (const std::exception& e) {
         std::cerr << "gpeio report: skipping " << rd.string() << ": " << e.what() << "\n";
       }
@@ -173,16 +176,20 @@ json studySection(const fs::path& dir, const fs::path& out, eval::AlignMethod al
     try {
       const eval::MonteCarloNees m = eval::monteCarloNees(nees_runs);
       const std::string csv = "mcnees_" + std::to_string(mc.size()) + ".csv";
-      std::ofstream f(out / csv);
+      io::OutputFile file((out / csv).string());
+      std::ostream& f = file.stream();
       f << "t_s,pos,ori,pose\n";
       for (size_t k = 0; k < m.t_ns.size(); ++k) {
         f << toSeconds(m.t_ns[k] - m.t_ns.front()) << "," << m.pos[k] << "," << m.ori[k] << ","
           << m.pose[k] << "\n";
       }
+      file.commit();
       mc.push_back({{"group", key}, {"csv", csv}, {"runs", m.runs}, {"ids", ids},
                     {"band3", {m.band3.lo, m.band3.hi}}, {"band6", {m.band6.lo, m.band6.hi}},
                     {"mean_pos", m.mean_pos}, {"mean_ori", m.mean_ori},
                     {"frac_pos_in_band", m.frac_pos_in_band}, {"frac_ori_in_band", m.frac_ori_in_band}});
+    } catch (const io::OutputError&) {
+      throw;
     } catch (const std::exception& e) {
       std::cerr << "gpeio report: no Monte-Carlo NEES for " << key << ": " << e.what() << "\n";
     }

@@ -14,9 +14,6 @@
 // SIGINT / SIGTERM stop the run within a second: what was estimated is written to OUT.partial
 // (run.json says "interrupted": true), OUT is left as it was, exit 130. With --force an
 // existing OUT is replaced only by a complete new run (swapped in at the end).
-#include <fcntl.h>
-#include <stdio.h>
-
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -88,26 +85,6 @@ class StopSignals {
 template <typename Pred>
 void waitOrStop(std::condition_variable& cv, std::unique_lock<std::mutex>& lk, Pred pred) {
   while (!pred() && !g_stop.load()) cv.wait_for(lk, std::chrono::milliseconds(100));
-}
-
-/// Moves the complete folder `partial` to `out`. An existing `out` (--force) is exchanged
-/// atomically with it and then removed, so at every instant `out` is one complete run.
-void swapIntoPlace(const std::filesystem::path& partial, const std::filesystem::path& out) {
-  namespace fs = std::filesystem;
-  if (!fs::exists(out)) {
-    fs::rename(partial, out);
-    return;
-  }
-  if (::renameat2(AT_FDCWD, partial.c_str(), AT_FDCWD, out.c_str(), RENAME_EXCHANGE) != 0) {
-    // file systems without RENAME_EXCHANGE: move the old run aside first
-    const fs::path aside = out.string() + ".replaced";
-    fs::remove_all(aside);
-    fs::rename(out, aside);
-    fs::rename(partial, out);
-    fs::remove_all(aside);
-    return;
-  }
-  fs::remove_all(partial);  // now the previous run
 }
 
 struct RunOptions {
@@ -422,7 +399,7 @@ int runRun(const RunOptions& o) {
     j["interrupted"] = interrupted;
     io::writeTextFile((partial / "run.json").string(), j.dump(2) + "\n");
   } catch (const io::OutputError& e) {
-    std::cerr << "gpeio run: " << e.what() << "\ngpeio run: " << left() << "\n";
+    std::cerr << "gpeio run: " << e.what() << "; " << left() << "\n";  // one line: study logs
     return 74;  // EX_IOERR: an output could not be written
   }
   if (interrupted) {
@@ -433,7 +410,7 @@ int runRun(const RunOptions& o) {
               << " poses); " << left() << "\n";
     return 130;
   }
-  swapIntoPlace(partial, out);
+  io::commitDirectory(partial.string(), out.string());
   std::cout << "gpeio run: " << traj.size() << " poses over " << std::setprecision(4) << data_s
             << " s in " << wall_s << " s wall (" << (wall_s > 0 ? data_s / wall_s : 0)
             << "x real time), " << est.failures().size() << " failures -> " << o.out << "\n";

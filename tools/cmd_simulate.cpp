@@ -15,6 +15,7 @@
 #ifdef GPEIO_HAVE_SIMULATOR
 #include "gpeio/core/io/ecd.h"
 #include "gpeio/core/io/kalibr.h"
+#include "gpeio/core/io/output_file.h"
 #include "gpeio/core/io/tracks.h"
 #include "gpeio/sim/simulator.h"
 #endif
@@ -94,7 +95,7 @@ void writeOutputs(const std::filesystem::path& dir, const sim::SceneConfig& scen
   }
   io::writeKalibrCamchain(d + "camera.yaml", scene.calib);
   io::writeKalibrImu(d + "imu.yaml", scene.imu.noise);
-  std::ofstream(d + "scene_effective.yaml") << sim::sceneToYaml(scene);
+  io::writeTextFile(d + "scene_effective.yaml", sim::sceneToYaml(scene));
 }
 
 int runSimulate(const std::string& scene_path, double duration, long long seed,
@@ -139,8 +140,7 @@ int runSimulate(const std::string& scene_path, double duration, long long seed,
     return 130;
   }
   writeOutputs(partial, scene, res, sink.images());
-  if (fs::exists(out)) fs::remove_all(out);
-  fs::rename(partial, out);
+  io::commitDirectory(partial.string(), out.string());  // --force: swapped in only when complete
   std::cout << "gpeio simulate: " << scene.name << ", " << toSeconds(res.t1_ns - res.t0_ns)
             << " s simulated in " << res.wall_s << " s: " << res.num_events << " events, "
             << res.num_renders << " renders, " << res.imu.size() << " IMU samples, " << res.num_frames

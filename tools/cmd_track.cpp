@@ -23,6 +23,7 @@
 
 #if defined(GPEIO_HAVE_FRONTEND)
 #include "gpeio/core/io/ecd.h"
+#include "gpeio/core/io/output_file.h"
 #include "gpeio/core/io/tracks.h"
 #include "gpeio/frontend/image_io.h"
 #include "gpeio/frontend/pipeline.h"
@@ -50,13 +51,10 @@ struct TrackOpts {
 // Writes observations in t_ns order using the pipeline's time bound.
 class SortedTrackWriter {
  public:
-  explicit SortedTrackWriter(const std::string& path) : path_(path), f_(std::fopen(path.c_str(), "w")) {
-    if (!f_) throw std::runtime_error(path + ": cannot open for writing");
-    std::fprintf(f_, "%s\n# written by gpeio track: t_ns feature_id u v (distorted pixels)\n",
-                 io::kTracksHeader);
-  }
-  ~SortedTrackWriter() {
-    if (f_) std::fclose(f_);
+  /// Writes path.partial (io::OutputFile); close() renames it to path, closeAsPartial() keeps it.
+  explicit SortedTrackWriter(const std::string& path) : f_(path) {
+    f_.write(io::kTracksHeader);
+    f_.write("\n# written by gpeio track: t_ns feature_id u v (distorted pixels)\n");
   }
   void add(const std::vector<FeatureObservation>& obs) { buf_.insert(buf_.end(), obs.begin(), obs.end()); }
   void flush(Timestamp bound) {
@@ -67,24 +65,22 @@ class SortedTrackWriter {
       const auto& o = buf_[n++];
       if (o.t_ns < last_) throw std::logic_error("gpeio track: internal ordering error");
       last_ = o.t_ns;
-      std::fprintf(f_, "%lld %lld %.6f %.6f\n", (long long)o.t_ns, (long long)o.feature_id,
-                   o.pixel.x(), o.pixel.y());
+      char line[96];
+      const int len = std::snprintf(line, sizeof line, "%lld %lld %.6f %.6f\n", (long long)o.t_ns,
+                                    (long long)o.feature_id, o.pixel.x(), o.pixel.y());
+      f_.write(std::string_view(line, static_cast<std::size_t>(len)));
     }
     written_ += n;
     buf_.erase(buf_.begin(), buf_.begin() + std::ptrdiff_t(n));
     max_buf_ = std::max(max_buf_, buf_.size());
   }
-  void close() {
-    if (std::fflush(f_) != 0 || std::ferror(f_)) throw std::runtime_error(path_ + ": write error");
-    std::fclose(f_);
-    f_ = nullptr;
-  }
+  void close() { f_.commit(); }
+  void closeAsPartial() { f_.closeAsPartial(); }
   size_t written() const { return written_; }
   size_t maxBuffered() const { return max_buf_; }
 
  private:
-  std::string path_;
-  std::FILE* f_;
+  io::OutputFile f_;
   std::vector<FeatureObservation> buf_;
   Timestamp last_ = std::numeric_limits<Timestamp>::min();
   size_t written_ = 0, max_buf_ = 0;
@@ -128,7 +124,7 @@ int runTrack(const TrackOpts& o) {
   }
   fs::create_directories(out);
   if (o.viz) fs::create_directories(out / "viz");
-  if (fs::exists(tracks_path)) fs::remove(tracks_path);
+  // --force: an existing tracks.txt is replaced only when the new one is complete
 
   frontend::PipelineConfig pc;
   pc.tracker.num_threads = std::max(1, o.threads);
@@ -148,7 +144,7 @@ int runTrack(const TrackOpts& o) {
   if (o.reanchor >= 0) vc.reanchor_deformation = o.reanchor;
   if (o.max_deform >= 0) vc.max_deformation = o.max_deform;
   frontend::Pipeline fe(cam, pc);
-  SortedTrackWriter writer(partial.string());
+  SortedTrackWriter writer(tracks_path.string());
 
   io::EventReaderConfig rc;
   rc.batch_size = 10000;
@@ -260,7 +256,7 @@ int runTrack(const TrackOpts& o) {
   std::signal(SIGINT, old_handler);
   if (g_interrupted) {
     writer.flush(fe.outputTimeBound());
-    writer.close();
+    writer.closeAsPartial();
     std::cerr << "gpeio track: interrupted; the observations so far are in " << partial.string()
               << " (not renamed)\n";
     return 130;
@@ -269,7 +265,6 @@ int runTrack(const TrackOpts& o) {
   pushOut();
   writer.flush(std::numeric_limits<Timestamp>::max());
   writer.close();
-  fs::rename(partial, tracks_path);
   const auto& st = fe.stats();
   const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   std::printf("gpeio track: %llu events, %llu frames, %.2f s of data in %.1f s wall (%.2f M events/s)\n",

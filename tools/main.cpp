@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "commands.h"
+#include "gpeio/core/io/output_file.h"
 
 int main(int argc, char** argv) {
   // The back-end allocates and frees multi-megabyte dense matrices at every solve (Ceres'
@@ -41,6 +42,9 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  } catch (const gpeio::io::OutputError& e) {
+    std::cerr << "gpeio: error: " << e.what() << "\n";
+    return 74;  // EX_IOERR: an output could not be written (e.g. a full disk)
   } catch (const std::exception& e) {
     std::cerr << "gpeio: error: " << e.what() << "\n";
     return 1;

@@ -20,3 +20,17 @@ set_tests_properties(cli.run_landmark_truth_needs_gt_init PROPERTIES LABELS cli
 add_test(NAME cli.inspect_fixtures
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/inspect_fixtures.sh ${_gpeio} ${GPEIO_DEFAULT_SHARED_DATA})
 set_tests_properties(cli.inspect_fixtures PROPERTIES LABELS "cli;realdata" SKIP_RETURN_CODE 77)
+# `gpeio run` / `gpeio eval` outputs under SIGINT, SIGTERM, --force and a full disk
+# (test_run_outputs.py drives the real binary; the full disk is the GPEIO_TEST_FULL_DISK hook).
+foreach(case
+    Interrupt.test_sigint_with_force_keeps_the_complete_out_and_marks_the_partial
+    Interrupt.test_sigterm_without_force_creates_no_out
+    Interrupt.test_frontend_run_stops_on_sigint
+    FullDisk.test_each_output_on_a_full_disk_is_an_error_naming_it
+    FullDisk.test_eval_json_on_a_full_disk_leaves_no_file)
+  string(REGEX REPLACE "^([A-Za-z]+)\\.test_" "\\1." _name ${case})
+  string(TOLOWER "run_outputs.${_name}" _name)
+  add_test(NAME ${_name} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_run_outputs.py
+                                 ${_gpeio} ${case})
+  set_tests_properties(${_name} PROPERTIES LABELS "cli;outputs" TIMEOUT 300)
+endforeach()

@@ -168,6 +168,39 @@ void OutputFile::commit() {
   committed_ = true;
 }
 
+void OutputFile::closeAsPartial() {
+  if (mode_ == Mode::Append) throw std::logic_error(path_ + ": closeAsPartial on an append");
+  if (fd_ < 0) throw std::logic_error(path_ + ": closeAsPartial after commit or a failure");
+  try {
+    buf_->flushAll();
+  } catch (...) {
+    abandon();
+    throw;
+  }
+  const int fd = fd_;
+  fd_ = -1;
+  committed_ = true;  // nothing left for the destructor to remove
+  if (::close(fd) != 0) throw OutputError(path_, "close", errno);
+}
+
+void commitDirectory(const std::string& partial, const std::string& dir) {
+  namespace fs = std::filesystem;
+  if (!fs::exists(dir)) {
+    if (::rename(partial.c_str(), dir.c_str()) != 0) throw OutputError(dir, "rename from " + partial, errno);
+    return;
+  }
+  if (::renameat2(AT_FDCWD, partial.c_str(), AT_FDCWD, dir.c_str(), RENAME_EXCHANGE) == 0) {
+    fs::remove_all(partial);  // now the previous folder
+    return;
+  }
+  // file systems without RENAME_EXCHANGE: the old folder goes aside first
+  const std::string aside = dir + ".replaced";
+  fs::remove_all(aside);
+  if (::rename(dir.c_str(), aside.c_str()) != 0) throw OutputError(dir, "rename to " + aside, errno);
+  if (::rename(partial.c_str(), dir.c_str()) != 0) throw OutputError(dir, "rename from " + partial, errno);
+  fs::remove_all(aside);
+}
+
 void writeTextFile(const std::string& path, std::string_view text, OutputFile::Mode mode) {
   OutputFile f(path, mode);
   f.write(text);

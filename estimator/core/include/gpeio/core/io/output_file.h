@@ -56,6 +56,9 @@ class OutputFile {
   std::ostream& stream() { return *os_; }
   /// Flushes and closes (Append: also fsync), then renames PATH.partial to PATH.
   void commit();
+  /// Replace/Create: flushes and closes but keeps the bytes as PATH.partial (an interrupted
+  /// output the user may look at); PATH is untouched.
+  void closeAsPartial();
   bool committed() const { return committed_; }
   const std::string& path() const { return path_; }
 
@@ -71,6 +74,11 @@ class OutputFile {
   std::unique_ptr<Buffer> buf_;
   std::unique_ptr<std::ostream> os_;
 };
+
+/// Moves the complete folder `partial` to `dir`. An existing `dir` is exchanged with it
+/// atomically (renameat2 RENAME_EXCHANGE; else moved aside first) and then removed, so `dir`
+/// is at every instant either the old or the new complete folder. Throws naming the folder.
+void commitDirectory(const std::string& partial, const std::string& dir);
 
 /// Writes `text` to path through an OutputFile (Replace or Create) and commits it.
 void writeTextFile(const std::string& path, std::string_view text,

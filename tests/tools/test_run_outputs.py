@@ -1,0 +1,175 @@
+#!/usr/bin/python3
+"""`gpeio run` outputs are complete or clearly not: interrupts, --force, a full disk, provenance.
+
+Run by ctest (tests/tools/CMakeLists.txt) as
+  /usr/bin/python3 test_run_outputs.py GPEIO_EXE TestCase.test_name
+Datasets are simulated from scenes/shapes.yaml into a temporary folder (`--no-render` with the
+ideal tracks for the back-end; a short rendered one for the event front-end). A full disk is
+produced with the test-only GPEIO_TEST_FULL_DISK hook (gpeio/core/io/output_file.h).
+"""
+import filecmp
+import json
+import os
+import resource
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SRC = os.path.dirname(os.path.dirname(HERE))
+GPEIO = None
+OUTPUTS = ("trajectory.txt", "covariance.txt", "states.txt", "timing.csv", "failures.txt", "run.json")
+
+
+def simulate(out, duration, render=False, seed=1):
+    cmd = [GPEIO, "simulate", "--scene", f"{SRC}/scenes/shapes.yaml", "--duration", str(duration),
+           "--seed", str(seed), "--out", out]
+    if not render:
+        cmd.append("--no-render")
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    if p.returncode != 0:
+        raise AssertionError(f"{' '.join(cmd)} -> {p.returncode}\n{p.stderr[-2000:]}")
+    return out
+
+
+def same_folder(a, b):
+    """Same file names and bytes (run.json included: nothing may touch a complete OUT)."""
+    if sorted(os.listdir(a)) != sorted(os.listdir(b)):
+        return False
+    return all(filecmp.cmp(os.path.join(a, f), os.path.join(b, f), shallow=False) for f in os.listdir(a))
+
+
+class Base(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="gpeio_run_outputs_")
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def path(self, name):
+        return os.path.join(self.tmp, name)
+
+    def ideal(self, duration=8):
+        d = self.path(f"ideal{duration}")
+        if not os.path.exists(d):
+            simulate(d, duration)
+        return d
+
+    def run_args(self, dataset, out, *extra, tracks=True):
+        cmd = [GPEIO, "run", "--dataset", dataset, "--out", out, *extra]
+        if tracks:
+            cmd += ["--tracks", os.path.join(dataset, "tracks_ideal.txt")]
+        return cmd
+
+    def run_ok(self, cmd, env=None):
+        p = subprocess.run(cmd, capture_output=True, text=True, env=env)
+        self.assertEqual(p.returncode, 0, f"{' '.join(cmd)}\n{p.stderr[-2000:]}")
+        return p
+
+    def interrupt_mid_run(self, cmd, sig=signal.SIGINT):
+        """Starts cmd, sends sig once its first progress line is out (>= 1 s into the data loop),
+        returns (exit code, stderr, seconds from the signal to the exit)."""
+        p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+        seen = b""
+        while b"[run " not in seen:
+            c = p.stderr.read(1)
+            if not c:
+                break
+            seen += c
+        self.assertIn(b"[run ", seen, "the run ended before its first progress line")
+        t_sig = time.monotonic()
+        p.send_signal(sig)
+        _, err = p.communicate(timeout=60)
+        return p.returncode, (seen + err).decode(), time.monotonic() - t_sig
+
+
+class Interrupt(Base):
+    def test_sigint_with_force_keeps_the_complete_out_and_marks_the_partial(self):
+        ds = self.ideal()
+        out = self.path("out")
+        self.run_ok(self.run_args(ds, out, "--max-duration", "2", "--quiet"))
+        ref = self.path("ref")
+        shutil.copytree(out, ref)
+        rc, err, stop_s = self.interrupt_mid_run(self.run_args(ds, out, "--force"))
+        self.assertEqual(rc, 130, err)
+        self.assertLess(stop_s, 2.0, "the signal must be honoured within a second or so")
+        self.assertTrue(same_folder(out, ref), "an interrupted --force run replaced the complete OUT")
+        part = out + ".partial"
+        self.assertTrue(os.path.isdir(part), err)
+        rj = json.load(open(os.path.join(part, "run.json")))
+        self.assertTrue(rj["interrupted"])
+        self.assertIn(part, err)
+        self.assertIn("interrupted by SIGINT at", err)
+        # a complete --force run does replace it (and clears the stale partial)
+        self.run_ok(self.run_args(ds, out, "--force", "--max-duration", "3", "--quiet"))
+        self.assertFalse(json.load(open(os.path.join(out, "run.json")))["interrupted"])
+        self.assertFalse(os.path.exists(part))
+        self.assertFalse(same_folder(out, ref))
+
+    def test_sigterm_without_force_creates_no_out(self):
+        ds = self.ideal()
+        out = self.path("fresh")
+        rc, err, stop_s = self.interrupt_mid_run(self.run_args(ds, out), signal.SIGTERM)
+        self.assertEqual(rc, 130, err)
+        self.assertLess(stop_s, 2.0)
+        self.assertFalse(os.path.exists(out), "an interrupted run must not create a complete-looking OUT")
+        part = out + ".partial"
+        self.assertTrue(json.load(open(os.path.join(part, "run.json")))["interrupted"])
+        poses = [l for l in open(os.path.join(part, "trajectory.txt")) if not l.startswith("#")]
+        self.assertGreater(len(poses), 0, "the partial output keeps what was estimated")
+        self.assertIn("interrupted by SIGTERM", err)
+
+    def test_frontend_run_stops_on_sigint(self):
+        ds = simulate(self.path("rendered"), 5, render=True)
+        out = self.path("fe")
+        rc, err, stop_s = self.interrupt_mid_run(self.run_args(ds, out, tracks=False))
+        self.assertEqual(rc, 130, err)
+        self.assertLess(stop_s, 2.0, "the front-end and reader threads must stop too")
+        self.assertFalse(os.path.exists(out))
+        self.assertTrue(json.load(open(os.path.join(out + ".partial", "run.json")))["interrupted"])
+
+
+class FullDisk(Base):
+    def test_each_output_on_a_full_disk_is_an_error_naming_it(self):
+        ds = self.ideal(3)
+        out = self.path("out")
+        self.run_ok(self.run_args(ds, out, "--max-duration", "1.5", "--quiet"))
+        ref = self.path("ref")
+        shutil.copytree(out, ref)
+        for name in OUTPUTS:
+            env = dict(os.environ, GPEIO_TEST_FULL_DISK=name)
+            for force in (False, True):
+                o = out if force else self.path("new_" + name)
+                cmd = self.run_args(ds, o, "--max-duration", "1.5", "--quiet", *(["--force"] if force else []))
+                p = subprocess.run(cmd, capture_output=True, text=True, env=env)
+                self.assertEqual(p.returncode, 74, f"{name}: {p.stderr}")
+                self.assertIn(os.path.join(o + ".partial", name) + ": write failed: No space left on device",
+                              p.stderr)
+                if force:
+                    self.assertTrue(same_folder(out, ref), f"{name}: a failed run replaced OUT")
+                else:
+                    self.assertFalse(os.path.exists(o), f"{name}: a failed run created OUT")
+
+    def test_eval_json_on_a_full_disk_leaves_no_file(self):
+        ds = self.ideal(3)
+        out = self.path("out")
+        self.run_ok(self.run_args(ds, out, "--quiet"))
+        js = self.path("eval.json")
+        cmd = [GPEIO, "eval", "--gt", os.path.join(ds, "groundtruth.txt"), "--est",
+               os.path.join(out, "trajectory.txt"), "--json", js]
+        p = subprocess.run(cmd, capture_output=True, text=True,
+                           env=dict(os.environ, GPEIO_TEST_FULL_DISK="eval.json"))
+        self.assertEqual(p.returncode, 74, p.stderr)
+        self.assertIn(js + ": write failed: No space left on device", p.stderr)
+        self.assertFalse(os.path.exists(js), "a truncated --json file was left")
+        self.run_ok(cmd)
+        self.assertIn("windowed", json.load(open(js)))
+
+
+if __name__ == "__main__":
+    GPEIO = os.path.abspath(sys.argv.pop(1))
+    unittest.main(verbosity=2)
