@@ -10,6 +10,12 @@ foreach(case
     Reeval.test_reeval_repeats_only_the_eval_step
     ShardMerge.test_resume_then_two_shards_merged_equal_unsharded
     Resume.test_sigint_then_resume
+    Interrupts.test_sigkill_then_resume_gives_identical_metrics
+    Interrupts.test_damaged_row_is_redone
+    Interrupts.test_sigint_stops_a_study_within_two_seconds
+    DiskFull.test_results_append_on_a_full_disk_stops_then_resumes
+    DiskFull.test_run_folder_output_on_a_full_disk_stops_then_resumes
+    DiskFull.test_step_exiting_74_stops_then_resumes
     Failures.test_failing_diverging_timeout_recorded
     SceneSet.test_simulate_set_and_imu_noise_scale
     Report.test_study_and_run_reports

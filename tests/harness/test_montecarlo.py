@@ -221,6 +221,102 @@ class Resume(Base):
         self.assertEqual(self.calls() - before, 6 - len(done))
 
 
+class Interrupts(Base):
+    """What already works and must keep working: a killed or damaged study resumes."""
+    STUDY = "scenes: [shapes]\nmethods: [ct-imu, gp-imu]\nseeds: [1, 2, 3]\n"
+
+    def reference(self):
+        ref = os.path.join(self.tmp, "ref")
+        self.mc(self.study("kill", self.STUDY), ref)
+        return sorted(map(comparable, rows_of(ref)), key=lambda r: r["index"])
+
+    def start(self, out, sleep):
+        cmd = [GPEIO, "montecarlo", "--study", self.study("kill", self.STUDY), "--out", out,
+               "--jobs", "2", "--run-exe", self.fake]
+        return subprocess.Popen(cmd, env=dict(self.env, FAKE_RUN_SLEEP=str(sleep)),
+                                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+
+    def wait_for(self, cond, what, timeout=60):
+        deadline = time.time() + timeout
+        while not cond():
+            if time.time() > deadline:
+                self.fail("timed out waiting for " + what)
+            time.sleep(0.05)
+
+    def test_sigkill_then_resume_gives_identical_metrics(self):
+        want = self.reference()
+        out = os.path.join(self.tmp, "out")
+        proc = self.start(out, 0.7)
+        results = os.path.join(out, "results.jsonl")
+        self.wait_for(lambda: os.path.exists(results) and len(rows_of(out)) >= 2, "two rows")
+        proc.send_signal(signal.SIGKILL)
+        proc.communicate(timeout=20)
+        self.assertEqual(proc.returncode, -signal.SIGKILL)
+        self.assertLess(len(rows_of(out)), 6)
+        self.mc(self.study("kill", self.STUDY), out)
+        got = sorted(map(comparable, rows_of(out)), key=lambda r: r["index"])
+        self.assertEqual(got, want, "the resumed study must equal an uninterrupted one")
+
+    def test_damaged_row_is_redone(self):
+        want = self.reference()
+        out = os.path.join(self.tmp, "ref")
+        path = os.path.join(out, "results.jsonl")
+        lines = open(path).read().splitlines(True)
+        damaged = [1, len(lines) - 1]
+        lines[1] = lines[1][: len(lines[1]) // 2] + "\n"  # a row cut by a crash, then more rows
+        lines[-1] = lines[-1][: len(lines[-1]) // 3]      # the last write cut off, no newline
+        open(path, "w").write("".join(lines))
+        before = self.calls()
+        p = self.mc(self.study("kill", self.STUDY), out)
+        self.assertIn("dropping an unreadable result row", p.stderr)
+        self.assertEqual(self.calls() - before, len(damaged), "exactly the damaged runs are redone")
+        got = sorted(map(comparable, rows_of(out)), key=lambda r: r["index"])
+        self.assertEqual(got, want)
+
+    def test_sigint_stops_a_study_within_two_seconds(self):
+        out = os.path.join(self.tmp, "out")
+        proc = self.start(out, 30)
+        self.wait_for(lambda: self.calls() >= 2, "two runs started")
+        t0 = time.monotonic()
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=30)
+        elapsed = time.monotonic() - t0
+        self.assertEqual(proc.returncode, 130, err)
+        self.assertLess(elapsed, 2.0, "SIGINT must stop the running steps promptly")
+        self.assertIn("rerun the same command to resume", err)
+
+
+class DiskFull(Base):
+    STUDY = "scenes: [shapes]\nmethods: [gp-imu]\nseeds: [1, 2]\n"
+
+    def full_disk_then_resume(self, name, *needles):
+        s = self.study("full", self.STUDY)
+        ref = os.path.join(self.tmp, "ref")
+        self.mc(s, ref)
+        out = os.path.join(self.tmp, "out")
+        cmd = [GPEIO, "montecarlo", "--study", s, "--out", out, "--jobs", "2", "--run-exe", self.fake]
+        p = subprocess.run(cmd, env=dict(self.env, GPEIO_TEST_FULL_DISK=name), capture_output=True,
+                           text=True)
+        self.assertEqual(p.returncode, 74, p.stderr)  # an error exit, not an abort (-6)
+        self.assertIn("No space left on device", p.stderr)
+        for n in needles:
+            self.assertIn(n, p.stderr)
+        self.assertIn("rerun the same command to resume", p.stderr)
+        self.mc(s, out)  # the disk has room again: the study resumes and completes
+        self.assertEqual(sorted(map(comparable, rows_of(out)), key=lambda r: r["index"]),
+                         sorted(map(comparable, rows_of(ref)), key=lambda r: r["index"]))
+
+    def test_results_append_on_a_full_disk_stops_then_resumes(self):
+        self.full_disk_then_resume("results.jsonl", os.path.join(self.tmp, "out", "results.jsonl") + ": ")
+
+    def test_run_folder_output_on_a_full_disk_stops_then_resumes(self):
+        self.full_disk_then_resume("eval.json", "eval.json: write failed")
+
+    def test_step_exiting_74_stops_then_resumes(self):
+        self.full_disk_then_resume("scene_effective.yaml", "simulate could not write its output",
+                                   "scene_effective.yaml: write failed")
+
+
 class Failures(Base):
     def test_failing_diverging_timeout_recorded(self):
         s = self.study("fail", "scenes: [shapes]\nmethods: [gp-imu]\nseeds: [1, 2]\n"
