@@ -13,3 +13,18 @@ foreach(lib inertial eval simulator backend frontend)
     target_compile_definitions(gpeio PRIVATE GPEIO_HAVE_${_LIB}=1)
   endif()
 endforeach()
+# Where `gpeio report` finds its generator and `gpeio montecarlo` the scenes by default (on
+# those two files only: the other objects stay shared in the compiler cache across checkouts).
+set_source_files_properties(cmd_report.cpp cmd_montecarlo.cpp PROPERTIES
+                            COMPILE_DEFINITIONS GPEIO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# run.json and the study manifests record the source version (run_provenance.h): the header
+# is regenerated at every build (a new HEAD or a dirty tree shows) and once at configure time.
+set(_version_h ${CMAKE_CURRENT_BINARY_DIR}/generated/gpeio_source_version.h)
+set(_version_cmd ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUT=${_version_h}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/source_version.cmake)
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/generated)
+execute_process(COMMAND ${_version_cmd})
+add_custom_target(gpeio_source_version COMMAND ${_version_cmd} BYPRODUCTS ${_version_h} VERBATIM)
+add_dependencies(gpeio gpeio_source_version)
+target_include_directories(gpeio PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

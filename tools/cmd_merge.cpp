@@ -10,6 +10,7 @@
 
 #include "commands.h"
 #include "gpeio/core/io/output_file.h"
+#include "run_provenance.h"
 #include "study_exec.h"
 
 namespace gpeio::tools {
@@ -29,6 +30,7 @@ int runMerge(const std::string& out, const std::vector<std::string>& inputs, boo
   std::map<std::string, std::string> source;  // id -> shard dir
   std::map<long long, json> specs;            // index -> run spec
   std::size_t duplicates = 0;
+  json shard_versions = json::array();
   for (const std::string& in : inputs) {
     const fs::path sj = fs::path(in) / "study.json";
     if (!fs::is_regular_file(sj)) {
@@ -42,6 +44,7 @@ int runMerge(const std::string& out, const std::vector<std::string>& inputs, boo
       std::cerr << "gpeio merge: " << sj.string() << ": " << e.what() << "\n";
       return 2;
     }
+    shard_versions.push_back(s.value("source_version", "unknown"));
     if (first.is_null()) {
       first = s;
     } else if (s.value("study_hash", "") != first.value("study_hash", "")) {
@@ -81,6 +84,8 @@ int runMerge(const std::string& out, const std::vector<std::string>& inputs, boo
   }
   json merged = first;
   merged["shard"] = "merged";
+  merged["source_version"] = sourceVersion();  // of this merge; the shards' are listed below
+  merged["shard_source_versions"] = shard_versions;
   merged["merged_from"] = json::array();
   for (const auto& in : inputs) merged["merged_from"].push_back(fs::absolute(in).lexically_normal().string());
   merged["runs"] = json::array();

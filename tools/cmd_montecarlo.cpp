@@ -25,6 +25,7 @@
 
 #include "commands.h"
 #include "gpeio/core/io/output_file.h"
+#include "run_provenance.h"
 #include "study_exec.h"
 #include "study_plan.h"
 
@@ -337,7 +338,15 @@ int runMontecarlo(const McOptions& o) {
                      {"study_hash", hash}, {"study_file", fs::absolute(o.study).string()},
                      {"shard", shard_text}, {"n_runs_total", all.size()}, {"methods", s.methods},
                      {"scenes", s.scene_names}, {"seeds", s.seeds}, {"sweep_mode", s.sweep_mode},
-                     {"sweeps", sweeps}, {"fixed", fixed}, {"runs", runs}};
+                     {"sweeps", sweeps}, {"fixed", fixed}, {"runs", runs},
+                     {"source_version", sourceVersion()},
+                     // every study setting in effect, defaults included (each run's back-end
+                     // settings are in its run/run.json, the scene's in scene_effective.yaml)
+                     {"effective", {{"scene_paths", s.scene_paths}, {"duration_s", s.duration_s},
+                                    {"scene_duration_s", s.scene_duration_s}, {"input", s.input},
+                                    {"init", s.init}, {"timeout_s", s.timeout_s},
+                                    {"diverge_threshold_m", s.diverge_threshold_m},
+                                    {"run_exe", o.run_exe.empty() ? selfExe() : fs::absolute(o.run_exe).string()}}}};
     fs::copy_file(o.study, dir / "study.yaml", fs::copy_options::overwrite_existing);
     writeFileAtomic((dir / "study.json").string(), sj.dump(2) + "\n");
   }

@@ -16,6 +16,7 @@
 
 #include "commands.h"
 #include "gpeio/core/io/output_file.h"
+#include "run_provenance.h"
 #include "study_exec.h"
 
 #if GPEIO_HAVE_EVAL
@@ -228,7 +229,7 @@ int runReport(const ReportOptions& o) {
   }
   fs::create_directories(out);
   json manifest = {{"format", "gpeio report manifest v1"}, {"source", fs::absolute(dir).string()},
-                   {"align", eval::toString(align)}};
+                   {"align", eval::toString(align)}, {"source_version", sourceVersion()}};
   if (fs::exists(dir / "study.json")) {
     manifest["mode"] = "study";
     manifest.update(studySection(dir, out, align));

@@ -31,6 +31,7 @@
 
 #include "commands.h"
 #include "frontend_stream.h"
+#include "run_provenance.h"
 #include "run_setup.h"
 
 #if GPEIO_HAVE_BACKEND && GPEIO_HAVE_EVAL
@@ -185,6 +186,7 @@ int runRun(const RunOptions& o) {
   ObservationQueue queue;
   std::thread fe_thread;
   FrontendStreamStats fe_stats;
+  nlohmann::json fe_config;  // the front-end's effective settings, for run.json
   if (!use_frontend) {
     reader = std::make_unique<io::TrackReader>(tracks, nullptr);
     have_obs = reader->next(next_obs);
@@ -202,6 +204,7 @@ int runRun(const RunOptions& o) {
     frontend::PipelineConfig pc;
     pc.tracker.contrast_hint = o.contrast_hint;
     pc.tracker.num_threads = o.frontend_threads;
+    fe_config = frontendConfigJson(pc);
     fe_thread = std::thread([&, cam, pc] {
       try {
         fe_stats = streamFrontend(data.folder, cam, pc, t_stop + 1, g_stop,
@@ -397,6 +400,8 @@ int runRun(const RunOptions& o) {
     j["backend_realtime_factor"] = solve_total > 0 ? data_s / solve_total : 0.0;
     interrupted = interruptedBySignal();  // a signal while writing: still not complete
     j["interrupted"] = interrupted;
+    j["source_version"] = sourceVersion();
+    j["config"] = {{"backend", backendConfigJson(cfg)}, {"frontend", fe_config}};
     io::writeTextFile((partial / "run.json").string(), j.dump(2) + "\n");
   } catch (const io::OutputError& e) {
     std::cerr << "gpeio run: " << e.what() << "; " << left() << "\n";  // one line: study logs

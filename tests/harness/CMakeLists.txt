@@ -16,6 +16,7 @@ foreach(case
     DiskFull.test_results_append_on_a_full_disk_stops_then_resumes
     DiskFull.test_run_folder_output_on_a_full_disk_stops_then_resumes
     DiskFull.test_step_exiting_74_stops_then_resumes
+    Provenance.test_study_manifest_records_source_version_and_settings
     Failures.test_failing_diverging_timeout_recorded
     SceneSet.test_simulate_set_and_imu_noise_scale
     Report.test_study_and_run_reports

@@ -317,6 +317,21 @@ class DiskFull(Base):
                                    "scene_effective.yaml: write failed")
 
 
+class Provenance(Base):
+    def test_study_manifest_records_source_version_and_settings(self):
+        s = self.study("prov", "scenes: [shapes]\nmethods: [gp-imu]\nseeds: [1]\n")
+        out = os.path.join(self.tmp, "out")
+        self.mc(s, out)
+        sj = json.load(open(os.path.join(out, "study.json")))
+        self.assertRegex(sj["source_version"], r"^(unknown|\S+)$")
+        self.assertNotEqual(sj["source_version"], "")
+        eff = sj["effective"]
+        self.assertEqual(eff["timeout_s"], 900)  # defaults of settings the file did not give
+        self.assertEqual(eff["diverge_threshold_m"], 10)
+        self.assertEqual(eff["input"], "ideal")
+        self.assertTrue(eff["scene_paths"][0].endswith("shapes.yaml"))
+
+
 class Failures(Base):
     def test_failing_diverging_timeout_recorded(self):
         s = self.study("fail", "scenes: [shapes]\nmethods: [gp-imu]\nseeds: [1, 2]\n"

@@ -27,7 +27,8 @@ foreach(case
     Interrupt.test_sigterm_without_force_creates_no_out
     Interrupt.test_frontend_run_stops_on_sigint
     FullDisk.test_each_output_on_a_full_disk_is_an_error_naming_it
-    FullDisk.test_eval_json_on_a_full_disk_leaves_no_file)
+    FullDisk.test_eval_json_on_a_full_disk_leaves_no_file
+    Provenance.test_run_json_records_source_version_and_effective_config)
   string(REGEX REPLACE "^([A-Za-z]+)\\.test_" "\\1." _name ${case})
   string(TOLOWER "run_outputs.${_name}" _name)
   add_test(NAME ${_name} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_run_outputs.py

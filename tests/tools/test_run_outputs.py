@@ -10,7 +10,7 @@ produced with the test-only GPEIO_TEST_FULL_DISK hook (gpeio/core/io/output_file
 import filecmp
 import json
 import os
-import resource
+import re
 import shutil
 import signal
 import subprocess
@@ -130,7 +130,9 @@ class Interrupt(Base):
         self.assertEqual(rc, 130, err)
         self.assertLess(stop_s, 2.0, "the front-end and reader threads must stop too")
         self.assertFalse(os.path.exists(out))
-        self.assertTrue(json.load(open(os.path.join(out + ".partial", "run.json")))["interrupted"])
+        rj = json.load(open(os.path.join(out + ".partial", "run.json")))
+        self.assertTrue(rj["interrupted"])
+        self.assertEqual(rj["config"]["frontend"]["tracker"]["contrast_hint"], 0.3)  # the default
 
 
 class FullDisk(Base):
@@ -168,6 +170,38 @@ class FullDisk(Base):
         self.assertFalse(os.path.exists(js), "a truncated --json file was left")
         self.run_ok(cmd)
         self.assertIn("windowed", json.load(open(js)))
+
+
+def expected_version():
+    """`git describe --always` of the source (the binary adds -dirty for a modified tree)."""
+    try:
+        p = subprocess.run(["git", "-C", SRC, "describe", "--always"], capture_output=True, text=True)
+    except OSError:
+        return None
+    return p.stdout.strip() if p.returncode == 0 else None
+
+
+class Provenance(Base):
+    def test_run_json_records_source_version_and_effective_config(self):
+        ds = self.ideal(3)
+        out = self.path("out")
+        self.run_ok(self.run_args(ds, out, "--quiet", "--max-duration", "2", "--set", "window_knots=30"))
+        rj = json.load(open(os.path.join(out, "run.json")))
+        want = expected_version()
+        if want is None:
+            self.assertEqual(rj["source_version"], "unknown")
+        else:
+            self.assertRegex(rj["source_version"], "^" + want + "(-dirty)?$")
+        b = rj["config"]["backend"]
+        self.assertEqual(b["window_knots"], 30)    # the override
+        self.assertEqual(b["max_landmarks"], 80)   # a default, not overridden
+        self.assertEqual(b["method"], "gp-imu")
+        imu = open(os.path.join(ds, "imu.yaml")).read()
+        m = re.search(r"gyroscope_noise_density:\s*([-+0-9.eE]+)", imu)
+        self.assertAlmostEqual(b["inertial"]["preintegration"]["noise"]["gyro_noise_density"],
+                               float(m.group(1)), places=12)  # from the dataset's imu.yaml
+        self.assertEqual(len(b["inertial"]["wnoa"]["Qc"]), 6)
+        self.assertIsNone(rj["config"]["frontend"], "--tracks: the front-end did not run")
 
 
 if __name__ == "__main__":
