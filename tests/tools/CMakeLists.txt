@@ -35,3 +35,10 @@ foreach(case
                                  ${_gpeio} ${case})
   set_tests_properties(${_name} PROPERTIES LABELS "cli;outputs" TIMEOUT 300)
 endforeach()
+# Peak memory of `gpeio run` against input length (a ratio bound, not a timing); excluded from
+# sanitizer runs with `ctest -LE memory`.
+add_test(NAME run_outputs.memory.peak_memory_is_flat_in_input_length
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_run_outputs.py ${_gpeio}
+                 Memory.test_peak_memory_is_flat_in_input_length)
+set_tests_properties(run_outputs.memory.peak_memory_is_flat_in_input_length PROPERTIES
+                     LABELS "cli;memory" TIMEOUT 300)

@@ -204,6 +204,27 @@ class Provenance(Base):
         self.assertIsNone(rj["config"]["frontend"], "--tracks: the front-end did not run")
 
 
+class Memory(Base):
+    def peak_rss_kb(self, cmd):
+        """ru_maxrss of the child alone (os.wait4), in KiB."""
+        p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+        _, status, usage = os.wait4(p.pid, 0)
+        p.returncode = os.waitstatus_to_exitcode(status)
+        err = p.stderr.read().decode()
+        p.stderr.close()
+        self.assertEqual(p.returncode, 0, err)
+        return usage.ru_maxrss
+
+    def test_peak_memory_is_flat_in_input_length(self):
+        """Three times the data must not need much more memory: the window, the track reader
+        and the outputs are bounded or small (labelled `memory`: sanitizers change the heap)."""
+        short, long_ = self.ideal(3), self.ideal(9)
+        rss = [self.peak_rss_kb(self.run_args(d, self.path("out_%d" % k), "--quiet"))
+               for k, d in enumerate((short, long_))]
+        print(f"peak RSS: 3 s of data {rss[0]} KiB, 9 s {rss[1]} KiB, ratio {rss[1] / rss[0]:.3f}")
+        self.assertLess(rss[1] / rss[0], 1.25, rss)
+
+
 if __name__ == "__main__":
     GPEIO = os.path.abspath(sys.argv.pop(1))
     unittest.main(verbosity=2)
