@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "gpeio/core/io/output_file.h"
 
 #if defined(GPEIO_HAVE_INERTIAL) && defined(GPEIO_HAVE_SIMULATOR)
 #include "gpeio/core/io/euroc.h"
@@ -344,7 +345,7 @@ void registerBenchPreint(CLI::App& app, std::shared_ptr<CommandResult> result) {
     std::cout << md.str();
     if (!o->out.empty()) {
       fs::create_directories(o->out);
-      std::ofstream(o->out + "/preint_benchmark.md") << md.str();
+      io::writeTextFile(o->out + "/preint_benchmark.md", md.str());
     }
     result->exit_code = 0;
   });

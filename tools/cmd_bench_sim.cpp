@@ -21,6 +21,7 @@
 #include <stdexcept>
 
 #include "commands.h"
+#include "gpeio/core/io/output_file.h"
 
 #ifdef GPEIO_HAVE_SIMULATOR
 #include "gpeio/sim/event_sim.h"
@@ -195,8 +196,10 @@ int runBench(const std::vector<std::string>& scenes, const std::string& scene_di
   }
   std::cout << t.str();
   if (!out.empty()) {
-    std::ofstream f(out);
-    f << "# gpeio bench-sim (" << duration << " s per scene, single thread)\n\n" << t.str();
+    io::OutputFile file(out);
+    file.stream() << "# gpeio bench-sim (" << duration << " s per scene, single thread)\n\n"
+                  << t.str();
+    file.commit();
   }
   return rows.empty() ? 1 : 0;
 }

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "gpeio/core/io/output_file.h"
 
 extern char** environ;
 
@@ -94,7 +95,8 @@ void registerDemo(CLI::App& app, std::shared_ptr<CommandResult> result) {
     const fs::path study = fs::path(*out) / "demo_study.yaml";
     const fs::path study_dir = fs::path(*out) / "study";
     if (rc == 0) {
-      std::ofstream f(study);
+      io::OutputFile file(study.string());
+      std::ostream& f = file.stream();
       f << "# Written by gpeio demo: both twins on the shapes scene's ideal tracks.\n"
         << "name: demo\n"
         << "description: gpeio demo, CT-IMU and GP-IMU on ideal feature tracks\n"
@@ -107,7 +109,7 @@ void registerDemo(CLI::App& app, std::shared_ptr<CommandResult> result) {
         << "set:\n  tracks.num_landmarks: 80\n  tracks.max_rate_hz: 60\n"
         << "timeout_s: 600\n"
         << "diverge_threshold_m: 5\n";
-      if (!f) rc = 1;
+      file.commit();  // throws naming the file when it cannot be written
     }
     std::vector<std::string> mc = {"montecarlo", "--study", study.string(), "--out",
                                    study_dir.string(), "--jobs", "2"};

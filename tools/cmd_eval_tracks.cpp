@@ -34,6 +34,7 @@
 #include <nlohmann/json.hpp>
 
 #include "gpeio/core/io/ecd.h"
+#include "gpeio/core/io/output_file.h"
 #include "gpeio/core/io/tracks.h"
 #include "gpeio/eval/association.h"
 #include "gpeio/sim/ground_truth.h"
@@ -120,11 +121,11 @@ int runEvalTracks(const EvalTracksOpts& o) {
     a.t1 = ob.t_ns;
     a.obs.push_back(ob);
   }
-  std::unique_ptr<std::ofstream> det;
+  std::unique_ptr<io::OutputFile> det;
   if (o.details) {
     fs::create_directories(out);
-    det = std::make_unique<std::ofstream>(out / "track_errors.csv");
-    *det << "feature_id,t_ns,age_s,u,v,u_gt,v_gt\n";
+    det = std::make_unique<io::OutputFile>((out / "track_errors.csv").string());
+    det->stream() << "feature_id,t_ns,age_s,u,v,u_gt,v_gt\n";
   }
   const int half = o.anchor == "best" ? 2 : 0;  // grid of (2 half + 1)^2 pixels, 0.5 px apart
   for (auto& [id, a] : acc) {
@@ -169,7 +170,7 @@ int runEvalTracks(const EvalTracksOpts& o) {
       }
       const double e = (uv - obs->pixel).norm();
       if (det)
-        *det << obs->feature_id << "," << obs->t_ns << "," << toSeconds(obs->t_ns - a.t0) << ","
+        det->stream() << obs->feature_id << "," << obs->t_ns << "," << toSeconds(obs->t_ns - a.t0) << ","
              << obs->pixel.x() << "," << obs->pixel.y() << "," << uv.x() << "," << uv.y() << "\n";
       if (e > o.max_error_px) ++far;
       errs.push_back(e);
@@ -179,6 +180,7 @@ int runEvalTracks(const EvalTracksOpts& o) {
     a.obs.clear();
     a.obs.shrink_to_fit();
   }
+  if (det) det->commit();
   std::vector<double> life, track_mean;
   for (const auto& [id, a] : acc) {
     life.push_back(toSeconds(a.t1 - a.t0));
@@ -210,11 +212,7 @@ int runEvalTracks(const EvalTracksOpts& o) {
     return life.empty() ? 0.0 : s / double(life.size());
   }();
   fs::create_directories(out);
-  {
-    std::ofstream f(json_path);
-    f << j.dump(2) << "\n";
-    if (!f) throw std::runtime_error(json_path.string() + ": write error");
-  }
+  io::writeTextFile(json_path.string(), j.dump(2) + "\n");
   std::printf("%-28s %7s %9s %9s %9s %9s %11s\n", "dataset", "tracks", "obs", "mean px",
               "median px", "p90 px", "median life s");
   std::printf("%-28s %7zu %9zu %9.3f %9.3f %9.3f %11.3f\n",
