@@ -133,6 +133,21 @@ TEST(OutputFile, TheFullDiskHookFailsOnlyTheNamedFiles) {
   EXPECT_EQ(slurp(d + "/y.txt"), "other files are written\n");
 }
 
+TEST(OutputFile, CommitDirectoryReplacesAnOldFolderWhole) {
+  const std::string d = test::makeTempDir("out_dir");
+  const std::string out = d + "/run", part = d + "/run.partial";
+  fs::create_directories(part);
+  writeTextFile(part + "/first.txt", "1\n");
+  commitDirectory(part, out);  // no folder yet: a rename
+  EXPECT_EQ(slurp(out + "/first.txt"), "1\n");
+  fs::create_directories(part);
+  writeTextFile(part + "/second.txt", "2\n");
+  commitDirectory(part, out);  // the old folder is replaced as a whole, not merged into
+  EXPECT_EQ(slurp(out + "/second.txt"), "2\n");
+  EXPECT_FALSE(fs::exists(out + "/first.txt"));
+  EXPECT_FALSE(fs::exists(part));
+}
+
 TEST(CoreWriters, WriteTumOnAFullDiskThrowsNamingTheFile) {
   const std::string p = test::makeTempDir("out_tum") + "/trajectory.txt";
   fullDiskAt(p);
