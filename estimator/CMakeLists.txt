@@ -2,6 +2,7 @@
 #   core      gpeio::core      geometry, types, camera models, dataset I/O (shared with the simulator)
 #   inertial  gpeio::inertial  IMU preintegration, GP (UGPM-style) preintegration, WNOA SE(3) prior
 #   eval      gpeio::eval      trajectory alignment and error metrics
+#   pipeline  gpeio::pipeline  the live pipeline: dataset source -> front-end -> back-end
 # Helper: every module globs its own src/*.cpp so modules can grow independently.
 function(gpeio_add_module name)
   # Usage: gpeio_add_module(<name> PUBLIC_DEPS ... PRIVATE_DEPS ...)
@@ -21,3 +22,4 @@ add_subdirectory(inertial)
 add_subdirectory(eval)
 add_subdirectory(frontend)
 add_subdirectory(backend)
+add_subdirectory(pipeline)

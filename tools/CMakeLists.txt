@@ -6,7 +6,7 @@ file(GLOB _tool_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(gpeio ${_tool_srcs})
 target_link_libraries(gpeio PRIVATE gpeio::core gpeio_warnings CLI11::CLI11
                       nlohmann_json::nlohmann_json yaml-cpp Threads::Threads)
-foreach(lib inertial eval simulator backend frontend)
+foreach(lib inertial eval simulator backend frontend pipeline)
   if(TARGET gpeio::${lib})
     target_link_libraries(gpeio PRIVATE gpeio::${lib})
     string(TOUPPER ${lib} _LIB)

@@ -14,8 +14,9 @@
 
 #include "commands.h"
 
-#if GPEIO_HAVE_BACKEND
+#if GPEIO_HAVE_PIPELINE
 #include "gpeio/core/io/tracks.h"
+#include "gpeio/pipeline/pipeline.h"
 #include "run_setup.h"
 
 namespace gpeio::tools {
@@ -47,19 +48,12 @@ RunResult runOnce(const backend::BackendConfig& cfg, const std::vector<ImuSample
   const double c0 = threadCpuSeconds();
   backend::Estimator est(cfg);
   est.setComputeCovariance(cov);
-  std::size_t next = 0;
-  auto collect = [&] {
-    for (const auto& e : est.takeEstimates()) r.traj.push_back({e.state.t_ns, e.state.T_w_b});
-  };
-  driveEstimator(
-      est, imu, t_stop, [] { return false; },
-      [&](Timestamp t) {
-        while (next < obs.size() && obs[next].t_ns <= t) est.addObservation(obs[next++]);
-      },
-      [&](Timestamp) { collect(); });
-  est.finish();
-  est.update();
-  collect();
+  pipeline::VectorFeed feed(obs);
+  pipeline::driveEstimator(est, imu, t_stop, feed, nullptr,
+                           [&](std::vector<backend::Estimate>&& estimates) {
+                             for (const auto& e : estimates)
+                               r.traj.push_back({e.state.t_ns, e.state.T_w_b});
+                           });
   r.cpu_s = threadCpuSeconds() - c0;
   r.data_s = r.traj.size() > 1 ? toSeconds(r.traj.back().t_ns - r.traj.front().t_ns) : 0.0;
   r.failures = est.failures().size();
@@ -79,8 +73,9 @@ bool sameTrajectory(const std::vector<StampedPose>& a, const std::vector<Stamped
 int runBench(const BenchOptions& o) {
   if (o.variant.empty()) throw std::invalid_argument("give at least one --variant key=value");
   if (o.rounds < 1) throw std::invalid_argument("--rounds must be >= 1");
-  const RunDataset data = loadRunDataset(o.dataset);
-  backend::BackendConfig base = backendConfigFor(data, o.method, o.sets);
+  const pipeline::RunDataset data = pipeline::loadRunDataset(o.dataset);
+  backend::BackendConfig base = pipeline::backendConfigFor(data, o.method);
+  for (const auto& s : o.sets) applyOverride(base, s);
   backend::BackendConfig var = base;
   for (const auto& s : o.variant) applyOverride(var, s);
   base.validate();

@@ -20,28 +20,18 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include <condition_variable>
-#include <deque>
-#include <mutex>
-#include <thread>
-
 #include "commands.h"
-#include "frontend_stream.h"
 #include "run_setup.h"
 
-#if GPEIO_HAVE_BACKEND && GPEIO_HAVE_EVAL
-#include "gpeio/backend/estimator.h"
-#include "gpeio/core/io/tracks.h"
+#if GPEIO_HAVE_PIPELINE && GPEIO_HAVE_EVAL
 #include "gpeio/core/io/tum.h"
 #include "gpeio/eval/trajectory_io.h"
-#endif
-#if GPEIO_HAVE_FRONTEND
-#include "gpeio/frontend/image_io.h"
+#include "gpeio/pipeline/pipeline.h"
 #endif
 
 namespace gpeio::tools {
 
-#if GPEIO_HAVE_BACKEND && GPEIO_HAVE_EVAL
+#if GPEIO_HAVE_PIPELINE && GPEIO_HAVE_EVAL
 namespace {
 
 std::atomic<bool> g_stop{false};
@@ -54,16 +44,6 @@ struct RunOptions {
   double max_duration_s = 0;
   double contrast_hint = 0.3;
   int frontend_threads = 1;
-};
-
-/// Observations handed from the front-end thread to the back-end (main) thread.
-struct ObservationQueue {
-  std::mutex m;
-  std::condition_variable cv;
-  std::deque<FeatureObservation> q;
-  Timestamp complete_before = std::numeric_limits<Timestamp>::min();
-  bool done = false;
-  std::string error;
 };
 
 void writeTiming(const std::string& path, const std::vector<backend::StepStats>& st) {
@@ -93,8 +73,9 @@ int runRun(const RunOptions& o) {
   if (o.landmark_truth && o.init != "gt")
     throw std::invalid_argument("--landmark-truth needs --init gt (the truth's world frame)");
 
-  const RunDataset data = loadRunDataset(o.dataset);
-  backend::BackendConfig cfg = backendConfigFor(data, o.method, o.sets);
+  const pipeline::RunDataset data = pipeline::loadRunDataset(o.dataset);
+  backend::BackendConfig cfg = pipeline::backendConfigFor(data, o.method);
+  for (const auto& s : o.sets) applyOverride(cfg, s);
   if (o.init == "gt") {
     if (!data.first_gt)
       throw std::runtime_error(o.dataset + ": --init gt needs groundtruth_full.txt");
@@ -102,19 +83,15 @@ int runRun(const RunOptions& o) {
   }
   const std::string tracks = o.tracks;
   const bool use_frontend = tracks.empty();
-#if !GPEIO_HAVE_FRONTEND
-  if (use_frontend)
-    throw std::runtime_error("gpeio run: built without the front-end; give --tracks FILE");
-#endif
   if (!use_frontend && !fs::exists(tracks)) throw std::runtime_error(tracks + ": no such track file");
-  if (use_frontend && data.folder.images.empty())
-    throw std::runtime_error((fs::path(o.dataset) / "images.txt").string() +
+  if (use_frontend && !data.source->has(io::DatasetStream::Frames))
+    throw std::runtime_error(data.source->where(io::DatasetStream::Frames) +
                              ": missing; the event front-end needs intensity frames for corner "
                              "detection (give --tracks FILE to run the back-end alone)");
-  if (!data.noise_from_file)
+  if (!data.calib.imu_noise_known)
     std::cerr << "gpeio run: no imu.yaml in " << o.dataset
               << "; assuming the DAVIS (ECD) IMU noise densities\n";
-  if (!data.calib_has_extrinsics)
+  if (!data.calib.extrinsics_known)
     std::cerr << "gpeio run: no camera.yaml in " << o.dataset
               << "; using calib.txt with T_b_c = identity\n";
 
@@ -124,11 +101,11 @@ int runRun(const RunOptions& o) {
   if (cfg.landmark_truth_init && !o.landmark_truth)
     throw std::invalid_argument("--set landmark_truth_init=1 needs --landmark-truth");
   if (o.landmark_truth) {
-    if (data.folder.landmarks.empty())
-      throw std::runtime_error((fs::path(o.dataset) / "landmarks.txt").string() +
+    if (!data.source->has(io::DatasetStream::Landmarks))
+      throw std::runtime_error(data.source->where(io::DatasetStream::Landmarks) +
                                ": missing; --landmark-truth needs the simulator's landmarks");
     std::map<std::int64_t, Vec3> truth;
-    for (const io::Landmark& l : io::readLandmarks(data.folder.landmarks)) truth[l.id] = l.p_w;
+    for (const io::Landmark& l : data.source->landmarks()) truth[l.id] = l.p_w;
     est.setLandmarkTruth(std::move(truth));
   }
 
@@ -137,79 +114,18 @@ int runRun(const RunOptions& o) {
       o.max_duration_s > 0 ? std::min(t_last, t_first + fromSeconds(o.max_duration_s)) : t_last;
   g_stop.store(false);
 
-  // Observation source: the track file, or the front-end in its own thread.
-  std::unique_ptr<io::TrackReader> reader;
-  FeatureObservation next_obs;
-  bool have_obs = false;
-  ObservationQueue queue;
-  std::thread fe_thread;
-  FrontendStreamStats fe_stats;
-  if (!use_frontend) {
-    reader = std::make_unique<io::TrackReader>(tracks, nullptr);
-    have_obs = reader->next(next_obs);
-  } else {
-#if GPEIO_HAVE_FRONTEND
-    CameraModel cam = cfg.calib.camera;
-    if (cam.width <= 0 || cam.height <= 0) {
-      const auto stamps = io::readEcdImages(data.folder.images, true);
-      if (stamps.empty()) throw std::runtime_error(data.folder.images + ": no frames listed");
-      const ImageF first = frontend::readIntensityImage(
-          (fs::path(data.folder.images).parent_path() / stamps.front().path).string());
-      cam.width = first.width;
-      cam.height = first.height;
-    }
-    frontend::PipelineConfig pc;
-    pc.tracker.contrast_hint = o.contrast_hint;
-    pc.tracker.num_threads = o.frontend_threads;
-    fe_thread = std::thread([&, cam, pc] {
-      try {
-        fe_stats = streamFrontend(data.folder, cam, pc, t_stop + 1, g_stop,
-                                  [&](std::vector<FeatureObservation>&& obs, Timestamp bound) {
-                                    // Back-pressure: memory stays bounded when the back-end
-                                    // is the slower thread.
-                                    std::unique_lock<std::mutex> lk(queue.m);
-                                    queue.cv.wait(lk, [&] {
-                                      return queue.q.size() < 200000 || g_stop.load();
-                                    });
-                                    queue.q.insert(queue.q.end(), obs.begin(), obs.end());
-                                    queue.complete_before = bound;
-                                    queue.cv.notify_all();
-                                  });
-      } catch (const std::exception& e) {
-        std::lock_guard<std::mutex> lk(queue.m);
-        queue.error = e.what();
-      }
-      std::lock_guard<std::mutex> lk(queue.m);
-      queue.done = true;
-      queue.cv.notify_all();
-    });
-#endif
-  }
+  // Observations: the track file, or the event front-end in its own thread.
+  pipeline::PipelineOptions po;
+  po.t_stop_ns = t_stop;
+  po.tracks_file = tracks;
+  po.frontend.tracker.contrast_hint = o.contrast_hint;
+  po.frontend.tracker.num_threads = o.frontend_threads;
   std::size_t n_obs = 0;
-  // Adds every observation with t_ns <= t (waits for the front-end to get past t).
-  auto feedUpTo = [&](Timestamp t) {
-    if (reader) {
-      while (have_obs && next_obs.t_ns <= t) {
-        est.addObservation(next_obs);
-        ++n_obs;
-        have_obs = reader->next(next_obs);
-      }
-      return;
-    }
-    std::unique_lock<std::mutex> lk(queue.m);
-    queue.cv.wait(lk, [&] { return queue.done || queue.complete_before > t; });
-    while (!queue.q.empty() && queue.q.front().t_ns <= t) {
-      est.addObservation(queue.q.front());
-      queue.q.pop_front();
-      ++n_obs;
-    }
-    queue.cv.notify_all();
-  };
   std::vector<StampedPose> traj;
   std::vector<eval::StampedCovariance> covs;
   std::vector<NavState> states;
-  auto collect = [&] {
-    for (const auto& e : est.takeEstimates()) {
+  auto collect = [&](std::vector<backend::Estimate>&& estimates) {
+    for (const auto& e : estimates) {
       SE3d T = e.state.T_w_b;
       Mat6 P = e.pose_cov;
       if (o.frame == "camera") {
@@ -227,10 +143,9 @@ int runRun(const RunOptions& o) {
   auto old_handler = std::signal(SIGINT, onRunSigint);
   const auto wall0 = std::chrono::steady_clock::now();
   auto last_progress = wall0;
-  driveEstimator(
-      est, data.imu, t_stop, [] { return g_stop.load(); }, feedUpTo,
-      [&](Timestamp t_ns) {
-        collect();
+  const pipeline::PipelineResult res = pipeline::runPipeline(
+      data, est, po, &g_stop, collect, [&](Timestamp t_ns, std::size_t observations) {
+        n_obs = observations;
         const auto now = std::chrono::steady_clock::now();
         if (!o.quiet && now - last_progress > std::chrono::seconds(1)) {
           last_progress = now;
@@ -242,21 +157,10 @@ int runRun(const RunOptions& o) {
                     << (done > 0 ? wall * (total - done) / done : 0) << " s   " << std::flush;
         }
       });
-  const bool interrupted = g_stop.load();  // Ctrl-C (SIGINT) before the end of the data
-  if (fe_thread.joinable()) {
-    g_stop.store(true);  // the front-end stops reading; the back-end has what it needs
-    {
-      std::lock_guard<std::mutex> lk(queue.m);
-      queue.q.clear();
-      queue.cv.notify_all();
-    }
-    fe_thread.join();
-  }
-  est.finish();
-  est.update();
-  collect();
+  const bool interrupted = res.drive.interrupted;  // Ctrl-C (SIGINT) before the end of the data
+  n_obs = res.drive.observations;
+  const pipeline::FrontendStreamStats& fe_stats = res.frontend;
   std::signal(SIGINT, old_handler);
-  if (!queue.error.empty()) throw std::runtime_error("front-end: " + queue.error);
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   if (!o.quiet) std::cerr << "\n";
@@ -355,7 +259,7 @@ int runRun(const RunOptions& o) {
 
 void registerRun(CLI::App& app, std::shared_ptr<CommandResult> result) {
   auto* cmd = app.add_subcommand("run", "Run the back-end (CT-IMU or GP-IMU) over a dataset");
-#if GPEIO_HAVE_BACKEND && GPEIO_HAVE_EVAL
+#if GPEIO_HAVE_PIPELINE && GPEIO_HAVE_EVAL
   auto o = std::make_shared<RunOptions>();
   std::string keys;
   for (const auto& [k, d] : overrideKeys()) keys += "\n    " + k + ": " + d;

@@ -2,46 +2,9 @@
 #include "run_setup.h"
 
 #include <cmath>
-#include <filesystem>
 #include <stdexcept>
 
-#include "gpeio/core/io/kalibr.h"
-
 namespace gpeio::tools {
-
-RunDataset loadRunDataset(const std::string& dir) {
-  namespace fs = std::filesystem;
-  if (!fs::is_directory(dir)) throw std::runtime_error(dir + ": no such dataset folder");
-  RunDataset d;
-  d.folder = io::findEcdFolder(dir);
-  if (d.folder.imu.empty())
-    throw std::runtime_error(dir + ": no imu.txt (gpeio run needs the IMU of the recording)");
-  const auto calib = io::loadEcdCamera(d.folder);
-  if (!calib)
-    throw std::runtime_error(dir + ": no camera.yaml or calib.txt (camera calibration needed)");
-  d.calib = *calib;
-  d.calib_has_extrinsics = !d.folder.camera_yaml.empty();
-  if (!d.folder.imu_yaml.empty()) {
-    d.noise = io::readKalibrImu(d.folder.imu_yaml);
-    d.noise_from_file = true;
-  }
-  d.imu = io::readEcdImu(d.folder.imu);
-  if (d.imu.size() < 100) throw std::runtime_error(d.folder.imu + ": fewer than 100 IMU samples");
-  if (!d.folder.groundtruth.empty()) d.groundtruth = io::readEcdGroundTruth(d.folder.groundtruth);
-  if (!d.folder.groundtruth_full.empty()) {
-    const auto rows = io::readGroundTruthFull(d.folder.groundtruth_full);
-    // The first state at least 0.1 s into the IMU (the GP-IMU twin needs IMU before it).
-    d.first_gt = groundTruthStateAt(rows, d.imu.front().t_ns + 100'000'000);
-  }
-  return d;
-}
-
-std::optional<NavState> groundTruthStateAt(const std::vector<io::GroundTruthState>& rows,
-                                           Timestamp t_ns) {
-  for (const auto& r : rows)
-    if (r.state.t_ns >= t_ns) return r.state;
-  return std::nullopt;
-}
 
 #if GPEIO_HAVE_BACKEND
 const std::map<std::string, std::string>& overrideKeys() {
@@ -198,32 +161,6 @@ void applyOverride(backend::BackendConfig& cfg, const std::string& assignment) {
     n.gyro_noise_density *= f;
     n.gyro_random_walk *= f;
   }
-}
-backend::BackendConfig backendConfigFor(const RunDataset& data, const std::string& method,
-                                        const std::vector<std::string>& sets) {
-  backend::BackendConfig cfg;
-  cfg.method = backend::methodFromName(method);
-  cfg.calib = data.calib;
-  cfg.inertial.preintegration.noise = data.noise;
-  for (const auto& s : sets) applyOverride(cfg, s);
-  return cfg;
-}
-
-bool driveEstimator(backend::Estimator& est, const std::vector<ImuSample>& imu, Timestamp t_stop,
-                    const std::function<bool()>& stop,
-                    const std::function<void(Timestamp)>& feed_up_to,
-                    const std::function<void(Timestamp)>& after_update) {
-  for (const ImuSample& s : imu) {
-    if (s.t_ns > t_stop) return true;
-    if (stop()) return false;
-    est.addImu(s);
-    feed_up_to(s.t_ns);
-    if (s.t_ns % 10'000'000 < 1'000'000) {  // about every 10 ms of data
-      est.update();
-      after_update(s.t_ns);
-    }
-  }
-  return true;
 }
 #endif
 

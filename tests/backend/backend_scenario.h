@@ -3,10 +3,12 @@
 // observations (each landmark observed at its own Poisson times) with Gaussian pixel noise.
 #pragma once
 
+#include <limits>
 #include <random>
 
 #include "../inertial/test_motion.h"
 #include "gpeio/backend/estimator.h"
+#include "gpeio/pipeline/pipeline.h"
 
 namespace gpeio::test {
 
@@ -78,23 +80,17 @@ inline Scenario makeScenario(backend::Method method, double duration_s, double p
   return sc;
 }
 
-/// Runs the estimator over the scenario; returns the per-knot estimates.
+/// Runs the estimator over the scenario with the drive loop of `gpeio run`; returns the
+/// per-knot estimates.
 inline std::vector<backend::Estimate> runScenario(const Scenario& sc, backend::Estimator& est,
                                                   bool gt_init) {
   if (gt_init) est.setInitialState(sc.motion.state(fromSeconds(0.1)));
-  size_t io = 0;
   std::vector<backend::Estimate> out;
-  for (const ImuSample& s : sc.imu) {
-    est.addImu(s);
-    while (io < sc.obs.size() && sc.obs[io].t_ns <= s.t_ns) est.addObservation(sc.obs[io++]);
-    if (s.t_ns % 10'000'000 == 0) {
-      est.update();
-      for (auto& e : est.takeEstimates()) out.push_back(e);
-    }
-  }
-  est.finish();
-  est.update();
-  for (auto& e : est.takeEstimates()) out.push_back(e);
+  pipeline::VectorFeed feed(sc.obs);
+  pipeline::driveEstimator(est, sc.imu, std::numeric_limits<Timestamp>::max(), feed, nullptr,
+                           [&](std::vector<backend::Estimate>&& e) {
+                             out.insert(out.end(), e.begin(), e.end());
+                           });
   return out;
 }
 

@@ -1,7 +1,6 @@
 // See frontend_stream.h.
-#include "frontend_stream.h"
+#include "gpeio/pipeline/frontend_stream.h"
 
-#if GPEIO_HAVE_FRONTEND
 #include <time.h>
 
 #include <algorithm>
@@ -9,15 +8,13 @@
 #include <condition_variable>
 #include <deque>
 #include <exception>
-#include <filesystem>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
 
-#include "gpeio/frontend/image_io.h"
-
-namespace gpeio::tools {
+namespace gpeio::pipeline {
 
 namespace {
 double threadCpuSeconds() {
@@ -26,13 +23,14 @@ double threadCpuSeconds() {
   return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 
-// Reads and parses events.txt in its own thread, a few batches ahead of the consumer, so
-// the text parsing overlaps the tracking. next() returns the batches in file order and
+// Reads and parses the event stream in its own thread, a few batches ahead of the consumer,
+// so the parsing overlaps the tracking. next() returns the batches in stream order and
 // rethrows a reader error at the point of the stream where it happened.
 class BatchPrefetcher {
  public:
-  BatchPrefetcher(const std::string& path, const io::EventReaderConfig& rc)
-      : reader_(path, rc), thread_([this] { run(); }) {}
+  BatchPrefetcher(std::unique_ptr<io::EventStream> stream, std::size_t depth,
+                  const std::function<bool()>& stop)
+      : reader_(std::move(stream)), depth_(depth), stop_(stop), thread_([this] { run(); }) {}
   ~BatchPrefetcher() { close(); }
   bool next(std::vector<Event>& batch) {
     std::unique_lock<std::mutex> lk(m_);
@@ -62,15 +60,17 @@ class BatchPrefetcher {
   }
 
  private:
-  static constexpr std::size_t kDepth = 8;  // batches read ahead
   void run() {
     const double c0 = threadCpuSeconds();
     try {
       for (;;) {
         std::vector<Event> b;
-        if (!reader_.next(b)) break;
+        if (stop_() || !reader_->next(b)) break;
         std::unique_lock<std::mutex> lk(m_);
-        cv_.wait(lk, [&] { return q_.size() < kDepth || quit_; });
+        // Woken by the consumer; the timeout only bounds how late a stop request is seen.
+        while (!cv_.wait_for(lk, std::chrono::milliseconds(50),
+                             [&] { return q_.size() < depth_ || quit_; }))
+          if (stop_()) quit_ = true;
         if (quit_) break;
         q_.push_back(std::move(b));
         cv_.notify_all();
@@ -84,7 +84,9 @@ class BatchPrefetcher {
     cpu_s_ = threadCpuSeconds() - c0;
     cv_.notify_all();
   }
-  io::EventReader reader_;
+  std::unique_ptr<io::EventStream> reader_;
+  const std::size_t depth_;
+  const std::function<bool()>& stop_;
   std::mutex m_;
   std::condition_variable cv_;
   std::deque<std::vector<Event>> q_;
@@ -95,26 +97,35 @@ class BatchPrefetcher {
 };
 }  // namespace
 
-FrontendStreamStats streamFrontend(const io::EcdFolder& folder, const CameraModel& camera,
-                                   const frontend::PipelineConfig& cfg, Timestamp t_end_ns,
-                                   const std::atomic<bool>& stop, const ObservationSink& sink) {
-  namespace fs = std::filesystem;
-  if (folder.images.empty())
+std::vector<io::FrameRef> requireFrames(const io::DatasetSource& source) {
+  if (!source.has(io::DatasetStream::Frames))
     throw std::runtime_error(
-        (fs::path(folder.root) / "images.txt").string() +
-        ": missing; the front-end needs intensity frames for corner detection (give --tracks "
-        "to run the back-end on a feature-track file instead)");
-  const auto stamps = io::readEcdImages(folder.images, true);
-  if (stamps.empty()) throw std::runtime_error(folder.images + ": no frames listed");
-  const fs::path root(folder.root);
+        source.where(io::DatasetStream::Frames) +
+        ": missing; the front-end needs intensity frames for corner detection (a feature-track "
+        "file runs the back-end without them)");
+  std::vector<io::FrameRef> frames = source.frames();
+  if (frames.empty())
+    throw std::runtime_error(source.where(io::DatasetStream::Frames) + ": no frames listed");
+  return frames;
+}
+
+FrontendStreamStats streamFrontend(const io::DatasetSource& source, const CameraModel& camera,
+                                   const FrontendStreamOptions& opt,
+                                   const std::function<bool()>& stop, const ObservationSink& sink) {
+  const std::vector<io::FrameRef> stamps = requireFrames(source);
+  if (opt.event_batch < 1 || opt.read_ahead < 1)
+    throw std::invalid_argument("front-end stream: event_batch and read_ahead must be >= 1, got " +
+                                std::to_string(opt.event_batch) + " and " +
+                                std::to_string(opt.read_ahead));
+  const Timestamp t_end_ns = opt.t_end_ns;
   const double cpu0 = threadCpuSeconds();
   FrontendStreamStats st;
-  frontend::Pipeline fe(camera, cfg);
-  io::EventReaderConfig rc;
-  rc.batch_size = 10000;
-  rc.width = camera.width;
-  rc.height = camera.height;
-  BatchPrefetcher reader(folder.events, rc);
+  frontend::Pipeline fe(camera, opt.frontend);
+  io::EventStreamOptions eo;
+  eo.batch_size = opt.event_batch;
+  eo.width = camera.width;
+  eo.height = camera.height;
+  BatchPrefetcher reader(source.openEvents(eo), opt.read_ahead, stop);
 
   std::vector<FeatureObservation> pending;
   auto deliver = [&](Timestamp bound) {
@@ -139,7 +150,7 @@ FrontendStreamStats streamFrontend(const io::EcdFolder& folder, const CameraMode
   std::size_t next_frame = 0;
   std::vector<Event> batch;
   bool done = false;
-  while (!done && !stop.load() && reader.next(batch)) {
+  while (!done && !stop() && reader.next(batch)) {
     std::size_t a = 0;
     if (st.events == 0 && !batch.empty()) st.t_first_ns = batch.front().t_ns;
     while (a < batch.size()) {
@@ -158,7 +169,7 @@ FrontendStreamStats streamFrontend(const io::EcdFolder& folder, const CameraMode
         a = b;
       }
       if (a < batch.size() && batch[a].t_ns >= tf && tf < t_end_ns) {
-        const ImageF img = frontend::readIntensityImage((root / stamps[next_frame].path).string());
+        const ImageF img = source.loadFrame(stamps[next_frame]);
         timed([&] { fe.addFrame(tf, img); });
         ++next_frame;
         ++st.frames;
@@ -175,5 +186,4 @@ FrontendStreamStats streamFrontend(const io::EcdFolder& folder, const CameraMode
   return st;
 }
 
-}  // namespace gpeio::tools
-#endif
+}  // namespace gpeio::pipeline

@@ -1,0 +1,192 @@
+// See pipeline.h.
+#include "gpeio/pipeline/pipeline.h"
+
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <filesystem>
+#include <mutex>
+#include <stdexcept>
+
+namespace gpeio::pipeline {
+
+namespace {
+// How often a thread waiting on the queue looks at the stop flags (a signal handler can set
+// them but cannot notify a condition variable).
+constexpr auto kPollPeriod = std::chrono::milliseconds(50);
+}  // namespace
+
+std::size_t VectorFeed::feedUpTo(Timestamp t, backend::Estimator& est) {
+  const std::size_t first = next_;
+  while (next_ < obs_.size() && obs_[next_].t_ns <= t) est.addObservation(obs_[next_++]);
+  return next_ - first;
+}
+
+namespace {
+io::TrackReader openTrackFile(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": no such track file");
+  return io::TrackReader(path, nullptr);
+}
+}  // namespace
+
+TrackFileFeed::TrackFileFeed(const std::string& path) : reader_(openTrackFile(path)) {
+  have_ = reader_.next(next_);
+}
+
+std::size_t TrackFileFeed::feedUpTo(Timestamp t, backend::Estimator& est) {
+  std::size_t n = 0;
+  while (have_ && next_.t_ns <= t) {
+    est.addObservation(next_);
+    ++n;
+    have_ = reader_.next(next_);
+  }
+  return n;
+}
+
+/// Observations handed from the front-end thread to the back-end thread.
+struct FrontendFeed::Queue {
+  std::mutex m;
+  std::condition_variable cv;
+  std::deque<FeatureObservation> q;
+  Timestamp complete_before = std::numeric_limits<Timestamp>::min();
+  bool done = false;
+  std::string error;
+};
+
+FrontendFeed::FrontendFeed(std::shared_ptr<const io::DatasetSource> source,
+                           const CameraModel& camera, const FrontendStreamOptions& o,
+                           std::size_t queue_bound, const std::atomic<bool>* stop)
+    : source_(std::move(source)), bound_(queue_bound), stop_(stop), q_(std::make_unique<Queue>()) {
+  if (bound_ < 1) throw std::invalid_argument("queue_bound must be >= 1, got 0");
+  thread_ = std::thread([this, camera, o] {
+    Queue& queue = *q_;
+    try {
+      stats_ = streamFrontend(
+          *source_, camera, o, [this] { return stopped(); },
+          [&](std::vector<FeatureObservation>&& obs, Timestamp bound) {
+            // Back-pressure: memory stays bounded when the back-end is the slower thread.
+            std::unique_lock<std::mutex> lk(queue.m);
+            while (!queue.cv.wait_for(lk, kPollPeriod,
+                                      [&] { return queue.q.size() < bound_ || stopped(); })) {
+            }
+            queue.q.insert(queue.q.end(), obs.begin(), obs.end());
+            queue.complete_before = bound;
+            queue.cv.notify_all();
+          });
+    } catch (const std::exception& e) {
+      std::lock_guard<std::mutex> lk(queue.m);
+      queue.error = e.what();
+    }
+    std::lock_guard<std::mutex> lk(queue.m);
+    queue.done = true;
+    queue.cv.notify_all();
+  });
+}
+
+FrontendFeed::~FrontendFeed() { join(); }
+
+bool FrontendFeed::stopped() const { return quit_.load() || (stop_ && stop_->load()); }
+
+std::size_t FrontendFeed::feedUpTo(Timestamp t, backend::Estimator& est) {
+  Queue& queue = *q_;
+  std::unique_lock<std::mutex> lk(queue.m);
+  std::size_t n = 0;
+  // Returns only once every observation at or before t has been delivered, so what the
+  // back-end gets does not depend on how fast the front-end thread runs. The queue is sorted
+  // (each delivery is, and is later than the previous bound), so taking its head while
+  // waiting adds the same sequence and keeps room for the front-end (no deadlock at any
+  // bound).
+  for (;;) {
+    while (!queue.q.empty() && queue.q.front().t_ns <= t) {
+      est.addObservation(queue.q.front());
+      queue.q.pop_front();
+      ++n;
+    }
+    if (!queue.error.empty()) throw std::runtime_error("front-end: " + queue.error);
+    if (queue.done || queue.complete_before > t) break;
+    queue.cv.notify_all();
+    const bool woken = queue.cv.wait_for(lk, kPollPeriod, [&] {
+      return queue.done || queue.complete_before > t ||
+             (!queue.q.empty() && queue.q.front().t_ns <= t);
+    });
+    if (!woken && stopped()) break;  // the caller's loop sees the stop flag next
+  }
+  queue.cv.notify_all();
+  return n;
+}
+
+void FrontendFeed::join() {
+  if (!thread_.joinable()) return;
+  quit_.store(true);  // the front-end stops reading; the back-end has what it needs
+  {
+    std::lock_guard<std::mutex> lk(q_->m);
+    q_->q.clear();
+    q_->cv.notify_all();
+  }
+  thread_.join();
+}
+
+void FrontendFeed::close() {
+  join();
+  if (!q_->error.empty()) throw std::runtime_error("front-end: " + q_->error);
+}
+
+DriveResult driveEstimator(backend::Estimator& est, const std::vector<ImuSample>& imu,
+                           Timestamp t_stop, ObservationFeed& feed,
+                           const std::atomic<bool>* stop, const EstimateSink& sink,
+                           const ProgressFn& progress) {
+  DriveResult r;
+  for (const ImuSample& s : imu) {
+    if (s.t_ns > t_stop) break;
+    if (stop && stop->load()) break;
+    est.addImu(s);
+    r.observations += feed.feedUpTo(s.t_ns, est);
+    if (s.t_ns % 10'000'000 < 1'000'000) {  // about every 10 ms of data
+      est.update();
+      ++r.updates;
+      sink(est.takeEstimates());
+      if (progress) progress(s.t_ns, r.observations);
+    }
+  }
+  r.interrupted = stop && stop->load();
+  feed.close();
+  est.finish();
+  est.update();
+  sink(est.takeEstimates());
+  return r;
+}
+
+void PipelineOptions::validate() const {
+  auto positive = [](const char* name, std::size_t v) {
+    if (v < 1) throw std::invalid_argument(std::string(name) + " must be >= 1, got 0");
+  };
+  positive("queue_bound", queue_bound);
+  positive("event_batch", event_batch);
+  positive("read_ahead", read_ahead);
+}
+
+PipelineResult runPipeline(const RunDataset& data, backend::Estimator& est,
+                           const PipelineOptions& o, const std::atomic<bool>* stop,
+                           const EstimateSink& sink, const ProgressFn& progress) {
+  o.validate();
+  PipelineResult res;
+  if (!o.tracks_file.empty()) {
+    TrackFileFeed feed(o.tracks_file);
+    res.drive = driveEstimator(est, data.imu, o.t_stop_ns, feed, stop, sink, progress);
+    return res;
+  }
+  res.used_frontend = true;
+  FrontendStreamOptions fo;
+  fo.frontend = o.frontend;
+  // +1: the front-end reads the events at t_stop too, which the last update may use.
+  fo.t_end_ns = o.t_stop_ns == std::numeric_limits<Timestamp>::max() ? o.t_stop_ns : o.t_stop_ns + 1;
+  fo.event_batch = o.event_batch;
+  fo.read_ahead = o.read_ahead;
+  FrontendFeed feed(data.source, frontendCamera(data, est.config().calib.camera), fo,
+                    o.queue_bound, stop);
+  res.drive = driveEstimator(est, data.imu, o.t_stop_ns, feed, stop, sink, progress);
+  res.frontend = feed.stats();
+  return res;
+}
+
+}  // namespace gpeio::pipeline

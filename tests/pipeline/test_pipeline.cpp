@@ -1,0 +1,261 @@
+// The live pipeline (gpeio::pipeline) on a short simulated dataset, from the ideal tracks
+// and from the events through the front-end thread: estimates come at the knot cadence, in
+// order and finite; the event run does not depend on the tracker's thread count; a stop
+// flag ends a run within a few updates; front-end and input errors are reported by name.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <iostream>
+
+#include "gpeio/pipeline/pipeline.h"
+#include "pipeline_fixture.h"
+#include "test_support.h"
+
+namespace gpeio::pipeline {
+namespace {
+
+struct PipelineOutput {
+  std::vector<backend::Estimate> estimates;
+  PipelineResult result;
+  Timestamp knot_dt_ns = 0;
+};
+
+PipelineOutput runOn(const RunDataset& data, const std::string& method, PipelineOptions o,
+          const std::atomic<bool>* stop = nullptr,
+          const std::function<void(const PipelineOutput&)>& after_sink = {}) {
+  PipelineOutput r;
+  const backend::BackendConfig cfg = backendConfigFor(data, method);
+  r.knot_dt_ns = cfg.knot_dt_ns;
+  backend::Estimator est(cfg);
+  r.result = runPipeline(data, est, o, stop, [&](std::vector<backend::Estimate>&& e) {
+    r.estimates.insert(r.estimates.end(), e.begin(), e.end());
+    if (after_sink) after_sink(r);
+  });
+  return r;
+}
+
+bool finite(const backend::Estimate& e) {
+  const NavState& s = e.state;
+  return s.T_w_b.translation().allFinite() && s.T_w_b.so3().quat().coeffs().allFinite() &&
+         s.v_w.allFinite() && s.b_a.allFinite() && s.b_g.allFinite() &&
+         (!e.has_covariance || e.pose_cov.allFinite());
+}
+
+// One estimate per grid knot, in time order, finite, over most of the data.
+void expectKnotCadence(const PipelineOutput& r, const RunDataset& data, const std::string& what) {
+  ASSERT_GT(r.estimates.size(), 30u) << what;
+  for (std::size_t i = 0; i < r.estimates.size(); ++i) {
+    EXPECT_TRUE(finite(r.estimates[i])) << what << ": estimate " << i;
+    if (i > 0) {
+      ASSERT_EQ(r.estimates[i].state.t_ns - r.estimates[i - 1].state.t_ns, r.knot_dt_ns)
+          << what << ": estimate " << i;
+    }
+  }
+  const Timestamp covered = r.estimates.back().state.t_ns - r.estimates.front().state.t_ns;
+  EXPECT_GT(covered, (data.imu.back().t_ns - data.imu.front().t_ns) * 8 / 10) << what;
+}
+
+std::size_t cadenceSamples(const std::vector<ImuSample>& imu) {
+  std::size_t n = 0;
+  for (const ImuSample& s : imu) n += s.t_ns % 10'000'000 < 1'000'000;
+  return n;
+}
+
+class PipelineRun : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = test::simulatedPoster();
+    ASSERT_FALSE(dir_.empty());
+    data_ = loadRunDataset(dir_);
+  }
+  std::string dir_;
+  RunDataset data_;
+};
+
+TEST_F(PipelineRun, FromIdealTracksEstimatesComeAtTheKnotCadenceInOrderAndFinite) {
+  for (const std::string method : {"gp-imu", "ct-imu"}) {
+    PipelineOptions o;
+    o.tracks_file = dir_ + "/tracks_ideal.txt";
+    const PipelineOutput r = runOn(data_, method, o);
+    EXPECT_FALSE(r.result.used_frontend);
+    EXPECT_FALSE(r.result.drive.interrupted);
+    EXPECT_EQ(r.result.drive.updates, cadenceSamples(data_.imu)) << method;  // every 10 ms
+    EXPECT_GT(r.result.drive.observations, 10000u) << method;
+    expectKnotCadence(r, data_, method);
+  }
+}
+
+TEST_F(PipelineRun, FromEventsEstimatesComeAtTheKnotCadenceInOrderAndFinite) {
+  const PipelineOutput r = runOn(data_, "gp-imu", PipelineOptions{});
+  EXPECT_TRUE(r.result.used_frontend);
+  EXPECT_FALSE(r.result.drive.interrupted);
+  EXPECT_EQ(r.result.drive.updates, cadenceSamples(data_.imu));
+  EXPECT_GT(r.result.frontend.events, 500000u);
+  EXPECT_GT(r.result.frontend.frames, 10u);
+  EXPECT_GT(r.result.drive.observations, 1000u);
+  // The back-end takes the front-end's observations up to the last IMU sample, no others.
+  EXPECT_LE(r.result.drive.observations, r.result.frontend.observations);
+  expectKnotCadence(r, data_, "events");
+}
+
+TEST_F(PipelineRun, EventRunIsIdenticalForAnyTrackerThreadCountAndQueueBound) {
+  // The back-end waits for the front-end's time bound, so thread timing cannot change what
+  // it is fed: two tracker threads and a queue of one batch give the same estimates.
+  PipelineOptions o;
+  o.t_stop_ns = data_.imu.front().t_ns + fromSeconds(2.0);
+  const PipelineOutput a = runOn(data_, "gp-imu", o);
+  o.frontend.tracker.num_threads = 2;
+  o.queue_bound = 1;
+  const PipelineOutput b = runOn(data_, "gp-imu", o);
+  ASSERT_GT(a.estimates.size(), 10u);
+  ASSERT_EQ(a.estimates.size(), b.estimates.size());
+  EXPECT_EQ(a.result.drive.observations, b.result.drive.observations);
+  for (std::size_t i = 0; i < a.estimates.size(); ++i) {
+    EXPECT_EQ(a.estimates[i].state.t_ns, b.estimates[i].state.t_ns);
+    EXPECT_EQ(a.estimates[i].state.T_w_b.translation(), b.estimates[i].state.T_w_b.translation());
+    EXPECT_EQ(a.estimates[i].state.v_w, b.estimates[i].state.v_w);
+    EXPECT_EQ(a.estimates[i].pose_cov, b.estimates[i].pose_cov);
+  }
+}
+
+TEST_F(PipelineRun, StopFlagEndsAnEventRunWithinAFewUpdates) {
+  // Stop is requested as soon as the first estimates arrive: the back-end loop ends at its
+  // next IMU sample and the front-end and reader threads stop reading, far before the end
+  // of the data (measured in data time, not wall time). A small queue keeps the front-end
+  // just ahead of the back-end, so where it stopped says how promptly it did.
+  std::atomic<bool> stop{false};
+  Timestamp t_requested = 0;
+  PipelineOptions o;
+  o.queue_bound = 2000;
+  const PipelineOutput r = runOn(data_, "gp-imu", o, &stop, [&](const PipelineOutput& run) {
+    if (!stop.load() && !run.estimates.empty()) {
+      t_requested = run.estimates.back().state.t_ns;
+      stop.store(true);
+    }
+  });
+  ASSERT_TRUE(stop.load());
+  std::cout << "stop requested at " << toSeconds(t_requested) << " s; last estimate "
+            << toSeconds(r.estimates.back().state.t_ns) << " s, front-end stopped at "
+            << toSeconds(r.result.frontend.t_last_ns) << " s of " << toSeconds(data_.imu.back().t_ns)
+            << " s\n";
+  EXPECT_TRUE(r.result.drive.interrupted);
+  EXPECT_LT(r.result.drive.updates, cadenceSamples(data_.imu) / 2);
+  // After the stop only the last update's estimates (the window's newest knots) come.
+  EXPECT_LE(r.estimates.back().state.t_ns - t_requested, fromSeconds(1.0));
+  EXPECT_LT(r.result.frontend.t_last_ns, t_requested + fromSeconds(0.5));
+  EXPECT_LT(r.result.frontend.t_last_ns, data_.imu.back().t_ns - fromSeconds(1.0));
+  for (const auto& e : r.estimates) EXPECT_TRUE(finite(e));
+}
+
+TEST_F(PipelineRun, StopFlagSetBeforeTheStartFeedsNothing) {
+  std::atomic<bool> stop{true};
+  PipelineOptions o;
+  o.tracks_file = dir_ + "/tracks_ideal.txt";
+  const PipelineOutput r = runOn(data_, "ct-imu", o, &stop);
+  EXPECT_TRUE(r.result.drive.interrupted);
+  EXPECT_EQ(r.result.drive.updates, 0u);
+  EXPECT_EQ(r.result.drive.observations, 0u);
+  EXPECT_TRUE(r.estimates.empty());
+}
+
+TEST_F(PipelineRun, MissingTrackFileIsNamed) {
+  PipelineOptions o;
+  o.tracks_file = dir_ + "/no_such_tracks.txt";
+  try {
+    runOn(data_, "gp-imu", o);
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(o.tracks_file + ": no such track file"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST_F(PipelineRun, InvalidOptionsAreRefusedByName) {
+  PipelineOptions o;
+  o.queue_bound = 0;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+  try {
+    runOn(data_, "gp-imu", o);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("queue_bound"), std::string::npos) << e.what();
+  }
+  o = PipelineOptions{};
+  o.event_batch = 0;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+  o = PipelineOptions{};
+  o.read_ahead = 0;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+}
+
+// The simulated recording with one defect: its events fail after some batches, or it has no
+// frames (a source plugging in beside the ECD one; the rest is forwarded to it).
+class AlteredSource final : public io::DatasetSource {
+ public:
+  AlteredSource(std::shared_ptr<const io::DatasetSource> inner, int fail_after_batches,
+                bool hide_frames)
+      : inner_(std::move(inner)), fail_after_(fail_after_batches), hide_frames_(hide_frames) {}
+  std::string format() const override { return "test source"; }
+  const std::string& path() const override { return inner_->path(); }
+  bool has(io::DatasetStream s) const override {
+    return !(hide_frames_ && s == io::DatasetStream::Frames) && inner_->has(s);
+  }
+  std::string where(io::DatasetStream s) const override { return inner_->where(s); }
+  std::unique_ptr<io::EventStream> openEvents(const io::EventStreamOptions& o) const override {
+    struct Failing final : io::EventStream {
+      std::unique_ptr<io::EventStream> in;
+      int left = -1;
+      bool next(std::vector<Event>& b) override {
+        if (left-- == 0) throw std::runtime_error("test recording: events broken here");
+        return in->next(b);
+      }
+    };
+    auto f = std::make_unique<Failing>();
+    f->in = inner_->openEvents(o);
+    f->left = fail_after_;
+    return f;
+  }
+  std::vector<ImuSample> imu() const override { return inner_->imu(); }
+  std::vector<io::FrameRef> frames() const override {
+    return hide_frames_ ? std::vector<io::FrameRef>{} : inner_->frames();
+  }
+  ImageF loadFrame(const io::FrameRef& f) const override { return inner_->loadFrame(f); }
+  std::vector<StampedPose> groundTruthPoses() const override { return inner_->groundTruthPoses(); }
+  std::vector<io::GroundTruthState> groundTruthStates() const override {
+    return inner_->groundTruthStates();
+  }
+  std::vector<io::Landmark> landmarks() const override { return inner_->landmarks(); }
+  io::DatasetCalibration calibration() const override { return inner_->calibration(); }
+
+ private:
+  std::shared_ptr<const io::DatasetSource> inner_;
+  int fail_after_;
+  bool hide_frames_;
+};
+
+TEST_F(PipelineRun, FrontendErrorEndsTheRunAndIsRethrownWithItsMessage) {
+  const RunDataset failing =
+      loadRunDataset(std::make_shared<AlteredSource>(data_.source, 20, false));
+  try {
+    runOn(failing, "gp-imu", PipelineOptions{});
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), "front-end: test recording: events broken here");
+  }
+}
+
+TEST_F(PipelineRun, FrontendWithoutFramesIsRefusedNamingTheFramesFile) {
+  const RunDataset data = loadRunDataset(std::make_shared<AlteredSource>(data_.source, -1, true));
+  try {
+    runOn(data, "gp-imu", PipelineOptions{});
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(dir_ + "/images.txt: missing"), std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace gpeio::pipeline
