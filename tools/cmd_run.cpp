@@ -59,6 +59,65 @@ void writeTiming(const std::string& path, const std::vector<backend::StepStats>&
   if (!f) throw std::runtime_error(path + ": write failed");
 }
 
+/// The back-end configuration of the run; warns about what the dataset does not give.
+backend::BackendConfig runConfig(const RunOptions& o, const pipeline::RunDataset& data) {
+  backend::BackendConfig cfg = pipeline::backendConfigFor(data, o.method);
+  for (const auto& s : o.sets) applyOverride(cfg, s);
+  if (o.init == "gt") {
+    if (!data.first_gt)
+      throw std::runtime_error(o.dataset + ": --init gt needs groundtruth_full.txt");
+    cfg.init_mode = backend::InitMode::GroundTruth;
+  }
+  if (!o.tracks.empty() && !std::filesystem::exists(o.tracks))
+    throw std::runtime_error(o.tracks + ": no such track file");
+  if (o.tracks.empty() && !data.source->has(io::DatasetStream::Frames))
+    throw std::runtime_error(data.source->where(io::DatasetStream::Frames) +
+                             ": missing; the event front-end needs intensity frames for corner "
+                             "detection (give --tracks FILE to run the back-end alone)");
+  if (!data.calib.imu_noise_known)
+    std::cerr << "gpeio run: no imu.yaml in " << o.dataset
+              << "; assuming the DAVIS (ECD) IMU noise densities\n";
+  if (!data.calib.extrinsics_known)
+    std::cerr << "gpeio run: no camera.yaml in " << o.dataset
+              << "; using calib.txt with T_b_c = identity\n";
+  return cfg;
+}
+
+/// Covariance, ground-truth start and landmark truth as the options ask.
+void prepareEstimator(backend::Estimator& est, const RunOptions& o,
+                      const pipeline::RunDataset& data) {
+  est.setComputeCovariance(!o.no_covariance);
+  if (data.first_gt && o.init == "gt") est.setInitialState(*data.first_gt);
+  if (est.config().landmark_truth_init && !o.landmark_truth)
+    throw std::invalid_argument("--set landmark_truth_init=1 needs --landmark-truth");
+  if (o.landmark_truth) {
+    if (!data.source->has(io::DatasetStream::Landmarks))
+      throw std::runtime_error(data.source->where(io::DatasetStream::Landmarks) +
+                               ": missing; --landmark-truth needs the simulator's landmarks");
+    std::map<std::int64_t, Vec3> truth;
+    for (const io::Landmark& l : data.source->landmarks()) truth[l.id] = l.p_w;
+    est.setLandmarkTruth(std::move(truth));
+  }
+}
+
+/// The progress line on stderr, at most once a second (none with --quiet).
+pipeline::ProgressFn progressLine(const RunOptions& o, Timestamp t_first, Timestamp t_stop,
+                                  std::chrono::steady_clock::time_point wall0,
+                                  const std::vector<StampedPose>& traj) {
+  return [&o, t_first, t_stop, wall0, &traj, last = wall0](Timestamp t_ns,
+                                                           std::size_t n_obs) mutable {
+    const auto now = std::chrono::steady_clock::now();
+    if (o.quiet || now - last <= std::chrono::seconds(1)) return;
+    last = now;
+    const double done = toSeconds(t_ns - t_first), total = toSeconds(t_stop - t_first);
+    const double wall = std::chrono::duration<double>(now - wall0).count();
+    std::cerr << "\r[run " << o.method << "] data " << std::fixed << std::setprecision(1) << done
+              << "/" << total << " s, " << n_obs << " observations, " << traj.size()
+              << " poses, ETA " << (done > 0 ? wall * (total - done) / done : 0) << " s   "
+              << std::flush;
+  };
+}
+
 int runRun(const RunOptions& o) {
   namespace fs = std::filesystem;
   const fs::path out(o.out), partial(o.out + ".partial");
@@ -74,40 +133,11 @@ int runRun(const RunOptions& o) {
     throw std::invalid_argument("--landmark-truth needs --init gt (the truth's world frame)");
 
   const pipeline::RunDataset data = pipeline::loadRunDataset(o.dataset);
-  backend::BackendConfig cfg = pipeline::backendConfigFor(data, o.method);
-  for (const auto& s : o.sets) applyOverride(cfg, s);
-  if (o.init == "gt") {
-    if (!data.first_gt)
-      throw std::runtime_error(o.dataset + ": --init gt needs groundtruth_full.txt");
-    cfg.init_mode = backend::InitMode::GroundTruth;
-  }
+  const backend::BackendConfig cfg = runConfig(o, data);
   const std::string tracks = o.tracks;
   const bool use_frontend = tracks.empty();
-  if (!use_frontend && !fs::exists(tracks)) throw std::runtime_error(tracks + ": no such track file");
-  if (use_frontend && !data.source->has(io::DatasetStream::Frames))
-    throw std::runtime_error(data.source->where(io::DatasetStream::Frames) +
-                             ": missing; the event front-end needs intensity frames for corner "
-                             "detection (give --tracks FILE to run the back-end alone)");
-  if (!data.calib.imu_noise_known)
-    std::cerr << "gpeio run: no imu.yaml in " << o.dataset
-              << "; assuming the DAVIS (ECD) IMU noise densities\n";
-  if (!data.calib.extrinsics_known)
-    std::cerr << "gpeio run: no camera.yaml in " << o.dataset
-              << "; using calib.txt with T_b_c = identity\n";
-
   backend::Estimator est(cfg);
-  est.setComputeCovariance(!o.no_covariance);
-  if (data.first_gt && o.init == "gt") est.setInitialState(*data.first_gt);
-  if (cfg.landmark_truth_init && !o.landmark_truth)
-    throw std::invalid_argument("--set landmark_truth_init=1 needs --landmark-truth");
-  if (o.landmark_truth) {
-    if (!data.source->has(io::DatasetStream::Landmarks))
-      throw std::runtime_error(data.source->where(io::DatasetStream::Landmarks) +
-                               ": missing; --landmark-truth needs the simulator's landmarks");
-    std::map<std::int64_t, Vec3> truth;
-    for (const io::Landmark& l : data.source->landmarks()) truth[l.id] = l.p_w;
-    est.setLandmarkTruth(std::move(truth));
-  }
+  prepareEstimator(est, o, data);
 
   const Timestamp t_first = data.imu.front().t_ns, t_last = data.imu.back().t_ns;
   const Timestamp t_stop =
@@ -120,7 +150,6 @@ int runRun(const RunOptions& o) {
   po.tracks_file = tracks;
   po.frontend.tracker.contrast_hint = o.contrast_hint;
   po.frontend.tracker.num_threads = o.frontend_threads;
-  std::size_t n_obs = 0;
   std::vector<StampedPose> traj;
   std::vector<eval::StampedCovariance> covs;
   std::vector<NavState> states;
@@ -142,23 +171,10 @@ int runRun(const RunOptions& o) {
 
   auto old_handler = std::signal(SIGINT, onRunSigint);
   const auto wall0 = std::chrono::steady_clock::now();
-  auto last_progress = wall0;
   const pipeline::PipelineResult res = pipeline::runPipeline(
-      data, est, po, &g_stop, collect, [&](Timestamp t_ns, std::size_t observations) {
-        n_obs = observations;
-        const auto now = std::chrono::steady_clock::now();
-        if (!o.quiet && now - last_progress > std::chrono::seconds(1)) {
-          last_progress = now;
-          const double done = toSeconds(t_ns - t_first), total = toSeconds(t_stop - t_first);
-          const double wall = std::chrono::duration<double>(now - wall0).count();
-          std::cerr << "\r[run " << o.method << "] data " << std::fixed << std::setprecision(1)
-                    << done << "/" << total << " s, " << n_obs << " observations, "
-                    << traj.size() << " poses, ETA "
-                    << (done > 0 ? wall * (total - done) / done : 0) << " s   " << std::flush;
-        }
-      });
+      data, est, po, &g_stop, collect, progressLine(o, t_first, t_stop, wall0, traj));
   const bool interrupted = res.drive.interrupted;  // Ctrl-C (SIGINT) before the end of the data
-  n_obs = res.drive.observations;
+  const std::size_t n_obs = res.drive.observations;
   const pipeline::FrontendStreamStats& fe_stats = res.frontend;
   std::signal(SIGINT, old_handler);
   const double wall_s =

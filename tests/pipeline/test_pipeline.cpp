@@ -137,8 +137,8 @@ TEST_F(PipelineRun, StopFlagEndsAnEventRunWithinAFewUpdates) {
   ASSERT_TRUE(stop.load());
   std::cout << "stop requested at " << toSeconds(t_requested) << " s; last estimate "
             << toSeconds(r.estimates.back().state.t_ns) << " s, front-end stopped at "
-            << toSeconds(r.result.frontend.t_last_ns) << " s of " << toSeconds(data_.imu.back().t_ns)
-            << " s\n";
+            << toSeconds(r.result.frontend.t_last_ns) << " s of "
+            << toSeconds(data_.imu.back().t_ns) << " s\n";
   EXPECT_TRUE(r.result.drive.interrupted);
   EXPECT_LT(r.result.drive.updates, cadenceSamples(data_.imu) / 2);
   // After the stop only the last update's estimates (the window's newest knots) come.

@@ -179,7 +179,8 @@ PipelineResult runPipeline(const RunDataset& data, backend::Estimator& est,
   FrontendStreamOptions fo;
   fo.frontend = o.frontend;
   // +1: the front-end reads the events at t_stop too, which the last update may use.
-  fo.t_end_ns = o.t_stop_ns == std::numeric_limits<Timestamp>::max() ? o.t_stop_ns : o.t_stop_ns + 1;
+  const Timestamp t_max = std::numeric_limits<Timestamp>::max();
+  fo.t_end_ns = o.t_stop_ns == t_max ? t_max : o.t_stop_ns + 1;
   fo.event_batch = o.event_batch;
   fo.read_ahead = o.read_ahead;
   FrontendFeed feed(data.source, frontendCamera(data, est.config().calib.camera), fo,

@@ -114,7 +114,7 @@ struct PipelineOptions {
   Timestamp t_stop_ns = std::numeric_limits<Timestamp>::max();  ///< last IMU time fed (inclusive)
   std::string tracks_file;             ///< observations from this track file; empty: the front-end
   frontend::PipelineConfig frontend;   ///< front-end settings (when it runs)
-  std::size_t queue_bound = 200000;    ///< observations queued for the back-end before the front-end waits
+  std::size_t queue_bound = 200000;    ///< queued observations at which the front-end waits
   std::size_t event_batch = 10000;     ///< events per batch pulled from the source
   std::size_t read_ahead = 8;          ///< event batches the reader thread parses ahead
   /// Throws std::invalid_argument naming the field and its value when a setting is invalid.

@@ -3,8 +3,9 @@
 // pixels decoded one frame at a time on request), ground truth (poses, and full states when
 // present), the simulator's landmarks, and the calibration (camera model, T_b_c, IMU noise,
 // each with whether the recording gives it). openDataset(path) picks the reader from the
-// container it detects; every command that reads a recording goes through it, so a new
-// container reader plugs in once (see estimator/core/README.md).
+// container it detects; the live pipeline (gpeio::pipeline, hence `gpeio run` and
+// `gpeio bench-backend`) reads recordings only through it, so a new container reader plugs
+// in once (see estimator/core/README.md).
 #pragma once
 
 #include <functional>
