@@ -1,6 +1,6 @@
-// A short simulated dataset (poster scene, 3 s, seed 1) shared by the pipeline tests: made
-// once by `gpeio simulate` into the temporary directory and reused while the CLI binary is
-// unchanged (ctest runs every test in its own process).
+// A short simulated dataset (boxes scene, 3 s, seed 1) shared by the pipeline tests: made by
+// `gpeio simulate` into the temporary directory and reused while the CLI binary is unchanged
+// (ctest runs every test in its own process).
 #pragma once
 
 #include <string>
@@ -8,6 +8,6 @@
 namespace gpeio::test {
 
 /// The dataset folder; fails the calling test (and returns "") when simulating fails.
-std::string simulatedPoster();
+std::string simulatedBoxes();
 
 }  // namespace gpeio::test

@@ -34,7 +34,7 @@ std::string messageOf(const std::function<void()>& f) {
 }
 
 TEST(EcdSource, StreamsEventsBatchByBatchAsTheEventReader) {
-  const std::string dir = test::simulatedPoster();
+  const std::string dir = test::simulatedBoxes();
   ASSERT_FALSE(dir.empty());
   const auto src = openWithDecoder(dir);
   EXPECT_EQ(src->format(), "ECD folder");
@@ -69,7 +69,7 @@ TEST(EcdSource, StreamsEventsBatchByBatchAsTheEventReader) {
 }
 
 TEST(EcdSource, ImuFramesGroundTruthAndCalibrationAreWhatTheReadersRead) {
-  const std::string dir = test::simulatedPoster();
+  const std::string dir = test::simulatedBoxes();
   ASSERT_FALSE(dir.empty());
   const auto src = openWithDecoder(dir);
   for (DatasetStream s : {DatasetStream::Events, DatasetStream::Imu, DatasetStream::Frames,
@@ -185,7 +185,7 @@ TEST(OpenDataset, RefusesAnUnknownContainerNamingThePathAndTheKnownFormats) {
   const std::string file = dir + "/imu.txt";
   const std::string msg_file = messageOf([&] { openDataset(file); });
   EXPECT_NE(msg_file.find(file), std::string::npos) << msg_file;
-  EXPECT_NE(msg_file.find("ECD imu.txt"), std::string::npos) << msg_file;  // what it looks like
+  EXPECT_NE(msg_file.find("(detected: ECD imu.txt)"), std::string::npos) << msg_file;  // what it is
 }
 
 TEST(OpenDataset, RefusesAMissingPathNamingIt) {

@@ -1,7 +1,8 @@
 // The live pipeline (gpeio::pipeline) on a short simulated dataset, from the ideal tracks
 // and from the events through the front-end thread: estimates come at the knot cadence, in
 // order and finite; the event run does not depend on the tracker's thread count; a stop
-// flag ends a run within a few updates; front-end and input errors are reported by name.
+// flag ends a run within an update and a batch; front-end and input errors are reported by
+// name.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -22,16 +23,17 @@ struct PipelineOutput {
 };
 
 PipelineOutput runOn(const RunDataset& data, const std::string& method, PipelineOptions o,
-          const std::atomic<bool>* stop = nullptr,
-          const std::function<void(const PipelineOutput&)>& after_sink = {}) {
+                     const std::atomic<bool>* stop = nullptr, const ProgressFn& progress = {}) {
   PipelineOutput r;
   const backend::BackendConfig cfg = backendConfigFor(data, method);
   r.knot_dt_ns = cfg.knot_dt_ns;
   backend::Estimator est(cfg);
-  r.result = runPipeline(data, est, o, stop, [&](std::vector<backend::Estimate>&& e) {
-    r.estimates.insert(r.estimates.end(), e.begin(), e.end());
-    if (after_sink) after_sink(r);
-  });
+  r.result = runPipeline(
+      data, est, o, stop,
+      [&](std::vector<backend::Estimate>&& e) {
+        r.estimates.insert(r.estimates.end(), e.begin(), e.end());
+      },
+      progress);
   return r;
 }
 
@@ -56,16 +58,18 @@ void expectKnotCadence(const PipelineOutput& r, const RunDataset& data, const st
   EXPECT_GT(covered, (data.imu.back().t_ns - data.imu.front().t_ns) * 8 / 10) << what;
 }
 
-std::size_t cadenceSamples(const std::vector<ImuSample>& imu) {
+// IMU samples up to t_until at which the drive loop updates.
+std::size_t cadenceSamples(const std::vector<ImuSample>& imu,
+                           Timestamp t_until = std::numeric_limits<Timestamp>::max()) {
   std::size_t n = 0;
-  for (const ImuSample& s : imu) n += s.t_ns % 10'000'000 < 1'000'000;
+  for (const ImuSample& s : imu) n += s.t_ns <= t_until && s.t_ns % 10'000'000 < 1'000'000;
   return n;
 }
 
 class PipelineRun : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = test::simulatedPoster();
+    dir_ = test::simulatedBoxes();
     ASSERT_FALSE(dir_.empty());
     data_ = loadRunDataset(dir_);
   }
@@ -81,7 +85,7 @@ TEST_F(PipelineRun, FromIdealTracksEstimatesComeAtTheKnotCadenceInOrderAndFinite
     EXPECT_FALSE(r.result.used_frontend);
     EXPECT_FALSE(r.result.drive.interrupted);
     EXPECT_EQ(r.result.drive.updates, cadenceSamples(data_.imu)) << method;  // every 10 ms
-    EXPECT_GT(r.result.drive.observations, 10000u) << method;
+    EXPECT_GT(r.result.drive.observations, 5000u) << method;
     expectKnotCadence(r, data_, method);
   }
 }
@@ -91,7 +95,7 @@ TEST_F(PipelineRun, FromEventsEstimatesComeAtTheKnotCadenceInOrderAndFinite) {
   EXPECT_TRUE(r.result.used_frontend);
   EXPECT_FALSE(r.result.drive.interrupted);
   EXPECT_EQ(r.result.drive.updates, cadenceSamples(data_.imu));
-  EXPECT_GT(r.result.frontend.events, 500000u);
+  EXPECT_GT(r.result.frontend.events, 300000u);
   EXPECT_GT(r.result.frontend.frames, 10u);
   EXPECT_GT(r.result.drive.observations, 1000u);
   // The back-end takes the front-end's observations up to the last IMU sample, no others.
@@ -119,32 +123,87 @@ TEST_F(PipelineRun, EventRunIsIdenticalForAnyTrackerThreadCountAndQueueBound) {
   }
 }
 
-TEST_F(PipelineRun, StopFlagEndsAnEventRunWithinAFewUpdates) {
-  // Stop is requested as soon as the first estimates arrive: the back-end loop ends at its
-  // next IMU sample and the front-end and reader threads stop reading, far before the end
-  // of the data (measured in data time, not wall time). A small queue keeps the front-end
-  // just ahead of the back-end, so where it stopped says how promptly it did.
+// The simulated recording with one defect: its events fail after some batches, or it has no
+// frames (a source plugging in beside the ECD one; the rest is forwarded to it). Counts the
+// events its streams returned.
+class AlteredSource final : public io::DatasetSource {
+ public:
+  AlteredSource(std::shared_ptr<const io::DatasetSource> inner, int fail_after_batches,
+                bool hide_frames)
+      : inner_(std::move(inner)), fail_after_(fail_after_batches), hide_frames_(hide_frames) {}
+  std::string format() const override { return "test source"; }
+  const std::string& path() const override { return inner_->path(); }
+  bool has(io::DatasetStream s) const override {
+    return !(hide_frames_ && s == io::DatasetStream::Frames) && inner_->has(s);
+  }
+  std::string where(io::DatasetStream s) const override { return inner_->where(s); }
+  std::unique_ptr<io::EventStream> openEvents(const io::EventStreamOptions& o) const override {
+    struct Failing final : io::EventStream {
+      std::unique_ptr<io::EventStream> in;
+      int left = -1;
+      std::atomic<std::uint64_t>* pulled = nullptr;
+      bool next(std::vector<Event>& b) override {
+        if (left-- == 0) throw std::runtime_error("test recording: events broken here");
+        const bool more = in->next(b);
+        *pulled += b.size();
+        return more;
+      }
+    };
+    auto f = std::make_unique<Failing>();
+    f->in = inner_->openEvents(o);
+    f->left = fail_after_;
+    f->pulled = &pulled_;
+    return f;
+  }
+  std::vector<ImuSample> imu() const override { return inner_->imu(); }
+  std::vector<io::FrameRef> frames() const override {
+    return hide_frames_ ? std::vector<io::FrameRef>{} : inner_->frames();
+  }
+  ImageF loadFrame(const io::FrameRef& f) const override { return inner_->loadFrame(f); }
+  std::vector<StampedPose> groundTruthPoses() const override { return inner_->groundTruthPoses(); }
+  std::vector<io::GroundTruthState> groundTruthStates() const override {
+    return inner_->groundTruthStates();
+  }
+  std::vector<io::Landmark> landmarks() const override { return inner_->landmarks(); }
+  io::DatasetCalibration calibration() const override { return inner_->calibration(); }
+  std::uint64_t pulled() const { return pulled_.load(); }
+
+ private:
+  std::shared_ptr<const io::DatasetSource> inner_;
+  int fail_after_;
+  bool hide_frames_;
+  mutable std::atomic<std::uint64_t> pulled_{0};
+};
+
+TEST_F(PipelineRun, StopFlagEndsAnEventRunWithinAnUpdateAndABatch) {
+  // Stop is requested after the update at 0.5 s of data: the back-end loop ends at its next
+  // IMU sample, and the front-end and reader threads pull at most the batch in flight
+  // (counted in updates and events, not wall time). A queue of one observation keeps the
+  // front-end near the back-end, so it is mid-stream when the request comes.
+  const auto counted = std::make_shared<AlteredSource>(data_.source, -1, false);
+  const RunDataset data = loadRunDataset(counted);
+  const Timestamp t_request = data_.imu.front().t_ns + fromSeconds(0.5);
   std::atomic<bool> stop{false};
   Timestamp t_requested = 0;
+  std::uint64_t pulled_at_request = 0;
   PipelineOptions o;
-  o.queue_bound = 2000;
-  const PipelineOutput r = runOn(data_, "gp-imu", o, &stop, [&](const PipelineOutput& run) {
-    if (!stop.load() && !run.estimates.empty()) {
-      t_requested = run.estimates.back().state.t_ns;
+  o.queue_bound = 1;
+  const PipelineOutput r = runOn(data, "gp-imu", o, &stop, [&](Timestamp t, std::size_t) {
+    if (!stop.load() && t >= t_request) {
+      t_requested = t;
+      pulled_at_request = counted->pulled();
       stop.store(true);
     }
   });
   ASSERT_TRUE(stop.load());
-  std::cout << "stop requested at " << toSeconds(t_requested) << " s; last estimate "
-            << toSeconds(r.estimates.back().state.t_ns) << " s, front-end stopped at "
+  std::cout << "stop requested at " << toSeconds(t_requested) << " s after " << pulled_at_request
+            << " events; " << counted->pulled() << " events pulled, front-end at "
             << toSeconds(r.result.frontend.t_last_ns) << " s of "
             << toSeconds(data_.imu.back().t_ns) << " s\n";
   EXPECT_TRUE(r.result.drive.interrupted);
-  EXPECT_LT(r.result.drive.updates, cadenceSamples(data_.imu) / 2);
-  // After the stop only the last update's estimates (the window's newest knots) come.
-  EXPECT_LE(r.estimates.back().state.t_ns - t_requested, fromSeconds(1.0));
-  EXPECT_LT(r.result.frontend.t_last_ns, t_requested + fromSeconds(0.5));
-  EXPECT_LT(r.result.frontend.t_last_ns, data_.imu.back().t_ns - fromSeconds(1.0));
+  EXPECT_EQ(r.result.drive.updates, cadenceSamples(data_.imu, t_requested));
+  EXPECT_LE(counted->pulled(), pulled_at_request + 2 * o.event_batch);
+  EXPECT_LT(r.result.frontend.t_last_ns, data_.imu.back().t_ns - fromSeconds(0.5));
   for (const auto& e : r.estimates) EXPECT_TRUE(finite(e));
 }
 
@@ -189,51 +248,6 @@ TEST_F(PipelineRun, InvalidOptionsAreRefusedByName) {
   o.read_ahead = 0;
   EXPECT_THROW(o.validate(), std::invalid_argument);
 }
-
-// The simulated recording with one defect: its events fail after some batches, or it has no
-// frames (a source plugging in beside the ECD one; the rest is forwarded to it).
-class AlteredSource final : public io::DatasetSource {
- public:
-  AlteredSource(std::shared_ptr<const io::DatasetSource> inner, int fail_after_batches,
-                bool hide_frames)
-      : inner_(std::move(inner)), fail_after_(fail_after_batches), hide_frames_(hide_frames) {}
-  std::string format() const override { return "test source"; }
-  const std::string& path() const override { return inner_->path(); }
-  bool has(io::DatasetStream s) const override {
-    return !(hide_frames_ && s == io::DatasetStream::Frames) && inner_->has(s);
-  }
-  std::string where(io::DatasetStream s) const override { return inner_->where(s); }
-  std::unique_ptr<io::EventStream> openEvents(const io::EventStreamOptions& o) const override {
-    struct Failing final : io::EventStream {
-      std::unique_ptr<io::EventStream> in;
-      int left = -1;
-      bool next(std::vector<Event>& b) override {
-        if (left-- == 0) throw std::runtime_error("test recording: events broken here");
-        return in->next(b);
-      }
-    };
-    auto f = std::make_unique<Failing>();
-    f->in = inner_->openEvents(o);
-    f->left = fail_after_;
-    return f;
-  }
-  std::vector<ImuSample> imu() const override { return inner_->imu(); }
-  std::vector<io::FrameRef> frames() const override {
-    return hide_frames_ ? std::vector<io::FrameRef>{} : inner_->frames();
-  }
-  ImageF loadFrame(const io::FrameRef& f) const override { return inner_->loadFrame(f); }
-  std::vector<StampedPose> groundTruthPoses() const override { return inner_->groundTruthPoses(); }
-  std::vector<io::GroundTruthState> groundTruthStates() const override {
-    return inner_->groundTruthStates();
-  }
-  std::vector<io::Landmark> landmarks() const override { return inner_->landmarks(); }
-  io::DatasetCalibration calibration() const override { return inner_->calibration(); }
-
- private:
-  std::shared_ptr<const io::DatasetSource> inner_;
-  int fail_after_;
-  bool hide_frames_;
-};
 
 TEST_F(PipelineRun, FrontendErrorEndsTheRunAndIsRethrownWithItsMessage) {
   const RunDataset failing =

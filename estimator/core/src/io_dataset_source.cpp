@@ -147,8 +147,10 @@ std::unique_ptr<DatasetSource> openDataset(const std::string& path, const Datase
   if (f == FileFormat::EcdFolder) return openEcdDataset(path, o);
   std::string known;
   for (const std::string& k : knownDatasetFormats()) known += (known.empty() ? "" : "; ") + k;
-  throw std::runtime_error(path + ": not a dataset this build reads (it looks like: " +
-                           formatName(f) + "; known: " + known + ")");
+  const std::string looks =
+      f == FileFormat::Unknown ? "" : std::string(" (detected: ") + formatName(f) + ")";
+  throw std::runtime_error(path + looks + ": not a dataset this build reads (known: " + known +
+                           ")");
 }
 
 }  // namespace gpeio::io
