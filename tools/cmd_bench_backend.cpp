@@ -88,7 +88,7 @@ int runBench(const BenchOptions& o) {
 
   const Timestamp t_first = data.imu.front().t_ns;
   const Timestamp t_stop = o.max_duration_s > 0
-                               ? std::min(data.imu.back().t_ns, t_first + fromSeconds(o.max_duration_s))
+                               ? std::min(data.imu.back().t_ns, t_first + fromSecondsChecked(o.max_duration_s, "--max-duration"))
                                : data.imu.back().t_ns;
   std::vector<FeatureObservation> obs;
   {
@@ -140,8 +140,10 @@ void registerBenchBackend(CLI::App& app, std::shared_ptr<CommandResult> result) 
   cmd->add_option("--method", o->method, "ct-imu or gp-imu (default gp-imu)");
   cmd->add_option("--set", o->sets, "Override for both runs, key=value (repeatable); keys:" + keys);
   cmd->add_option("--variant", o->variant, "Override for the variant only (repeatable)")->required();
-  cmd->add_option("--max-duration", o->max_duration_s, "Seconds of data (default 10; <= 0: all)");
-  cmd->add_option("--rounds", o->rounds, "Baseline/variant pairs, order alternating (default 2)");
+  cmd->add_option("--max-duration", o->max_duration_s, "Seconds of data (default 10; <= 0: all)")
+      ->check(finiteIn(-1e6, 1e6));
+  cmd->add_option("--rounds", o->rounds, "Baseline/variant pairs, order alternating (default 2)")
+      ->check(finiteIn(1, 1000));
   cmd->add_flag("--no-covariance", o->no_covariance, "Skip the marginal covariance");
   cmd->callback([o, result] {
     try {

@@ -99,23 +99,27 @@ void registerBenchFrontend(CLI::App& app, std::shared_ptr<CommandResult> result)
     std::uint64_t seed = 1;
   };
   auto o = std::make_shared<Opts>();
-  cmd->add_option("--width", o->width, "Image width (240)");
-  cmd->add_option("--height", o->height, "Image height (180)");
-  cmd->add_option("--speed", o->speed, "Texture speed, px/s (110: about 1.8 M events/s)");
-  cmd->add_option("--omega", o->omega, "Texture rotation rate, rad/s (0.3)");
-  cmd->add_option("--duration", o->duration, "Sequence length, s (1.0)");
-  cmd->add_option("--contrast", o->contrast, "Generator contrast threshold C (0.2)");
-  cmd->add_option("--contrast-hint", o->contrast_hint, "Tracker contrast_hint (1.0 = rpg_eklt)");
-  cmd->add_option("--threads", o->threads, "Threads of the parallel run (2)");
-  cmd->add_option("--update-every", o->update_every, "update_every_n_events (20)");
-  cmd->add_option("--max-corners", o->max_corners, "max_corners (100)");
-  cmd->add_option("--patch", o->patch, "patch_size (25)");
-  cmd->add_option("--max-iterations", o->max_iterations, "solver max_iterations (3)");
+  cmd->add_option("--width", o->width, "Image width (240)")->check(finiteIn(16, 4096));
+  cmd->add_option("--height", o->height, "Image height (180)")->check(finiteIn(16, 4096));
+  cmd->add_option("--speed", o->speed, "Texture speed, px/s (110: about 1.8 M events/s)")
+      ->check(finiteIn(0, 1e5));
+  cmd->add_option("--omega", o->omega, "Texture rotation rate, rad/s (0.3)")->check(finiteIn(-100, 100));
+  cmd->add_option("--duration", o->duration, "Sequence length, s (1.0)")->check(finiteIn(0, 3600, true));
+  cmd->add_option("--contrast", o->contrast, "Generator contrast threshold C (0.2)")->check(finiteIn(0, 10, true));
+  cmd->add_option("--contrast-hint", o->contrast_hint, "Tracker contrast_hint (1.0 = rpg_eklt)")->check(finiteIn(0, 10, true));
+  cmd->add_option("--threads", o->threads, "Threads of the parallel run (2)")->check(finiteIn(1, 64));
+  cmd->add_option("--update-every", o->update_every, "update_every_n_events (20)")->check(finiteIn(1, 1e6));
+  cmd->add_option("--max-corners", o->max_corners, "max_corners (100)")->check(finiteIn(1, 1e5));
+  cmd->add_option("--patch", o->patch, "patch_size (25)")->check(finiteIn(3, 255));
+  cmd->add_option("--max-iterations", o->max_iterations, "solver max_iterations (3)")->check(finiteIn(1, 1000));
   cmd->add_option("--baseline-fraction", o->baseline_fraction,
-                  "Fraction of the sequence run with the (slow) Ceres baseline (0.2)");
+                  "Fraction of the sequence run with the (slow) Ceres baseline (0.2)")
+      ->check(finiteIn(0, 1));
   cmd->add_option("--seed", o->seed, "Texture seed (1)");
-  cmd->add_option("--relin-theta", o->relin_theta, "Linearised: model rebuild angle, rad (0.1)");
-  cmd->add_option("--trust-radius", o->trust_radius, "Linearised: re-linearisation radius, px (1.0)");
+  cmd->add_option("--relin-theta", o->relin_theta, "Linearised: model rebuild angle, rad (0.1)")
+      ->check(finiteIn(0, 10, true));
+  cmd->add_option("--trust-radius", o->trust_radius, "Linearised: re-linearisation radius, px (1.0)")
+      ->check(finiteIn(0, 1e3, true));
   cmd->callback([o, result] {
     frontend::SyntheticTexture::Config tc;
     tc.num_blobs = 6000;
@@ -135,7 +139,7 @@ void registerBenchFrontend(CLI::App& app, std::shared_ptr<CommandResult> result)
     gc.dt_ns = Timestamp(std::max(1e4, 0.05 / std::max(1.0, o->speed) * 1e9));
     frontend::SyntheticEventGenerator gen(gc, frontend::movingTexture(tex, motion));
     Sequence seq;
-    seq.duration_ns = fromSeconds(o->duration);
+    seq.duration_ns = fromSecondsChecked(o->duration, "--duration");
     const Timestamp frame_dt = 50'000'000;
     gen.reset(0);
     std::cout << "bench-frontend: generating " << o->duration << " s of " << o->width << "x"

@@ -136,7 +136,8 @@ void registerBenchIo(CLI::App& app, std::shared_ptr<CommandResult> result) {
   auto force = std::make_shared<bool>(false);
   cmd->add_option("--out", *out, "Output directory for the synthetic files (must not exist unless --force)")
       ->required();
-  cmd->add_option("--events", *n, "Events in the large file (the small one has N/10)");
+  cmd->add_option("--events", *n, "Events in the large file (the small one has N/10)")
+      ->check(finiteIn(10, 1e10));
   cmd->add_option("--seed", *seed, "Seed of the synthetic stream");
   cmd->add_flag("--force", *force, "Write into an existing directory, replacing its bench files");
   cmd->callback([=] {

@@ -283,7 +283,7 @@ void registerBenchPreint(CLI::App& app, std::shared_ptr<CommandResult> result) {
   cmd->add_option("--out", o->out, "Also write DIR/preint_benchmark.md (DIR must not exist unless --force)");
   cmd->add_flag("--force", o->force, "Allow writing into an existing output directory");
   cmd->add_option("--seeds", o->seeds, "Windows (= noise seeds) per scenario and length")->check(CLI::PositiveNumber);
-  cmd->add_option("--euroc-windows", o->euroc_windows, "Windows per length on EuRoC");
+  cmd->add_option("--euroc-windows", o->euroc_windows, "Windows per length on EuRoC")->check(finiteIn(1, 1e6));
   cmd->add_option("--data", o->data, "Shared data folder (default $GPEIO_SHARED_DATA or ../shared/data)");
   cmd->callback([o, result] {
     namespace fs = std::filesystem;

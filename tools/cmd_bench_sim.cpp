@@ -106,7 +106,7 @@ int runBench(const std::vector<std::string>& scenes, const std::string& scene_di
       s.renderer.backend = sim::rendererBackendFromName(backend);
       sim::Simulator simulator(s);
       sim::SimulationOptions opt;
-      opt.duration_ns = duration > 0 ? fromSeconds(duration) : 0;  // 0: scene / whole run
+      opt.duration_ns = duration > 0 ? fromSecondsChecked(duration, "--duration") : 0;  // 0: scene / whole run
       const std::clock_t cpu0 = std::clock();
       sim::SimulationOutput r;
       try {
@@ -232,7 +232,8 @@ void registerBenchSim(CLI::App& app, std::shared_ptr<CommandResult> result) {
   cmd->add_option("--scene-dir", *dir, "Folder of the scene files");
   cmd->add_option("--duration", *duration,
                   "Simulated seconds per scene and resolution (0: the scene's duration_s, else "
-                  "the whole trajectory)");
+                  "the whole trajectory)")
+      ->check(finiteIn(0, 1e5));
   cmd->add_option("--out", *out, "Also write the table (markdown) to this file (must not exist)");
   cmd->callback([=] {
 #ifdef GPEIO_HAVE_SIMULATOR

@@ -65,10 +65,10 @@ void registerDemo(CLI::App& app, std::shared_ptr<CommandResult> result) {
   cmd->add_option("--out", *out, "Output directory (must not exist unless --force)");
   cmd->add_option("--scenes", *scenes, "Folder with the scene files (default: found beside the binary)");
   cmd->add_option("--duration", *duration, "Seconds of the rendered (events) simulation")
-      ->check(CLI::Range(0.1, 600.0));
+      ->check(finiteIn(0.1, 600.0));
   cmd->add_option("--estimate-duration", *est_duration,
                   "Seconds of data for the two back-end runs (10)")
-      ->check(CLI::Range(1.0, 600.0));
+      ->check(finiteIn(1.0, 600.0));
   cmd->add_flag("--force", *force, "Allow writing into an existing output directory");
   cmd->callback([=] {
     namespace fs = std::filesystem;

@@ -42,7 +42,7 @@ int runEval(const EvalOptions& o) {
   }
   EvalConfig cfg;
   cfg.alignment.method = parseAlignMethod(o.align);
-  cfg.alignment.window_ns = o.window_s > 0 ? fromSeconds(o.window_s) : 0;
+  cfg.alignment.window_ns = o.window_s > 0 ? fromSecondsChecked(o.window_s, "--align-window") : 0;
   cfg.alignment.min_extent_m = o.min_extent;
   cfg.alignment.allow_fallback = !o.no_fallback;
   if (o.assoc == "nearest") cfg.association.method = AssociationMethod::Nearest;
@@ -52,9 +52,9 @@ int runEval(const EvalOptions& o) {
   if (o.nees_align == "gauge") cfg.nees_alignment = NeesAlignment::Gauge;
   else if (o.nees_align == "same") cfg.nees_alignment = NeesAlignment::Headline;
   else throw std::runtime_error("--nees-align must be gauge or same, got '" + o.nees_align + "'");
-  cfg.association.max_dt_ns = fromSeconds(o.max_dt_s);
-  cfg.association.max_gap_ns = fromSeconds(o.max_gap_s);
-  cfg.association.time_offset_ns = fromSeconds(o.t_offset_s);
+  cfg.association.max_dt_ns = fromSecondsChecked(o.max_dt_s, "--max-dt");
+  cfg.association.max_gap_ns = fromSecondsChecked(o.max_gap_s, "--max-gap");
+  cfg.association.time_offset_ns = fromSecondsChecked(o.t_offset_s, "--t-offset");
   cfg.relative.lengths_pct = o.rel_pct;
   cfg.relative.lengths_m = o.rel_m;
   cfg.compute_relative = !o.no_relative;
@@ -131,8 +131,8 @@ void registerEval(CLI::App& app, std::shared_ptr<CommandResult> result) {
   cmd->add_option("--gt-format", o->gt_format, "auto|tum|csv|euroc|full")->capture_default_str();
   cmd->add_option("--est-format", o->est_format, "auto|tum|csv|euroc|full")->capture_default_str();
   cmd->add_option("--align", o->align, "se3|posyaw|sim3|none|se3-first|posyaw-first")->capture_default_str();
-  cmd->add_option("--align-window", o->window_s, "Alignment window from the first matched pose [s]; <= 0: all poses")->capture_default_str();
-  cmd->add_option("--min-extent", o->min_extent, "Position spread [m] below which a position-only fit is degenerate")->capture_default_str();
+  cmd->add_option("--align-window", o->window_s, "Alignment window from the first matched pose [s]; <= 0: all poses")->capture_default_str()->check(finiteIn(-1e9, 1e9));
+  cmd->add_option("--min-extent", o->min_extent, "Position spread [m] below which a position-only fit is degenerate")->capture_default_str()->check(finiteIn(0, 1e9));
   cmd->add_option("--nees-align", o->nees_align,
                   "gauge|same: NEES under the first pose's yaw and position (posyaw-first; none "
                   "stays none), the estimator's gauge, or under --align itself")
@@ -142,11 +142,11 @@ void registerEval(CLI::App& app, std::shared_ptr<CommandResult> result) {
                   "nearest|interp|linear: interp is cubic Hermite when the ground truth carries "
                   "velocities (groundtruth_full.txt), else linear/SLERP; linear forces linear/SLERP")
       ->capture_default_str();
-  cmd->add_option("--max-dt", o->max_dt_s, "nearest: max |t_gt - t_est| [s]")->capture_default_str();
-  cmd->add_option("--max-gap", o->max_gap_s, "interp, linear: max ground-truth gap bridged [s]")->capture_default_str();
-  cmd->add_option("--t-offset", o->t_offset_s, "Added to estimate times before matching [s]")->capture_default_str();
-  cmd->add_option("--rel-pct", o->rel_pct, "Relative-error lengths, % of the path length")->delimiter(',');
-  cmd->add_option("--rel-lengths", o->rel_m, "Relative-error lengths in metres (overrides --rel-pct)")->delimiter(',');
+  cmd->add_option("--max-dt", o->max_dt_s, "nearest: max |t_gt - t_est| [s]")->capture_default_str()->check(finiteIn(0, 1e6));
+  cmd->add_option("--max-gap", o->max_gap_s, "interp, linear: max ground-truth gap bridged [s]")->capture_default_str()->check(finiteIn(0, 1e6));
+  cmd->add_option("--t-offset", o->t_offset_s, "Added to estimate times before matching [s]")->capture_default_str()->check(finiteIn(-1e9, 1e9));
+  cmd->add_option("--rel-pct", o->rel_pct, "Relative-error lengths, % of the path length")->delimiter(',')->check(finiteIn(0, 100, true));
+  cmd->add_option("--rel-lengths", o->rel_m, "Relative-error lengths in metres (overrides --rel-pct)")->delimiter(',')->check(finiteIn(0, 1e9, true));
   cmd->add_flag("--no-relative", o->no_relative, "Skip the relative errors");
   cmd->add_option("--json", o->json_out, "Write the results as JSON to this file");
   cmd->add_flag("--per-pose", o->per_pose, "Include per-pose errors (and per-step NEES) in the JSON");

@@ -85,7 +85,7 @@ int runEvalTracks(const EvalTracksOpts& o) {
   if (gt.size() < 2) throw std::runtime_error(folder.groundtruth + ": fewer than 2 poses");
   const sim::SceneConfig scene = sim::loadScene(scene_path.string());
   const sim::RayCaster caster(scene.meshes);
-  const Timestamp shift = fromSeconds(calib->time_shift_s);
+  const Timestamp shift = fromSecondsChecked(calib->time_shift_s, "timeshift_cam_imu");
 
   auto poseAt = [&](Timestamp t_cam, SE3d* T_w_c) {
     const Timestamp t = t_cam + shift;
@@ -241,7 +241,8 @@ void registerEvalTracks(CLI::App& app, std::shared_ptr<CommandResult> result) {
   cmd->add_option("--out", o->out, "Output directory (track_accuracy.json)")->required();
   cmd->add_flag("--force", o->force, "Replace an existing track_accuracy.json");
   cmd->add_flag("--details", o->details, "Also write per-observation errors (track_errors.csv)");
-  cmd->add_option("--max-error", o->max_error_px, "Error counted as gross above this, px (20)");
+  cmd->add_option("--max-error", o->max_error_px, "Error counted as gross above this, px (20)")
+      ->check(finiteIn(0, 1e6, true));
   cmd->callback([o, result] { result->exit_code = runEvalTracks(*o); });
 }
 

@@ -105,6 +105,7 @@ class Inspector {
     EventReaderConfig cfg;
     cfg.width = w;
     cfg.height = h;
+    cfg.allow_empty = true;  // inspection reports "events: 0" instead of refusing the file
     EventReader r(path, cfg);
     const EventSummary s = summarizeEvents(r);
     out_ << in << "events: " << s.time.count << "\n";
@@ -315,8 +316,10 @@ void registerInspect(CLI::App& app, std::shared_ptr<CommandResult> result) {
   auto width = std::make_shared<int>(0);
   auto height = std::make_shared<int>(0);
   cmd->add_option("path", *paths, "Folder(s) or file(s) to inspect")->required();
-  cmd->add_option("--width", *width, "Sensor width for bounds checks of events (default: from camera.yaml)");
-  cmd->add_option("--height", *height, "Sensor height for bounds checks of events");
+  cmd->add_option("--width", *width, "Sensor width for bounds checks of events (default: from camera.yaml)")
+      ->check(finiteIn(1, 65536));
+  cmd->add_option("--height", *height, "Sensor height for bounds checks of events")
+      ->check(finiteIn(1, 65536));
   cmd->callback([=] {
     int refused = 0;
     for (const std::string& p : *paths) {

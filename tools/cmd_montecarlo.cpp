@@ -294,7 +294,8 @@ class Runner {
 
 int runMontecarlo(const McOptions& o) {
   const Study s = loadStudy(o.study, (sourceDir() / "scenes").string());
-  const std::vector<RunSpec> all = expandStudy(s);
+  // With --run-exe the back-end step is another program: its keys are its own.
+  const std::vector<RunSpec> all = expandStudy(s, o.run_exe.empty());
   const std::string hash = studyHash(s, all);
   int si = 0, sn = 1;
   if (!o.shard.empty()) std::tie(si, sn) = parseShard(o.shard);
@@ -482,6 +483,10 @@ int runMontecarlo(const McOptions& o) {
   }
   std::cerr << "gpeio montecarlo: all " << total << " runs done (" << failed
             << " not ok); results in " << (dir / "results.jsonl").string() << " and results.csv\n";
+  if (total > 0 && failed == total) {
+    std::cerr << "gpeio montecarlo: every run failed (see the reasons above and in results.csv)\n";
+    return 4;
+  }
   return 0;
 }
 
@@ -494,9 +499,10 @@ void registerMontecarlo(CLI::App& app, std::shared_ptr<CommandResult> result) {
   cmd->add_option("--study", o->study, "Study file (YAML, see reports/studies/README.md)")
       ->required()->check(CLI::ExistingFile);
   cmd->add_option("--out", o->out, "Study output folder (rerun the same command to resume)")->required();
-  cmd->add_option("--jobs,-j", o->jobs, "Parallel runs (default: hardware cores)");
+  cmd->add_option("--jobs,-j", o->jobs, "Parallel runs (default: hardware cores)")->check(finiteIn(1, 1024));
   cmd->add_option("--shard", o->shard, "Run only shard I of N (0-based I, runs with index % N == I)");
-  cmd->add_option("--max-runs", o->max_runs, "Start at most this many runs, then stop (exit 3)");
+  cmd->add_option("--max-runs", o->max_runs, "Start at most this many runs, then stop (exit 3)")
+      ->check(finiteIn(0, 1e15));
   cmd->add_option("--run-exe", o->run_exe,
                   "Executable for the `run` step (default: this gpeio); called as EXE run ...");
   cmd->add_flag("--list", o->list, "Print the (sharded) run list and exit");

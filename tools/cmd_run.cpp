@@ -176,7 +176,7 @@ int runRun(const RunOptions& o) {
 
   const Timestamp t_first = data.imu.front().t_ns, t_last = data.imu.back().t_ns;
   const Timestamp t_stop =
-      o.max_duration_s > 0 ? std::min(t_last, t_first + fromSeconds(o.max_duration_s)) : t_last;
+      o.max_duration_s > 0 ? std::min(t_last, t_first + fromSecondsChecked(o.max_duration_s, "--max-duration")) : t_last;
   const StopSignals stop_signals;
 
   // Observation source: the track file, or the front-end in its own thread.
@@ -189,6 +189,7 @@ int runRun(const RunOptions& o) {
   nlohmann::json fe_config;  // the front-end's effective settings, for run.json
   if (!use_frontend) {
     reader = std::make_unique<io::TrackReader>(tracks, nullptr);
+    reader->requireInImage(cfg.calib.camera.width, cfg.calib.camera.height);
     have_obs = reader->next(next_obs);
   } else {
 #if GPEIO_HAVE_FRONTEND
@@ -437,7 +438,8 @@ void registerRun(CLI::App& app, std::shared_ptr<CommandResult> result) {
                   "Feature-track file (# gpeio tracks v1); without it the event front-end runs "
                   "on the folder's events and frames, in a thread beside the back-end");
   cmd->add_option("--contrast-hint", o->contrast_hint,
-                  "Front-end: the sensor's contrast threshold C if known (0.3)");
+                  "Front-end: the sensor's contrast threshold C if known (0.3)")
+      ->check(finiteIn(0, 10, true));
   cmd->add_option("--frontend-threads", o->frontend_threads,
                   "Front-end tracker threads (1; features split by id, identical output)")
       ->check(CLI::Range(1, 64));
@@ -445,7 +447,8 @@ void registerRun(CLI::App& app, std::shared_ptr<CommandResult> result) {
   cmd->add_option("--set", o->sets, "Back-end override key=value (repeatable); keys:" + keys);
   cmd->add_option("--init", o->init, "auto (from IMU + tracks) or gt (diagnosis only)");
   cmd->add_option("--frame", o->frame, "Pose frame written: body (IMU, default) or camera");
-  cmd->add_option("--max-duration", o->max_duration_s, "Stop after this many seconds of data");
+  cmd->add_option("--max-duration", o->max_duration_s, "Stop after this many seconds of data")
+      ->check(finiteIn(0, 1e6, true));
   cmd->add_flag("--no-covariance", o->no_covariance, "Skip the marginal covariance (faster)");
   cmd->add_flag("--landmark-truth", o->landmark_truth,
                 "Diagnosis only, with --init gt: read the dataset's landmarks.txt; run.json gets "

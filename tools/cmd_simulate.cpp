@@ -124,7 +124,7 @@ int runSimulate(const std::string& scene_path, double duration, long long seed,
   fs::create_directories(partial);
   sim::Simulator simulator(scene);
   sim::SimulationOptions opt;
-  opt.duration_ns = duration > 0 ? fromSeconds(duration) : 0;
+  opt.duration_ns = duration > 0 ? fromSecondsChecked(duration, "--duration") : 0;
   opt.render = !no_render;
   opt.cancel = &g_cancel;
   g_cancel = false;
@@ -166,8 +166,10 @@ void registerSimulate(CLI::App& app, std::shared_ptr<CommandResult> result) {
   cmd->add_option("--scene", *scene, "Scene file (scenes/<name>.yaml)")->required();
   cmd->add_option("--out", *out, "Output directory (must not exist unless --force)")->required();
   cmd->add_option("--duration", *duration,
-                  "Simulated seconds (default: the scene's duration_s, else the whole trajectory)");
-  cmd->add_option("--seed", *seed, "Master seed (default: the scene's seed)");
+                  "Simulated seconds (default: the scene's duration_s, else the whole trajectory)")
+      ->check(finiteIn(0, 1e5, true));
+  cmd->add_option("--seed", *seed, "Master seed (default: the scene's seed)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--force", *force, "Replace an existing output directory");
   cmd->add_flag("--no-render", *no_render,
                 "IMU, ground truth, landmarks and ideal tracks only (no events or frames)");

@@ -158,7 +158,7 @@ int runTrack(const TrackOpts& o) {
   std::vector<Event> batch;
   bool have = reader.next(batch);
   if (have && !batch.empty()) t_start = std::min(t_start, batch.front().t_ns);
-  if (o.max_duration > 0) t_end = t_start + fromSeconds(o.max_duration);
+  if (o.max_duration > 0) t_end = t_start + fromSecondsChecked(o.max_duration, "--max-duration");
 
   // Visualisation: frames spread evenly over the frames inside the window.
   std::set<size_t> viz_idx;
@@ -301,32 +301,40 @@ void registerTrack(CLI::App& app, std::shared_ptr<CommandResult> result) {
   cmd->add_option("--out", o->out, "Output directory (tracks.txt, viz/)")->required();
   cmd->add_flag("--force", o->force, "Replace an existing tracks.txt");
   cmd->add_flag("--viz", o->viz, "Write PNGs of a few frames with the recent track tails");
-  cmd->add_option("--max-duration", o->max_duration, "Process only the first S seconds (0 = all)");
-  cmd->add_option("--threads", o->threads, "Tracker threads (1)");
+  cmd->add_option("--max-duration", o->max_duration, "Process only the first S seconds (0 = all)")
+      ->check(finiteIn(0, 1e6));
+  cmd->add_option("--threads", o->threads, "Tracker threads (1)")->check(finiteIn(1, 64));
   cmd->add_option("--contrast-hint", o->contrast_hint,
                   "Tracker contrast_hint: the sensor's contrast threshold C if known (0.3, the "
-                  "simulated scenes' C; 1.0 = rpg_eklt batch sizes, 3x fewer events per batch)");
+                  "simulated scenes' C; 1.0 = rpg_eklt batch sizes, 3x fewer events per batch)")
+      ->check(finiteIn(0, 10, true));
   cmd->add_option("--solver", o->solver,
                   "Patch solver: linear (cached linearised model, default), exact (LM on the "
                   "exact cost), ceres");
-  cmd->add_option("--viz-frames", o->viz_frames, "Number of visualised frames (6)");
+  cmd->add_option("--viz-frames", o->viz_frames, "Number of visualised frames (6)")->check(finiteIn(1, 1000));
   cmd->add_flag("--no-verify", o->no_verify,
                 "Disable the frame verification (align each feature's patch to every frame)");
   cmd->add_flag("--no-correct", o->no_correct,
                 "Frame verification only drops features; no position correction");
-  cmd->add_option("--verify-ncc", o->verify_ncc, "Frame verification: min NCC (0.95)");
+  cmd->add_option("--verify-ncc", o->verify_ncc, "Frame verification: min NCC (0.95)")->check(finiteIn(-1, 1));
   cmd->add_option("--verify-quadrant-ncc", o->verify_qncc,
-                  "Frame verification: min NCC of each textured patch quadrant (-1 = off)");
+                  "Frame verification: min NCC of each textured patch quadrant (-1 = off)")
+      ->check(finiteIn(-1, 1));
   cmd->add_option("--verify-quadrant-shift", o->verify_qshift,
-                  "Frame verification: max shift a patch quadrant pulls away, px (0.3)");
+                  "Frame verification: max shift a patch quadrant pulls away, px (0.3)")
+      ->check(finiteIn(0, 1e3));
   cmd->add_option("--verify-quadrant-damping", o->verify_qdamp,
-                  "Frame verification: damping of the quadrant shift (x trace/2; 0.1)");
+                  "Frame verification: damping of the quadrant shift (x trace/2; 0.1)")
+      ->check(finiteIn(0, 1e6));
   cmd->add_option("--verify-offset", o->verify_offset,
-                  "Frame verification: max |frame - event| position, px (1.5)");
+                  "Frame verification: max |frame - event| position, px (1.5)")
+      ->check(finiteIn(0, 1e3));
   cmd->add_option("--reanchor", o->reanchor,
-                  "Frame verification: re-anchor the template beyond this deformation (0.05)");
+                  "Frame verification: re-anchor the template beyond this deformation (0.05)")
+      ->check(finiteIn(0, 1e3));
   cmd->add_option("--max-deform", o->max_deform,
-                  "Frame verification: drop beyond this deformation (0.6)");
+                  "Frame verification: drop beyond this deformation (0.6)")
+      ->check(finiteIn(0, 1e3));
   cmd->callback([o, result] { result->exit_code = runTrack(*o); });
 }
 

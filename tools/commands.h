@@ -4,9 +4,31 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdlib>
 #include <memory>
+#include <sstream>
+#include <string>
 
 namespace gpeio::tools {
+
+/// Option check: a finite number in [lo, hi] ((lo, hi] with lo_open). Unlike CLI::Range it
+/// refuses NaN (every comparison with NaN is false) and inf; the error names the value and
+/// the allowed range (CLI11 adds the option's name).
+inline CLI::Validator finiteIn(double lo, double hi, bool lo_open = false) {
+  std::ostringstream range;
+  range << (lo_open ? "(" : "[") << lo << ", " << hi << "]";
+  const std::string allowed = range.str();
+  return CLI::Validator(
+      [=](std::string& s) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(s.c_str(), &end);
+        const bool parsed = !s.empty() && end == s.c_str() + s.size();
+        if (parsed && std::isfinite(v) && (lo_open ? v > lo : v >= lo) && v <= hi) return {};
+        return "value '" + s + "' is not a finite number in " + allowed;
+      },
+      "FINITE in " + allowed);
+}
 
 /// Exit code slot shared by the subcommands (set by the callback that ran).
 struct CommandResult {

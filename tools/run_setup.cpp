@@ -112,6 +112,9 @@ double parseNumber(const std::string& key, const std::string& value) {
 int parseInt(const std::string& key, const std::string& value) {
   const double x = parseNumber(key, value);
   if (x != std::floor(x)) throw std::invalid_argument("--set " + key + ": '" + value + "' is not an integer");
+  // The cast of a value outside int is undefined: refuse it here, the range checks follow.
+  if (std::abs(x) > 2147483647.0)
+    throw std::invalid_argument("--set " + key + ": '" + value + "' is outside the int range");
   return static_cast<int>(x);
 }
 }  // namespace
@@ -137,7 +140,7 @@ void applyOverride(backend::BackendConfig& cfg, const std::string& assignment) {
   else if (key == "window_knots") cfg.window_knots = parseInt(key, value);
   else if (key == "init_window_s") cfg.init_window_s = parseNumber(key, value);
   else if (key == "init_max_window_s") cfg.init_max_window_s = parseNumber(key, value);
-  else if (key == "knot_dt_s") cfg.knot_dt_ns = fromSeconds(parseNumber(key, value));
+  else if (key == "knot_dt_s") cfg.knot_dt_ns = fromSecondsChecked(parseNumber(key, value), "--set knot_dt_s");
   else if (key == "pixel_sigma") cfg.pixel_sigma = parseNumber(key, value);
   else if (key == "huber_px") cfg.huber_px = parseNumber(key, value);
   else if (key == "whiten_distortion") cfg.whiten_distortion = parseInt(key, value) != 0;

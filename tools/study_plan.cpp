@@ -14,6 +14,9 @@
 #ifdef GPEIO_HAVE_SIMULATOR
 #include "gpeio/sim/scene.h"
 #endif
+#if GPEIO_HAVE_BACKEND
+#include "run_setup.h"
+#endif
 
 namespace gpeio::tools::study {
 
@@ -93,6 +96,7 @@ void checkParamName(const std::string& file, const YAML::Node& n, const std::str
     failAt(file, n, name, e.what());
   }
 }
+
 
 }  // namespace
 
@@ -247,6 +251,10 @@ Study loadStudy(const std::string& path, const std::string& default_scene_dir) {
       if (std::set<std::string>(values.begin(), values.end()).size() != values.size()) {
         failAt(path, kv.second, "sweeps." + name, "values must be distinct");
       }
+      for (size_t i = 0; i < values.size(); ++i) {
+        if (kv.second[i].Mark().line >= 0)
+          s.value_lines[name + "=" + values[i]] = kv.second[i].Mark().line + 1;
+      }
       if (name.find("imu_noise_scale") != std::string::npos) {
         for (size_t i = 0; i < values.size(); ++i) {
           if (!(number(path, kv.second[i], "sweeps." + name) >= 0)) {
@@ -267,6 +275,11 @@ Study loadStudy(const std::string& path, const std::string& default_scene_dir) {
         if (sw == name) failAt(path, kv.first, "set." + name, "is also swept");
       }
       s.fixed.push_back({name, scalar(path, kv.second, "set." + name)});
+      if (kv.second.Mark().line >= 0)
+        s.value_lines[name + "=" + s.fixed.back().value] = kv.second.Mark().line + 1;
+      if (name.find("imu_noise_scale") != std::string::npos &&
+          !(number(path, kv.second, "set." + name) >= 0))
+        failAt(path, kv.second, "set." + name, "must be >= 0");
     }
   }
   if (root["timeout_s"]) s.timeout_s = number(path, root["timeout_s"], "timeout_s");
@@ -306,10 +319,91 @@ std::vector<std::vector<Param>> sweepPoints(const Study& s) {
 
 }  // namespace
 
-std::vector<RunSpec> expandStudy(const Study& s) {
+#if GPEIO_HAVE_BACKEND
+namespace {
+
+/// Parses every back-end value of the study as `gpeio run --set` would (key known, value a
+/// number of the right kind), naming its line; the ranges need the whole configuration.
+void checkBackendValues(const Study& s) {
+  const auto check = [&](const std::string& key, const std::string& name, const std::string& value) {
+    for (const std::string& part : splitPlus(name)) {
+      if (paramKind(part) != ParamKind::Backend) continue;
+      backend::BackendConfig cfg;
+      try {
+        applyOverride(cfg, backendKey(part) + "=" + value);
+      } catch (const std::exception& e) {
+        const auto line = s.value_lines.find(name + "=" + value);
+        throw std::runtime_error(
+            s.file + (line == s.value_lines.end() ? "" : ":" + std::to_string(line->second)) +
+            ": key '" + key + "': " + e.what());
+      }
+    }
+  };
+  for (const auto& [name, values] : s.sweeps)
+    for (const std::string& v : values) check("sweeps." + name, name, v);
+  for (const Param& p : s.fixed) check("set." + p.name, p.name, p.value);
+}
+
+}  // namespace
+#endif
+
+#if defined(GPEIO_HAVE_SIMULATOR) && GPEIO_HAVE_BACKEND
+namespace {
+
+/// What a run's back-end configuration takes from its simulated dataset.
+struct SceneInputs {
+  CameraImuCalib calib;
+  ImuNoise noise;
+};
+
+/// Builds the configuration `gpeio run` will use for this run and validates it; the error
+/// names the study file, the run and every back-end setting with its line.
+void checkBackendConfig(const Study& s, const std::string& scene, const std::string& method,
+                        const SceneInputs& in, const std::vector<Param>& all,
+                        const std::vector<std::string>& run_sets) {
+  backend::BackendConfig cfg;
+  try {
+    cfg.method = backend::methodFromName(method);
+    cfg.calib = in.calib;
+    cfg.inertial.preintegration.noise = in.noise;
+    if (s.init == "gt") cfg.init_mode = backend::InitMode::GroundTruth;
+    for (const std::string& kv : run_sets) applyOverride(cfg, kv);
+    cfg.validate();
+  } catch (const std::exception& e) {
+    std::string settings;
+    for (const Param& p : all) {
+      bool backend = false;
+      for (const std::string& part : splitPlus(p.name)) backend |= paramKind(part) == ParamKind::Backend;
+      if (!backend) continue;
+      const auto line = s.value_lines.find(p.name + "=" + p.value);
+      settings += (settings.empty() ? " " : ", ") + p.name + "=" + p.value;
+      if (line != s.value_lines.end()) settings += " (line " + std::to_string(line->second) + ")";
+    }
+    throw std::runtime_error(s.file + ": scene '" + scene + "', method " + method +
+                             (settings.empty() ? std::string(", default back-end settings")
+                                               : ", back-end settings" + settings) +
+                             ": " + e.what());
+  }
+}
+
+}  // namespace
+#endif
+
+std::vector<RunSpec> expandStudy(const Study& s, bool check_backend) {
   std::vector<RunSpec> runs;
   std::set<std::string> ids;
-  std::map<std::string, std::vector<std::string>> validated;  // scene + scene params -> sets
+  struct Validated {
+    std::vector<std::string> sets;  ///< `gpeio simulate --set` of the scene and its params
+#if defined(GPEIO_HAVE_SIMULATOR) && GPEIO_HAVE_BACKEND
+    SceneInputs inputs;
+#endif
+  };
+  std::map<std::string, Validated> validated;  // scene + scene params -> sets
+#if GPEIO_HAVE_BACKEND
+  if (check_backend) checkBackendValues(s);
+#else
+  (void)check_backend;
+#endif
   for (size_t si = 0; si < s.scene_names.size(); ++si) {
     for (const auto& point : sweepPoints(s)) {
       std::vector<Param> all = s.fixed;
@@ -342,19 +436,32 @@ std::vector<RunSpec> expandStudy(const Study& s) {
         } catch (const std::exception& e) {
           throw std::runtime_error(s.file + ": scene '" + s.scene_names[si] + "': " + e.what());
         }
-        std::vector<std::string> sets = sim_sets;
+        Validated v;
+        v.sets = sim_sets;
+        ImuNoise n = sc.imu.noise;
         if (has_scale) {
-          const ImuNoise& n = sc.imu.noise;
-          sets.push_back("imu.accelerometer_noise_density=" + fmt17(n.accel_noise_density * imu_scale));
-          sets.push_back("imu.accelerometer_random_walk=" + fmt17(n.accel_random_walk * imu_scale));
-          sets.push_back("imu.gyroscope_noise_density=" + fmt17(n.gyro_noise_density * imu_scale));
-          sets.push_back("imu.gyroscope_random_walk=" + fmt17(n.gyro_random_walk * imu_scale));
+          n.accel_noise_density *= imu_scale;
+          n.accel_random_walk *= imu_scale;
+          n.gyro_noise_density *= imu_scale;
+          n.gyro_random_walk *= imu_scale;
+          v.sets.push_back("imu.accelerometer_noise_density=" + fmt17(n.accel_noise_density));
+          v.sets.push_back("imu.accelerometer_random_walk=" + fmt17(n.accel_random_walk));
+          v.sets.push_back("imu.gyroscope_noise_density=" + fmt17(n.gyro_noise_density));
+          v.sets.push_back("imu.gyroscope_random_walk=" + fmt17(n.gyro_random_walk));
         }
-        it = validated.emplace(vkey, sets).first;
+#if GPEIO_HAVE_BACKEND
+        v.inputs = {sc.calib, n};
+#endif
+        it = validated.emplace(vkey, v).first;
 #else
         throw std::runtime_error("gpeio montecarlo: this build has no simulator");
 #endif
       }
+#if defined(GPEIO_HAVE_SIMULATOR) && GPEIO_HAVE_BACKEND
+      if (check_backend)
+        for (const std::string& method : s.methods)
+          checkBackendConfig(s, s.scene_names[si], method, it->second.inputs, all, run_sets);
+#endif
       for (const std::string& method : s.methods) {
         for (const std::uint64_t seed : s.seeds) {
           RunSpec r;
@@ -367,7 +474,7 @@ std::vector<RunSpec> expandStudy(const Study& s) {
           r.seed = seed;
           r.duration_s = s.scene_duration_s.at(si);
           r.swept = point;
-          r.simulate_sets = it->second;
+          r.simulate_sets = it->second.sets;
           r.run_sets = run_sets;
           std::string c = "scene=" + r.scene + ";duration_s=" + fmt17(r.duration_s) +
                           ";input=" + r.input + ";init=" + r.init + ";method=" + method +

@@ -32,10 +32,15 @@
 //                                 passed as `gpeio run --set <key>=<value>`
 //   a+b                           one value for several parameters, e.g.
 //                                 events.C_pos+events.C_neg: [0.2, 0.3, 0.5]
-// Errors name "<study file>:<line>: key '<key>': <what>".
+// Errors name "<study file>:<line>: key '<key>': <what>". The whole plan is checked before
+// anything runs (so `--list` refuses a bad study): each scene with its overrides by the scene
+// loader, each back-end value by the parser of `gpeio run --set`, and the effective back-end
+// configuration of every planned run (the scene's camera and IMU noise, the method, the
+// overrides) by BackendConfig::validate().
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -63,6 +68,8 @@ struct Study {
   std::vector<std::pair<std::string, std::vector<std::string>>> sweeps;  ///< file order
   std::vector<Param> fixed;
   double timeout_s = 900, diverge_threshold_m = 10;
+  /// "<param>=<value>" of each sweep value and fixed setting -> its line in the file.
+  std::map<std::string, long> value_lines;
 };
 
 struct RunSpec {
@@ -82,7 +89,9 @@ Study loadStudy(const std::string& path, const std::string& default_scene_dir);
 
 /// Order: scene, sweep point, method, seed (all in file order). Validates every scene with
 /// its overrides (throws naming the key) and resolves imu_noise_scale into scene densities.
-std::vector<RunSpec> expandStudy(const Study& s);
+/// check_backend: also validate each run's effective back-end configuration (false when
+/// another executable runs the back-end step and its keys are its own).
+std::vector<RunSpec> expandStudy(const Study& s, bool check_backend = true);
 
 /// Hash of the study's identity (name and every run's canonical text), 16 hex digits.
 std::string studyHash(const Study& s, const std::vector<RunSpec>& runs);

@@ -216,12 +216,13 @@ void loadTrajectory(MapReader r, SceneConfig* s, const fs::path& base, const Sce
     t.type = TrajectoryConfig::Type::Shake;
     ShakeConfig& c = t.shake;
     c.T_w_x0 = r.pose("centre", c.T_w_x0);
-    c.peak_rate = r.vec3("peak_rate", c.peak_rate);
-    c.rot_freq_hz = r.vec3("rot_freq_hz", c.rot_freq_hz);
-    c.rot_phase = r.vec3("rot_phase", c.rot_phase);
-    c.peak_accel = r.vec3("peak_accel", c.peak_accel);
-    c.lin_freq_hz = r.vec3("lin_freq_hz", c.lin_freq_hz);
-    c.lin_phase = r.vec3("lin_phase", c.lin_phase);
+    // Rates and accelerations far beyond any camera rig, yet finite through the motion model.
+    c.peak_rate = r.vec3("peak_rate", c.peak_rate, -1e3, 1e3);
+    c.rot_freq_hz = r.vec3("rot_freq_hz", c.rot_freq_hz, 1e-3, 1e3);
+    c.rot_phase = r.vec3("rot_phase", c.rot_phase, -1e3, 1e3);
+    c.peak_accel = r.vec3("peak_accel", c.peak_accel, -1e4, 1e4);
+    c.lin_freq_hz = r.vec3("lin_freq_hz", c.lin_freq_hz, 1e-3, 1e3);
+    c.lin_phase = r.vec3("lin_phase", c.lin_phase, -1e3, 1e3);
     if (c.rot_freq_hz.minCoeff() <= 0 || c.lin_freq_hz.minCoeff() <= 0) {
       r.fail("rot_freq_hz", "frequencies must be > 0");
     }

@@ -61,6 +61,9 @@ double asReal(const MapReader& r, const YAML::Node& n, const std::string& key) {
   try {
     const double v = n.as<double>();
     if (!std::isfinite(v)) r.failAt(n, key, "value must be finite");
+    if (std::abs(v) > kMaxAbsNumber)
+      r.failAt(n, key, "value " + fmt(v) + " is out of range (scene numbers must be within +-" +
+                           fmt(kMaxAbsNumber) + ")");
     return v;
   } catch (const YAML::BadConversion&) {
     r.failAt(n, key, "expected a number, got '" + n.Scalar() + "'");
@@ -155,10 +158,13 @@ std::vector<double> MapReader::list(const std::string& key, size_t min_n, size_t
   return v;
 }
 
-Vec3 MapReader::vec3(const std::string& key, const Vec3& def) {
+Vec3 MapReader::vec3(const std::string& key, const Vec3& def, double lo, double hi) {
   used_.insert(key);
   if (!has(key)) return def;
   const std::vector<double> v = list(key, 3, 3);
+  for (double x : v)
+    if (x < lo || x > hi)
+      failAt(node_[key], key, "value " + fmt(x) + " is out of range [" + fmt(lo) + ", " + fmt(hi) + "]");
   return Vec3(v[0], v[1], v[2]);
 }
 

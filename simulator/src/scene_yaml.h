@@ -14,6 +14,11 @@
 
 namespace gpeio::sim::detail {
 
+/// Largest magnitude of any number in a scene file (every key without a tighter range): far
+/// beyond any scene (positions, rates), small enough that the motion and the IMU it implies
+/// stay finite.
+constexpr double kMaxAbsNumber = 1e9;
+
 class MapReader {
  public:
   /// node must be a map (or null/absent = empty map); path is the key path of the node.
@@ -34,7 +39,9 @@ class MapReader {
   std::string requiredStr(const std::string& key);
   /// A list of numbers with size in [min_n, max_n].
   std::vector<double> list(const std::string& key, size_t min_n, size_t max_n);
-  Vec3 vec3(const std::string& key, const Vec3& def);
+  /// Three numbers, each in [lo, hi].
+  Vec3 vec3(const std::string& key, const Vec3& def, double lo = -kMaxAbsNumber,
+            double hi = kMaxAbsNumber);
   /// <pose> map (see scene.h); def if absent.
   SE3d pose(const std::string& key, const SE3d& def);
   /// Parses the current map itself as a <pose> (keys position/rotation/rotation_rpy_deg/look_at).

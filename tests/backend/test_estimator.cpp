@@ -5,10 +5,12 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
 #include <iostream>
+#include <limits>
 #include <string>
 #include <thread>
 #include <utility>
@@ -724,6 +726,64 @@ TEST(Estimator, RejectsBadInput) {
       // --set qc_rotation_scale=0
       {"inertial.wnoa.Qc",
        [](backend::BackendConfig& c) { c.inertial.wnoa.Qc.bottomRightCorner<3, 3>() *= 0.0; }},
+      // --set num_threads=-3: Ceres refused every solve (0 iterations) and the run exited 0
+      {"num_threads = -3 is out of range (allowed: [1, 256])", [](auto& c) { c.num_threads = -3; }},
+      {"num_threads", [](auto& c) { c.num_threads = 0; }},
+      {"num_threads", [](auto& c) { c.num_threads = 100000; }},
+      {"knot_dt_ns", [](auto& c) { c.knot_dt_ns = 20 * kSToNs; }},
+      {"window_knots", [](auto& c) { c.window_knots = 1 << 30; }},
+      {"pixel_sigma", [](auto& c) { c.pixel_sigma = std::numeric_limits<double>::infinity(); }},
+      {"huber_px", [](auto& c) { c.huber_px = std::nan(""); }},
+      {"chi2_gate", [](auto& c) { c.chi2_gate = std::numeric_limits<double>::infinity(); }},
+      {"max_outliers_per_track", [](auto& c) { c.max_outliers_per_track = -1; }},
+      {"max_landmarks", [](auto& c) { c.max_landmarks = -1; }},
+      {"max_iterations", [](auto& c) { c.max_iterations = 0; }},
+      {"max_solver_time_s", [](auto& c) { c.max_solver_time_s = 0; }},
+      {"prior_rows_per_factor", [](auto& c) { c.prior_rows_per_factor = 0; }},
+      {"max_obs_per_interval", [](auto& c) { c.max_obs_per_interval = 0; }},
+      {"absolute_cost_tolerance",
+       [](auto& c) { c.absolute_cost_tolerance = std::numeric_limits<double>::infinity(); }},
+      {"gp_visual_bias_jacobian_start_s",
+       [](auto& c) { c.gp_visual_bias_jacobian_start_s = std::numeric_limits<double>::infinity(); }},
+      {"triangulation.min_parallax_deg", [](auto& c) { c.triangulation.min_parallax_deg = -1; }},
+      {"triangulation.max_depth_m", [](auto& c) { c.triangulation.max_depth_m = 0.01; }},
+      {"triangulation.gauss_newton_iterations",
+       [](auto& c) { c.triangulation.gauss_newton_iterations = -1; }},
+      {"static_gyro_std", [](auto& c) { c.static_gyro_std = 0; }},
+      {"static_accel_std", [](auto& c) { c.static_accel_std = std::nan(""); }},
+      {"static_max_flow_px", [](auto& c) { c.static_max_flow_px = -1; }},
+      {"static_sigma_accel", [](auto& c) { c.static_sigma_accel = std::numeric_limits<double>::infinity(); }},
+      {"init_min_median_depth_m", [](auto& c) { c.init_min_median_depth_m = -1; }},
+      {"max_speed", [](auto& c) { c.max_speed = std::nan(""); }},
+      {"max_bias_accel", [](auto& c) { c.max_bias_accel = 0; }},
+      {"max_bias_gyro", [](auto& c) { c.max_bias_gyro = -1; }},
+      {"min_landmarks", [](auto& c) { c.min_landmarks = -1; }},
+      {"vision_lost_s", [](auto& c) { c.vision_lost_s = 0; }},
+      {"warm_restart", [](auto& c) { c.warm_restart = 2; }},
+      {"warm_max_gap_s", [](auto& c) { c.warm_max_gap_s = -1; }},
+      {"warm_min_interval_s", [](auto& c) { c.warm_min_interval_s = std::nan(""); }},
+      {"warm_sigma_tilt", [](auto& c) { c.warm_sigma_tilt = 0; }},
+      {"warm_sigma_velocity", [](auto& c) { c.warm_sigma_velocity = -1; }},
+      {"warm_sigma_bg", [](auto& c) { c.warm_sigma_bg = 0; }},
+      {"init_sigma_omega", [](auto& c) { c.init_sigma_omega = 0; }},
+      {"init_sigma_tilt_moving", [](auto& c) { c.init_sigma_tilt_moving = -1; }},
+      {"init_sigma_position", [](auto& c) { c.init_sigma_position = std::numeric_limits<double>::infinity(); }},
+      {"calib.camera", [](auto& c) { c.calib.camera.cx = std::nan(""); }},
+      {"calib.camera", [](auto& c) { c.calib.camera.dist[0] = std::numeric_limits<double>::infinity(); }},
+      {"calib.time_shift_s", [](auto& c) { c.calib.time_shift_s = 1e9; }},
+      {"inertial noise gyro_noise_density", [](auto& c) { c.inertial.preintegration.noise.gyro_noise_density = 0; }},
+      {"inertial noise rate_hz",
+       [](auto& c) { c.inertial.preintegration.noise.rate_hz = std::numeric_limits<double>::infinity(); }},
+      {"inertial.gravity_w", [](auto& c) { c.inertial.gravity_w.z() = std::nan(""); }},
+      {"inertial.wnoa.adaptive.scale", [](auto& c) { c.inertial.wnoa.adaptive.scale = -1; }},
+      {"gp.state_freq_hz", [](auto& c) { c.gp.state_freq_hz = 0; }},
+      {"gp.lengthscale_factor", [](auto& c) { c.gp.lengthscale_factor = std::nan(""); }},
+      {"gp.overlap_states", [](auto& c) { c.gp.overlap_states = 1; }},
+      {"gp.max_iterations", [](auto& c) { c.gp.max_iterations = 0; }},
+      {"gp.tolerance_rad", [](auto& c) { c.gp.tolerance_rad = 0; }},
+      {"gp.prior_weight", [](auto& c) { c.gp.prior_weight = -1; }},
+      {"gp.jitter", [](auto& c) { c.gp.jitter = std::numeric_limits<double>::infinity(); }},
+      {"gp.cache_capacity", [](auto& c) { c.gp.cache_capacity = 0; }},
   };
   for (const auto& [what, set] : invalid) {
     backend::BackendConfig cfg = sc.cfg;

@@ -240,6 +240,21 @@ TEST(Evaluate, FirstFiveSecondsAlignmentVersusWholeTrajectory) {
   EXPECT_DOUBLE_EQ(r.relative[0].length_pct, 10.0);
 }
 
+TEST(Evaluate, RefusesANonFiniteMetricInsteadOfReportingIt) {
+  // One ground-truth position of 1e308 (past the alignment window): the path length is
+  // infinite, and every "% of the path" would read 0.000 %.
+  auto gt = makeTrajectory(30.0, 20.0);
+  const std::vector<StampedPose> est = gt;
+  gt[400].T_w_b.translation().x() = 1e308;
+  try {
+    evaluate(gt, est, EvalConfig{});
+    ADD_FAILURE() << "an infinite path length was reported";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("ground-truth path length is inf"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Evaluate, NeesUsesGroundTruthMappedIntoTheEstimateFrame) {
   const auto gt = makeTrajectory(12.0, 20.0);
   std::mt19937_64 rng(41);

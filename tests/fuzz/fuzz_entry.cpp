@@ -201,7 +201,7 @@ std::vector<std::string> seedCorpus(Target t) {
     case Target::EcdGroundTruth:
     case Target::Tum: return {"# timestamp tx ty tz qx qy qz qw\r\n1.0 1 2 3 0 0 0 1\r\n1.5 1 2 3 0 0 0.70710678 0.70710678\r\n"};
     case Target::EcdImages: return {"# t path\n1.0 images/frame_00000000.png\n1.05 images/frame_00000001.png\n"};
-    case Target::EcdCalib: return {"199.092366542 198.82882047 132.192071378 110.712660011 -0.368436311798 0.150947243557 -0.000296130534385 -0.000759431726241 0.0\r\n", "200 199 132 110"};
+    case Target::EcdCalib: return {"199.092366542 198.82882047 132.192071378 110.712660011 -0.368436311798 0.150947243557 -0.000296130534385 -0.000759431726241 0.0\r\n", "200 199 132 110\n"};
     case Target::GroundTruthFull:
       return {"# t_ns px py pz qx qy qz qw vx vy vz wx wy wz bax bay baz bgx bgy bgz\n"
               "1000 1 2 3 0 0 0 1 0.1 0.2 0.3 0 0 0.5 0.01 0.02 0.03 1e-4 2e-4 3e-4\n"};

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <string>
+#include <utility>
 
 #include "fuzz_entry.h"
 
@@ -83,6 +85,25 @@ TEST(IoFuzzReplay, MutationsAreAcceptedOrRejectedCleanly) {
     EXPECT_GT(accepted, 0) << targetName(t);
     EXPECT_GT(rejected, 0) << targetName(t);
   }
+}
+
+TEST(IoFuzzReplay, KnownBadInputsAreRejected) {
+  // Inputs once accepted or mis-parsed: each must now be refused with a ParseError.
+  const std::pair<Target, std::string> cases[] = {
+      {Target::Events, "33333333333333333333.5 1 1 1\n"},  // digits summed before counted
+      {Target::Events, ""},                                 // 0-byte events.txt
+      {Target::Events, "# t x y p\n"},
+      {Target::Tum, "1.0 0 0 0 0 0 0 1\n2.0 1e308 0 0 0 0 0 1\n"},  // infinite path length
+      {Target::EcdGroundTruth, "1.0 0 -1e10 0 0 0 0 1\n"},
+      {Target::CsvTrajectory, "0,1e308,0,0,0,0,0,1\n"},
+      {Target::EurocGroundTruth, "1,0,0,0,1,0,0,0,0,0,0,0,0,0,1e300,0,0\n"},
+      {Target::EcdCalib, "199.092366542 198.82882047 132.19"},  // cut inside a number
+      {Target::EcdCalib, "199.092366542 198.82882047 132.192071378 110.7"},
+      {Target::EcdCalib, "200 199 132 110 -0.3 0.1 0.001 0.002"},  // 9 values cut after 8
+  };
+  for (const auto& [t, s] : cases)
+    EXPECT_EQ(runTarget(t, reinterpret_cast<const std::uint8_t*>(s.data()), s.size()), 0)
+        << targetName(t) << " accepted:\n" << s;
 }
 
 TEST(IoFuzzReplay, EmptyAndGarbageInputs) {

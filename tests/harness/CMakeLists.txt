@@ -18,6 +18,7 @@ foreach(case
     DiskFull.test_step_exiting_74_stops_then_resumes
     Provenance.test_study_manifest_records_source_version_and_settings
     Failures.test_failing_diverging_timeout_recorded
+    Failures.test_every_run_failed_is_not_success
     SceneSet.test_simulate_set_and_imu_noise_scale
     Report.test_study_and_run_reports
     Report.test_report_names_paths_relative_to_the_study_folder

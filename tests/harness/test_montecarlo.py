@@ -354,6 +354,14 @@ class Failures(Base):
         self.assertTrue(all("fake failure" in r["reason"] and r["failed_step"] == "run" for r in failed))
         self.assertIn("failed", p.stderr)
 
+    def test_every_run_failed_is_not_success(self):
+        s = self.study("allfail", "scenes: [shapes]\nmethods: [gp-imu]\nseeds: [1, 2]\n"
+                       "set:\n  backend.fake_fail: 1\n")
+        p = self.mc(s, os.path.join(self.tmp, "out"), check=False)
+        self.assertEqual(p.returncode, 4, p.stderr)
+        self.assertIn("every run failed", p.stderr)
+        self.assertEqual({r["status"] for r in rows_of(os.path.join(self.tmp, "out"))}, {"failed"})
+
 
 class SceneSet(Base):
     def test_simulate_set_and_imu_noise_scale(self):

@@ -1,7 +1,9 @@
 // ECD readers/writers: exact behaviour on good and bad input (every error names file:line).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include "gpeio/core/io/ecd.h"
 #include "io_test_util.h"
@@ -248,7 +250,7 @@ TEST(IoEcdCalib, ReadsFourEightNineValuesAndRejectsOthers) {
   EXPECT_EQ(c9.distortion, Distortion::RadTan);
   EXPECT_EQ(c9.dist[4], 0.01);
   EXPECT_EQ(c9.width, 240);
-  const CameraModel c4 = readEcdCalib(writeRaw(d, "c4.txt", "# pinhole\n200 199 132 110"));
+  const CameraModel c4 = readEcdCalib(writeRaw(d, "c4.txt", "# pinhole\n200 199 132 110\n"));
   EXPECT_EQ(c4.distortion, Distortion::None);
   EXPECT_EQ(c4.cy, 110);
   const CameraModel c8 = readEcdCalib(writeRaw(d, "c8.txt", "200 199 132 110 -0.3 0.1 0.001 0.002\n"));
@@ -269,6 +271,69 @@ TEST(IoEcdCalib, ReadsFourEightNineValuesAndRejectsOthers) {
   CameraModel eq = c9;
   eq.distortion = Distortion::Equidistant;
   EXPECT_THROW(writeEcdCalib(d + "/w2.txt", eq), std::invalid_argument);
+}
+
+TEST(IoEcdCalib, RefusesAFileCutInsideItsLastNumber) {
+  const std::string d = test::makeTempDir("io_calib");
+  // "132.192071378" cut to "132.19": four valid-looking values, but no newline after them.
+  const std::string p4 = writeRaw(d, "c4.txt", "199.09 198.83 132.19");
+  expectParseError([&] { readEcdCalib(p4); }, p4, 1, "expected 4, 8 or 9 columns");
+  const std::string cut = writeRaw(d, "cut.txt", "199.09 198.83 132.19 110.7");
+  expectParseError([&] { readEcdCalib(cut, 240, 180); }, cut, 1,
+                   "truncated last line (no newline at end of file): the calibration line must "
+                   "end with a newline, else its last value '110.7' may be cut");
+  // Nine values cut after the eighth still give a valid column count.
+  const std::string p8 = writeRaw(d, "c8.txt", "200 199 132 110 -0.3 0.1 0.001 0.002");
+  expectParseError([&] { readEcdCalib(p8); }, p8, 1, "truncated last line");
+  const std::string half = writeRaw(d, "half.txt", "200 199 132 110.\n");
+  EXPECT_EQ(readEcdCalib(half).cy, 110.0);  // "110." is a complete number
+  const std::string junk = writeRaw(d, "junk.txt", "200 199 132 1.1e\n");
+  expectParseError([&] { readEcdCalib(junk); }, junk, 1, "invalid number '1.1e' in column cy");
+}
+
+TEST(IoEvents, AnEmptyFileIsAnErrorNamingIt) {
+  const std::string d = test::makeTempDir("io_ev");
+  const std::string empty = writeRaw(d, "events.txt", "");
+  expectParseError([&] { readAll(empty); }, empty, 0, "empty file (no events; expected lines 't x y p')");
+  const std::string comments = writeRaw(d, "c.txt", "# t x y p\n\n");
+  expectParseError([&] { readAll(comments); }, comments, 0, "no events in 2 lines of comments and blanks");
+  EventReaderConfig cfg;
+  cfg.allow_empty = true;
+  EXPECT_TRUE(readAll(empty, cfg).empty());
+}
+
+TEST(IoEvents, ATimestampWithTwentyIntegerDigitsIsRefusedWithoutOverflow) {
+  // The fast path once accumulated all the digits before checking their count (signed
+  // overflow, reported by UBSan); now it stops after nine and the slow path refuses it.
+  const std::string d = test::makeTempDir("io_ev");
+  const std::string p = writeRaw(d, "events.txt", "33333333333333333333.5 1 1 1\n");
+  expectParseError([&] { readAll(p); }, p, 1, "invalid timestamp '33333333333333333333.5' in column t");
+  const std::string ok = writeRaw(d, "ok.txt", "999999999.999999999 65535 65535 1\n");
+  const auto ev = readAll(ok);
+  ASSERT_EQ(ev.size(), 1u);
+  EXPECT_EQ(ev[0].t_ns, 999999999999999999);
+  EXPECT_EQ(ev[0].x, 65535);
+}
+
+TEST(IoEcdWriters, RefuseANonFiniteSampleNamingItsTime) {
+  const std::string d = test::makeTempDir("io_w");
+  std::vector<ImuSample> imu(2);
+  imu[0].t_ns = 1'000'000'000;
+  imu[1].t_ns = 1'001'000'000;
+  imu[1].accel.x() = std::nan("");
+  try {
+    writeEcdImu(d + "/imu.txt", imu);
+    ADD_FAILURE() << "NaN written";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("IMU sample at t = 1.001000000 s is not finite"),
+              std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(d + "/imu.txt"));
+  std::vector<StampedPose> gt(1);
+  gt[0].t_ns = 2'000'000'000;
+  gt[0].T_w_b = SE3d(Eigen::Quaterniond::Identity(), Vec3(0, std::numeric_limits<double>::infinity(), 0));
+  EXPECT_THROW(writeEcdGroundTruth(d + "/gt.txt", gt), std::invalid_argument);
+  EXPECT_FALSE(std::filesystem::exists(d + "/gt.txt"));
 }
 
 TEST(IoEcdExtras, GroundTruthFullAndLandmarksRoundTrip) {

@@ -269,6 +269,38 @@ TEST(IoTracks, RejectsBadFiles) {
   EXPECT_EQ(ok[0].pixel.x(), 15.0);
 }
 
+TEST(IoTracks, RefusesAPixelOutsideTheImageNamingFileLineAndSize) {
+  const std::string d = test::makeTempDir("io_tracks");
+  const CameraModel cam = test::ecdDavis240();  // 240x180
+  const std::string h = "# gpeio tracks v1\n";
+  const std::string p = writeRaw(d, "far.txt", h + "1 0 10 20\n2 0 5000 20\n");
+  expectParseError([&] { readTracks(p, &cam); }, p, 3,
+                   "pixel (5000, 20) outside the 240x180 image (u must be in [-0.5, 239.5)");
+  // Without a camera, the size given to requireInImage bounds the pixels (gpeio run --tracks).
+  TrackReader r(p);
+  r.requireInImage(240, 180);
+  FeatureObservation o;
+  ASSERT_TRUE(r.next(o));
+  expectParseError([&] { r.next(o); }, p, 3, "outside the 240x180 image");
+  const std::string q = writeRaw(d, "edge.txt", h + "1 0 -0.5 -0.5\n2 0 239.49 179.49\n3 0 10 179.5\n");
+  expectParseError([&] { readTracks(q, &cam); }, q, 4, "pixel (10, 179.5) outside");
+  EXPECT_EQ(readTracks(q).size(), 3u);  // no size known: not checked
+}
+
+TEST(IoTrajectories, RefuseAbsurdPositionsNamingFileAndLine) {
+  const std::string d = test::makeTempDir("io_traj");
+  const std::string tum = writeRaw(d, "t.txt", "1.0 0 0 0 0 0 0 1\n2.0 1e308 0 0 0 0 0 1\n");
+  expectParseError([&] { readTum(tum); }, tum, 2,
+                   "position (1e+308, 0, 0) m is out of range (each component must be within +-1e+09 m)");
+  const std::string csv = writeRaw(d, "t.csv", "1,0,0,-2e9,0,0,0,1\n");
+  expectParseError([&] { readCsvTrajectory(csv); }, csv, 1, "position (0, 0, -2e+09) m is out of range");
+  const std::string eu = writeRaw(
+      d, "gt.csv", "#h\n1403715524907143168,0.5,2,0.9,1,0,0,0,1e300,0,0,0,0,0,0,0,0\n");
+  expectParseError([&] { readEurocGroundTruth(eu); }, eu, 2, "velocity (1e+300, 0, 0) m/s is out of range");
+  const std::string imu = writeRaw(d, "imu.csv", "#h\n1403715523912140000,0,0,0,9.8,1e7,0\n");
+  expectParseError([&] { readEurocImu(imu); }, imu, 2, "accel (9.8, 1e+07, 0) m/s^2 is out of range");
+}
+
 TEST(IoDetect, RecognisesFormats) {
   const std::string d = test::makeTempDir("io_detect");
   EXPECT_THROW(detectFormat(d + "/missing"), std::runtime_error);

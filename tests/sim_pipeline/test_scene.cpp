@@ -115,6 +115,15 @@ TEST(Scene, StrictErrorsNameFileLineAndKey) {
   expectLoadError(minimalScene(dir, "events:\n  C_pos: -1\n"), {"key 'events.C_pos'", "out of range"});
   expectLoadError(minimalScene(dir, "imu:\n  rate_hz: abc\n"), {"key 'imu.rate_hz'", "expected a number"});
   expectLoadError(minimalScene(dir, "", "width: 64", "width: 0"), {"key 'camera.width'", "out of range"});
+  // A finite but absurd number made the shake motion write NaN into imu.txt.
+  expectLoadError(minimalScene(dir, "  peak_rate: [1e308, 1, 1]\n"),
+                  {"scene.yaml:", "key 'trajectory.peak_rate'", "1e+308 is out of range"});
+  expectLoadError(minimalScene(dir, "  peak_rate: [5000, 1, 1]\n"),
+                  {"key 'trajectory.peak_rate'", "5000 is out of range [-1000, 1000]"});
+  expectLoadError(minimalScene(dir, "  lin_freq_hz: [1e-9, 1, 1]\n"),
+                  {"key 'trajectory.lin_freq_hz'", "out of range [0.001, 1000]"});
+  expectLoadError(minimalScene(dir, "  centre:\n    position: [0, 0, 2e9]\n"),
+                  {"key 'trajectory.centre.position'", "2e+09 is out of range"});
   expectLoadError(minimalScene(dir, "", "assets/plane.obj", "assets/nope.obj"),
                   {"scene.yaml:6", "key 'meshes[0].mesh'", "nope.obj", "not found"});
   expectLoadError(minimalScene(dir, "", "procedural:checker:1", "missing_texture.png"),

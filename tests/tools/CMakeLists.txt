@@ -42,3 +42,6 @@ add_test(NAME run_outputs.memory.peak_memory_is_flat_in_input_length
                  Memory.test_peak_memory_is_flat_in_input_length)
 set_tests_properties(run_outputs.memory.peak_memory_is_flat_in_input_length PROPERTIES
                      LABELS "cli;memory" TIMEOUT 300)
+add_test(NAME cli.bad_inputs_are_refused
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_inputs.sh ${_gpeio} ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli.bad_inputs_are_refused PROPERTIES LABELS cli TIMEOUT 600)

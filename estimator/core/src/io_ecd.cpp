@@ -23,6 +23,8 @@ std::vector<ImuSample> readEcdImu(LineReader& lr) {
     s.t_ns = fieldSeconds(lr, f[0], "t");
     s.accel = Vec3(fieldDouble(lr, f[1], "ax"), fieldDouble(lr, f[2], "ay"), fieldDouble(lr, f[3], "az"));
     s.gyro = Vec3(fieldDouble(lr, f[4], "gx"), fieldDouble(lr, f[5], "gy"), fieldDouble(lr, f[6], "gz"));
+    detail::checkBounded(lr, s.accel, detail::kMaxAbsRate, "accel", "m/s^2");
+    detail::checkBounded(lr, s.gyro, detail::kMaxAbsRate, "gyro", "rad/s");
     checkTimeOrder(lr, s.t_ns, &last, true, out.empty());
     out.push_back(s);
   });
@@ -35,6 +37,9 @@ std::vector<ImuSample> readEcdImu(const std::string& path) {
 }
 
 void writeEcdImu(const std::string& path, const std::vector<ImuSample>& imu, bool overwrite) {
+  detail::requireFiniteRows(
+      path, imu, "IMU sample", [](const ImuSample& s) { return s.t_ns; },
+      [](const ImuSample& s) { return (Eigen::Matrix<double, 6, 1>() << s.accel, s.gyro).finished(); });
   TextOut o(path, overwrite);
   o.str("# t ax ay az gx gy gz  (t in s, accel in m/s^2, gyro in rad/s)\n");
   for (const ImuSample& s : imu) o.sec(s.t_ns).vec(s.accel).vec(s.gyro).ch('\n');
@@ -51,6 +56,7 @@ std::vector<StampedPose> readEcdGroundTruth(LineReader& lr) {
     StampedPose s;
     s.t_ns = fieldSeconds(lr, f[0], "t");
     const Vec3 p(fieldDouble(lr, f[1], "px"), fieldDouble(lr, f[2], "py"), fieldDouble(lr, f[3], "pz"));
+    detail::checkBounded(lr, p, detail::kMaxAbsPosition, "position", "m");
     const Eigen::Quaterniond q =
         detail::fieldQuat(lr, fieldDouble(lr, f[4], "qx"), fieldDouble(lr, f[5], "qy"),
                           fieldDouble(lr, f[6], "qz"), fieldDouble(lr, f[7], "qw"));
@@ -68,6 +74,12 @@ std::vector<StampedPose> readEcdGroundTruth(const std::string& path) {
 
 void writeEcdGroundTruth(const std::string& path, const std::vector<StampedPose>& poses,
                          bool overwrite) {
+  detail::requireFiniteRows(
+      path, poses, "pose", [](const StampedPose& s) { return s.t_ns; },
+      [](const StampedPose& s) {
+        return (Eigen::Matrix<double, 7, 1>() << s.T_w_b.translation(), s.T_w_b.quat().coeffs())
+            .finished();
+      });
   TextOut o(path, overwrite);
   o.str("# t px py pz qx qy qz qw  (T_w_b, t in s)\n");
   for (const StampedPose& s : poses)
@@ -129,6 +141,11 @@ CameraModel readEcdCalib(LineReader& lr, int width, int height) {
     static const char* names[9] = {"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "k3"};
     double v[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
     for (int i = 0; i < n; ++i) v[i] = fieldDouble(lr, f[i], names[i]);
+    // A file cut inside its last number still parses ("132.19" of "132.192071378").
+    if (lr.lastLineUnterminated())
+      lr.fail("truncated last line (no newline at end of file): the calibration line must "
+              "end with a newline, else its last value '" + std::string(f[n - 1].substr(0, 40)) +
+              "' may be cut");
     cam.fx = v[0];
     cam.fy = v[1];
     cam.cx = v[2];
@@ -176,6 +193,11 @@ std::vector<GroundTruthState> readGroundTruthFull(LineReader& lr) {
     g.omega_b = Vec3(v[11], v[12], v[13]);
     g.state.b_a = Vec3(v[14], v[15], v[16]);
     g.state.b_g = Vec3(v[17], v[18], v[19]);
+    detail::checkBounded(lr, g.state.T_w_b.translation(), detail::kMaxAbsPosition, "position", "m");
+    detail::checkBounded(lr, g.state.v_w, detail::kMaxAbsRate, "velocity", "m/s");
+    detail::checkBounded(lr, g.omega_b, detail::kMaxAbsRate, "angular rate", "rad/s");
+    detail::checkBounded(lr, g.state.b_a, detail::kMaxAbsRate, "accelerometer bias", "m/s^2");
+    detail::checkBounded(lr, g.state.b_g, detail::kMaxAbsRate, "gyroscope bias", "rad/s");
     checkTimeOrder(lr, g.state.t_ns, &last, true, out.empty());
     out.push_back(g);
   });
@@ -189,6 +211,13 @@ std::vector<GroundTruthState> readGroundTruthFull(const std::string& path) {
 
 void writeGroundTruthFull(const std::string& path, const std::vector<GroundTruthState>& rows,
                           bool overwrite) {
+  detail::requireFiniteRows(
+      path, rows, "ground-truth state", [](const GroundTruthState& g) { return g.state.t_ns; },
+      [](const GroundTruthState& g) {
+        return (Eigen::Matrix<double, 19, 1>() << g.state.T_w_b.translation(),
+                g.state.T_w_b.quat().coeffs(), g.state.v_w, g.omega_b, g.state.b_a, g.state.b_g)
+            .finished();
+      });
   TextOut o(path, overwrite);
   o.str("# t_ns px py pz qx qy qz qw vx vy vz wx wy wz bax bay baz bgx bgy bgz\n");
   for (const GroundTruthState& g : rows) {
@@ -208,6 +237,7 @@ std::vector<Landmark> readLandmarks(LineReader& lr) {
     l.id = fieldInt(lr, f[0], "id");
     if (l.id < 0) lr.fail("landmark id must be >= 0");
     l.p_w = Vec3(fieldDouble(lr, f[1], "x"), fieldDouble(lr, f[2], "y"), fieldDouble(lr, f[3], "z"));
+    detail::checkBounded(lr, l.p_w, detail::kMaxAbsPosition, "landmark position", "m");
     out.push_back(l);
   });
   return out;

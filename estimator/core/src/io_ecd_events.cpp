@@ -15,28 +15,30 @@ inline bool isDigit(char c) { return static_cast<unsigned char>(c - '0') < 10; }
 
 /// The common form "<1-9 digits>.<1-9 digits> <x> <y> <0|1>" with single/multiple spaces
 /// and optional trailing blanks. Anything else returns false (then the slow path decides).
-inline bool parseFast(const char* p, const char* e, Event* ev) {
-  std::int64_t sec = 0;
+/// Accumulates at most max_digits digits (so the value cannot overflow); false if there are
+/// none or more than max_digits.
+template <typename T>
+inline bool digitsAtMost(const char*& p, const char* e, int max_digits, T* v, long* n) {
   const char* s = p;
-  while (p < e && isDigit(*p)) sec = sec * 10 + (*p++ - '0');
-  const long nint = p - s;
-  if (nint < 1 || nint > 9 || p >= e || *p != '.') return false;
+  T acc = 0;
+  while (p < e && isDigit(*p) && p - s < max_digits) acc = acc * 10 + static_cast<T>(*p++ - '0');
+  *n = p - s;
+  *v = acc;
+  return *n > 0 && !(p < e && isDigit(*p));
+}
+
+inline bool parseFast(const char* p, const char* e, Event* ev) {
+  std::int64_t sec = 0, frac = 0;
+  long nint = 0, nfrac = 0, nx = 0, ny = 0;
+  if (!digitsAtMost(p, e, 9, &sec, &nint) || p >= e || *p != '.') return false;
   ++p;
-  std::int64_t frac = 0;
-  s = p;
-  while (p < e && isDigit(*p)) frac = frac * 10 + (*p++ - '0');
-  const long nfrac = p - s;
-  if (nfrac < 1 || nfrac > 9 || p >= e || *p != ' ') return false;
+  if (!digitsAtMost(p, e, 9, &frac, &nfrac) || p >= e || *p != ' ') return false;
   while (p < e && *p == ' ') ++p;
   unsigned x = 0;
-  s = p;
-  while (p < e && isDigit(*p)) x = x * 10 + static_cast<unsigned>(*p++ - '0');
-  if (p == s || p - s > 5 || x > 65535 || p >= e || *p != ' ') return false;
+  if (!digitsAtMost(p, e, 5, &x, &nx) || x > 65535 || p >= e || *p != ' ') return false;
   while (p < e && *p == ' ') ++p;
   unsigned y = 0;
-  s = p;
-  while (p < e && isDigit(*p)) y = y * 10 + static_cast<unsigned>(*p++ - '0');
-  if (p == s || p - s > 5 || y > 65535 || p >= e || *p != ' ') return false;
+  if (!digitsAtMost(p, e, 5, &y, &ny) || y > 65535 || p >= e || *p != ' ') return false;
   while (p < e && *p == ' ') ++p;
   if (p >= e || (*p != '0' && *p != '1')) return false;
   const char pc = *p++;
@@ -98,6 +100,12 @@ bool EventReader::next(std::vector<Event>& batch) {
     while (batch.size() < cfg_.batch_size) {
       if (!lines_.next(line)) {
         done_ = true;
+        if (stats_.events == 0 && batch.empty() && !cfg_.allow_empty)
+          throw ParseError(lines_.name(), 0,
+                           lines_.lineNumber() == 0
+                               ? "empty file (no events; expected lines 't x y p')"
+                               : "no events in " + std::to_string(lines_.lineNumber()) +
+                                     " lines of comments and blanks (expected lines 't x y p')");
         break;
       }
       ++stats_.lines;

@@ -44,6 +44,8 @@ std::vector<ImuSample> readEurocImu(LineReader& lr) {
     s.t_ns = fieldInt(lr, f[0], "timestamp");
     s.gyro = Vec3(fieldDouble(lr, f[1], "w_x"), fieldDouble(lr, f[2], "w_y"), fieldDouble(lr, f[3], "w_z"));
     s.accel = Vec3(fieldDouble(lr, f[4], "a_x"), fieldDouble(lr, f[5], "a_y"), fieldDouble(lr, f[6], "a_z"));
+    checkBounded(lr, s.gyro, kMaxAbsRate, "gyro", "rad/s");
+    checkBounded(lr, s.accel, kMaxAbsRate, "accel", "m/s^2");
     checkTimeOrder(lr, s.t_ns, &last, true, out.empty());
     out.push_back(s);
   });
@@ -80,6 +82,10 @@ std::vector<NavState> readEurocGroundTruth(LineReader& lr) {
     s.v_w = Vec3(v[8], v[9], v[10]);
     s.b_g = Vec3(v[11], v[12], v[13]);
     s.b_a = Vec3(v[14], v[15], v[16]);
+    checkBounded(lr, s.T_w_b.translation(), kMaxAbsPosition, "position", "m");
+    checkBounded(lr, s.v_w, kMaxAbsRate, "velocity", "m/s");
+    checkBounded(lr, s.b_g, kMaxAbsRate, "gyroscope bias", "rad/s");
+    checkBounded(lr, s.b_a, kMaxAbsRate, "accelerometer bias", "m/s^2");
     checkTimeOrder(lr, s.t_ns, &last, true, out.empty());
     out.push_back(s);
   });

@@ -31,6 +31,7 @@ std::vector<StampedPose> readCsvTrajectory(LineReader& lr) {
     StampedPose s;
     s.t_ns = fieldInt(lr, f[0], "timestamp (integer ns)");
     const Vec3 p(fieldDouble(lr, f[1], "x"), fieldDouble(lr, f[2], "y"), fieldDouble(lr, f[3], "z"));
+    checkBounded(lr, p, kMaxAbsPosition, "position", "m");
     s.T_w_b = SE3d(fieldQuat(lr, fieldDouble(lr, f[4], "qx"), fieldDouble(lr, f[5], "qy"),
                              fieldDouble(lr, f[6], "qz"), fieldDouble(lr, f[7], "qw")),
                    p);
@@ -90,10 +91,17 @@ void writeTracks(const std::string& path, const std::vector<FeatureObservation>&
 }
 
 TrackReader::TrackReader(const std::string& path, const CameraModel* camera)
-    : lines_(path), camera_(camera) {}
+    : TrackReader(LineReader(path), camera) {}
 
 TrackReader::TrackReader(LineReader lines, const CameraModel* camera)
-    : lines_(std::move(lines)), camera_(camera) {}
+    : lines_(std::move(lines)), camera_(camera) {
+  if (camera_) requireInImage(camera_->width, camera_->height);
+}
+
+void TrackReader::requireInImage(int width, int height) {
+  width_ = width;
+  height_ = height;
+}
 
 void TrackReader::readHeader() {
   header_done_ = true;
@@ -116,6 +124,13 @@ bool TrackReader::next(FeatureObservation& obs) {
     o.feature_id = fieldInt(lines_, f[1], "feature_id");
     if (o.feature_id < 0) lines_.fail("feature_id must be >= 0");
     o.pixel = Eigen::Vector2d(fieldDouble(lines_, f[2], "u"), fieldDouble(lines_, f[3], "v"));
+    if (width_ > 0 && height_ > 0 &&
+        !(o.pixel.x() >= -0.5 && o.pixel.x() < width_ - 0.5 && o.pixel.y() >= -0.5 &&
+          o.pixel.y() < height_ - 0.5))
+      lines_.fail("pixel (" + formatDouble(o.pixel.x()) + ", " + formatDouble(o.pixel.y()) +
+                  ") outside the " + std::to_string(width_) + "x" + std::to_string(height_) +
+                  " image (u must be in [-0.5, " + formatDouble(width_ - 0.5) + "), v in [-0.5, " +
+                  formatDouble(height_ - 0.5) + "))");
     checkTimeOrder(lines_, o.t_ns, &last_t_, false, !any_);
     any_ = true;
     if (camera_) {

@@ -31,6 +31,22 @@ inline Eigen::Quaterniond fieldQuat(const LineReader& lr, double qx, double qy, 
   return q;
 }
 
+/// Largest position coordinate the readers accept, m: far beyond any recording (Earth-centred
+/// coordinates are ~6.4e6 m), small enough that the metrics' squares and sums stay finite.
+constexpr double kMaxAbsPosition = 1e9;
+/// Largest velocity, angular rate, specific force or bias component accepted (m/s, rad/s,
+/// m/s^2): a million times any real IMU's range, so only corrupt values are refused.
+constexpr double kMaxAbsRate = 1e6;
+
+/// Requires every component of v within +-max_abs; what/unit name it in the error.
+inline void checkBounded(const LineReader& lr, const Eigen::Vector3d& v, double max_abs,
+                         const char* what, const char* unit) {
+  if (v.cwiseAbs().maxCoeff() <= max_abs) return;
+  lr.fail(std::string(what) + " (" + formatDouble(v.x()) + ", " + formatDouble(v.y()) + ", " +
+          formatDouble(v.z()) + ") " + unit + " is out of range (each component must be within +-" +
+          formatDouble(max_abs) + " " + unit + ")");
+}
+
 /// Requires t > last (strict) or t >= last; `last` is updated.
 inline void checkTimeOrder(const LineReader& lr, Timestamp t, Timestamp* last, bool strict,
                            bool first) {
@@ -80,6 +96,19 @@ inline std::string parentDir(const std::string& path) {
 
 inline void requireFinite(const Eigen::Ref<const Eigen::VectorXd>& v, const std::string& what) {
   if (!v.allFinite()) throw std::invalid_argument(what + ": non-finite value");
+}
+
+/// Writers call this for every record before creating the file: a NaN or inf never reaches
+/// a file that readers would then refuse.
+/// time(row) gives its Timestamp, values(row) an Eigen vector of all its numbers.
+template <typename Rows, typename Time, typename Values>
+void requireFiniteRows(const std::string& path, const Rows& rows, const char* what, Time&& time,
+                       Values&& values) {
+  for (const auto& r : rows) {
+    if (!values(r).allFinite())
+      throw std::invalid_argument(path + ": " + what + " at t = " + formatNsAsSeconds(time(r)) +
+                                  " s is not finite (refusing to write it)");
+  }
 }
 
 }  // namespace gpeio::io::detail

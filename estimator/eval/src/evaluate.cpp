@@ -1,6 +1,8 @@
 #include "gpeio/eval/evaluate.h"
 
+#include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace gpeio::eval {
 
@@ -19,6 +21,47 @@ AbsoluteResult absoluteResult(const std::vector<StampedPose>& gt,
   }
   return r;
 }
+
+namespace {
+
+void requireFinite(double v, const std::string& metric) {
+  if (!std::isfinite(v))
+    throw std::runtime_error("evaluate: " + metric + " is " + std::to_string(v) +
+                             " (not finite: an input pose or the alignment is out of range)");
+}
+
+void requireFinite(const ErrorStats& s, const std::string& metric) {
+  requireFinite(s.rmse, metric + " RMSE");
+  requireFinite(s.mean, metric + " mean");
+  requireFinite(s.max, metric + " max");
+}
+
+void requireFinite(const AbsoluteResult& r, const std::string& name) {
+  requireFinite(r.trans_m, name + " translation error");
+  requireFinite(r.rot_deg, name + " rotation error");
+  requireFinite(r.trans_rmse_pct, name + " translation RMSE % of the path");
+  requireFinite(r.trans_mean_pct, name + " translation mean % of the path");
+}
+
+/// A metric that is inf or NaN must never be printed as a result.
+void requireFiniteMetrics(const EvalResult& r) {
+  requireFinite(r.path_length_m, "ground-truth path length");
+  requireFinite(r.path_length_matched_m, "matched ground-truth path length");
+  requireFinite(r.windowed, "windowed");
+  requireFinite(r.ate, "ATE");
+  for (const RelativeError& e : r.relative) {
+    const std::string name = "relative error over " + std::to_string(e.length_m) + " m";
+    requireFinite(e.trans_m, name + " translation");
+    requireFinite(e.rot_deg, name + " rotation");
+  }
+  if (r.has_nees) {
+    requireFinite(r.nees_summary.mean_pos, "mean position NEES");
+    requireFinite(r.nees_summary.mean_ori, "mean orientation NEES");
+    requireFinite(r.nees_summary.mean_pose, "mean pose NEES");
+  }
+}
+
+}  // namespace
 
 AlignMethod neesAlignMethod(AlignMethod headline, NeesAlignment mode) {
   if (mode == NeesAlignment::Headline || headline == AlignMethod::None) return headline;
@@ -83,6 +126,7 @@ EvalResult evaluate(const std::vector<StampedPose>& gt, const std::vector<Stampe
     r.nees_summary = summarizeNees(r.nees);
     r.has_nees = true;
   }
+  requireFiniteMetrics(r);
   return r;
 }
 

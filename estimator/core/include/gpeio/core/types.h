@@ -3,6 +3,8 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
+#include <string>
 #include <vector>
 
 #include "gpeio/core/se3.h"
@@ -15,10 +17,25 @@ constexpr double kNsToS = 1e-9;
 constexpr std::int64_t kSToNs = 1000000000LL;
 
 inline double toSeconds(Timestamp t_ns) { return static_cast<double>(t_ns) * kNsToS; }
-/// Rounds to the nearest nanosecond.
+
+/// Largest |t_s| fromSecondsChecked accepts: int64 nanoseconds end at 9.22e9 s (292 years).
+constexpr double kMaxAbsSeconds = 9.2e9;
+
+/// Rounds to the nearest nanosecond, for values the program computed itself. Never undefined:
+/// beyond the int64 range it saturates at INT64_MIN / INT64_MAX (and -inf / +inf with it);
+/// NaN gives 0. Convert numbers a user gave with fromSecondsChecked instead.
 inline Timestamp fromSeconds(double t_s) {
-  return static_cast<Timestamp>(t_s * 1e9 + (t_s >= 0 ? 0.5 : -0.5));
+  const double x = t_s * 1e9 + (t_s >= 0 ? 0.5 : -0.5);
+  if (!(x == x)) return 0;
+  // 2^63 is exact in double; the cast is defined only strictly inside (-2^63 - 1, 2^63).
+  if (x >= 9223372036854775808.0) return std::numeric_limits<Timestamp>::max();
+  if (x <= -9223372036854775808.0) return std::numeric_limits<Timestamp>::min();
+  return static_cast<Timestamp>(x);
 }
+
+/// fromSeconds for a number a user gave: throws std::invalid_argument naming `what` and the
+/// value if t_s is NaN, infinite or beyond +-kMaxAbsSeconds.
+Timestamp fromSecondsChecked(double t_s, const std::string& what);
 
 /// One event of an event camera. polarity is +1 (ON, brightness up) or -1 (OFF).
 struct Event {

@@ -17,6 +17,9 @@
 //   * a last line without '\n' is accepted if it parses; if it does not, the error says
 //     "truncated last line". EventReader can instead skip it (skip_truncated_last_line),
 //     counting it in stats() and warnings(); the other readers always report it.
+//     calib.txt is one line of values, so a cut in its last number would still parse: its
+//     line must end with '\n' (the writer's and the ECD files' form);
+//   * events.txt without any event is an error unless EventReaderConfig::allow_empty;
 // Writers refuse to replace an existing file unless overwrite = true.
 #pragma once
 
@@ -37,6 +40,9 @@ struct EventReaderConfig {
   std::size_t chunk_bytes = 1 << 20; ///< file read size (memory use ~ chunk + batch)
   int width = 0, height = 0;         ///< sensor size; 0 = unknown (only x,y < 65536 checked)
   bool skip_truncated_last_line = false;  ///< default: a broken unterminated last line throws
+  /// false: input without a single event (0 bytes, only comments) throws ParseError naming
+  /// the file, since no consumer can use it; true: it reads as zero events (inspection).
+  bool allow_empty = false;
 };
 
 struct EventReaderStats {

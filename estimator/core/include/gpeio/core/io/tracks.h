@@ -2,6 +2,9 @@
 //   line 1: `# gpeio tracks v1`; then optional '#' comment lines (and blank lines);
 //   then one observation per line `t_ns feature_id u v` (t_ns integer ns, feature_id
 //   integer >= 0, u v distorted pixel coordinates, finite decimals), t_ns non-decreasing.
+//   A pixel is a measurement on the sensor, so when the image size is known (a sized camera,
+//   or requireInImage) an observation outside it is an error, not a point to drop:
+//   -0.5 <= u < width - 0.5 and -0.5 <= v < height - 0.5 (CameraModel::inImage).
 // Errors (missing/other header, bad columns, decreasing time, ...) throw ParseError
 // "<file>:<line>: <what>".
 #pragma once
@@ -31,11 +34,14 @@ class TrackReader {
   explicit TrackReader(LineReader lines, const CameraModel* camera = nullptr);
   bool next(FeatureObservation& obs);
   const std::string& name() const { return lines_.name(); }
+  /// Refuse pixels outside a width x height image (also set from a camera with a size).
+  void requireInImage(int width, int height);
 
  private:
   void readHeader();
   LineReader lines_;
   const CameraModel* camera_;
+  int width_ = 0, height_ = 0;  ///< image bounds checked when both > 0
   Timestamp last_t_ = 0;
   bool any_ = false;
   bool header_done_ = false;
