@@ -63,6 +63,15 @@ head -c -4 "$tmp/ds/calib.txt" > "$tmp/cut/calib.txt"
 refuse "calib.txt cut" "$tmp/cut/calib.txt:1:" "truncated last line" -- \
   "$gpeio" run --dataset "$tmp/cut" --tracks "$tmp/ds/tracks_ideal.txt" --out "$tmp/r3" --quiet
 
+# A 0-byte events.txt beside real frames: the event front-end names the empty file.
+if ! "$gpeio" simulate --scene "$scene" --out "$tmp/ev" --duration 0.3 \
+     --set tracks.num_landmarks=10 > "$tmp/sim_ev.log" 2>&1; then
+  echo "FAIL: simulate with rendering"; cat "$tmp/sim_ev.log"; exit 1
+fi
+: > "$tmp/ev/events.txt"
+refuse "empty events.txt" "$tmp/ev/events.txt:0: empty file (no events" -- \
+  "$gpeio" run --dataset "$tmp/ev" --out "$tmp/r4" --quiet
+
 # Study files: every back-end value parsed and the effective configuration validated at --list.
 study() {  # name body
   printf 'name: %s\nscene_dir: %s/scenes\nduration_s: 1\nscenes: [shapes]\nmethods: [gp-imu]\nseeds: [1]\n%s' \
