@@ -29,7 +29,9 @@ io::TrackReader openTrackFile(const std::string& path) {
 }
 }  // namespace
 
-TrackFileFeed::TrackFileFeed(const std::string& path) : reader_(openTrackFile(path)) {
+TrackFileFeed::TrackFileFeed(const std::string& path, int width, int height)
+    : reader_(openTrackFile(path)) {
+  reader_.requireInImage(width, height);
   have_ = reader_.next(next_);
 }
 
@@ -171,7 +173,8 @@ PipelineResult runPipeline(const RunDataset& data, backend::Estimator& est,
   o.validate();
   PipelineResult res;
   if (!o.tracks_file.empty()) {
-    TrackFileFeed feed(o.tracks_file);
+    const CameraModel& cam = est.config().calib.camera;  // a pixel outside it is refused
+    TrackFileFeed feed(o.tracks_file, cam.width, cam.height);
     res.drive = driveEstimator(est, data.imu, o.t_stop_ns, feed, stop, sink, progress);
     return res;
   }

@@ -49,8 +49,9 @@ class VectorFeed final : public ObservationFeed {
 /// A feature-track file (# gpeio tracks v1), read as the back-end goes.
 class TrackFileFeed final : public ObservationFeed {
  public:
-  /// Throws std::runtime_error naming the file when it is missing or its header is bad.
-  explicit TrackFileFeed(const std::string& path);
+  /// Throws std::runtime_error naming the file when it is missing or its header is bad; with
+  /// width and height > 0 a pixel outside that image is an error naming its line.
+  explicit TrackFileFeed(const std::string& path, int width = 0, int height = 0);
   std::size_t feedUpTo(Timestamp t, backend::Estimator& est) override;
 
  private:
