@@ -95,6 +95,7 @@ void writeOutputs(const std::filesystem::path& dir, const sim::SceneConfig& scen
   io::writeKalibrCamchain(d + "camera.yaml", scene.calib);
   io::writeKalibrImu(d + "imu.yaml", scene.imu.noise);
   std::ofstream(d + "scene_effective.yaml") << sim::sceneToYaml(scene);
+  if (!scene.faults.empty()) std::ofstream(d + "faults.txt") << sim::faultsTable(scene.faults);
 }
 
 int runSimulate(const std::string& scene_path, double duration, long long seed,

@@ -289,6 +289,41 @@ void loadTracks(MapReader r, IdealTracksConfig* c) {
   r.done();
 }
 
+void loadFaults(MapReader& parent, SceneConfig* s) {
+  if (!parent.has("faults")) return;
+  const YAML::Node list = parent.node("faults");
+  if (!list.IsSequence()) parent.failAt(list, "faults", "expected a list of faults");
+  for (size_t i = 0; i < list.size(); ++i) {
+    MapReader r(parent.file(), list[i], "faults[" + std::to_string(i) + "]");
+    FaultConfig f;
+    const std::string type = r.requiredStr("type");
+    try {
+      f.type = faultTypeFromName(type);
+    } catch (const std::exception& e) {
+      r.fail("type", e.what());
+    }
+    f.start_ns = fromSeconds(r.requiredReal("start_s", 0, 1e5));
+    switch (f.type) {
+      case FaultType::TimeJump:
+        f.jump_ns = fromSeconds(r.requiredReal("jump_s", 0, 1e4, true));
+        break;
+      case FaultType::ImuDropout:
+        // Shorter gaps are ordinary IMU jitter; longer ones are a lost sensor, not a dropout.
+        f.duration_ns = fromSeconds(r.requiredReal("duration_s", 0.05, 2.0));
+        break;
+      default:
+        f.duration_ns = fromSeconds(r.requiredReal("duration_s", 0, 1e5, true));
+    }
+    if (f.type == FaultType::ImuDuplicate || f.type == FaultType::ImuOutOfOrder ||
+        f.type == FaultType::NanImu) {
+      f.probability = r.real("probability", f.probability, 0, 1, true);
+    }
+    if (f.type == FaultType::EventBurst) f.rate_hz = r.requiredReal("rate_hz", 0, 1e9, true);
+    r.done();
+    s->faults.push_back(f);
+  }
+}
+
 /// Applies one "a.b.c=value" override (SceneLoadOptions::overrides) to the YAML tree.
 void applyOverride(YAML::Node root, const std::string& path, const std::string& key,
                    const std::string& value) {
@@ -346,6 +381,9 @@ void applySeed(SceneConfig* scene, std::uint64_t seed) {
   scene->events.seed = deriveSeed(seed, 102);
   scene->frames.seed = deriveSeed(seed, 103);
   scene->tracks.seed = deriveSeed(seed, 104);
+  const std::uint64_t faults_seed = deriveSeed(seed, 105);
+  for (size_t i = 0; i < scene->faults.size(); ++i)
+    scene->faults[i].seed = deriveSeed(faults_seed, i + 1);
 }
 
 static SceneConfig loadSceneTree(const std::string& path, YAML::Node root,
@@ -408,6 +446,7 @@ static SceneConfig loadSceneTree(const std::string& path, YAML::Node root,
     g.done();
   }
   loadTracks(r.sub("tracks"), &s.tracks);
+  loadFaults(r, &s);
   r.done();
   applySeed(&s, seed);
   return s;

@@ -220,6 +220,26 @@ std::string sceneToYaml(const SceneConfig& s) {
   kv(e, "min_depth_m", t.min_depth_m);
   kv(e, "reference_views", t.reference_views);
   e << YAML::EndMap;
+  if (!s.faults.empty()) {  // absent when empty, so fault-free scenes dump as before
+    e << YAML::Key << "faults" << YAML::Value << YAML::BeginSeq;
+    for (const FaultConfig& f : s.faults) {
+      e << YAML::BeginMap;
+      kv(e, "type", faultTypeName(f.type));
+      kv(e, "start_s", toSeconds(f.start_ns));
+      if (f.type == FaultType::TimeJump) {
+        kv(e, "jump_s", toSeconds(f.jump_ns));
+      } else {
+        kv(e, "duration_s", toSeconds(f.duration_ns));
+      }
+      if (f.type == FaultType::ImuDuplicate || f.type == FaultType::ImuOutOfOrder ||
+          f.type == FaultType::NanImu) {
+        kv(e, "probability", f.probability);
+      }
+      if (f.type == FaultType::EventBurst) kv(e, "rate_hz", f.rate_hz);
+      e << YAML::EndMap;
+    }
+    e << YAML::EndSeq;
+  }
   e << YAML::EndMap;
   std::ostringstream os;
   os << "# gpeio effective scene configuration (derived seeds: imu " << s.imu.seed << ", events "

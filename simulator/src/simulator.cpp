@@ -149,6 +149,7 @@ SimulationOutput Simulator::run(const SimulationOptions& options, SimulationSink
   SimulationOutput out;
   std::tie(out.t0_ns, out.t1_ns) = timeRange(options);
   const Timestamp t0 = out.t0_ns, t1 = out.t1_ns;
+  checkFaultsInRange(scene_.faults, t0, t1, scene_.path);
   out.imu = simulateImu(*traj_, scene_.imu, t0, t1, &out.imu_biases);
   out.groundtruth = sampleGroundTruth(*traj_, scene_.groundtruth_rate_hz, t0, t1, out.imu_biases);
   {
@@ -157,6 +158,9 @@ SimulationOutput Simulator::run(const SimulationOptions& options, SimulationSink
     out.tracks = generateIdealTracks(*traj_, scene_.calib, geometry, out.landmarks, scene_.tracks,
                                      t0, t1);
   }
+  // Faults change what is recorded, after the ground truth has been taken from the clean data.
+  out.imu = applyImuFaults(scene_.faults, std::move(out.imu));
+  out.tracks = applyTrackFaults(scene_.faults, std::move(out.tracks));
   if (options.render) {
     const Clock::time_point r0 = Clock::now();
     renderLoop(t0, t1, options, sink, &out);
@@ -194,6 +198,8 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
   out->renderer_backend = backend;
   out->renderer_info = renderer->info();
   EventSimulator events(cam.width, cam.height, scene_.events);
+  EventFaults event_faults(scene_.faults, cam.width, cam.height);
+  FrameFaults frame_faults(scene_.faults);
   std::unique_ptr<FrameSimulator> frames;
   if (scene_.frames_enabled) {
     frames = std::make_unique<FrameSimulator>(cam.width, cam.height, scene_.frames, t0);
@@ -243,7 +249,8 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
     // they are rendered separately, so the event samples are unaffected.
     while (frames && frames->nextFrameTime() <= t_next &&
            frames->nextFrameTime() + frames->config().exposure_ns / 2 <= t1) {
-      const ApsFrame fr = frames->captureNext(frame_render);
+      ApsFrame fr = frames->captureNext(frame_render);
+      frame_faults.apply(&fr);
       ++out->num_frames;
       const Clock::time_point f0 = Clock::now();
       tm.frames_s += std::chrono::duration<double>(f0 - c1).count();
@@ -255,6 +262,7 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
     const Clock::time_point c2 = Clock::now();
     batch.clear();
     events.addSample(t_next, intensity, &batch);
+    event_faults.apply(t, t_next, &batch);
     const Clock::time_point c3 = Clock::now();
     out->num_events += batch.size();
     if (sink && !batch.empty()) sink->onEvents(batch);

@@ -35,6 +35,10 @@
 //   groundtruth: rate_hz
 //   tracks:     num_landmarks, pixel_sigma, obs_per_pixel, min_rate_hz, max_rate_hz,
 //               border_px, min_depth_m, reference_views
+//   faults:     list of {type (required; gpeio/sim/faults.h), start_s (required), duration_s
+//               (required except for time_jump), probability (imu_duplicate,
+//               imu_out_of_order, nan_imu), jump_s (time_jump, required), rate_hz
+//               (event_burst, required)}; applied to the recorded streams only
 // <pose> is a map {position [x y z], and at most one of rotation [qx qy qz qw],
 // rotation_rpy_deg [roll pitch yaw] (R = Rz(yaw) Ry(pitch) Rx(roll)), look_at [x y z]
 // (optical-frame look-at with world z up)}.
@@ -52,6 +56,7 @@
 
 #include "gpeio/core/camera.h"
 #include "gpeio/sim/event_sim.h"
+#include "gpeio/sim/faults.h"
 #include "gpeio/sim/frame_sim.h"
 #include "gpeio/sim/imu_sim.h"
 #include "gpeio/sim/renderer.h"
@@ -113,6 +118,7 @@ struct SceneConfig {
   TrajectoryConfig trajectory;
   double groundtruth_rate_hz = 200;
   IdealTracksConfig tracks;
+  std::vector<FaultConfig> faults;  ///< recording faults, in scene-file order
 };
 
 struct SceneLoadOptions {
@@ -131,7 +137,7 @@ struct SceneLoadOptions {
 SceneConfig loadScene(const std::string& path, const SceneLoadOptions& options = {});
 
 /// Sets the master seed and derives every component's seed from it (imu, events, frames,
-/// tracks each get deriveSeed(seed, id)).
+/// tracks each get deriveSeed(seed, id); fault i gets deriveSeed(deriveSeed(seed, 105), i + 1)).
 void applySeed(SceneConfig* scene, std::uint64_t seed);
 
 /// The effective configuration as YAML (resolved paths, derived seeds) for scene_effective.yaml.

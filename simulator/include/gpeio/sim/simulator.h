@@ -59,6 +59,8 @@ struct SimulationTimings {
 
 struct SimulationOutput {
   Timestamp t0_ns = 0, t1_ns = 0;
+  // imu, tracks and the streamed events and frames are as recorded (the scene's faults
+  // applied, stamps on the recorded clock); imu_biases and groundtruth keep true time.
   std::vector<ImuSample> imu;
   std::vector<ImuGroundTruth> imu_biases;
   std::vector<GroundTruthRow> groundtruth;
