@@ -37,27 +37,43 @@ def run(cmd, log):
         sys.exit(2)
 
 
-def main():
-    ap = argparse.ArgumentParser()
+def add_common_arguments(ap):
+    """The options every gate script takes (this one and run_fault_gate.py)."""
     ap.add_argument("--gpeio", required=True)
     ap.add_argument("--scenes", required=True)
     ap.add_argument("--thresholds", required=True)
     ap.add_argument("--work", required=True)
-    ap.add_argument("--sim-set", action="append", default=[])
-    ap.add_argument("--expect-fail", action="store_true")
     ap.add_argument("--shared-data-default", default="",
                     help="GPEIO_SHARED_DATA to use when the environment does not set it")
+
+
+def parse_common(ap):
+    """Parses the arguments, sets GPEIO_SHARED_DATA if unset, makes --work; returns (args, thresholds)."""
     a = ap.parse_args()
     if not os.environ.get("GPEIO_SHARED_DATA") and a.shared_data_default:
         os.environ["GPEIO_SHARED_DATA"] = a.shared_data_default
-    th = json.load(open(a.thresholds))
     os.makedirs(a.work, exist_ok=True)
-    data = os.path.join(a.work, "data")
+    return a, json.load(open(a.thresholds))
+
+
+def simulate_command(a, th, data, sets):
+    """`gpeio simulate --no-render` of the thresholds file's scene, length, seed and sim_set."""
     sim = [a.gpeio, "simulate", "--scene", os.path.join(a.scenes, th["scene"] + ".yaml"),
            "--duration", str(th["duration_s"]), "--seed", str(th["seed"]), "--out", data,
            "--no-render", "--force"]
-    for s in th.get("sim_set", []) + a.sim_set:
+    for s in th.get("sim_set", []) + sets:
         sim += ["--set", s]
+    return sim
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    add_common_arguments(ap)
+    ap.add_argument("--sim-set", action="append", default=[])
+    ap.add_argument("--expect-fail", action="store_true")
+    a, th = parse_common(ap)
+    data = os.path.join(a.work, "data")
+    sim = simulate_command(a, th, data, a.sim_set)
     run(sim, os.path.join(a.work, "simulate.log"))
 
     failures = []
