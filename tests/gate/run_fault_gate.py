@@ -147,55 +147,58 @@ def rms(v):
     return math.sqrt(sum(x * x for x in v) / len(v)) if v else float("nan")
 
 
-def main():
-    ap = argparse.ArgumentParser()
-    run_gate.add_common_arguments(ap)
-    ap.add_argument("--only", action="append", default=[], help="run only these faults")
-    ap.add_argument("--results", default="", help="JSON results (default WORK/fault_gate.json)")
-    a, th = run_gate.parse_common(ap)
-    faults = {k: v for k, v in th["faults"].items() if not a.only or k in a.only}
-    unknown = set(a.only) - set(th["faults"])
-    if unknown:
-        sys.stderr.write(f"fault gate: unknown fault(s) {sorted(unknown)}; known: {sorted(th['faults'])}\n")
-        return 2
+def run_sequence(a, th, seq_name, seq, only, failures):
+    """The fault-free run and every fault of one sequence of the thresholds file; returns its results."""
+    work = os.path.join(a.work, seq_name)
+    os.makedirs(work, exist_ok=True)
+    from_events = seq["source"] == "events"
+    faults = {k: v for k, v in seq["faults"].items() if not only or k in only}
 
     def simulate(name, fault):
-        data = os.path.join(a.work, "data_" + name)
+        data = os.path.join(work, "data_" + name)
         sets = ["faults=[" + yaml_flow(fault) + "]"] if fault else []
-        must(run_gate.simulate_command(a, th, data, sets), os.path.join(a.work, f"simulate_{name}.log"))
+        cmd = run_gate.simulate_command(a, seq, data, sets)
+        if from_events:
+            cmd.remove("--no-render")
+        must(cmd, os.path.join(work, f"simulate_{name}.log"))
         return data
 
     def gpeio_run(data, method, name):
-        out = os.path.join(a.work, f"run_{name}_{method}")
-        cmd = [a.gpeio, "run", "--dataset", data, "--tracks", os.path.join(data, "tracks_ideal.txt"),
-               "--method", method, "--out", out, "--force", "--quiet"]
-        log = os.path.join(a.work, f"run_{name}_{method}.log")
+        out = os.path.join(work, f"run_{name}_{method}")
+        cmd = [a.gpeio, "run", "--dataset", data, "--method", method, "--out", out, "--force", "--quiet"]
+        if not from_events:
+            cmd += ["--tracks", os.path.join(data, "tracks_ideal.txt")]
+        log = os.path.join(work, f"run_{name}_{method}.log")
         rc, wall = run(cmd, log, timeout=th["run_timeout_s"])
         return out, rc, wall, open(log).read()
+
+    def drop_events(data):
+        # An events dataset is ~25 MB per simulated second: keep only what the checks read.
+        if from_events and os.path.exists(os.path.join(data, "events.txt")):
+            os.remove(os.path.join(data, "events.txt"))
 
     clean = simulate("clean", None)
     gt = os.path.join(clean, "groundtruth_full.txt")
     methods = th["methods"]
-    results = {"config": {k: th[k] for k in ("scene", "duration_s", "seed", "sim_set", "run_timeout_s")},
+    results = {"config": {k: seq[k] for k in ("source", "scene", "duration_s", "seed", "sim_set")},
                "clean": {}, "faults": {}}
     clean_err, clean_pos = {}, {}
     for m in methods:
         out, rc, wall, log = gpeio_run(clean, m, "clean")
         if rc != 0:
-            sys.stderr.write(f"fault gate: the fault-free {m} run failed ({rc}):\n{log[-3000:]}\n")
-            return 2
-        clean_err[m] = per_pose(a, gt, os.path.join(out, "trajectory.txt"), a.work, f"clean_{m}")
+            sys.stderr.write(f"fault gate: the fault-free {seq_name} {m} run failed ({rc}):\n{log[-3000:]}\n")
+            sys.exit(2)
+        clean_err[m] = per_pose(a, gt, os.path.join(out, "trajectory.txt"), work, f"clean_{m}")
         clean_pos[m] = read_positions(os.path.join(out, "trajectory.txt"), [])
         results["clean"][m] = {"wall_s": wall, "restarts": len(read_failures(os.path.join(out, "failures.txt"))),
                                "rms_m": rms(list(clean_err[m].values()))}
-        print(f"clean    {m:7s} rms {results['clean'][m]['rms_m']:.4f} m  wall {wall:.1f} s")
-
-    failures = []
+        print(f"{seq_name:12s} clean            {m:7s} rms {results['clean'][m]['rms_m']:.4f} m  wall {wall:.1f} s")
+    drop_events(clean)
 
     def check(name, m, what, ok, detail):
-        print(f"{name:16s} {m:7s} {what:9s} {'ok  ' if ok else 'FAIL'} {detail}")
+        print(f"{seq_name:12s} {name:16s} {m:7s} {what:9s} {'ok  ' if ok else 'FAIL'} {detail}")
         if not ok:
-            failures.append(f"{name} {m} {what}: {detail}")
+            failures.append(f"{seq_name} {name} {m} {what}: {detail}")
         return ok
 
     for name, spec in faults.items():
@@ -234,12 +237,12 @@ def main():
             if spec.get("reported"):
                 check(name, m, "reported", bool(near),
                       f"failures.txt: {fl[:3]} (window {f_rec_start:.3f}-{f_rec_end:.3f} s recorded)")
-            mapped = os.path.join(a.work, f"traj_{name}_{m}_true_time.txt")
+            mapped = os.path.join(work, f"traj_{name}_{m}_true_time.txt")
             map_trajectory(os.path.join(out, "trajectory.txt"), mapped, injected)
             pos = read_positions(mapped, [])
             t_last = max(pos) * 1e-9 if pos else 0.0
-            check(name, m, "continues", t_last >= th["duration_s"] - 1.0, f"last pose at {t_last:.2f} s")
-            err = per_pose(a, gt, mapped, a.work, f"{name}_{m}")
+            check(name, m, "continues", t_last >= seq["duration_s"] - 1.0, f"last pose at {t_last:.2f} s")
+            err = per_pose(a, gt, mapped, work, f"{name}_{m}")
             t_after = f_end * 1e9
             post = [e for t, e in err.items() if t >= t_after]
             post_clean = [e for t, e in clean_err[m].items() if t >= t_after]
@@ -258,9 +261,32 @@ def main():
             lim_rs = lim.get("restarts_max")
             check(name, m, "restarts", lim_rs is None or r["restarts"] <= lim_rs,
                   f"{r['restarts']} restart(s), limit {lim_rs}")
+        drop_events(data)
+    return results
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    run_gate.add_common_arguments(ap)
+    ap.add_argument("--only", action="append", default=[], help="run only these faults")
+    ap.add_argument("--results", default="", help="JSON results (default WORK/fault_gate.json)")
+    a, th = run_gate.parse_common(ap)
+    known = {f for seq in th["sequences"].values() for f in seq["faults"]}
+    unknown = set(a.only) - known
+    if unknown:
+        sys.stderr.write(f"fault gate: unknown fault(s) {sorted(unknown)}; known: {sorted(known)}\n")
+        return 2
+    failures = []
+    results = {"run_timeout_s": th["run_timeout_s"], "sequences": {}}
+    for seq_name, seq in th["sequences"].items():
+        if a.only and not set(a.only) & set(seq["faults"]):
+            continue
+        results["sequences"][seq_name] = run_sequence(a, th, seq_name, seq, a.only, failures)
     results["gate_failures"] = failures
     path = a.results or os.path.join(a.work, "fault_gate.json")
-    json.dump(results, open(path, "w"), indent=1)
+    with open(path + ".partial", "w") as f:
+        json.dump(results, f, indent=1)
+    os.replace(path + ".partial", path)
     for f in failures:
         print("GATE FAIL " + f)
     return 1 if failures else 0
