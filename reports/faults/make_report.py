@@ -11,12 +11,67 @@ GPEIO_SHARED_DATA must point at the shared data (the poster scene replays its tr
 import argparse
 import json
 import os
+import re
 import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 THRESHOLDS = os.path.join(ROOT, "tests", "gate", "fault_thresholds.json")
+
+
+FINDINGS = """## What the readers and `gpeio run` do, and what would be right
+
+- `imu_duplicate`: the ECD reader refuses the first repeated stamp (`imu.txt:<line>: timestamp
+  ... is repeated`), exit 1. Right for a repeat with different values (which sample is true is
+  unknown); an exact repeat (same stamp, same six values) carries no information, so the
+  reader should drop it and `gpeio run` print one warning with the count and the first line.
+  Not implemented: readEcdImu and its time-order check are being changed for input validation
+  on another branch; the change is about ten lines there (skip when the stamp and values equal
+  the previous sample, count it) plus the warning in tools/run_setup.cpp.
+- `imu_out_of_order`: refused at the first decreasing stamp (`imu.txt:<line>: ... smaller than
+  the previous`), exit 1. A swapped neighbour pair (a sample older than the previous one but
+  newer than the one before that) is lossless to repair: sort the pair, count it, warn once. A
+  larger disorder should stay an error (it is not a transport swap but a broken clock or two
+  files concatenated).
+- `nan_imu`: refused with the line and the column (`non-finite value 'nan' in column az`; the
+  column named is the last NaN of the accelerometer triple because the three fields are parsed
+  in an unspecified order). Right as is: dropping NaN samples would turn corrupt data into a
+  silent gap. The estimator's own `addImu` check is a second line of defence.
+- `imu_dropout`: reported in `failures.txt` at the gap's end with its length, one restart,
+  warm: the state is dead-reckoned across the gap on IMU samples interpolated in a straight
+  line between the two sides. The run ends and the trajectory continues, but it carries the
+  dead-reckoning error to the end: the restart clears the landmarks, so nothing after the gap
+  can pull the pose back to the world frame the data still share (the same landmarks are seen
+  before and after). What the estimator does wrong: it should keep the landmarks (and their
+  anchors) across a warm restart after a short IMU gap, with the gap's covariance, so vision
+  re-anchors the pose.
+- `time_jump`: to the estimator a forward step of every stream's clock is an IMU gap, handled
+  as a dropout: dead-reckoned over an interval in which, on the true clock, no time passed,
+  which gives the largest post-fault error of the gate. A step is visible in the data: every
+  stream jumps at the same instant, and the feature tracks are continuous across it (no image
+  motion over the "gap"). It should be reported as a clock step and the stamps after it
+  corrected (or the run refused with the time of the step), not dead-reckoned.
+- `blackout`: bridged by the IMU with no restart, in the same world frame (post-fault errors
+  in the tables); but nothing in `failures.txt` says that vision was lost for the blackout's length, so a
+  user cannot tell from the outputs. The estimator should record a vision outage (no
+  observation for longer than a threshold) with its start and length.
+- `event_burst`: on ideal tracks nothing changes (identical trajectories); through the event
+  front-end the run continues without a restart, with a larger error after the burst.
+- `frozen_frames`: on ideal tracks nothing changes; through the event front-end the error after
+  the frozen frames is the largest of the event faults. Likely cause (not measured here): the
+  front-end checks every live track against each new frame, and a repeated image asks it to
+  align moving features to a stale picture. A frame identical to the previous one (same
+  pixels) should be skipped and counted.
+- No fault gave a NaN in any output, and with the IMU gap restart fix (estimator, in main) no
+  run hangs; before it, `imu_dropout` at 10 s of 20 s was killed at the time bound for both
+  twins.
+- Writers: input validation on another branch makes `io::writeEcdImu` refuse non-finite
+  samples; when it lands, `gpeio simulate` cannot write a `nan_imu` dataset any more (the
+  simulator's own output is unaffected, its unit tests still pass). `writeEcdImu` will need an
+  explicit opt-in for injected NaN, used by `gpeio simulate` only when the scene has a
+  `nan_imu` fault.
+"""
 
 
 def describe():
@@ -47,57 +102,65 @@ def main():
             sys.exit("make_report: the fault gate could not run (exit 2)")
     r = json.load(open(results))
     th = json.load(open(THRESHOLDS))
-    c = r["config"]
     L = []
     L.append("# Fault gate: each recording fault on its own, both twins\n")
     L.append(f"Commit `{commit}`. Made by `python3 reports/faults/make_report.py --gpeio "
              "build/tools/gpeio --work DIR` (Release build, `GPEIO_SHARED_DATA` set), which runs "
-             "`tests/gate/run_fault_gate.py` with `tests/gate/fault_thresholds.json` (CTest "
-             "`gate.faults`, label `faults`).\n")
-    L.append(f"Configuration: scene `{c['scene']}`, {c['duration_s']} s, seed {c['seed']}, "
-             f"`--no-render` with {', '.join('`' + s + '`' for s in c['sim_set'])}; "
-             "`gpeio run` of each twin on `tracks_ideal.txt` with every default, wall-time bound "
-             f"{c['run_timeout_s']} s per run; accuracy from `gpeio eval --per-pose --align posyaw` "
-             "against `groundtruth_full.txt`, yaw + position fitted on the first 5 s (before every "
-             "fault), estimate stamps mapped back to true time with the dataset's `faults.txt`.\n")
-    L.append("Ideal tracks, not events: a 20 s events run of both twins per fault costs "
-             "rendering and the front-end on ~10^7 events per dataset, far beyond the gate's "
-             "budget of ~5 CPU minutes, and the question the gate asks is what the back-end and "
-             "the readers do with broken input. On ideal tracks a blackout is a gap of every "
-             "observation; `event_burst` and `frozen_frames` change only `events.txt` and the "
-             "frames, so here they check that nothing else changes (the fault-free result); "
-             "their effect on the event front-end is not measured by this gate.\n")
-    L.append("Fault-free runs: " + "; ".join(
-        f"{m} RMS position error {fmt(v['rms_m'])} m, {v['restarts']} restarts"
-        for m, v in r["clean"].items()) + ".\n")
-    L.append("Columns: outcome (`ran`, `refused` = exit 1 with the reader's `file:line` error, "
-             "`hang` = killed at the time bound); restarts = lines of `failures.txt`; post RMS = "
-             "RMS position error of the poses after the fault's window; fault-free = the same "
-             "poses of the fault-free run; difference = RMS distance between the two "
-             "trajectories over those poses (a restart that loses the world frame shows here).\n")
-    L.append("| fault | injected | twin | outcome | restarts | failures.txt (first) | post RMS m | fault-free m | difference m | wall s |")
-    L.append("|---|---|---|---|---|---|---|---|---|---|")
-    for name, f in r["faults"].items():
-        inj = ", ".join(f"{k} {v}" for k, v in f["fault"].items() if k != "type")
-        for m, x in f["methods"].items():
-            first = ""
-            if x.get("failures"):
-                t, why = x["failures"][0]
-                first = f"{t:.3f} s: {why}"
-            elif x.get("outcome") == "refused":
-                first = str(x.get("message", "")).replace(a.work, "DIR").replace("|", "/")
-            L.append(f"| {name} | {inj} | {m} | {x['outcome']} | {x.get('restarts', '-')} | {first} | "
-                     f"{fmt(x.get('post_rms_m'))} | {fmt(x.get('post_rms_clean_m'))} | "
-                     f"{fmt(x.get('post_diff_rms_m'))} | {x['wall_s']:.0f} |")
-    L.append("")
-    L.append("Expected behaviour per fault (the gate's `expect` and its reason, from the thresholds file):\n")
-    for name, spec in th["faults"].items():
-        L.append(f"- `{name}`: {spec['expect']}. {spec.get('reason', '')}")
-    L.append("")
+             "`tests/gate/run_fault_gate.py` with `tests/gate/fault_thresholds.json` (the same "
+             "command as CTest `gate.faults`, label `faults`); one fault alone: add `--only NAME` "
+             "to the gate script.\n")
+    L.append("Every run is `gpeio run` of one twin with every default under a wall-time bound of "
+             f"{r['run_timeout_s']} s. Accuracy from `gpeio eval --per-pose --align posyaw` against "
+             "`groundtruth_full.txt`, yaw + position fitted on the first 5 s (before every fault), "
+             "estimate stamps mapped back to true time with the dataset's `faults.txt`; so a "
+             "trajectory that leaves its world frame at the fault shows it after the fault.\n")
+    L.append("Two sequences. **ideal_tracks**: every fault, `--no-render`, the twins on "
+             "`tracks_ideal.txt`: it asks what the readers and the back-end do with broken input, "
+             "at ~15 CPU s per run; a blackout is a gap of every observation there, and "
+             "`event_burst` / `frozen_frames`, which change only `events.txt` and the frames, must "
+             "leave the run identical. **events**: the three faults of the event and frame "
+             "streams, rendered, through the event front-end; shorter (a rendered second of the "
+             "poster is ~10^6 events and ~25 MB, and the front-end runs on all of them), so the "
+             "whole gate stays within a few CPU minutes.\n")
+    L.append("Columns: outcome (`ran`; `refused` = exit 1 with the reader's `file:line` error; "
+             "`hang` = killed at the bound); restarts = lines of `failures.txt`; post RMS = RMS "
+             "position error of the poses after the fault's window; fault-free = the same poses "
+             "of the fault-free run; difference = RMS distance between the two trajectories over "
+             "those poses.\n")
+    for seq_name, seq in r["sequences"].items():
+        c = seq["config"]
+        sets = ", ".join("`" + x + "`" for x in c["sim_set"]) or "no overrides"
+        L.append(f"## {seq_name}\n")
+        L.append(f"Scene `{c['scene']}`, {c['duration_s']} s, seed {c['seed']}, {sets}, "
+                 f"observations from {'the event front-end' if c['source'] == 'events' else 'tracks_ideal.txt'}. "
+                 "Fault-free: " + "; ".join(
+                     f"{m} RMS position error {fmt(v['rms_m'])} m, {v['restarts']} restarts"
+                     for m, v in seq["clean"].items()) + ".\n")
+        L.append("| fault | injected | twin | outcome | restarts | failures.txt (first) | post RMS m | fault-free m | difference m | wall s |")
+        L.append("|---|---|---|---|---|---|---|---|---|---|")
+        for name, f in seq["faults"].items():
+            inj = ", ".join(f"{k} {v}" for k, v in f["fault"].items() if k != "type")
+            for m, x in f["methods"].items():
+                first = ""
+                if x.get("failures"):
+                    t, why = x["failures"][0]
+                    first = f"{t:.3f} s: {why}"
+                elif x.get("outcome") == "refused":
+                    first = str(x.get("message", "")).replace(a.work, "DIR").replace("|", "/")
+                    first = re.sub(r"\S*/(imu\.txt:\d+)", r"\1", first)
+                L.append(f"| {name} | {inj} | {m} | {x['outcome']} | {x.get('restarts', '-')} | {first} | "
+                         f"{fmt(x.get('post_rms_m'))} | {fmt(x.get('post_rms_clean_m'))} | "
+                         f"{fmt(x.get('post_diff_rms_m'))} | {x['wall_s']:.0f} |")
+        L.append("")
+        L.append("Expected per fault (the thresholds file's `expect` and reason):\n")
+        for name, spec in th["sequences"][seq_name]["faults"].items():
+            L.append(f"- `{name}`: {spec['expect']}. {spec.get('reason', '')}")
+        L.append("")
+    L.append(FINDINGS)
     if r["gate_failures"]:
         L.append("Gate checks that failed at this commit:\n")
         for g in r["gate_failures"]:
-            L.append(f"- {g.replace(a.work, 'DIR')}")
+            L.append("- " + re.sub(r"/\S*/", "", g))
     else:
         L.append("Every gate check passed at this commit.")
     L.append("")

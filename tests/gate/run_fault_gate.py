@@ -31,6 +31,7 @@ reports/faults/make_report.py. Exit 0 when every check passes, 1 when one fails,
 error.
 """
 import argparse
+import bisect
 import json
 import math
 import os
@@ -143,6 +144,23 @@ def read_positions(path, faults):
     return out
 
 
+def matched_positions(pos, ref, t_from_ns, max_dt_ns=25_000_000):
+    """(p, p_ref) for the poses of pos at or after t_from_ns and the nearest pose of ref within
+    max_dt_ns (half the knot spacing: a restart may put its knots off the fault-free grid)."""
+    times = sorted(ref)
+    out = []
+    for t in sorted(pos):
+        if t < t_from_ns:
+            continue
+        k = bisect.bisect_left(times, t)
+        near = [times[j] for j in (k - 1, k) if 0 <= j < len(times)]
+        if near:
+            tr = min(near, key=lambda x: abs(x - t))
+            if abs(tr - t) <= max_dt_ns:
+                out.append((pos[t], ref[tr]))
+    return out
+
+
 def rms(v):
     return math.sqrt(sum(x * x for x in v) / len(v)) if v else float("nan")
 
@@ -246,7 +264,7 @@ def run_sequence(a, th, seq_name, seq, only, failures):
             t_after = f_end * 1e9
             post = [e for t, e in err.items() if t >= t_after]
             post_clean = [e for t, e in clean_err[m].items() if t >= t_after]
-            diff = [math.dist(pos[t], clean_pos[m][t]) for t in pos if t >= t_after and t in clean_pos[m]]
+            diff = [math.dist(p, q) for p, q in matched_positions(pos, clean_pos[m], t_after)]
             r.update({"post_rms_m": rms(post), "post_rms_clean_m": rms(post_clean),
                       "post_diff_rms_m": rms(diff), "post_poses": len(post)})
             lim_rms = lim.get("post_rms_m_max")
