@@ -12,6 +12,7 @@ import argparse
 import json
 import os
 import re
+import resource
 import subprocess
 import sys
 
@@ -93,11 +94,16 @@ def main():
     commit = describe()
     results = a.results or os.path.join(a.work, "fault_gate.json")
     gate_rc = None
+    cpu_note = ""
     if not a.results:
         cmd = [sys.executable, os.path.join(ROOT, "tests", "gate", "run_fault_gate.py"),
                "--gpeio", a.gpeio, "--scenes", os.path.join(ROOT, "scenes"),
                "--thresholds", THRESHOLDS, "--work", a.work, "--results", results]
         gate_rc = subprocess.run(cmd).returncode
+        # CPU of the gate and every program it ran (all waited-for children of this process).
+        ru = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpu_note = (f" This run of the gate used {ru.ru_utime + ru.ru_stime:.0f} CPU s "
+                    f"({ru.ru_utime:.0f} s user, {ru.ru_stime:.0f} s system) over all its programs.")
         if gate_rc == 2:
             sys.exit("make_report: the fault gate could not run (exit 2)")
     r = json.load(open(results))
@@ -107,20 +113,21 @@ def main():
     L.append(f"Commit `{commit}`. Made by `python3 reports/faults/make_report.py --gpeio "
              "build/tools/gpeio --work DIR` (Release build, `GPEIO_SHARED_DATA` set), which runs "
              "`tests/gate/run_fault_gate.py` with `tests/gate/fault_thresholds.json` (the same "
-             "command as CTest `gate.faults`, label `faults`); one fault alone: add `--only NAME` "
-             "to the gate script.\n")
+             "command as CTest `gate.faults`, label `faults`)." + cpu_note + " One fault alone: "
+             "`python3 tests/gate/run_fault_gate.py --gpeio build/tools/gpeio --scenes scenes "
+             "--thresholds tests/gate/fault_thresholds.json --work DIR --only blackout`.\n")
     L.append("Every run is `gpeio run` of one twin with every default under a wall-time bound of "
              f"{r['run_timeout_s']} s. Accuracy from `gpeio eval --per-pose --align posyaw` against "
              "`groundtruth_full.txt`, yaw + position fitted on the first 5 s (before every fault), "
              "estimate stamps mapped back to true time with the dataset's `faults.txt`; so a "
              "trajectory that leaves its world frame at the fault shows it after the fault.\n")
     L.append("Two sequences. **ideal_tracks**: every fault, `--no-render`, the twins on "
-             "`tracks_ideal.txt`: it asks what the readers and the back-end do with broken input, "
-             "at ~15 CPU s per run; a blackout is a gap of every observation there, and "
+             "`tracks_ideal.txt`: it asks what the readers and the back-end do with broken input; "
+             "a blackout is a gap of every observation there, and "
              "`event_burst` / `frozen_frames`, which change only `events.txt` and the frames, must "
              "leave the run identical. **events**: the three faults of the event and frame "
-             "streams, rendered, through the event front-end; shorter (a rendered second of the "
-             "poster is ~10^6 events and ~25 MB, and the front-end runs on all of them), so the "
+             "streams, rendered, through the event front-end; shorter, because rendering and the "
+             "front-end on every event cost far more per simulated second than ideal tracks, so the "
              "whole gate stays within a few CPU minutes.\n")
     L.append("Columns: outcome (`ran`; `refused` = exit 1 with the reader's `file:line` error; "
              "`hang` = killed at the bound); restarts = lines of `failures.txt`; post RMS = RMS "

@@ -191,7 +191,7 @@ def run_sequence(a, th, seq_name, seq, only, failures):
         return out, rc, wall, open(log).read()
 
     def drop_events(data):
-        # An events dataset is ~25 MB per simulated second: keep only what the checks read.
+        # events.txt is the bulk of a rendered dataset and no check reads it after the runs.
         if from_events and os.path.exists(os.path.join(data, "events.txt")):
             os.remove(os.path.join(data, "events.txt"))
 
