@@ -96,6 +96,7 @@ void writeOutputs(const std::filesystem::path& dir, const sim::SceneConfig& scen
   io::writeKalibrCamchain(d + "camera.yaml", scene.calib);
   io::writeKalibrImu(d + "imu.yaml", scene.imu.noise);
   io::writeTextFile(d + "scene_effective.yaml", sim::sceneToYaml(scene));
+  if (!scene.faults.empty()) io::writeTextFile(d + "faults.txt", sim::faultsTable(scene.faults));
 }
 
 int runSimulate(const std::string& scene_path, double duration, long long seed,
