@@ -6,6 +6,7 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -69,7 +70,11 @@ class FolderSink final : public sim::SimulationSink {
 void writeOutputs(const std::filesystem::path& dir, const sim::SceneConfig& scene,
                   const sim::SimulationOutput& out, const std::vector<io::ImageStamp>& images) {
   const std::string d = dir.string() + "/";
-  io::writeEcdImu(d + "imu.txt", out.imu);
+  // The nan_imu fault writes non-finite samples on purpose (a reader must refuse them).
+  const bool nan_fault = std::any_of(scene.faults.begin(), scene.faults.end(), [](const sim::FaultConfig& f) {
+    return f.type == sim::FaultType::NanImu;
+  });
+  io::writeEcdImu(d + "imu.txt", out.imu, false, nan_fault);
   std::vector<StampedPose> gt;
   std::vector<io::GroundTruthState> full;
   for (const sim::GroundTruthRow& r : out.groundtruth) {

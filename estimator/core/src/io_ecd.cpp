@@ -36,8 +36,10 @@ std::vector<ImuSample> readEcdImu(const std::string& path) {
   return readEcdImu(lr);
 }
 
-void writeEcdImu(const std::string& path, const std::vector<ImuSample>& imu, bool overwrite) {
-  detail::requireFiniteRows(
+void writeEcdImu(const std::string& path, const std::vector<ImuSample>& imu, bool overwrite,
+                 bool allow_non_finite) {
+  if (!allow_non_finite)
+    detail::requireFiniteRows(
       path, imu, "IMU sample", [](const ImuSample& s) { return s.t_ns; },
       [](const ImuSample& s) { return (Eigen::Matrix<double, 6, 1>() << s.accel, s.gyro).finished(); });
   TextOut o(path, overwrite);

@@ -109,7 +109,10 @@ void writeEvents(const std::string& path, const std::vector<Event>& events, bool
 
 std::vector<ImuSample> readEcdImu(const std::string& path);
 std::vector<ImuSample> readEcdImu(LineReader& lines);
-void writeEcdImu(const std::string& path, const std::vector<ImuSample>& imu, bool overwrite = false);
+/// Refuses a non-finite sample naming its time, unless allow_non_finite (the simulator's nan_imu
+/// fault, which records them on purpose).
+void writeEcdImu(const std::string& path, const std::vector<ImuSample>& imu, bool overwrite = false,
+                 bool allow_non_finite = false);
 
 /// groundtruth.txt (same layout as a TUM trajectory).
 std::vector<StampedPose> readEcdGroundTruth(const std::string& path);
