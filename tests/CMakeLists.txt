@@ -30,3 +30,23 @@ foreach(area ${_areas})
     add_subdirectory(${area})
   endif()
 endforeach()
+
+# Sanitizer builds (GPEIO_SANITIZE, tests/README.md): every test runs with these run-time
+# options, so a plain `ctest` in the build folder uses them. They are set in ctest's own
+# environment by a ctest include file of every test folder (read before any test starts),
+# which reaches the discovered gtest cases and the plain add_test ones alike.
+if(GPEIO_SANITIZE)
+  set(_san_supp ${CMAKE_CURRENT_SOURCE_DIR}/sanitizers)
+  set(_san_env_file ${CMAKE_CURRENT_BINARY_DIR}/sanitizer_env.cmake)
+  file(WRITE ${_san_env_file}
+    "# Leaks fail the test; the suppressions name third-party libraries only (see the files).\n"
+    "set(ENV{ASAN_OPTIONS} \"detect_leaks=1:check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=1\")\n"
+    "set(ENV{LSAN_OPTIONS} \"suppressions=${_san_supp}/lsan.supp:print_suppressions=0\")\n"
+    "# -fno-sanitize-recover already aborts on UB; print where it happened.\n"
+    "set(ENV{UBSAN_OPTIONS} \"print_stacktrace=1:halt_on_error=1\")\n"
+    "set(ENV{TSAN_OPTIONS} \"halt_on_error=1:second_deadlock_stack=1:suppressions=${_san_supp}/tsan.supp\")\n")
+  get_property(_san_dirs DIRECTORY PROPERTY SUBDIRECTORIES)
+  foreach(dir ${CMAKE_CURRENT_SOURCE_DIR} ${_san_dirs})
+    set_property(DIRECTORY ${dir} APPEND PROPERTY TEST_INCLUDE_FILES ${_san_env_file})
+  endforeach()
+endif()

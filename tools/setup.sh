@@ -16,9 +16,10 @@ JOBS="${JOBS:-$(nproc)}"
 # Debian 12 packages the project needs (build, tests, simulator, plots, fuzzing).
 # libopenblas0-serial becomes the system's liblapack.so.3 (update-alternatives): the back-end's
 # dense factorisations run on it (single-threaded, the CPU's own vector kernels).
+# clang-14 + libclang-rt-14-dev: the libFuzzer job (.ci/fuzz.sh); g++ brings ASan/UBSan/TSan.
 pkgs=(cmake make g++ pkg-config libeigen3-dev libceres-dev libopencv-dev libosmesa6-dev
       libassimp-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev
-      python3 python3-matplotlib libopenblas0-serial)
+      python3 python3-matplotlib libopenblas0-serial clang-14 libclang-rt-14-dev)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -237,6 +237,12 @@ Study loadStudy(const std::string& path, const std::string& default_scene_dir) {
   choice("input", &s.input, {"ideal", "events"});
   choice("init", &s.init, {"auto", "gt"});
   choice("sweep_mode", &s.sweep_mode, {"grid", "one_at_a_time"});
+  // imu_noise_scale values (alone or in an a+b name) are numbers >= 0.
+  const auto checkScale = [&](const std::string& name, const YAML::Node& v, const std::string& key) {
+    if (name.find("imu_noise_scale") != std::string::npos && !(number(path, v, key) >= 0)) {
+      failAt(path, v, key, "must be >= 0");
+    }
+  };
   if (root["sweeps"]) {
     const YAML::Node sw = root["sweeps"];
     if (!sw.IsMap()) failAt(path, sw, "sweeps", "expected a map parameter -> list of values");
@@ -247,13 +253,7 @@ Study loadStudy(const std::string& path, const std::string& default_scene_dir) {
       if (std::set<std::string>(values.begin(), values.end()).size() != values.size()) {
         failAt(path, kv.second, "sweeps." + name, "values must be distinct");
       }
-      if (name.find("imu_noise_scale") != std::string::npos) {
-        for (size_t i = 0; i < values.size(); ++i) {
-          if (!(number(path, kv.second[i], "sweeps." + name) >= 0)) {
-            failAt(path, kv.second[i], "sweeps." + name, "must be >= 0");
-          }
-        }
-      }
+      for (size_t i = 0; i < values.size(); ++i) checkScale(name, kv.second[i], "sweeps." + name);
       s.sweeps.emplace_back(name, values);
     }
   }
@@ -266,6 +266,7 @@ Study loadStudy(const std::string& path, const std::string& default_scene_dir) {
       for (const auto& [sw, vals] : s.sweeps) {
         if (sw == name) failAt(path, kv.first, "set." + name, "is also swept");
       }
+      checkScale(name, kv.second, "set." + name);
       s.fixed.push_back({name, scalar(path, kv.second, "set." + name)});
     }
   }

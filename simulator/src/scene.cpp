@@ -317,7 +317,8 @@ void applyOverride(YAML::Node root, const std::string& path, const std::string& 
       if (p.find_first_not_of("0123456789") != std::string::npos) {
         bad("'" + p + "' indexes a list and must be a number");
       }
-      const size_t idx = std::stoul(p);
+      // More digits than any list could need would overflow std::stoul.
+      const size_t idx = p.size() > 9 ? n.size() : std::stoul(p);
       if (idx >= n.size()) bad("index " + p + " is out of range (list of " + std::to_string(n.size()) + ")");
       if (last) {
         n[idx] = v;

@@ -1,24 +1,49 @@
-# Fuzz entry points of the io text parsers.
-#  * Always: test_io_fuzz_replay (gcc/gtest) replays seeds + deterministic mutations.
-#  * -DGPEIO_BUILD_FUZZERS=ON with clang (CXX=clang++-14): one libFuzzer binary per parser,
-#    fuzz_<target>, built with ASan+UBSan from the io sources themselves.
-gpeio_add_test(test_io_fuzz_replay SOURCES test_fuzz_replay.cpp fuzz_entry.cpp LIBS gpeio::core)
+# Fuzz entry points of the io text parsers and of the scene and study loaders; the committed
+# seed corpus is corpus/<target>/ (valid_* accepted, reject_* rejected).
+#  * Always: test_io_fuzz_replay and test_loaders_fuzz_replay (gcc/gtest) replay the corpus
+#    and deterministic mutations of it.
+#  * -DGPEIO_BUILD_FUZZERS=ON with clang (CXX=clang++-14): one libFuzzer binary per target,
+#    fuzz_<target> (target = the corpus folder name), all in the custom target `fuzzers`.
+#    The top-level CMakeLists.txt instruments the whole build for them (.ci/fuzz.sh runs them).
+gpeio_add_test(test_io_fuzz_replay SOURCES test_fuzz_replay.cpp fuzz_entry.cpp fuzz_replay.cpp
+               LIBS gpeio::core)
+
+# The study loader lives in the CLI (tools/study_plan.cpp); its one source file is compiled in.
+if(TARGET gpeio_simulator)
+  add_library(gpeio_fuzz_loaders STATIC fuzz_loaders.cpp ${PROJECT_SOURCE_DIR}/tools/study_plan.cpp)
+  target_include_directories(gpeio_fuzz_loaders PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+  target_compile_definitions(gpeio_fuzz_loaders PRIVATE GPEIO_HAVE_SIMULATOR=1)
+  target_link_libraries(gpeio_fuzz_loaders PUBLIC gpeio::simulator yaml-cpp PRIVATE gpeio_warnings)
+  gpeio_add_test(test_loaders_fuzz_replay SOURCES test_loaders_fuzz_replay.cpp fuzz_replay.cpp
+                 LIBS gpeio_fuzz_loaders LABELS simulator)
+endif()
 
 if(GPEIO_BUILD_FUZZERS)
-  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-    message(FATAL_ERROR "GPEIO_BUILD_FUZZERS=ON needs clang (e.g. CC=clang-14 CXX=clang++-14)")
+  add_library(gpeio_fuzz_io STATIC fuzz_entry.cpp)
+  target_link_libraries(gpeio_fuzz_io PUBLIC gpeio::core PRIVATE gpeio_warnings)
+  add_custom_target(fuzzers)
+  # <Target enum name>:<corpus folder name>
+  set(_targets Seconds:seconds Events:events EcdImu:ecd_imu EcdGroundTruth:ecd_groundtruth
+      EcdImages:ecd_images EcdCalib:ecd_calib GroundTruthFull:groundtruth_full
+      Landmarks:landmarks EurocImu:euroc_imu EurocGroundTruth:euroc_groundtruth Tum:tum
+      CsvTrajectory:csv_trajectory Tracks:tracks KalibrCamchain:kalibr_camchain
+      KalibrImu:kalibr_imu EurocSensor:euroc_sensor)
+  if(TARGET gpeio_fuzz_loaders)
+    list(APPEND _targets runSceneTarget:scene runStudyTarget:study)
   endif()
-  file(GLOB _fuzz_io_srcs ${PROJECT_SOURCE_DIR}/estimator/core/src/io_*.cpp
-       ${PROJECT_SOURCE_DIR}/estimator/core/src/camera.cpp)
-  set(_targets Seconds Events EcdImu EcdGroundTruth EcdImages EcdCalib GroundTruthFull Landmarks
-      EurocImu EurocGroundTruth Tum CsvTrajectory Tracks KalibrCamchain KalibrImu EurocSensor)
-  foreach(t ${_targets})
-    string(TOLOWER ${t} _lt)
-    add_executable(fuzz_${_lt} fuzz_libfuzzer.cpp fuzz_entry.cpp ${_fuzz_io_srcs})
-    target_include_directories(fuzz_${_lt} PRIVATE ${PROJECT_SOURCE_DIR}/estimator/core/include)
-    target_compile_definitions(fuzz_${_lt} PRIVATE GPEIO_FUZZ_TARGET=${t})
-    target_compile_options(fuzz_${_lt} PRIVATE -g -O1 -fsanitize=fuzzer,address,undefined)
-    target_link_options(fuzz_${_lt} PRIVATE -fsanitize=fuzzer,address,undefined)
-    target_link_libraries(fuzz_${_lt} PRIVATE Eigen3::Eigen yaml-cpp gpeio_warnings)
+  foreach(pair ${_targets})
+    string(REPLACE ":" ";" pair "${pair}")
+    list(GET pair 0 _entry)
+    list(GET pair 1 _name)
+    add_executable(fuzz_${_name} fuzz_libfuzzer.cpp)
+    target_link_options(fuzz_${_name} PRIVATE -fsanitize=fuzzer)
+    if(_entry MATCHES "^run")
+      target_compile_definitions(fuzz_${_name} PRIVATE GPEIO_FUZZ_LOADER=${_entry})
+      target_link_libraries(fuzz_${_name} PRIVATE gpeio_fuzz_loaders gpeio_warnings)
+    else()
+      target_compile_definitions(fuzz_${_name} PRIVATE GPEIO_FUZZ_TARGET=${_entry})
+      target_link_libraries(fuzz_${_name} PRIVATE gpeio_fuzz_io gpeio_warnings)
+    endif()
+    add_dependencies(fuzzers fuzz_${_name})
   endforeach()
 endif()

@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -21,10 +22,23 @@ enum class Target {
 std::vector<Target> allTargets();
 const char* targetName(Target t);
 
-/// Returns 1 if the input was accepted, 0 if it was rejected with a ParseError/runtime_error.
-int runTarget(Target t, const std::uint8_t* data, std::size_t size);
+/// 1 if f returns, 0 if it throws std::runtime_error (ParseError and friends: input rejected,
+/// as designed; its message goes to *why if given); std::logic_error (a broken invariant) and
+/// anything else propagate.
+template <typename F>
+int acceptOrReject(F&& f, std::string* why) {
+  try {
+    f();
+    return 1;
+  } catch (const std::logic_error&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    if (why) *why = e.what();
+    return 0;
+  }
+}
 
-/// A few valid inputs per target (the replay test's seeds; `gpeio` writes the same formats).
-std::vector<std::string> seedCorpus(Target t);
+/// Returns 1 if the input was accepted, 0 if it was rejected with a ParseError/runtime_error.
+int runTarget(Target t, const std::uint8_t* data, std::size_t size, std::string* why = nullptr);
 
 }  // namespace gpeio::fuzz

@@ -1,0 +1,1 @@
+accelerometer_noise_density: 0.1

@@ -1,0 +1,6 @@
+name: x
+scenes: [basic]
+duration_s: 1
+methods: [ct-imu]
+seeds: [1]
+set: {imu_noise_scale: abc}
