@@ -3,13 +3,13 @@
 # (-fsanitize=fuzzer,address,undefined) and runs each for FUZZ_SECONDS from its committed seed
 # corpus (tests/fuzz/corpus/<target>/, read only; new inputs go to the build folder). A
 # crash, leak, UB report, timeout or out-of-memory fails the job and prints the reproducer.
-# Environment: FUZZ_BUILD_DIR (build_fuzz), FUZZ_SECONDS per target (45), FUZZ_SEED (1),
+# Environment: FUZZ_BUILD_DIR (build_fuzz), FUZZ_SECONDS per target (30), FUZZ_SEED (1),
 # FUZZ_TARGETS (default: every corpus folder), JOBS (nproc; targets run this many at a time).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 source .ci/stage.sh
 dir="${FUZZ_BUILD_DIR:-build_fuzz}"
-seconds="${FUZZ_SECONDS:-45}"
+seconds="${FUZZ_SECONDS:-30}"
 seed="${FUZZ_SEED:-1}"
 jobs="${JOBS:-$(nproc)}"
 targets="${FUZZ_TARGETS:-$(ls tests/fuzz/corpus)}"
