@@ -18,7 +18,8 @@ JOBS="${JOBS:-$(nproc)}"
 # dense factorisations run on it (single-threaded, the CPU's own vector kernels).
 pkgs=(cmake make g++ pkg-config libeigen3-dev libceres-dev libopencv-dev libosmesa6-dev
       libassimp-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev
-      python3 python3-matplotlib libopenblas0-serial)
+      python3 python3-matplotlib libopenblas0-serial
+      liblz4-dev libzstd-dev libflatbuffers-dev librosbag-storage-dev)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

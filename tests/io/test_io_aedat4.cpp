@@ -1,0 +1,206 @@
+// AEDAT4 reader on the real DAVIS346 fixture and on damaged copies of it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "gpeio/core/io/aedat4.h"
+#include "recording_test_util.h"
+#include "test_support.h"
+
+namespace gpeio::io {
+namespace {
+
+const char* kFixture = "real/davis346_lab.aedat4";
+
+struct Aedat4All {
+  std::vector<Event> events;
+  std::vector<ImuSample> imu;
+  std::vector<RecordedFrame> frames;
+};
+
+Aedat4All readAll(const std::string& path, std::size_t batch = 4096) {
+  Aedat4All all;
+  {
+    Aedat4Reader r(path);
+    std::vector<Event> b;
+    while (r.nextEvents(b, batch)) all.events.insert(all.events.end(), b.begin(), b.end());
+  }
+  {
+    Aedat4Reader r(path);
+    std::vector<ImuSample> b;
+    while (r.nextImu(b, 7)) all.imu.insert(all.imu.end(), b.begin(), b.end());
+  }
+  Aedat4Reader r(path);
+  RecordedFrame f;
+  while (r.nextFrame(f)) all.frames.push_back(f);
+  return all;
+}
+
+TEST(IoAedat4, ReadsTheHeaderStreamsOfTheDavis346Recording) {
+  GPEIO_REQUIRE_SHARED_DATA();
+  Aedat4Reader r(test::sharedDataPath(kFixture));
+  EXPECT_EQ(r.compression(), "lz4");
+  ASSERT_EQ(r.streams().size(), 4u);
+  const char* types[] = {"EVTS", "FRME", "IMUS", "TRIG"};
+  const char* names[] = {"events", "frames", "imu", "triggers"};
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(r.streams()[i].id, i);
+    EXPECT_EQ(r.streams()[i].type, types[i]);
+    EXPECT_EQ(r.streams()[i].name, names[i]);
+    EXPECT_EQ(r.streams()[i].source, "DAVIS346_00000104");
+  }
+  EXPECT_EQ(r.streams()[0].width, 346);
+  EXPECT_EQ(r.streams()[0].height, 260);
+  const auto counts = r.countPackets();
+  ASSERT_EQ(counts.size(), 4u);
+  EXPECT_EQ(counts[0].packets, 13u);
+  EXPECT_EQ(counts[1].packets, 3u);
+  EXPECT_EQ(counts[2].packets, 13u);
+  EXPECT_EQ(counts[3].packets, 11u);
+}
+
+TEST(IoAedat4, GivesTheFixturesEventsImuAndFramesInSiUnits) {
+  GPEIO_REQUIRE_SHARED_DATA();
+  const Aedat4All all = readAll(test::sharedDataPath(kFixture));
+  ASSERT_EQ(all.events.size(), 117667u);
+  std::size_t on = 0;
+  for (std::size_t i = 0; i < all.events.size(); ++i) {
+    on += all.events[i].polarity > 0;
+    ASSERT_LT(all.events[i].x, 346);
+    ASSERT_LT(all.events[i].y, 260);
+    if (i) {
+      ASSERT_GE(all.events[i].t_ns, all.events[i - 1].t_ns);
+    }
+  }
+  EXPECT_EQ(on, 72363u);
+  EXPECT_EQ(all.events.front().t_ns % 1000, 0);  // microsecond stamps
+  EXPECT_NEAR(toSeconds(all.events.back().t_ns - all.events.front().t_ns), 0.130, 0.0015);
+
+  ASSERT_EQ(all.imu.size(), 130u);
+  for (std::size_t i = 1; i < all.imu.size(); ++i)
+    EXPECT_NEAR(toSeconds(all.imu[i].t_ns - all.imu[i - 1].t_ns), 1e-3, 1e-4);
+  double mean_norm = 0;
+  for (const auto& m : all.imu) mean_norm += m.accel.norm() / all.imu.size();
+  EXPECT_NEAR(mean_norm, 0.995 * kStandardGravity, 0.05);  // README: about 0.995 g at rest
+  for (const auto& m : all.imu) EXPECT_LT(m.gyro.norm(), 0.5);  // rad/s, not deg/s
+
+  ASSERT_EQ(all.frames.size(), 3u);
+  for (const auto& f : all.frames) {
+    EXPECT_EQ(f.width, 346);
+    EXPECT_EQ(f.height, 260);
+    EXPECT_EQ(f.encoding, "mono8");
+    EXPECT_EQ(f.pixels.size(), 346u * 260u);
+  }
+  EXPECT_NEAR(toSeconds(all.frames[1].t_ns - all.frames[0].t_ns), 0.040, 0.002);  // 25 Hz
+}
+
+TEST(IoAedat4, BatchSizeDoesNotChangeTheEvents) {
+  GPEIO_REQUIRE_SHARED_DATA();
+  const std::string path = test::sharedDataPath(kFixture);
+  const auto a = readAll(path, 1).events, b = readAll(path, 1 << 20).events;
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].t_ns, b[i].t_ns);
+    ASSERT_EQ(a[i].x, b[i].x);
+  }
+}
+
+TEST(IoAedat4, RefusesToMixRecordKindsOnOneReader) {
+  GPEIO_REQUIRE_SHARED_DATA();
+  Aedat4Reader r(test::sharedDataPath(kFixture));
+  std::vector<Event> b;
+  ASSERT_TRUE(r.nextEvents(b, 10));
+  std::vector<ImuSample> m;
+  EXPECT_THROW(r.nextImu(m, 10), std::logic_error);
+}
+
+TEST(IoAedat4, NamesTheFileWhenItIsMissingOrNotAedat4) {
+  const std::string dir = test::makeTempDir("aedat4_missing");
+  EXPECT_FALSE(test::returnsOrRecordError([&] { Aedat4Reader r(dir + "/none.aedat4"); },
+                                          dir + "/none.aedat4", "file"));
+  const std::string p = test::writeBytes(dir + "/text.aedat4", "1.0 2 3 1\n");
+  EXPECT_FALSE(test::returnsOrRecordError([&] { Aedat4Reader r(p); }, p, "header"));
+}
+
+// Reads everything; true if that worked, false on a RecordError naming the file.
+bool readsOrNamesTheFile(const std::string& path, const std::string& record = "") {
+  return test::returnsOrRecordError([&] { readAll(path); }, path, record);
+}
+
+TEST(IoAedat4, EveryCutOfTheHeaderRegionIsATruncationError) {
+  GPEIO_REQUIRE_SHARED_DATA();
+  const std::string bytes = test::readBytes(test::sharedDataPath(kFixture));
+  const std::size_t first_packet = 18 + static_cast<std::size_t>(test::int32At(bytes, 14));
+  const std::string dir = test::makeTempDir("aedat4_cut_header");
+  const std::string p = dir + "/cut.aedat4";
+  for (std::size_t n = 0; n <= first_packet + 8; ++n) {
+    SCOPED_TRACE(n);
+    test::writeBytes(p, bytes.substr(0, n));
+    EXPECT_FALSE(readsOrNamesTheFile(p, n < first_packet ? "header" : "packet"));
+  }
+}
+
+TEST(IoAedat4, CutsInsideThePacketsNameThePacket) {
+  GPEIO_REQUIRE_SHARED_DATA();
+  const std::string bytes = test::readBytes(test::sharedDataPath(kFixture));
+  const std::string dir = test::makeTempDir("aedat4_cut_packets");
+  const std::string p = dir + "/cut.aedat4";
+  // Packet 1 (events) starts at 3226, packet 5 (a frame) at 166364, all packets end at the
+  // data table (1190063): cuts at, inside and just after packet boundaries, and in the table.
+  for (std::size_t n : {3226u, 3230u, 3234u, 50000u, 166364u, 200000u, 1190063u, 1190100u}) {
+    SCOPED_TRACE(n);
+    test::writeBytes(p, bytes.substr(0, n));
+    try {
+      readAll(p);
+      if (n < 1190063u) ADD_FAILURE() << "a cut at " << n << " passed as complete";
+    } catch (const RecordError& e) {
+      EXPECT_EQ(e.file(), p);
+      EXPECT_EQ(e.record().rfind("packet ", 0), 0u) << e.what();
+      EXPECT_GE(e.offset(), 3126) << e.what();
+    }
+  }
+}
+
+TEST(IoAedat4, AbsurdSizesInHeadersAreRejectedBeforeAllocating) {
+  GPEIO_REQUIRE_SHARED_DATA();
+  const std::string bytes = test::readBytes(test::sharedDataPath(kFixture));
+  const std::string dir = test::makeTempDir("aedat4_sizes");
+  for (std::int32_t v : {INT32_MAX, -1, 0, 5}) {
+    SCOPED_TRACE(v);
+    std::string b = bytes;
+    test::putInt32(b, 14, v);  // IOHeader size
+    const std::string p = test::writeBytes(dir + "/h.aedat4", b);
+    EXPECT_FALSE(readsOrNamesTheFile(p, "header"));
+    b = bytes;
+    test::putInt32(b, 3126 + 4, v);  // size of packet 0 (5: packet 1 then starts mid-data)
+    test::writeBytes(p, b);
+    EXPECT_FALSE(readsOrNamesTheFile(p, v == 5 ? "packet 1" : "packet 0"));
+    b = bytes;
+    test::putInt32(b, 3126, v);  // stream id of packet 0
+    test::writeBytes(p, b);
+    EXPECT_FALSE(readsOrNamesTheFile(p, "packet 0"));
+  }
+}
+
+TEST(IoAedat4, FlippedBytesGiveAnErrorOrValidRecordsNeverACrash) {
+  GPEIO_REQUIRE_SHARED_DATA();
+  const std::string bytes = test::readBytes(test::sharedDataPath(kFixture));
+  const std::string dir = test::makeTempDir("aedat4_flip");
+  const std::string p = dir + "/f.aedat4";
+  int errors = 0, n = 0;
+  // Every 7th byte of the IOHeader flatbuffer (not its XML text), then a spread over the packets.
+  std::vector<std::size_t> at;
+  for (std::size_t i = 14; i < 80; i += 1) at.push_back(i);
+  for (std::size_t i = 3126; i < bytes.size(); i += 9973) at.push_back(i);
+  for (std::size_t i : at) {
+    std::string b = bytes;
+    b[i] = static_cast<char>(b[i] ^ 0x5a);
+    test::writeBytes(p, b);
+    errors += !readsOrNamesTheFile(p);
+    ++n;
+  }
+  EXPECT_GT(errors, n / 2);  // LZ4 frames carry checksums of their blocks or the stream
+}
+
+}  // namespace
+}  // namespace gpeio::io
