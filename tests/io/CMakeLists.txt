@@ -4,3 +4,4 @@ gpeio_add_test(test_io_readers
   LIBS gpeio::core)
 gpeio_add_test(test_io_real_data SOURCES test_io_real_data.cpp LIBS gpeio::core LABELS realdata)
 gpeio_add_test(test_io_aedat4 SOURCES test_io_aedat4.cpp LIBS gpeio::core LABELS realdata)
+gpeio_add_test(test_io_rosbag SOURCES test_io_rosbag.cpp LIBS gpeio::core LABELS realdata)

@@ -12,28 +12,8 @@ namespace {
 
 const char* kFixture = "real/davis346_lab.aedat4";
 
-struct Aedat4All {
-  std::vector<Event> events;
-  std::vector<ImuSample> imu;
-  std::vector<RecordedFrame> frames;
-};
-
-Aedat4All readAll(const std::string& path, std::size_t batch = 4096) {
-  Aedat4All all;
-  {
-    Aedat4Reader r(path);
-    std::vector<Event> b;
-    while (r.nextEvents(b, batch)) all.events.insert(all.events.end(), b.begin(), b.end());
-  }
-  {
-    Aedat4Reader r(path);
-    std::vector<ImuSample> b;
-    while (r.nextImu(b, 7)) all.imu.insert(all.imu.end(), b.begin(), b.end());
-  }
-  Aedat4Reader r(path);
-  RecordedFrame f;
-  while (r.nextFrame(f)) all.frames.push_back(f);
-  return all;
+test::RecordingContents readAll(const std::string& path, std::size_t batch = 4096) {
+  return test::readRecording<Aedat4Reader>(path, batch);
 }
 
 TEST(IoAedat4, ReadsTheHeaderStreamsOfTheDavis346Recording) {
@@ -61,7 +41,7 @@ TEST(IoAedat4, ReadsTheHeaderStreamsOfTheDavis346Recording) {
 
 TEST(IoAedat4, GivesTheFixturesEventsImuAndFramesInSiUnits) {
   GPEIO_REQUIRE_SHARED_DATA();
-  const Aedat4All all = readAll(test::sharedDataPath(kFixture));
+  const test::RecordingContents all = readAll(test::sharedDataPath(kFixture));
   ASSERT_EQ(all.events.size(), 117667u);
   std::size_t on = 0;
   for (std::size_t i = 0; i < all.events.size(); ++i) {
@@ -187,19 +167,12 @@ TEST(IoAedat4, FlippedBytesGiveAnErrorOrValidRecordsNeverACrash) {
   const std::string bytes = test::readBytes(test::sharedDataPath(kFixture));
   const std::string dir = test::makeTempDir("aedat4_flip");
   const std::string p = dir + "/f.aedat4";
-  int errors = 0, n = 0;
-  // Every 7th byte of the IOHeader flatbuffer (not its XML text), then a spread over the packets.
+  // Every byte of the IOHeader flatbuffer before its XML text, then a spread over the packets.
   std::vector<std::size_t> at;
-  for (std::size_t i = 14; i < 80; i += 1) at.push_back(i);
+  for (std::size_t i = 14; i < 80; ++i) at.push_back(i);
   for (std::size_t i = 3126; i < bytes.size(); i += 9973) at.push_back(i);
-  for (std::size_t i : at) {
-    std::string b = bytes;
-    b[i] = static_cast<char>(b[i] ^ 0x5a);
-    test::writeBytes(p, b);
-    errors += !readsOrNamesTheFile(p);
-    ++n;
-  }
-  EXPECT_GT(errors, n / 2);  // LZ4 frames carry checksums of their blocks or the stream
+  const std::size_t errors = test::flippedByteErrors<Aedat4Reader>(bytes, at, p);
+  EXPECT_GT(errors, at.size() / 2);  // LZ4 frames carry checksums of their blocks or the stream
 }
 
 }  // namespace

@@ -481,37 +481,32 @@ void Aedat4Reader::decodeFrame() {
   frames_.push_back(std::move(fr));
 }
 
-bool Aedat4Reader::nextEvents(std::vector<Event>& batch, std::size_t max) {
-  select(Kind::Events);
+template <class T>
+bool Aedat4Reader::pull(std::vector<T>& src, std::vector<T>& batch, std::size_t max,
+                        void (Aedat4Reader::*decode)()) {
   batch.clear();
-  if (max == 0) throw std::invalid_argument("nextEvents: max must be positive");
+  if (max == 0) throw std::invalid_argument(path_ + ": a batch must hold at least one record");
   while (batch.size() < max) {
-    if (cursor_ == events_.size()) {
-      if (done_ || !loadPacket()) { done_ = true; break; }
-      decodeEvents();
-      continue;
+    if (cursor_ < src.size()) {
+      takeFrom(src, &cursor_, batch, max);
+    } else if (done_ || !loadPacket()) {
+      done_ = true;
+      break;
+    } else {
+      (this->*decode)();
     }
-    const std::size_t n = std::min(max - batch.size(), events_.size() - cursor_);
-    batch.insert(batch.end(), events_.begin() + static_cast<std::ptrdiff_t>(cursor_),
-                 events_.begin() + static_cast<std::ptrdiff_t>(cursor_ + n));
-    cursor_ += n;
   }
   return !batch.empty();
 }
 
+bool Aedat4Reader::nextEvents(std::vector<Event>& batch, std::size_t max) {
+  select(Kind::Events);
+  return pull(events_, batch, max, &Aedat4Reader::decodeEvents);
+}
+
 bool Aedat4Reader::nextImu(std::vector<ImuSample>& batch, std::size_t max) {
   select(Kind::Imu);
-  batch.clear();
-  if (max == 0) throw std::invalid_argument("nextImu: max must be positive");
-  while (batch.size() < max) {
-    if (cursor_ == imu_.size()) {
-      if (done_ || !loadPacket()) { done_ = true; break; }
-      decodeImu();
-      continue;
-    }
-    batch.push_back(imu_[cursor_++]);
-  }
-  return !batch.empty();
+  return pull(imu_, batch, max, &Aedat4Reader::decodeImu);
 }
 
 bool Aedat4Reader::nextFrame(RecordedFrame& frame) {

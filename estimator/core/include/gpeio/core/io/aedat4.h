@@ -85,6 +85,9 @@ class Aedat4Reader {
   const flatbuffers::Table* root(const char* ident, std::unique_ptr<flatbuffers::Verifier>& verifier) const;
   /// Microseconds -> ns, checking range and time order against the previous record.
   Timestamp stampNs(std::int64_t t_us, const char* what, std::uint32_t index, bool strictly_increasing);
+  /// Fills batch from src, decoding further packets of the stream as src runs out.
+  template <class T>
+  bool pull(std::vector<T>& src, std::vector<T>& batch, std::size_t max, void (Aedat4Reader::*decode)());
   void decodeEvents();
   void decodeImu();
   void decodeFrame();

@@ -3,6 +3,7 @@
 // below, and report bad input as RecordError naming the file, the record and its byte offset.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -35,6 +36,15 @@ struct RecordedFrame {
   std::string encoding;      ///< "mono8", "rgb8", "bgr8" or "bgra8"
   std::vector<std::uint8_t> pixels;
 };
+
+/// Appends to `batch` up to max - batch.size() elements of src from *cursor on (advancing it).
+template <class T>
+void takeFrom(const std::vector<T>& src, std::size_t* cursor, std::vector<T>& batch, std::size_t max) {
+  const std::size_t n = std::min(max - batch.size(), src.size() - *cursor);
+  batch.insert(batch.end(), src.begin() + static_cast<std::ptrdiff_t>(*cursor),
+               src.begin() + static_cast<std::ptrdiff_t>(*cursor + n));
+  *cursor += n;
+}
 
 /// Standard gravity (CGPM 1901), used to turn accelerometer readings in g into m/s^2.
 constexpr double kStandardGravity = 9.80665;
