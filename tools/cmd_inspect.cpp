@@ -8,10 +8,12 @@
 #include <sstream>
 
 #include "commands.h"
+#include "gpeio/core/io/aedat4.h"
 #include "gpeio/core/io/detect.h"
 #include "gpeio/core/io/ecd.h"
 #include "gpeio/core/io/euroc.h"
 #include "gpeio/core/io/kalibr.h"
+#include "gpeio/core/io/rosbag.h"
 #include "gpeio/core/io/summary.h"
 #include "gpeio/core/io/tracks.h"
 #include "gpeio/core/io/tum.h"
@@ -69,6 +71,8 @@ class Inspector {
       case FileFormat::KalibrCamchain: return guarded([&] { camchain(path, "  "); });
       case FileFormat::KalibrImu: return guarded([&] { imuNoise(readKalibrImu(path), "  "); });
       case FileFormat::EurocSensorYaml: return guarded([&] { sensor(path, "  "); });
+      case FileFormat::Aedat4: return guarded([&] { aedat4(path); });
+      case FileFormat::Rosbag: return guarded([&] { rosbag(path); });
       case FileFormat::Unknown:
         refuse(path + ": format not recognised");
         return;
@@ -121,6 +125,102 @@ class Inspector {
     else out_ << (s.max_x + 1) << "x" << (s.max_y + 1) << " (from the largest pixel seen)";
     out_ << "\n";
     for (const std::string& wmsg : s.warnings) out_ << in << "WARNING: " << wmsg << "\n";
+  }
+
+  enum class RecordKind { Events, Imu, Frames };
+
+  /// One stream (AEDAT4) or topic (bag) of events, IMU samples or frames, read to its end.
+  template <class Reader, class Config>
+  void recordingStream(const std::string& path, const Config& cfg, RecordKind kind, const std::string& in) {
+    Reader r(path, cfg);
+    TimeSeriesAccumulator acc;
+    if (kind == RecordKind::Events) {
+      std::vector<Event> b;
+      std::uint64_t on = 0;
+      while (r.nextEvents(b, 1 << 16))
+        for (const Event& e : b) {
+          acc.add(e.t_ns);
+          on += e.polarity > 0;
+        }
+      const TimeSeriesSummary s = acc.summary();
+      char line[160];
+      std::snprintf(line, sizeof line, "events: %llu (ON %.1f%%)", static_cast<unsigned long long>(s.count),
+                    s.count ? 100.0 * static_cast<double>(on) / static_cast<double>(s.count) : 0.0);
+      out_ << in << line << "\n";
+      if (s.count) series(s, "ev/s", in);
+    } else if (kind == RecordKind::Imu) {
+      std::vector<ImuSample> b, all;
+      while (r.nextImu(b, 1 << 12)) all.insert(all.end(), b.begin(), b.end());
+      imu(all, in);
+    } else {
+      RecordedFrame f;
+      std::string shape;
+      while (r.nextFrame(f)) {
+        acc.add(f.t_ns);
+        shape = std::to_string(f.width) + "x" + std::to_string(f.height) + " " + f.encoding;
+      }
+      const TimeSeriesSummary s = acc.summary();
+      out_ << in << "frames: " << s.count << (s.count ? " (last " + shape + ")" : "") << "\n";
+      if (s.count) series(s, "Hz", in);
+    }
+  }
+
+  void aedat4(const std::string& path) {
+    Aedat4Reader r(path);
+    out_ << "  compression " << r.compression() << ", " << r.streams().size() << " streams\n";
+    for (const Aedat4StreamCount& c : r.countPackets()) {
+      const Aedat4Stream& st = c.stream;
+      out_ << "  stream " << st.id << " " << st.type << " '" << st.name << "'";
+      if (st.width > 0) out_ << " " << st.width << "x" << st.height;
+      if (!st.source.empty()) out_ << " from " << st.source;
+      out_ << ": " << c.packets << " packets, " << c.stored_bytes << " bytes stored\n";
+      Aedat4ReaderConfig cfg;
+      cfg.stream_id = st.id;
+      if (st.type == "EVTS") guarded([&] { recordingStream<Aedat4Reader>(path, cfg, RecordKind::Events, "    "); });
+      else if (st.type == "IMUS") guarded([&] { recordingStream<Aedat4Reader>(path, cfg, RecordKind::Imu, "    "); });
+      else if (st.type == "FRME") guarded([&] { recordingStream<Aedat4Reader>(path, cfg, RecordKind::Frames, "    "); });
+      else out_ << "    (type not decoded)\n";
+    }
+  }
+
+  void rosbag(const std::string& path) {
+    RosbagReader r(path);
+    out_ << "  " << r.topics().size() << " topics\n";
+    for (const RosbagTopic& t : r.topics()) {
+      out_ << "  " << t.topic << " " << t.datatype << ": " << t.messages << " messages";
+      if (t.messages > 1) {
+        const double span = static_cast<double>(t.last_ns - t.first_ns);
+        out_ << ", record time " << formatNsAsSeconds(t.first_ns) << " .. " << formatNsAsSeconds(t.last_ns)
+             << " s (span " << duration(span) << "), "
+             << rate(span > 0 ? static_cast<double>(t.messages - 1) / (span * 1e-9) : 0.0, "Hz");
+      }
+      out_ << "\n";
+      RosbagReaderConfig cfg;
+      cfg.topic = t.topic;
+      const std::string& type = t.datatype;
+      if (type == "dvs_msgs/EventArray") guarded([&] { recordingStream<RosbagReader>(path, cfg, RecordKind::Events, "    "); });
+      else if (type == "sensor_msgs/Imu") guarded([&] { recordingStream<RosbagReader>(path, cfg, RecordKind::Imu, "    "); });
+      else if (type == "sensor_msgs/Image") guarded([&] { recordingStream<RosbagReader>(path, cfg, RecordKind::Frames, "    "); });
+      else if (type == "geometry_msgs/PoseStamped" || type == "nav_msgs/Odometry") {
+        guarded([&] {
+          RosbagReader pr(path, cfg);
+          std::vector<StampedPose> all, b;
+          while (pr.nextPoses(b, 1 << 12)) all.insert(all.end(), b.begin(), b.end());
+          poses(all, "    ");
+        });
+      } else if (type == "sensor_msgs/CameraInfo") {
+        guarded([&] {
+          RosbagReader cr(path, cfg);
+          RosCameraInfo ci;
+          if (cr.nextCameraInfo(ci))
+            out_ << "    camera " << ci.width << "x" << ci.height << " fx " << ci.K[0] << " fy " << ci.K[4]
+                 << " cx " << ci.K[2] << " cy " << ci.K[5] << ", " << ci.distortion_model << " ("
+                 << ci.D.size() << " coefficients)\n";
+        });
+      } else {
+        out_ << "    (type not decoded)\n";
+      }
+    }
   }
 
   template <typename V, typename T>

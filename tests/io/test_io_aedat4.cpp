@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "gpeio/core/io/aedat4.h"
+#include "gpeio/core/io/detect.h"
 #include "recording_test_util.h"
 #include "test_support.h"
 
@@ -173,6 +174,16 @@ TEST(IoAedat4, FlippedBytesGiveAnErrorOrValidRecordsNeverACrash) {
   for (std::size_t i = 3126; i < bytes.size(); i += 9973) at.push_back(i);
   const std::size_t errors = test::flippedByteErrors<Aedat4Reader>(bytes, at, p);
   EXPECT_GT(errors, at.size() / 2);  // LZ4 frames carry checksums of their blocks or the stream
+}
+
+TEST(IoAedat4, DetectFormatKnowsTheRecordingByItsMagicWhateverItsName) {
+  GPEIO_REQUIRE_SHARED_DATA();
+  EXPECT_EQ(detectFormat(test::sharedDataPath(kFixture)), FileFormat::Aedat4);
+  // The magic line alone looks like a two-column images.txt line to the text rules.
+  const std::string dir = test::makeTempDir("aedat4_detect");
+  const std::string bytes = test::readBytes(test::sharedDataPath(kFixture)).substr(0, 64);
+  EXPECT_EQ(detectFormat(test::writeBytes(dir + "/images.txt", bytes)), FileFormat::Aedat4);
+  EXPECT_EQ(detectFormat(test::writeBytes(dir + "/recording", bytes)), FileFormat::Aedat4);
 }
 
 }  // namespace

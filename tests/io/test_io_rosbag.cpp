@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "gpeio/core/io/aedat4.h"
+#include "gpeio/core/io/detect.h"
 #include "gpeio/core/io/rosbag.h"
 #include "recording_test_util.h"
 #include "test_support.h"
@@ -195,6 +196,16 @@ TEST(IoRosbag, FlippedBytesGiveAnErrorOrValidRecordsNeverACrash) {
   const std::size_t errors = test::flippedByteErrors<RosbagReader>(bytes, at, p);
   std::printf("flipped bytes: %zu of %zu gave an error\n", errors, at.size());
   EXPECT_GT(errors, at.size() / 2);
+}
+
+TEST(IoRosbag, DetectFormatKnowsTheRecordingByItsMagicWhateverItsName) {
+  GPEIO_REQUIRE_SHARED_DATA();
+  EXPECT_EQ(detectFormat(test::sharedDataPath(kBag)), FileFormat::Rosbag);
+  // The magic line alone looks like a two-column images.txt line to the text rules.
+  const std::string dir = test::makeTempDir("rosbag_detect");
+  const std::string bytes = test::readBytes(test::sharedDataPath(kBag)).substr(0, 64);
+  EXPECT_EQ(detectFormat(test::writeBytes(dir + "/images.txt", bytes)), FileFormat::Rosbag);
+  EXPECT_EQ(detectFormat(test::writeBytes(dir + "/recording", bytes)), FileFormat::Rosbag);
 }
 
 }  // namespace

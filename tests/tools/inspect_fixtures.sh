@@ -17,4 +17,6 @@ done
 expect "$data/ecd/trajectories/poster_6dof.csv" "11610"
 expect "$data/euroc/V1_02_medium" "7999"
 expect "$data/euroc/V1_02_medium/mav0/state_groundtruth_estimate0/data.csv" "16702"
+expect "$data/real/davis346_lab.aedat4" "events: 117667 (ON 61.5%)"
+expect "$data/real/davis346_lab.bag" "/dvs/imu sensor_msgs/Imu: 130 messages"
 exit $fail

@@ -31,6 +31,8 @@ const char* formatName(FileFormat f) {
     case FileFormat::Tracks: return "gpeio tracks v1";
     case FileFormat::KalibrCamchain: return "Kalibr camchain yaml";
     case FileFormat::KalibrImu: return "Kalibr IMU yaml";
+    case FileFormat::Aedat4: return "AEDAT4 recording";
+    case FileFormat::Rosbag: return "ROS1 bag";
   }
   return "unknown";
 }
@@ -58,6 +60,10 @@ FileFormat detectFormat(const std::string& path) {
       return FileFormat::EurocFolder;
     return FileFormat::Unknown;
   }
+  // Binary recordings by their magic first: their first bytes can look like a text line.
+  const std::string magic = head(path, 16);
+  if (magic.rfind("#!AER-DAT4.0", 0) == 0) return FileFormat::Aedat4;
+  if (magic.rfind("#ROSBAG V2.0", 0) == 0) return FileFormat::Rosbag;
   const std::string name = p.filename().string();
   const std::string parent = p.parent_path().filename().string();
   if (name == "events.txt") return FileFormat::EcdEvents;

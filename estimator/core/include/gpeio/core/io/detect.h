@@ -1,5 +1,6 @@
 // Guessing what a path holds (used by `gpeio inspect`), namespace gpeio::io.
-// Rules, in order: a directory with events.txt is an ECD folder; one with mav0/ (or that
+// Rules, in order: a file starting with the AEDAT4 magic ("#!AER-DAT4.0") or the ROS1 bag
+// magic ("#ROSBAG V2.0") is that recording, whatever its name; a directory with events.txt is an ECD folder; one with mav0/ (or that
 // is mav0, holding imu0/ or state_groundtruth_estimate0/) is EuRoC. For files the name
 // decides first (events.txt, imu.txt, groundtruth.txt, images.txt, calib.txt,
 // groundtruth_full.txt, landmarks.txt, imu0/data.csv, state_groundtruth_estimate0/data.csv,
@@ -32,6 +33,8 @@ enum class FileFormat {
   Tracks,
   KalibrCamchain,
   KalibrImu,
+  Aedat4,
+  Rosbag,
 };
 
 const char* formatName(FileFormat f);
