@@ -410,7 +410,8 @@ void registerInspect(CLI::App& app, std::shared_ptr<CommandResult> result) {
   auto* cmd = app.add_subcommand(
       "inspect",
       "Summarise a dataset folder (ECD, EuRoC) or file (events, IMU, trajectories, tracks, "
-      "Kalibr yaml): counts, time span, rates, resolution, polarity, gaps, and refused input");
+      "Kalibr yaml, AEDAT4 recording, ROS1 bag): counts, time span, rates, resolution, "
+      "polarity, gaps, and refused input");
   auto paths = std::make_shared<std::vector<std::string>>();
   auto width = std::make_shared<int>(0);
   auto height = std::make_shared<int>(0);

@@ -14,6 +14,7 @@ struct CommandResult {
 };
 
 void registerInspect(CLI::App& app, std::shared_ptr<CommandResult> result);
+void registerConvert(CLI::App& app, std::shared_ptr<CommandResult> result);
 void registerBenchIo(CLI::App& app, std::shared_ptr<CommandResult> result);
 void registerDemo(CLI::App& app, std::shared_ptr<CommandResult> result);
 void registerEval(CLI::App& app, std::shared_ptr<CommandResult> result);

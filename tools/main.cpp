@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "gpeio 0.1.0");
   auto result = std::make_shared<gpeio::tools::CommandResult>();
   gpeio::tools::registerInspect(app, result);
+  gpeio::tools::registerConvert(app, result);
   gpeio::tools::registerBenchIo(app, result);
   gpeio::tools::registerDemo(app, result);
   gpeio::tools::registerEval(app, result);

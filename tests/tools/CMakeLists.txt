@@ -3,7 +3,7 @@
 # error exits on bad input.
 set(_gpeio $<TARGET_FILE:gpeio>)
 add_test(NAME cli.help COMMAND ${_gpeio} --help)
-foreach(cmd inspect bench-io demo eval simulate bench-sim bench-preint bench-inertial bench-frontend bench-backend run track
+foreach(cmd inspect convert bench-io demo eval simulate bench-sim bench-preint bench-inertial bench-frontend bench-backend run track
     eval-tracks)
   add_test(NAME cli.help.${cmd} COMMAND ${_gpeio} ${cmd} --help)
   set_tests_properties(cli.help.${cmd} PROPERTIES LABELS cli)
@@ -20,3 +20,6 @@ set_tests_properties(cli.run_landmark_truth_needs_gt_init PROPERTIES LABELS cli
 add_test(NAME cli.inspect_fixtures
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/inspect_fixtures.sh ${_gpeio} ${GPEIO_DEFAULT_SHARED_DATA})
 set_tests_properties(cli.inspect_fixtures PROPERTIES LABELS "cli;realdata" SKIP_RETURN_CODE 77)
+add_test(NAME cli.convert_fixtures
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/convert_fixtures.sh ${_gpeio} ${GPEIO_DEFAULT_SHARED_DATA})
+set_tests_properties(cli.convert_fixtures PROPERTIES LABELS "cli;realdata" SKIP_RETURN_CODE 77)
