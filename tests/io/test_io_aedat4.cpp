@@ -1,6 +1,9 @@
 // AEDAT4 reader on the real DAVIS346 fixture and on damaged copies of it.
 #include <gtest/gtest.h>
 
+#include <lz4frame.h>
+#include <zstd.h>
+
 #include <cmath>
 
 #include "gpeio/core/io/aedat4.h"
@@ -174,6 +177,65 @@ TEST(IoAedat4, FlippedBytesGiveAnErrorOrValidRecordsNeverACrash) {
   for (std::size_t i = 3126; i < bytes.size(); i += 9973) at.push_back(i);
   const std::size_t errors = test::flippedByteErrors<Aedat4Reader>(bytes, at, p);
   EXPECT_GT(errors, at.size() / 2);  // LZ4 frames carry checksums of their blocks or the stream
+}
+
+// The fixture with every packet re-stored as zstd (compression 3) or raw (0), and no data
+// table (position -1, as a recording that was not finalised): the same records come out.
+std::string restored(const std::string& bytes, int compression) {
+  const std::size_t first = 18 + static_cast<std::size_t>(test::int32At(bytes, 14));
+  std::string out = bytes.substr(0, first);
+  test::putInt32(out, 46, compression);  // IOHeader slot 0 (the fixture's vtable puts it here)
+  const std::int64_t none = -1;
+  std::memcpy(&out[54], &none, 8);       // IOHeader slot 1, dataTablePosition
+  for (std::size_t pos = first; pos < 1190063;) {
+    const std::int32_t id = test::int32At(bytes, pos), size = test::int32At(bytes, pos + 4);
+    LZ4F_dctx* ctx = nullptr;
+    LZ4F_createDecompressionContext(&ctx, LZ4F_VERSION);
+    std::string raw(4 << 20, '\0');
+    std::size_t raw_n = raw.size(), in_n = static_cast<std::size_t>(size);
+    EXPECT_EQ(LZ4F_decompress(ctx, &raw[0], &raw_n, bytes.data() + pos + 8, &in_n, nullptr), 0u);
+    LZ4F_freeDecompressionContext(ctx);
+    raw.resize(raw_n);
+    std::string stored = raw;
+    if (compression == 3) {
+      stored.resize(ZSTD_compressBound(raw.size()));
+      stored.resize(ZSTD_compress(&stored[0], stored.size(), raw.data(), raw.size(), 3));
+    }
+    std::string ph(8, '\0');
+    test::putInt32(ph, 0, id);
+    test::putInt32(ph, 4, static_cast<std::int32_t>(stored.size()));
+    out += ph + stored;
+    pos += 8 + static_cast<std::size_t>(size);
+  }
+  return out;
+}
+
+TEST(IoAedat4, ZstdAndUncompressedPacketsGiveTheSameRecords) {
+  GPEIO_REQUIRE_SHARED_DATA();
+  const std::string path = test::sharedDataPath(kFixture);
+  const std::string bytes = test::readBytes(path);
+  const auto ref = readAll(path);
+  const std::string dir = test::makeTempDir("aedat4_restored");
+  for (int c : {3, 0}) {
+    SCOPED_TRACE(c);
+    const std::string p = test::writeBytes(dir + "/r.aedat4", restored(bytes, c));
+    EXPECT_EQ(Aedat4Reader(p).compression(), c == 3 ? "zstd" : "none");
+    const auto all = readAll(p);
+    ASSERT_EQ(all.events.size(), ref.events.size());
+    for (std::size_t i = 0; i < all.events.size(); ++i) {
+      ASSERT_EQ(all.events[i].t_ns, ref.events[i].t_ns);
+      ASSERT_EQ(all.events[i].x, ref.events[i].x);
+      ASSERT_EQ(all.events[i].polarity, ref.events[i].polarity);
+    }
+    ASSERT_EQ(all.imu.size(), ref.imu.size());
+    EXPECT_EQ(all.imu.back().accel, ref.imu.back().accel);
+    ASSERT_EQ(all.frames.size(), ref.frames.size());
+    EXPECT_TRUE(all.frames[2].pixels == ref.frames[2].pixels);
+    // Unfinalised and cut inside the last packet: still a truncation error for that packet.
+    const std::string whole = restored(bytes, c);
+    const std::string q = test::writeBytes(dir + "/cut.aedat4", whole.substr(0, whole.size() - 100));
+    EXPECT_FALSE(test::returnsOrRecordError([&] { readAll(q); }, q, "packet "));
+  }
 }
 
 TEST(IoAedat4, DetectFormatKnowsTheRecordingByItsMagicWhateverItsName) {

@@ -343,18 +343,16 @@ bool Aedat4Reader::loadPacket() {
       ZSTD_inBuffer in{stored_.data(), stored_.size(), 0};
       body_.clear();
       std::uint8_t out[1 << 16];
-      std::size_t ret = 1;
-      while (ret != 0) {
+      while (true) {
         ZSTD_outBuffer ob{out, sizeof(out), 0};
-        const std::size_t before = in.pos;
-        ret = ZSTD_decompressStream(ctx.get(), &ob, &in);
+        const std::size_t ret = ZSTD_decompressStream(ctx.get(), &ob, &in);
         if (ZSTD_isError(ret)) fail(std::string("zstd data is corrupt: ") + ZSTD_getErrorName(ret));
         if (body_.size() + ob.pos > cfg_.max_decompressed_bytes)
           fail("decompressed packet exceeds " + std::to_string(cfg_.max_decompressed_bytes) + " bytes");
         body_.insert(body_.end(), out, out + ob.pos);
-        if (ret != 0 && in.pos == in.size && ob.pos < ob.size && in.pos == before)
-          fail("zstd frame is incomplete");
-        if (ret != 0 && in.pos == in.size && ob.pos == 0) fail("zstd frame is incomplete");
+        if (ret == 0 && in.pos == in.size) break;  // last frame complete, input used up
+        // Input used up, output not full: the decoder is waiting for bytes that are not there.
+        if (in.pos == in.size && ob.pos < ob.size) fail("zstd frame is incomplete");
       }
     }
     return true;
