@@ -428,8 +428,11 @@ bool RosbagReader::nextCameraInfo(RosCameraInfo& info) {
   // float64[] D, float64[9] K, float64[9] R, float64[12] P, binning and ROI (not read).
   decode(path_, *selected_, msg_index_, msg_, [&](Cursor& c) {
     info.t_ns = c.header();
-    info.height = static_cast<int>(std::min<std::uint32_t>(c.get<std::uint32_t>("height"), 1u << 20));
-    info.width = static_cast<int>(std::min<std::uint32_t>(c.get<std::uint32_t>("width"), 1u << 20));
+    const std::uint32_t h = c.get<std::uint32_t>("height"), w = c.get<std::uint32_t>("width");
+    if (w > 65535 || h > 65535)
+      throw Malformed{"camera size " + std::to_string(w) + "x" + std::to_string(h) + " above 65535"};
+    info.width = static_cast<int>(w);
+    info.height = static_cast<int>(h);
     info.distortion_model = c.string("distortion_model");
     info.D.resize(c.arrayLength(8, "D"));
     for (double& d : info.D) d = c.finite("D");
