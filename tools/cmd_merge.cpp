@@ -9,6 +9,8 @@
 #include <map>
 
 #include "commands.h"
+#include "gpeio/core/io/output_file.h"
+#include "run_provenance.h"
 #include "study_exec.h"
 
 namespace gpeio::tools {
@@ -28,6 +30,7 @@ int runMerge(const std::string& out, const std::vector<std::string>& inputs, boo
   std::map<std::string, std::string> source;  // id -> shard dir
   std::map<long long, json> specs;            // index -> run spec
   std::size_t duplicates = 0;
+  json shard_versions = json::array();
   for (const std::string& in : inputs) {
     const fs::path sj = fs::path(in) / "study.json";
     if (!fs::is_regular_file(sj)) {
@@ -41,6 +44,7 @@ int runMerge(const std::string& out, const std::vector<std::string>& inputs, boo
       std::cerr << "gpeio merge: " << sj.string() << ": " << e.what() << "\n";
       return 2;
     }
+    shard_versions.push_back(s.value("source_version", "unknown"));
     if (first.is_null()) {
       first = s;
     } else if (s.value("study_hash", "") != first.value("study_hash", "")) {
@@ -67,24 +71,29 @@ int runMerge(const std::string& out, const std::vector<std::string>& inputs, boo
       source[id] = fs::absolute(in).lexically_normal().string();
     }
   }
-  if (fs::exists(out)) fs::remove_all(out);
-  fs::create_directories(fs::path(out) / "runs");
+  // built in OUT.partial and swapped in when complete (an existing OUT stays until then)
+  const fs::path part = out + ".partial";
+  fs::remove_all(part);
+  fs::create_directories(part / "runs");
   std::vector<json> rows;
   for (auto& [id, row] : chosen) {
     const fs::path target = fs::path(source[id]) / "runs" / id;
-    if (fs::exists(target)) fs::create_directory_symlink(target, fs::path(out) / "runs" / id);
+    if (fs::exists(target)) fs::create_directory_symlink(target, part / "runs" / id);
     row["merged_from"] = source[id];
     rows.push_back(row);
   }
   json merged = first;
   merged["shard"] = "merged";
+  merged["source_version"] = sourceVersion();  // of this merge; the shards' are listed below
+  merged["shard_source_versions"] = shard_versions;
   merged["merged_from"] = json::array();
   for (const auto& in : inputs) merged["merged_from"].push_back(fs::absolute(in).lexically_normal().string());
   merged["runs"] = json::array();
   for (const auto& [idx, r] : specs) merged["runs"].push_back(r);
-  study::writeFileAtomic((fs::path(out) / "study.json").string(), merged.dump(2) + "\n");
-  study::writeResultsJsonl((fs::path(out) / "results.jsonl").string(), rows);
-  study::writeResultsCsv((fs::path(out) / "results.csv").string(), rows);
+  study::writeFileAtomic((part / "study.json").string(), merged.dump(2) + "\n");
+  study::writeResultsJsonl((part / "results.jsonl").string(), rows);
+  study::writeResultsCsv((part / "results.csv").string(), rows);
+  io::commitDirectory(part.string(), out);
   const std::size_t total = first.value("n_runs_total", std::size_t{0});
   std::cout << "gpeio merge: " << rows.size() << " of " << total << " runs of study '"
             << first.value("name", "?") << "' from " << inputs.size() << " folders";

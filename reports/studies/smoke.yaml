@@ -1,8 +1,8 @@
 # Smoke study: 2 scenes x 2 methods x 5 seeds on ideal tracks, 2 s each (20 runs). Sparse
 # tracks (40 landmarks, <= 40 Hz each) keep a run to seconds; drop the `set` block for the
 # scenes' full track density (about a minute per run).
-#   gpeio montecarlo --study reports/studies/smoke.yaml --out /tmp/mc_smoke
-#   gpeio report /tmp/mc_smoke
+#   gpeio montecarlo --study reports/studies/smoke.yaml --out mc_smoke
+#   gpeio report mc_smoke
 name: smoke
 description: two scenes, both twins, five seeds, ideal feature tracks
 scenes: [shapes, boxes]
@@ -11,10 +11,10 @@ methods: [ct-imu, gp-imu]
 seeds: {first: 1, count: 5}
 input: ideal
 set:
-  # pinned: the 1e-3 gauge prior, the default before 2026-12-23 (reports/backend/gauge_prior.md)
+  # pinned: the 1e-3 gauge prior the committed results were measured with (reports/backend/gauge_prior.md)
   backend.init_sigma_position: 1e-3
   backend.init_sigma_yaw: 1e-3
-  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start (before 2026-12-23)
+  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start, as measured
   tracks.num_landmarks: 40
   tracks.max_rate_hz: 40
 timeout_s: 600
