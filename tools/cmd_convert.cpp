@@ -9,11 +9,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <string_view>
 
 #include "commands.h"
 #include "gpeio/core/io/aedat4.h"
 #include "gpeio/core/io/detect.h"
 #include "gpeio/core/io/ecd.h"
+#include "gpeio/core/io/output_file.h"
 #include "gpeio/core/io/rosbag.h"
 
 namespace gpeio::tools {
@@ -54,9 +56,13 @@ RosbagReaderConfig bagConfig(const std::string& source) {
 void writeFrame(const std::string& path, const RecordedFrame& f) {
   const int type = f.channels == 1 ? CV_8UC1 : f.channels == 3 ? CV_8UC3 : CV_8UC4;
   cv::Mat m(f.height, f.width, type, const_cast<std::uint8_t*>(f.pixels.data()));
-  cv::Mat out = m;
-  if (f.encoding == "rgb8") cv::cvtColor(m, out, cv::COLOR_RGB2BGR);  // imwrite takes BGR
-  if (!cv::imwrite(path, out)) throw std::runtime_error(path + ": cannot write PNG");
+  cv::Mat bgr = m;
+  if (f.encoding == "rgb8") cv::cvtColor(m, bgr, cv::COLOR_RGB2BGR);  // PNG encoding takes BGR
+  std::vector<std::uint8_t> png;
+  if (!cv::imencode(".png", bgr, png)) throw std::runtime_error(path + ": PNG encoding failed");
+  OutputFile out(path, OutputFile::Mode::Create);  // checked writes, like every output
+  out.write(std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+  out.commit();
 }
 
 struct ConvertCounts {
@@ -125,8 +131,7 @@ int runConvert(const std::string& in, const std::string& out, const ConvertSourc
     n = format == FileFormat::Aedat4
             ? convertWith<Aedat4Reader, Aedat4ReaderConfig>(in, partial, src, &aedat4Config)
             : convertWith<RosbagReader, RosbagReaderConfig>(in, partial, src, &bagConfig);
-    if (fs::exists(dir)) fs::remove_all(dir);  // --force was given
-    fs::rename(partial, dir);
+    commitDirectory(partial.string(), dir.string());  // replaces an old DIR (--force) whole
   } catch (const std::exception& e) {
     std::cerr << "gpeio convert: " << e.what() << "\n";
     std::error_code ec;

@@ -143,15 +143,16 @@ std::string writeBag(const std::string& dir) {
 
 class IoRosbagMessages : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() { path_ = writeBag(test::makeTempDir("rosbag_messages")); }
-  static RosbagReader reader(const std::string& topic) {
+  // Per test: the temporary folder is named after the test, so parallel test processes
+  // never share it.
+  void SetUp() override { path_ = writeBag(test::makeTempDir("rosbag_messages")); }
+  RosbagReader reader(const std::string& topic) const {
     RosbagReaderConfig cfg;
     cfg.topic = topic;
     return RosbagReader(path_, cfg);
   }
-  static std::string path_;
+  std::string path_;
 };
-std::string IoRosbagMessages::path_;
 
 TEST_F(IoRosbagMessages, SeveralEventTopicsNeedAChoiceThatIsThenHonoured) {
   RosbagReader any(path_);
