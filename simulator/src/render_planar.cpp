@@ -222,7 +222,7 @@ RendererBackend selectRendererBackend(const std::vector<MeshInstance>& meshes,
   if (config.backend != RendererBackend::Auto) return config.backend;
   // Qualifying is the whole rule: the CPU back-end is faster than OSMesa for every camera
   // measured (pinhole and radtan, 240x180 and 346x260, supersample 1 and 2: 1.4-2.8x less CPU
-  // per render, bench_sim_render, reports/simulator/bench_sim.md round 4).
+  // per render, bench_sim_render, reports/simulator/bench_sim.md section 4).
   if (meshes.size() != 1) return RendererBackend::Osmesa;  // no need to load anything
   return cpuPlanarQualifies(meshes, config) ? RendererBackend::CpuPlanar : RendererBackend::Osmesa;
 }

@@ -57,7 +57,7 @@ struct MeshInstance {
 /// Which implementation renders (RendererConfig::backend, scene key renderer.backend).
 ///   Auto:      CpuPlanar when the scene qualifies (cpuPlanarQualifies), else Osmesa (CpuPlanar
 ///              is the faster one for every qualifying scene and camera measured, pinhole or
-///              distorted: reports/simulator/bench_sim.md, round 4).
+///              distorted: reports/simulator/bench_sim.md, section 4).
 ///   Osmesa:    the GL (llvmpipe) renderer, any scene.
 ///   CpuPlanar: ray-plane intersection and float trilinear sampling on the CPU for a scene that
 ///              is one planar, convex, affine-UV mesh (the poster and shapes scenes); an error
