@@ -25,6 +25,22 @@ WnoaSegment makeSegment(double const* const* p, bool with_jacobians) {
   return WnoaSegment(se3FromParams(p[0]), Eigen::Map<const Vec6>(p[1]), se3FromParams(p[2]),
                      Eigen::Map<const Vec6>(p[3]), with_jacobians);
 }
+
+/// Writes W r of l_w seen at T_obs to residuals[0..1] and, if J_T is given, whitens the
+/// Jacobians to W J_T, W J_l; false if l_w is behind the camera (residuals untouched).
+bool whitenedProjection(const ProjectionModel& model, const SE3d& T_obs, const Vec3& l_w,
+                        const Eigen::Vector2d& xn, const Eigen::Matrix2d& W, double* residuals,
+                        Mat26* J_T, Mat23* J_l) {
+  Eigen::Vector2d r;
+  if (!projectLandmark(model, T_obs, l_w, xn, &r, J_T, J_l)) return false;
+  r = W * r;
+  residuals[0] = r[0];
+  residuals[1] = r[1];
+  if (!J_T) return true;
+  *J_T = W * *J_T;
+  *J_l = W * *J_l;
+  return true;
+}
 }  // namespace
 
 WnoaSegment WnoaSegmentCache::get(double const* const* p, bool with_jacobians) {
@@ -68,17 +84,12 @@ bool CtProjectionFactor::Evaluate(double const* const* p, double* residuals,
     dR = gyro_rotation_->rotation();
     T_obs = SE3d(se3FromParams(p[0]).so3() * dR, T_tau.translation());
   }
-  Eigen::Vector2d r;
   Mat26 J_T;
   Mat23 J_l;
-  if (!projectLandmark(model_, T_obs, l, xn_, &r, want ? &J_T : nullptr, want ? &J_l : nullptr))
+  if (!whitenedProjection(model_, T_obs, l, xn_, W_, residuals, want ? &J_T : nullptr,
+                          want ? &J_l : nullptr))
     return false;
-  r = W_ * r;
-  residuals[0] = r[0];
-  residuals[1] = r[1];
   if (!want) return true;
-  J_T = W_ * J_T;
-  J_l = W_ * J_l;
   if (gyro_rotation_) {
     // Right tangent [rho; phi] of T_obs = (R_1 dR, p(tau)): the position moves with the
     // interpolation, delta p_w = R_tau rho_tau, so rho = R_obs^T R_tau rho_tau; the rotation
@@ -170,17 +181,12 @@ bool PreintProjectionFactor::Evaluate(double const* const* p, double* residuals,
   Eigen::Matrix<double, 6, 3> Jv;
   const SE3d T_t = preintPose(pim_, g_, T_a, v_a, b, want ? &JT : nullptr, want ? &Jv : nullptr,
                               want ? &Jb : nullptr);
-  Eigen::Vector2d r;
   Mat26 J_T;
   Mat23 J_l;
-  if (!projectLandmark(model_, T_t, l, xn_, &r, want ? &J_T : nullptr, want ? &J_l : nullptr))
+  if (!whitenedProjection(model_, T_t, l, xn_, W_, residuals, want ? &J_T : nullptr,
+                          want ? &J_l : nullptr))
     return false;
-  r = W_ * r;
-  residuals[0] = r[0];
-  residuals[1] = r[1];
   if (!want) return true;
-  J_T = W_ * J_T;
-  J_l = W_ * J_l;
   if (jacobians[0]) writeSe3(J_T * JT, p[0], jacobians[0]);
   if (jacobians[1]) put<RowMat23>(jacobians[1], J_T * Jv);
   if (jacobians[2]) put<RowMat26>(jacobians[2], J_T * Jb);

@@ -1,10 +1,10 @@
 #include "gpeio/frontend/patch_cost.h"
 
-#include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <cmath>
 #include <stdexcept>
 
+#include "patch_lm.h"
 #include "spline_sample.h"
 
 namespace gpeio::frontend {
@@ -145,28 +145,13 @@ PatchSolveResult solvePatch(const GradientImage& t, const Eigen::Vector2d& c_ref
   res.evaluations = 1;
   res.abs_a_sum = cur.abs_a_sum;
   if (!cur.valid) return res;
-  double lambda = opt.initial_lambda;
-  for (int it = 0; it < opt.max_iterations; ++it) {
-    Eigen::Matrix4d A = cur.JtJ;
-    for (int d = 0; d < 4; ++d) A(d, d) += lambda * std::max(cur.JtJ(d, d), 1e-9);
-    const Eigen::Vector4d step = A.ldlt().solve(-cur.Jtr);
-    if (!step.allFinite()) break;
-    const Eigen::Vector4d qn = res.q + step;
-    const PatchEval next = evaluatePatch(t, c_ref, dE, half, qn);
-    ++res.evaluations;
-    const bool small = std::hypot(step[0], step[1]) < opt.step_tol_px &&
-                       std::abs(step[2]) < opt.angle_tol && std::abs(step[3]) < opt.angle_tol;
-    if (next.valid && next.cost <= cur.cost) {
-      const bool flat = cur.cost - next.cost < opt.cost_tol * cur.cost;
-      res.q = qn;
-      cur = next;
-      lambda = std::max(lambda * 0.25, 1e-7);
-      if (small || flat) break;
-    } else {
-      lambda *= 10;
-      if (small || lambda > 1e4) break;
-    }
-  }
+  detail::runPatchLevenbergMarquardt(
+      opt, opt.max_iterations, &res.q, &cur,
+      [&](const Eigen::Vector4d& q) {
+        ++res.evaluations;
+        return evaluatePatch(t, c_ref, dE, half, q);
+      },
+      [] { return detail::AfterAccept::kStopIfConverged; });
   res.valid = true;
   res.cost = cur.cost;
   res.abs_a_sum = cur.abs_a_sum;

@@ -1,9 +1,9 @@
 #include "gpeio/frontend/patch_linear.h"
 
-#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 
+#include "patch_lm.h"
 #include "spline_sample.h"
 
 namespace gpeio::frontend {
@@ -172,39 +172,24 @@ PatchSolveResult solvePatchLinear(const GradientImage& t, LinearPatchModel* m,
   res.evaluations = 1;
   PatchEval cur = evaluateLinearPatch(*m, *d, q0);
   if (!cur.valid) return res;
-  double lambda = opt.initial_lambda;
   int relin = 0;
-  for (int it = 0; it < lopt.max_iterations; ++it) {
-    Eigen::Matrix4d A = cur.JtJ;
-    for (int k = 0; k < 4; ++k) A(k, k) += lambda * std::max(cur.JtJ(k, k), 1e-9);
-    const Eigen::Vector4d step = A.ldlt().solve(-cur.Jtr);
-    if (!step.allFinite()) break;
-    const Eigen::Vector4d qn = res.q + step;
-    const PatchEval next = evaluateLinearPatch(*m, *d, qn);
-    const bool small = std::hypot(step[0], step[1]) < opt.step_tol_px &&
-                       std::abs(step[2]) < opt.angle_tol && std::abs(step[3]) < opt.angle_tol;
-    if (next.valid && next.cost <= cur.cost) {
-      const bool flat = cur.cost - next.cost < opt.cost_tol * cur.cost;
-      res.q = qn;
-      cur = next;
-      lambda = std::max(lambda * 0.25, 1e-7);
-      const Eigen::Vector2d off(res.q[0] - m->d0.x(), res.q[1] - m->d0.y());
-      if (off.norm() > lopt.trust_radius_px && relin < lopt.max_relinearizations) {
-        // Left the region where the first-order template model holds: rebuild it here.
-        ++relin;
-        buildLinearPatchModel(t, m->c_ref, m->half, res.q.head<2>(), res.q[2], m);
-        *d = accumulateLinearData(*m, dE);
-        ++res.evaluations;
-        cur = evaluateLinearPatch(*m, *d, res.q);
-        if (!cur.valid) return res;
-        continue;
-      }
-      if (small || flat) break;
-    } else {
-      lambda *= 10;
-      if (small || lambda > 1e4) break;
-    }
-  }
+  const bool ok = detail::runPatchLevenbergMarquardt(
+      opt, lopt.max_iterations, &res.q, &cur,
+      [&](const Eigen::Vector4d& q) { return evaluateLinearPatch(*m, *d, q); },
+      [&] {
+        const Eigen::Vector2d off(res.q[0] - m->d0.x(), res.q[1] - m->d0.y());
+        if (off.norm() > lopt.trust_radius_px && relin < lopt.max_relinearizations) {
+          // Left the region where the first-order template model holds: rebuild it here.
+          ++relin;
+          buildLinearPatchModel(t, m->c_ref, m->half, res.q.head<2>(), res.q[2], m);
+          *d = accumulateLinearData(*m, dE);
+          ++res.evaluations;
+          cur = evaluateLinearPatch(*m, *d, res.q);
+          return cur.valid ? detail::AfterAccept::kContinue : detail::AfterAccept::kAbort;
+        }
+        return detail::AfterAccept::kStopIfConverged;
+      });
+  if (!ok) return res;
   res.valid = true;
   res.cost = cur.cost;
   res.abs_a_sum2 = cur.a_sq_sum;

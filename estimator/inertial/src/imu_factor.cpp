@@ -132,21 +132,26 @@ Vec15 ImuResidual::rawResidual(const SE3d& T_i, const Vec3& v_i, const Vec6& bia
   return r;
 }
 
+namespace {
+/// Writes the whitened residual to `residuals`; fills *J when it is given.
+void evaluateInto(const ImuResidual& res, const SE3d& T_i, const Vec3& v_i, const Vec6& b_i,
+                  const SE3d& T_j, const Vec3& v_j, const Vec6& b_j, double* residuals,
+                  ImuResidual::Jacobians* J) {
+  Vec15 r;
+  res.evaluate(T_i, v_i, b_i, T_j, v_j, b_j, &r, J);
+  Eigen::Map<Vec15> r_out(residuals);
+  r_out = r;
+}
+}  // namespace
+
 bool ImuFactor::Evaluate(double const* const* p, double* residuals, double** jacobians) const {
   const SE3d T_i = se3FromParams(p[0]);
   const SE3d T_j = se3FromParams(p[3]);
   const Eigen::Map<const Vec3> v_i(p[1]), v_j(p[4]);
   const Eigen::Map<const Vec6> b_i(p[2]), b_j(p[5]);
-  Vec15 r;
-  Eigen::Map<Vec15> r_out(residuals);
-  if (jacobians == nullptr) {
-    res_.evaluate(T_i, v_i, b_i, T_j, v_j, b_j, &r, nullptr);
-    r_out = r;
-    return true;
-  }
   ImuResidual::Jacobians J;
-  res_.evaluate(T_i, v_i, b_i, T_j, v_j, b_j, &r, &J);
-  r_out = r;
+  evaluateInto(res_, T_i, v_i, b_i, T_j, v_j, b_j, residuals, jacobians ? &J : nullptr);
+  if (jacobians == nullptr) return true;
   if (jacobians[0]) detail::se3TangentToAmbient<15>(J.T_i, p[0], jacobians[0]);
   if (jacobians[1]) detail::copyToRowMajor<15, 3>(J.v_i, jacobians[1]);
   if (jacobians[2]) detail::copyToRowMajor<15, 6>(J.b_i, jacobians[2]);
@@ -168,34 +173,25 @@ bool ImuTwistFactor::Evaluate(double const* const* p, double* residuals,
                                           want ? &dv_dw_i : nullptr);
   const Vec3 v_j = worldVelocityFromTwist(T_j, w_j, want ? &dv_dT_j : nullptr,
                                           want ? &dv_dw_j : nullptr);
-  Vec15 r;
-  Eigen::Map<Vec15> r_out(residuals);
-  if (!want) {
-    res_.evaluate(T_i, v_i, b_i, T_j, v_j, b_j, &r, nullptr);
-    r_out = r;
-    return true;
-  }
   ImuResidual::Jacobians J;
-  res_.evaluate(T_i, v_i, b_i, T_j, v_j, b_j, &r, &J);
-  r_out = r;
-  if (jacobians[0]) {
-    const Eigen::Matrix<double, 15, 6> JT = J.T_i + J.v_i * dv_dT_i;
-    detail::se3TangentToAmbient<15>(JT, p[0], jacobians[0]);
-  }
-  if (jacobians[1]) {
-    const Eigen::Matrix<double, 15, 6> Jw = J.v_i * dv_dw_i;
-    detail::copyToRowMajor<15, 6>(Jw, jacobians[1]);
-  }
-  if (jacobians[2]) detail::copyToRowMajor<15, 6>(J.b_i, jacobians[2]);
-  if (jacobians[3]) {
-    const Eigen::Matrix<double, 15, 6> JT = J.T_j + J.v_j * dv_dT_j;
-    detail::se3TangentToAmbient<15>(JT, p[3], jacobians[3]);
-  }
-  if (jacobians[4]) {
-    const Eigen::Matrix<double, 15, 6> Jw = J.v_j * dv_dw_j;
-    detail::copyToRowMajor<15, 6>(Jw, jacobians[4]);
-  }
-  if (jacobians[5]) detail::copyToRowMajor<15, 6>(J.b_j, jacobians[5]);
+  evaluateInto(res_, T_i, v_i, b_i, T_j, v_j, b_j, residuals, want ? &J : nullptr);
+  if (!want) return true;
+  // Blocks k..k+2 = T, varpi, bias of one knot; v_w depends on T and varpi (chain rule).
+  const auto writeKnot = [&](int k, const Eigen::Matrix<double, 15, 6>& J_T,
+                             const Eigen::Matrix<double, 15, 3>& J_v, const Mat36& dv_dT,
+                             const Mat36& dv_dw, const Eigen::Matrix<double, 15, 6>& J_b) {
+    if (jacobians[k]) {
+      const Eigen::Matrix<double, 15, 6> JT = J_T + J_v * dv_dT;
+      detail::se3TangentToAmbient<15>(JT, p[k], jacobians[k]);
+    }
+    if (jacobians[k + 1]) {
+      const Eigen::Matrix<double, 15, 6> Jw = J_v * dv_dw;
+      detail::copyToRowMajor<15, 6>(Jw, jacobians[k + 1]);
+    }
+    if (jacobians[k + 2]) detail::copyToRowMajor<15, 6>(J_b, jacobians[k + 2]);
+  };
+  writeKnot(0, J.T_i, J.v_i, dv_dT_i, dv_dw_i, J.b_i);
+  writeKnot(3, J.T_j, J.v_j, dv_dT_j, dv_dw_j, J.b_j);
   return true;
 }
 

@@ -17,26 +17,12 @@ void checkDt(double dt, const char* who) {
   }
 }
 
-/// Q(rho, phi) v (the Q block of the SE(3) left Jacobian, Barfoot eq. 7.83, same series
-/// threshold as SE3::leftQ) with cross products only: no 3x3 matrices, cheap for Jets.
+/// Q(rho, phi) v (the Q block of the SE(3) left Jacobian, Barfoot eq. 7.83, coefficients of
+/// SE3::coeffsQ) with cross products only: no 3x3 matrices, cheap for Jets.
 template <typename T>
 Vec3T<T> applyQ(const Vec3T<T>& rho, const Vec3T<T>& phi, const Vec3T<T>& v) {
-  using std::cos;
-  using std::sin;
-  using std::sqrt;
-  const T t2 = phi.squaredNorm();
   T c1, c2, c3;
-  if (t2 < T(1e-2)) {
-    c1 = T(1) / T(6) - t2 / T(120) + t2 * t2 / T(5040);
-    c2 = T(1) / T(24) - t2 / T(720) + t2 * t2 / T(40320);
-    c3 = T(1) / T(120) - t2 / T(2520) + t2 * t2 / T(120960);
-  } else {
-    const T t = sqrt(t2);
-    const T st = sin(t), ct = cos(t);
-    c1 = (t - st) / (t2 * t);
-    c2 = (t2 + T(2) * ct - T(2)) / (T(2) * t2 * t2);
-    c3 = (T(2) * t - T(3) * st + t * ct) / (T(2) * t2 * t2 * t);
-  }
+  SE3<T>::coeffsQ(phi, c1, c2, c3);
   const Vec3T<T> Rv = rho.cross(v), Pv = phi.cross(v);
   const Vec3T<T> PRv = phi.cross(Rv), RPv = rho.cross(Pv);
   const Vec3T<T> PRPv = phi.cross(RPv), PPRv = phi.cross(PRv);

@@ -107,15 +107,15 @@ class SE3 {
     return A;
   }
 
-  /// The Q(rho, phi) block of the left Jacobian (Barfoot eq. 7.83).
-  static Mat3 leftQ(const Tangent& xi) {
+  /// The coefficients of Q(rho, phi) = hat(rho)/2 + c1 (PR + RP + PRP) + c2 (PPR + RPP - 3 PRP)
+  /// + c3 (PRPP + PPRP), P = hat(phi), R = hat(rho), t = |phi|: c1 = (t - sin t)/t^3,
+  /// c2 = (t^2 + 2 cos t - 2)/(2 t^4), c3 = (2t - 3 sin t + t cos t)/(2 t^5); Taylor series below
+  /// t^2 = 1e-2 (the closed forms cancel badly there).
+  static void coeffsQ(const Vec3& phi, T& c1, T& c2, T& c3) {
     using std::cos;
     using std::sin;
     using std::sqrt;
-    const Vec3 rho = xi.template head<3>();
-    const Vec3 phi = xi.template tail<3>();
     const T t2 = phi.squaredNorm();
-    T c1, c2, c3;
     if (t2 < T(1e-2)) {
       c1 = T(1) / T(6) - t2 / T(120) + t2 * t2 / T(5040);
       c2 = T(1) / T(24) - t2 / T(720) + t2 * t2 / T(40320);
@@ -127,6 +127,14 @@ class SE3 {
       c2 = (t2 + T(2) * c - T(2)) / (T(2) * t2 * t2);
       c3 = (T(2) * t - T(3) * s + t * c) / (T(2) * t2 * t2 * t);
     }
+  }
+
+  /// The Q(rho, phi) block of the left Jacobian (Barfoot eq. 7.83).
+  static Mat3 leftQ(const Tangent& xi) {
+    const Vec3 rho = xi.template head<3>();
+    const Vec3 phi = xi.template tail<3>();
+    T c1, c2, c3;
+    coeffsQ(phi, c1, c2, c3);
     const Mat3 P = hat<T>(phi), Rh = hat<T>(rho);
     const Mat3 PR = P * Rh, RP = Rh * P, PRP = P * Rh * P;
     return T(0.5) * Rh + c1 * (PR + RP + PRP) + c2 * (P * PR + RP * P - T(3) * PRP) +

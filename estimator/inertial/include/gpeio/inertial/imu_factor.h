@@ -62,33 +62,35 @@ class ImuResidual {
   Vec6 bias_weight_; ///< 1 / (sigma_b sqrt(Dt)) for [b_a; b_g]
 };
 
-/// Ceres factor: blocks T_w_b_i (7), v_w_i (3), bias_i (6), T_w_b_j (7), v_w_j (3), bias_j (6).
-class ImuFactor final : public ceres::SizedCostFunction<15, 7, 3, 6, 7, 3, 6> {
+/// What ImuFactor and ImuTwistFactor share: blocks T_w_b_i (7), velocity_i (kVelocity),
+/// bias_i (6), T_w_b_j (7), velocity_j (kVelocity), bias_j (6), and the residual they evaluate.
+template <int kVelocity>
+class ImuFactorBase : public ceres::SizedCostFunction<15, 7, kVelocity, 6, 7, kVelocity, 6> {
  public:
-  ImuFactor(const PreintegratedImu& pim, const ImuNoise& noise,
-            const Vec3& gravity_w = Vec3(0, 0, -9.81))
+  ImuFactorBase(const PreintegratedImu& pim, const ImuNoise& noise,
+                const Vec3& gravity_w = Vec3(0, 0, -9.81))
       : res_(pim, noise, gravity_w) {}
-  bool Evaluate(double const* const* parameters, double* residuals,
-                double** jacobians) const override;
   const ImuResidual& residual() const { return res_; }
 
- private:
+ protected:
   ImuResidual res_;
+};
+
+/// Ceres factor: blocks T_w_b_i (7), v_w_i (3), bias_i (6), T_w_b_j (7), v_w_j (3), bias_j (6).
+class ImuFactor final : public ImuFactorBase<3> {
+ public:
+  using ImuFactorBase<3>::ImuFactorBase;
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
 };
 
 /// Ceres factor for WNOA states: blocks T_w_b_i (7), varpi_i (6), bias_i (6), T_w_b_j (7),
 /// varpi_j (6), bias_j (6), with v_w = R_w_b * varpi.head<3>() (see worldVelocityFromTwist).
-class ImuTwistFactor final : public ceres::SizedCostFunction<15, 7, 6, 6, 7, 6, 6> {
+class ImuTwistFactor final : public ImuFactorBase<6> {
  public:
-  ImuTwistFactor(const PreintegratedImu& pim, const ImuNoise& noise,
-                 const Vec3& gravity_w = Vec3(0, 0, -9.81))
-      : res_(pim, noise, gravity_w) {}
+  using ImuFactorBase<6>::ImuFactorBase;
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
-  const ImuResidual& residual() const { return res_; }
-
- private:
-  ImuResidual res_;
 };
 
 }  // namespace gpeio
