@@ -151,6 +151,19 @@ TEST(SE3, JacobiansMatchNumeric) {
   }
 }
 
+TEST(SE3, QCoefficientsAgreeAcrossTheSeriesThreshold) {
+  // Just below |phi|^2 = 1e-2 the Taylor series is used, just above the closed form.
+  const Vec3 axis = Vec3(1, -2, 0.5).normalized();
+  double below[3], above[3];
+  SE3d::coeffsQ(axis * std::sqrt(1e-2 * (1 - 1e-9)), below[0], below[1], below[2]);
+  SE3d::coeffsQ(axis * std::sqrt(1e-2 * (1 + 1e-9)), above[0], above[1], above[2]);
+  const double at_zero[3] = {1.0 / 6, 1.0 / 24, 1.0 / 120};
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(below[k], above[k], 1e-9 * at_zero[k]) << "c" << k + 1;
+    EXPECT_NEAR(below[k], at_zero[k], 0.02 * at_zero[k]) << "c" << k + 1;
+  }
+}
+
 TEST(LieGroups, WorkWithCeresJets) {
   using J = ceres::Jet<double, 6>;
   Vec6T<J> xi;
