@@ -248,9 +248,14 @@ struct FeatureManager::Impl {
     }
     for (auto& [id, tr] : tracks)
       if (!tr.released && tr.checked) release(tr);
-    // Forget dead ids after a second (their last observations have long arrived).
-    for (auto it = dead.begin(); it != dead.end();)
-      it = (t_now - it->second > 1'000'000'000) ? dead.erase(it) : std::next(it);
+    // Forget dead ids after a second (their last observations have long arrived); one lost
+    // before any observation time was known (min()) goes at once, without an overflowing
+    // subtraction.
+    for (auto it = dead.begin(); it != dead.end();) {
+      const bool old = it->second == std::numeric_limits<Timestamp>::min() ||
+                       (t_now > it->second && t_now - it->second > 1'000'000'000);
+      it = old ? dead.erase(it) : std::next(it);
+    }
     last_round = t_now;
   }
 };
