@@ -10,6 +10,7 @@
 set -euo pipefail
 G="$1"; W="$2"; shift 2
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+source "$here/eval_text.sh"
 echo "| scene | twin | tracks | mean err % | rot RMS deg | RMS 5 s SE(3) m | ANEES pos | ANEES ori |"
 echo "|---|---|---|---:|---:|---:|---:|---:|"
 for s in "$@"; do
@@ -27,11 +28,8 @@ for s in "$@"; do
       [ -f "$R/trajectory.txt" ] || "$G" run --dataset "$D" --method $m --tracks "$tr" --out "$R" >/dev/null 2>&1
       e1=$("$G" eval --gt "$D/groundtruth_full.txt" --est "$R/trajectory.txt" --cov "$R/covariance.txt" --align posyaw-first)
       e2=$("$G" eval --gt "$D/groundtruth_full.txt" --est "$R/trajectory.txt" --align se3)
-      mean=$(echo "$e1" | awk '/configured alignment/ {print $7; exit}')
-      rot=$(echo "$e1" | awk '/configured alignment/ {print $8; exit}')
-      rms=$(echo "$e2" | awk '/configured alignment/ {print $3; exit}')
-      npos=$(echo "$e1" | sed -n 's/.*NEES (single run.*position \([0-9.]*\).*orientation \([0-9.]*\).*/\1/p')
-      nori=$(echo "$e1" | sed -n 's/.*NEES (single run.*position \([0-9.]*\).*orientation \([0-9.]*\).*/\2/p')
+      read -r mean rot npos nori <<< "$(eval_row "$e1")"
+      rms=$(eval_rms "$e2")
       echo "| $s | $m | $src | $mean | $rot | $rms | $npos | $nori |"
     done
   done

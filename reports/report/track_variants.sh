@@ -8,6 +8,7 @@
 #   e.g. ... build/tools/gpeio W ps10 --set pixel_sigma=1.0
 set -euo pipefail
 G="$1"; W="$2"; name="$3"; shift 3
+source "$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/eval_text.sh"
 rows="$W/v_$name.rows"
 : > "$rows"
 for d in "$W"/sim_*_*; do
@@ -19,8 +20,8 @@ for d in "$W"/sim_*_*; do
     [ -f "$R/trajectory.txt" ] || "$G" run --dataset "$d" --method $m --tracks "$W/trk_$tag/tracks.txt" \
         --quiet "$@" --out "$R" > "$R.log" 2>&1
     e=$("$G" eval --gt "$d/groundtruth_full.txt" --est "$R/trajectory.txt" --cov "$R/covariance.txt" --align posyaw-first 2>&1)
-    mean=$(echo "$e" | awk '/configured alignment/ {print $7; exit}')
-    nees=$(echo "$e" | sed -n 's/.*NEES (single run.*position \([0-9.]*\).*orientation \([0-9.]*\).*/\1 \2/p')
+    read -r mean _rot npos nori <<< "$(eval_row "$e")"
+    nees="$npos $nori"
     nf=$(grep -vc '^#' "$R/failures.txt" || true)
     echo "$m ${tag%_*} $mean $nees $nf" >> "$rows"
   done
