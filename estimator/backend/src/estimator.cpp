@@ -435,7 +435,7 @@ void Estimator::restartAt(Timestamp t_ns, const std::string& why) {
   } else {
     restart_backoff_ns_ = 0;
   }
-  last_restart_ns_ = std::max(requested, t_ns);
+  last_restart_ns_ = t_ns;  // the back-off only moves it later
   failures_.push_back({requested, what});
   unsolved_knots_ = 0;
   landmarks_.clear();
