@@ -4,7 +4,8 @@
 Run by ctest (tests/tools/CMakeLists.txt) as
   /usr/bin/python3 test_run_outputs.py GPEIO_EXE TestCase.test_name
 Datasets are simulated from scenes/shapes.yaml into a temporary folder (`--no-render` with the
-ideal tracks for the back-end; a short rendered one for the event front-end). A full disk is
+ideal tracks for the back-end), and 6 s of scenes/poster.yaml rendered for the event front-end
+(skipped without the shared data its trajectory comes from). A full disk is
 produced with the test-only GPEIO_TEST_FULL_DISK hook (gpeio/core/io/output_file.h).
 """
 import filecmp
@@ -25,12 +26,12 @@ GPEIO = None
 OUTPUTS = ("trajectory.txt", "covariance.txt", "states.txt", "timing.csv", "failures.txt", "run.json")
 
 
-def simulate(out, duration, render=False, seed=1):
-    cmd = [GPEIO, "simulate", "--scene", f"{SRC}/scenes/shapes.yaml", "--duration", str(duration),
+def simulate(out, duration, render=False, seed=1, scene="shapes", env=None):
+    cmd = [GPEIO, "simulate", "--scene", f"{SRC}/scenes/{scene}.yaml", "--duration", str(duration),
            "--seed", str(seed), "--out", out]
     if not render:
         cmd.append("--no-render")
-    p = subprocess.run(cmd, capture_output=True, text=True)
+    p = subprocess.run(cmd, capture_output=True, text=True, env=env)
     if p.returncode != 0:
         raise AssertionError(f"{' '.join(cmd)} -> {p.returncode}\n{p.stderr[-2000:]}")
     return out
@@ -124,7 +125,14 @@ class Interrupt(Base):
         self.assertIn("interrupted by SIGTERM", err)
 
     def test_frontend_run_stops_on_sigint(self):
-        ds = simulate(self.path("rendered"), 5, render=True)
+        # The poster scene (about 9 M events in 10 s): the run from events must last past its
+        # first progress line (1 s of wall time) even on an idle machine, where 5 s of the
+        # shapes scene were done within that second.
+        shared = os.environ.get("GPEIO_SHARED_DATA", os.path.join(SRC, "..", "shared", "data"))
+        if not os.path.isdir(shared):
+            self.skipTest(f"the poster scene replays a trajectory from {shared}, which is absent")
+        ds = simulate(self.path("rendered"), 6, render=True, scene="poster",
+                      env=dict(os.environ, GPEIO_SHARED_DATA=shared))
         out = self.path("fe")
         rc, err, stop_s = self.interrupt_mid_run(self.run_args(ds, out, tracks=False))
         self.assertEqual(rc, 130, err)
