@@ -9,6 +9,7 @@
 
 #include "commands.h"
 #include "gpeio/core/io/aedat4.h"
+#include "gpeio/core/io/dataset_source.h"
 #include "gpeio/core/io/detect.h"
 #include "gpeio/core/io/ecd.h"
 #include "gpeio/core/io/euroc.h"
@@ -46,7 +47,8 @@ std::string rate(double hz, const char* unit) {
 
 class Inspector {
  public:
-  Inspector(std::ostream& out, int width, int height) : out_(out), width_(width), height_(height) {}
+  Inspector(std::ostream& out, int width, int height, DatasetOpenOptions open = {})
+      : out_(out), width_(width), height_(height), open_(std::move(open)) {}
   int refused() const { return refused_; }
 
   void run(const std::string& path) {
@@ -71,8 +73,13 @@ class Inspector {
       case FileFormat::KalibrCamchain: return guarded([&] { camchain(path, "  "); });
       case FileFormat::KalibrImu: return guarded([&] { imuNoise(readKalibrImu(path), "  "); });
       case FileFormat::EurocSensorYaml: return guarded([&] { sensor(path, "  "); });
-      case FileFormat::Aedat4: return guarded([&] { aedat4(path); });
-      case FileFormat::Rosbag: return guarded([&] { rosbag(path); });
+      case FileFormat::Aedat4:
+        guarded([&] { aedat4(path); });
+        return guarded([&] { source(path, false); });
+      case FileFormat::Rosbag:
+        guarded([&] { rosbag(path); });
+        return guarded([&] { source(path, false); });
+      case FileFormat::MvsecHdf5: return guarded([&] { source(path, true); });
       case FileFormat::Unknown:
         refuse(path + ": format not recognised");
         return;
@@ -128,6 +135,25 @@ class Inspector {
     for (const std::string& wmsg : s.warnings) out_ << in << "WARNING: " << wmsg << "\n";
   }
 
+  /// Count, ON share and time series of the events `next(batch)` yields to its end.
+  template <class Next>
+  void eventBatches(Next&& next, const std::string& in) {
+    TimeSeriesAccumulator acc;
+    std::vector<Event> b;
+    std::uint64_t on = 0;
+    while (next(b))
+      for (const Event& e : b) {
+        acc.add(e.t_ns);
+        on += e.polarity > 0;
+      }
+    const TimeSeriesSummary s = acc.summary();
+    char line[160];
+    std::snprintf(line, sizeof line, "events: %llu (ON %.1f%%)", static_cast<unsigned long long>(s.count),
+                  s.count ? 100.0 * static_cast<double>(on) / static_cast<double>(s.count) : 0.0);
+    out_ << in << line << "\n";
+    if (s.count) series(s, "ev/s", in);
+  }
+
   enum class RecordKind { Events, Imu, Frames };
 
   /// One stream (AEDAT4) or topic (bag) of events, IMU samples or frames, read to its end.
@@ -136,19 +162,7 @@ class Inspector {
     Reader r(path, cfg);
     TimeSeriesAccumulator acc;
     if (kind == RecordKind::Events) {
-      std::vector<Event> b;
-      std::uint64_t on = 0;
-      while (r.nextEvents(b, 1 << 16))
-        for (const Event& e : b) {
-          acc.add(e.t_ns);
-          on += e.polarity > 0;
-        }
-      const TimeSeriesSummary s = acc.summary();
-      char line[160];
-      std::snprintf(line, sizeof line, "events: %llu (ON %.1f%%)", static_cast<unsigned long long>(s.count),
-                    s.count ? 100.0 * static_cast<double>(on) / static_cast<double>(s.count) : 0.0);
-      out_ << in << line << "\n";
-      if (s.count) series(s, "ev/s", in);
+      eventBatches([&](std::vector<Event>& b) { return r.nextEvents(b, 1 << 16); }, in);
     } else if (kind == RecordKind::Imu) {
       std::vector<ImuSample> b, all;
       while (r.nextImu(b, 1 << 12)) all.insert(all.end(), b.begin(), b.end());
@@ -222,6 +236,35 @@ class Inspector {
         out_ << "    (type not decoded)\n";
       }
     }
+  }
+
+  /// What openDataset makes of the recording (what `gpeio run` / `track` read); with
+  /// counts, each stream is read to its end and summarised.
+  void source(const std::string& path, bool counts) {
+    const std::unique_ptr<DatasetSource> src = openDataset(path, open_);
+    out_ << "  as a dataset (" << src->format() << "):\n";
+    for (DatasetStream s : {DatasetStream::Events, DatasetStream::Imu, DatasetStream::Frames,
+                            DatasetStream::GroundTruth}) {
+      out_ << "   " << datasetStreamName(s) << ": " << (src->has(s) ? src->where(s) : "none") << "\n";
+      if (!counts || !src->has(s)) continue;
+      guarded([&] {
+        if (s == DatasetStream::Events) {
+          const auto es = src->openEvents({});
+          eventBatches([&](std::vector<Event>& b) { return es->next(b); }, "    ");
+        } else if (s == DatasetStream::Imu) {
+          imu(src->imu(), "    ");
+        } else if (s == DatasetStream::Frames) {
+          const auto f = src->frames();
+          out_ << "    frames: " << f.size() << "\n";
+          if (!f.empty()) series(stamps(f, [](const FrameRef& r) { return r.t_ns; }), "Hz", "    ");
+        } else {
+          poses(src->groundTruthPoses(), "    ");
+        }
+      });
+    }
+    const DatasetCalibration c = src->calibration();
+    if (c.has_camera) camera(c.camera_imu.camera, "   ");
+    else out_ << "   camera: none in the recording (gpeio run / track need --calib FILE)\n";
   }
 
   template <typename V, typename T>
@@ -402,6 +445,7 @@ class Inspector {
 
   std::ostream& out_;
   int width_, height_;
+  DatasetOpenOptions open_;
   int refused_ = 0;
 };
 
@@ -411,8 +455,8 @@ void registerInspect(CLI::App& app, std::shared_ptr<CommandResult> result) {
   auto* cmd = app.add_subcommand(
       "inspect",
       "Summarise a dataset folder (ECD, EuRoC) or file (events, IMU, trajectories, tracks, "
-      "Kalibr yaml, AEDAT4 recording, ROS1 bag): counts, time span, rates, resolution, "
-      "polarity, gaps, and refused input");
+      "Kalibr yaml, AEDAT4 recording, ROS1 bag, MVSEC HDF5): counts, time span, rates, "
+      "resolution, polarity, gaps, what a run would read, and refused input");
   auto paths = std::make_shared<std::vector<std::string>>();
   auto width = std::make_shared<int>(0);
   auto height = std::make_shared<int>(0);
@@ -421,7 +465,20 @@ void registerInspect(CLI::App& app, std::shared_ptr<CommandResult> result) {
       ->check(finiteIn(1, 65536));
   cmd->add_option("--height", *height, "Sensor height for bounds checks of events")
       ->check(finiteIn(1, 65536));
+  auto topics = std::make_shared<std::vector<std::string>>();
+  cmd->add_option("--topic", *topics,
+                  "STREAM=TOPIC: the bag topic or AEDAT4 stream (id or name) a stream is read from, "
+                  "when the recording has several (STREAM: events, imu, frames, camera_info, "
+                  "groundtruth; repeatable)");
   cmd->callback([=] {
+    DatasetOpenOptions open;
+    try {
+      for (const std::string& t : *topics) addTopicChoice(open, t);
+    } catch (const std::exception& e) {
+      std::cerr << "gpeio inspect: --topic: " << e.what() << "\n";
+      result->exit_code = 2;
+      return;
+    }
     int refused = 0;
     for (const std::string& p : *paths) {
       if (!fs::exists(p)) {
@@ -429,7 +486,7 @@ void registerInspect(CLI::App& app, std::shared_ptr<CommandResult> result) {
         result->exit_code = 2;
         return;
       }
-      Inspector ins(std::cout, *width, *height);
+      Inspector ins(std::cout, *width, *height, open);
       try {
         ins.run(p);
       } catch (const std::exception& e) {

@@ -13,7 +13,8 @@
 //   run.json        summary: method, dataset, wall time, real-time factor, counts
 // SIGINT / SIGTERM stop the run within a second: what was estimated is written to OUT.partial
 // (run.json says "interrupted": true), OUT is left as it was, exit 130. With --force an
-// existing OUT is replaced only by a complete new run (swapped in at the end).
+// existing OUT is replaced only by a complete new run (swapped in at the end). A complete run
+// that estimated no pose (the estimator never initialised) writes OUT and exits 3.
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -33,6 +34,7 @@
 #include "gpeio/core/io/tum.h"
 #include "gpeio/eval/trajectory_io.h"
 #include "gpeio/pipeline/pipeline.h"
+#include "dataset_options.h"
 #endif
 
 namespace gpeio::tools {
@@ -75,6 +77,7 @@ class StopSignals {
 struct RunOptions {
   std::string dataset, method = "gp-imu", tracks, out, init = "auto", frame = "body";
   std::vector<std::string> sets;
+  DatasetCliOptions open;
   bool force = false, no_covariance = false, quiet = false, landmark_truth = false;
   double max_duration_s = 0;
   double contrast_hint = 0.3;
@@ -168,7 +171,9 @@ int runRun(const RunOptions& o) {
   if (o.landmark_truth && o.init != "gt")
     throw std::invalid_argument("--landmark-truth needs --init gt (the truth's world frame)");
 
-  const pipeline::RunDataset data = pipeline::loadRunDataset(o.dataset);
+  std::shared_ptr<const io::DatasetSource> source = openCameraDataset("run", o.dataset, o.open);
+  if (!source) return 2;
+  const pipeline::RunDataset data = pipeline::loadRunDataset(std::move(source));
   const backend::BackendConfig cfg = runConfig(o, data);
   const std::string tracks = o.tracks;
   const bool use_frontend = tracks.empty();
@@ -337,7 +342,11 @@ int runRun(const RunOptions& o) {
   std::cout << "gpeio run: " << traj.size() << " poses over " << std::setprecision(4) << data_s
             << " s in " << wall_s << " s wall (" << (wall_s > 0 ? data_s / wall_s : 0)
             << "x real time), " << est.failures().size() << " failures -> " << o.out << "\n";
-  return traj.empty() ? 3 : 0;
+  if (!traj.empty()) return 0;
+  std::cerr << "gpeio run: the estimator did not initialise (" << n_obs << " observations over "
+            << toSeconds(t_stop - t_first) << " s of IMU data; too short or too little parallax): "
+            << o.out << " holds empty estimates; exit 3\n";
+  return 3;
 }
 
 }  // namespace
@@ -349,7 +358,11 @@ void registerRun(CLI::App& app, std::shared_ptr<CommandResult> result) {
   auto o = std::make_shared<RunOptions>();
   std::string keys;
   for (const auto& [k, d] : overrideKeys()) keys += "\n    " + k + ": " + d;
-  cmd->add_option("--dataset", o->dataset, "ECD-style dataset folder (imu.txt, camera)")->required();
+  cmd->add_option("--dataset", o->dataset,
+                  "Recording: ECD-style folder (imu.txt, camera), AEDAT4 file, ROS1 bag or MVSEC "
+                  "HDF5 file")
+      ->required();
+  addDatasetOptions(cmd, o->open);
   cmd->add_option("--method", o->method, "ct-imu or gp-imu (default gp-imu)");
   cmd->add_option("--tracks", o->tracks,
                   "Feature-track file (# gpeio tracks v1); without it the event front-end runs "

@@ -1,13 +1,14 @@
-// gpeio track --dataset DIR --out DIR2 [--force] [--viz] [--max-duration S] [--threads N]
+// gpeio track --dataset PATH --out DIR2 [--calib FILE] [--topic S=T] [--force] [--viz] ...
 // Runs the front-end alone (frontend::Pipeline: detection on the dataset's frames,
-// event-by-event tracking, feature manager) over an ECD folder and writes the pushed tracks
+// event-by-event tracking, feature manager) over a recording opened with io::openDataset (ECD
+// folder, AEDAT4, ROS1 bag, MVSEC HDF5) and writes the pushed tracks
 // to DIR2/tracks.txt (shared_specs item 2; measured, distorted pixels), optionally PNGs of a
 // few frames with the recent track tails in DIR2/viz/. Events are streamed (memory flat);
 // observations are kept in a reorder buffer only until Pipeline::outputTimeBound() allows
 // writing them in time order. Output goes to tracks.txt.partial first and is renamed at the
 // end; Ctrl-C stops cleanly (the partial file stays, exit 130). Progress on stderr.
-// A folder without images.txt (e.g. the real ECD slices, events only) is refused with a
-// message naming the missing file (exit 2).
+// A recording without frames (e.g. the real ECD slices, events only) or without a camera
+// calibration (and no --calib) is refused with a message naming what is missing (exit 2).
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -22,11 +23,12 @@
 #include "commands.h"
 
 #if defined(GPEIO_HAVE_FRONTEND)
-#include "gpeio/core/io/ecd.h"
+#include "gpeio/core/io/dataset_source.h"
 #include "gpeio/core/io/output_file.h"
 #include "gpeio/core/io/tracks.h"
 #include "gpeio/frontend/image_io.h"
 #include "gpeio/frontend/pipeline.h"
+#include "dataset_options.h"
 
 namespace gpeio::tools {
 namespace {
@@ -38,6 +40,7 @@ void onTrackSigint(int) { g_interrupted = 1; }
 
 struct TrackOpts {
   std::string dataset, out;
+  DatasetCliOptions open;
   bool force = false, viz = false;
   double max_duration = 0;
   int threads = 1, viz_frames = 6;
@@ -87,33 +90,28 @@ class SortedTrackWriter {
 };
 
 int runTrack(const TrackOpts& o) {
-  const io::EcdFolder folder = io::findEcdFolder(o.dataset);  // throws if no events.txt
-  if (folder.images.empty()) {
-    std::cerr << "gpeio track: " << (fs::path(o.dataset) / "images.txt").string()
-              << ": missing; the front-end needs intensity frames (images.txt + images/) for "
-                 "corner detection (event-only folders such as the real ECD slices cannot be "
-                 "tracked)\n";
+  const std::unique_ptr<io::DatasetSource> src = openCameraDataset("track", o.dataset, o.open);
+  if (!src) return 2;
+  if (!src->has(io::DatasetStream::Frames)) {
+    std::cerr << "gpeio track: " << src->where(io::DatasetStream::Frames)
+              << ": missing; the front-end needs intensity frames for corner detection "
+                 "(event-only recordings such as the real ECD slices cannot be tracked)\n";
     return 2;
   }
-  const auto stamps = io::readEcdImages(folder.images, true);
+  const std::vector<io::FrameRef> stamps = src->frames();
   if (stamps.empty()) {
-    std::cerr << "gpeio track: " << folder.images << ": no frames listed\n";
+    std::cerr << "gpeio track: " << src->where(io::DatasetStream::Frames) << ": no frames\n";
     return 2;
   }
-  const fs::path root(folder.root.empty() ? o.dataset : folder.root);
-  const ImageF first = frontend::readIntensityImage((root / stamps.front().path).string());
-  const auto calib = io::loadEcdCamera(folder, first.width, first.height);
-  if (!calib) {
-    std::cerr << "gpeio track: " << o.dataset << ": no camera.yaml or calib.txt\n";
-    return 2;
-  }
-  CameraModel cam = calib->camera;
+  const io::DatasetCalibration calib = src->calibration();
+  const ImageF first = src->loadFrame(stamps.front());
+  CameraModel cam = calib.camera_imu.camera;
   if (cam.width <= 0 || cam.height <= 0) {
     cam.width = first.width;
     cam.height = first.height;
   }
   if (first.width != cam.width || first.height != cam.height)
-    throw std::runtime_error(stamps.front().path + ": frame is " + std::to_string(first.width) +
+    throw std::runtime_error(stamps.front().location + ": frame is " + std::to_string(first.width) +
                              "x" + std::to_string(first.height) + " but the camera is " +
                              std::to_string(cam.width) + "x" + std::to_string(cam.height));
   const fs::path out(o.out);
@@ -146,17 +144,16 @@ int runTrack(const TrackOpts& o) {
   frontend::Pipeline fe(cam, pc);
   SortedTrackWriter writer(tracks_path.string());
 
-  io::EventReaderConfig rc;
-  rc.batch_size = 10000;
-  rc.width = cam.width;
-  rc.height = cam.height;
-  io::EventReader reader(folder.events, rc);
-  const double file_bytes = double(std::max<std::uintmax_t>(1, fs::file_size(folder.events)));
+  io::EventStreamOptions eo;
+  eo.batch_size = 10000;
+  eo.width = cam.width;
+  eo.height = cam.height;
+  const std::unique_ptr<io::EventStream> reader = src->openEvents(eo);
 
   // Time window.
   Timestamp t_start = stamps.front().t_ns, t_end = std::numeric_limits<Timestamp>::max();
   std::vector<Event> batch;
-  bool have = reader.next(batch);
+  bool have = reader->next(batch);
   if (have && !batch.empty()) t_start = std::min(t_start, batch.front().t_ns);
   if (o.max_duration > 0) t_end = t_start + fromSecondsChecked(o.max_duration, "--max-duration");
 
@@ -202,7 +199,7 @@ int runTrack(const TrackOpts& o) {
   };
   auto feedFrame = [&](size_t i) {
     const auto& s = stamps[i];
-    const ImageF img = i == 0 ? first : frontend::readIntensityImage((root / s.path).string());
+    const ImageF img = i == 0 ? first : src->loadFrame(s);
     fe.addFrame(s.t_ns, img);
     if (viz_idx.count(i)) {
       std::vector<frontend::VizTrack> vt;
@@ -244,14 +241,14 @@ int runTrack(const TrackOpts& o) {
     if (now - last_progress > std::chrono::seconds(2)) {
       last_progress = now;
       const double el = std::chrono::duration<double>(now - wall0).count();
-      double frac = double(reader.stats().bytes) / file_bytes;
+      double frac = double(next_frame) / double(stamps.size());  // frames span the recording
       if (o.max_duration > 0)
         frac = std::max(frac, toSeconds(sim_t - t_start) / o.max_duration);
       std::fprintf(stderr, "gpeio track: %.2f M events, sim t = %.2f s, %zu observations, ETA %.0f s\n",
                    fe.stats().events * 1e-6, toSeconds(sim_t - t_start), writer.written(),
                    frac > 1e-6 ? el * (1 - std::min(1.0, frac)) / frac : 0.0);
     }
-    if (!done) have = reader.next(batch);
+    if (!done) have = reader->next(batch);
   }
   std::signal(SIGINT, old_handler);
   if (g_interrupted) {
@@ -294,10 +291,14 @@ int runTrack(const TrackOpts& o) {
 
 void registerTrack(CLI::App& app, std::shared_ptr<CommandResult> result) {
   auto* cmd = app.add_subcommand(
-      "track", "Front-end only: detect, track events and gate tracks over an ECD folder; writes "
-               "tracks.txt (and --viz PNGs)");
+      "track", "Front-end only: detect, track events and gate tracks over a recording (ECD folder, "
+               "AEDAT4, ROS1 bag, MVSEC HDF5); writes tracks.txt (and --viz PNGs)");
   auto o = std::make_shared<TrackOpts>();
-  cmd->add_option("--dataset", o->dataset, "ECD folder (events.txt, images.txt, camera)")->required();
+  cmd->add_option("--dataset", o->dataset,
+                  "Recording: ECD folder (events.txt, images.txt, camera), AEDAT4 file, ROS1 bag or "
+                  "MVSEC HDF5 file (with events and frames)")
+      ->required();
+  addDatasetOptions(cmd, o->open);
   cmd->add_option("--out", o->out, "Output directory (tracks.txt, viz/)")->required();
   cmd->add_flag("--force", o->force, "Replace an existing tracks.txt");
   cmd->add_flag("--viz", o->viz, "Write PNGs of a few frames with the recent track tails");

@@ -20,7 +20,7 @@ JOBS="${JOBS:-$(nproc)}"
 pkgs=(cmake make g++ pkg-config libeigen3-dev libceres-dev libopencv-dev libosmesa6-dev
       libassimp-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev
       python3 python3-matplotlib libopenblas0-serial clang-14 libclang-rt-14-dev
-      liblz4-dev libzstd-dev libflatbuffers-dev librosbag-storage-dev)
+      liblz4-dev libzstd-dev libflatbuffers-dev librosbag-storage-dev libhdf5-dev)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

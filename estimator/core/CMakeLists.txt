@@ -1,7 +1,8 @@
-# Binary recording readers: AEDAT4 (LZ4 / zstd packets of flatbuffers) and ROS1 bags.
+# Binary recording readers: AEDAT4 (LZ4 / zstd packets of flatbuffers), ROS1 bags and MVSEC HDF5.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GPEIO_LZ4 IMPORTED_TARGET liblz4)
 pkg_check_modules(GPEIO_ZSTD IMPORTED_TARGET libzstd)
+pkg_check_modules(GPEIO_HDF5 IMPORTED_TARGET hdf5)
 find_path(GPEIO_FLATBUFFERS_INCLUDE flatbuffers/flatbuffers.h)
 # Debian 12's rosbag_storage.pc requires a pluginlib.pc that no package ships, and its CMake
 # config goes through ament (ROS 2); so the headers and libraries are found directly. bag.h
@@ -29,6 +30,9 @@ endif()
 if(NOT GPEIO_ZSTD_FOUND)
   list(APPEND _missing libzstd-dev)
 endif()
+if(NOT GPEIO_HDF5_FOUND)
+  list(APPEND _missing libhdf5-dev)
+endif()
 if(NOT GPEIO_FLATBUFFERS_INCLUDE)
   list(APPEND _missing libflatbuffers-dev)
 endif()
@@ -38,13 +42,13 @@ if(NOT GPEIO_ROSBAG_INCLUDE OR NOT GPEIO_PLUGINLIB_INCLUDE OR NOT GPEIO_CLASS_LO
 endif()
 if(_missing)
   list(JOIN _missing " " _missing)
-  message(FATAL_ERROR "gpeio core (AEDAT4 / ROS1 bag readers) needs the Debian packages: ${_missing}"
+  message(FATAL_ERROR "gpeio core (AEDAT4 / ROS1 bag / MVSEC HDF5 readers) needs the Debian packages: ${_missing}"
                       " (apt-get install ${_missing}, or run tools/setup.sh build)")
 endif()
 
 gpeio_add_module(core
   PUBLIC_DEPS Eigen3::Eigen Ceres::ceres
-  PRIVATE_DEPS yaml-cpp PkgConfig::GPEIO_LZ4 PkgConfig::GPEIO_ZSTD ${_rosbag_libs})
+  PRIVATE_DEPS yaml-cpp PkgConfig::GPEIO_LZ4 PkgConfig::GPEIO_ZSTD PkgConfig::GPEIO_HDF5 ${_rosbag_libs})
 target_include_directories(gpeio_core SYSTEM PRIVATE ${GPEIO_FLATBUFFERS_INCLUDE}
   ${GPEIO_ROSBAG_INCLUDE} ${GPEIO_PLUGINLIB_INCLUDE} ${GPEIO_CLASS_LOADER_INCLUDE}
   ${GPEIO_RCPPUTILS_INCLUDE} ${GPEIO_RCUTILS_INCLUDE} ${GPEIO_AMENT_INDEX_INCLUDE})

@@ -1,12 +1,15 @@
-// See dataset_source.h: the format registry (openDataset) and the ECD text folder's source,
-// a thin layer over the readers of ecd.h and kalibr.h (their parsing is unchanged).
+// See dataset_source.h: the format registry (openDataset), the calibration override and the
+// ECD text folder's source, a thin layer over the readers of ecd.h and kalibr.h (their parsing
+// is unchanged). The binary containers' sources are in io_source_*.cpp.
 #include "gpeio/core/io/dataset_source.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <stdexcept>
 
 #include "gpeio/core/io/detect.h"
 #include "gpeio/core/io/kalibr.h"
+#include "gpeio/core/io/text.h"
 
 namespace gpeio::io {
 
@@ -135,22 +138,121 @@ std::unique_ptr<DatasetSource> openEcdDataset(const std::string& dir, const Data
   return std::make_unique<EcdSource>(dir, o);
 }
 
+const std::vector<std::string>& datasetTopicKeys() {
+  static const std::vector<std::string> keys = {"events", "imu", "frames", "camera_info", "groundtruth"};
+  return keys;
+}
+
+namespace {
+
+std::string joined(const std::vector<std::string>& v, const char* sep) {
+  std::string s;
+  for (const std::string& x : v) s += (s.empty() ? "" : sep) + x;
+  return s;
+}
+
+void checkTopicKey(const std::string& key, const std::string& text) {
+  const auto& keys = datasetTopicKeys();
+  if (std::find(keys.begin(), keys.end(), key) == keys.end())
+    throw std::invalid_argument("topic choice '" + text + "': unknown stream '" + key +
+                                "' (allowed: " + joined(keys, ", ") + ")");
+}
+
+/// Forwards every stream to the wrapped source; only the calibration is its own.
+class CalibratedSource final : public DatasetSource {
+ public:
+  CalibratedSource(std::shared_ptr<const DatasetSource> s, const DatasetCalibration& c)
+      : s_(std::move(s)), calib_(c) {}
+  std::string format() const override { return s_->format(); }
+  const std::string& path() const override { return s_->path(); }
+  bool has(DatasetStream s) const override { return s_->has(s); }
+  std::string where(DatasetStream s) const override { return s_->where(s); }
+  std::unique_ptr<EventStream> openEvents(const EventStreamOptions& o) const override {
+    return s_->openEvents(o);
+  }
+  std::vector<ImuSample> imu() const override { return s_->imu(); }
+  std::vector<FrameRef> frames() const override { return s_->frames(); }
+  ImageF loadFrame(const FrameRef& f) const override { return s_->loadFrame(f); }
+  std::vector<StampedPose> groundTruthPoses() const override { return s_->groundTruthPoses(); }
+  std::vector<GroundTruthState> groundTruthStates() const override { return s_->groundTruthStates(); }
+  std::vector<Landmark> landmarks() const override { return s_->landmarks(); }
+  DatasetCalibration calibration() const override { return calib_; }
+
+ private:
+  std::shared_ptr<const DatasetSource> s_;
+  DatasetCalibration calib_;
+};
+
+}  // namespace
+
+void addTopicChoice(DatasetOpenOptions& o, const std::string& text) {
+  const std::size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
+    throw std::invalid_argument("topic choice '" + text + "': expected STREAM=TOPIC, STREAM one of " +
+                                joined(datasetTopicKeys(), ", "));
+  const std::string key = text.substr(0, eq);
+  checkTopicKey(key, text);
+  o.topics[key] = text.substr(eq + 1);
+}
+
+DatasetCalibration calibrationFromFile(const std::string& path, const DatasetCalibration& base) {
+  DatasetCalibration c = base;
+  const FileFormat f = detectFormat(path);
+  if (f == FileFormat::KalibrCamchain) {
+    try {
+      c.camera_imu = readKalibrCamchain(path, 0, true);
+      c.extrinsics_known = true;
+    } catch (const ParseError&) {
+      // No T_cam_imu / T_B_C: the camera alone (a malformed one throws again below).
+      c.camera_imu = readKalibrCamchain(path, 0, false);
+      c.extrinsics_known = false;
+    }
+  } else if (f == FileFormat::EcdCalib) {
+    c.camera_imu = CameraImuCalib{};
+    c.camera_imu.camera = readEcdCalib(path);
+    c.extrinsics_known = false;
+  } else {
+    throw std::runtime_error(path + ": not a camera calibration (detected: " + formatName(f) +
+                             "; allowed: a Kalibr camchain yaml or an ECD calib.txt)");
+  }
+  c.has_camera = true;
+  return c;
+}
+
+std::unique_ptr<DatasetSource> withCalibration(std::shared_ptr<const DatasetSource> source,
+                                               const DatasetCalibration& calib) {
+  if (!source) throw std::invalid_argument("withCalibration: no dataset source");
+  return std::make_unique<CalibratedSource>(std::move(source), calib);
+}
+
 std::vector<std::string> knownDatasetFormats() {
   return {std::string(formatName(FileFormat::EcdFolder)) +
-          " (a directory with events.txt, imu.txt, images.txt, camera.yaml or calib.txt)"};
+              " (a directory with events.txt, imu.txt, images.txt, camera.yaml or calib.txt)",
+          std::string(formatName(FileFormat::Aedat4)) + " (a file starting with #!AER-DAT4.0)",
+          std::string(formatName(FileFormat::Rosbag)) + " (a file starting with #ROSBAG V2.0)",
+          std::string(formatName(FileFormat::MvsecHdf5)) +
+              " (an HDF5 file with davis/left/events or davis/left/pose)"};
 }
 
 std::unique_ptr<DatasetSource> openDataset(const std::string& path, const DatasetOpenOptions& o) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw std::runtime_error(path + ": no such dataset file or folder");
+  for (const auto& [key, topic] : o.topics) checkTopicKey(key, key + "=" + topic);
   const FileFormat f = detectFormat(path);
-  if (f == FileFormat::EcdFolder) return openEcdDataset(path, o);
-  std::string known;
-  for (const std::string& k : knownDatasetFormats()) known += (known.empty() ? "" : "; ") + k;
-  const std::string looks =
-      f == FileFormat::Unknown ? "" : std::string(" (detected: ") + formatName(f) + ")";
-  throw std::runtime_error(path + looks + ": not a dataset this build reads (known: " + known +
-                           ")");
+  std::unique_ptr<DatasetSource> s;
+  if (f == FileFormat::EcdFolder) s = openEcdDataset(path, o);
+  else if (f == FileFormat::Aedat4) s = openAedat4Dataset(path, o);
+  else if (f == FileFormat::Rosbag) s = openRosbagDataset(path, o);
+  else if (f == FileFormat::MvsecHdf5) s = openMvsecDataset(path, o);
+  if (!s) {
+    const std::string looks =
+        f == FileFormat::Unknown ? "" : std::string(" (detected: ") + formatName(f) + ")";
+    throw std::runtime_error(path + looks + ": not a dataset this build reads (known: " +
+                             joined(knownDatasetFormats(), "; ") + ")");
+  }
+  if (o.calibration_file.empty()) return s;
+  const DatasetCalibration c = calibrationFromFile(o.calibration_file, s->calibration());
+  return withCalibration(std::move(s), c);
 }
 
 }  // namespace gpeio::io

@@ -33,6 +33,7 @@ const char* formatName(FileFormat f) {
     case FileFormat::KalibrImu: return "Kalibr IMU yaml";
     case FileFormat::Aedat4: return "AEDAT4 recording";
     case FileFormat::Rosbag: return "ROS1 bag";
+    case FileFormat::MvsecHdf5: return "MVSEC HDF5";
   }
   return "unknown";
 }
@@ -64,6 +65,7 @@ FileFormat detectFormat(const std::string& path) {
   const std::string magic = head(path, 16);
   if (magic.rfind("#!AER-DAT4.0", 0) == 0) return FileFormat::Aedat4;
   if (magic.rfind("#ROSBAG V2.0", 0) == 0) return FileFormat::Rosbag;
+  if (magic.rfind(std::string("\x89HDF\r\n\x1a\n", 8), 0) == 0) return FileFormat::MvsecHdf5;
   const std::string name = p.filename().string();
   const std::string parent = p.parent_path().filename().string();
   if (name == "events.txt") return FileFormat::EcdEvents;

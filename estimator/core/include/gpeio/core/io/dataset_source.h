@@ -9,6 +9,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -90,7 +91,22 @@ class DatasetSource {
 /// What openDataset may need besides the path.
 struct DatasetOpenOptions {
   ImageDecoder decode_image;  ///< for frames stored as image files; empty: loadFrame throws
+  /// Which topic (bag) or stream (AEDAT4: id or output name) feeds a stream, keyed by one of
+  /// datasetTopicKeys(); needed only when the recording has several candidates of the type.
+  std::map<std::string, std::string> topics;
+  /// Camera calibration replacing the recording's (Kalibr camchain yaml or ECD calib.txt);
+  /// empty = the recording's own, if it has one.
+  std::string calibration_file;
+  /// MVSEC ground-truth file; empty = NAME_gt.hdf5 beside a NAME_data.hdf5, when present.
+  std::string groundtruth_file;
 };
+
+/// The keys of DatasetOpenOptions::topics: events, imu, frames, camera_info, groundtruth.
+const std::vector<std::string>& datasetTopicKeys();
+
+/// Adds "KEY=TOPIC" (as given to `--topic`) to o.topics. Throws std::invalid_argument naming
+/// the text and the allowed keys when it is not of that form or the key is unknown.
+void addTopicChoice(DatasetOpenOptions& o, const std::string& key_eq_topic);
 
 /// The containers openDataset recognises, each with what identifies it.
 std::vector<std::string> knownDatasetFormats();
@@ -105,5 +121,27 @@ std::unique_ptr<DatasetSource> openDataset(const std::string& path,
 /// camera.yaml or calib.txt, imu.yaml, groundtruth_full.txt, landmarks.txt.
 std::unique_ptr<DatasetSource> openEcdDataset(const std::string& dir,
                                               const DatasetOpenOptions& o = {});
+
+/// An AEDAT4 recording (aedat4.h): EVTS, IMUS and FRME streams; no calibration, no ground truth.
+std::unique_ptr<DatasetSource> openAedat4Dataset(const std::string& path,
+                                                 const DatasetOpenOptions& o = {});
+
+/// A ROS1 bag (rosbag.h): events, IMU, images, CameraInfo (the camera) and PoseStamped or
+/// Odometry (ground-truth poses) topics.
+std::unique_ptr<DatasetSource> openRosbagDataset(const std::string& path,
+                                                 const DatasetOpenOptions& o = {});
+
+/// An MVSEC HDF5 file (mvsec.h): a NAME_data.hdf5 (davis/left events, imu, image_raw) with
+/// its ground truth from o.groundtruth_file or NAME_gt.hdf5, or a ground-truth file alone.
+std::unique_ptr<DatasetSource> openMvsecDataset(const std::string& path,
+                                                const DatasetOpenOptions& o = {});
+
+/// The calibration a file gives: a Kalibr camchain yaml (camera and, when present, T_b_c) or
+/// an ECD calib.txt (camera only); `base`'s IMU noise is kept. Throws naming the file.
+DatasetCalibration calibrationFromFile(const std::string& path, const DatasetCalibration& base = {});
+
+/// `source` with calibration() replaced by `calib` (every stream is the source's).
+std::unique_ptr<DatasetSource> withCalibration(std::shared_ptr<const DatasetSource> source,
+                                               const DatasetCalibration& calib);
 
 }  // namespace gpeio::io

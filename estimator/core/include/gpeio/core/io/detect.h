@@ -1,6 +1,7 @@
 // Guessing what a path holds (used by `gpeio inspect`), namespace gpeio::io.
-// Rules, in order: a file starting with the AEDAT4 magic ("#!AER-DAT4.0") or the ROS1 bag
-// magic ("#ROSBAG V2.0") is that recording, whatever its name; a directory with events.txt is an ECD folder; one with mav0/ (or that
+// Rules, in order: a file starting with the AEDAT4 magic ("#!AER-DAT4.0"), the ROS1 bag
+// magic ("#ROSBAG V2.0") or the HDF5 signature ("\x89HDF\r\n\x1a\n", read as MVSEC) is
+// that recording, whatever its name; a directory with events.txt is an ECD folder; one with mav0/ (or that
 // is mav0, holding imu0/ or state_groundtruth_estimate0/) is EuRoC. For files the name
 // decides first (events.txt, imu.txt, groundtruth.txt, images.txt, calib.txt,
 // groundtruth_full.txt, landmarks.txt, imu0/data.csv, state_groundtruth_estimate0/data.csv,
@@ -35,6 +36,7 @@ enum class FileFormat {
   KalibrImu,
   Aedat4,
   Rosbag,
+  MvsecHdf5,
 };
 
 const char* formatName(FileFormat f);
