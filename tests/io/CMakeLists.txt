@@ -13,3 +13,4 @@ target_include_directories(test_io_rosbag_messages SYSTEM PRIVATE ${GPEIO_ROSBAG
   ${GPEIO_PLUGINLIB_INCLUDE} ${GPEIO_CLASS_LOADER_INCLUDE} ${GPEIO_RCPPUTILS_INCLUDE}
   ${GPEIO_RCUTILS_INCLUDE} ${GPEIO_AMENT_INDEX_INCLUDE})
 gpeio_add_test(test_io_output_file SOURCES test_io_output_file.cpp LIBS gpeio::core)
+gpeio_add_test(test_io_dataset_sources SOURCES test_io_dataset_sources.cpp LIBS gpeio::core LABELS realdata)

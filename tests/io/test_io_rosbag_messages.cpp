@@ -6,6 +6,7 @@
 
 #include <cstring>
 
+#include "gpeio/core/io/dataset_source.h"
 #include "gpeio/core/io/rosbag.h"
 #include "test_support.h"
 
@@ -234,6 +235,49 @@ TEST_F(IoRosbagMessages, AForeignDefinitionOrALyingLengthIsAnErrorNamingTheTopic
     EXPECT_NE(e.record().find("message 1 on /broken/events"), std::string::npos) << e.what();
     EXPECT_NE(e.message().find("declares 1000000000 elements"), std::string::npos) << e.what();
   }
+}
+
+// The bag as a DatasetSource (dataset_source.h): camera from CameraInfo, ground truth from
+// PoseStamped, and an events stream that needs a choice among several topics.
+TEST_F(IoRosbagMessages, TheBagSourceTakesItsCameraFromCameraInfoAndPosesFromPoseStamped) {
+  const auto s = openDataset(path_);
+  const DatasetCalibration c = s->calibration();
+  ASSERT_TRUE(c.has_camera);
+  EXPECT_FALSE(c.extrinsics_known);
+  EXPECT_EQ(c.camera_imu.camera.width, 346);
+  EXPECT_DOUBLE_EQ(c.camera_imu.camera.fy, 301);
+  EXPECT_DOUBLE_EQ(c.camera_imu.camera.cx, 173);
+  EXPECT_EQ(c.camera_imu.camera.distortion, Distortion::RadTan);
+  EXPECT_DOUBLE_EQ(c.camera_imu.camera.dist[0], -0.1);
+  ASSERT_TRUE(s->has(DatasetStream::GroundTruth));
+  EXPECT_EQ(s->where(DatasetStream::GroundTruth), path_ + " topic /vicon/pose");
+  const auto poses = s->groundTruthPoses();
+  ASSERT_EQ(poses.size(), 3u);
+  EXPECT_DOUBLE_EQ(poses[2].T_w_b.translation().x(), 3.0);
+  DatasetOpenOptions odom;
+  odom.topics["groundtruth"] = "/odom";
+  EXPECT_DOUBLE_EQ(openDataset(path_, odom)->groundTruthPoses()[2].T_w_b.translation().x(), 30.0);
+}
+
+TEST_F(IoRosbagMessages, TheBagSourceAsksForATopicChoiceWhenSeveralEventTopicsExist) {
+  const auto s = openDataset(path_);
+  EXPECT_TRUE(s->has(DatasetStream::Events));
+  try {
+    s->openEvents({});
+    ADD_FAILURE() << "several event topics were not refused";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("/left/events"), std::string::npos) << m;
+    EXPECT_NE(m.find("/right/events"), std::string::npos) << m;
+    EXPECT_NE(m.find("--topic events=NAME"), std::string::npos) << m;
+  }
+  DatasetOpenOptions o;
+  addTopicChoice(o, "events=/right/events");
+  const auto es = openDataset(path_, o)->openEvents({});
+  std::vector<Event> b, all;
+  while (es->next(b)) all.insert(all.end(), b.begin(), b.end());
+  ASSERT_EQ(all.size(), 6u);
+  EXPECT_EQ(all[0].x, 20);
 }
 
 }  // namespace

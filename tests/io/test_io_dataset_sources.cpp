@@ -1,0 +1,161 @@
+// The AEDAT4 and ROS1 bag recordings behind io::DatasetSource (openDataset), on the real
+// DAVIS346 fixture pair: both sources give the same events, IMU samples (after units) and
+// frames, the streams are where the readers say, and the calibration override and topic
+// choices behave as dataset_source.h states.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "gpeio/core/io/dataset_source.h"
+#include "test_support.h"
+
+namespace gpeio::io {
+namespace {
+
+const char* kBag = "real/davis346_lab.bag";
+const char* kAedat4 = "real/davis346_lab.aedat4";
+
+std::vector<Event> allEvents(const DatasetSource& s, std::size_t batch) {
+  EventStreamOptions o;
+  o.batch_size = batch;
+  o.width = 346;
+  o.height = 260;
+  const auto es = s.openEvents(o);
+  std::vector<Event> all, b;
+  while (es->next(b)) {
+    EXPECT_LE(b.size(), batch);
+    all.insert(all.end(), b.begin(), b.end());
+  }
+  return all;
+}
+
+// See test_io_rosbag.cpp: a bag stamp is the AEDAT4 microsecond stamp through a float64 of
+// seconds, within 121 ns of it and equal to it once rounded to the microsecond.
+void expectSameStamp(Timestamp bag_ns, Timestamp aedat4_ns, std::size_t i) {
+  EXPECT_LE(std::abs(bag_ns - aedat4_ns), 121) << i;
+  EXPECT_EQ((bag_ns + 500) / 1000 * 1000, aedat4_ns) << i;
+}
+
+TEST(IoDatasetSources, OpenDatasetDetectsBothContainersByMagic) {
+  GPEIO_REQUIRE_SHARED_DATA();
+  const auto bag = openDataset(test::sharedDataPath(kBag));
+  const auto aedat4 = openDataset(test::sharedDataPath(kAedat4));
+  EXPECT_EQ(bag->format(), "ROS1 bag");
+  EXPECT_EQ(aedat4->format(), "AEDAT4 recording");
+  for (const DatasetSource* s : {bag.get(), aedat4.get()}) {
+    EXPECT_TRUE(s->has(DatasetStream::Events)) << s->format();
+    EXPECT_TRUE(s->has(DatasetStream::Imu)) << s->format();
+    EXPECT_TRUE(s->has(DatasetStream::Frames)) << s->format();
+    EXPECT_FALSE(s->has(DatasetStream::GroundTruth)) << s->format();
+    EXPECT_FALSE(s->has(DatasetStream::Landmarks)) << s->format();
+    EXPECT_TRUE(s->groundTruthPoses().empty()) << s->format();
+    const DatasetCalibration c = s->calibration();
+    EXPECT_FALSE(c.has_camera) << s->format();  // no CameraInfo, and AEDAT4 has none
+    EXPECT_FALSE(c.extrinsics_known) << s->format();
+  }
+  EXPECT_EQ(bag->where(DatasetStream::Events), test::sharedDataPath(kBag) + " topic /dvs/events");
+  EXPECT_EQ(aedat4->where(DatasetStream::Imu), test::sharedDataPath(kAedat4) + " stream 2 (imu, IMUS)");
+}
+
+TEST(IoDatasetSources, BagAndAedat4SourcesGiveTheSameEventsImuAndFrames) {
+  GPEIO_REQUIRE_SHARED_DATA();
+  const auto bag = openDataset(test::sharedDataPath(kBag));
+  const auto ref = openDataset(test::sharedDataPath(kAedat4));
+  const std::vector<Event> eb = allEvents(*bag, 4096), ea = allEvents(*ref, 10000);
+  ASSERT_EQ(eb.size(), 117667u);
+  ASSERT_EQ(ea.size(), eb.size());
+  for (std::size_t i = 0; i < eb.size(); ++i) {
+    ASSERT_EQ(eb[i].x, ea[i].x) << i;
+    ASSERT_EQ(eb[i].y, ea[i].y) << i;
+    ASSERT_EQ(eb[i].polarity, ea[i].polarity) << i;
+    expectSameStamp(eb[i].t_ns, ea[i].t_ns, i);
+  }
+  const auto ib = bag->imu(), ia = ref->imu();
+  ASSERT_EQ(ib.size(), 130u);
+  ASSERT_EQ(ia.size(), ib.size());
+  for (std::size_t i = 0; i < ib.size(); ++i) {
+    expectSameStamp(ib[i].t_ns, ia[i].t_ns, i);
+    for (int k = 0; k < 3; ++k) {  // the bag holds the SI values rounded to 1e-6
+      EXPECT_NEAR(ib[i].accel[k], ia[i].accel[k], 6e-7) << i;
+      EXPECT_NEAR(ib[i].gyro[k], ia[i].gyro[k], 6e-7) << i;
+    }
+  }
+  const auto fb = bag->frames(), fa = ref->frames();
+  ASSERT_EQ(fb.size(), 3u);
+  ASSERT_EQ(fa.size(), 3u);
+  // Last frame first: an earlier frame afterwards reopens the stream.
+  for (std::size_t i : {2u, 0u, 1u}) {
+    expectSameStamp(fb[i].t_ns, fa[i].t_ns, i);
+    const ImageF a = bag->loadFrame(fb[i]), b = ref->loadFrame(fa[i]);
+    ASSERT_EQ(a.width, 346);
+    ASSERT_EQ(a.height, 260);
+    EXPECT_TRUE(a.data == b.data) << "frame " << i;
+    for (float v : a.data) ASSERT_TRUE(v >= 0.f && v <= 1.f);
+  }
+}
+
+TEST(IoDatasetSources, ASmallerSensorThanTheEventsIsAnErrorNamingTheStream) {
+  GPEIO_REQUIRE_SHARED_DATA();
+  const auto bag = openDataset(test::sharedDataPath(kBag));
+  EventStreamOptions o;
+  o.width = 100;
+  o.height = 100;
+  const auto es = bag->openEvents(o);
+  std::vector<Event> b;
+  try {
+    while (es->next(b)) {
+    }
+    ADD_FAILURE() << "events outside a 100x100 sensor were accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("topic /dvs/events"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("100x100 sensor"), std::string::npos) << e.what();
+  }
+}
+
+TEST(IoDatasetSources, ACalibrationFileReplacesTheRecordingsCamera) {
+  GPEIO_REQUIRE_SHARED_DATA();
+  const std::string dir = test::makeTempDir("dataset_sources_calib");
+  const std::string yaml = dir + "/davis346_nominal.yaml";
+  // A nominal DAVIS346 pinhole (f = 300 px at the centre): the fixture has no calibration.
+  std::ofstream(yaml) << "cam0:\n  camera_model: pinhole\n  intrinsics: [300, 300, 172.5, 129.5]\n"
+                         "  distortion_model: none\n  distortion_coeffs: []\n  resolution: [346, 260]\n";
+  DatasetOpenOptions o;
+  o.calibration_file = yaml;
+  const auto s = openDataset(test::sharedDataPath(kAedat4), o);
+  const DatasetCalibration c = s->calibration();
+  ASSERT_TRUE(c.has_camera);
+  EXPECT_FALSE(c.extrinsics_known);
+  EXPECT_EQ(c.camera_imu.camera.fx, 300);
+  EXPECT_EQ(c.camera_imu.camera.width, 346);
+  EXPECT_EQ(s->imu().size(), 130u);  // the streams are still the recording's
+  o.calibration_file = dir + "/missing.yaml";
+  EXPECT_THROW(openDataset(test::sharedDataPath(kAedat4), o), std::runtime_error);
+}
+
+TEST(IoDatasetSources, TopicChoicesNameAnExistingTopicOrStream) {
+  GPEIO_REQUIRE_SHARED_DATA();
+  DatasetOpenOptions o;
+  addTopicChoice(o, "events=/dvs/events");
+  EXPECT_EQ(openDataset(test::sharedDataPath(kBag), o)->where(DatasetStream::Events),
+            test::sharedDataPath(kBag) + " topic /dvs/events");
+  o.topics["events"] = "/davis/left/events";
+  try {
+    openDataset(test::sharedDataPath(kBag), o);
+    ADD_FAILURE() << "a topic the bag lacks was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("events=/davis/left/events"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("/dvs/imu"), std::string::npos) << e.what();  // lists them
+  }
+  DatasetOpenOptions a;
+  addTopicChoice(a, "imu=imu");  // an AEDAT4 stream by its output name
+  EXPECT_EQ(openDataset(test::sharedDataPath(kAedat4), a)->where(DatasetStream::Imu),
+            test::sharedDataPath(kAedat4) + " stream 2 (imu, IMUS)");
+  EXPECT_THROW(addTopicChoice(a, "pose=/x"), std::invalid_argument);
+  EXPECT_THROW(addTopicChoice(a, "events"), std::invalid_argument);
+  a.topics["velocity"] = "/x";
+  EXPECT_THROW(openDataset(test::sharedDataPath(kAedat4), a), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace gpeio::io
