@@ -2,7 +2,7 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GPEIO_LZ4 IMPORTED_TARGET liblz4)
 pkg_check_modules(GPEIO_ZSTD IMPORTED_TARGET libzstd)
-pkg_check_modules(GPEIO_HDF5 IMPORTED_TARGET hdf5)
+pkg_check_modules(GPEIO_HDF5 IMPORTED_TARGET GLOBAL hdf5)
 find_path(GPEIO_FLATBUFFERS_INCLUDE flatbuffers/flatbuffers.h)
 # Debian 12's rosbag_storage.pc requires a pluginlib.pc that no package ships, and its CMake
 # config goes through ament (ROS 2); so the headers and libraries are found directly. bag.h

@@ -14,3 +14,5 @@ target_include_directories(test_io_rosbag_messages SYSTEM PRIVATE ${GPEIO_ROSBAG
   ${GPEIO_RCUTILS_INCLUDE} ${GPEIO_AMENT_INDEX_INCLUDE})
 gpeio_add_test(test_io_output_file SOURCES test_io_output_file.cpp LIBS gpeio::core)
 gpeio_add_test(test_io_dataset_sources SOURCES test_io_dataset_sources.cpp LIBS gpeio::core LABELS realdata)
+# Writes its MVSEC-layout files with the HDF5 C API (the library estimator/core finds).
+gpeio_add_test(test_io_mvsec SOURCES test_io_mvsec.cpp LIBS gpeio::core PkgConfig::GPEIO_HDF5)
