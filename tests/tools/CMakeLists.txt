@@ -48,3 +48,10 @@ set_tests_properties(run_outputs.memory.peak_memory_is_flat_in_input_length PROP
 add_test(NAME cli.bad_inputs_are_refused
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_inputs.sh ${_gpeio} ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli.bad_inputs_are_refused PROPERTIES LABELS cli TIMEOUT 600)
+# `gpeio run` / `track` / `inspect` on each container of the real fixture pair, through the
+# dataset source (a nominal camera from the test, as the fixture has none).
+foreach(ext bag aedat4)
+  add_test(NAME cli.readers_${ext}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_readers_cli.sh ${_gpeio} ${GPEIO_DEFAULT_SHARED_DATA} ${ext})
+  set_tests_properties(cli.readers_${ext} PROPERTIES LABELS "cli;realdata" SKIP_RETURN_CODE 77 TIMEOUT 300)
+endforeach()

@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# `gpeio run`, `track` and `inspect` on one container of the real DAVIS346 fixture pair
+# (real/davis346_lab.bag or .aedat4), opened through the dataset source. The fixture has no
+# calibration: the test writes a nominal DAVIS346 pinhole (f = 300 px at the image centre,
+# no distortion) and passes it with --calib. 0.13 s of data is too short for the estimator to
+# initialise, so `run` must read the events to the end, write its outputs and exit 3 with its
+# message (or 0 should it initialise); without --calib it must exit 2 naming --calib.
+# Usage: test_readers_cli.sh GPEIO DEFAULT_DATA_DIR bag|aedat4. Exit 77 (skip) without the data.
+set -u
+gpeio="$1"
+data="${GPEIO_SHARED_DATA:-$2}"
+ext="$3"
+file="$data/real/davis346_lab.$ext"
+if [ ! -f "$file" ]; then echo "fixture not found at $file: skipping"; exit 77; fi
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+fail=0
+bad() { echo "FAIL: $*"; fail=1; }
+cat >"$tmp/davis346_nominal.yaml" <<'YAML'
+cam0:
+  camera_model: pinhole
+  intrinsics: [300.0, 300.0, 172.5, 129.5]
+  distortion_model: none
+  distortion_coeffs: []
+  resolution: [346, 260]
+YAML
+
+"$gpeio" run --dataset "$file" --out "$tmp/nocalib" --quiet >"$tmp/nocalib.log" 2>&1
+rc=$?
+[ $rc -eq 2 ] || bad "run without --calib exited $rc, expected 2"
+grep -q -- "give one with --calib FILE" "$tmp/nocalib.log" || { bad "run without --calib does not name --calib:"; cat "$tmp/nocalib.log"; }
+[ ! -e "$tmp/nocalib" ] || bad "run without --calib created its output"
+
+"$gpeio" run --dataset "$file" --calib "$tmp/davis346_nominal.yaml" --out "$tmp/run" --quiet >"$tmp/run.log" 2>&1
+rc=$?
+if [ $rc -eq 3 ]; then
+  grep -q "the estimator did not initialise" "$tmp/run.log" || { bad "run exit 3 without its message:"; cat "$tmp/run.log"; }
+elif [ $rc -ne 0 ]; then
+  bad "run exited $rc:"; cat "$tmp/run.log"
+fi
+for f in trajectory.txt covariance.txt states.txt timing.csv failures.txt run.json; do
+  [ -f "$tmp/run/$f" ] || bad "run did not write $f"
+done
+# The front-end read the events up to the last IMU sample (117452 of 117667) and all 3 frames.
+/usr/bin/python3 - "$tmp/run/run.json" <<'PY' || bad "run.json does not show the whole recording read"
+import json, sys
+j = json.load(open(sys.argv[1]))
+ok = j["frontend_events"] == 117452 and j["frontend_frames"] == 3 and j["interrupted"] is False
+print("run.json:", {k: j[k] for k in ("frontend_events", "frontend_frames", "poses", "interrupted")})
+sys.exit(0 if ok else 1)
+PY
+
+"$gpeio" track --dataset "$file" --calib "$tmp/davis346_nominal.yaml" --out "$tmp/track" >"$tmp/track.log" 2>&1
+rc=$?
+[ $rc -eq 0 ] || { bad "track exited $rc:"; cat "$tmp/track.log"; }
+grep -q "117667 events, 3 frames" "$tmp/track.log" || { bad "track did not read the whole recording:"; cat "$tmp/track.log"; }
+head -1 "$tmp/track/tracks.txt" 2>/dev/null | grep -q "# gpeio tracks v1" || bad "track did not write tracks.txt"
+
+out="$("$gpeio" inspect "$file" 2>&1)" || { bad "inspect exited non-zero:"; echo "$out"; }
+grep -q "as a dataset" <<<"$out" || { bad "inspect does not show the dataset view:"; echo "$out"; }
+grep -q "camera: none in the recording (gpeio run / track need --calib FILE)" <<<"$out" || bad "inspect does not say the camera is missing"
+exit $fail
