@@ -19,17 +19,36 @@ struct H5Array {
   std::vector<std::uint8_t> bytes;    ///< written as uint8 when not empty
 };
 
-/// Writes the arrays into a new HDF5 file at path (intermediate groups created).
+/// Writes the arrays into a new HDF5 file at path (their groups created). The file is
+/// small and byte-identical for the same arrays: latest format, compact storage (data in the
+/// object header), no modification times.
 inline void writeH5(const std::string& path, const std::vector<H5Array>& arrays) {
-  const hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  H5Pset_libver_bounds(fapl, H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
+  const hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);  // the root group's creation properties
+  H5Pset_obj_track_times(fcpl, 0);
+  const hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl, fapl);
+  H5Pclose(fcpl);
+  H5Pclose(fapl);
   if (f < 0) throw std::runtime_error(path + ": H5Fcreate failed");
+  // Groups made here (not as intermediate ones) so that they too carry no times.
+  const hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);
+  H5Pset_obj_track_times(gcpl, 0);
+  for (const H5Array& a : arrays)
+    for (std::size_t pos = a.name.find('/'); pos != std::string::npos; pos = a.name.find('/', pos + 1)) {
+      const std::string group = a.name.substr(0, pos);
+      if (H5Lexists(f, group.c_str(), H5P_DEFAULT) <= 0) H5Gclose(H5Gcreate2(f, group.c_str(), H5P_DEFAULT, gcpl, H5P_DEFAULT));
+    }
+  H5Pclose(gcpl);
   const hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
-  H5Pset_create_intermediate_group(lcpl, 1);
+  const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+  H5Pset_layout(dcpl, H5D_COMPACT);
+  H5Pset_obj_track_times(dcpl, 0);
   for (const H5Array& a : arrays) {
     const hid_t space = H5Screate_simple(static_cast<int>(a.dims.size()), a.dims.data(), nullptr);
     const bool u8 = !a.bytes.empty();
     const hid_t ds = H5Dcreate2(f, a.name.c_str(), u8 ? H5T_NATIVE_UINT8 : H5T_IEEE_F64LE, space, lcpl,
-                                H5P_DEFAULT, H5P_DEFAULT);
+                                dcpl, H5P_DEFAULT);
     if (ds < 0) throw std::runtime_error(path + ": H5Dcreate2 " + a.name + " failed");
     const herr_t st = u8 ? H5Dwrite(ds, H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, a.bytes.data())
                          : H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, a.values.data());
@@ -37,6 +56,7 @@ inline void writeH5(const std::string& path, const std::vector<H5Array>& arrays)
     H5Dclose(ds);
     H5Sclose(space);
   }
+  H5Pclose(dcpl);
   H5Pclose(lcpl);
   H5Fclose(f);
 }
