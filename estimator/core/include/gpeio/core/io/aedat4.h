@@ -1,4 +1,4 @@
-// AEDAT4 reader (iniVation DV recordings), namespace gpeio::io. See READERS.md for the layout.
+// AEDAT4 reader (iniVation DV recordings), namespace gpeio::io. See README.md (section 3) for the layout.
 //
 // A reader streams one kind of record (events, IMU or frames) out of one stream of the file:
 // packets of the other streams are skipped with a seek, without decompressing them, so memory

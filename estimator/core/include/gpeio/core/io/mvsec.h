@@ -1,4 +1,4 @@
-// MVSEC HDF5 reader (through Debian's libhdf5, C API), namespace gpeio::io. See README.md.
+// MVSEC HDF5 reader (through Debian's libhdf5, C API), namespace gpeio::io. See README.md (section 3).
 //
 // The layout of MVSEC's NAME_data.hdf5 and NAME_gt.hdf5, one camera group (davis/left):
 //   events        N x 4 float64: x, y, t (seconds), polarity (-1 or +1)
