@@ -49,6 +49,15 @@ void expectRecordError(const std::function<void()>& fn, const std::string& recor
   }
 }
 
+/// Reads every event of the file (the valid ones before a bad row come first).
+std::size_t readAllEvents(const std::string& path) {
+  MvsecReader r(path);
+  std::vector<Event> b;
+  std::size_t n = 0;
+  while (r.nextEvents(b, 100)) n += b.size();
+  return n;
+}
+
 class IoMvsec : public ::testing::Test {
  protected:
   void SetUp() override { dir_ = test::makeTempDir("mvsec"); }
@@ -171,13 +180,14 @@ TEST_F(IoMvsec, UnsortedOrNonFiniteTimesNameTheRowAfterTheValidEvents) {
   std::vector<Event> b;
   ASSERT_TRUE(r.nextEvents(b, 4));
   EXPECT_EQ(b.size(), 4u);
+  ASSERT_TRUE(r.nextEvents(b, 4));
+  EXPECT_EQ(b.size(), 2u);  // events 4 and 5 are valid and delivered before the error
   try {
     r.nextEvents(b, 4);
     ADD_FAILURE() << "a decreasing event time was accepted";
   } catch (const RecordError& e) {
     EXPECT_EQ(e.record(), "davis/left/events row 6") << e.what();
     EXPECT_NE(e.message().find("before the previous event"), std::string::npos) << e.what();
-    EXPECT_EQ(b.size(), 2u);  // events 4 and 5 were valid
   }
   auto c = test::mvsecData();
   find(c, "davis/left/imu_ts").values[2] = std::numeric_limits<double>::quiet_NaN();
@@ -197,12 +207,11 @@ TEST_F(IoMvsec, BadPolaritiesPixelsAndRotationsAreRefused) {
   auto a = test::mvsecData();
   find(a, "davis/left/events").values[4 * 2 + 3] = 0;  // MVSEC polarities are -1 / +1
   const std::string p = write("polarity_data.hdf5", a);
-  std::vector<Event> b;
-  expectRecordError([&] { MvsecReader(p).nextEvents(b, 100); }, "davis/left/events row 2", "polarity 0 is not -1 or +1");
+  expectRecordError([&] { readAllEvents(p); }, "davis/left/events row 2", "polarity 0 is not -1 or +1");
   auto c = test::mvsecData();
   find(c, "davis/left/events").values[4 * 3 + 0] = 4;  // outside the 4x3 frames
   const std::string q = write("pixel_data.hdf5", c);
-  expectRecordError([&] { MvsecReader(q).nextEvents(b, 100); }, "davis/left/events row 3", "4x3 sensor");
+  expectRecordError([&] { readAllEvents(q); }, "davis/left/events row 3", "4x3 sensor");
   auto g = test::mvsecGroundTruth();
   find(g, "davis/left/pose").values[16 * 1 + 0] = 2;  // a scaled rotation
   const std::string r = write("rot_gt.hdf5", g);

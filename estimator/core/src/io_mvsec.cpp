@@ -230,6 +230,7 @@ std::vector<Timestamp> readStamps(hid_t file, const std::string& path, const std
 bool MvsecReader::nextEvents(std::vector<Event>& batch, std::size_t max) {
   batch.clear();
   if (max == 0) throw std::invalid_argument("nextEvents: max must be positive");
+  if (pending_) throw *pending_;
   const auto lock = lockHdf5();
   const std::string name = cfg_.group + "/events";
   if (impl_->events < 0)
@@ -241,30 +242,36 @@ bool MvsecReader::nextEvents(std::vector<Event>& batch, std::size_t max) {
   readRows(impl_->events, path_, name, event_row_, k, 2, H5T_NATIVE_DOUBLE, b.data());
   batch.reserve(static_cast<std::size_t>(k));
   const double w = width_ > 0 ? width_ : 65536, h = height_ > 0 ? height_ : 65536;
-  for (std::uint64_t i = 0; i < k; ++i) {
+  std::string error;
+  std::uint64_t i = 0;
+  for (; i < k; ++i) {
     const double* r = &b[static_cast<std::size_t>(4 * i)];
-    const std::string row = name + " row " + std::to_string(event_row_ + i);
-    auto fail = [&](const std::string& what) {
-      event_row_ += i;  // the events before it stay delivered
-      batch.resize(static_cast<std::size_t>(i));
-      throw RecordError(path_, row, -1, what);
-    };
+    const Timestamp t_ns = finiteTime(r[2]) ? fromSeconds(r[2]) : 0;
     if (!(r[0] >= 0 && r[0] < w && r[1] >= 0 && r[1] < h) || r[0] != std::floor(r[0]) || r[1] != std::floor(r[1]))
-      fail("pixel (" + fmt(r[0]) + ", " + fmt(r[1]) + ") is not an integer pixel of the " +
-           (width_ > 0 ? std::to_string(width_) + "x" + std::to_string(height_) + " sensor" : "65536x65536 range"));
-    if (!finiteTime(r[2])) fail("time " + fmt(r[2]) + " s is not a finite time");
-    if (r[3] != 1 && r[3] != -1) fail("polarity " + fmt(r[3]) + " is not -1 or +1");
+      error = "pixel (" + fmt(r[0]) + ", " + fmt(r[1]) + ") is not an integer pixel of the " +
+              (width_ > 0 ? std::to_string(width_) + "x" + std::to_string(height_) + " sensor" : "65536x65536 range");
+    else if (!finiteTime(r[2]))
+      error = "time " + fmt(r[2]) + " s is not a finite time";
+    else if (r[3] != 1 && r[3] != -1)
+      error = "polarity " + fmt(r[3]) + " is not -1 or +1";
+    else if (t_ns < last_event_t_)
+      error = "time " + fmt(r[2]) + " s is before the previous event's (" + fmt(last_event_t_ * 1e-9) + " s)";
+    if (!error.empty()) break;
     Event e;
-    e.t_ns = fromSeconds(r[2]);
-    if (e.t_ns < last_event_t_)
-      fail("time " + fmt(r[2]) + " s is before the previous event's (" + fmt(last_event_t_ * 1e-9) + " s)");
+    e.t_ns = t_ns;
     e.x = static_cast<std::uint16_t>(r[0]);
     e.y = static_cast<std::uint16_t>(r[1]);
     e.polarity = r[3] > 0 ? 1 : -1;
-    last_event_t_ = e.t_ns;
+    last_event_t_ = t_ns;
     batch.push_back(e);
   }
-  event_row_ += k;
+  event_row_ += i;
+  if (!error.empty()) {
+    // The valid events before the bad row are delivered first; the error comes next call.
+    auto e = std::make_shared<RecordError>(path_, name + " row " + std::to_string(event_row_), -1, error);
+    if (batch.empty()) throw *e;
+    pending_ = std::move(e);
+  }
   return true;
 }
 

@@ -18,31 +18,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class MvsecEventStream final : public EventStream {
- public:
-  MvsecEventStream(const std::string& path, const EventStreamOptions& o) : r_(path), o_(o) {
-    if (o_.batch_size == 0) throw std::invalid_argument(path + ": event batch_size must be positive");
-    if (o_.width > 0 && r_.width() > 0 && (o_.width != r_.width() || o_.height != r_.height()))
-      throw std::runtime_error(r_.where("events") + ": the caller's sensor is " + std::to_string(o_.width) +
-                               "x" + std::to_string(o_.height) + " but image_raw is " +
-                               std::to_string(r_.width()) + "x" + std::to_string(r_.height()));
-  }
-  bool next(std::vector<Event>& batch) override {
-    if (!r_.nextEvents(batch, o_.batch_size)) return false;
-    if (o_.width > 0 && r_.width() == 0)  // no frames gave the sensor size: the caller's
-      for (const Event& e : batch)
-        if (e.x >= o_.width || e.y >= o_.height)
-          throw std::runtime_error(r_.where("events") + ": pixel (" + std::to_string(e.x) + ", " +
-                                   std::to_string(e.y) + ") outside the " + std::to_string(o_.width) + "x" +
-                                   std::to_string(o_.height) + " sensor");
-    return true;
-  }
-
- private:
-  MvsecReader r_;
-  EventStreamOptions o_;
-};
-
 class MvsecSource final : public DatasetSource {
  public:
   MvsecSource(const std::string& path, const DatasetOpenOptions& o) : path_(path) {
@@ -97,7 +72,14 @@ class MvsecSource final : public DatasetSource {
 
   std::unique_ptr<EventStream> openEvents(const EventStreamOptions& o) const override {
     if (!events_) throw std::runtime_error(where(DatasetStream::Events) + ": missing");
-    return std::make_unique<MvsecEventStream>(data_, o);
+    auto r = std::make_shared<MvsecReader>(data_);
+    if (o.width > 0 && r->width() > 0 && (o.width != r->width() || o.height != r->height()))
+      throw std::runtime_error(where(DatasetStream::Events) + ": the caller's sensor is " + std::to_string(o.width) +
+                               "x" + std::to_string(o.height) + " but image_raw is " +
+                               std::to_string(r->width()) + "x" + std::to_string(r->height()));
+    return std::make_unique<detail::CheckedEventStream>(
+        [r](std::vector<Event>& b, std::size_t max) { return r->nextEvents(b, max); }, o,
+        where(DatasetStream::Events));
   }
   std::vector<ImuSample> imu() const override {
     return imu_ ? MvsecReader(data_).readImu() : std::vector<ImuSample>{};

@@ -7,33 +7,6 @@ namespace gpeio::io::detail {
 
 namespace {
 
-/// Events of one reader, with the caller's sensor-size check.
-class RecordingEventStream final : public EventStream {
- public:
-  RecordingEventStream(std::unique_ptr<RecordReader> r, const EventStreamOptions& o, std::string where)
-      : r_(std::move(r)), o_(o), where_(std::move(where)) {
-    if (o_.batch_size == 0) throw std::invalid_argument(where_ + ": event batch_size must be positive");
-  }
-  bool next(std::vector<Event>& batch) override {
-    if (!r_->nextEvents(batch, o_.batch_size)) return false;
-    if (o_.width > 0 && o_.height > 0)
-      for (std::size_t i = 0; i < batch.size(); ++i)
-        if (batch[i].x >= o_.width || batch[i].y >= o_.height)
-          throw std::runtime_error(where_ + ": event " + std::to_string(count_ + i) + " at pixel (" +
-                                   std::to_string(batch[i].x) + ", " + std::to_string(batch[i].y) +
-                                   ") outside the " + std::to_string(o_.width) + "x" +
-                                   std::to_string(o_.height) + " sensor");
-    count_ += batch.size();
-    return true;
-  }
-
- private:
-  std::unique_ptr<RecordReader> r_;
-  EventStreamOptions o_;
-  std::string where_;
-  std::uint64_t count_ = 0;
-};
-
 std::string listOf(const std::vector<std::string>& names) {
   std::string s;
   for (const std::string& n : names) s += (s.empty() ? "" : ", ") + n;
@@ -41,6 +14,28 @@ std::string listOf(const std::vector<std::string>& names) {
 }
 
 }  // namespace
+
+CheckedEventStream::CheckedEventStream(Pull pull, const EventStreamOptions& o, std::string where)
+    : pull_(std::move(pull)), o_(o), where_(std::move(where)) {
+  if (o_.batch_size == 0) throw std::invalid_argument(where_ + ": event batch_size must be positive");
+}
+
+bool CheckedEventStream::next(std::vector<Event>& batch) {
+  if (!pending_.empty()) throw std::runtime_error(pending_);
+  if (!pull_(batch, o_.batch_size)) return false;
+  if (o_.width > 0 && o_.height > 0)
+    for (std::size_t i = 0; i < batch.size(); ++i)
+      if (batch[i].x >= o_.width || batch[i].y >= o_.height) {
+        pending_ = where_ + ": event " + std::to_string(count_ + i) + " at pixel (" + std::to_string(batch[i].x) +
+                   ", " + std::to_string(batch[i].y) + ") outside the " + std::to_string(o_.width) + "x" +
+                   std::to_string(o_.height) + " sensor";
+        if (i == 0) throw std::runtime_error(pending_);
+        batch.resize(i);
+        break;
+      }
+  count_ += batch.size();
+  return true;
+}
 
 ImageF intensityOf(const RecordedFrame& f) {
   ImageF img(f.width, f.height);
@@ -66,8 +61,10 @@ ImageF intensityOf(const RecordedFrame& f) {
 std::unique_ptr<EventStream> RecordingSource::openEvents(const EventStreamOptions& o) const {
   if (!has(DatasetStream::Events))
     throw std::runtime_error(where(DatasetStream::Events) + ": the recording has no events");
-  return std::make_unique<RecordingEventStream>(openReader(DatasetStream::Events), o,
-                                                where(DatasetStream::Events));
+  std::shared_ptr<RecordReader> r = openReader(DatasetStream::Events);
+  return std::make_unique<CheckedEventStream>(
+      [r](std::vector<Event>& b, std::size_t max) { return r->nextEvents(b, max); }, o,
+      where(DatasetStream::Events));
 }
 
 std::vector<ImuSample> RecordingSource::imu() const {

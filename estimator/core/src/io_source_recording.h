@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -38,6 +39,23 @@ class RecordReaderOf : public RecordReader {
 
  protected:
   Reader r_;
+};
+
+/// Events pulled by `pull(batch, max)` (a reader's nextEvents), at most o.batch_size at a
+/// time, checked against the caller's sensor size when given: the events before an outside
+/// one are returned first, the error (naming `where` and the event's index) on the next call.
+class CheckedEventStream final : public EventStream {
+ public:
+  using Pull = std::function<bool(std::vector<Event>&, std::size_t)>;
+  CheckedEventStream(Pull pull, const EventStreamOptions& o, std::string where);
+  bool next(std::vector<Event>& batch) override;
+
+ private:
+  Pull pull_;
+  EventStreamOptions o_;
+  std::string where_;
+  std::uint64_t count_ = 0;
+  std::string pending_;  ///< the error found after the last batch returned
 };
 
 /// A recording's gray intensity image in [0, 1]: mono8 / 255, colour as Rec. 601 luma.

@@ -44,7 +44,8 @@ class MvsecReader {
 
   /// Clears `batch`, fills it with the next up to max events (one hyperslab); false at the
   /// end. Throws RecordError naming the row for a wrong shape, a pixel outside [0, 65535]
-  /// (or the sensor), a polarity other than -1 / +1, a non-finite or decreasing time.
+  /// (or the sensor), a polarity other than -1 / +1, a non-finite or decreasing time; the
+  /// valid events of the hyperslab before a bad row are returned first, the error next call.
   bool nextEvents(std::vector<Event>& batch, std::size_t max);
   /// All IMU samples (imu + imu_ts), stamps strictly increasing, values finite.
   std::vector<ImuSample> readImu();
@@ -65,6 +66,7 @@ class MvsecReader {
   std::vector<Timestamp> frame_t_;
   bool frame_t_read_ = false;
   std::uint64_t event_row_ = 0;
+  std::shared_ptr<RecordError> pending_;  ///< error of the row after the last batch returned
   Timestamp last_event_t_ = INT64_MIN;
 };
 
