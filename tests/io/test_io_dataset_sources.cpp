@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "gpeio/core/io/dataset_source.h"
+#include "gpeio/core/io/text.h"
 #include "test_support.h"
 
 namespace gpeio::io {
@@ -155,6 +156,29 @@ TEST(IoDatasetSources, TopicChoicesNameAnExistingTopicOrStream) {
   EXPECT_THROW(addTopicChoice(a, "events"), std::invalid_argument);
   a.topics["velocity"] = "/x";
   EXPECT_THROW(openDataset(test::sharedDataPath(kAedat4), a), std::invalid_argument);
+}
+
+TEST(IoDatasetSources, CalibrationFilesAreAKalibrYamlOrAnEcdCalibTxt) {
+  const std::string dir = test::makeTempDir("dataset_sources_calib_files");
+  std::ofstream(dir + "/calib.txt") << "300 301 172.5 129.5 -0.1 0.01 0 0 0\n";
+  DatasetCalibration base;
+  base.imu_noise_known = true;  // kept: a camera file does not give the IMU noise
+  const DatasetCalibration c = calibrationFromFile(dir + "/calib.txt", base);
+  EXPECT_TRUE(c.has_camera);
+  EXPECT_FALSE(c.extrinsics_known);
+  EXPECT_TRUE(c.imu_noise_known);
+  EXPECT_EQ(c.camera_imu.camera.fy, 301);
+  EXPECT_EQ(c.camera_imu.camera.distortion, Distortion::RadTan);
+  std::ofstream(dir + "/imu.txt") << "1.0 0 0 9.81 0 0 0\n";
+  try {
+    calibrationFromFile(dir + "/imu.txt");
+    ADD_FAILURE() << "an IMU file was taken for a calibration";
+  } catch (const ParseError& e) {
+    EXPECT_EQ(e.file(), dir + "/imu.txt") << e.what();
+    EXPECT_EQ(e.line(), 1) << e.what();
+    EXPECT_NE(e.message().find("expected 4, 8 or 9 columns"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(calibrationFromFile(dir + "/missing.yaml"), std::runtime_error);
 }
 
 }  // namespace

@@ -196,9 +196,11 @@ void addTopicChoice(DatasetOpenOptions& o, const std::string& text) {
 }
 
 DatasetCalibration calibrationFromFile(const std::string& path, const DatasetCalibration& base) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw std::runtime_error(path + ": no such calibration file");
   DatasetCalibration c = base;
-  const FileFormat f = detectFormat(path);
-  if (f == FileFormat::KalibrCamchain) {
+  const std::string ext = fs::path(path).extension().string();
+  if (ext == ".yaml" || ext == ".yml") {
     try {
       c.camera_imu = readKalibrCamchain(path, 0, true);
       c.extrinsics_known = true;
@@ -207,13 +209,11 @@ DatasetCalibration calibrationFromFile(const std::string& path, const DatasetCal
       c.camera_imu = readKalibrCamchain(path, 0, false);
       c.extrinsics_known = false;
     }
-  } else if (f == FileFormat::EcdCalib) {
+  } else {
+    // Any other name is read as an ECD calib.txt, whose errors name the file and line.
     c.camera_imu = CameraImuCalib{};
     c.camera_imu.camera = readEcdCalib(path);
     c.extrinsics_known = false;
-  } else {
-    throw std::runtime_error(path + ": not a camera calibration (detected: " + formatName(f) +
-                             "; allowed: a Kalibr camchain yaml or an ECD calib.txt)");
   }
   c.has_camera = true;
   return c;

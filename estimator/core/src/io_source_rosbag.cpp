@@ -5,6 +5,7 @@
 // nav_msgs/Odometry. Topics are chosen by type, or by DatasetOpenOptions::topics when a type
 // has several.
 #include <cmath>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 
@@ -92,16 +93,21 @@ class RosbagSource final : public detail::RecordingSource {
     return path() + " topic " + c->name;
   }
 
+  /// Read once (the first CameraInfo message), then kept.
   DatasetCalibration calibration() const override {
+    std::lock_guard<std::mutex> lock(calib_mutex_);
+    if (calib_) return *calib_;
     DatasetCalibration c;
-    if (!camera_info_.present()) return c;
-    RosbagReader r(path(), config(camera_info_));
-    RosCameraInfo info;
-    if (!r.nextCameraInfo(info)) return c;
-    if (const auto cam = cameraOf(info, path() + " topic " + camera_info_.name)) {
-      c.camera_imu.camera = *cam;
-      c.has_camera = true;
+    if (camera_info_.present()) {
+      RosbagReader r(path(), config(camera_info_));
+      RosCameraInfo info;
+      if (r.nextCameraInfo(info))
+        if (const auto cam = cameraOf(info, path() + " topic " + camera_info_.name)) {
+          c.camera_imu.camera = *cam;
+          c.has_camera = true;
+        }
     }
+    calib_ = c;
     return c;
   }
 
@@ -129,6 +135,8 @@ class RosbagSource final : public detail::RecordingSource {
     }
   }
   StreamChoice events_, imu_, frames_, camera_info_, poses_;
+  mutable std::mutex calib_mutex_;
+  mutable std::optional<DatasetCalibration> calib_;
 };
 
 }  // namespace

@@ -3,9 +3,10 @@
 // pixels decoded one frame at a time on request), ground truth (poses, and full states when
 // present), the simulator's landmarks, and the calibration (camera model, T_b_c, IMU noise,
 // each with whether the recording gives it). openDataset(path) picks the reader from the
-// container it detects; the live pipeline (gpeio::pipeline, hence `gpeio run` and
-// `gpeio bench-backend`) reads recordings only through it, so a new container reader plugs
-// in once (see estimator/core/README.md).
+// container it detects (ECD folder, AEDAT4, ROS1 bag, MVSEC HDF5); the live pipeline
+// (gpeio::pipeline, hence `gpeio run` and `gpeio bench-backend`), `gpeio track` and
+// `gpeio inspect` read recordings through it, so a new container reader plugs in once (see
+// estimator/core/README.md).
 #pragma once
 
 #include <functional>
@@ -136,8 +137,9 @@ std::unique_ptr<DatasetSource> openRosbagDataset(const std::string& path,
 std::unique_ptr<DatasetSource> openMvsecDataset(const std::string& path,
                                                 const DatasetOpenOptions& o = {});
 
-/// The calibration a file gives: a Kalibr camchain yaml (camera and, when present, T_b_c) or
-/// an ECD calib.txt (camera only); `base`'s IMU noise is kept. Throws naming the file.
+/// The calibration a file gives: a Kalibr camchain (.yaml / .yml: camera and, when present,
+/// T_b_c) or else an ECD calib.txt (camera only); `base`'s IMU noise is kept. Throws naming
+/// the file (and line or key).
 DatasetCalibration calibrationFromFile(const std::string& path, const DatasetCalibration& base = {});
 
 /// `source` with calibration() replaced by `calib` (every stream is the source's).
