@@ -11,7 +11,7 @@
 #include "commands.h"
 #include "gpeio/core/io/output_file.h"
 #include "run_provenance.h"
-#include "study_exec.h"
+#include "gpeio/harness/study_exec.h"
 
 namespace gpeio::tools {
 

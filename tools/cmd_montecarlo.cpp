@@ -26,8 +26,8 @@
 #include "commands.h"
 #include "gpeio/core/io/output_file.h"
 #include "run_provenance.h"
-#include "study_exec.h"
-#include "study_plan.h"
+#include "gpeio/harness/study_exec.h"
+#include "gpeio/harness/study_plan.h"
 
 #if GPEIO_HAVE_EVAL
 #include "gpeio/eval/evaluate.h"

@@ -8,10 +8,12 @@
 gpeio_add_test(test_io_fuzz_replay SOURCES test_fuzz_replay.cpp fuzz_entry.cpp fuzz_replay.cpp
                LIBS gpeio::core)
 
-# The study loader lives in the CLI (tools/study_plan.cpp); its one source file is compiled in.
+# The study loader lives in gpeio::harness (tools/harness/src/study_plan.cpp); its one source
+# file is compiled in.
 if(TARGET gpeio_simulator)
-  add_library(gpeio_fuzz_loaders STATIC fuzz_loaders.cpp ${PROJECT_SOURCE_DIR}/tools/study_plan.cpp)
-  target_include_directories(gpeio_fuzz_loaders PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+  add_library(gpeio_fuzz_loaders STATIC fuzz_loaders.cpp ${PROJECT_SOURCE_DIR}/tools/harness/src/study_plan.cpp)
+  target_include_directories(gpeio_fuzz_loaders PRIVATE ${PROJECT_SOURCE_DIR}/tools
+                           ${PROJECT_SOURCE_DIR}/tools/harness/include)
   target_compile_definitions(gpeio_fuzz_loaders PRIVATE GPEIO_HAVE_SIMULATOR=1)
   target_link_libraries(gpeio_fuzz_loaders PUBLIC gpeio::simulator yaml-cpp PRIVATE gpeio_warnings)
   gpeio_add_test(test_loaders_fuzz_replay SOURCES test_loaders_fuzz_replay.cpp fuzz_replay.cpp

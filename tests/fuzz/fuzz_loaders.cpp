@@ -12,7 +12,7 @@
 
 #include "fuzz_entry.h"
 #include "gpeio/sim/scene.h"
-#include "study_plan.h"
+#include "gpeio/harness/study_plan.h"
 
 namespace gpeio::fuzz {
 

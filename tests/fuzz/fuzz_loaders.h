@@ -1,5 +1,5 @@
 // Fuzz entry points of the two YAML file loaders above the io parsers: the simulator's scene
-// loader (gpeio::sim::loadScene) and the Monte-Carlo study loader (tools/study_plan.cpp,
+// loader (gpeio::sim::loadScene) and the Monte-Carlo study loader (tools/harness/src/study_plan.cpp,
 // loadStudy + expandStudy). Both read a path, so each input is written to a scratch folder
 // that also holds the files a scene may name (see LoaderSandbox). Same contract as
 // fuzz_entry.h: std::runtime_error = rejected; anything else, or a broken invariant

@@ -1,5 +1,5 @@
 // Study-file loading and run-list expansion (see study_plan.h).
-#include "study_plan.h"
+#include "gpeio/harness/study_plan.h"
 
 #include <yaml-cpp/yaml.h>
 

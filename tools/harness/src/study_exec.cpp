@@ -1,5 +1,5 @@
 // Child processes and results files (see study_exec.h).
-#include "study_exec.h"
+#include "gpeio/harness/study_exec.h"
 
 #include <fcntl.h>
 #include <signal.h>
