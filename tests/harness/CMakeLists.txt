@@ -39,3 +39,8 @@ foreach(script bias_error gauge_decomp gyro_drift mc_consistency table1_compare 
            COMMAND ${_py} ${CMAKE_SOURCE_DIR}/reports/report/${script}.py --help)
   set_tests_properties(reports.help.${script} PROPERTIES LABELS "harness;cli")
 endforeach()
+# The harness library in C++: study expansion, the run cap, shards, merge, damaged rows.
+if(TARGET gpeio::harness)
+  gpeio_add_test(test_harness SOURCES test_study_plan.cpp test_merge.cpp
+                 LIBS gpeio::harness LABELS "harness")
+endif()

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -87,6 +88,15 @@ std::vector<std::string> splitPlus(const std::string& name) {
     if (e == std::string::npos) return out;
     b = e + 1;
   }
+}
+
+constexpr std::size_t kSaturated = std::numeric_limits<std::size_t>::max();
+std::size_t saturatingMul(std::size_t a, std::size_t b) {
+  return b != 0 && a > kSaturated / b ? kSaturated : a * b;
+}
+std::size_t saturatingAdd(std::size_t a, std::size_t b) { return a > kSaturated - b ? kSaturated : a + b; }
+std::string countText(std::size_t n) {
+  return n == kSaturated ? "more than " + std::to_string(n) : std::to_string(n);
 }
 
 void checkParamName(const std::string& file, const YAML::Node& n, const std::string& name) {
@@ -388,6 +398,15 @@ void checkBackendConfig(const Study& s, const std::string& scene, const std::str
 #endif
 
 std::vector<RunSpec> expandStudy(const Study& s, bool check_backend) {
+  if (const std::size_t n = plannedRunCount(s); n > kMaxRuns) {
+    throw std::runtime_error(s.file + ": the study expands to " + countText(n) + " runs (" +
+                             std::to_string(s.scene_names.size()) + " scenes x " +
+                             countText(sweepPointCount(s)) + " sweep points x " +
+                             std::to_string(s.methods.size()) + " methods x " +
+                             std::to_string(s.seeds.size()) + " seeds), more than the " +
+                             std::to_string(kMaxRuns) + " a study may have; split it into "
+                             "several studies or sweep one_at_a_time");
+  }
   std::vector<RunSpec> runs;
   std::set<std::string> ids;
   struct Validated {
@@ -512,13 +531,42 @@ std::vector<RunSpec> shardRuns(const std::vector<RunSpec>& runs, int i, int n) {
 }
 
 std::pair<int, int> parseShard(const std::string& text) {
-  int i = -1, n = -1;
-  char tail = 0;
-  if (std::sscanf(text.c_str(), "%d/%d%c", &i, &n, &tail) != 2 || n < 1 || i < 0 || i >= n) {
-    throw std::runtime_error("--shard expects I/N with 0 <= I < N (0-based, like "
-                             "SLURM_ARRAY_TASK_ID), got '" + text + "'");
-  }
+  const auto refuse = [&](const std::string& why) -> std::pair<int, int> {
+    throw std::runtime_error("--shard expects I/N with 0 <= I < N <= " + std::to_string(kMaxShards) +
+                             " (0-based I, like SLURM_ARRAY_TASK_ID), got '" + text + "': " + why);
+  };
+  // Digits only: no sign, space, "0x" or trailing text (sscanf's %d accepted "1/2x", " 1/2").
+  const auto number = [&](const std::string& part, const char* name) {
+    if (part.empty() || part.size() > 9 ||
+        part.find_first_not_of("0123456789") != std::string::npos) {
+      refuse(std::string(name) + " is not a non-negative integer");
+    }
+    return std::stoi(part);
+  };
+  const std::size_t slash = text.find('/');
+  if (slash == std::string::npos) return refuse("no '/'");
+  const int i = number(text.substr(0, slash), "I");
+  const int n = number(text.substr(slash + 1), "N");
+  if (n < 1) return refuse("N must be >= 1");
+  if (n > kMaxShards) return refuse("N is above " + std::to_string(kMaxShards));
+  if (i >= n) return refuse("I must be < N");
   return {i, n};
+}
+
+std::size_t sweepPointCount(const Study& s) {
+  if (s.sweeps.empty()) return 1;
+  std::size_t points = s.sweep_mode == "one_at_a_time" ? 0 : 1;
+  for (const auto& sw : s.sweeps) {
+    points = s.sweep_mode == "one_at_a_time" ? saturatingAdd(points, sw.second.size())
+                                             : saturatingMul(points, sw.second.size());
+  }
+  return points;
+}
+
+std::size_t plannedRunCount(const Study& s) {
+  return saturatingMul(saturatingMul(saturatingMul(s.scene_names.size(), sweepPointCount(s)),
+                                     s.methods.size()),
+                       s.seeds.size());
 }
 
 }  // namespace gpeio::tools::study

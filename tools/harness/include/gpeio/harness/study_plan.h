@@ -87,7 +87,8 @@ struct RunSpec {
 /// default_scene_dir is used when the study has no scene_dir.
 Study loadStudy(const std::string& path, const std::string& default_scene_dir);
 
-/// Order: scene, sweep point, method, seed (all in file order). Validates every scene with
+/// Order: scene, sweep point, method, seed (all in file order). Refuses a study of more than
+/// kMaxRuns runs (before expanding it). Validates every scene with
 /// its overrides (throws naming the key) and resolves imu_noise_scale into scene densities.
 /// check_backend: also validate each run's effective back-end configuration (false when
 /// another executable runs the back-end step and its keys are its own).
@@ -96,8 +97,19 @@ std::vector<RunSpec> expandStudy(const Study& s, bool check_backend = true);
 /// Hash of the study's identity (name and every run's canonical text), 16 hex digits.
 std::string studyHash(const Study& s, const std::vector<RunSpec>& runs);
 
-/// Runs with index % n == i (0 <= i < n). "I/N" parsing: parseShard.
+/// Most runs a study may expand to (expandStudy refuses more, naming the factors).
+constexpr std::size_t kMaxRuns = 100000;
+/// Most shards of --shard I/N.
+constexpr int kMaxShards = 100000;
+/// Sweep points of the study (grid: the product of the value counts; one_at_a_time: their
+/// sum), and its runs (scenes x points x methods x seeds); both saturate at SIZE_MAX.
+std::size_t sweepPointCount(const Study& s);
+std::size_t plannedRunCount(const Study& s);
+
+/// Runs with index % n == i (0 <= i < n).
 std::vector<RunSpec> shardRuns(const std::vector<RunSpec>& runs, int i, int n);
+/// "I/N" of --shard: decimal digits only, 0 <= I < N <= kMaxShards; anything else throws
+/// std::runtime_error naming the text and what is wrong.
 std::pair<int, int> parseShard(const std::string& text);
 
 /// FNV-1a 64 followed by a splitmix64 finalizer.
