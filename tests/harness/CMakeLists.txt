@@ -9,6 +9,8 @@ foreach(case
     Expansion.test_per_scene_duration
     Reeval.test_reeval_repeats_only_the_eval_step
     ShardMerge.test_resume_then_two_shards_merged_equal_unsharded
+    Sharding.test_three_shards_one_after_another_merged_equal_unsharded
+    Sharding.test_slurm_example_matches_the_cli
     Resume.test_sigint_then_resume
     Interrupts.test_sigkill_then_resume_gives_identical_metrics
     Interrupts.test_damaged_row_is_redone

@@ -197,6 +197,76 @@ class ShardMerge(Base):
         self.assertIn("not the same study", p.stderr)
 
 
+class Sharding(Base):
+    """The sharded study end to end, as the committed Slurm example runs it."""
+    SBATCH = os.path.join(SRC, "reports", "studies", "slurm_example.sbatch")
+
+    def sbatch_commands(self):
+        """The `gpeio ...` command lines in the example's comment (merge and report)."""
+        with open(self.SBATCH) as f:
+            return [l.lstrip("# ").strip() for l in f if re.match(r"^#\s+gpeio ", l)]
+
+    def test_three_shards_one_after_another_merged_equal_unsharded(self):
+        s = self.study("sh3", SMALL.replace("count: 5", "count: 3") + "sweeps:\n  qc_scale: [1, 2]\n")
+        full = os.path.join(self.tmp, "full")
+        self.mc(s, full)
+        root = os.path.join(self.tmp, "mc")
+        # GPEIO as the job script calls it, with the fake back-end step added
+        wrapper = os.path.join(self.tmp, "gpeio_fake.sh")
+        with open(wrapper, "w") as f:
+            f.write(f'#!/bin/sh\nexec "{GPEIO}" "$@" --run-exe "{self.fake}"\n')
+        os.chmod(wrapper, 0o755)
+        for i in range(3):  # the array tasks, one after another
+            env = dict(self.env, GPEIO=wrapper, SLURM_ARRAY_TASK_COUNT="3", SLURM_ARRAY_TASK_ID=str(i),
+                       SLURM_CPUS_PER_TASK="2")
+            p = subprocess.run(["bash", self.SBATCH, s, root], env=env, capture_output=True, text=True)
+            self.assertEqual(p.returncode, 0, p.stderr[-3000:])
+            self.assertEqual(json.load(open(os.path.join(root, f"shard_{i}", "study.json")))["shard"], f"{i}/3")
+        merge = [c for c in self.sbatch_commands() if c.startswith("gpeio merge")]
+        self.assertEqual(len(merge), 1, "the example names one merge command")
+        argv = merge[0].split()
+        self.assertEqual(argv[1:3], ["merge", "--out"])
+        merged = os.path.join(root, "merged")
+        shards = sorted(os.path.join(root, d) for d in os.listdir(root) if d.startswith("shard_"))
+        self.assertEqual(len(shards), 3)
+        p = subprocess.run([GPEIO, "merge", "--out", merged, *shards], capture_output=True, text=True)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        rf, rm = rows_of(full), rows_of(merged)
+        self.assertEqual(len(rf), 24)
+        self.assertTrue(all(r["status"] == "ok" for r in rf), [r["reason"] for r in rf])
+        self.assertEqual([r["index"] for r in rm], list(range(24)))
+        self.assertEqual(sorted(map(comparable, rf), key=lambda r: r["index"]), list(map(comparable, rm)))
+        for r in rm:  # every run's estimate is byte-identical to the unsharded one
+            with open(os.path.join(merged, r["run_dir"], "run", "trajectory.txt"), "rb") as a, \
+                    open(os.path.join(full, r["run_dir"], "run", "trajectory.txt"), "rb") as b:
+                self.assertEqual(a.read(), b.read(), r["id"])
+        sj = json.load(open(os.path.join(merged, "study.json")))
+        self.assertEqual(sj["shard"], "merged")
+        self.assertEqual(len(sj["runs"]), 24)
+        self.assertEqual(sj["study_hash"], json.load(open(os.path.join(full, "study.json")))["study_hash"])
+
+    def test_slurm_example_matches_the_cli(self):
+        with open(self.SBATCH) as f:
+            script = f.read()
+        m = re.search(r'exec "\$GPEIO" (montecarlo .*?)\n(?!\s)', script, re.S)
+        self.assertIsNotNone(m, "the job script runs gpeio montecarlo")
+        used = set(re.findall(r"(--[a-z-]+)", m.group(1)))
+        self.assertTrue({"--study", "--out", "--shard", "--jobs"} <= used, used)
+        for cmd, opts in (("montecarlo", used), ("merge", {"--out"}), ("report", set())):
+            h = subprocess.run([GPEIO, cmd, "--help"], capture_output=True, text=True)
+            self.assertEqual(h.returncode, 0, h.stderr)
+            for o in opts:
+                self.assertIn(o, h.stdout, f"gpeio {cmd} has no {o}")
+        self.assertEqual({c.split()[1] for c in self.sbatch_commands()}, {"merge", "report"})
+        # the shard is 0-based like SLURM_ARRAY_TASK_ID: the last task's I/N is accepted,
+        # N/N is refused
+        s = self.study("sl", SMALL.replace("count: 5", "count: 1"))
+        self.assertEqual(self.mc(s, "unused", "--list", "--shard", "3/4").returncode, 0)
+        p = self.mc(s, "unused", "--list", "--shard", "4/4", check=False)
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("--shard", p.stderr)
+
+
 class Resume(Base):
     def test_sigint_then_resume(self):
         s = self.study("sig", "scenes: [shapes]\nmethods: [ct-imu, gp-imu]\nseeds: [1, 2, 3]\n")
