@@ -32,6 +32,7 @@
 #include "gpeio/core/io/output_file.h"
 #include "gpeio/core/io/tum.h"
 #include "gpeio/eval/trajectory_io.h"
+#include "gpeio/harness/simulated_dataset.h"
 #include "gpeio/pipeline/pipeline.h"
 #endif
 
@@ -168,7 +169,7 @@ int runRun(const RunOptions& o) {
   if (o.landmark_truth && o.init != "gt")
     throw std::invalid_argument("--landmark-truth needs --init gt (the truth's world frame)");
 
-  const pipeline::RunDataset data = pipeline::loadRunDataset(o.dataset);
+  const pipeline::RunDataset data = harness::loadRunDataset(o.dataset);  // the folder, or in memory
   const backend::BackendConfig cfg = runConfig(o, data);
   const std::string tracks = o.tracks;
   const bool use_frontend = tracks.empty();

@@ -18,6 +18,7 @@
 #include "gpeio/core/io/kalibr.h"
 #include "gpeio/core/io/output_file.h"
 #include "gpeio/core/io/tracks.h"
+#include "gpeio/harness/simulated_dataset.h"
 #include "gpeio/sim/simulator.h"
 #endif
 
@@ -67,43 +68,6 @@ class FolderSink final : public sim::SimulationSink {
   double last_frac_ = -1;
 };
 
-void writeOutputs(const std::filesystem::path& dir, const sim::SceneConfig& scene,
-                  const sim::SimulationOutput& out, const std::vector<io::ImageStamp>& images) {
-  const std::string d = dir.string() + "/";
-  // The nan_imu fault writes non-finite samples on purpose (a reader must refuse them).
-  const bool nan_fault = std::any_of(scene.faults.begin(), scene.faults.end(), [](const sim::FaultConfig& f) {
-    return f.type == sim::FaultType::NanImu;
-  });
-  io::writeEcdImu(d + "imu.txt", out.imu, false, nan_fault);
-  std::vector<StampedPose> gt;
-  std::vector<io::GroundTruthState> full;
-  for (const sim::GroundTruthRow& r : out.groundtruth) {
-    gt.push_back({r.t_ns, r.T_w_b});
-    io::GroundTruthState s;
-    s.state.t_ns = r.t_ns;
-    s.state.T_w_b = r.T_w_b;
-    s.state.v_w = r.v_w;
-    s.state.b_a = r.b_a;
-    s.state.b_g = r.b_g;
-    s.omega_b = r.omega_b;
-    full.push_back(s);
-  }
-  io::writeEcdGroundTruth(d + "groundtruth.txt", gt);
-  io::writeGroundTruthFull(d + "groundtruth_full.txt", full);
-  std::vector<io::Landmark> lms;
-  for (const sim::SimLandmark& l : out.landmarks) lms.push_back({l.id, l.p_w});
-  io::writeLandmarks(d + "landmarks.txt", lms);
-  io::writeTracks(d + "tracks_ideal.txt", out.tracks);
-  io::writeEcdImages(d + "images.txt", images);
-  if (scene.calib.camera.distortion != Distortion::Equidistant) {
-    io::writeEcdCalib(d + "calib.txt", scene.calib.camera);
-  }
-  io::writeKalibrCamchain(d + "camera.yaml", scene.calib);
-  io::writeKalibrImu(d + "imu.yaml", scene.imu.noise);
-  io::writeTextFile(d + "scene_effective.yaml", sim::sceneToYaml(scene));
-  if (!scene.faults.empty()) io::writeTextFile(d + "faults.txt", sim::faultsTable(scene.faults));
-}
-
 int runSimulate(const std::string& scene_path, double duration, long long seed,
                 const std::string& out_dir, bool force, bool no_render,
                 const std::vector<std::string>& sets) {
@@ -145,7 +109,7 @@ int runSimulate(const std::string& scene_path, double duration, long long seed,
               << "\n";
     return 130;
   }
-  writeOutputs(partial, scene, res, sink.images());
+  harness::writeSimulatedDataset(partial.string(), scene, res, sink.images(), false);
   io::commitDirectory(partial.string(), out.string());  // --force: swapped in only when complete
   std::cout << "gpeio simulate: " << scene.name << ", " << toSeconds(res.t1_ns - res.t0_ns)
             << " s simulated in " << res.wall_s << " s: " << res.num_events << " events, "

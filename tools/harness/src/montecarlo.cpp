@@ -234,12 +234,21 @@ class Runner {
     if (r.input == "ideal") run.insert(run.end(), {"--tracks", ds + "/tracks_ideal.txt"});
     for (const auto& kv : r.run_sets) run.insert(run.end(), {"--set", kv});
     std::vector<std::string> ev = {"", "eval"};  // in-process (evalInProcess)
+    std::vector<std::vector<std::string>> chain = {sim, run, ev};
+    if (s_.execution == "in_process") {
+      // one child simulates and runs, the events and frames in memory (`gpeio simulate-run`)
+      std::vector<std::string> both = {exe_, "simulate-run"};
+      both.insert(both.end(), sim.begin() + 2, sim.end());
+      both.push_back("--");
+      both.insert(both.end(), run.begin() + 1, run.end());
+      chain = {both, ev};
+    }
     std::string status = "ok", reason, failed_step;
-    for (auto* step : {&sim, &run, &ev}) {
-      const std::string name = (*step)[1];
+    for (const std::vector<std::string>& step : chain) {
+      const std::string name = step[1];
       const std::string log = (rd / (name + ".log")).string();
       const ChildResult c =
-          name == "eval" ? evalStep(rd) : runChild(*step, log, s_.timeout_s, &g_mc_cancel);
+          name == "eval" ? evalStep(rd) : runChild(step, log, s_.timeout_s, &g_mc_cancel);
       steps[name] = {{"exit_code", c.exit_code}, {"wall_s", c.wall_s}};
       if (c.cancelled) return false;
       if (c.exit_code == kExitOutputError)
@@ -284,6 +293,9 @@ class Runner {
 int runMontecarlo(const McOptions& o) {
   const Study s = loadStudy(o.study, o.default_scene_dir);
   // With --run-exe the back-end step is another program: its keys are its own.
+  if (s.execution == "in_process" && !o.run_exe.empty())
+    throw std::runtime_error(s.file + ": key 'execution': in_process runs the back-end inside "
+                             "gpeio; --run-exe needs execution: processes");
   const std::vector<RunSpec> all = expandStudy(s, o.run_exe.empty());
   const std::string hash = studyHash(s, all);
   int si = 0, sn = 1;
@@ -334,7 +346,7 @@ int runMontecarlo(const McOptions& o) {
                      // settings are in its run/run.json, the scene's in scene_effective.yaml)
                      {"effective", {{"scene_paths", s.scene_paths}, {"duration_s", s.duration_s},
                                     {"scene_duration_s", s.scene_duration_s}, {"input", s.input},
-                                    {"init", s.init}, {"timeout_s", s.timeout_s},
+                                    {"init", s.init}, {"execution", s.execution}, {"timeout_s", s.timeout_s},
                                     {"diverge_threshold_m", s.diverge_threshold_m},
                                     {"run_exe", o.run_exe.empty() ? selfExe() : fs::absolute(o.run_exe).string()}}}};
     fs::copy_file(o.study, dir / "study.yaml", fs::copy_options::overwrite_existing);

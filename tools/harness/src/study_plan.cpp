@@ -162,7 +162,7 @@ Study loadStudy(const std::string& path, const std::string& default_scene_dir) {
   const std::set<std::string> known = {"name",       "description", "scene_dir", "scenes",
                                        "duration_s", "methods",     "seeds",     "input",
                                        "init",       "sweep_mode",  "sweeps",    "set",
-                                       "timeout_s",  "diverge_threshold_m"};
+                                       "timeout_s",  "diverge_threshold_m", "execution"};
   for (const auto& kv : root) {
     if (!known.count(kv.first.Scalar())) failAt(path, kv.first, kv.first.Scalar(), "unknown key");
   }
@@ -251,6 +251,7 @@ Study loadStudy(const std::string& path, const std::string& default_scene_dir) {
   choice("input", &s.input, {"ideal", "events"});
   choice("init", &s.init, {"auto", "gt"});
   choice("sweep_mode", &s.sweep_mode, {"grid", "one_at_a_time"});
+  choice("execution", &s.execution, {"processes", "in_process"});
   // imu_noise_scale values (alone or in an a+b name) are numbers >= 0.
   const auto checkScale = [&](const std::string& name, const YAML::Node& v, const std::string& key) {
     if (name.find("imu_noise_scale") != std::string::npos && !(number(path, v, key) >= 0)) {

@@ -15,6 +15,10 @@
 //                                 reads tracks_ideal.txt; events: full rendering, the run
 //                                 uses its own front-end on the events
 //   init: auto | gt               `gpeio run --init` (default auto)
+//   execution: processes | in_process   processes (default): `gpeio simulate` and `gpeio run`
+//                                 as two child processes over the dataset folder in text;
+//                                 in_process: one child process simulates and runs, the
+//                                 events and frames in memory (same metrics, tools/harness/README.md)
 //   sweep_mode: grid | one_at_a_time   grid (default): cartesian product of all sweeps;
 //                                 one_at_a_time: each sweep varies alone (others at the
 //                                 scene / back-end defaults)
@@ -65,6 +69,7 @@ struct Study {
   double duration_s = 0;
   std::vector<double> scene_duration_s;  ///< per scene (same order as scene_names)
   std::string input = "ideal", init = "auto", sweep_mode = "grid";
+  std::string execution = "processes";  ///< processes | in_process (not in the study hash)
   std::vector<std::pair<std::string, std::vector<std::string>>> sweeps;  ///< file order
   std::vector<Param> fixed;
   double timeout_s = 900, diverge_threshold_m = 10;
