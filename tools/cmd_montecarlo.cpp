@@ -1,7 +1,8 @@
 // gpeio montecarlo: the options of a study run; the harness library (gpeio::harness,
 // tools/harness/README.md) expands and executes it. Also `gpeio simulate-run` (not listed in
 // --help), the one child process of a run with execution: in_process: `gpeio simulate`'s
-// options, then `-- run ...` with `gpeio run`'s, the events and frames in memory.
+// options, then `-- run ...` with `gpeio run`'s, the events and frames in memory. And
+// `gpeio bench-montecarlo` (its scene folder is this one's default).
 #include <filesystem>
 #include <iostream>
 
@@ -12,6 +13,10 @@
 #endif
 
 namespace gpeio::tools {
+
+/// `gpeio bench-montecarlo` (cmd_bench_montecarlo.cpp), registered with montecarlo.
+void registerBenchMontecarlo(CLI::App& app, std::shared_ptr<CommandResult> result,
+                             const std::string& scene_dir);
 
 namespace {
 
@@ -93,6 +98,7 @@ void registerMontecarlo(CLI::App& app, std::shared_ptr<CommandResult> result) {
                 "Repeat only the eval step of the finished runs in --out and rewrite the results");
   cmd->callback([o, result] { result->exit_code = harness::runStudy(*o); });
   registerSimulateRun(app, result);
+  registerBenchMontecarlo(app, result, o->default_scene_dir);
 }
 
 }  // namespace gpeio::tools

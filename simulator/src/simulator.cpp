@@ -161,6 +161,7 @@ SimulationOutput Simulator::run(const SimulationOptions& options, SimulationSink
   // Faults change what is recorded, after the ground truth has been taken from the clean data.
   out.imu = applyImuFaults(scene_.faults, std::move(out.imu));
   out.tracks = applyTrackFaults(scene_.faults, std::move(out.tracks));
+  if (sink) sink->onStreams(out);
   if (options.render) {
     const Clock::time_point r0 = Clock::now();
     renderLoop(t0, t1, options, sink, &out);

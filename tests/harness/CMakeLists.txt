@@ -24,6 +24,10 @@ foreach(case
     SceneSet.test_simulate_set_and_imu_noise_scale
     Report.test_study_and_run_reports
     Report.test_report_names_paths_relative_to_the_study_folder
+    InProcess.test_in_process_run_equals_the_text_dataset_run
+    InProcess.test_in_process_sigint_stops_within_two_seconds_then_resumes
+    InProcess.test_in_process_timeout_is_recorded
+    InProcess.test_in_process_refuses_another_run_executable
     E2E.test_real_run)
   string(REGEX REPLACE "^([A-Za-z]+)\\.test_" "\\1." _name ${case})
   string(TOLOWER "harness.${_name}" _name)
@@ -45,4 +49,9 @@ endforeach()
 if(TARGET gpeio::harness)
   gpeio_add_test(test_harness SOURCES test_study_plan.cpp test_merge.cpp
                  LIBS gpeio::harness LABELS "harness")
+endif()
+# Simulated datasets read in memory (needs the simulator).
+if(TARGET gpeio::harness AND TARGET gpeio::simulator)
+  gpeio_add_test(test_simulated_dataset SOURCES test_simulated_dataset.cpp
+                 LIBS gpeio::harness gpeio::simulator LABELS "harness;simulator")
 endif()

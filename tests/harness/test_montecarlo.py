@@ -499,6 +499,99 @@ class Report(Base):
         self.assertIn(f"Run folder `{os.path.relpath(os.path.join(out, r['run_dir'], 'run'), out)}`", md)
 
 
+class InProcess(Base):
+    """execution: in_process: one child simulates and runs, events and frames in memory."""
+    BODY = ("scenes: [shapes]\nmethods: [gp-imu]\nseeds: [2]\ninput: events\n"
+            "diverge_threshold_m: 1000\n")
+
+    def real_run_or_skip(self):
+        if subprocess.run([GPEIO, "run", "--help"], capture_output=True).returncode != 0:
+            print("SKIP: this gpeio has no `run` subcommand")
+            sys.exit(SKIP)
+
+    def test_in_process_run_equals_the_text_dataset_run(self):
+        self.real_run_or_skip()
+        out = {}
+        for mode in ("processes", "in_process"):
+            s = self.study("inproc", self.BODY + f"execution: {mode}\n", duration=1.5)
+            out[mode] = os.path.join(self.tmp, mode)
+            self.mc(s, out[mode], fake=False)
+        a, b = rows_of(out["processes"]), rows_of(out["in_process"])
+        self.assertEqual(len(a), 1)
+        self.assertEqual(len(b), 1)
+        self.assertEqual(a[0]["status"], "ok", a[0]["reason"])
+        self.assertEqual(b[0]["status"], "ok", b[0]["reason"])
+        self.assertEqual(a[0]["id"], b[0]["id"], "the execution is not part of the run's identity")
+        self.assertEqual(set(b[0]["steps"]), {"simulate-run", "eval"})
+        ma, mb = dict(a[0]["metrics"]), dict(b[0]["metrics"])
+        ma.pop("realtime_factor")
+        mb.pop("realtime_factor")
+        self.assertEqual(ma, mb)
+        for f in ("trajectory.txt", "covariance.txt", "states.txt"):
+            with open(os.path.join(out["processes"], a[0]["run_dir"], "run", f), "rb") as x, \
+                    open(os.path.join(out["in_process"], b[0]["run_dir"], "run", f), "rb") as y:
+                self.assertEqual(x.read(), y.read(), f + " must be byte-identical")
+        ds = os.path.join(out["in_process"], b[0]["run_dir"], "dataset")
+        self.assertFalse(os.path.exists(os.path.join(ds, "events.txt")))
+        self.assertFalse(os.path.exists(os.path.join(ds, "images")))
+        self.assertTrue(os.path.exists(os.path.join(ds, "groundtruth_full.txt")))
+        sj = json.load(open(os.path.join(out["in_process"], "study.json")))
+        self.assertEqual(sj["effective"]["execution"], "in_process")
+        # the report reads an in-process run folder like any other
+        p = subprocess.run([GPEIO, "report", out["in_process"]], capture_output=True, text=True)
+        self.assertEqual(p.returncode, 0, p.stderr)
+
+    def test_in_process_sigint_stops_within_two_seconds_then_resumes(self):
+        self.real_run_or_skip()
+        s = self.study("inproc_sig", self.BODY.replace("seeds: [2]", "seeds: [1, 2]") +
+                       "execution: in_process\n", duration=8)
+        out = os.path.join(self.tmp, "out")
+        cmd = [GPEIO, "montecarlo", "--study", s, "--out", out, "--jobs", "2"]
+        proc = subprocess.Popen(cmd, env=self.env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                                text=True)
+        logs = lambda: [os.path.join(out, "runs", d, "simulate-run.log")
+                        for d in (os.listdir(os.path.join(out, "runs")) if os.path.isdir(os.path.join(out, "runs")) else [])]
+        deadline = time.time() + 60
+        # wait until a run is inside `gpeio run` (its progress line), the simulator streaming
+        running = lambda: any(os.path.exists(l) and "[run " in open(l).read() for l in logs())
+        while time.time() < deadline and not running():
+            time.sleep(0.1)
+        self.assertTrue(running(), "no in-process run reached `gpeio run` within 60 s")
+        t0 = time.monotonic()
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=30)
+        self.assertEqual(proc.returncode, 130, err)
+        self.assertLess(time.monotonic() - t0, 2.0, "SIGINT must stop the in-process runs promptly")
+        self.assertIn("rerun the same command to resume", err)
+        self.assertEqual(len(rows_of(out)) if os.path.exists(os.path.join(out, "results.jsonl")) else 0, 0)
+        self.mc(s, out, fake=False)  # the same command resumes and completes
+        rows = rows_of(out)
+        self.assertEqual(len(rows), 2)
+        self.assertTrue(all(r["status"] == "ok" for r in rows), [r["reason"] for r in rows])
+
+    def test_in_process_timeout_is_recorded(self):
+        self.real_run_or_skip()
+        s = self.study("inproc_to", self.BODY + "execution: in_process\ntimeout_s: 1\n", duration=8)
+        out = os.path.join(self.tmp, "out")
+        p = self.mc(s, out, fake=False, check=False)
+        self.assertEqual(p.returncode, 4, p.stderr)  # its only run timed out
+        r = rows_of(out)[0]
+        self.assertEqual(r["status"], "timeout")
+        self.assertIn("simulate-run exceeded timeout_s", r["reason"])
+
+    def test_in_process_refuses_another_run_executable(self):
+        s = self.study("inproc_exe", self.BODY + "execution: in_process\n")
+        p = self.mc(s, os.path.join(self.tmp, "o"), check=False)  # with --run-exe (the fake)
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("execution", p.stderr)
+        self.assertIn("--run-exe", p.stderr)
+        s = self.study("inproc_bad", self.BODY + "execution: threads\n")
+        p = self.mc(s, os.path.join(self.tmp, "o2"), check=False, fake=False)
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("key 'execution'", p.stderr)
+        self.assertIn("in_process", p.stderr)
+
+
 class E2E(Base):
     def test_real_run(self):
         p = subprocess.run([GPEIO, "run", "--help"], capture_output=True, text=True)

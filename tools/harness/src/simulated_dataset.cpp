@@ -116,6 +116,18 @@ class LiveSimulation final : public sim::SimulationSink {
 
   const std::string& scenePath() const { return scene_path_; }
 
+  /// The small outputs, once the simulator has them (before its render loop); rethrows a
+  /// simulator error.
+  sim::SimulationOutput streams() {
+    std::unique_lock<std::mutex> lk(m_);
+    cv_.wait(lk, [&] { return have_streams_ || finished_; });
+    if (!have_streams_) {
+      if (error_) std::rethrow_exception(error_);
+      throw std::runtime_error(scene_path_ + ": the simulation ended before its IMU and ground truth");
+    }
+    return std::move(streams_);
+  }
+
   /// Appends up to n events to out, waiting for the simulator; false when it has finished and
   /// every event was taken. Rethrows a simulator error once the events before it are taken.
   bool pop(std::vector<Event>& out, std::size_t n) {
@@ -157,6 +169,12 @@ class LiveSimulation final : public sim::SimulationSink {
   }
 
  private:
+  void onStreams(const sim::SimulationOutput& out) override {
+    std::lock_guard<std::mutex> lk(m_);
+    streams_ = out;
+    have_streams_ = true;
+    cv_.notify_all();
+  }
   void onEvents(const std::vector<Event>& ev) override {
     std::unique_lock<std::mutex> lk(m_);
     // the bound holds memory; a waiting reader of a frame never waits for these events (the
@@ -183,6 +201,8 @@ class LiveSimulation final : public sim::SimulationSink {
   std::size_t used_ = 0, queued_ = 0;  // events taken from q_.front(); events in q_ not taken
   std::map<std::size_t, sim::ApsFrame> frames_;
   std::size_t frames_made_ = 0, first_kept_ = 0;
+  sim::SimulationOutput streams_;
+  bool have_streams_ = false;
   std::exception_ptr error_;
   bool finished_ = false;
   std::thread thread_;  // last: starts after the members above exist
@@ -364,10 +384,10 @@ std::shared_ptr<const io::DatasetSource> simulateDataset(const SimulatedDatasetC
   const std::shared_ptr<const sim::Trajectory> traj = sim::makeTrajectory(scene);
   sim::Simulator simulator(scene, traj);
   const auto [t0, t1] = simulator.timeRange(opt);
-  // the render loop starts at once, beside the simulation of the small streams here
+  // with rendering, the small streams come from the simulator thread before its render loop
   std::shared_ptr<LiveSimulation> live;
   if (c.render) live = std::make_shared<LiveSimulation>(scene, traj, opt, c.max_queued_events);
-  const sim::SimulationOutput out = simulator.run(opt);
+  const sim::SimulationOutput out = live ? live->streams() : simulator.run(opt);
   const std::string partial = dataset_dir + ".partial";
   fs::remove_all(partial);
   fs::create_directories(partial);

@@ -31,6 +31,8 @@ struct SimulationOptions {
   const std::atomic<bool>* cancel = nullptr;  ///< polled; when it becomes true run() stops
 };
 
+struct SimulationOutput;
+
 struct SimulationProgress {
   Timestamp t_ns = 0, t_end_ns = 0;  ///< simulated time reached / end
   std::uint64_t events = 0, renders = 0, frames = 0;
@@ -40,6 +42,9 @@ struct SimulationProgress {
 class SimulationSink {
  public:
   virtual ~SimulationSink() = default;
+  /// The small outputs (imu, imu_biases, groundtruth, landmarks, tracks; t0_ns, t1_ns), once,
+  /// before the first event or frame (a reader of the streams may start with them).
+  virtual void onStreams(const SimulationOutput& out) { (void)out; }
   /// Events in time order (each call continues the previous one).
   virtual void onEvents(const std::vector<Event>& events) { (void)events; }
   virtual void onFrame(const ApsFrame& frame) { (void)frame; }
