@@ -2,7 +2,8 @@
 // eval, as `gpeio montecarlo` executes it) both ways, back to back in this process: today's
 // child processes over the text dataset (execution: processes) and one child with the events
 // and frames in memory (execution: in_process). Prints the source version, the configuration,
-// each round's wall and CPU time (the children's and this process's), their ratio, and whether
+// each round's wall and CPU time (the children's and this process's; with the steps' wall
+// times and run.json's front-end, event-reader and back-end times), their ratio, and whether
 // the two runs' outputs are identical (trajectory.txt and covariance.txt byte for byte, the
 // metrics but the real-time factor equal). Rounds alternate the order so that a machine's
 // load drifting over time does not favour one way.
@@ -106,7 +107,8 @@ int runBench(const BenchMcOptions& o, const std::string& scene_dir) {
   std::cout << "gpeio bench-montecarlo (" << sourceVersion() << "): scene " << o.scene << ", "
             << o.duration_s << " s, seed " << o.seed << ", " << o.method
             << ", input events, 1 job, " << o.rounds << " round(s)\n"
-            << "| round | way | wall s | CPU s | outputs |\n|---|---|---|---|---|\n";
+            << "| round | way | wall s | CPU s | steps (wall s) | front-end CPU s | event reader CPU s "
+               "| back-end solves s | outputs |\n|---|---|---|---|---|---|---|---|---|\n";
   double wall[2] = {0, 0}, cpu[2] = {0, 0};
   const char* modes[2] = {"processes", "in_process"};
   bool same = true;
@@ -121,8 +123,20 @@ int runBench(const BenchMcOptions& o, const std::string& scene_dir) {
     for (int w = 0; w < 2; ++w) {
       wall[w] += m[w].wall_s;
       cpu[w] += m[w].cpu_s;
+      std::ostringstream steps;
+      steps << std::fixed << std::setprecision(2);
+      for (const auto& [name, st] : m[w].row.value("steps", json::object()).items())
+        if (name != "eval") steps << (steps.tellp() > 0 ? ", " : "") << name << " " << st.value("wall_s", 0.0);
+      json rj;
+      try {
+        rj = json::parse(std::ifstream(m[w].run_dir / "run" / "run.json"));
+      } catch (const std::exception&) {
+        rj = json::object();
+      }
       std::cout << "| " << k << " | " << modes[w] << " | " << std::fixed << std::setprecision(2)
-                << m[w].wall_s << " | " << m[w].cpu_s << " | " << (w == 1 ? cmp : "") << " |\n";
+                << m[w].wall_s << " | " << m[w].cpu_s << " | " << steps.str() << " | "
+                << rj.value("frontend_cpu_s", 0.0) << " | " << rj.value("frontend_reader_cpu_s", 0.0)
+                << " | " << rj.value("backend_s", 0.0) << " | " << (w == 1 ? cmp : "") << " |\n";
     }
   }
   std::cout << std::fixed << std::setprecision(2) << "wall: processes " << wall[0] / o.rounds
