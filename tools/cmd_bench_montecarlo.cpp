@@ -125,7 +125,8 @@ int runBench(const BenchMcOptions& o, const std::string& scene_dir) {
       cpu[w] += m[w].cpu_s;
       std::ostringstream steps;
       steps << std::fixed << std::setprecision(2);
-      for (const auto& [name, st] : m[w].row.value("steps", json::object()).items())
+      const json step_rows = m[w].row.value("steps", json::object());
+      for (const auto& [name, st] : step_rows.items())
         if (name != "eval") steps << (steps.tellp() > 0 ? ", " : "") << name << " " << st.value("wall_s", 0.0);
       json rj;
       try {
