@@ -1,7 +1,8 @@
 // The study runner of gpeio montecarlo (see montecarlo.h): expand a study file (study_plan.h,
-// reports/studies/README.md) into a
-// deterministic run list and execute every run as isolated child processes of this executable
-// (simulate -> run; then the eval step in-process with gpeio::eval), N runs at a time. One JSON row per finished run is appended to
+// reports/studies/README.md) into a deterministic run list and execute every run as isolated
+// child processes of this executable (simulate -> run, or one simulate-run with execution:
+// in_process; then the eval step in-process with gpeio::eval), N runs at a time. One JSON row
+// per finished run is appended to
 // DIR/results.jsonl; rerunning the same command resumes (runs with a row are skipped, partial
 // run folders are redone). Ctrl-C / SIGTERM stop the children; the results file stays valid.
 // An output that cannot be written (a full disk: a results.jsonl append, a run folder file, or
@@ -292,10 +293,10 @@ class Runner {
 
 int runMontecarlo(const McOptions& o) {
   const Study s = loadStudy(o.study, o.default_scene_dir);
-  // With --run-exe the back-end step is another program: its keys are its own.
   if (s.execution == "in_process" && !o.run_exe.empty())
     throw std::runtime_error(s.file + ": key 'execution': in_process runs the back-end inside "
                              "gpeio; --run-exe needs execution: processes");
+  // With --run-exe the back-end step is another program: its keys are its own.
   const std::vector<RunSpec> all = expandStudy(s, o.run_exe.empty());
   const std::string hash = studyHash(s, all);
   int si = 0, sn = 1;
