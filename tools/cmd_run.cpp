@@ -33,6 +33,7 @@
 #include "gpeio/core/io/output_file.h"
 #include "gpeio/core/io/tum.h"
 #include "gpeio/eval/trajectory_io.h"
+#include "gpeio/harness/simulated_dataset.h"
 #include "gpeio/pipeline/pipeline.h"
 #include "dataset_options.h"
 #endif
@@ -171,7 +172,9 @@ int runRun(const RunOptions& o) {
   if (o.landmark_truth && o.init != "gt")
     throw std::invalid_argument("--landmark-truth needs --init gt (the truth's world frame)");
 
-  std::shared_ptr<const io::DatasetSource> source = openCameraDataset("run", o.dataset, o.open);
+  // An in-process run of `gpeio montecarlo` hands its simulated source; else the recording.
+  std::shared_ptr<const io::DatasetSource> source = harness::takeBoundDataset(o.dataset);
+  if (!source) source = openCameraDataset("run", o.dataset, o.open);
   if (!source) return 2;
   const pipeline::RunDataset data = pipeline::loadRunDataset(std::move(source));
   const backend::BackendConfig cfg = runConfig(o, data);

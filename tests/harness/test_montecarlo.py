@@ -197,6 +197,76 @@ class ShardMerge(Base):
         self.assertIn("not the same study", p.stderr)
 
 
+class Sharding(Base):
+    """The sharded study end to end, as the committed Slurm example runs it."""
+    SBATCH = os.path.join(SRC, "reports", "studies", "slurm_example.sbatch")
+
+    def sbatch_commands(self):
+        """The `gpeio ...` command lines in the example's comment (merge and report)."""
+        with open(self.SBATCH) as f:
+            return [l.lstrip("# ").strip() for l in f if re.match(r"^#\s+gpeio ", l)]
+
+    def test_three_shards_one_after_another_merged_equal_unsharded(self):
+        s = self.study("sh3", SMALL.replace("count: 5", "count: 3") + "sweeps:\n  qc_scale: [1, 2]\n")
+        full = os.path.join(self.tmp, "full")
+        self.mc(s, full)
+        root = os.path.join(self.tmp, "mc")
+        # GPEIO as the job script calls it, with the fake back-end step added
+        wrapper = os.path.join(self.tmp, "gpeio_fake.sh")
+        with open(wrapper, "w") as f:
+            f.write(f'#!/bin/sh\nexec "{GPEIO}" "$@" --run-exe "{self.fake}"\n')
+        os.chmod(wrapper, 0o755)
+        for i in range(3):  # the array tasks, one after another
+            env = dict(self.env, GPEIO=wrapper, SLURM_ARRAY_TASK_COUNT="3", SLURM_ARRAY_TASK_ID=str(i),
+                       SLURM_CPUS_PER_TASK="2")
+            p = subprocess.run(["bash", self.SBATCH, s, root], env=env, capture_output=True, text=True)
+            self.assertEqual(p.returncode, 0, p.stderr[-3000:])
+            self.assertEqual(json.load(open(os.path.join(root, f"shard_{i}", "study.json")))["shard"], f"{i}/3")
+        merge = [c for c in self.sbatch_commands() if c.startswith("gpeio merge")]
+        self.assertEqual(len(merge), 1, "the example names one merge command")
+        argv = merge[0].split()
+        self.assertEqual(argv[1:3], ["merge", "--out"])
+        merged = os.path.join(root, "merged")
+        shards = sorted(os.path.join(root, d) for d in os.listdir(root) if d.startswith("shard_"))
+        self.assertEqual(len(shards), 3)
+        p = subprocess.run([GPEIO, "merge", "--out", merged, *shards], capture_output=True, text=True)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        rf, rm = rows_of(full), rows_of(merged)
+        self.assertEqual(len(rf), 24)
+        self.assertTrue(all(r["status"] == "ok" for r in rf), [r["reason"] for r in rf])
+        self.assertEqual([r["index"] for r in rm], list(range(24)))
+        self.assertEqual(sorted(map(comparable, rf), key=lambda r: r["index"]), list(map(comparable, rm)))
+        for r in rm:  # every run's estimate is byte-identical to the unsharded one
+            with open(os.path.join(merged, r["run_dir"], "run", "trajectory.txt"), "rb") as a, \
+                    open(os.path.join(full, r["run_dir"], "run", "trajectory.txt"), "rb") as b:
+                self.assertEqual(a.read(), b.read(), r["id"])
+        sj = json.load(open(os.path.join(merged, "study.json")))
+        self.assertEqual(sj["shard"], "merged")
+        self.assertEqual(len(sj["runs"]), 24)
+        self.assertEqual(sj["study_hash"], json.load(open(os.path.join(full, "study.json")))["study_hash"])
+
+    def test_slurm_example_matches_the_cli(self):
+        with open(self.SBATCH) as f:
+            script = f.read()
+        m = re.search(r'exec "\$GPEIO" (montecarlo .*?)\n(?!\s)', script, re.S)
+        self.assertIsNotNone(m, "the job script runs gpeio montecarlo")
+        used = set(re.findall(r"(--[a-z-]+)", m.group(1)))
+        self.assertTrue({"--study", "--out", "--shard", "--jobs"} <= used, used)
+        for cmd, opts in (("montecarlo", used), ("merge", {"--out"}), ("report", set())):
+            h = subprocess.run([GPEIO, cmd, "--help"], capture_output=True, text=True)
+            self.assertEqual(h.returncode, 0, h.stderr)
+            for o in opts:
+                self.assertIn(o, h.stdout, f"gpeio {cmd} has no {o}")
+        self.assertEqual({c.split()[1] for c in self.sbatch_commands()}, {"merge", "report"})
+        # the shard is 0-based like SLURM_ARRAY_TASK_ID: the last task's I/N is accepted,
+        # N/N is refused
+        s = self.study("sl", SMALL.replace("count: 5", "count: 1"))
+        self.assertEqual(self.mc(s, "unused", "--list", "--shard", "3/4").returncode, 0)
+        p = self.mc(s, "unused", "--list", "--shard", "4/4", check=False)
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("--shard", p.stderr)
+
+
 class Resume(Base):
     def test_sigint_then_resume(self):
         s = self.study("sig", "scenes: [shapes]\nmethods: [ct-imu, gp-imu]\nseeds: [1, 2, 3]\n")
@@ -427,6 +497,99 @@ class Report(Base):
         self.assertNotIn(self.tmp, md)
         r = rows_of(out)[0]
         self.assertIn(f"Run folder `{os.path.relpath(os.path.join(out, r['run_dir'], 'run'), out)}`", md)
+
+
+class InProcess(Base):
+    """execution: in_process: one child simulates and runs, events and frames in memory."""
+    BODY = ("scenes: [shapes]\nmethods: [gp-imu]\nseeds: [2]\ninput: events\n"
+            "diverge_threshold_m: 1000\n")
+
+    def real_run_or_skip(self):
+        if subprocess.run([GPEIO, "run", "--help"], capture_output=True).returncode != 0:
+            print("SKIP: this gpeio has no `run` subcommand")
+            sys.exit(SKIP)
+
+    def test_in_process_run_equals_the_text_dataset_run(self):
+        self.real_run_or_skip()
+        out = {}
+        for mode in ("processes", "in_process"):
+            s = self.study("inproc", self.BODY + f"execution: {mode}\n", duration=1.5)
+            out[mode] = os.path.join(self.tmp, mode)
+            self.mc(s, out[mode], fake=False)
+        a, b = rows_of(out["processes"]), rows_of(out["in_process"])
+        self.assertEqual(len(a), 1)
+        self.assertEqual(len(b), 1)
+        self.assertEqual(a[0]["status"], "ok", a[0]["reason"])
+        self.assertEqual(b[0]["status"], "ok", b[0]["reason"])
+        self.assertEqual(a[0]["id"], b[0]["id"], "the execution is not part of the run's identity")
+        self.assertEqual(set(b[0]["steps"]), {"simulate-run", "eval"})
+        ma, mb = dict(a[0]["metrics"]), dict(b[0]["metrics"])
+        ma.pop("realtime_factor")
+        mb.pop("realtime_factor")
+        self.assertEqual(ma, mb)
+        for f in ("trajectory.txt", "covariance.txt", "states.txt"):
+            with open(os.path.join(out["processes"], a[0]["run_dir"], "run", f), "rb") as x, \
+                    open(os.path.join(out["in_process"], b[0]["run_dir"], "run", f), "rb") as y:
+                self.assertEqual(x.read(), y.read(), f + " must be byte-identical")
+        ds = os.path.join(out["in_process"], b[0]["run_dir"], "dataset")
+        self.assertFalse(os.path.exists(os.path.join(ds, "events.txt")))
+        self.assertFalse(os.path.exists(os.path.join(ds, "images")))
+        self.assertTrue(os.path.exists(os.path.join(ds, "groundtruth_full.txt")))
+        sj = json.load(open(os.path.join(out["in_process"], "study.json")))
+        self.assertEqual(sj["effective"]["execution"], "in_process")
+        # the report reads an in-process run folder like any other
+        p = subprocess.run([GPEIO, "report", out["in_process"]], capture_output=True, text=True)
+        self.assertEqual(p.returncode, 0, p.stderr)
+
+    def test_in_process_sigint_stops_within_two_seconds_then_resumes(self):
+        self.real_run_or_skip()
+        s = self.study("inproc_sig", self.BODY.replace("seeds: [2]", "seeds: [1, 2]") +
+                       "execution: in_process\n", duration=8)
+        out = os.path.join(self.tmp, "out")
+        cmd = [GPEIO, "montecarlo", "--study", s, "--out", out, "--jobs", "2"]
+        proc = subprocess.Popen(cmd, env=self.env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                                text=True)
+        logs = lambda: [os.path.join(out, "runs", d, "simulate-run.log")
+                        for d in (os.listdir(os.path.join(out, "runs")) if os.path.isdir(os.path.join(out, "runs")) else [])]
+        deadline = time.time() + 60
+        # wait until a run is inside `gpeio run` (its progress line), the simulator streaming
+        running = lambda: any(os.path.exists(l) and "[run " in open(l).read() for l in logs())
+        while time.time() < deadline and not running():
+            time.sleep(0.1)
+        self.assertTrue(running(), "no in-process run reached `gpeio run` within 60 s")
+        t0 = time.monotonic()
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=30)
+        self.assertEqual(proc.returncode, 130, err)
+        self.assertLess(time.monotonic() - t0, 2.0, "SIGINT must stop the in-process runs promptly")
+        self.assertIn("rerun the same command to resume", err)
+        self.assertEqual(len(rows_of(out)) if os.path.exists(os.path.join(out, "results.jsonl")) else 0, 0)
+        self.mc(s, out, fake=False)  # the same command resumes and completes
+        rows = rows_of(out)
+        self.assertEqual(len(rows), 2)
+        self.assertTrue(all(r["status"] == "ok" for r in rows), [r["reason"] for r in rows])
+
+    def test_in_process_timeout_is_recorded(self):
+        self.real_run_or_skip()
+        s = self.study("inproc_to", self.BODY + "execution: in_process\ntimeout_s: 1\n", duration=8)
+        out = os.path.join(self.tmp, "out")
+        p = self.mc(s, out, fake=False, check=False)
+        self.assertEqual(p.returncode, 4, p.stderr)  # its only run timed out
+        r = rows_of(out)[0]
+        self.assertEqual(r["status"], "timeout")
+        self.assertIn("simulate-run exceeded timeout_s", r["reason"])
+
+    def test_in_process_refuses_another_run_executable(self):
+        s = self.study("inproc_exe", self.BODY + "execution: in_process\n")
+        p = self.mc(s, os.path.join(self.tmp, "o"), check=False)  # with --run-exe (the fake)
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("execution", p.stderr)
+        self.assertIn("--run-exe", p.stderr)
+        s = self.study("inproc_bad", self.BODY + "execution: threads\n")
+        p = self.mc(s, os.path.join(self.tmp, "o2"), check=False, fake=False)
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("key 'execution'", p.stderr)
+        self.assertIn("in_process", p.stderr)
 
 
 class E2E(Base):
