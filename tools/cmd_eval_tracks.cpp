@@ -29,6 +29,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "run_setup.h"
 
 #if defined(GPEIO_HAVE_FRONTEND) && defined(GPEIO_HAVE_SIMULATOR) && defined(GPEIO_HAVE_EVAL)
 #include <nlohmann/json.hpp>
@@ -49,6 +50,7 @@ struct EvalTracksOpts {
   std::string dataset, tracks, out;
   bool force = false, details = false;
   std::string anchor = "best";
+  io::CalibrationFiles calib;  ///< --calib / --imu-calib over camera.yaml
   double max_error_px = 20;  ///< observations farther than this count as "lost" (reported)
 };
 
@@ -64,7 +66,7 @@ int runEvalTracks(const EvalTracksOpts& o) {
   const fs::path scene_path = fs::path(o.dataset) / "scene_effective.yaml";
   for (const auto& [name, p] : {std::pair<std::string, std::string>{"groundtruth.txt", folder.groundtruth},
                                 {"camera.yaml", folder.camera_yaml}})
-    if (p.empty()) {
+    if (p.empty() && !(name == "camera.yaml" && !o.calib.camchain.empty())) {
       std::cerr << "gpeio eval-tracks: " << (fs::path(o.dataset) / name).string() << ": missing\n";
       return 2;
     }
@@ -78,8 +80,16 @@ int runEvalTracks(const EvalTracksOpts& o) {
     std::cerr << "gpeio eval-tracks: '" << json_path.string() << "' exists; pass --force\n";
     return 2;
   }
-  const auto calib = io::loadEcdCamera(folder);
-  if (!calib) throw std::runtime_error(o.dataset + ": no camera");
+  io::DatasetCalibration dataset_calib;
+  if (const auto c = io::loadEcdCamera(folder)) {
+    dataset_calib.camera_imu = *c;
+    dataset_calib.has_camera = true;
+    dataset_calib.extrinsics_known = !folder.camera_yaml.empty();  // calib.txt has no T_b_c
+  }
+  std::cerr << "gpeio eval-tracks: calibration\n"
+            << indentLines(io::applyCalibrationFiles(dataset_calib, o.dataset, o.calib), "  ");
+  if (!dataset_calib.has_camera) throw std::runtime_error(o.dataset + ": no camera");
+  const CameraImuCalib* calib = &dataset_calib.camera_imu;
   const CameraModel& cam = calib->camera;
   const auto gt = io::readEcdGroundTruth(folder.groundtruth);
   if (gt.size() < 2) throw std::runtime_error(folder.groundtruth + ": fewer than 2 poses");
@@ -239,6 +249,7 @@ void registerEvalTracks(CLI::App& app, std::shared_ptr<CommandResult> result) {
                   "first observation's ray)")
       ->capture_default_str();
   cmd->add_option("--out", o->out, "Output directory (track_accuracy.json)")->required();
+  addCalibrationOptions(*cmd, o->calib);
   cmd->add_flag("--force", o->force, "Replace an existing track_accuracy.json");
   cmd->add_flag("--details", o->details, "Also write per-observation errors (track_errors.csv)");
   cmd->add_option("--max-error", o->max_error_px, "Error counted as gross above this, px (20)")

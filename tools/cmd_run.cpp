@@ -29,6 +29,7 @@
 #include "run_setup.h"
 
 #if GPEIO_HAVE_PIPELINE && GPEIO_HAVE_EVAL
+#include "gpeio/core/io/kalibr.h"
 #include "gpeio/core/io/output_file.h"
 #include "gpeio/core/io/tum.h"
 #include "gpeio/eval/trajectory_io.h"
@@ -74,6 +75,7 @@ class StopSignals {
 
 struct RunOptions {
   std::string dataset, method = "gp-imu", tracks, out, init = "auto", frame = "body";
+  io::CalibrationFiles calib;  // --calib / --imu-calib over the dataset's calibration
   std::vector<std::string> sets;
   bool force = false, no_covariance = false, quiet = false, landmark_truth = false;
   double max_duration_s = 0;
@@ -111,11 +113,11 @@ backend::BackendConfig runConfig(const RunOptions& o, const pipeline::RunDataset
                              ": missing; the event front-end needs intensity frames for corner "
                              "detection (give --tracks FILE to run the back-end alone)");
   if (!data.calib.imu_noise_known)
-    std::cerr << "gpeio run: no imu.yaml in " << o.dataset
+    std::cerr << "gpeio run: no imu.yaml in " << o.dataset << " and no --imu-calib"
               << "; assuming the DAVIS (ECD) IMU noise densities\n";
   if (!data.calib.extrinsics_known)
-    std::cerr << "gpeio run: no camera.yaml in " << o.dataset
-              << "; using calib.txt with T_b_c = identity\n";
+    std::cerr << "gpeio run: no camera.yaml in " << o.dataset << " and no --calib with T_cam_imu"
+              << "; using T_b_c = identity\n";
   return cfg;
 }
 
@@ -168,7 +170,9 @@ int runRun(const RunOptions& o) {
   if (o.landmark_truth && o.init != "gt")
     throw std::invalid_argument("--landmark-truth needs --init gt (the truth's world frame)");
 
-  const pipeline::RunDataset data = pipeline::loadRunDataset(o.dataset);
+  pipeline::RunDataset data = pipeline::loadRunDataset(o.dataset);
+  const std::string calib_sources = io::applyCalibrationFiles(data.calib, o.dataset, o.calib);
+  std::cerr << "gpeio run: calibration\n" << indentLines(calib_sources, "  ");
   const backend::BackendConfig cfg = runConfig(o, data);
   const std::string tracks = o.tracks;
   const bool use_frontend = tracks.empty();
@@ -362,6 +366,7 @@ void registerRun(CLI::App& app, std::shared_ptr<CommandResult> result) {
       ->check(CLI::Range(1, 64));
   cmd->add_option("--out", o->out, "Output folder (must not exist unless --force)")->required();
   cmd->add_option("--set", o->sets, "Back-end override key=value (repeatable); keys:" + keys);
+  addCalibrationOptions(*cmd, o->calib);
   cmd->add_option("--init", o->init, "auto (from IMU + tracks) or gt (diagnosis only)");
   cmd->add_option("--frame", o->frame, "Pose frame written: body (IMU, default) or camera");
   cmd->add_option("--max-duration", o->max_duration_s, "Stop after this many seconds of data")

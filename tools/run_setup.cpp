@@ -6,6 +6,29 @@
 
 namespace gpeio::tools {
 
+void addCalibrationOptions(CLI::App& cmd, io::CalibrationFiles& files) {
+  cmd.add_option("--calib", files.camchain,
+                 "Kalibr camchain(-imucam) yaml: cam0's camera model (pinhole; radtan or "
+                 "equidistant) and T_cam_imu override the dataset's (calibration files: "
+                 "estimator/core/calib/)")
+      ->check(CLI::ExistingFile);
+  cmd.add_option("--imu-calib", files.imu,
+                 "Kalibr IMU yaml (noise densities, update_rate) overriding the dataset's")
+      ->check(CLI::ExistingFile);
+}
+
+std::string indentLines(const std::string& text, const std::string& prefix) {
+  std::string out;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    const std::size_t end = text.find('\n', start);
+    const std::size_t stop = end == std::string::npos ? text.size() : end;
+    out += prefix + text.substr(start, stop - start) + "\n";
+    start = stop + 1;
+  }
+  return out;
+}
+
 #if GPEIO_HAVE_BACKEND
 const std::map<std::string, std::string>& overrideKeys() {
   static const std::map<std::string, std::string> keys = {

@@ -2,14 +2,23 @@
 // `gpeio bench-backend` (the dataset loading and the drive loop are in gpeio::pipeline).
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <map>
 #include <string>
+
+#include "gpeio/core/io/kalibr.h"
 
 #if GPEIO_HAVE_BACKEND
 #include "gpeio/backend/backend_config.h"
 #endif
 
 namespace gpeio::tools {
+
+/// Adds --calib FILE (Kalibr camchain(-imucam), cam0) and --imu-calib FILE (Kalibr IMU noise)
+/// to a command that needs a camera or T_b_c; they override the dataset's calibration.
+void addCalibrationOptions(CLI::App& cmd, io::CalibrationFiles& files);
+/// Every line of `text` prefixed by `prefix`.
+std::string indentLines(const std::string& text, const std::string& prefix);
 
 #if GPEIO_HAVE_BACKEND
 /// Keys accepted by applyOverride, with a one-line description each (for --help).

@@ -63,6 +63,33 @@ head -c -4 "$tmp/ds/calib.txt" > "$tmp/cut/calib.txt"
 refuse "calib.txt cut" "$tmp/cut/calib.txt:1:" "truncated last line" -- \
   "$gpeio" run --dataset "$tmp/cut" --tracks "$tmp/ds/tracks_ideal.txt" --out "$tmp/r3" --quiet
 
+# --calib: a camchain cut inside T_cam_imu is refused naming the file and line; a complete one
+# is used, and the run says where the camera, T_b_c and IMU noise came from.
+head -n 18 "$src/estimator/core/calib/ecd_davis240c.yaml" > "$tmp/cut_calib.yaml"
+printf '  - [0.999905117246, 0.0121780171243,\n' >> "$tmp/cut_calib.yaml"
+refuse "--calib cut" "$tmp/cut_calib.yaml:" "YAML syntax error" -- \
+  "$gpeio" run --dataset "$tmp/ds" --tracks "$tmp/ds/tracks_ideal.txt" --out "$tmp/r5" --quiet \
+  --calib "$tmp/cut_calib.yaml"
+[ -e "$tmp/r5" ] && { echo "FAIL: run with a cut --calib wrote output"; fail=1; }
+# The dataset without camera.yaml (calib.txt only): T_b_c is identity unless --calib gives it.
+mkdir -p "$tmp/txt"
+cp "$tmp/ds/imu.txt" "$tmp/ds/events.txt" "$tmp/ds/calib.txt" "$tmp/txt/"
+run_txt() {  # out_dir extra_args...
+  local d="$1"; shift
+  "$gpeio" run --dataset "$tmp/txt" --tracks "$tmp/ds/tracks_ideal.txt" --out "$d" --quiet \
+    --no-covariance --max-duration 0.6 "$@" 2>&1
+}
+out="$(run_txt "$tmp/r6")"
+grep -qF "T_b_c = identity" <<<"$out" || { echo "FAIL: no identity warning without --calib"; echo "$out"; fail=1; }
+out="$(run_txt "$tmp/r7" --calib "$src/estimator/core/calib/ecd_davis240c.yaml" \
+       --imu-calib "$src/estimator/core/calib/ecd_davis240c_imu.yaml")"
+for p in "camera: $src/estimator/core/calib/ecd_davis240c.yaml (--calib, cam0)" \
+         "T_b_c: $src/estimator/core/calib/ecd_davis240c.yaml (--calib)" \
+         "IMU noise: $src/estimator/core/calib/ecd_davis240c_imu.yaml (--imu-calib)"; do
+  grep -qF -- "$p" <<<"$out" || { echo "FAIL (--calib sources): output lacks '$p'"; echo "$out"; fail=1; }
+done
+if grep -qF "identity" <<<"$out"; then echo "FAIL: identity warning with --calib"; echo "$out"; fail=1; fi
+
 # A 0-byte events.txt beside real frames: the event front-end names the empty file.
 if ! "$gpeio" simulate --scene "$scene" --out "$tmp/ev" --duration 0.3 \
      --set tracks.num_landmarks=10 > "$tmp/sim_ev.log" 2>&1; then

@@ -218,4 +218,64 @@ void writeKalibrImu(const std::string& path, const ImuNoise& noise, bool overwri
   o.close();
 }
 
+namespace {
+
+/// Whether cam0 of a parsed camchain root gives the camera-IMU transform.
+bool camchainHasExtrinsics(const YAML::Node& root) {
+  if (root["cameras"].IsDefined()) {
+    const YAML::Node cams = root["cameras"];
+    return cams.IsSequence() && cams.size() > 0 && cams[0].IsDefined() && cams[0].IsMap() &&
+           cams[0]["T_B_C"].IsDefined();
+  }
+  const YAML::Node cam = root["cam0"];
+  return cam.IsDefined() && cam.IsMap() && (cam["T_cam_imu"].IsDefined() || cam["T_B_C"].IsDefined() ||
+                         cam["T_b_c"].IsDefined());
+}
+
+/// Whether a YAML root holds Kalibr IMU noise keys (top level or under imu0).
+bool holdsImuNoise(const YAML::Node& root) {
+  return root["accelerometer_noise_density"].IsDefined() ||
+         (root["imu0"].IsDefined() && root["imu0"].IsMap() &&
+          root["imu0"]["accelerometer_noise_density"].IsDefined());
+}
+
+}  // namespace
+
+std::string applyCalibrationFiles(DatasetCalibration& calib, const std::string& dataset,
+                                  const CalibrationFiles& files) {
+  std::string camera = calib.has_camera ? "the dataset (" + dataset + ")" : "none";
+  std::string extrinsics = calib.extrinsics_known
+                               ? "the dataset (" + dataset + ")"
+                               : "identity (neither --calib nor the dataset gives it)";
+  std::string noise = calib.imu_noise_known
+                          ? "the dataset (" + dataset + ")"
+                          : "the default DAVIS densities (neither --imu-calib nor the dataset gives them)";
+  if (!files.camchain.empty()) {
+    const std::string text = readWholeFile(files.camchain);
+    const YAML::Node root = loadYaml(text, files.camchain);
+    const bool has_T = camchainHasExtrinsics(root);
+    const CameraImuCalib c = parseKalibrCamchain(text, files.camchain, 0, false);
+    calib.camera_imu.camera = c.camera;
+    calib.camera_imu.time_shift_s = c.time_shift_s;
+    calib.has_camera = true;
+    camera = files.camchain + " (--calib, cam0)";
+    if (has_T) {
+      calib.camera_imu.T_b_c = c.T_b_c;
+      calib.extrinsics_known = true;
+      extrinsics = files.camchain + " (--calib)";
+    }
+    if (files.imu.empty() && holdsImuNoise(root)) {
+      calib.imu_noise = parseKalibrImu(text, files.camchain);
+      calib.imu_noise_known = true;
+      noise = files.camchain + " (--calib)";
+    }
+  }
+  if (!files.imu.empty()) {
+    calib.imu_noise = readKalibrImu(files.imu);
+    calib.imu_noise_known = true;
+    noise = files.imu + " (--imu-calib)";
+  }
+  return "camera: " + camera + "\nT_b_c: " + extrinsics + "\nIMU noise: " + noise + "\n";
+}
+
 }  // namespace gpeio::io

@@ -21,6 +21,7 @@
 #include <string>
 
 #include "gpeio/core/camera.h"
+#include "gpeio/core/io/dataset_source.h"
 #include "gpeio/core/io/text.h"
 #include "gpeio/core/types.h"
 
@@ -44,5 +45,19 @@ ImuNoise readKalibrImu(const std::string& path);
 ImuNoise parseKalibrImu(const std::string& yaml_text, const std::string& name);
 void writeKalibrImu(const std::string& path, const ImuNoise& noise, bool overwrite = false);
 std::string formatKalibrImu(const ImuNoise& noise);
+
+/// Calibration files given on the command line, overriding what a dataset gives.
+struct CalibrationFiles {
+  std::string camchain;  ///< --calib: Kalibr camchain(-imucam) yaml, cam0 is read; "" = none
+  std::string imu;       ///< --imu-calib: Kalibr IMU noise yaml; "" = none
+};
+
+/// Replaces `calib` (a dataset's, from `dataset`) by the files: the camera model and time
+/// shift from cam0 of files.camchain, T_b_c too when it has T_cam_imu / T_B_C, the IMU noise
+/// from files.imu, or from files.camchain when that file also holds the noise keys (at the top
+/// level or under imu0). Bad files throw ParseError naming the file, line and key. Returns one
+/// line per part ("camera: ...", "T_b_c: ...", "IMU noise: ...") saying where it came from.
+std::string applyCalibrationFiles(DatasetCalibration& calib, const std::string& dataset,
+                                  const CalibrationFiles& files);
 
 }  // namespace gpeio::io

@@ -1,0 +1,20 @@
+# Left DAVIS346 of MVSEC's indoor_flying sequences (Zhu et al., "The Multivehicle Stereo Event
+# Camera Dataset", RA-L 2018), Kalibr camchain: cam0 of camchain-imucam-indoor_flying.yaml in
+# indoor_flying_calib.zip (visiondata.cis.upenn.edu/mvsec; dataset licence CC BY-SA 4.0).
+#
+# intrinsics, distortion_coeffs (equidistant k1..k4) and resolution as that file gives them;
+# the same numbers appear verbatim in several public MVSEC readers (for instance the
+# undistortion scripts of event-based optical-flow and stereo projects), which is where they
+# were checked.
+# T_cam_imu is NOT given here: the numbers of that file could not be found in any source
+# available when this file was written, and are not guessed. MVSEC's change log (2018-04-20)
+# says the indoor_flying IMU-camera extrinsics were corrected after release (the hexacopter's
+# driver rotated the IMU axes), so copy T_cam_imu from the current indoor_flying_calib.zip into
+# this file (a 4x4 list of rows, IMU -> camera) before running the estimator on MVSEC.
+cam0:
+  camera_model: pinhole
+  intrinsics: [226.38018519795807, 226.15002947047415, 173.6470807871759, 133.73271487507847]
+  distortion_model: equidistant
+  distortion_coeffs: [-0.048031442223833355, 0.011330957517194437, -0.055378166304281135, 0.021500973881459395]
+  resolution: [346, 260]
+  rostopic: /davis/left/image_raw

@@ -1,0 +1,188 @@
+// The committed calibration files (estimator/core/calib/) and --calib's override of a
+// dataset's calibration (applyCalibrationFiles).
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "gpeio/core/io/kalibr.h"
+#include "io_test_util.h"
+#include "test_support.h"
+
+namespace gpeio {
+namespace {
+
+using test::expectParseError;
+using test::writeRaw;
+using namespace io;
+
+std::string calibPath(const std::string& name) {
+  return test::sourceDir() + "/estimator/core/calib/" + name;
+}
+
+std::string fileText(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+TEST(CalibFiles, EcdDavis240cLoadsWithTheUltimateSlamCameraAndExtrinsics) {
+  const CameraImuCalib c = readKalibrCamchain(calibPath("ecd_davis240c.yaml"));
+  EXPECT_EQ(c.camera.width, 240);
+  EXPECT_EQ(c.camera.height, 180);
+  EXPECT_EQ(c.camera.distortion, Distortion::RadTan);
+  EXPECT_EQ(c.camera.fx, 199.37143467278824);
+  EXPECT_EQ(c.camera.cy, 113.99216995027632);
+  EXPECT_EQ(c.camera.dist[0], -0.38289915571515265);
+  EXPECT_EQ(c.camera.dist[4], 0.0);
+  // T_cam_imu inverted back gives the source's T_B_C (camera -> body), 3.4 cm along z.
+  EXPECT_LT((c.T_b_c.translation() - Vec3(0.00674696422488, 0.0007279224709, 0.0342573613538)).norm(),
+            1e-9);
+  EXPECT_NEAR(c.T_b_c.rotationMatrix()(0, 1), -0.0122374970355, 1e-9);
+}
+
+TEST(CalibFiles, EcdDavis240cEqualsTheSharedDavisIjrr17File) {
+  GPEIO_REQUIRE_SHARED_DATA();
+  const CameraImuCalib a = readKalibrCamchain(calibPath("ecd_davis240c.yaml"));
+  const CameraImuCalib b =
+      readKalibrCamchain(test::sharedDataPath("ecd/calibration/DAVIS-IJRR17.yaml"));
+  EXPECT_EQ(a.camera.fx, b.camera.fx);
+  EXPECT_EQ(a.camera.fy, b.camera.fy);
+  EXPECT_EQ(a.camera.cx, b.camera.cx);
+  EXPECT_EQ(a.camera.cy, b.camera.cy);
+  EXPECT_EQ(a.camera.dist, b.camera.dist);
+  EXPECT_EQ(a.camera.width, b.camera.width);
+  EXPECT_LT((a.T_b_c.matrix() - b.T_b_c.matrix()).norm(), 1e-9);
+  const ImuNoise n = readKalibrImu(calibPath("ecd_davis240c_imu.yaml"));
+  const ImuNoise m = readKalibrImu(test::sharedDataPath("ecd/calibration/davis_mpu6150.yaml"));
+  EXPECT_EQ(n.accel_noise_density, m.accel_noise_density);
+  EXPECT_EQ(n.accel_random_walk, m.accel_random_walk);
+  EXPECT_EQ(n.gyro_noise_density, m.gyro_noise_density);
+  EXPECT_EQ(n.gyro_random_walk, m.gyro_random_walk);
+  EXPECT_EQ(n.rate_hz, m.rate_hz);
+}
+
+TEST(CalibFiles, EcdDavis240cImuNoiseLoads) {
+  const ImuNoise n = readKalibrImu(calibPath("ecd_davis240c_imu.yaml"));
+  EXPECT_EQ(n.accel_noise_density, 0.1);
+  EXPECT_EQ(n.accel_random_walk, 0.002);
+  EXPECT_EQ(n.gyro_noise_density, 0.05);
+  EXPECT_EQ(n.gyro_random_walk, 4e-6);
+  EXPECT_EQ(n.rate_hz, 1000.0);
+}
+
+TEST(CalibFiles, MvsecIndoorFlyingLeftLoadsAsEquidistantWithoutExtrinsics) {
+  const std::string p = calibPath("mvsec_indoor_flying_left.yaml");
+  const CameraImuCalib c = readKalibrCamchain(p, 0, false);
+  EXPECT_EQ(c.camera.width, 346);
+  EXPECT_EQ(c.camera.height, 260);
+  EXPECT_EQ(c.camera.distortion, Distortion::Equidistant);
+  EXPECT_EQ(c.camera.fx, 226.38018519795807);
+  EXPECT_EQ(c.camera.dist[3], 0.021500973881459395);
+  // The file does not claim a T_cam_imu it does not have.
+  EXPECT_THROW(readKalibrCamchain(p), ParseError);
+}
+
+TEST(CalibFiles, ACutFileNamesTheLineWhereItBreaks) {
+  const std::string d = test::makeTempDir("calib_files");
+  const std::string text = fileText(calibPath("ecd_davis240c.yaml"));
+  // Cut inside the second row of T_cam_imu: an unclosed flow sequence.
+  const auto row2 = text.find("  - [-0.0122374970355");
+  ASSERT_NE(row2, std::string::npos);
+  const std::string cut = writeRaw(d, "cut.yaml", text.substr(0, row2 + 20));
+  long line = 1;
+  for (std::size_t i = 0; i < row2; ++i) line += text[i] == '\n';
+  try {
+    readKalibrCamchain(cut);
+    ADD_FAILURE() << "a cut file was read";
+  } catch (const ParseError& e) {
+    EXPECT_EQ(e.file(), cut);
+    EXPECT_GE(e.line(), line) << e.what();
+    EXPECT_NE(e.message().find("YAML syntax error"), std::string::npos) << e.what();
+  }
+}
+
+TEST(CalibFiles, AMalformedKeyIsNamedWithItsLine) {
+  const std::string d = test::makeTempDir("calib_files");
+  std::string text = fileText(calibPath("ecd_davis240c.yaml"));
+  const std::string key = "  intrinsics: [199.37143467278824, ";
+  const auto at = text.find(key);
+  ASSERT_NE(at, std::string::npos);
+  long line = 1;
+  for (std::size_t i = 0; i < at; ++i) line += text[i] == '\n';
+  text.insert(at + key.size(), "fast, ");
+  const std::string bad = writeRaw(d, "bad.yaml", text);
+  try {
+    readKalibrCamchain(bad);
+    ADD_FAILURE() << "a malformed intrinsics list was read";
+  } catch (const ParseError& e) {
+    EXPECT_EQ(e.file(), bad);
+    EXPECT_EQ(e.line(), line) << e.what();
+    EXPECT_NE(e.message().find("intrinsics"), std::string::npos) << e.what();
+  }
+}
+
+DatasetCalibration calibTxtOnly() {
+  DatasetCalibration c;
+  c.has_camera = true;
+  c.camera_imu.camera.fx = c.camera_imu.camera.fy = 300;
+  c.camera_imu.camera.cx = 120;
+  c.camera_imu.camera.cy = 90;
+  return c;
+}
+
+TEST(CalibOverride, CalibGivesCameraAndTbcAndSaysSo) {
+  DatasetCalibration c = calibTxtOnly();
+  const std::string cam = calibPath("ecd_davis240c.yaml"), imu = calibPath("ecd_davis240c_imu.yaml");
+  const std::string msg = applyCalibrationFiles(c, "DS", {cam, imu});
+  EXPECT_TRUE(c.extrinsics_known);
+  EXPECT_TRUE(c.imu_noise_known);
+  EXPECT_EQ(c.camera_imu.camera.fx, 199.37143467278824);
+  EXPECT_NEAR(c.camera_imu.T_b_c.translation().z(), 0.0342573613538, 1e-9);
+  EXPECT_EQ(c.imu_noise.gyro_noise_density, 0.05);
+  EXPECT_NE(msg.find("camera: " + cam + " (--calib, cam0)"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("T_b_c: " + cam + " (--calib)"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("IMU noise: " + imu + " (--imu-calib)"), std::string::npos) << msg;
+}
+
+TEST(CalibOverride, ACamchainWithoutTCamImuKeepsTheDatasetsTbc) {
+  DatasetCalibration c = calibTxtOnly();
+  const std::string msg = applyCalibrationFiles(c, "DS", {calibPath("mvsec_indoor_flying_left.yaml"), ""});
+  EXPECT_EQ(c.camera_imu.camera.distortion, Distortion::Equidistant);
+  EXPECT_FALSE(c.extrinsics_known);
+  EXPECT_FALSE(c.imu_noise_known);
+  EXPECT_NE(msg.find("T_b_c: identity (neither --calib nor the dataset gives it)"), std::string::npos)
+      << msg;
+  EXPECT_NE(msg.find("IMU noise: the default DAVIS densities"), std::string::npos) << msg;
+  DatasetCalibration known = calibTxtOnly();
+  known.extrinsics_known = true;
+  known.camera_imu.T_b_c = SE3d(SO3d(), Vec3(0, 0, 0.5));
+  EXPECT_NE(applyCalibrationFiles(known, "DS", {calibPath("mvsec_indoor_flying_left.yaml"), ""})
+                .find("T_b_c: the dataset (DS)"),
+            std::string::npos);
+  EXPECT_EQ(known.camera_imu.T_b_c.translation().z(), 0.5);
+}
+
+TEST(CalibOverride, NoiseKeysInsideTheCamchainAreUsed) {
+  const std::string d = test::makeTempDir("calib_files");
+  const std::string p =
+      writeRaw(d, "both.yaml", fileText(calibPath("ecd_davis240c.yaml")) +
+                                   "imu0:\n  accelerometer_noise_density: 0.2\n"
+                                   "  accelerometer_random_walk: 0.003\n  gyroscope_noise_density: 0.06\n"
+                                   "  gyroscope_random_walk: 5.0e-06\n  update_rate: 800.0\n");
+  DatasetCalibration c = calibTxtOnly();
+  const std::string msg = applyCalibrationFiles(c, "DS", {p, ""});
+  EXPECT_TRUE(c.imu_noise_known);
+  EXPECT_EQ(c.imu_noise.rate_hz, 800.0);
+  EXPECT_NE(msg.find("IMU noise: " + p + " (--calib)"), std::string::npos) << msg;
+}
+
+TEST(CalibOverride, AMissingCalibFileIsNamed) {
+  DatasetCalibration c = calibTxtOnly();
+  expectParseError([&] { applyCalibrationFiles(c, "DS", {"/nonexistent/calib.yaml", ""}); },
+                   "/nonexistent/calib.yaml", 0, "cannot open");
+}
+
+}  // namespace
+}  // namespace gpeio
