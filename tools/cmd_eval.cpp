@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "gpeio/core/io/dataset_source.h"
+#include "gpeio/core/io/kalibr.h"
 #include "gpeio/core/io/output_file.h"
 
 #if GPEIO_HAVE_EVAL
@@ -20,7 +22,8 @@ namespace {
 
 struct EvalOptions {
   std::string gt, gt_format = "auto", est_format = "auto", align = "se3", assoc = "interp",
-              nees_align = "gauge";
+              nees_align = "gauge", gt_frame = "body", est_frame = "body";
+  std::string calib, dataset;  ///< where T_b_c comes from when the frames differ
   std::vector<std::string> est, cov;
   double window_s = 5.0, min_extent = 0.05, max_dt_s = 0.01, max_gap_s = 0.025, t_offset_s = 0.0;
   std::vector<double> rel_pct = {10, 20, 30, 40, 50}, rel_m;
@@ -28,9 +31,33 @@ struct EvalOptions {
   std::string json_out;
 };
 
+/// T_b_c from --calib (cam0's T_cam_imu) or else --dataset's calibration, and what it came from.
+std::pair<SE3d, std::string> bodyToCamera(const EvalOptions& o) {
+  if (!o.calib.empty()) {
+    io::DatasetCalibration c;
+    io::applyCalibrationFiles(c, "", {o.calib, ""});
+    if (!c.extrinsics_known)
+      throw std::runtime_error(o.calib + ": cam0 has no T_cam_imu (or T_B_C); --gt-frame and "
+                               "--est-frame differ, so eval needs the camera-IMU transform");
+    return {c.camera_imu.T_b_c, o.calib + " (--calib)"};
+  }
+  if (!o.dataset.empty()) {
+    const io::DatasetCalibration c = io::openDataset(o.dataset)->calibration();
+    if (!c.extrinsics_known)
+      throw std::runtime_error(o.dataset + ": the dataset gives no camera-IMU transform (no "
+                               "camera.yaml with T_cam_imu); give it with --calib FILE");
+    return {c.camera_imu.T_b_c, "the dataset (" + o.dataset + ")"};
+  }
+  throw std::runtime_error("--gt-frame " + o.gt_frame + " and --est-frame " + o.est_frame +
+                           " differ: give the camera-IMU transform with --calib FILE (Kalibr "
+                           "camchain with T_cam_imu) or --dataset PATH");
+}
+
 int runEval(const EvalOptions& o) {
   namespace fs = std::filesystem;
   using namespace gpeio::eval;
+  const PoseFrame gt_frame = parsePoseFrame(o.gt_frame, "--gt-frame");
+  const PoseFrame est_frame = parsePoseFrame(o.est_frame, "--est-frame");
   if (!o.cov.empty() && o.cov.size() != o.est.size()) {
     std::cerr << "gpeio eval: give one --cov per --est (" << o.est.size() << " estimates, "
               << o.cov.size() << " covariance files)\n";
@@ -59,6 +86,15 @@ int runEval(const EvalOptions& o) {
   cfg.relative.lengths_m = o.rel_m;
   cfg.compute_relative = !o.no_relative;
 
+  // The estimate is converted to the ground truth's frame (T_w_c = T_w_b T_b_c or back).
+  SE3d T_est_gt;  // T_x_y from the estimate's frame x to the ground truth's y
+  std::string frames = std::string("frames: estimate ") + toString(est_frame) +
+                       ", ground truth " + toString(gt_frame);
+  if (gt_frame != est_frame) {
+    const auto [T_b_c, from] = bodyToCamera(o);
+    T_est_gt = est_frame == PoseFrame::Body ? T_b_c : T_b_c.inverse();
+    frames += " (the estimate is converted with T_b_c from " + from + ")";
+  }
   const GroundTruthTrajectory truth = readGroundTruthFile(o.gt, parsePoseFileFormat(o.gt_format));
   const auto& gt = truth.poses;
   std::cout << "ground truth: " << o.gt << " (" << gt.size() << " poses, format "
@@ -67,21 +103,27 @@ int runEval(const EvalOptions& o) {
             << ")\nassociation: "
             << associationName(cfg.association.method, truth.ratesOrNull() != nullptr)
             << (truth.rates.empty() ? "" : " (the ground truth carries v_w and omega_b)")
-            << "\nalignment: " << o.align;
+            << "\n" << frames << "\nalignment: " << o.align;
   if (o.window_s > 0) std::cout << " fitted on the first " << o.window_s << " s\n";
   else std::cout << " fitted on all poses\n";
   nlohmann::json runs = nlohmann::json::array();
   std::vector<std::vector<NeesSample>> nees_runs;
   for (std::size_t i = 0; i < o.est.size(); ++i) {
-    const auto est = readPoseFile(o.est[i], parsePoseFileFormat(o.est_format));
+    auto est = readPoseFile(o.est[i], parsePoseFileFormat(o.est_format));
     std::vector<StampedCovariance> cov;
     if (!o.cov.empty()) cov = readCovarianceFile(o.cov[i]);
+    if (gt_frame != est_frame) {
+      est = changePoseFrame(est, T_est_gt);
+      cov = changeCovarianceFrame(cov, T_est_gt);
+    }
     const EvalResult r =
         evaluate(gt, est, cfg, o.cov.empty() ? nullptr : &cov, truth.ratesOrNull());
     std::cout << "\n=== estimate " << o.est[i] << " ===\n" << toText(r);
     auto j = nlohmann::json::parse(toJson(r, o.per_pose));
     j["estimate_file"] = o.est[i];
     j["ground_truth_file"] = o.gt;
+    j["ground_truth_frame"] = toString(gt_frame);
+    j["estimate_frame"] = toString(est_frame);
     if (!o.cov.empty()) j["covariance_file"] = o.cov[i];
     runs.push_back(j);
     if (r.has_nees) nees_runs.push_back(r.nees);
@@ -122,13 +164,33 @@ void registerEval(CLI::App& app, std::shared_ptr<CommandResult> result) {
   auto o = std::make_shared<EvalOptions>();
   auto* cmd = app.add_subcommand(
       "eval", "Trajectory accuracy (aligned position/rotation error, ATE, relative error) and NEES");
-  cmd->add_option("--gt", o->gt, "Ground truth: TUM, ECD groundtruth.txt, EuRoC data.csv or "
-                                 "simulator groundtruth_full.txt")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--gt", o->gt, "Ground truth: TUM, ECD groundtruth.txt, EuRoC data.csv, "
+                                 "simulator groundtruth_full.txt, or a ROS bag's PoseStamped / "
+                                 "Odometry topic (FILE.bag or FILE.bag:/topic)")
+      ->required()
+      ->check(CLI::Validator(
+          [](std::string& s) -> std::string {
+            const std::string f = eval::bagPathAndTopic(s).first;
+            return std::filesystem::is_regular_file(f) ? "" : "no such file: '" + f + "'";
+          },
+          "FILE"));
   cmd->add_option("--est", o->est, "Estimate file(s) (TUM 't_s px py pz qx qy qz qw'); repeat "
                                    "for Monte-Carlo runs")->required()->check(CLI::ExistingFile);
   cmd->add_option("--cov", o->cov, "Covariance file(s), one per --est (gpeio pose covariance v1)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--gt-format", o->gt_format, "auto|tum|csv|euroc|full")->capture_default_str();
+  cmd->add_option("--gt-format", o->gt_format, "auto|tum|csv|euroc|full|bag")->capture_default_str();
+  cmd->add_option("--gt-frame", o->gt_frame,
+                  "body|camera: the frame the ground truth's poses are of (simulator, EuRoC: "
+                  "body; ECD, MVSEC: camera; estimator/core/calib/README.md)")
+      ->capture_default_str();
+  cmd->add_option("--est-frame", o->est_frame,
+                  "body|camera: the estimate's frame (gpeio run writes body unless --frame camera)")
+      ->capture_default_str();
+  cmd->add_option("--calib", o->calib,
+                  "Kalibr camchain with T_cam_imu: T_b_c for converting between the frames")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--dataset", o->dataset,
+                  "Dataset whose calibration gives T_b_c (instead of --calib)");
   cmd->add_option("--est-format", o->est_format, "auto|tum|csv|euroc|full")->capture_default_str();
   cmd->add_option("--align", o->align, "se3|posyaw|sim3|none|se3-first|posyaw-first")->capture_default_str();
   cmd->add_option("--align-window", o->window_s, "Alignment window from the first matched pose [s]; <= 0: all poses")->capture_default_str()->check(finiteIn(-1e9, 1e9));

@@ -13,4 +13,9 @@ gpeio_add_test(test_io_rosbag_messages SOURCES test_io_rosbag_messages.cpp
 target_include_directories(test_io_rosbag_messages SYSTEM PRIVATE ${GPEIO_ROSBAG_INCLUDE}
   ${GPEIO_PLUGINLIB_INCLUDE} ${GPEIO_CLASS_LOADER_INCLUDE} ${GPEIO_RCPPUTILS_INCLUDE}
   ${GPEIO_RCUTILS_INCLUDE} ${GPEIO_AMENT_INDEX_INCLUDE})
+# The bag-reading ground truth of gpeio::eval (--gt FILE.bag) is tested on the same bags.
+if(TARGET gpeio::eval)
+  target_link_libraries(test_io_rosbag_messages PRIVATE gpeio::eval)
+  target_compile_definitions(test_io_rosbag_messages PRIVATE GPEIO_TEST_HAVE_EVAL=1)
+endif()
 gpeio_add_test(test_io_output_file SOURCES test_io_output_file.cpp LIBS gpeio::core)

@@ -1,6 +1,7 @@
 // ROS1 bag reader on bags written here with librosbag: the message types the fixture lacks
 // (CameraInfo, PoseStamped, Odometry, rgb8 images with row padding), topic choice among
-// several candidates, foreign definitions (md5sum) and malformed message bodies.
+// several candidates, foreign definitions (md5sum) and malformed message bodies; and
+// event_camera_msgs/EventPacket in its mono and evt3 encodings.
 #include <gtest/gtest.h>
 #include <rosbag/bag.h>
 
@@ -8,6 +9,9 @@
 
 #include "gpeio/core/io/rosbag.h"
 #include "test_support.h"
+#if GPEIO_TEST_HAVE_EVAL
+#include "gpeio/eval/trajectory_io.h"
+#endif
 
 namespace gpeio::test {
 
@@ -233,6 +237,183 @@ TEST_F(IoRosbagMessages, AForeignDefinitionOrALyingLengthIsAnErrorNamingTheTopic
   } catch (const RecordError& e) {
     EXPECT_NE(e.record().find("message 1 on /broken/events"), std::string::npos) << e.what();
     EXPECT_NE(e.message().find("declares 1000000000 elements"), std::string::npos) << e.what();
+  }
+}
+
+#if GPEIO_TEST_HAVE_EVAL
+TEST_F(IoRosbagMessages, EvalReadsTheBagsPoseTopicAsGroundTruth) {
+  EXPECT_EQ(eval::detectPoseFileFormat(path_), eval::PoseFileFormat::Bag);
+  const auto stamped = eval::readGroundTruthFile(path_);  // PoseStamped preferred
+  ASSERT_EQ(stamped.poses.size(), 3u);
+  EXPECT_DOUBLE_EQ(stamped.poses[1].T_w_b.translation().x(), 2.0);
+  const auto odom = eval::readGroundTruthFile(path_ + ":/odom");
+  ASSERT_EQ(odom.poses.size(), 3u);
+  EXPECT_DOUBLE_EQ(odom.poses[2].T_w_b.translation().x(), 30.0);
+  EXPECT_EQ(odom.poses[0].t_ns, 101 * kSToNs + 5);
+}
+#endif
+
+// ---- event_camera_msgs/EventPacket --------------------------------------------------------
+
+constexpr const char* kPacketMd5 = "8a6101b351a64529ac77bd8b71074e52";
+
+RawMessage eventPacket(std::uint32_t sec, std::uint32_t nsec, const std::string& encoding,
+                       const std::vector<std::uint8_t>& events, bool big_endian = false,
+                       const char* md5 = kPacketMd5) {
+  Ser s;
+  s.header(sec, nsec).put<std::uint32_t>(480).put<std::uint32_t>(640);
+  s.put<std::uint64_t>(1).put<std::uint64_t>(123456789).str(encoding).put<std::uint8_t>(big_endian);
+  s.put<std::uint32_t>(static_cast<std::uint32_t>(events.size()));
+  for (std::uint8_t b : events) s.put(b);
+  return s.as("event_camera_msgs/EventPacket", md5);
+}
+
+/// "mono" words: bit 63 polarity, 48-62 y, 32-47 x, 0-31 dt [ns], little-endian.
+std::vector<std::uint8_t> mono(std::initializer_list<std::array<std::uint64_t, 4>> events) {
+  std::vector<std::uint8_t> out;
+  for (const auto& [x, y, p, dt] : events) {
+    const std::uint64_t w = (p << 63) | (y << 48) | (x << 32) | dt;
+    for (int b = 0; b < 8; ++b) out.push_back(static_cast<std::uint8_t>(w >> (8 * b)));
+  }
+  return out;
+}
+
+/// evt3 16-bit words, little-endian.
+std::vector<std::uint8_t> evt3(std::initializer_list<std::uint16_t> words) {
+  std::vector<std::uint8_t> out;
+  for (std::uint16_t w : words) {
+    out.push_back(static_cast<std::uint8_t>(w & 0xFF));
+    out.push_back(static_cast<std::uint8_t>(w >> 8));
+  }
+  return out;
+}
+
+constexpr std::uint16_t kAddrY = 0x0000, kAddrX = 0x2000, kVectBaseX = 0x3000, kVect12 = 0x4000,
+                        kVect8 = 0x5000, kTimeLow = 0x6000, kTimeHigh = 0x8000, kTrigger = 0xA000,
+                        kOn = 0x0800;
+
+std::string writePacketBag(const std::string& dir) {
+  const std::string path = dir + "/packets.bag";
+  rosbag::Bag bag(path, rosbag::bagmode::Write);
+  bag.write("/mono", ros::Time(100, 0),
+            eventPacket(100, 0, "mono", mono({{5, 7, 1, 10}, {639, 479, 0, 500}})));
+  bag.write("/mono", ros::Time(100, 1000000),
+            eventPacket(100, 1000000, "mono", mono({{1, 2, 1, 0}})));
+  // evt3: a word before any time and y (skipped), then time 100 * 4096 + 5 us, y 7, ...
+  bag.write("/evt3", ros::Time(200, 0),
+            eventPacket(200, 0, "evt3",
+                        evt3({kAddrX | 5, kTimeHigh | 100, kTimeLow | 5, kAddrY | 7,
+                              kAddrX | kOn | 9,                 // ON at x 9
+                              kVectBaseX | 20,                  // OFF from x 20
+                              kVect12 | 0b101,                  // x 20, 22; base -> 32
+                              kVect8 | 0x80,                    // x 39; base -> 40
+                              kTimeLow | 10, kTrigger | 1,      // 5 us later; a trigger (ignored)
+                              kAddrX | 3})));                   // OFF at x 3
+  // The state carries over: the next packet's stamp is not used; the 24-bit time rolls over.
+  bag.write("/evt3", ros::Time(201, 0),
+            eventPacket(201, 0, "evt3",
+                        evt3({kTimeHigh | 4095, kAddrX | kOn | 1,
+                              kTimeHigh | 3, kTimeLow | 1, kAddrX | 2})));
+  bag.write("/bad/encoding", ros::Time(100, 0), eventPacket(100, 0, "evt2", evt3({kAddrY})));
+  bag.write("/bad/mono", ros::Time(100, 0), eventPacket(100, 0, "mono", std::vector<std::uint8_t>(12, 0)));
+  bag.write("/bad/word", ros::Time(100, 0),
+            eventPacket(100, 0, "evt3", evt3({kTimeHigh | 1, kAddrY | 1, 0xB123})));
+  bag.write("/bad/pixel", ros::Time(100, 0), eventPacket(100, 0, "mono", mono({{640, 0, 1, 0}})));
+  bag.write("/bad/endian", ros::Time(100, 0), eventPacket(100, 0, "mono", mono({{1, 1, 1, 0}}), true));
+  bag.write("/bad/order", ros::Time(100, 0),
+            eventPacket(100, 0, "evt3", evt3({kTimeHigh | 9, kAddrY | 1, kAddrX | 1, kTimeHigh | 8, kAddrX | 2})));
+  bag.write("/bad/md5", ros::Time(100, 0),
+            eventPacket(100, 0, "mono", {}, false, "0123456789abcdef0123456789abcdef"));
+  bag.close();
+  return path;
+}
+
+class IoRosbagEventPackets : public ::testing::Test {
+ protected:
+  void SetUp() override { path_ = writePacketBag(test::makeTempDir("rosbag_packets")); }
+  std::vector<Event> read(const std::string& topic) const {
+    RosbagReaderConfig cfg;
+    cfg.topic = topic;
+    RosbagReader r(path_, cfg);
+    std::vector<Event> all, b;
+    while (r.nextEvents(b, 3)) all.insert(all.end(), b.begin(), b.end());
+    return all;
+  }
+  /// Reading `topic` must fail naming its first message and saying `needle`.
+  void expectRefused(const std::string& topic, const std::string& needle) const {
+    try {
+      read(topic);
+      ADD_FAILURE() << topic << " was read";
+    } catch (const RecordError& e) {
+      EXPECT_EQ(e.file(), path_);
+      EXPECT_NE(std::string(e.what()).find(topic), std::string::npos) << e.what();
+      EXPECT_NE(e.message().find(needle), std::string::npos) << e.what();
+    }
+  }
+  std::string path_;
+};
+
+TEST_F(IoRosbagEventPackets, MonoPacketsGiveTheHeaderStampPlusEachEventsDt) {
+  const auto ev = read("/mono");
+  ASSERT_EQ(ev.size(), 3u);
+  EXPECT_EQ(ev[0].x, 5);
+  EXPECT_EQ(ev[0].y, 7);
+  EXPECT_EQ(ev[0].polarity, 1);
+  EXPECT_EQ(ev[0].t_ns, 100 * kSToNs + 10);
+  EXPECT_EQ(ev[1].x, 639);
+  EXPECT_EQ(ev[1].y, 479);
+  EXPECT_EQ(ev[1].polarity, -1);
+  EXPECT_EQ(ev[1].t_ns, 100 * kSToNs + 500);
+  EXPECT_EQ(ev[2].x, 1);
+  EXPECT_EQ(ev[2].t_ns, 100 * kSToNs + 1000000);
+}
+
+TEST_F(IoRosbagEventPackets, Evt3PacketsDecodeSingleAndVectorEventsAcrossPacketsAndRollover) {
+  const auto ev = read("/evt3");
+  const Timestamp t0 = 200 * kSToNs;  // the stamp of the packet holding the first event
+  const std::int64_t us0 = 100 * 4096 + 5;
+  struct Want {
+    std::uint16_t x;
+    std::int8_t p;
+    Timestamp t;
+  };
+  const std::vector<Want> want = {
+      {9, 1, t0},
+      {20, -1, t0},
+      {22, -1, t0},
+      {39, -1, t0},
+      {3, -1, t0 + 5000},
+      {1, 1, t0 + (4095 * 4096 - us0) * 1000},
+      {2, -1, t0 + ((std::int64_t{1} << 24) + 3 * 4096 + 1 - us0) * 1000},
+  };
+  ASSERT_EQ(ev.size(), want.size());
+  for (std::size_t i = 0; i < want.size(); ++i) {
+    EXPECT_EQ(ev[i].x, want[i].x) << i;
+    EXPECT_EQ(ev[i].y, 7) << i;
+    EXPECT_EQ(ev[i].polarity, want[i].p) << i;
+    EXPECT_EQ(ev[i].t_ns, want[i].t) << i;
+  }
+}
+
+TEST_F(IoRosbagEventPackets, MalformedPacketsAreErrorsNamingTheMessage) {
+  expectRefused("/bad/encoding", "encoding 'evt2' not supported (allowed: mono, evt3)");
+  expectRefused("/bad/mono", "mono events of 12 bytes, not a multiple of 8");
+  expectRefused("/bad/word", "evt3 word 2 (0xb123): unknown EVT 3.0 word type 11");
+  expectRefused("/bad/pixel", "pixel (640, 0) outside the 640x480 sensor");
+  expectRefused("/bad/endian", "is_bigendian is set");
+  expectRefused("/bad/order", "is before the previous");
+  expectRefused("/bad/md5", "md5sum 0123456789abcdef");
+}
+
+TEST_F(IoRosbagEventPackets, AnUnnamedTopicAmongSeveralPacketTopicsIsRefused) {
+  RosbagReader r(path_);
+  std::vector<Event> b;
+  try {
+    r.nextEvents(b, 10);
+    ADD_FAILURE() << "several EventPacket topics were not refused";
+  } catch (const RecordError& e) {
+    EXPECT_NE(e.message().find("/mono"), std::string::npos) << e.what();
+    EXPECT_NE(e.message().find("/evt3"), std::string::npos) << e.what();
   }
 }
 

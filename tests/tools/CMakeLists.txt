@@ -48,3 +48,8 @@ set_tests_properties(run_outputs.memory.peak_memory_is_flat_in_input_length PROP
 add_test(NAME cli.bad_inputs_are_refused
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_inputs.sh ${_gpeio} ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli.bad_inputs_are_refused PROPERTIES LABELS cli TIMEOUT 600)
+# gpeio eval compares like frames: --est-frame / --gt-frame camera with T_b_c from --dataset /
+# --calib against the body-frame evaluation of the same simulated run.
+add_test(NAME cli.eval_compares_like_frames
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_eval_frames.py ${_gpeio} ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli.eval_compares_like_frames PROPERTIES LABELS cli TIMEOUT 300)

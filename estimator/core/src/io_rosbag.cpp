@@ -22,6 +22,9 @@ struct KnownType {
   const char* md5;
 };
 constexpr KnownType kEventArray{"dvs_msgs/EventArray", "5e8beee5a6c107e504c2e78903c224b8"};
+// ROS1 definition of event_camera_msgs (msg_ros1/EventPacket.msg); its md5sum computed by the
+// ROS1 rule (Header replaced by its md5sum), which gives EventArray's sum above as well.
+constexpr KnownType kEventPacket{"event_camera_msgs/EventPacket", "8a6101b351a64529ac77bd8b71074e52"};
 constexpr KnownType kImu{"sensor_msgs/Imu", "6a62c6daae103f4ff57a132d6f95cec2"};
 constexpr KnownType kImage{"sensor_msgs/Image", "060021388200f6f0f447d0fcd9c64743"};
 constexpr KnownType kCameraInfo{"sensor_msgs/CameraInfo", "c9a58c1b0b154e0e6da7578cb991d214"};
@@ -132,7 +135,22 @@ bool headerField(const std::vector<std::uint8_t>& h, const std::string& name, st
 
 }  // namespace
 
+/// Decoder state of an evt3 stream, kept across the packets of a topic (the format sends a
+/// coordinate or time only when it changes, also across packet boundaries).
+struct Evt3State {
+  bool have_time = false;  ///< an EVT_TIME_HIGH was seen (events before it have no time)
+  bool have_y = false;     ///< an EVT_ADDR_Y was seen
+  bool have_t0 = false;    ///< the first event fixed the sensor-to-ROS time offset
+  std::uint32_t high = 0, low = 0;  ///< 12-bit halves of the 24-bit microsecond time
+  std::int64_t wraps = 0;           ///< 2^24 us rollovers of the 24-bit time so far
+  std::uint32_t y = 0, base_x = 0;
+  int polarity = 1;
+  std::int64_t t0_us = 0;  ///< sensor time of the first event
+  Timestamp t0_ns = 0;     ///< its ROS time: the header stamp of the packet holding it
+};
+
 struct RosbagReader::Impl {
+  Evt3State evt3;
   rosbag::Bag bag;
   std::unique_ptr<rosbag::View> view;
   rosbag::View::iterator it;
@@ -223,7 +241,7 @@ void RosbagReader::select(Kind kind) {
   // Accepted message types of the kind (Poses: two).
   std::array<const KnownType*, 2> types{};
   switch (kind) {
-    case Kind::Events: types[0] = &kEventArray; break;
+    case Kind::Events: types = {&kEventArray, &kEventPacket}; break;
     case Kind::Imu: types[0] = &kImu; break;
     case Kind::Frames: types[0] = &kImage; break;
     case Kind::CameraInfo: types[0] = &kCameraInfo; break;
@@ -329,6 +347,98 @@ void checkOrder(Timestamp t, Timestamp* last, bool strict, const char* what) {
 
 }  // namespace
 
+namespace {
+
+void checkPixel(const Event& e, std::uint32_t width, std::uint32_t height, std::size_t i) {
+  if ((width && e.x >= width) || (height && e.y >= height))
+    throw Malformed{"event " + std::to_string(i) + " pixel (" + std::to_string(e.x) + ", " + std::to_string(e.y) +
+                    ") outside the " + std::to_string(width) + "x" + std::to_string(height) + " sensor"};
+}
+
+// "mono": one little-endian 64-bit word per event: bit 63 polarity (1 = ON), bits 48-62 y,
+// 32-47 x, 0-31 dt in ns after the header stamp (the ROS-time estimate of the packet).
+void decodeMono(const std::uint8_t* data, std::size_t n, Timestamp stamp, std::uint32_t width,
+                std::uint32_t height, Timestamp* last, std::vector<Event>& out) {
+  if (n % 8 != 0)
+    throw Malformed{"mono events of " + std::to_string(n) + " bytes, not a multiple of 8"};
+  for (std::size_t i = 0; i < n / 8; ++i) {
+    std::uint64_t w = 0;
+    for (int b = 7; b >= 0; --b) w = (w << 8) | data[8 * i + static_cast<std::size_t>(b)];
+    Event e;
+    e.polarity = (w >> 63) ? 1 : -1;
+    e.y = static_cast<std::uint16_t>((w >> 48) & 0x7FFF);
+    e.x = static_cast<std::uint16_t>((w >> 32) & 0xFFFF);
+    e.t_ns = stamp + static_cast<Timestamp>(w & 0xFFFFFFFFu);
+    checkPixel(e, width, height, i);
+    checkOrder(e.t_ns, last, false, "event");
+    out.push_back(e);
+  }
+}
+
+// "evt3" (Prophesee EVT 3.0): little-endian 16-bit words, the type in bits 12-15. Coordinates,
+// polarity and the 24-bit microsecond time are state, sent when they change; events before
+// the stream's first EVT_TIME_HIGH and EVT_ADDR_Y cannot be placed and are skipped. The header
+// stamp of the packet holding the first event is that event's ROS time; later events follow
+// the sensor clock from it (rollovers of the 24-bit time counted).
+void decodeEvt3(const std::uint8_t* data, std::size_t n, Timestamp stamp, std::uint32_t width,
+                std::uint32_t height, Evt3State& st, Timestamp* last, std::vector<Event>& out) {
+  if (n % 2 != 0)
+    throw Malformed{"evt3 events of " + std::to_string(n) + " bytes, not a multiple of 2"};
+  auto emit = [&](std::uint32_t x, std::size_t word) {
+    if (!st.have_time || !st.have_y) return;
+    const std::int64_t t_us = st.wraps * (std::int64_t{1} << 24) + (std::int64_t{st.high} << 12) + st.low;
+    if (!st.have_t0) {
+      st.have_t0 = true;
+      st.t0_us = t_us;
+      st.t0_ns = stamp;
+    }
+    if (x > 0xFFFF) throw Malformed{"evt3 word " + std::to_string(word) + ": x " + std::to_string(x) + " beyond 65535"};
+    Event e;
+    e.x = static_cast<std::uint16_t>(x);
+    e.y = static_cast<std::uint16_t>(st.y);
+    e.polarity = st.polarity;
+    e.t_ns = st.t0_ns + (t_us - st.t0_us) * 1000;
+    checkPixel(e, width, height, out.size());
+    checkOrder(e.t_ns, last, false, "event");
+    out.push_back(e);
+  };
+  for (std::size_t i = 0; i < n / 2; ++i) {
+    const std::uint32_t w = data[2 * i] | (std::uint32_t{data[2 * i + 1]} << 8);
+    const std::uint32_t type = w >> 12, payload = w & 0xFFF;
+    switch (type) {
+      case 0x0: st.y = payload & 0x7FF; st.have_y = true; break;  // EVT_ADDR_Y (bit 11: system type)
+      case 0x2: st.polarity = (payload >> 11) ? 1 : -1; emit(payload & 0x7FF, i); break;  // EVT_ADDR_X
+      case 0x3: st.polarity = (payload >> 11) ? 1 : -1; st.base_x = payload & 0x7FF; break;  // VECT_BASE_X
+      case 0x4:  // VECT_12: bit k set = an event at base_x + k
+      case 0x5: {  // VECT_8
+        const std::uint32_t len = type == 0x4 ? 12 : 8;
+        for (std::uint32_t k = 0; k < len; ++k)
+          if (payload & (1u << k)) emit(st.base_x + k, i);
+        st.base_x += len;
+        break;
+      }
+      case 0x6: st.low = payload; break;  // EVT_TIME_LOW
+      case 0x8:                            // EVT_TIME_HIGH
+        // A drop by more than half the 12-bit range is the 24-bit counter rolling over; a
+        // smaller one is time going backwards, refused by the order check of the next event.
+        if (st.have_time && payload < st.high && st.high - payload > 2048) ++st.wraps;
+        st.high = payload;
+        st.low = 0;
+        st.have_time = true;
+        break;
+      case 0x7: case 0x9: case 0xA: case 0xE: case 0xF: break;  // CONTINUED_4, padding, EXT_TRIGGER, OTHERS, CONTINUED_12
+      default:
+        throw Malformed{"evt3 word " + std::to_string(i) + " (0x" + [&] {
+          char b[8];
+          std::snprintf(b, sizeof(b), "%04x", w);
+          return std::string(b);
+        }() + "): unknown EVT 3.0 word type " + std::to_string(type)};
+    }
+  }
+}
+
+}  // namespace
+
 bool RosbagReader::nextEvents(std::vector<Event>& batch, std::size_t max) {
   select(Kind::Events);
   batch.clear();
@@ -340,6 +450,25 @@ bool RosbagReader::nextEvents(std::vector<Event>& batch, std::size_t max) {
       cursor_ = 0;
       // dvs_msgs/EventArray: Header, uint32 height, uint32 width, Event[] events with
       // Event = uint16 x, uint16 y, time ts, bool polarity (13 bytes).
+      if (selected_->datatype == kEventPacket.datatype) {
+        // event_camera_msgs/EventPacket: Header, uint32 height, uint32 width, uint64 seq,
+        // uint64 time_base, string encoding, bool is_bigendian, uint8[] events.
+        decode(path_, *selected_, msg_index_, msg_, [&](Cursor& c) {
+          const Timestamp stamp = c.header();
+          const std::uint32_t height = c.get<std::uint32_t>("height"), width = c.get<std::uint32_t>("width");
+          c.get<std::uint64_t>("seq");
+          c.get<std::uint64_t>("time_base");  // sensor time (mono) or undefined (evt3): not used
+          const std::string encoding = c.string("encoding");
+          const std::uint8_t big = c.get<std::uint8_t>("is_bigendian");
+          const std::uint32_t n = c.arrayLength(1, "events");
+          const std::uint8_t* data = c.bytes(n, "events");
+          if (big) throw Malformed{"is_bigendian is set: only little-endian packets are read"};
+          if (encoding == "mono") decodeMono(data, n, stamp, width, height, &last_t_, events_);
+          else if (encoding == "evt3") decodeEvt3(data, n, stamp, width, height, impl_->evt3, &last_t_, events_);
+          else throw Malformed{"encoding '" + encoding + "' not supported (allowed: mono, evt3)"};
+        });
+        continue;
+      }
       decode(path_, *selected_, msg_index_, msg_, [&](Cursor& c) {
         c.header();
         const std::uint32_t height = c.get<std::uint32_t>("height"), width = c.get<std::uint32_t>("width");
@@ -353,9 +482,7 @@ bool RosbagReader::nextEvents(std::vector<Event>& batch, std::size_t max) {
           const std::uint8_t p = c.get<std::uint8_t>("event.polarity");
           if (p > 1) throw Malformed{"event " + std::to_string(i) + " polarity " + std::to_string(p) + " is not 0 or 1"};
           e.polarity = p ? 1 : -1;
-          if ((width && e.x >= width) || (height && e.y >= height))
-            throw Malformed{"event " + std::to_string(i) + " pixel (" + std::to_string(e.x) + ", " + std::to_string(e.y) +
-                            ") outside the " + std::to_string(width) + "x" + std::to_string(height) + " sensor"};
+          checkPixel(e, width, height, i);
           checkOrder(e.t_ns, &last_t_, false, "event");
         }
       });

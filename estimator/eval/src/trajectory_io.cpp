@@ -13,6 +13,7 @@
 #include "gpeio/core/io/ecd.h"
 #include "gpeio/core/io/euroc.h"
 #include "gpeio/core/io/output_file.h"
+#include "gpeio/core/io/rosbag.h"
 #include "gpeio/core/io/tum.h"
 
 namespace gpeio::eval {
@@ -65,13 +66,46 @@ Timestamp parseIntNs(const std::string& tok, const std::string& path, std::size_
 
 }  // namespace
 
+std::pair<std::string, std::string> bagPathAndTopic(const std::string& path) {
+  // "run.bag:/optitrack/davis": a ':' after ".bag" starts the topic (a path itself may hold ':').
+  const auto at = path.rfind(".bag:");
+  if (at == std::string::npos) return {path, ""};
+  return {path.substr(0, at + 4), path.substr(at + 5)};
+}
+
+PoseFrame parsePoseFrame(const std::string& name, const std::string& what) {
+  if (name == "body") return PoseFrame::Body;
+  if (name == "camera") return PoseFrame::Camera;
+  throw std::runtime_error(what + " must be body or camera, got '" + name + "'");
+}
+
+const char* toString(PoseFrame f) { return f == PoseFrame::Body ? "body" : "camera"; }
+
+std::vector<StampedPose> changePoseFrame(const std::vector<StampedPose>& poses, const SE3d& T_x_y) {
+  std::vector<StampedPose> out;
+  out.reserve(poses.size());
+  for (const StampedPose& p : poses) out.push_back({p.t_ns, p.T_w_b * T_x_y});
+  return out;
+}
+
+std::vector<StampedCovariance> changeCovarianceFrame(const std::vector<StampedCovariance>& covs,
+                                                     const SE3d& T_x_y) {
+  // T_w_x Exp(xi) T_x_y = T_w_y Exp(Ad(T_x_y^-1) xi).
+  const Mat6 A = T_x_y.inverse().Adj();
+  std::vector<StampedCovariance> out;
+  out.reserve(covs.size());
+  for (const StampedCovariance& c : covs) out.push_back({c.t_ns, A * c.P * A.transpose()});
+  return out;
+}
+
 PoseFileFormat parsePoseFileFormat(const std::string& name) {
   if (name == "auto") return PoseFileFormat::Auto;
   if (name == "tum") return PoseFileFormat::Tum;
   if (name == "csv") return PoseFileFormat::Csv;
   if (name == "euroc") return PoseFileFormat::Euroc;
   if (name == "full") return PoseFileFormat::GroundTruthFull;
-  throw std::runtime_error("unknown pose file format '" + name + "' (auto|tum|csv|euroc|full)");
+  if (name == "bag") return PoseFileFormat::Bag;
+  throw std::runtime_error("unknown pose file format '" + name + "' (auto|tum|csv|euroc|full|bag)");
 }
 
 const char* toString(PoseFileFormat f) {
@@ -81,11 +115,13 @@ const char* toString(PoseFileFormat f) {
     case PoseFileFormat::Csv: return "csv";
     case PoseFileFormat::Euroc: return "euroc";
     case PoseFileFormat::GroundTruthFull: return "full";
+    case PoseFileFormat::Bag: return "bag";
   }
   return "?";
 }
 
-PoseFileFormat detectPoseFileFormat(const std::string& path) {
+PoseFileFormat detectPoseFileFormat(const std::string& path_or_topic) {
+  const std::string path = bagPathAndTopic(path_or_topic).first;
   const io::FileFormat f = io::detectFormat(path);
   switch (f) {
     case io::FileFormat::TumTrajectory:
@@ -93,6 +129,7 @@ PoseFileFormat detectPoseFileFormat(const std::string& path) {
     case io::FileFormat::CsvTrajectory: return PoseFileFormat::Csv;
     case io::FileFormat::EurocGroundTruthCsv: return PoseFileFormat::Euroc;
     case io::FileFormat::GroundTruthFull: return PoseFileFormat::GroundTruthFull;
+    case io::FileFormat::Rosbag: return PoseFileFormat::Bag;
     default: break;
   }
   throw std::runtime_error(path + ": not a pose trajectory (detected: " + io::formatName(f) +
@@ -103,6 +140,15 @@ std::vector<StampedPose> readPoseFile(const std::string& path, PoseFileFormat fo
   if (format == PoseFileFormat::Auto) format = detectPoseFileFormat(path);
   std::vector<StampedPose> out;
   switch (format) {
+    case PoseFileFormat::Bag: {
+      const auto [bag, topic] = bagPathAndTopic(path);
+      io::RosbagReaderConfig cfg;
+      cfg.topic = topic;
+      io::RosbagReader reader(bag, cfg);
+      std::vector<StampedPose> batch;
+      while (reader.nextPoses(batch, 1 << 14)) out.insert(out.end(), batch.begin(), batch.end());
+      break;
+    }
     case PoseFileFormat::Tum: out = io::readTum(path); break;
     case PoseFileFormat::Csv: out = io::readCsvTrajectory(path); break;
     case PoseFileFormat::Euroc:

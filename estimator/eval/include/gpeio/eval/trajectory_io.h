@@ -7,10 +7,13 @@
 //   Csv             t_ns,x,y,z,qx,qy,qz,qw          ESIM / rpg CSV (ECD trajectories/*.csv)
 //   Euroc           EuRoC state_groundtruth_estimate0/data.csv (t_ns, p, q w-first, v, biases)
 //   GroundTruthFull simulator groundtruth_full.txt (t_ns p q v omega b_a b_g)
+//   Bag             ROS1 bag: the geometry_msgs/PoseStamped topic, else the nav_msgs/Odometry
+//                   one (io::RosbagReader; name the topic with "FILE.bag:/topic" when several)
 //   Auto            decided by io::detectFormat (file name first, then the header / column count)
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gpeio/core/types.h"
@@ -18,9 +21,9 @@
 
 namespace gpeio::eval {
 
-enum class PoseFileFormat { Auto, Tum, Csv, Euroc, GroundTruthFull };
+enum class PoseFileFormat { Auto, Tum, Csv, Euroc, GroundTruthFull, Bag };
 
-/// "auto" | "tum" | "csv" | "euroc" | "full" (throws std::runtime_error otherwise).
+/// "auto" | "tum" | "csv" | "euroc" | "full" | "bag" (throws std::runtime_error otherwise).
 PoseFileFormat parsePoseFileFormat(const std::string& name);
 const char* toString(PoseFileFormat f);
 
@@ -59,5 +62,21 @@ std::vector<StampedCovariance> readCovarianceFile(const std::string& path);
 /// Refuses to replace an existing file unless overwrite.
 void writeCovarianceFile(const std::string& path, const std::vector<StampedCovariance>& covs,
                          bool overwrite = false);
+
+/// "FILE.bag:/topic" -> {FILE.bag, /topic}; any other path -> {path, ""}.
+std::pair<std::string, std::string> bagPathAndTopic(const std::string& path);
+
+/// The frame a trajectory's poses are of: the body (IMU) or the camera.
+enum class PoseFrame { Body, Camera };
+/// "body" | "camera" (throws std::runtime_error naming `what` otherwise).
+PoseFrame parsePoseFrame(const std::string& name, const std::string& what);
+const char* toString(PoseFrame f);
+
+/// Poses T_w_x re-expressed in frame y: T_w_y = T_w_x T_x_y (e.g. T_x_y = T_b_c: body ->
+/// camera poses; T_c_b: camera -> body).
+std::vector<StampedPose> changePoseFrame(const std::vector<StampedPose>& poses, const SE3d& T_x_y);
+/// The covariances of the right perturbation carried along: P_y = Ad(T_x_y^-1) P_x Ad(.)^T.
+std::vector<StampedCovariance> changeCovarianceFrame(const std::vector<StampedCovariance>& covs,
+                                                     const SE3d& T_x_y);
 
 }  // namespace gpeio::eval

@@ -1,7 +1,8 @@
 // ROS1 bag reader (format 2.0, through Debian's librosbag-storage), namespace gpeio::io.
 // See READERS.md. The messages are decoded here from their serialized bytes (no ROS message
-// headers needed): dvs_msgs/EventArray, sensor_msgs/Imu, sensor_msgs/Image (mono8, rgb8,
-// bgr8), sensor_msgs/CameraInfo, geometry_msgs/PoseStamped, nav_msgs/Odometry.
+// headers needed): dvs_msgs/EventArray, event_camera_msgs/EventPacket (mono, evt3),
+// sensor_msgs/Imu, sensor_msgs/Image (mono8, rgb8, bgr8), sensor_msgs/CameraInfo,
+// geometry_msgs/PoseStamped, nav_msgs/Odometry.
 //
 // Like Aedat4Reader, one reader streams one kind of record from one topic, in the bag's time
 // order (rosbag::View by time: one chunk in memory). A topic is found by its message type
@@ -58,7 +59,8 @@ class RosbagReader {
   const std::vector<RosbagTopic>& topics() const { return topics_; }
   const std::string& path() const { return path_; }
 
-  /// Clears `batch`, fills it with up to max events (dvs_msgs/EventArray); false at the end.
+  /// Clears `batch`, fills it with up to max events (dvs_msgs/EventArray or
+  /// event_camera_msgs/EventPacket); false at the end.
   bool nextEvents(std::vector<Event>& batch, std::size_t max);
   /// Clears `batch`, fills it with up to max sensor_msgs/Imu samples; false at the end.
   bool nextImu(std::vector<ImuSample>& batch, std::size_t max);
