@@ -6,6 +6,7 @@
 #include <rosbag/bag.h>
 
 #include <cstring>
+#include <filesystem>
 
 #include "gpeio/core/io/rosbag.h"
 #include "test_support.h"
@@ -415,6 +416,81 @@ TEST_F(IoRosbagEventPackets, AnUnnamedTopicAmongSeveralPacketTopicsIsRefused) {
     EXPECT_NE(e.message().find("/mono"), std::string::npos) << e.what();
     EXPECT_NE(e.message().find("/evt3"), std::string::npos) << e.what();
   }
+}
+
+// ---- RosbagWriter ----------------------------------------------------------------------
+
+TEST(RosbagWriter, EveryTypeItWritesReadsBackUnchanged) {
+  const std::string d = test::makeTempDir("rosbag_writer");
+  const std::string path = d + "/w.bag";
+  CameraModel cam = test::ecdDavis240();
+  cam.distortion = Distortion::Equidistant;
+  cam.dist = {0.1, -0.01, 0.001, -0.0001, 0};
+  {
+    RosbagWriter w(path);
+    w.writeEvents("/dvs/events", 5, 4, 2, {{5, 3, 1, 1}, {7, 0, 0, -1}});
+    ImuSample s;
+    s.t_ns = 1'000'000'123;
+    s.gyro = Vec3(0.1, -0.2, 0.3);
+    s.accel = Vec3(0.01, 9.81, -0.5);
+    w.writeImu("/dvs/imu", s);
+    w.writeImage("/dvs/image_raw", 2'000'000'000, 4, 2, {0, 1, 2, 3, 250, 251, 252, 255});
+    w.writeCameraInfo("/dvs/camera_info", 0, cam);
+    w.writePose("/optitrack/davis", {3, SE3d(SO3d::exp(Vec3(0.1, 0.2, 0.3)), Vec3(1, 2, 3))});
+    EXPECT_FALSE(std::filesystem::exists(path));  // only PATH.partial until close()
+    w.close();
+  }
+  ASSERT_TRUE(std::filesystem::exists(path));
+  EXPECT_FALSE(std::filesystem::exists(path + ".partial"));
+  std::vector<Event> ev;
+  RosbagReader(path).nextEvents(ev, 10);
+  ASSERT_EQ(ev.size(), 2u);
+  EXPECT_EQ(ev[0].t_ns, 5);
+  EXPECT_EQ(ev[0].x, 3);
+  EXPECT_EQ(ev[0].y, 1);
+  EXPECT_EQ(ev[0].polarity, 1);
+  EXPECT_EQ(ev[1].t_ns, 7);
+  EXPECT_EQ(ev[1].polarity, -1);
+  std::vector<ImuSample> imu;
+  RosbagReader(path).nextImu(imu, 10);
+  ASSERT_EQ(imu.size(), 1u);
+  EXPECT_EQ(imu[0].t_ns, 1'000'000'123);
+  EXPECT_EQ(imu[0].accel, Vec3(0.01, 9.81, -0.5));
+  EXPECT_EQ(imu[0].gyro, Vec3(0.1, -0.2, 0.3));
+  RecordedFrame f;
+  ASSERT_TRUE(RosbagReader(path).nextFrame(f));
+  EXPECT_EQ(f.t_ns, 2'000'000'000);
+  EXPECT_EQ(f.pixels, (std::vector<std::uint8_t>{0, 1, 2, 3, 250, 251, 252, 255}));
+  RosCameraInfo ci;
+  ASSERT_TRUE(RosbagReader(path).nextCameraInfo(ci));
+  EXPECT_EQ(ci.distortion_model, "equidistant");
+  EXPECT_EQ(ci.D, (std::vector<double>{0.1, -0.01, 0.001, -0.0001}));
+  EXPECT_EQ(ci.width, 240);
+  EXPECT_EQ(ci.K[0], cam.fx);
+  EXPECT_EQ(ci.K[5], cam.cy);
+  std::vector<StampedPose> poses;
+  RosbagReader(path).nextPoses(poses, 10);
+  ASSERT_EQ(poses.size(), 1u);
+  EXPECT_LT((poses[0].T_w_b.matrix() - SE3d(SO3d::exp(Vec3(0.1, 0.2, 0.3)), Vec3(1, 2, 3)).matrix()).norm(), 1e-15);
+}
+
+TEST(RosbagWriter, RefusesAnExistingFileAndLeavesNothingWhenNotClosed) {
+  const std::string d = test::makeTempDir("rosbag_writer");
+  const std::string path = d + "/w.bag";
+  {
+    RosbagWriter w(path);
+    w.writePose("/p", {1, SE3d()});
+    EXPECT_THROW(w.writeEvents("/e", -5, 4, 2, {}), std::invalid_argument);  // before ROS time 0
+  }
+  EXPECT_FALSE(std::filesystem::exists(path));
+  EXPECT_FALSE(std::filesystem::exists(path + ".partial"));
+  {
+    RosbagWriter w(path);
+    w.close();
+  }
+  EXPECT_THROW(RosbagWriter{path}, std::runtime_error);
+  RosbagWriter replace(path, true);
+  replace.close();
 }
 
 }  // namespace

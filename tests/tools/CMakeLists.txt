@@ -53,3 +53,8 @@ set_tests_properties(cli.bad_inputs_are_refused PROPERTIES LABELS cli TIMEOUT 60
 add_test(NAME cli.eval_compares_like_frames
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_eval_frames.py ${_gpeio} ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli.eval_compares_like_frames PROPERTIES LABELS cli TIMEOUT 300)
+# gpeio simulate --format bag reads back (gpeio convert, gpeio eval --gt FILE.bag) identical to
+# the folder output of the same scene and seed.
+add_test(NAME cli.simulate_bag_round_trip
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_simulate_bag.py ${_gpeio} ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli.simulate_bag_round_trip PROPERTIES LABELS cli TIMEOUT 300)

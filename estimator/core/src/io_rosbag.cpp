@@ -9,6 +9,52 @@
 #include <cstring>
 #include <map>
 
+#include <filesystem>
+
+namespace gpeio::io::detail {
+/// A message as its type, md5sum, definition and serialized bytes (for rosbag::Bag::write).
+struct BagMessage {
+  const char* datatype;
+  const char* md5;
+  const char* definition;
+  std::vector<std::uint8_t> bytes;
+};
+}  // namespace gpeio::io::detail
+
+namespace ros {
+namespace message_traits {
+template <>
+struct MD5Sum<gpeio::io::detail::BagMessage> {
+  static const char* value(const gpeio::io::detail::BagMessage& m) { return m.md5; }
+  static const char* value() { return "*"; }
+};
+template <>
+struct DataType<gpeio::io::detail::BagMessage> {
+  static const char* value(const gpeio::io::detail::BagMessage& m) { return m.datatype; }
+  static const char* value() { return "*"; }
+};
+template <>
+struct Definition<gpeio::io::detail::BagMessage> {
+  static const char* value(const gpeio::io::detail::BagMessage& m) { return m.definition; }
+  static const char* value() { return ""; }
+};
+}  // namespace message_traits
+namespace serialization {
+template <>
+struct Serializer<gpeio::io::detail::BagMessage> {
+  template <typename Stream>
+  static void write(Stream& s, const gpeio::io::detail::BagMessage& m) {
+    if (!m.bytes.empty()) std::memcpy(s.advance(static_cast<std::uint32_t>(m.bytes.size())), m.bytes.data(), m.bytes.size());
+  }
+  template <typename Stream>
+  static void read(Stream&, gpeio::io::detail::BagMessage&) {}
+  static std::uint32_t serializedLength(const gpeio::io::detail::BagMessage& m) {
+    return static_cast<std::uint32_t>(m.bytes.size());
+  }
+};
+}  // namespace serialization
+}  // namespace ros
+
 namespace gpeio::io {
 
 namespace {
@@ -596,6 +642,216 @@ bool RosbagReader::nextPoses(std::vector<StampedPose>& batch, std::size_t max) {
     });
   }
   return !batch.empty();
+}
+
+// ---- RosbagWriter -------------------------------------------------------------------------
+
+namespace {
+
+// ROS1 message definitions as ROS's tools expect them in a connection header (the type's
+// fields, then each nested type after a line of 80 '='); their md5sums are the kKnownType ones.
+#define GPEIO_MSG_SEP "================================================================================\n"
+constexpr const char* kHeaderDef = GPEIO_MSG_SEP "MSG: std_msgs/Header\nuint32 seq\ntime stamp\nstring frame_id\n";
+constexpr const char* kQuaternionDef = GPEIO_MSG_SEP "MSG: geometry_msgs/Quaternion\nfloat64 x\nfloat64 y\nfloat64 z\nfloat64 w\n";
+
+std::string definition(const char* fields, std::initializer_list<const char*> nested) {
+  std::string d = fields;
+  for (const char* n : nested) d += n;
+  return d;
+}
+
+const std::string& eventArrayDef() {
+  static const std::string d = definition(
+      "Header header\nuint32 height\nuint32 width\nEvent[] events\n",
+      {kHeaderDef, GPEIO_MSG_SEP "MSG: dvs_msgs/Event\nuint16 x\nuint16 y\ntime ts\nbool polarity\n"});
+  return d;
+}
+const std::string& imuDef() {
+  static const std::string d = definition(
+      "Header header\ngeometry_msgs/Quaternion orientation\nfloat64[9] orientation_covariance\n"
+      "geometry_msgs/Vector3 angular_velocity\nfloat64[9] angular_velocity_covariance\n"
+      "geometry_msgs/Vector3 linear_acceleration\nfloat64[9] linear_acceleration_covariance\n",
+      {kHeaderDef, kQuaternionDef, GPEIO_MSG_SEP "MSG: geometry_msgs/Vector3\nfloat64 x\nfloat64 y\nfloat64 z\n"});
+  return d;
+}
+const std::string& imageDef() {
+  static const std::string d = definition(
+      "Header header\nuint32 height\nuint32 width\nstring encoding\nuint8 is_bigendian\nuint32 step\nuint8[] data\n",
+      {kHeaderDef});
+  return d;
+}
+const std::string& cameraInfoDef() {
+  static const std::string d = definition(
+      "Header header\nuint32 height\nuint32 width\nstring distortion_model\nfloat64[] D\nfloat64[9] K\n"
+      "float64[9] R\nfloat64[12] P\nuint32 binning_x\nuint32 binning_y\nRegionOfInterest roi\n",
+      {kHeaderDef, GPEIO_MSG_SEP "MSG: sensor_msgs/RegionOfInterest\nuint32 x_offset\nuint32 y_offset\n"
+                   "uint32 height\nuint32 width\nbool do_rectify\n"});
+  return d;
+}
+const std::string& poseStampedDef() {
+  static const std::string d = definition(
+      "Header header\ngeometry_msgs/Pose pose\n",
+      {kHeaderDef, GPEIO_MSG_SEP "MSG: geometry_msgs/Pose\nPoint position\nQuaternion orientation\n",
+       GPEIO_MSG_SEP "MSG: geometry_msgs/Point\nfloat64 x\nfloat64 y\nfloat64 z\n", kQuaternionDef});
+  return d;
+}
+#undef GPEIO_MSG_SEP
+
+/// ROS1 serialization into a byte vector (little-endian, uint32-prefixed strings and arrays).
+class Writer {
+ public:
+  template <class T>
+  Writer& put(T v) {
+    const auto* p = reinterpret_cast<const std::uint8_t*>(&v);
+    b.insert(b.end(), p, p + sizeof(T));
+    return *this;
+  }
+  Writer& str(const std::string& s) {
+    put(static_cast<std::uint32_t>(s.size()));
+    b.insert(b.end(), s.begin(), s.end());
+    return *this;
+  }
+  Writer& time(Timestamp t, const char* what) {
+    if (t < 0 || t / kSToNs > 0xFFFFFFFFll)
+      throw std::invalid_argument(std::string(what) + " stamp " + std::to_string(t) +
+                                  " ns outside ROS time [0, 2^32 s)");
+    return put(static_cast<std::uint32_t>(t / kSToNs)).put(static_cast<std::uint32_t>(t % kSToNs));
+  }
+  Writer& header(Timestamp t, const char* frame, const char* what) {
+    return put(std::uint32_t{0}).time(t, what).str(frame);
+  }
+  std::vector<std::uint8_t> b;
+};
+
+ros::Time recordTime(Timestamp t) {
+  ros::Time r;
+  r.fromNSec(static_cast<std::uint64_t>(std::max<Timestamp>(t, 1)));
+  return r;
+}
+
+}  // namespace
+
+struct RosbagWriter::Impl {
+  rosbag::Bag bag;
+  bool open = false;
+  void write(const std::string& path, const std::string& topic, Timestamp t, const KnownType& k,
+             const std::string& def, std::vector<std::uint8_t>&& bytes) {
+    if (!open) throw std::logic_error(path + ": RosbagWriter used after close()");
+    try {
+      bag.write(topic, recordTime(t), detail::BagMessage{k.datatype, k.md5, def.c_str(), std::move(bytes)});
+    } catch (const std::exception& e) {
+      throw std::runtime_error(path + ": writing " + k.datatype + " on " + topic + " failed: " + e.what());
+    }
+  }
+};
+
+RosbagWriter::RosbagWriter(const std::string& path, bool overwrite)
+    : path_(path), partial_(path + ".partial"), overwrite_(overwrite), impl_(std::make_unique<Impl>()) {
+  if (std::filesystem::exists(path) && !overwrite)
+    throw std::runtime_error(path + ": exists (refusing to overwrite)");
+  std::error_code ec;
+  std::filesystem::remove(partial_, ec);
+  try {
+    impl_->bag.open(partial_, rosbag::bagmode::Write);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(partial_ + ": cannot create the bag: " + e.what());
+  }
+  impl_->open = true;
+}
+
+RosbagWriter::~RosbagWriter() {
+  if (!impl_->open) return;
+  try {
+    impl_->bag.close();
+  } catch (...) {
+  }
+  std::error_code ec;
+  std::filesystem::remove(partial_, ec);  // incomplete: never left looking finished
+}
+
+void RosbagWriter::writeEvents(const std::string& topic, Timestamp stamp, int width, int height,
+                               const std::vector<Event>& events) {
+  Writer w;
+  w.header(stamp, "dvs", "EventArray").put(static_cast<std::uint32_t>(height)).put(static_cast<std::uint32_t>(width));
+  w.put(static_cast<std::uint32_t>(events.size()));
+  for (const Event& e : events) {
+    w.put(e.x).put(e.y).time(e.t_ns, "event").put(static_cast<std::uint8_t>(e.polarity > 0));
+  }
+  impl_->write(path_, topic, stamp, kEventArray, eventArrayDef(), std::move(w.b));
+}
+
+void RosbagWriter::writeImu(const std::string& topic, const ImuSample& s) {
+  Writer w;
+  w.header(s.t_ns, "imu", "Imu");
+  for (double q : {0.0, 0.0, 0.0, 1.0}) w.put(q);
+  w.put(-1.0);  // orientation unknown (REP 145)
+  for (int i = 0; i < 8; ++i) w.put(0.0);
+  for (int k = 0; k < 3; ++k) w.put(s.gyro[k]);
+  for (int i = 0; i < 9; ++i) w.put(0.0);
+  for (int k = 0; k < 3; ++k) w.put(s.accel[k]);
+  for (int i = 0; i < 9; ++i) w.put(0.0);
+  impl_->write(path_, topic, s.t_ns, kImu, imuDef(), std::move(w.b));
+}
+
+void RosbagWriter::writeImage(const std::string& topic, Timestamp stamp, int width, int height,
+                              const std::vector<std::uint8_t>& mono8) {
+  if (width <= 0 || height <= 0 || mono8.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height))
+    throw std::invalid_argument(path_ + ": image of " + std::to_string(mono8.size()) + " bytes is not " +
+                                std::to_string(width) + "x" + std::to_string(height) + " mono8");
+  Writer w;
+  w.header(stamp, "dvs", "Image").put(static_cast<std::uint32_t>(height)).put(static_cast<std::uint32_t>(width));
+  w.str("mono8").put(std::uint8_t{0}).put(static_cast<std::uint32_t>(width));
+  w.put(static_cast<std::uint32_t>(mono8.size()));
+  w.b.insert(w.b.end(), mono8.begin(), mono8.end());
+  impl_->write(path_, topic, stamp, kImage, imageDef(), std::move(w.b));
+}
+
+void RosbagWriter::writeCameraInfo(const std::string& topic, Timestamp stamp, const CameraModel& cam) {
+  Writer w;
+  w.header(stamp, "dvs", "CameraInfo").put(static_cast<std::uint32_t>(cam.height)).put(static_cast<std::uint32_t>(cam.width));
+  std::vector<double> D;
+  if (cam.distortion == Distortion::RadTan) {
+    w.str("plumb_bob");
+    D.assign(cam.dist.begin(), cam.dist.begin() + 5);
+  } else if (cam.distortion == Distortion::Equidistant) {
+    w.str("equidistant");
+    D.assign(cam.dist.begin(), cam.dist.begin() + 4);
+  } else {
+    w.str("plumb_bob");
+    D.assign(5, 0.0);
+  }
+  w.put(static_cast<std::uint32_t>(D.size()));
+  for (double d : D) w.put(d);
+  for (double k : {cam.fx, 0.0, cam.cx, 0.0, cam.fy, cam.cy, 0.0, 0.0, 1.0}) w.put(k);
+  for (double r : {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0}) w.put(r);
+  for (double p : {cam.fx, 0.0, cam.cx, 0.0, 0.0, cam.fy, cam.cy, 0.0, 0.0, 0.0, 1.0, 0.0}) w.put(p);
+  for (int i = 0; i < 6; ++i) w.put(std::uint32_t{0});  // binning_x, binning_y, roi offsets and size
+  w.put(std::uint8_t{0});                              // roi.do_rectify
+  impl_->write(path_, topic, stamp, kCameraInfo, cameraInfoDef(), std::move(w.b));
+}
+
+void RosbagWriter::writePose(const std::string& topic, const StampedPose& p) {
+  Writer w;
+  w.header(p.t_ns, "world", "PoseStamped");
+  const Vec3 t = p.T_w_b.translation();
+  const Eigen::Quaterniond q = p.T_w_b.quat();
+  for (double v : {t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w()}) w.put(v);
+  impl_->write(path_, topic, p.t_ns, kPoseStamped, poseStampedDef(), std::move(w.b));
+}
+
+void RosbagWriter::close() {
+  if (!impl_->open) return;
+  impl_->open = false;
+  try {
+    impl_->bag.close();
+  } catch (const std::exception& e) {
+    std::error_code ec;
+    std::filesystem::remove(partial_, ec);
+    throw std::runtime_error(partial_ + ": finishing the bag failed: " + e.what());
+  }
+  std::error_code ec;
+  std::filesystem::rename(partial_, path_, ec);
+  if (ec) throw std::runtime_error(path_ + ": cannot rename " + partial_ + " to it: " + ec.message());
 }
 
 }  // namespace gpeio::io

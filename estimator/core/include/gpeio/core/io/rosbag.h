@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "gpeio/core/camera.h"
 #include "gpeio/core/io/recording.h"
 #include "gpeio/core/types.h"
 
@@ -91,6 +92,42 @@ class RosbagReader {
   std::vector<Event> events_;
   std::size_t cursor_ = 0;
   Timestamp last_t_ = INT64_MIN;
+};
+
+/// Writes a ROS1 bag (format 2.0, uncompressed chunks) of the types RosbagReader decodes, with
+/// the ROS message definitions in the connection headers so that ROS's own tools read it too.
+/// Written to PATH.partial and renamed to PATH by close(); a writer destroyed before close()
+/// removes the partial file. Stamps are int64 ns >= 0 (ROS time is unsigned); a message's
+/// record time is its stamp (at least 1 ns, the bag's smallest time).
+class RosbagWriter {
+ public:
+  /// Throws std::runtime_error naming `path` when it exists and !overwrite, or cannot be opened.
+  explicit RosbagWriter(const std::string& path, bool overwrite = false);
+  ~RosbagWriter();
+  RosbagWriter(const RosbagWriter&) = delete;
+  RosbagWriter& operator=(const RosbagWriter&) = delete;
+
+  /// dvs_msgs/EventArray stamped `stamp`, each event with its own ts.
+  void writeEvents(const std::string& topic, Timestamp stamp, int width, int height,
+                   const std::vector<Event>& events);
+  /// sensor_msgs/Imu without orientation (orientation_covariance[0] = -1, REP 145).
+  void writeImu(const std::string& topic, const ImuSample& s);
+  /// sensor_msgs/Image, mono8, rows of `width` bytes.
+  void writeImage(const std::string& topic, Timestamp stamp, int width, int height,
+                  const std::vector<std::uint8_t>& mono8);
+  /// sensor_msgs/CameraInfo of a pinhole camera: plumb_bob (radtan: k1 k2 p1 p2 k3),
+  /// equidistant (k1..k4) or no distortion; R identity, P = [K | 0].
+  void writeCameraInfo(const std::string& topic, Timestamp stamp, const CameraModel& cam);
+  /// geometry_msgs/PoseStamped of T_w_b (frame "world").
+  void writePose(const std::string& topic, const StampedPose& p);
+  /// Finishes the bag and renames it to the path; throws naming the file on a failed write.
+  void close();
+
+ private:
+  struct Impl;
+  std::string path_, partial_;
+  bool overwrite_;
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace gpeio::io
