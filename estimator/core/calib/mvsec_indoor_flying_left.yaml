@@ -1,13 +1,14 @@
 # Left DAVIS346 of MVSEC's indoor_flying sequences (Zhu et al., "The Multivehicle Stereo Event
 # Camera Dataset", RA-L 2018), Kalibr camchain: cam0 of camchain-imucam-indoor_flying.yaml in
-# indoor_flying_calib.zip (visiondata.cis.upenn.edu/mvsec; dataset licence CC BY-SA 4.0).
+# indoor_flying_calib.zip (visiondata.cis.upenn.edu/mvsec). Licence: the MVSEC dataset's terms
+# as its website states them; these numbers are measurements restated here as data.
 #
 # intrinsics, distortion_coeffs (equidistant k1..k4) and resolution as that file gives them;
 # the same numbers appear verbatim in several public MVSEC readers (for instance the
 # undistortion scripts of event-based optical-flow and stereo projects), which is where they
 # were checked.
-# T_cam_imu is NOT given here: the numbers of that file could not be found in any source
-# available when this file was written, and are not guessed. MVSEC's change log (2018-04-20)
+# T_cam_imu is NOT given here: no source of that file's numbers that could be checked was at
+# hand, and a guessed transform would bias every run. MVSEC's change log (2018-04-20)
 # says the indoor_flying IMU-camera extrinsics were corrected after release (the hexacopter's
 # driver rotated the IMU axes), so copy T_cam_imu from the current indoor_flying_calib.zip into
 # this file (a 4x4 list of rows, IMU -> camera) before running the estimator on MVSEC.
