@@ -30,6 +30,7 @@
 #include "run_setup.h"
 
 #if GPEIO_HAVE_PIPELINE && GPEIO_HAVE_EVAL
+#include "gpeio/core/io/kalibr.h"
 #include "gpeio/core/io/output_file.h"
 #include "gpeio/core/io/tum.h"
 #include "gpeio/eval/trajectory_io.h"
@@ -115,11 +116,11 @@ backend::BackendConfig runConfig(const RunOptions& o, const pipeline::RunDataset
                              ": missing; the event front-end needs intensity frames for corner "
                              "detection (give --tracks FILE to run the back-end alone)");
   if (!data.calib.imu_noise_known)
-    std::cerr << "gpeio run: no imu.yaml in " << o.dataset
+    std::cerr << "gpeio run: no imu.yaml in " << o.dataset << " and no --imu-calib"
               << "; assuming the DAVIS (ECD) IMU noise densities\n";
   if (!data.calib.extrinsics_known)
-    std::cerr << "gpeio run: no camera.yaml in " << o.dataset
-              << "; using calib.txt with T_b_c = identity\n";
+    std::cerr << "gpeio run: no camera.yaml in " << o.dataset << " and no --calib with T_cam_imu"
+              << "; using T_b_c = identity\n";
   return cfg;
 }
 

@@ -2,6 +2,7 @@
 // io::openDataset with the front-end's image decoder. Include only where gpeio::frontend is.
 #pragma once
 
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -10,35 +11,54 @@
 #include <CLI/CLI.hpp>
 
 #include "gpeio/core/io/dataset_source.h"
+#include "gpeio/core/io/kalibr.h"
 #include "gpeio/frontend/image_io.h"
+#include "run_setup.h"
 
 namespace gpeio::tools {
 
 struct DatasetCliOptions {
-  std::string calib;                ///< --calib: calibration file replacing the recording's
+  io::CalibrationFiles calib;       ///< --calib / --imu-calib over the recording's calibration
   std::vector<std::string> topics;  ///< --topic STREAM=TOPIC, in the order given
 };
 
 inline void addDatasetOptions(CLI::App* cmd, DatasetCliOptions& o) {
-  cmd->add_option("--calib", o.calib,
-                  "Camera calibration replacing the recording's: Kalibr camchain yaml or ECD "
+  cmd->add_option("--calib", o.calib.camchain,
+                  "Camera calibration replacing the recording's: a Kalibr camchain(-imucam) yaml "
+                  "(cam0's model, and T_cam_imu when it has one; estimator/core/calib/) or an ECD "
                   "calib.txt (needed when the recording has none: AEDAT4, MVSEC, bags without "
-                  "CameraInfo)");
+                  "CameraInfo)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--imu-calib", o.calib.imu,
+                  "Kalibr IMU yaml (noise densities, update_rate) overriding the recording's")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--topic", o.topics,
                   "STREAM=TOPIC: the bag topic or AEDAT4 stream (id or name) to read a stream from "
                   "when there are several (STREAM: events, imu, frames, camera_info, groundtruth; "
                   "repeatable)");
 }
 
-/// Opens the recording; nullptr (after a message naming --calib) when it has no camera.
+/// Opens the recording with --calib / --imu-calib applied (saying on stderr where each part of
+/// the calibration comes from); nullptr (after a message naming --calib) when it has no camera.
 inline std::unique_ptr<io::DatasetSource> openCameraDataset(const std::string& command,
                                                             const std::string& path,
                                                             const DatasetCliOptions& o) {
   io::DatasetOpenOptions open;
   open.decode_image = frontend::readIntensityImage;
-  open.calibration_file = o.calib;
+  io::CalibrationFiles files = o.calib;
+  const std::string ext = std::filesystem::path(files.camchain).extension().string();
+  if (!files.camchain.empty() && ext != ".yaml" && ext != ".yml") {
+    open.calibration_file = files.camchain;  // an ECD calib.txt: the camera model alone
+    files.camchain.clear();
+  }
   for (const std::string& t : o.topics) io::addTopicChoice(open, t);
   std::unique_ptr<io::DatasetSource> source = io::openDataset(path, open);
+  if (!files.camchain.empty() || !files.imu.empty()) {
+    io::DatasetCalibration c = source->calibration();
+    std::cerr << "gpeio " << command << ": calibration\n"
+              << indentLines(io::applyCalibrationFiles(c, path, files), "  ");
+    source = io::withCalibration(std::move(source), c);
+  }
   if (source->calibration().has_camera) return source;
   std::cerr << "gpeio " << command << ": " << path
             << ": the recording gives no camera calibration (ECD: camera.yaml or calib.txt; bag: "

@@ -1,6 +1,7 @@
 gpeio_add_test(test_io_camera SOURCES test_camera.cpp LIBS gpeio::core)
 gpeio_add_test(test_io_readers
   SOURCES test_io_text.cpp test_io_ecd.cpp test_io_formats.cpp test_io_summary.cpp
+          test_io_calib_files.cpp
   LIBS gpeio::core)
 gpeio_add_test(test_io_real_data SOURCES test_io_real_data.cpp LIBS gpeio::core LABELS realdata)
 gpeio_add_test(test_io_aedat4 SOURCES test_io_aedat4.cpp LIBS gpeio::core lz4 zstd LABELS realdata)
@@ -12,6 +13,11 @@ gpeio_add_test(test_io_rosbag_messages SOURCES test_io_rosbag_messages.cpp
 target_include_directories(test_io_rosbag_messages SYSTEM PRIVATE ${GPEIO_ROSBAG_INCLUDE}
   ${GPEIO_PLUGINLIB_INCLUDE} ${GPEIO_CLASS_LOADER_INCLUDE} ${GPEIO_RCPPUTILS_INCLUDE}
   ${GPEIO_RCUTILS_INCLUDE} ${GPEIO_AMENT_INDEX_INCLUDE})
+# The bag-reading ground truth of gpeio::eval (--gt FILE.bag) is tested on the same bags.
+if(TARGET gpeio::eval)
+  target_link_libraries(test_io_rosbag_messages PRIVATE gpeio::eval)
+  target_compile_definitions(test_io_rosbag_messages PRIVATE GPEIO_TEST_HAVE_EVAL=1)
+endif()
 gpeio_add_test(test_io_output_file SOURCES test_io_output_file.cpp LIBS gpeio::core)
 gpeio_add_test(test_io_dataset_sources SOURCES test_io_dataset_sources.cpp LIBS gpeio::core LABELS realdata)
 # Writes its MVSEC-layout files with the HDF5 C API (the library estimator/core finds).

@@ -55,3 +55,13 @@ foreach(ext bag aedat4)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_readers_cli.sh ${_gpeio} ${GPEIO_DEFAULT_SHARED_DATA} ${ext})
   set_tests_properties(cli.readers_${ext} PROPERTIES LABELS "cli;realdata" SKIP_RETURN_CODE 77 TIMEOUT 300)
 endforeach()
+# gpeio eval compares like frames: --est-frame / --gt-frame camera with T_b_c from --dataset /
+# --calib against the body-frame evaluation of the same simulated run.
+add_test(NAME cli.eval_compares_like_frames
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_eval_frames.py ${_gpeio} ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli.eval_compares_like_frames PROPERTIES LABELS cli TIMEOUT 300)
+# gpeio simulate --format bag reads back (gpeio convert, gpeio eval --gt FILE.bag) identical to
+# the folder output of the same scene and seed.
+add_test(NAME cli.simulate_bag_round_trip
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_simulate_bag.py ${_gpeio} ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli.simulate_bag_round_trip PROPERTIES LABELS cli TIMEOUT 300)

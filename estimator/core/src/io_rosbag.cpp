@@ -9,6 +9,52 @@
 #include <cstring>
 #include <map>
 
+#include <filesystem>
+
+namespace gpeio::io::detail {
+/// A message as its type, md5sum, definition and serialized bytes (for rosbag::Bag::write).
+struct BagMessage {
+  const char* datatype;
+  const char* md5;
+  const char* definition;
+  std::vector<std::uint8_t> bytes;
+};
+}  // namespace gpeio::io::detail
+
+namespace ros {
+namespace message_traits {
+template <>
+struct MD5Sum<gpeio::io::detail::BagMessage> {
+  static const char* value(const gpeio::io::detail::BagMessage& m) { return m.md5; }
+  static const char* value() { return "*"; }
+};
+template <>
+struct DataType<gpeio::io::detail::BagMessage> {
+  static const char* value(const gpeio::io::detail::BagMessage& m) { return m.datatype; }
+  static const char* value() { return "*"; }
+};
+template <>
+struct Definition<gpeio::io::detail::BagMessage> {
+  static const char* value(const gpeio::io::detail::BagMessage& m) { return m.definition; }
+  static const char* value() { return ""; }
+};
+}  // namespace message_traits
+namespace serialization {
+template <>
+struct Serializer<gpeio::io::detail::BagMessage> {
+  template <typename Stream>
+  static void write(Stream& s, const gpeio::io::detail::BagMessage& m) {
+    if (!m.bytes.empty()) std::memcpy(s.advance(static_cast<std::uint32_t>(m.bytes.size())), m.bytes.data(), m.bytes.size());
+  }
+  template <typename Stream>
+  static void read(Stream&, gpeio::io::detail::BagMessage&) {}
+  static std::uint32_t serializedLength(const gpeio::io::detail::BagMessage& m) {
+    return static_cast<std::uint32_t>(m.bytes.size());
+  }
+};
+}  // namespace serialization
+}  // namespace ros
+
 namespace gpeio::io {
 
 namespace {
@@ -22,6 +68,9 @@ struct KnownType {
   const char* md5;
 };
 constexpr KnownType kEventArray{"dvs_msgs/EventArray", "5e8beee5a6c107e504c2e78903c224b8"};
+// ROS1 definition of event_camera_msgs (msg_ros1/EventPacket.msg); its md5sum computed by the
+// ROS1 rule (Header replaced by its md5sum), which gives EventArray's sum above as well.
+constexpr KnownType kEventPacket{"event_camera_msgs/EventPacket", "8a6101b351a64529ac77bd8b71074e52"};
 constexpr KnownType kImu{"sensor_msgs/Imu", "6a62c6daae103f4ff57a132d6f95cec2"};
 constexpr KnownType kImage{"sensor_msgs/Image", "060021388200f6f0f447d0fcd9c64743"};
 constexpr KnownType kCameraInfo{"sensor_msgs/CameraInfo", "c9a58c1b0b154e0e6da7578cb991d214"};
@@ -132,7 +181,22 @@ bool headerField(const std::vector<std::uint8_t>& h, const std::string& name, st
 
 }  // namespace
 
+/// Decoder state of an evt3 stream, kept across the packets of a topic (the format sends a
+/// coordinate or time only when it changes, also across packet boundaries).
+struct Evt3State {
+  bool have_time = false;  ///< an EVT_TIME_HIGH was seen (events before it have no time)
+  bool have_y = false;     ///< an EVT_ADDR_Y was seen
+  bool have_t0 = false;    ///< the first event fixed the sensor-to-ROS time offset
+  std::uint32_t high = 0, low = 0;  ///< 12-bit halves of the 24-bit microsecond time
+  std::int64_t wraps = 0;           ///< 2^24 us rollovers of the 24-bit time so far
+  std::uint32_t y = 0, base_x = 0;
+  int polarity = 1;
+  std::int64_t t0_us = 0;  ///< sensor time of the first event
+  Timestamp t0_ns = 0;     ///< its ROS time: the header stamp of the packet holding it
+};
+
 struct RosbagReader::Impl {
+  Evt3State evt3;
   rosbag::Bag bag;
   std::unique_ptr<rosbag::View> view;
   rosbag::View::iterator it;
@@ -223,7 +287,7 @@ void RosbagReader::select(Kind kind) {
   // Accepted message types of the kind (Poses: two).
   std::array<const KnownType*, 2> types{};
   switch (kind) {
-    case Kind::Events: types[0] = &kEventArray; break;
+    case Kind::Events: types = {&kEventArray, &kEventPacket}; break;
     case Kind::Imu: types[0] = &kImu; break;
     case Kind::Frames: types[0] = &kImage; break;
     case Kind::CameraInfo: types[0] = &kCameraInfo; break;
@@ -329,6 +393,98 @@ void checkOrder(Timestamp t, Timestamp* last, bool strict, const char* what) {
 
 }  // namespace
 
+namespace {
+
+void checkPixel(const Event& e, std::uint32_t width, std::uint32_t height, std::size_t i) {
+  if ((width && e.x >= width) || (height && e.y >= height))
+    throw Malformed{"event " + std::to_string(i) + " pixel (" + std::to_string(e.x) + ", " + std::to_string(e.y) +
+                    ") outside the " + std::to_string(width) + "x" + std::to_string(height) + " sensor"};
+}
+
+// "mono": one little-endian 64-bit word per event: bit 63 polarity (1 = ON), bits 48-62 y,
+// 32-47 x, 0-31 dt in ns after the header stamp (the ROS-time estimate of the packet).
+void decodeMono(const std::uint8_t* data, std::size_t n, Timestamp stamp, std::uint32_t width,
+                std::uint32_t height, Timestamp* last, std::vector<Event>& out) {
+  if (n % 8 != 0)
+    throw Malformed{"mono events of " + std::to_string(n) + " bytes, not a multiple of 8"};
+  for (std::size_t i = 0; i < n / 8; ++i) {
+    std::uint64_t w = 0;
+    for (int b = 7; b >= 0; --b) w = (w << 8) | data[8 * i + static_cast<std::size_t>(b)];
+    Event e;
+    e.polarity = (w >> 63) ? 1 : -1;
+    e.y = static_cast<std::uint16_t>((w >> 48) & 0x7FFF);
+    e.x = static_cast<std::uint16_t>((w >> 32) & 0xFFFF);
+    e.t_ns = stamp + static_cast<Timestamp>(w & 0xFFFFFFFFu);
+    checkPixel(e, width, height, i);
+    checkOrder(e.t_ns, last, false, "event");
+    out.push_back(e);
+  }
+}
+
+// "evt3" (Prophesee EVT 3.0): little-endian 16-bit words, the type in bits 12-15. Coordinates,
+// polarity and the 24-bit microsecond time are state, sent when they change; events before
+// the stream's first EVT_TIME_HIGH and EVT_ADDR_Y cannot be placed and are skipped. The header
+// stamp of the packet holding the first event is that event's ROS time; later events follow
+// the sensor clock from it (rollovers of the 24-bit time counted).
+void decodeEvt3(const std::uint8_t* data, std::size_t n, Timestamp stamp, std::uint32_t width,
+                std::uint32_t height, Evt3State& st, Timestamp* last, std::vector<Event>& out) {
+  if (n % 2 != 0)
+    throw Malformed{"evt3 events of " + std::to_string(n) + " bytes, not a multiple of 2"};
+  auto emit = [&](std::uint32_t x, std::size_t word) {
+    if (!st.have_time || !st.have_y) return;
+    const std::int64_t t_us = st.wraps * (std::int64_t{1} << 24) + (std::int64_t{st.high} << 12) + st.low;
+    if (!st.have_t0) {
+      st.have_t0 = true;
+      st.t0_us = t_us;
+      st.t0_ns = stamp;
+    }
+    if (x > 0xFFFF) throw Malformed{"evt3 word " + std::to_string(word) + ": x " + std::to_string(x) + " beyond 65535"};
+    Event e;
+    e.x = static_cast<std::uint16_t>(x);
+    e.y = static_cast<std::uint16_t>(st.y);
+    e.polarity = st.polarity;
+    e.t_ns = st.t0_ns + (t_us - st.t0_us) * 1000;
+    checkPixel(e, width, height, out.size());
+    checkOrder(e.t_ns, last, false, "event");
+    out.push_back(e);
+  };
+  for (std::size_t i = 0; i < n / 2; ++i) {
+    const std::uint32_t w = data[2 * i] | (std::uint32_t{data[2 * i + 1]} << 8);
+    const std::uint32_t type = w >> 12, payload = w & 0xFFF;
+    switch (type) {
+      case 0x0: st.y = payload & 0x7FF; st.have_y = true; break;  // EVT_ADDR_Y (bit 11: system type)
+      case 0x2: st.polarity = (payload >> 11) ? 1 : -1; emit(payload & 0x7FF, i); break;  // EVT_ADDR_X
+      case 0x3: st.polarity = (payload >> 11) ? 1 : -1; st.base_x = payload & 0x7FF; break;  // VECT_BASE_X
+      case 0x4:  // VECT_12: bit k set = an event at base_x + k
+      case 0x5: {  // VECT_8
+        const std::uint32_t len = type == 0x4 ? 12 : 8;
+        for (std::uint32_t k = 0; k < len; ++k)
+          if (payload & (1u << k)) emit(st.base_x + k, i);
+        st.base_x += len;
+        break;
+      }
+      case 0x6: st.low = payload; break;  // EVT_TIME_LOW
+      case 0x8:                            // EVT_TIME_HIGH
+        // A drop by more than half the 12-bit range is the 24-bit counter rolling over; a
+        // smaller one is time going backwards, refused by the order check of the next event.
+        if (st.have_time && payload < st.high && st.high - payload > 2048) ++st.wraps;
+        st.high = payload;
+        st.low = 0;
+        st.have_time = true;
+        break;
+      case 0x7: case 0x9: case 0xA: case 0xE: case 0xF: break;  // CONTINUED_4, padding, EXT_TRIGGER, OTHERS, CONTINUED_12
+      default:
+        throw Malformed{"evt3 word " + std::to_string(i) + " (0x" + [&] {
+          char b[8];
+          std::snprintf(b, sizeof(b), "%04x", w);
+          return std::string(b);
+        }() + "): unknown EVT 3.0 word type " + std::to_string(type)};
+    }
+  }
+}
+
+}  // namespace
+
 bool RosbagReader::nextEvents(std::vector<Event>& batch, std::size_t max) {
   select(Kind::Events);
   batch.clear();
@@ -340,6 +496,25 @@ bool RosbagReader::nextEvents(std::vector<Event>& batch, std::size_t max) {
       cursor_ = 0;
       // dvs_msgs/EventArray: Header, uint32 height, uint32 width, Event[] events with
       // Event = uint16 x, uint16 y, time ts, bool polarity (13 bytes).
+      if (selected_->datatype == kEventPacket.datatype) {
+        // event_camera_msgs/EventPacket: Header, uint32 height, uint32 width, uint64 seq,
+        // uint64 time_base, string encoding, bool is_bigendian, uint8[] events.
+        decode(path_, *selected_, msg_index_, msg_, [&](Cursor& c) {
+          const Timestamp stamp = c.header();
+          const std::uint32_t height = c.get<std::uint32_t>("height"), width = c.get<std::uint32_t>("width");
+          c.get<std::uint64_t>("seq");
+          c.get<std::uint64_t>("time_base");  // sensor time (mono) or undefined (evt3): not used
+          const std::string encoding = c.string("encoding");
+          const std::uint8_t big = c.get<std::uint8_t>("is_bigendian");
+          const std::uint32_t n = c.arrayLength(1, "events");
+          const std::uint8_t* data = c.bytes(n, "events");
+          if (big) throw Malformed{"is_bigendian is set: only little-endian packets are read"};
+          if (encoding == "mono") decodeMono(data, n, stamp, width, height, &last_t_, events_);
+          else if (encoding == "evt3") decodeEvt3(data, n, stamp, width, height, impl_->evt3, &last_t_, events_);
+          else throw Malformed{"encoding '" + encoding + "' not supported (allowed: mono, evt3)"};
+        });
+        continue;
+      }
       decode(path_, *selected_, msg_index_, msg_, [&](Cursor& c) {
         c.header();
         const std::uint32_t height = c.get<std::uint32_t>("height"), width = c.get<std::uint32_t>("width");
@@ -353,9 +528,7 @@ bool RosbagReader::nextEvents(std::vector<Event>& batch, std::size_t max) {
           const std::uint8_t p = c.get<std::uint8_t>("event.polarity");
           if (p > 1) throw Malformed{"event " + std::to_string(i) + " polarity " + std::to_string(p) + " is not 0 or 1"};
           e.polarity = p ? 1 : -1;
-          if ((width && e.x >= width) || (height && e.y >= height))
-            throw Malformed{"event " + std::to_string(i) + " pixel (" + std::to_string(e.x) + ", " + std::to_string(e.y) +
-                            ") outside the " + std::to_string(width) + "x" + std::to_string(height) + " sensor"};
+          checkPixel(e, width, height, i);
           checkOrder(e.t_ns, &last_t_, false, "event");
         }
       });
@@ -469,6 +642,216 @@ bool RosbagReader::nextPoses(std::vector<StampedPose>& batch, std::size_t max) {
     });
   }
   return !batch.empty();
+}
+
+// ---- RosbagWriter -------------------------------------------------------------------------
+
+namespace {
+
+// ROS1 message definitions as ROS's tools expect them in a connection header (the type's
+// fields, then each nested type after a line of 80 '='); their md5sums are the kKnownType ones.
+#define GPEIO_MSG_SEP "================================================================================\n"
+constexpr const char* kHeaderDef = GPEIO_MSG_SEP "MSG: std_msgs/Header\nuint32 seq\ntime stamp\nstring frame_id\n";
+constexpr const char* kQuaternionDef = GPEIO_MSG_SEP "MSG: geometry_msgs/Quaternion\nfloat64 x\nfloat64 y\nfloat64 z\nfloat64 w\n";
+
+std::string definition(const char* fields, std::initializer_list<const char*> nested) {
+  std::string d = fields;
+  for (const char* n : nested) d += n;
+  return d;
+}
+
+const std::string& eventArrayDef() {
+  static const std::string d = definition(
+      "Header header\nuint32 height\nuint32 width\nEvent[] events\n",
+      {kHeaderDef, GPEIO_MSG_SEP "MSG: dvs_msgs/Event\nuint16 x\nuint16 y\ntime ts\nbool polarity\n"});
+  return d;
+}
+const std::string& imuDef() {
+  static const std::string d = definition(
+      "Header header\ngeometry_msgs/Quaternion orientation\nfloat64[9] orientation_covariance\n"
+      "geometry_msgs/Vector3 angular_velocity\nfloat64[9] angular_velocity_covariance\n"
+      "geometry_msgs/Vector3 linear_acceleration\nfloat64[9] linear_acceleration_covariance\n",
+      {kHeaderDef, kQuaternionDef, GPEIO_MSG_SEP "MSG: geometry_msgs/Vector3\nfloat64 x\nfloat64 y\nfloat64 z\n"});
+  return d;
+}
+const std::string& imageDef() {
+  static const std::string d = definition(
+      "Header header\nuint32 height\nuint32 width\nstring encoding\nuint8 is_bigendian\nuint32 step\nuint8[] data\n",
+      {kHeaderDef});
+  return d;
+}
+const std::string& cameraInfoDef() {
+  static const std::string d = definition(
+      "Header header\nuint32 height\nuint32 width\nstring distortion_model\nfloat64[] D\nfloat64[9] K\n"
+      "float64[9] R\nfloat64[12] P\nuint32 binning_x\nuint32 binning_y\nRegionOfInterest roi\n",
+      {kHeaderDef, GPEIO_MSG_SEP "MSG: sensor_msgs/RegionOfInterest\nuint32 x_offset\nuint32 y_offset\n"
+                   "uint32 height\nuint32 width\nbool do_rectify\n"});
+  return d;
+}
+const std::string& poseStampedDef() {
+  static const std::string d = definition(
+      "Header header\ngeometry_msgs/Pose pose\n",
+      {kHeaderDef, GPEIO_MSG_SEP "MSG: geometry_msgs/Pose\nPoint position\nQuaternion orientation\n",
+       GPEIO_MSG_SEP "MSG: geometry_msgs/Point\nfloat64 x\nfloat64 y\nfloat64 z\n", kQuaternionDef});
+  return d;
+}
+#undef GPEIO_MSG_SEP
+
+/// ROS1 serialization into a byte vector (little-endian, uint32-prefixed strings and arrays).
+class Writer {
+ public:
+  template <class T>
+  Writer& put(T v) {
+    const auto* p = reinterpret_cast<const std::uint8_t*>(&v);
+    b.insert(b.end(), p, p + sizeof(T));
+    return *this;
+  }
+  Writer& str(const std::string& s) {
+    put(static_cast<std::uint32_t>(s.size()));
+    b.insert(b.end(), s.begin(), s.end());
+    return *this;
+  }
+  Writer& time(Timestamp t, const char* what) {
+    if (t < 0 || t / kSToNs > 0xFFFFFFFFll)
+      throw std::invalid_argument(std::string(what) + " stamp " + std::to_string(t) +
+                                  " ns outside ROS time [0, 2^32 s)");
+    return put(static_cast<std::uint32_t>(t / kSToNs)).put(static_cast<std::uint32_t>(t % kSToNs));
+  }
+  Writer& header(Timestamp t, const char* frame, const char* what) {
+    return put(std::uint32_t{0}).time(t, what).str(frame);
+  }
+  std::vector<std::uint8_t> b;
+};
+
+ros::Time recordTime(Timestamp t) {
+  ros::Time r;
+  r.fromNSec(static_cast<std::uint64_t>(std::max<Timestamp>(t, 1)));
+  return r;
+}
+
+}  // namespace
+
+struct RosbagWriter::Impl {
+  rosbag::Bag bag;
+  bool open = false;
+  void write(const std::string& path, const std::string& topic, Timestamp t, const KnownType& k,
+             const std::string& def, std::vector<std::uint8_t>&& bytes) {
+    if (!open) throw std::logic_error(path + ": RosbagWriter used after close()");
+    try {
+      bag.write(topic, recordTime(t), detail::BagMessage{k.datatype, k.md5, def.c_str(), std::move(bytes)});
+    } catch (const std::exception& e) {
+      throw std::runtime_error(path + ": writing " + k.datatype + " on " + topic + " failed: " + e.what());
+    }
+  }
+};
+
+RosbagWriter::RosbagWriter(const std::string& path, bool overwrite)
+    : path_(path), partial_(path + ".partial"), overwrite_(overwrite), impl_(std::make_unique<Impl>()) {
+  if (std::filesystem::exists(path) && !overwrite)
+    throw std::runtime_error(path + ": exists (refusing to overwrite)");
+  std::error_code ec;
+  std::filesystem::remove(partial_, ec);
+  try {
+    impl_->bag.open(partial_, rosbag::bagmode::Write);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(partial_ + ": cannot create the bag: " + e.what());
+  }
+  impl_->open = true;
+}
+
+RosbagWriter::~RosbagWriter() {
+  if (!impl_->open) return;
+  try {
+    impl_->bag.close();
+  } catch (...) {
+  }
+  std::error_code ec;
+  std::filesystem::remove(partial_, ec);  // incomplete: never left looking finished
+}
+
+void RosbagWriter::writeEvents(const std::string& topic, Timestamp stamp, int width, int height,
+                               const std::vector<Event>& events) {
+  Writer w;
+  w.header(stamp, "dvs", "EventArray").put(static_cast<std::uint32_t>(height)).put(static_cast<std::uint32_t>(width));
+  w.put(static_cast<std::uint32_t>(events.size()));
+  for (const Event& e : events) {
+    w.put(e.x).put(e.y).time(e.t_ns, "event").put(static_cast<std::uint8_t>(e.polarity > 0));
+  }
+  impl_->write(path_, topic, stamp, kEventArray, eventArrayDef(), std::move(w.b));
+}
+
+void RosbagWriter::writeImu(const std::string& topic, const ImuSample& s) {
+  Writer w;
+  w.header(s.t_ns, "imu", "Imu");
+  for (double q : {0.0, 0.0, 0.0, 1.0}) w.put(q);
+  w.put(-1.0);  // orientation unknown (REP 145)
+  for (int i = 0; i < 8; ++i) w.put(0.0);
+  for (int k = 0; k < 3; ++k) w.put(s.gyro[k]);
+  for (int i = 0; i < 9; ++i) w.put(0.0);
+  for (int k = 0; k < 3; ++k) w.put(s.accel[k]);
+  for (int i = 0; i < 9; ++i) w.put(0.0);
+  impl_->write(path_, topic, s.t_ns, kImu, imuDef(), std::move(w.b));
+}
+
+void RosbagWriter::writeImage(const std::string& topic, Timestamp stamp, int width, int height,
+                              const std::vector<std::uint8_t>& mono8) {
+  if (width <= 0 || height <= 0 || mono8.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height))
+    throw std::invalid_argument(path_ + ": image of " + std::to_string(mono8.size()) + " bytes is not " +
+                                std::to_string(width) + "x" + std::to_string(height) + " mono8");
+  Writer w;
+  w.header(stamp, "dvs", "Image").put(static_cast<std::uint32_t>(height)).put(static_cast<std::uint32_t>(width));
+  w.str("mono8").put(std::uint8_t{0}).put(static_cast<std::uint32_t>(width));
+  w.put(static_cast<std::uint32_t>(mono8.size()));
+  w.b.insert(w.b.end(), mono8.begin(), mono8.end());
+  impl_->write(path_, topic, stamp, kImage, imageDef(), std::move(w.b));
+}
+
+void RosbagWriter::writeCameraInfo(const std::string& topic, Timestamp stamp, const CameraModel& cam) {
+  Writer w;
+  w.header(stamp, "dvs", "CameraInfo").put(static_cast<std::uint32_t>(cam.height)).put(static_cast<std::uint32_t>(cam.width));
+  std::vector<double> D;
+  if (cam.distortion == Distortion::RadTan) {
+    w.str("plumb_bob");
+    D.assign(cam.dist.begin(), cam.dist.begin() + 5);
+  } else if (cam.distortion == Distortion::Equidistant) {
+    w.str("equidistant");
+    D.assign(cam.dist.begin(), cam.dist.begin() + 4);
+  } else {
+    w.str("plumb_bob");
+    D.assign(5, 0.0);
+  }
+  w.put(static_cast<std::uint32_t>(D.size()));
+  for (double d : D) w.put(d);
+  for (double k : {cam.fx, 0.0, cam.cx, 0.0, cam.fy, cam.cy, 0.0, 0.0, 1.0}) w.put(k);
+  for (double r : {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0}) w.put(r);
+  for (double p : {cam.fx, 0.0, cam.cx, 0.0, 0.0, cam.fy, cam.cy, 0.0, 0.0, 0.0, 1.0, 0.0}) w.put(p);
+  for (int i = 0; i < 6; ++i) w.put(std::uint32_t{0});  // binning_x, binning_y, roi offsets and size
+  w.put(std::uint8_t{0});                              // roi.do_rectify
+  impl_->write(path_, topic, stamp, kCameraInfo, cameraInfoDef(), std::move(w.b));
+}
+
+void RosbagWriter::writePose(const std::string& topic, const StampedPose& p) {
+  Writer w;
+  w.header(p.t_ns, "world", "PoseStamped");
+  const Vec3 t = p.T_w_b.translation();
+  const Eigen::Quaterniond q = p.T_w_b.quat();
+  for (double v : {t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w()}) w.put(v);
+  impl_->write(path_, topic, p.t_ns, kPoseStamped, poseStampedDef(), std::move(w.b));
+}
+
+void RosbagWriter::close() {
+  if (!impl_->open) return;
+  impl_->open = false;
+  try {
+    impl_->bag.close();
+  } catch (const std::exception& e) {
+    std::error_code ec;
+    std::filesystem::remove(partial_, ec);
+    throw std::runtime_error(partial_ + ": finishing the bag failed: " + e.what());
+  }
+  std::error_code ec;
+  std::filesystem::rename(partial_, path_, ec);
+  if (ec) throw std::runtime_error(path_ + ": cannot rename " + partial_ + " to it: " + ec.message());
 }
 
 }  // namespace gpeio::io
