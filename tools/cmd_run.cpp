@@ -30,8 +30,10 @@
 
 #if GPEIO_HAVE_PIPELINE && GPEIO_HAVE_EVAL
 #include "gpeio/core/io/output_file.h"
+#include "gpeio/core/io/tracks.h"
 #include "gpeio/core/io/tum.h"
 #include "gpeio/eval/trajectory_io.h"
+#include "gpeio/frontend/error_model.h"
 #include "gpeio/pipeline/pipeline.h"
 #endif
 
@@ -98,6 +100,12 @@ void writeTiming(const std::string& path, const std::vector<backend::StepStats>&
 /// The back-end configuration of the run; warns about what the dataset does not give.
 backend::BackendConfig runConfig(const RunOptions& o, const pipeline::RunDataset& data) {
   backend::BackendConfig cfg = pipeline::backendConfigFor(data, o.method);
+  // The observation model of the track source (the event tracker's, or what the track file
+  // declares), before the overrides.
+  if (o.tracks.empty())
+    backend::applyTrackErrorModel(cfg, frontend::eventTrackerErrorModel());
+  else if (std::filesystem::exists(o.tracks))
+    if (const auto m = io::readTrackErrorModel(o.tracks)) backend::applyTrackErrorModel(cfg, *m);
   for (const auto& s : o.sets) applyOverride(cfg, s);
   if (o.init == "gt") {
     if (!data.first_gt)

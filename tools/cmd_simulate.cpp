@@ -93,7 +93,9 @@ void writeOutputs(const std::filesystem::path& dir, const sim::SceneConfig& scen
   std::vector<io::Landmark> lms;
   for (const sim::SimLandmark& l : out.landmarks) lms.push_back({l.id, l.p_w});
   io::writeLandmarks(d + "landmarks.txt", lms);
-  io::writeTracks(d + "tracks_ideal.txt", out.tracks);
+  io::TrackErrorModel ideal_noise;  // independent N(0, pixel_sigma^2) per axis
+  ideal_noise.sigma_px = scene.tracks.pixel_sigma;
+  io::writeTracks(d + "tracks_ideal.txt", out.tracks, false, &ideal_noise);
   io::writeEcdImages(d + "images.txt", images);
   if (scene.calib.camera.distortion != Distortion::Equidistant) {
     io::writeEcdCalib(d + "calib.txt", scene.calib.camera);

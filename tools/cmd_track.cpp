@@ -25,6 +25,7 @@
 #include "gpeio/core/io/ecd.h"
 #include "gpeio/core/io/output_file.h"
 #include "gpeio/core/io/tracks.h"
+#include "gpeio/frontend/error_model.h"
 #include "gpeio/frontend/image_io.h"
 #include "gpeio/frontend/pipeline.h"
 
@@ -55,6 +56,7 @@ class SortedTrackWriter {
   explicit SortedTrackWriter(const std::string& path) : f_(path) {
     f_.write(io::kTracksHeader);
     f_.write("\n# written by gpeio track: t_ns feature_id u v (distorted pixels)\n");
+    f_.write(io::formatTrackErrorModel(frontend::eventTrackerErrorModel()) + "\n");
   }
   void add(const std::vector<FeatureObservation>& obs) { buf_.insert(buf_.end(), obs.begin(), obs.end()); }
   void flush(Timestamp bound) {

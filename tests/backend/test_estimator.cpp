@@ -799,3 +799,53 @@ TEST(Estimator, RejectsBadInput) {
 
 }  // namespace
 }  // namespace gpeio
+
+namespace gpeio::backend {
+namespace {
+
+TEST(ObservationModel, AtLambdaOneTheScaledHuberIsCeresHuberAndLambdaScalesTheNoiseVariance) {
+  const double a = 1.5;
+  double lambda = 1;
+  const ScaledHuberLoss scaled(a, &lambda);
+  const ceres::HuberLoss huber(a);
+  for (double s : {0.0, 0.5, 2.25, 3.0, 50.0}) {
+    double r1[3], r2[3];
+    scaled.Evaluate(s, r1);
+    huber.Evaluate(s, r2);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(r1[k], r2[k], 1e-12) << "s " << s << " k " << k;
+  }
+  // lambda = 4: the loss of a residual whose noise variance is 4x, i.e. H(s / 4), with its
+  // derivatives in s (checked by central differences).
+  lambda = 4;
+  for (double s : {1.0, 8.0, 9.5, 40.0}) {
+    double r[3], rp[3], rm[3], h[3];
+    const double e = 1e-5;
+    scaled.Evaluate(s, r);
+    huber.Evaluate(s / 4, h);
+    EXPECT_NEAR(r[0], h[0], 1e-12);
+    scaled.Evaluate(s + e, rp);
+    scaled.Evaluate(s - e, rm);
+    EXPECT_NEAR(r[1], (rp[0] - rm[0]) / (2 * e), 1e-7) << "s " << s;
+    EXPECT_NEAR(r[2], (rp[1] - rm[1]) / (2 * e), 1e-6) << "s " << s;
+  }
+}
+
+TEST(ObservationModel, KappaSumsTheCorrelationWithTheEarlierAndTheExpectedLaterObservations) {
+  std::vector<Observation> earlier(2);
+  earlier[0].t_ns = 0;
+  earlier[1].t_ns = 100'000'000;  // 0.1 s
+  const Timestamp t = 200'000'000;
+  const double share = 0.6, tau = 0.2, spacing = 0.05;
+  // The later ones: one every 0.05 s, sum_k exp(-0.05 k / 0.2).
+  double later = 0;
+  for (int k = 1; k < 2000; ++k) later += std::exp(-spacing * k / tau);
+  EXPECT_NEAR(correlatedNoiseScale({}, t, share, tau, spacing), 1 + share * later, 1e-9);
+  const double expect = 1 + share * (later + std::exp(-0.1 / tau) + std::exp(-0.2 / tau));
+  EXPECT_NEAR(correlatedNoiseScale(earlier, t, share, tau, spacing), expect, 1e-9);
+  EXPECT_DOUBLE_EQ(correlatedNoiseScale(earlier, t, 0, tau, spacing), 1.0);  // independent
+  // Observed rarely (every 10 s) and long after the others: independent of them.
+  EXPECT_NEAR(correlatedNoiseScale(earlier, 100 * kSToNs, share, tau, 10.0), 1.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace gpeio::backend

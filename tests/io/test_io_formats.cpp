@@ -269,6 +269,43 @@ TEST(IoTracks, RejectsBadFiles) {
   EXPECT_EQ(ok[0].pixel.x(), 15.0);
 }
 
+TEST(IoTracks, TheDeclaredErrorModelRoundTripsAndIsAbsentFromOlderFiles) {
+  const std::string d = test::makeTempDir("io_tracks_model");
+  std::vector<FeatureObservation> obs(1);
+  obs[0].t_ns = 5;
+  obs[0].pixel = {1, 2};
+  TrackErrorModel m;
+  m.sigma_px = 0.27;
+  m.corr_share = 0.6;
+  m.corr_time_s = 0.125;
+  writeTracks(d + "/with.txt", obs, false, &m);
+  const auto back = readTrackErrorModel(d + "/with.txt");
+  ASSERT_TRUE(back.has_value());
+  EXPECT_EQ(back->sigma_px, 0.27);
+  EXPECT_EQ(back->corr_share, 0.6);
+  EXPECT_EQ(back->corr_time_s, 0.125);
+  TrackReader r(d + "/with.txt");
+  FeatureObservation o;
+  ASSERT_TRUE(r.next(o));
+  ASSERT_TRUE(r.errorModel().has_value());
+  EXPECT_EQ(r.errorModel()->corr_share, 0.6);
+  writeTracks(d + "/without.txt", obs);
+  EXPECT_FALSE(readTrackErrorModel(d + "/without.txt").has_value());
+  m.corr_share = 1;  // a fully correlated error carries no information: refused
+  EXPECT_THROW(writeTracks(d + "/bad.txt", obs, false, &m), std::invalid_argument);
+}
+
+TEST(IoTracks, AMalformedErrorModelIsRefusedNamingFileAndLine) {
+  const std::string d = test::makeTempDir("io_tracks_model");
+  const std::string h = "# gpeio tracks v1\n# t_ns feature_id u v\n";
+  const std::string a = writeRaw(d, "a.txt", h + "# error model: sigma_px 0.3 corr_share 0.5\n1 0 1 1\n");
+  expectParseError([&] { readTrackErrorModel(a); }, a, 3, "expected 6 columns");
+  const std::string b = writeRaw(d, "b.txt", h + "# error model: sigma_px 0.3 corr_share 1.5 corr_time_s 0.2\n");
+  expectParseError([&] { readTracks(b); }, b, 3, "error model out of range");
+  const std::string c = writeRaw(d, "c.txt", h + "# error model: sigma 0.3 corr_share 0.5 corr_time_s 0.2\n");
+  expectParseError([&] { readTrackErrorModel(c); }, c, 3, "error model must read");
+}
+
 TEST(IoTracks, RefusesAPixelOutsideTheImageNamingFileLineAndSize) {
   const std::string d = test::makeTempDir("io_tracks");
   const CameraModel cam = test::ecdDavis240();  // 240x180

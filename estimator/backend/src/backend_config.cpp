@@ -68,6 +68,10 @@ void BackendConfig::validate() const {
   if (!(gp_visual_bias_jacobian_start_s >= 0) || !std::isfinite(gp_visual_bias_jacobian_start_s))
     bad("gp_visual_bias_jacobian_start_s", "must be >= 0 and finite");
   inRange("max_obs_per_interval", max_obs_per_interval, 1, 1e6);
+  if (!(obs_corr_share >= 0 && obs_corr_share < 1))
+    bad("obs_corr_share", "must be in [0, 1) (0: independent observation errors)");
+  if (!(obs_corr_time_s > 0 && obs_corr_time_s <= 1e3))
+    bad("obs_corr_time_s", "must be in (0, 1000] s");
   if (!(ct_interp_uncertainty >= 0 && ct_interp_uncertainty <= 1e6))
     bad("ct_interp_uncertainty", "must be in [0, 1e6] (0: off, 1: the WNOA posterior)");
   if (marginalize_obs_horizon_knots < 0) bad("marginalize_obs_horizon_knots", "must be >= 0");
@@ -170,6 +174,12 @@ void BackendConfig::validate() const {
   nonNegative("gp.prior_weight", gp.prior_weight);
   nonNegative("gp.jitter", gp.jitter);
   inRange("gp.cache_capacity", gp.cache_capacity, 1, 1e6);
+}
+
+void applyTrackErrorModel(BackendConfig& cfg, const io::TrackErrorModel& m) {
+  cfg.pixel_sigma = m.sigma_px;
+  cfg.obs_corr_share = m.corr_share;
+  cfg.obs_corr_time_s = m.corr_time_s;
 }
 
 }  // namespace gpeio::backend

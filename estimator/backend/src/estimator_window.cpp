@@ -36,6 +36,20 @@
 
 namespace gpeio::backend {
 
+void ScaledHuberLoss::Evaluate(double s, double rho[3]) const {
+  const double l = *lambda_, x = s / l, b = a_ * a_;
+  if (x <= b) {
+    rho[0] = x;
+    rho[1] = 1 / l;
+    rho[2] = 0;
+  } else {
+    const double r = std::sqrt(x);
+    rho[0] = 2 * a_ * r - b;
+    rho[1] = a_ / (r * l);
+    rho[2] = -rho[1] / (2 * x * l);
+  }
+}
+
 void Estimator::attachObservations(const Interval& iv) {
   const Timestamp min_gap = cfg_.knot_dt_ns / std::max(1, cfg_.max_obs_per_interval);
   // The factors of landmarks already in the problem are made once all of the interval's
@@ -65,11 +79,30 @@ void Estimator::attachObservations(const Interval& iv) {
     o.t_ns = fo.t_ns;
     o.xn = fo.normalized;
     if (cfg_.whiten_distortion) o.W = distortionWhitening(cfg_.calib.camera, o.xn, proj_.focal_px);
+    if (cfg_.obs_corr_share > 0) {
+      o.noise_scale = correlatedNoiseScale(l.obs, o.t_ns, cfg_.obs_corr_share, cfg_.obs_corr_time_s,
+                                           toSeconds(min_gap));
+      o.W /= std::sqrt(o.noise_scale);
+    }
     o.interval = iv.index;
     l.obs.push_back(o);
     if (l.in_problem) to_add.emplace_back(&l, l.obs.size() - 1);
   }
   for (const auto& [l, index] : to_add) addProjection(*l, l->obs[index]);
+}
+
+double correlatedNoiseScale(const std::vector<Observation>& earlier, Timestamp t_ns,
+                            double share, double time_s, double spacing_s) {
+  // Row sum of the error correlation over the landmark's kept observations: the earlier ones
+  // as they are, the later ones (not known yet) as a track that keeps being observed every
+  // spacing_s, sum_k exp(-k spacing / T) = 1 / (exp(spacing / T) - 1).
+  double sum = 1 / std::expm1(spacing_s / time_s);
+  for (auto it = earlier.rbegin(); it != earlier.rend(); ++it) {
+    const double term = std::exp(-toSeconds(t_ns - it->t_ns) / time_s);
+    if (term < 1e-3) break;  // time-ordered: every earlier one is smaller still
+    sum += term;
+  }
+  return 1 + share * sum;
 }
 
 void Estimator::addProjection(Landmark& l, Observation& o) {
@@ -86,7 +119,12 @@ void Estimator::addProjection(Landmark& l, Observation& o) {
                                   static_cast<int>(at - f.blocks.begin()), anchor->second);
   }
   o.spec = withFirstEstimates(f, &l);
-  o.spec.loss = huber_.get();
+  if (cfg_.obs_track_noise) {
+    if (!l.loss) l.loss = std::make_unique<ScaledHuberLoss>(cfg_.huber_px, &l.noise_lambda);
+    o.spec.loss = l.loss.get();
+  } else {
+    o.spec.loss = huber_.get();
+  }
   o.residual = problem_->AddResidualBlock(o.spec.cost, o.spec.loss, o.spec.blocks);
 }
 

@@ -71,7 +71,48 @@ std::vector<StampedPose> readTrajectory(const std::string& path) {
 
 // ------------------------------------------------------------------------------ tracks
 
-void writeTracks(const std::string& path, const std::vector<FeatureObservation>& obs, bool overwrite) {
+namespace {
+
+constexpr std::string_view kErrorModelPrefix = "# error model:";
+
+bool validErrorModel(const TrackErrorModel& m) {
+  return m.sigma_px > 0 && m.sigma_px < 1e3 && m.corr_share >= 0 && m.corr_share < 1 &&
+         m.corr_time_s > 0 && m.corr_time_s <= 1e3;
+}
+
+/// Parses `# error model: sigma_px S corr_share C corr_time_s T` (lr names the line).
+TrackErrorModel parseErrorModel(const LineReader& lr, std::string_view line) {
+  line.remove_prefix(kErrorModelPrefix.size());
+  std::string_view f[6];
+  while (!line.empty() && line.front() == ' ') line.remove_prefix(1);
+  requireFields(lr, line, ' ', f, 6, "sigma_px S corr_share C corr_time_s T");
+  if (f[0] != "sigma_px" || f[2] != "corr_share" || f[4] != "corr_time_s")
+    lr.fail("error model must read 'sigma_px S corr_share C corr_time_s T'");
+  TrackErrorModel m;
+  m.sigma_px = fieldDouble(lr, f[1], "sigma_px");
+  m.corr_share = fieldDouble(lr, f[3], "corr_share");
+  m.corr_time_s = fieldDouble(lr, f[5], "corr_time_s");
+  if (!validErrorModel(m))
+    lr.fail("error model out of range (sigma_px in (0, 1000), corr_share in [0, 1), "
+            "corr_time_s in (0, 1000])");
+  return m;
+}
+
+}  // namespace
+
+std::string formatTrackErrorModel(const TrackErrorModel& m) {
+  if (!validErrorModel(m))
+    throw std::invalid_argument("track error model out of range: sigma_px " +
+                                formatDouble(m.sigma_px) + ", corr_share " +
+                                formatDouble(m.corr_share) + ", corr_time_s " +
+                                formatDouble(m.corr_time_s));
+  return std::string(kErrorModelPrefix) + " sigma_px " + formatDouble(m.sigma_px) +
+         " corr_share " + formatDouble(m.corr_share) + " corr_time_s " +
+         formatDouble(m.corr_time_s);
+}
+
+void writeTracks(const std::string& path, const std::vector<FeatureObservation>& obs, bool overwrite,
+                 const TrackErrorModel* model) {
   std::vector<std::size_t> order(obs.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(),
@@ -83,6 +124,7 @@ void writeTracks(const std::string& path, const std::vector<FeatureObservation>&
   }
   TextOut out(path, overwrite);
   out.str(kTracksHeader).str("\n# t_ns feature_id u v  (u v distorted pixels)\n");
+  if (model) out.str(formatTrackErrorModel(*model)).ch('\n');
   for (std::size_t i : order) {
     const FeatureObservation& o = obs[i];
     out.integer(o.t_ns).ch(' ').integer(o.feature_id).vec(o.pixel).ch('\n');
@@ -116,7 +158,10 @@ bool TrackReader::next(FeatureObservation& obs) {
   if (!header_done_) readHeader();
   std::string_view line;
   while (lines_.next(line)) {
-    if (isBlankOrComment(line)) continue;
+    if (isBlankOrComment(line)) {
+      if (!any_ && line.rfind(kErrorModelPrefix, 0) == 0) error_model_ = parseErrorModel(lines_, line);
+      continue;
+    }
     std::string_view f[4];
     requireFields(lines_, line, ' ', f, 4, "t_ns feature_id u v");
     FeatureObservation o;
@@ -154,6 +199,19 @@ std::vector<FeatureObservation> readTracks(const std::string& path, const Camera
   FeatureObservation o;
   while (r.next(o)) out.push_back(o);
   return out;
+}
+
+}  // namespace gpeio::io
+
+namespace gpeio::io {
+
+std::optional<TrackErrorModel> readTrackErrorModel(const std::string& path) {
+  LineReader lines(path);
+  std::string_view line;
+  if (!lines.next(line)) return std::nullopt;
+  while (lines.next(line) && isBlankOrComment(line))
+    if (line.rfind(kErrorModelPrefix, 0) == 0) return parseErrorModel(lines, line);
+  return std::nullopt;
 }
 
 }  // namespace gpeio::io

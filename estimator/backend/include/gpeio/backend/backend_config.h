@@ -9,6 +9,7 @@
 
 #include "gpeio/backend/triangulation.h"
 #include "gpeio/core/camera.h"
+#include "gpeio/core/io/tracks.h"
 #include "gpeio/inertial/gp_preintegration.h"
 #include "gpeio/inertial/inertial_config.h"
 
@@ -113,7 +114,24 @@ struct BackendConfig {
   /// 3.68 / 5.75 -> 3.52 / 4.66 and 0.012 -> 0.010 % (reports/backend/ct_interp_uncertainty.md).
   bool ct_interp_shared = true;
   int max_obs_per_interval = 3;       ///< per feature and grid interval (kept spread in time)
-  double chi2_gate = 9.21;            ///< 99 % for 2 dof on whitened residuals
+  /// The observation errors of one track correlate in time (estimator/backend/README.md,
+  /// "Observation model"): by obs_corr_share * exp(-dt / obs_corr_time_s) for two
+  /// observations dt apart. Each kept observation then counts as 1 / kappa of an independent
+  /// one: its pixel variance is kappa pixel_sigma^2, kappa = 1 + obs_corr_share * (the sum of
+  /// exp(-dt / obs_corr_time_s) over its landmark's earlier kept observations, plus the same
+  /// sum for the later ones at the sub-sampling rate). 0: independent errors. `gpeio run`
+  /// takes pixel_sigma and both from the track source (the event tracker's measured model,
+  /// or a track file's `# error model` line) unless they are set.
+  double obs_corr_share = 0;
+  double obs_corr_time_s = 0.2;       ///< s, the correlation time of the tracker's errors
+  /// Each landmark's observations get its own noise level lambda pixel_sigma^2, estimated
+  /// after every solve from its whitened residuals (lambda = max(1, (4 + sum kappa r^2) /
+  /// (4 + 2 n - 3)) over its n inlier observations): a track that the tracker follows worse
+  /// than the model says (an occlusion edge, a weak texture) is believed less.
+  bool obs_track_noise = false;
+  /// 99 % for 2 dof: an observation whose error over pixel_sigma (and the pose's uncertainty)
+  /// exceeds it is removed; kappa and lambda do not widen the gate.
+  double chi2_gate = 9.21;
   int max_outliers_per_track = 3;     ///< a track with more gated observations is dropped
   TriangulationConfig triangulation{};
   int min_track_obs = 4;
@@ -248,5 +266,8 @@ struct BackendConfig {
   int initKnots() const;
   int initMaxKnots() const;
 };
+
+/// The observation model of a track source (its pixel sigma and error correlation) into cfg.
+void applyTrackErrorModel(BackendConfig& cfg, const io::TrackErrorModel& m);
 
 }  // namespace gpeio::backend

@@ -78,6 +78,13 @@ struct FailureEvent {
   std::string what;
 };
 
+/// kappa of an observation at t_ns whose landmark has the (time-ordered) earlier kept
+/// observations `earlier` and will be observed every spacing_s: its pixel variance over
+/// pixel_sigma^2 for errors that correlate by share exp(-dt / time_s)
+/// (BackendConfig::obs_corr_share; estimator/backend/README.md, "Observation model").
+double correlatedNoiseScale(const std::vector<Observation>& earlier, Timestamp t_ns,
+                            double share, double time_s, double spacing_s);
+
 class Estimator {
  public:
   explicit Estimator(const BackendConfig& cfg);

@@ -117,9 +117,25 @@ struct Observation {
   /// Observations of its landmark in its interval when its factor was made (itself included;
   /// BackendConfig::ct_interp_shared).
   int interval_count = 1;
+  /// Its pixel variance over pixel_sigma^2 (BackendConfig::obs_corr_share; W carries
+  /// 1 / sqrt of it): the outlier gate tests the error against pixel_sigma alone.
+  double noise_scale = 1;
   ceres::ResidualBlockId residual = nullptr;    ///< null until it is in the problem
   FactorSpec spec;
   bool outlier = false;
+};
+
+/// Huber loss of a residual whose noise variance is scaled by *lambda (read at every
+/// evaluation): rho(s) = H(s / lambda), H Ceres' Huber loss of threshold huber. It carries a
+/// landmark's own noise level (BackendConfig::obs_track_noise) without remaking its factors.
+class ScaledHuberLoss : public ceres::LossFunction {
+ public:
+  ScaledHuberLoss(double huber, const double* lambda) : a_(huber), lambda_(lambda) {}
+  void Evaluate(double s, double rho[3]) const override;
+
+ private:
+  double a_;
+  const double* lambda_;
 };
 
 struct Landmark {
@@ -133,6 +149,10 @@ struct Landmark {
   /// it is marginalized.
   bool in_prior = false;
   int outliers = 0;
+  /// Its observations' noise variance over the model's (>= 1), from its own residuals
+  /// (BackendConfig::obs_track_noise), and the loss that applies it.
+  double noise_lambda = 1;
+  std::unique_ptr<ScaledHuberLoss> loss;
   std::vector<Observation> obs;  ///< time-ordered
 };
 

@@ -9,6 +9,7 @@
 // "<file>:<line>: <what>".
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,11 +21,24 @@ namespace gpeio::io {
 
 constexpr const char* kTracksHeader = "# gpeio tracks v1";
 
+/// What the source of a track file declares about its pixel errors, in an optional header line
+/// `# error model: sigma_px S corr_share C corr_time_s T` (before the first observation): per
+/// axis a standard deviation S, and a correlation C exp(-dt / T) between two observations of
+/// one track dt apart (C = 0: independent). The back-end's observation model
+/// (BackendConfig::pixel_sigma, obs_corr_share, obs_corr_time_s) follows it unless set.
+struct TrackErrorModel {
+  double sigma_px = 0.5;     ///< px per axis
+  double corr_share = 0;     ///< in [0, 1)
+  double corr_time_s = 0.2;  ///< s, > 0
+};
+/// The header line for m, without the newline; throws std::invalid_argument when m is invalid.
+std::string formatTrackErrorModel(const TrackErrorModel& m);
+
 /// Writes the observations sorted by t_ns (stable: equal times keep their order; the input
 /// need not be sorted). Throws std::invalid_argument on a negative id or non-finite pixel.
 /// u v are written as shortest round-trip decimals, so reading gives the same doubles.
 void writeTracks(const std::string& path, const std::vector<FeatureObservation>& obs,
-                 bool overwrite = false);
+                 bool overwrite = false, const TrackErrorModel* model = nullptr);
 
 /// Streaming reader. With a camera, `normalized` is filled by camera->undistortToNormalized
 /// (the camera must outlive the reader); without one it is set to NaN.
@@ -36,6 +50,9 @@ class TrackReader {
   const std::string& name() const { return lines_.name(); }
   /// Refuse pixels outside a width x height image (also set from a camera with a size).
   void requireInImage(int width, int height);
+  /// The header's error model once the first observation was read (or the file ended);
+  /// empty when the file declares none.
+  const std::optional<TrackErrorModel>& errorModel() const { return error_model_; }
 
  private:
   void readHeader();
@@ -45,7 +62,12 @@ class TrackReader {
   Timestamp last_t_ = 0;
   bool any_ = false;
   bool header_done_ = false;
+  std::optional<TrackErrorModel> error_model_;
 };
+
+/// The error model a track file declares in its header (empty when none); reads only the
+/// header. Throws ParseError naming the file and line on a malformed error-model line.
+std::optional<TrackErrorModel> readTrackErrorModel(const std::string& path);
 
 /// All observations of a track file.
 std::vector<FeatureObservation> readTracks(const std::string& path,

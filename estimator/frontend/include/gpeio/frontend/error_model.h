@@ -1,0 +1,21 @@
+// The event tracker's pixel-error model, as measured against the simulator's truth on the four
+// consistency scenes (reports/frontend/track_error_process.md; estimator/backend/README.md,
+// "Observation model"): `gpeio track` declares it in its track files and `gpeio run` from
+// events hands it to the back-end.
+#pragma once
+
+#include "gpeio/core/io/tracks.h"
+
+namespace gpeio::frontend {
+
+/// Marginal error per axis and the correlation of two observations of one track dt apart,
+/// corr_share exp(-dt / corr_time_s), fitted to the error autocorrelation over 5 ms - 0.5 s.
+inline io::TrackErrorModel eventTrackerErrorModel() {
+  io::TrackErrorModel m;
+  m.sigma_px = 0.27;
+  m.corr_share = 0.6;
+  m.corr_time_s = 0.2;
+  return m;
+}
+
+}  // namespace gpeio::frontend
