@@ -8,10 +8,12 @@
 gpeio_add_test(test_io_fuzz_replay SOURCES test_fuzz_replay.cpp fuzz_entry.cpp fuzz_replay.cpp
                LIBS gpeio::core)
 
-# The study loader lives in the CLI (tools/study_plan.cpp); its one source file is compiled in.
+# The study loader lives in gpeio::harness (tools/harness/src/study_plan.cpp); its one source
+# file is compiled in.
 if(TARGET gpeio_simulator)
-  add_library(gpeio_fuzz_loaders STATIC fuzz_loaders.cpp ${PROJECT_SOURCE_DIR}/tools/study_plan.cpp)
-  target_include_directories(gpeio_fuzz_loaders PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+  add_library(gpeio_fuzz_loaders STATIC fuzz_loaders.cpp ${PROJECT_SOURCE_DIR}/tools/harness/src/study_plan.cpp)
+  target_include_directories(gpeio_fuzz_loaders PRIVATE ${PROJECT_SOURCE_DIR}/tools
+                           ${PROJECT_SOURCE_DIR}/tools/harness/include)
   target_compile_definitions(gpeio_fuzz_loaders PRIVATE GPEIO_HAVE_SIMULATOR=1)
   target_link_libraries(gpeio_fuzz_loaders PUBLIC gpeio::simulator yaml-cpp PRIVATE gpeio_warnings)
   gpeio_add_test(test_loaders_fuzz_replay SOURCES test_loaders_fuzz_replay.cpp fuzz_replay.cpp
@@ -46,4 +48,14 @@ if(GPEIO_BUILD_FUZZERS)
     endif()
     add_dependencies(fuzzers fuzz_${_name})
   endforeach()
+endif()
+# MVSEC HDF5 reader (fuzz_mvsec.h): the gcc replay always; fuzz_mvsec with the fuzzers.
+add_library(gpeio_fuzz_mvsec STATIC fuzz_mvsec.cpp)
+target_link_libraries(gpeio_fuzz_mvsec PUBLIC gpeio::core PkgConfig::GPEIO_HDF5 PRIVATE gpeio_warnings)
+gpeio_add_test(test_mvsec_fuzz_replay SOURCES test_mvsec_fuzz_replay.cpp fuzz_replay.cpp LIBS gpeio_fuzz_mvsec)
+if(GPEIO_BUILD_FUZZERS)
+  add_executable(fuzz_mvsec fuzz_mvsec_libfuzzer.cpp)
+  target_link_options(fuzz_mvsec PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(fuzz_mvsec PRIVATE gpeio_fuzz_mvsec gpeio_warnings)
+  add_dependencies(fuzzers fuzz_mvsec)
 endif()

@@ -1,5 +1,5 @@
 // Study-file loading and run-list expansion (see study_plan.h).
-#include "study_plan.h"
+#include "gpeio/harness/study_plan.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -89,6 +90,15 @@ std::vector<std::string> splitPlus(const std::string& name) {
   }
 }
 
+constexpr std::size_t kSaturated = std::numeric_limits<std::size_t>::max();
+std::size_t saturatingMul(std::size_t a, std::size_t b) {
+  return b != 0 && a > kSaturated / b ? kSaturated : a * b;
+}
+std::size_t saturatingAdd(std::size_t a, std::size_t b) { return a > kSaturated - b ? kSaturated : a + b; }
+std::string countText(std::size_t n) {
+  return n == kSaturated ? "more than " + std::to_string(n) : std::to_string(n);
+}
+
 void checkParamName(const std::string& file, const YAML::Node& n, const std::string& name) {
   try {
     for (const std::string& part : splitPlus(name)) paramKind(part);
@@ -152,7 +162,7 @@ Study loadStudy(const std::string& path, const std::string& default_scene_dir) {
   const std::set<std::string> known = {"name",       "description", "scene_dir", "scenes",
                                        "duration_s", "methods",     "seeds",     "input",
                                        "init",       "sweep_mode",  "sweeps",    "set",
-                                       "timeout_s",  "diverge_threshold_m"};
+                                       "timeout_s",  "diverge_threshold_m", "execution"};
   for (const auto& kv : root) {
     if (!known.count(kv.first.Scalar())) failAt(path, kv.first, kv.first.Scalar(), "unknown key");
   }
@@ -241,6 +251,7 @@ Study loadStudy(const std::string& path, const std::string& default_scene_dir) {
   choice("input", &s.input, {"ideal", "events"});
   choice("init", &s.init, {"auto", "gt"});
   choice("sweep_mode", &s.sweep_mode, {"grid", "one_at_a_time"});
+  choice("execution", &s.execution, {"processes", "in_process"});
   // imu_noise_scale values (alone or in an a+b name) are numbers >= 0.
   const auto checkScale = [&](const std::string& name, const YAML::Node& v, const std::string& key) {
     if (name.find("imu_noise_scale") != std::string::npos && !(number(path, v, key) >= 0)) {
@@ -388,6 +399,15 @@ void checkBackendConfig(const Study& s, const std::string& scene, const std::str
 #endif
 
 std::vector<RunSpec> expandStudy(const Study& s, bool check_backend) {
+  if (const std::size_t n = plannedRunCount(s); n > kMaxRuns) {
+    throw std::runtime_error(s.file + ": the study expands to " + countText(n) + " runs (" +
+                             std::to_string(s.scene_names.size()) + " scenes x " +
+                             countText(sweepPointCount(s)) + " sweep points x " +
+                             std::to_string(s.methods.size()) + " methods x " +
+                             std::to_string(s.seeds.size()) + " seeds), more than the " +
+                             std::to_string(kMaxRuns) + " a study may have; split it into "
+                             "several studies or sweep one_at_a_time");
+  }
   std::vector<RunSpec> runs;
   std::set<std::string> ids;
   struct Validated {
@@ -512,13 +532,42 @@ std::vector<RunSpec> shardRuns(const std::vector<RunSpec>& runs, int i, int n) {
 }
 
 std::pair<int, int> parseShard(const std::string& text) {
-  int i = -1, n = -1;
-  char tail = 0;
-  if (std::sscanf(text.c_str(), "%d/%d%c", &i, &n, &tail) != 2 || n < 1 || i < 0 || i >= n) {
-    throw std::runtime_error("--shard expects I/N with 0 <= I < N (0-based, like "
-                             "SLURM_ARRAY_TASK_ID), got '" + text + "'");
-  }
+  const auto refuse = [&](const std::string& why) -> std::pair<int, int> {
+    throw std::runtime_error("--shard expects I/N with 0 <= I < N <= " + std::to_string(kMaxShards) +
+                             " (0-based I, like SLURM_ARRAY_TASK_ID), got '" + text + "': " + why);
+  };
+  // Digits only: no sign, space, "0x" or trailing text (sscanf's %d accepted "1/2x", " 1/2").
+  const auto number = [&](const std::string& part, const char* name) {
+    if (part.empty() || part.size() > 9 ||
+        part.find_first_not_of("0123456789") != std::string::npos) {
+      refuse(std::string(name) + " is not a non-negative integer");
+    }
+    return std::stoi(part);
+  };
+  const std::size_t slash = text.find('/');
+  if (slash == std::string::npos) return refuse("no '/'");
+  const int i = number(text.substr(0, slash), "I");
+  const int n = number(text.substr(slash + 1), "N");
+  if (n < 1) return refuse("N must be >= 1");
+  if (n > kMaxShards) return refuse("N is above " + std::to_string(kMaxShards));
+  if (i >= n) return refuse("I must be < N");
   return {i, n};
+}
+
+std::size_t sweepPointCount(const Study& s) {
+  if (s.sweeps.empty()) return 1;
+  std::size_t points = s.sweep_mode == "one_at_a_time" ? 0 : 1;
+  for (const auto& sw : s.sweeps) {
+    points = s.sweep_mode == "one_at_a_time" ? saturatingAdd(points, sw.second.size())
+                                             : saturatingMul(points, sw.second.size());
+  }
+  return points;
+}
+
+std::size_t plannedRunCount(const Study& s) {
+  return saturatingMul(saturatingMul(saturatingMul(s.scene_names.size(), sweepPointCount(s)),
+                                     s.methods.size()),
+                       s.seeds.size());
 }
 
 }  // namespace gpeio::tools::study

@@ -15,6 +15,10 @@
 //                                 reads tracks_ideal.txt; events: full rendering, the run
 //                                 uses its own front-end on the events
 //   init: auto | gt               `gpeio run --init` (default auto)
+//   execution: processes | in_process   processes (default): `gpeio simulate` and `gpeio run`
+//                                 as two child processes over the dataset folder in text;
+//                                 in_process: one child process simulates and runs, the
+//                                 events and frames in memory (same metrics, tools/harness/README.md)
 //   sweep_mode: grid | one_at_a_time   grid (default): cartesian product of all sweeps;
 //                                 one_at_a_time: each sweep varies alone (others at the
 //                                 scene / back-end defaults)
@@ -65,6 +69,7 @@ struct Study {
   double duration_s = 0;
   std::vector<double> scene_duration_s;  ///< per scene (same order as scene_names)
   std::string input = "ideal", init = "auto", sweep_mode = "grid";
+  std::string execution = "processes";  ///< processes | in_process (not in the study hash)
   std::vector<std::pair<std::string, std::vector<std::string>>> sweeps;  ///< file order
   std::vector<Param> fixed;
   double timeout_s = 900, diverge_threshold_m = 10;
@@ -87,7 +92,8 @@ struct RunSpec {
 /// default_scene_dir is used when the study has no scene_dir.
 Study loadStudy(const std::string& path, const std::string& default_scene_dir);
 
-/// Order: scene, sweep point, method, seed (all in file order). Validates every scene with
+/// Order: scene, sweep point, method, seed (all in file order). Refuses a study of more than
+/// kMaxRuns runs (before expanding it). Validates every scene with
 /// its overrides (throws naming the key) and resolves imu_noise_scale into scene densities.
 /// check_backend: also validate each run's effective back-end configuration (false when
 /// another executable runs the back-end step and its keys are its own).
@@ -96,8 +102,19 @@ std::vector<RunSpec> expandStudy(const Study& s, bool check_backend = true);
 /// Hash of the study's identity (name and every run's canonical text), 16 hex digits.
 std::string studyHash(const Study& s, const std::vector<RunSpec>& runs);
 
-/// Runs with index % n == i (0 <= i < n). "I/N" parsing: parseShard.
+/// Most runs a study may expand to (expandStudy refuses more, naming the factors).
+constexpr std::size_t kMaxRuns = 100000;
+/// Most shards of --shard I/N.
+constexpr int kMaxShards = 100000;
+/// Sweep points of the study (grid: the product of the value counts; one_at_a_time: their
+/// sum), and its runs (scenes x points x methods x seeds); both saturate at SIZE_MAX.
+std::size_t sweepPointCount(const Study& s);
+std::size_t plannedRunCount(const Study& s);
+
+/// Runs with index % n == i (0 <= i < n).
 std::vector<RunSpec> shardRuns(const std::vector<RunSpec>& runs, int i, int n);
+/// "I/N" of --shard: decimal digits only, 0 <= I < N <= kMaxShards; anything else throws
+/// std::runtime_error naming the text and what is wrong.
 std::pair<int, int> parseShard(const std::string& text);
 
 /// FNV-1a 64 followed by a splitmix64 finalizer.
