@@ -92,7 +92,7 @@ json backendConfigJson(const backend::BackendConfig& c) {
   GPEIO_FIELD(preint_pose_uncertainty) GPEIO_FIELD(gp_visual_bias_jacobian)
   GPEIO_FIELD(gp_visual_bias_jacobian_start_s) GPEIO_FIELD(ct_segment_cache)
   GPEIO_FIELD(ct_gyro_rotation) GPEIO_FIELD(ct_interp_uncertainty)
-  GPEIO_FIELD(ct_interp_shared) GPEIO_FIELD(max_obs_per_interval) GPEIO_FIELD(obs_corr_share) GPEIO_FIELD(obs_corr_time_s) GPEIO_FIELD(obs_track_noise) GPEIO_FIELD(chi2_gate)
+  GPEIO_FIELD(ct_interp_shared) GPEIO_FIELD(max_obs_per_interval) GPEIO_FIELD(obs_corr_share) GPEIO_FIELD(obs_corr_time_s) GPEIO_FIELD(chi2_gate)
   GPEIO_FIELD(max_outliers_per_track)
   j["triangulation"] = triangulationJson(c.triangulation);
   GPEIO_FIELD(min_track_obs) GPEIO_FIELD(max_landmarks) GPEIO_FIELD(solve_every_knots)

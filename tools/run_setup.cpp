@@ -41,7 +41,6 @@ const std::map<std::string, std::string>& overrideKeys() {
       {"max_obs_per_interval", "observations kept per feature and grid interval (default 3)"},
       {"obs_corr_share", "correlated share of the tracker's pixel error (0: independent)"},
       {"obs_corr_time_s", "correlation time of the tracker's pixel error, s (default 0.2)"},
-      {"obs_track_noise", "1: each landmark's noise level from its own residuals (default 0)"},
       {"imu_noise_scale", "multiply all four IMU noise densities the estimator assumes"},
       {"chi2_gate", "chi-square gate on whitened 2-D residuals (default 9.21)"},
       {"num_threads", "Ceres threads (default 1)"},
@@ -123,7 +122,6 @@ void applyOverride(backend::BackendConfig& cfg, const std::string& assignment) {
   else if (key == "max_obs_per_interval") cfg.max_obs_per_interval = parseInt(key, value);
   else if (key == "obs_corr_share") cfg.obs_corr_share = parseNumber(key, value);
   else if (key == "obs_corr_time_s") cfg.obs_corr_time_s = parseNumber(key, value);
-  else if (key == "obs_track_noise") cfg.obs_track_noise = parseInt(key, value) != 0;
   else if (key == "fej") cfg.fej = parseInt(key, value);
   else if (key == "marginalize_min_parallax_deg") cfg.marginalize_min_parallax_deg = parseNumber(key, value);
   else if (key == "low_parallax_into_prior") cfg.low_parallax_into_prior = parseInt(key, value) != 0;

@@ -803,33 +803,6 @@ TEST(Estimator, RejectsBadInput) {
 namespace gpeio::backend {
 namespace {
 
-TEST(ObservationModel, AtLambdaOneTheScaledHuberIsCeresHuberAndLambdaScalesTheNoiseVariance) {
-  const double a = 1.5;
-  double lambda = 1;
-  const ScaledHuberLoss scaled(a, &lambda);
-  const ceres::HuberLoss huber(a);
-  for (double s : {0.0, 0.5, 2.25, 3.0, 50.0}) {
-    double r1[3], r2[3];
-    scaled.Evaluate(s, r1);
-    huber.Evaluate(s, r2);
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(r1[k], r2[k], 1e-12) << "s " << s << " k " << k;
-  }
-  // lambda = 4: the loss of a residual whose noise variance is 4x, i.e. H(s / 4), with its
-  // derivatives in s (checked by central differences).
-  lambda = 4;
-  for (double s : {1.0, 8.0, 9.5, 40.0}) {
-    double r[3], rp[3], rm[3], h[3];
-    const double e = 1e-5;
-    scaled.Evaluate(s, r);
-    huber.Evaluate(s / 4, h);
-    EXPECT_NEAR(r[0], h[0], 1e-12);
-    scaled.Evaluate(s + e, rp);
-    scaled.Evaluate(s - e, rm);
-    EXPECT_NEAR(r[1], (rp[0] - rm[0]) / (2 * e), 1e-7) << "s " << s;
-    EXPECT_NEAR(r[2], (rp[1] - rm[1]) / (2 * e), 1e-6) << "s " << s;
-  }
-}
-
 TEST(ObservationModel, KappaSumsTheCorrelationWithTheEarlierAndTheExpectedLaterObservations) {
   std::vector<Observation> earlier(2);
   earlier[0].t_ns = 0;

@@ -55,3 +55,7 @@ foreach(ext bag aedat4)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_readers_cli.sh ${_gpeio} ${GPEIO_DEFAULT_SHARED_DATA} ${ext})
   set_tests_properties(cli.readers_${ext} PROPERTIES LABELS "cli;realdata" SKIP_RETURN_CODE 77 TIMEOUT 300)
 endforeach()
+# gpeio run takes the observation model of its track source (run.json's effective config).
+add_test(NAME cli.run_takes_the_observation_model_of_its_track_source
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_observation_model.py ${_gpeio})
+set_tests_properties(cli.run_takes_the_observation_model_of_its_track_source PROPERTIES LABELS cli TIMEOUT 300)

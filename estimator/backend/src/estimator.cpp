@@ -323,8 +323,6 @@ int Estimator::rejectOutliers() {
   std::vector<std::int64_t> drop;
   for (auto& [id, l] : landmarks_) {
     if (!l.in_problem) continue;
-    double sum_sq = 0;  // kappa r^2 of its inliers: squared errors over pixel_sigma^2
-    int inliers = 0;
     for (Observation& o : l.obs) {
       if (!o.residual) continue;
       double cost = 0;
@@ -337,15 +335,8 @@ int Estimator::rejectOutliers() {
         o.outlier = true;
         ++l.outliers;
         ++removed;
-      } else {
-        sum_sq += sq;
-        ++inliers;
       }
     }
-    // Its own noise level: 4 pseudo-observations at the model's, the residuals' 2n values less
-    // the landmark's 3 degrees of freedom.
-    if (cfg_.obs_track_noise && inliers >= 2)
-      l.noise_lambda = std::max(1.0, (4 + sum_sq) / (4 + 2.0 * inliers - 3));
     // A landmark the prior touches keeps its block (the prior needs it) and loses only the
     // gated observations.
     if (l.outliers > cfg_.max_outliers_per_track && !l.in_prior) drop.push_back(id);

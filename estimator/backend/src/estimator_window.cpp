@@ -36,20 +36,6 @@
 
 namespace gpeio::backend {
 
-void ScaledHuberLoss::Evaluate(double s, double rho[3]) const {
-  const double l = *lambda_, x = s / l, b = a_ * a_;
-  if (x <= b) {
-    rho[0] = x;
-    rho[1] = 1 / l;
-    rho[2] = 0;
-  } else {
-    const double r = std::sqrt(x);
-    rho[0] = 2 * a_ * r - b;
-    rho[1] = a_ / (r * l);
-    rho[2] = -rho[1] / (2 * x * l);
-  }
-}
-
 void Estimator::attachObservations(const Interval& iv) {
   const Timestamp min_gap = cfg_.knot_dt_ns / std::max(1, cfg_.max_obs_per_interval);
   // The factors of landmarks already in the problem are made once all of the interval's
@@ -119,12 +105,7 @@ void Estimator::addProjection(Landmark& l, Observation& o) {
                                   static_cast<int>(at - f.blocks.begin()), anchor->second);
   }
   o.spec = withFirstEstimates(f, &l);
-  if (cfg_.obs_track_noise) {
-    if (!l.loss) l.loss = std::make_unique<ScaledHuberLoss>(cfg_.huber_px, &l.noise_lambda);
-    o.spec.loss = l.loss.get();
-  } else {
-    o.spec.loss = huber_.get();
-  }
+  o.spec.loss = huber_.get();
   o.residual = problem_->AddResidualBlock(o.spec.cost, o.spec.loss, o.spec.blocks);
 }
 

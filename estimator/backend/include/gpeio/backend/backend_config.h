@@ -124,11 +124,6 @@ struct BackendConfig {
   /// or a track file's `# error model` line) unless they are set.
   double obs_corr_share = 0;
   double obs_corr_time_s = 0.2;       ///< s, the correlation time of the tracker's errors
-  /// Each landmark's observations get its own noise level lambda pixel_sigma^2, estimated
-  /// after every solve from its whitened residuals (lambda = max(1, (4 + sum kappa r^2) /
-  /// (4 + 2 n - 3)) over its n inlier observations): a track that the tracker follows worse
-  /// than the model says (an occlusion edge, a weak texture) is believed less.
-  bool obs_track_noise = false;
   /// 99 % for 2 dof: an observation whose error over pixel_sigma (and the pose's uncertainty)
   /// exceeds it is removed; kappa and lambda do not widen the gate.
   double chi2_gate = 9.21;

@@ -125,19 +125,6 @@ struct Observation {
   bool outlier = false;
 };
 
-/// Huber loss of a residual whose noise variance is scaled by *lambda (read at every
-/// evaluation): rho(s) = H(s / lambda), H Ceres' Huber loss of threshold huber. It carries a
-/// landmark's own noise level (BackendConfig::obs_track_noise) without remaking its factors.
-class ScaledHuberLoss : public ceres::LossFunction {
- public:
-  ScaledHuberLoss(double huber, const double* lambda) : a_(huber), lambda_(lambda) {}
-  void Evaluate(double s, double rho[3]) const override;
-
- private:
-  double a_;
-  const double* lambda_;
-};
-
 struct Landmark {
   std::int64_t id = 0;          ///< internal key (a feature gets a new key after marginalization)
   std::int64_t feature_id = 0;  ///< the front-end's feature id
@@ -149,10 +136,6 @@ struct Landmark {
   /// it is marginalized.
   bool in_prior = false;
   int outliers = 0;
-  /// Its observations' noise variance over the model's (>= 1), from its own residuals
-  /// (BackendConfig::obs_track_noise), and the loss that applies it.
-  double noise_lambda = 1;
-  std::unique_ptr<ScaledHuberLoss> loss;
   std::vector<Observation> obs;  ///< time-ordered
 };
 
