@@ -799,3 +799,26 @@ TEST(Estimator, RejectsBadInput) {
 
 }  // namespace
 }  // namespace gpeio
+
+namespace gpeio::backend {
+namespace {
+
+TEST(ObservationModel, KappaSumsTheCorrelationWithTheEarlierAndTheExpectedLaterObservations) {
+  std::vector<Observation> earlier(2);
+  earlier[0].t_ns = 0;
+  earlier[1].t_ns = 100'000'000;  // 0.1 s
+  const Timestamp t = 200'000'000;
+  const double share = 0.6, tau = 0.2, spacing = 0.05;
+  // The later ones: one every 0.05 s, sum_k exp(-0.05 k / 0.2).
+  double later = 0;
+  for (int k = 1; k < 2000; ++k) later += std::exp(-spacing * k / tau);
+  EXPECT_NEAR(correlatedNoiseScale({}, t, share, tau, spacing), 1 + share * later, 1e-9);
+  const double expect = 1 + share * (later + std::exp(-0.1 / tau) + std::exp(-0.2 / tau));
+  EXPECT_NEAR(correlatedNoiseScale(earlier, t, share, tau, spacing), expect, 1e-9);
+  EXPECT_DOUBLE_EQ(correlatedNoiseScale(earlier, t, 0, tau, spacing), 1.0);  // independent
+  // Observed rarely (every 10 s) and long after the others: independent of them.
+  EXPECT_NEAR(correlatedNoiseScale(earlier, 100 * kSToNs, share, tau, 10.0), 1.0, 1e-9);
+}
+
+}  // namespace
+}  // namespace gpeio::backend

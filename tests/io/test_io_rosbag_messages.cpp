@@ -283,6 +283,8 @@ TEST_F(IoRosbagMessages, TheBagSourceAsksForATopicChoiceWhenSeveralEventTopicsEx
   while (es->next(b)) all.insert(all.end(), b.begin(), b.end());
   ASSERT_EQ(all.size(), 6u);
   EXPECT_EQ(all[0].x, 20);
+}
+
 #if GPEIO_TEST_HAVE_EVAL
 TEST_F(IoRosbagMessages, EvalReadsTheBagsPoseTopicAsGroundTruth) {
   EXPECT_EQ(eval::detectPoseFileFormat(path_), eval::PoseFileFormat::Bag);

@@ -65,3 +65,7 @@ set_tests_properties(cli.eval_compares_like_frames PROPERTIES LABELS cli TIMEOUT
 add_test(NAME cli.simulate_bag_round_trip
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_simulate_bag.py ${_gpeio} ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli.simulate_bag_round_trip PROPERTIES LABELS cli TIMEOUT 300)
+# gpeio run takes the observation model of its track source (run.json's effective config).
+add_test(NAME cli.run_takes_the_observation_model_of_its_track_source
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_observation_model.py ${_gpeio})
+set_tests_properties(cli.run_takes_the_observation_model_of_its_track_source PROPERTIES LABELS cli TIMEOUT 300)

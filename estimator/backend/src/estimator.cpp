@@ -327,8 +327,9 @@ int Estimator::rejectOutliers() {
       if (!o.residual) continue;
       double cost = 0;
       double r[2];
-      if (!problem_->EvaluateResidualBlock(o.residual, false, &cost, r, nullptr) ||
-          r[0] * r[0] + r[1] * r[1] > cfg_.chi2_gate) {
+      const bool ok = problem_->EvaluateResidualBlock(o.residual, false, &cost, r, nullptr);
+      const double sq = o.noise_scale * (r[0] * r[0] + r[1] * r[1]);
+      if (!ok || sq > cfg_.chi2_gate) {
         problem_->RemoveResidualBlock(o.residual);
         o.residual = nullptr;
         o.outlier = true;

@@ -117,6 +117,9 @@ struct Observation {
   /// Observations of its landmark in its interval when its factor was made (itself included;
   /// BackendConfig::ct_interp_shared).
   int interval_count = 1;
+  /// Its pixel variance over pixel_sigma^2 (BackendConfig::obs_corr_share; W carries
+  /// 1 / sqrt of it): the outlier gate tests the error against pixel_sigma alone.
+  double noise_scale = 1;
   ceres::ResidualBlockId residual = nullptr;    ///< null until it is in the problem
   FactorSpec spec;
   bool outlier = false;
