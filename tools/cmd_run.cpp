@@ -283,13 +283,6 @@ int runRun(const RunOptions& o) {
     j["poses"] = traj.size();
     j["observations_read"] = n_obs;
     j["failures"] = est.failures().size();
-    if (const auto& d = est.firstEstimateDrift(); d.knots > 0)
-      j["fej_drift"] = {{"knots", d.knots},
-                        {"rot_rms_rad", std::sqrt(d.rot_sq_sum / d.knots)},
-                        {"rot_max_rad", d.rot_max},
-                        {"pos_rms_m", std::sqrt(d.pos_sq_sum / d.knots)},
-                        {"pos_max_m", d.pos_max}};
-    if (est.lowParallaxKept() > 0) j["marginalization_low_parallax_kept"] = est.lowParallaxKept();
     if (o.landmark_truth) {
       auto summary = [](const backend::LandmarkDepthErrors::Sum& s) {
         nlohmann::json r = {{"n", s.n}};
@@ -299,17 +292,7 @@ int runRun(const RunOptions& o) {
         }
         return r;
       };
-      j["landmark_relative_depth_error"] = {{"marginalized", summary(est.landmarkDepthErrors().marginalized)},
-                                            {"into_prior", summary(est.landmarkDepthErrors().into_prior)}};
-    }
-    if (cfg.low_parallax_into_prior) {
-      int most = 0;
-      double sum = 0;
-      for (const auto& s : est.stats()) {
-        most = std::max(most, s.prior_landmarks);
-        sum += s.prior_landmarks;
-      }
-      j["prior_landmarks"] = {{"max", most}, {"mean", est.stats().empty() ? 0.0 : sum / est.stats().size()}};
+      j["landmark_relative_depth_error"] = {{"marginalized", summary(est.landmarkDepthErrors().marginalized)}};
     }
     j["wall_s"] = wall_s;
     j["backend_s"] = solve_total;

@@ -55,11 +55,8 @@ json inertialJson(const InertialConfig& c) {
             {"scheme", static_cast<int>(c.preintegration.scheme)}}},
           {"wnoa",
            {{"Qc", matrixJson(w.Qc)},
-            {"knot_dt_ns", w.knot_dt_ns},
             {"adaptive",
-             {{"enabled", a.enabled}, {"window_s", a.window_s}, {"scale", a.scale}, {"lag_s", a.lag_s}}},
-            {"gyro_rate_factor", w.gyro_rate_factor},
-            {"gyro_rate_half_window_ns", w.gyro_rate_half_window_ns}}},
+             {{"enabled", a.enabled}, {"window_s", a.window_s}, {"scale", a.scale}, {"lag_s", a.lag_s}}}}},
           {"gravity_w", matrixJson(c.gravity_w)}};
 }
 json gpJson(const GpPreintConfig& c) {
@@ -81,26 +78,23 @@ json triangulationJson(const backend::TriangulationConfig& c) {
 json backendConfigJson(const backend::BackendConfig& c) {
   json j;
   j["method"] = backend::methodName(c.method);
-  GPEIO_FIELD(knot_dt_ns) GPEIO_FIELD(window_knots)
-  GPEIO_FIELD(marginalize_obs_horizon_knots) GPEIO_FIELD(fej)
-  GPEIO_FIELD(marginalize_min_parallax_deg) GPEIO_FIELD(low_parallax_into_prior)
-  GPEIO_FIELD(landmark_inverse_depth) GPEIO_FIELD(landmark_truth_init)
+  GPEIO_FIELD(knot_dt_ns) GPEIO_FIELD(window_knots) GPEIO_FIELD(landmark_truth_init)
   j["inertial"] = inertialJson(c.inertial);
   j["gp"] = gpJson(c.gp);
   j["calib"] = calibJson(c.calib);
   GPEIO_FIELD(pixel_sigma) GPEIO_FIELD(whiten_distortion) GPEIO_FIELD(huber_px)
   GPEIO_FIELD(preint_pose_uncertainty) GPEIO_FIELD(gp_visual_bias_jacobian)
   GPEIO_FIELD(gp_visual_bias_jacobian_start_s) GPEIO_FIELD(ct_segment_cache)
-  GPEIO_FIELD(ct_gyro_rotation) GPEIO_FIELD(ct_interp_uncertainty)
+  GPEIO_FIELD(ct_interp_uncertainty)
   GPEIO_FIELD(ct_interp_shared) GPEIO_FIELD(max_obs_per_interval) GPEIO_FIELD(chi2_gate)
   GPEIO_FIELD(max_outliers_per_track)
   j["triangulation"] = triangulationJson(c.triangulation);
   GPEIO_FIELD(min_track_obs) GPEIO_FIELD(max_landmarks) GPEIO_FIELD(solve_every_knots)
-  GPEIO_FIELD(max_iterations) GPEIO_FIELD(max_iterations_after_gating)
+  GPEIO_FIELD(max_iterations)
   j["linear_solver"] = ceres::LinearSolverTypeToString(c.linear_solver);
   j["dense_linear_algebra"] = ceres::DenseLinearAlgebraLibraryTypeToString(c.dense_linear_algebra);
   GPEIO_FIELD(prior_rows_per_factor) GPEIO_FIELD(function_tolerance)
-  GPEIO_FIELD(absolute_cost_tolerance) GPEIO_FIELD(initial_trust_region_radius)
+  GPEIO_FIELD(initial_trust_region_radius)
   GPEIO_FIELD(max_solver_time_s) GPEIO_FIELD(num_threads)
   j["init_mode"] = c.init_mode == backend::InitMode::Auto ? "auto" : "gt";
   GPEIO_FIELD(init_window_s) GPEIO_FIELD(init_max_window_s) GPEIO_FIELD(static_gyro_std)

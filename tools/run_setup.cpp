@@ -12,7 +12,6 @@ const std::map<std::string, std::string>& overrideKeys() {
       {"qc_scale", "multiply the WNOA power spectral density Qc (default 0.05 I; the floor when adaptive)"},
       {"qc_rotation_scale", "multiply only the angular-rate block of the WNOA Qc (default 1)"},
       {"qc_adaptive", "CT-IMU: 1 = each WNOA prior's Qc is max(Qc, the twist's PSD from the IMU), 0 = fixed Qc, the paper's (default 1)"},
-      {"ct_gyro_rate", "CT-IMU: 1 = each knot's angular rate is tied to the gyroscope, 0 = WNOA prior only (default 0)"},
       {"qc_adaptive_scale", "CT-IMU: multiply the adaptive Qc's empirical PSD before the floor (default 1)"},
       {"qc_adaptive_lag_s", "CT-IMU: lag of the adaptive Qc's twist differences in seconds, 0 = the knot spacing (default 0.01)"},
       {"qc_adaptive_window_s", "CT-IMU: IMU history of the adaptive Qc in seconds (default 0.25)"},
@@ -22,22 +21,13 @@ const std::map<std::string, std::string>& overrideKeys() {
       {"knot_dt_s", "state grid spacing in seconds (default 0.05)"},
       {"pixel_sigma", "observation noise in pixels (default 0.5)"},
       {"huber_px", "Huber threshold in pixel standard deviations (default 1.5)"},
-      {"ct_gyro_rotation", "CT-IMU: 1 = each observation's rotation from the gyro (first knot carried to its time), 0 = WNOA interpolation (the paper)"},
       {"ct_interp_uncertainty", "CT-IMU: scale of the WNOA interpolation's covariance at the observation time added to the projection noise; 1 = the GP posterior, 0 = pixel noise only (default 1)"},
       {"ct_interp_shared", "CT-IMU: 1 = a landmark's k observations in one interval each get k times the interpolation covariance (one shared error), 0 = each P (default 1)"},
-      {"ct_segment_cache", "CT-IMU: 1 = projection factors share the interval's WNOA segment (default; identical output)"},
       {"whiten_distortion", "1 = pixel noise isotropic in the distorted image (default); 0 = f/sigma on the undistorted plane"},
       {"max_iterations", "cap on solver iterations per solve (default 30)"},
-      {"max_iterations_after_gating", "iterations of a re-solve right after outliers were gated (default 0: none)"},
       {"function_tolerance", "relative cost change that ends a solve (default 1e-4)"},
-      {"absolute_cost_tolerance", "absolute cost change that ends a solve (default 0: off)"},
       {"initial_trust_region_radius", "Levenberg-Marquardt initial trust region (default 1e8; Ceres: 1e4)"},
-      {"fej", "first-estimate Jacobians for the blocks a marginalization prior touches: 0 off (default), 1 pose (+ GP-IMU's world velocity), 2 all of a knot's blocks"},
-      {"marginalize_min_parallax_deg", "a leaving landmark whose rays span less than this angle stays in the window and drops only its leaving observations (default 0: off)"},
-      {"low_parallax_into_prior", "with marginalize_min_parallax_deg: 1 = the kept landmark's leaving observations go into the prior, with the landmark as a prior block (default 0: dropped)"},
-      {"landmark_inverse_depth", "1 = landmark blocks hold world-anchored inverse depth (anchor: the camera of the first observation) instead of the world point (default 0)"},
       {"landmark_truth_init", "diagnosis only, with gpeio run --landmark-truth: 1 = a triangulated landmark starts at its true point (default 0)"},
-      {"marginalize_obs_horizon_knots", "a marginalized landmark's observations beyond this many knots start a new landmark (default 0: all go into the prior)"},
       {"max_obs_per_interval", "observations kept per feature and grid interval (default 3)"},
       {"imu_noise_scale", "multiply all four IMU noise densities the estimator assumes"},
       {"chi2_gate", "chi-square gate on whitened 2-D residuals (default 9.21)"},
@@ -96,7 +86,6 @@ void applyOverride(backend::BackendConfig& cfg, const std::string& assignment) {
   else if (key == "qc_rotation_scale")
     cfg.inertial.wnoa.Qc.bottomRightCorner<3, 3>() *= parseNumber(key, value);
   else if (key == "qc_adaptive") cfg.inertial.wnoa.adaptive.enabled = parseInt(key, value) != 0;
-  else if (key == "ct_gyro_rate") cfg.inertial.wnoa.gyro_rate_factor = parseInt(key, value) != 0;
   else if (key == "qc_adaptive_scale") cfg.inertial.wnoa.adaptive.scale = parseNumber(key, value);
   else if (key == "qc_adaptive_lag_s") cfg.inertial.wnoa.adaptive.lag_s = parseNumber(key, value);
   else if (key == "qc_adaptive_window_s") cfg.inertial.wnoa.adaptive.window_s = parseNumber(key, value);
@@ -107,23 +96,14 @@ void applyOverride(backend::BackendConfig& cfg, const std::string& assignment) {
   else if (key == "pixel_sigma") cfg.pixel_sigma = parseNumber(key, value);
   else if (key == "huber_px") cfg.huber_px = parseNumber(key, value);
   else if (key == "whiten_distortion") cfg.whiten_distortion = parseInt(key, value) != 0;
-  else if (key == "ct_segment_cache") cfg.ct_segment_cache = parseInt(key, value) != 0;
-  else if (key == "ct_gyro_rotation") cfg.ct_gyro_rotation = parseInt(key, value) != 0;
   else if (key == "ct_interp_shared") cfg.ct_interp_shared = parseInt(key, value) != 0;
   else if (key == "ct_interp_uncertainty") cfg.ct_interp_uncertainty = parseNumber(key, value);
   else if (key == "max_iterations") cfg.max_iterations = parseInt(key, value);
-  else if (key == "max_iterations_after_gating") cfg.max_iterations_after_gating = parseInt(key, value);
   else if (key == "function_tolerance") cfg.function_tolerance = parseNumber(key, value);
-  else if (key == "absolute_cost_tolerance") cfg.absolute_cost_tolerance = parseNumber(key, value);
   else if (key == "initial_trust_region_radius")
     cfg.initial_trust_region_radius = parseNumber(key, value);
   else if (key == "max_obs_per_interval") cfg.max_obs_per_interval = parseInt(key, value);
-  else if (key == "fej") cfg.fej = parseInt(key, value);
-  else if (key == "marginalize_min_parallax_deg") cfg.marginalize_min_parallax_deg = parseNumber(key, value);
-  else if (key == "low_parallax_into_prior") cfg.low_parallax_into_prior = parseInt(key, value) != 0;
-  else if (key == "landmark_inverse_depth") cfg.landmark_inverse_depth = parseInt(key, value) != 0;
   else if (key == "landmark_truth_init") cfg.landmark_truth_init = parseInt(key, value) != 0;
-  else if (key == "marginalize_obs_horizon_knots") cfg.marginalize_obs_horizon_knots = parseInt(key, value);
   else if (key == "chi2_gate") cfg.chi2_gate = parseNumber(key, value);
   else if (key == "num_threads") cfg.num_threads = parseInt(key, value);
   else if (key == "min_parallax_deg") cfg.triangulation.min_parallax_deg = parseNumber(key, value);

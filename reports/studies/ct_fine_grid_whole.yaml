@@ -11,20 +11,8 @@ methods: [ct-imu]
 seeds: {first: 1, count: 4}
 input: ideal
 set:
-  # pinned: the 1e-3 gauge prior the committed results were measured with (reports/backend/gauge_prior.md)
-  backend.init_sigma_position: 1e-3
-  backend.init_sigma_yaw: 1e-3
-  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start, as measured
-  backend.qc_adaptive_lag_s: 0  # pinned: the knot spacing as the adaptive Qc's lag, as measured
-  # pinned to the CT-IMU settings of the measurement (fixed Qc, pixel noise only)
-  backend.qc_adaptive: 0
-  backend.ct_interp_uncertainty: 0
-  knot_dt_s: 0.025
-  window_knots: 60
+  backend.knot_dt_s: 0.025
+  backend.window_knots: 60
   backend.solve_every_knots: 8
-  # the initialiser's window of the measurement, 20 / 100 knots of 0.025 s (the defaults are
-  # 1 s / 5 s, ct_fine_grid_init.yaml)
-  backend.init_window_s: 0.5
-  backend.init_max_window_s: 2.5
 timeout_s: 1800
 diverge_threshold_m: 5

@@ -1,8 +1,7 @@
 # CT-IMU with its defaults (adaptive Qc, interpolation covariance) on 10 s
 # poster, 8 seeds (the consistency25 datasets of seeds 1-8), and one change at a time: the
 # interpolation covariance x3, the adaptive Qc's PSD x2, its IMU history 0.1 s, a 60-knot
-# window, first-estimate Jacobians on the poses. The reference is ct_interp_uncertainty.yaml's
-# poster rows; the ground-truth start is ct_interp_variants_gtinit.yaml.
+# window. The reference is consistency25.yaml's poster rows of seeds 1-8.
 #   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/ct_interp_variants.yaml --out DIR --jobs 2
 #   /usr/bin/python3 reports/report/mc_consistency.py --study DIR --gpeio build/tools/gpeio --accuracy --align posyaw-first --out reports/results/ct_fine_grid/interp_variants.md
 #   /usr/bin/python3 reports/report/nees_blocks.py --gpeio build/tools/gpeio --block 2 --align posyaw-first "DIR/runs/poster_ct-imu_*ct_interp_uncertainty=3*"
@@ -18,15 +17,6 @@ sweeps:
   backend.ct_interp_uncertainty: [3]
   backend.qc_adaptive_scale: [2]
   backend.qc_adaptive_window_s: [0.1]
-  window_knots: [60]
-  backend.fej: [1]
-set:
-  # pinned: the 1e-3 gauge prior the committed results were measured with (reports/backend/gauge_prior.md)
-  backend.init_sigma_position: 1e-3
-  backend.init_sigma_yaw: 1e-3
-  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start, as measured
-  backend.qc_adaptive_lag_s: 0  # pinned: the knot spacing as the adaptive Qc's lag, as measured
-  # pinned: measured without the per-landmark sharing
-  backend.ct_interp_shared: 0
+  backend.window_knots: [60]
 timeout_s: 1200
 diverge_threshold_m: 5

@@ -13,8 +13,3 @@ sweeps:
   events.sigma_C: [0.0, 0.03, 0.1]
   events.leak_rate_hz: [0.1, 1.0, 5.0]
 timeout_s: 3600
-set:
-  # pinned: the 1e-3 gauge prior the committed results were measured with (reports/backend/gauge_prior.md)
-  backend.init_sigma_position: 1e-3
-  backend.init_sigma_yaw: 1e-3
-  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start, as measured

@@ -16,6 +16,5 @@ input: ideal
 set:
   backend.init_sigma_position: 1e-3
   backend.init_sigma_yaw: 1e-3
-  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start, as measured
 timeout_s: 1200
 diverge_threshold_m: 5

@@ -14,14 +14,6 @@ methods: [ct-imu, gp-imu]
 seeds: {first: 1, count: 8}
 input: ideal
 set:
-  # pinned: the 1e-3 gauge prior the committed results were measured with (reports/backend/gauge_prior.md)
-  backend.init_sigma_position: 1e-3
-  backend.init_sigma_yaw: 1e-3
-  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start, as measured
-  backend.qc_adaptive_lag_s: 0  # pinned: the knot spacing as the adaptive Qc's lag, as measured
-  # pinned to the CT-IMU settings of the measurement (fixed Qc, pixel noise only)
-  backend.qc_adaptive: 0
-  backend.ct_interp_uncertainty: 0
   backend.huber_px: 1e3
 timeout_s: 1200
 diverge_threshold_m: 5

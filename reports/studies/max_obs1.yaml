@@ -13,11 +13,6 @@ methods: [ct-imu, gp-imu]
 seeds: {first: 1, count: 8}
 input: ideal
 set:
-  # pinned: the 1e-3 gauge prior the committed results were measured with (reports/backend/gauge_prior.md)
-  backend.init_sigma_position: 1e-3
-  backend.init_sigma_yaw: 1e-3
-  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start, as measured
-  backend.qc_adaptive_lag_s: 0  # pinned: the knot spacing as the adaptive Qc's lag, as measured
   backend.max_obs_per_interval: 1
 timeout_s: 1200
 diverge_threshold_m: 5

@@ -10,10 +10,5 @@ input: ideal
 sweep_mode: one_at_a_time
 sweeps:
   tracks.pixel_sigma: [0.25, 0.5, 1.0, 2.0]
-  qc_scale: [0.1, 1, 10]
-  window_knots: [10, 20, 40]
-set:
-  # pinned: the 1e-3 gauge prior the committed results were measured with (reports/backend/gauge_prior.md)
-  backend.init_sigma_position: 1e-3
-  backend.init_sigma_yaw: 1e-3
-  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start, as measured
+  backend.qc_scale: [0.1, 1, 10]
+  backend.window_knots: [10, 20, 40]

@@ -16,8 +16,3 @@ sweeps:
   backend.gp_visual_bias_jacobian_start_s: [0, 1.5]
 timeout_s: 1800
 diverge_threshold_m: 5
-set:
-  # pinned: the 1e-3 gauge prior the committed results were measured with (reports/backend/gauge_prior.md)
-  backend.init_sigma_position: 1e-3
-  backend.init_sigma_yaw: 1e-3
-  backend.static_sigma_accel: 0  # pinned: independent tilt and bias priors at a static start, as measured

@@ -1,7 +1,6 @@
 // End-to-end back-end tests on a synthetic scenario (both twins): accuracy with ground-truth
-// and with automatic initialisation, bounded window, the opt-in marginalization variants
-// (observation horizon, first-estimate Jacobians, low-parallax landmarks), IMU gaps and the
-// restart back-off, input validation.
+// and with automatic initialisation, bounded window, IMU gaps and the restart back-off, input
+// validation.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -104,15 +103,6 @@ INSTANTIATE_TEST_SUITE_P(Twins, EstimatorTwins, ::testing::Values(Method::CtImu,
                          [](const auto& info) {
                            return std::string(info.param == Method::CtImu ? "CtImu" : "GpImu");
                          });
-
-/// Largest position difference between two runs' estimates of the same times.
-double maxPositionDifference(const std::vector<backend::Estimate>& a,
-                             const std::vector<backend::Estimate>& b) {
-  double d = 0;
-  for (size_t i = 0; i < std::min(a.size(), b.size()); ++i)
-    d = std::max(d, (a[i].state.T_w_b.translation() - b[i].state.T_w_b.translation()).norm());
-  return d;
-}
 
 /// Ends the test process with a message if `body` has not returned within `limit_s` (a hang
 /// would otherwise hold the suite until CTest's timeout).
@@ -475,167 +465,6 @@ TEST(Estimator, SolveCadenceAndBiasBlockGiveTheSameKnotsAndAccuracy) {
     EXPECT_TRUE(outs[0][i].has_covariance) << "pose " << i;
 }
 
-/// One ground-truth-initialised run of a variant of the scenario's configuration, with
-/// covariance output: no failure, and within 2 cm and 0.5 deg of the truth.
-struct VariantRun {
-  std::vector<backend::Estimate> out;
-  std::int64_t low_parallax_kept = 0;
-  int prior_landmarks_max = 0;  ///< most landmarks a prior touched after a step
-};
-VariantRun runVariant(const test::Scenario& sc, const std::string& what,
-                      const std::function<void(backend::BackendConfig&)>& set) {
-  auto cfg = sc.cfg;
-  cfg.init_mode = backend::InitMode::GroundTruth;
-  set(cfg);
-  backend::Estimator est(cfg);
-  est.setComputeCovariance(true);
-  VariantRun r;
-  r.out = test::runScenario(sc, est, true);
-  r.low_parallax_kept = est.lowParallaxKept();
-  for (const auto& s : est.stats()) r.prior_landmarks_max = std::max(r.prior_landmarks_max, s.prior_landmarks);
-  EXPECT_TRUE(est.failures().empty()) << what;
-  const Errors e = errorsVsTruth(sc, r.out, false);
-  std::cout << what << ": pos RMS " << e.pos_rms << " m, rot RMS " << e.rot_rms_deg
-            << " deg over " << e.n << " knots\n";
-  EXPECT_LT(e.pos_rms, 0.02) << what;
-  EXPECT_LT(e.rot_rms_deg, 0.5) << what;
-  return r;
-}
-
-/// Variant b acts: the same poses as a, a different estimate.
-void expectDiffers(const VariantRun& a, const VariantRun& b, const std::string& what) {
-  ASSERT_EQ(a.out.size(), b.out.size()) << what;
-  EXPECT_GT(maxPositionDifference(a.out, b.out), 1e-7) << what;
-}
-
-void expectCovarianceOnEveryPose(const VariantRun& r, const std::string& what) {
-  for (size_t i = 1; i < r.out.size(); ++i) EXPECT_TRUE(r.out[i].has_covariance) << what << " pose " << i;
-}
-
-TEST(Estimator, MarginalizationHorizonKeepsTheWindowAccurate) {
-  // With marginalize_obs_horizon_knots, a landmark leaving with the oldest knot takes only its
-  // observations within the horizon into the prior; the later ones continue the feature as a
-  // new landmark. The estimate stays as accurate, and it differs from the default's (the
-  // option acts: each continued feature is triangulated afresh).
-  const auto sc = test::makeScenario(Method::GpImu, 4.0, 0.5, true, 3);
-  std::vector<std::vector<backend::Estimate>> outs;
-  for (int horizon : {0, 10})
-    outs.push_back(runVariant(sc, "horizon " + std::to_string(horizon), [&](auto& cfg) {
-                     cfg.marginalize_obs_horizon_knots = horizon;
-                   }).out);
-  ASSERT_EQ(outs[0].size(), outs[1].size());
-  ASSERT_GT(outs[0].size(), 60u);
-  EXPECT_GT(maxPositionDifference(outs[0], outs[1]), 1e-6);
-}
-
-TEST(Estimator, FirstEstimateJacobiansKeepTheWindowAccurate) {
-  // fej = 1 and 2 (first-estimate Jacobians on the blocks the prior touches) act (the estimate
-  // differs from the default's) and keep both twins as accurate. The printed yaw standard
-  // deviation of the last pose with a covariance shows the information FEJ removes.
-  for (Method method : {Method::GpImu, Method::CtImu}) {
-    const auto sc = test::makeScenario(method, 4.0, 0.5, true, 3);
-    std::vector<std::vector<backend::Estimate>> outs;
-    for (int fej : {0, 1, 2}) {
-      const std::string what = std::string(backend::methodName(method)) + " fej " + std::to_string(fej);
-      outs.push_back(runVariant(sc, what, [&](auto& cfg) { cfg.fej = fej; }).out);
-      auto with_cov = std::find_if(outs.back().rbegin(), outs.back().rend(),
-                                   [](const backend::Estimate& x) { return x.has_covariance; });
-      ASSERT_TRUE(with_cov != outs.back().rend()) << what;
-      // Yaw: the world z component of the right-perturbation rotation (tangent [rho; phi]).
-      const Vec3 z_b = with_cov->state.T_w_b.so3().inverse() * Vec3::UnitZ();
-      std::cout << what << ": last yaw sigma "
-                << std::sqrt(z_b.dot(with_cov->pose_cov.bottomRightCorner<3, 3>() * z_b)) * 180 / M_PI
-                << " deg\n";
-    }
-    for (int v = 1; v < 3; ++v) {
-      ASSERT_EQ(outs[v].size(), outs[0].size());
-      EXPECT_GT(maxPositionDifference(outs[0], outs[v]), 1e-7)
-          << backend::methodName(method) << " fej " << v << " did not act";
-    }
-  }
-}
-
-TEST(Estimator, LowParallaxLandmarksStayInTheWindow) {
-  // With marginalize_min_parallax_deg, a landmark leaving with the oldest knot while its rays
-  // span less than the angle stays in the window and drops only its leaving observations. The
-  // option acts (landmarks are kept, the estimate differs) and both twins stay accurate.
-  for (Method method : {Method::GpImu, Method::CtImu}) {
-    const auto sc = test::makeScenario(method, 4.0, 0.5, true, 3);
-    std::vector<VariantRun> runs;
-    for (double deg : {0.0, 10.0})
-      runs.push_back(runVariant(
-          sc, std::string(backend::methodName(method)) + " min parallax " + std::to_string(deg),
-          [&](auto& cfg) { cfg.marginalize_min_parallax_deg = deg; }));
-    EXPECT_EQ(runs[0].low_parallax_kept, 0);
-    EXPECT_GT(runs[1].low_parallax_kept, 0) << backend::methodName(method);
-    expectDiffers(runs[0], runs[1], backend::methodName(method));
-  }
-}
-
-TEST(Estimator, LowParallaxLandmarksEnterThePrior) {
-  // With low_parallax_into_prior, a landmark kept for low parallax marginalizes its leaving
-  // observations into the prior and becomes one of the prior's blocks, instead of dropping
-  // them. The option acts (landmarks enter the prior, the estimate differs from dropping) and
-  // both twins stay accurate (runVariant) with a covariance on every emitted pose.
-  for (Method method : {Method::GpImu, Method::CtImu}) {
-    const auto sc = test::makeScenario(method, 4.0, 0.5, true, 3);
-    std::vector<VariantRun> runs;
-    for (bool into_prior : {false, true})
-      runs.push_back(runVariant(
-          sc, std::string(backend::methodName(method)) + (into_prior ? " into prior" : " dropped"),
-          [&](auto& cfg) {
-            cfg.marginalize_min_parallax_deg = 10.0;
-            cfg.low_parallax_into_prior = into_prior;
-          }));
-    EXPECT_EQ(runs[0].prior_landmarks_max, 0);
-    EXPECT_GT(runs[1].prior_landmarks_max, 0) << backend::methodName(method);
-    EXPECT_GT(runs[1].low_parallax_kept, 0) << backend::methodName(method);
-    expectDiffers(runs[0], runs[1], backend::methodName(method));
-    expectCovarianceOnEveryPose(runs[1], backend::methodName(method));
-  }
-}
-
-TEST(Estimator, InverseDepthLandmarksKeepTheWindowAccurate) {
-  // landmark_inverse_depth (inverse_depth.h) acts (the estimate differs from world points,
-  // the same landmarks by other coordinates) and keeps both twins as accurate, alone and with
-  // low-parallax landmarks in the prior, with a covariance on every emitted pose.
-  for (Method method : {Method::GpImu, Method::CtImu}) {
-    const auto sc = test::makeScenario(method, 4.0, 0.5, true, 3);
-    std::vector<VariantRun> runs;
-    for (int v = 0; v < 3; ++v)
-      runs.push_back(runVariant(
-          sc, std::string(backend::methodName(method)) + " inverse depth variant " + std::to_string(v),
-          [&](auto& cfg) {
-            cfg.landmark_inverse_depth = v > 0;
-            cfg.marginalize_min_parallax_deg = v == 2 ? 10.0 : 0.0;
-            cfg.low_parallax_into_prior = v == 2;
-          }));
-    EXPECT_GT(runs[2].prior_landmarks_max, 0) << backend::methodName(method);
-    expectDiffers(runs[0], runs[1], backend::methodName(method));
-    expectCovarianceOnEveryPose(runs[2], backend::methodName(method));
-  }
-}
-
-TEST(Estimator, FirstEstimatesOfPriorLandmarks) {
-  // fej = 1 with low_parallax_into_prior: the landmarks the prior touches get first estimates
-  // too. It acts (differs from the same run without FEJ) and both twins stay accurate.
-  for (Method method : {Method::GpImu, Method::CtImu}) {
-    const auto sc = test::makeScenario(method, 4.0, 0.5, true, 3);
-    std::vector<VariantRun> runs;
-    for (int fej : {0, 1})
-      runs.push_back(runVariant(
-          sc, std::string(backend::methodName(method)) + " into prior, fej " + std::to_string(fej),
-          [&](auto& cfg) {
-            cfg.marginalize_min_parallax_deg = 10.0;
-            cfg.low_parallax_into_prior = true;
-            cfg.landmark_inverse_depth = true;
-            cfg.fej = fej;
-          }));
-    EXPECT_GT(runs[1].prior_landmarks_max, 0);
-    expectDiffers(runs[0], runs[1], backend::methodName(method));
-  }
-}
-
 TEST(Estimator, LandmarkTruthDiagnosis) {
   // setLandmarkTruth (diagnosis only): the depth errors of marginalized landmarks are counted.
   // With landmark_truth_init the landmarks start at their true points instead of their
@@ -655,7 +484,6 @@ TEST(Estimator, LandmarkTruthDiagnosis) {
     EXPECT_TRUE(est.failures().empty());
     const auto& e = est.landmarkDepthErrors().marginalized;
     ASSERT_GT(e.n, 20) << "truth init " << init;
-    EXPECT_EQ(est.landmarkDepthErrors().into_prior.n, 0);  // low_parallax_into_prior is off
     rms[init] = std::sqrt(e.sq_sum / e.n);
     std::cout << "truth init " << init << ": " << e.n << " marginalized, relative depth error mean "
               << e.sum / e.n << ", RMS " << rms[init] << "\n";
@@ -697,20 +525,11 @@ TEST(Estimator, RejectsBadInput) {
       {"inertial.wnoa.adaptive.lag_s", [](auto& c) { c.inertial.wnoa.adaptive.lag_s = -0.01; }},
       {"inertial.wnoa.adaptive.lag_s", [](auto& c) { c.inertial.wnoa.adaptive.lag_s = 0.3; }},
       {"ct_interp_uncertainty", [](auto& c) { c.ct_interp_uncertainty = -1; }},
-      {"inertial.wnoa.gyro_rate_half_window_ns",
-       [](auto& c) { c.inertial.wnoa.gyro_rate_half_window_ns = -1; }},
       {"gp_visual_bias_jacobian_start_s", [](auto& c) { c.gp_visual_bias_jacobian_start_s = -1; }},
-      {"max_iterations_after_gating", [](auto& c) { c.max_iterations_after_gating = -1; }},
-      {"marginalize_obs_horizon_knots", [](auto& c) { c.marginalize_obs_horizon_knots = -1; }},
-      {"fej", [](auto& c) { c.fej = 3; }},
-      {"marginalize_min_parallax_deg", [](auto& c) { c.marginalize_min_parallax_deg = -1; }},
-      // without marginalize_min_parallax_deg
-      {"low_parallax_into_prior", [](auto& c) { c.low_parallax_into_prior = true; }},
       // without the ground-truth initialisation
       {"landmark_truth_init", [](auto& c) { c.landmark_truth_init = true; }},
       {"initial_trust_region_radius", [](auto& c) { c.initial_trust_region_radius = 0; }},
       {"initial_trust_region_radius", [](auto& c) { c.initial_trust_region_radius = 1e17; }},
-      {"absolute_cost_tolerance", [](auto& c) { c.absolute_cost_tolerance = -1; }},
       {"init_sigma_ba", [](auto& c) { c.init_sigma_ba = 0; }},
       {"init_sigma_position", [](auto& c) { c.init_sigma_position = 0; }},
       {"init_sigma_yaw", [](auto& c) { c.init_sigma_yaw = -1; }},
@@ -741,8 +560,6 @@ TEST(Estimator, RejectsBadInput) {
       {"max_solver_time_s", [](auto& c) { c.max_solver_time_s = 0; }},
       {"prior_rows_per_factor", [](auto& c) { c.prior_rows_per_factor = 0; }},
       {"max_obs_per_interval", [](auto& c) { c.max_obs_per_interval = 0; }},
-      {"absolute_cost_tolerance",
-       [](auto& c) { c.absolute_cost_tolerance = std::numeric_limits<double>::infinity(); }},
       {"gp_visual_bias_jacobian_start_s",
        [](auto& c) { c.gp_visual_bias_jacobian_start_s = std::numeric_limits<double>::infinity(); }},
       {"triangulation.min_parallax_deg", [](auto& c) { c.triangulation.min_parallax_deg = -1; }},

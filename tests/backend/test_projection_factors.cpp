@@ -6,7 +6,6 @@
 #include <string>
 
 #include "../inertial/test_motion.h"
-#include "gpeio/backend/inverse_depth.h"
 #include "gpeio/backend/projection_factors.h"
 #include "gpeio/core/manifolds.h"
 #include "test_support.h"
@@ -76,89 +75,6 @@ TEST(ProjectionFactors, CtFactorJacobiansAndExactResidual) {
   EXPECT_NEAR(c.residualNorm(f), 0, 1e-9);
   std::string log;
   EXPECT_TRUE(c.jacobiansMatchNumeric(f, &log)) << log;
-}
-
-TEST(ProjectionFactors, InverseDepthLandmarkJacobians) {
-  // A landmark block in world-anchored inverse depth (inverse_depth.h): the parameters round-
-  // trip through the point, a point behind the anchor has none, the wrapped factor gives the
-  // inner factor's residual at p_w(u), and its Jacobians (the landmark's through dp_w/du)
-  // match numeric differentiation away from the exact point.
-  const CtInterval c;
-  LandmarkAnchor anchor;
-  const SE3d T_w_a = c.motion.pose(0.38) * c.m.T_b_c;
-  anchor.p_w_a = T_w_a.translation();
-  anchor.R_w_a = T_w_a.so3().matrix();
-  Vec3 u;
-  ASSERT_TRUE(anchor.parameters(c.l, u.data()));
-  EXPECT_NEAR((anchor.point(u.data()) - c.l).norm(), 0, 1e-12);
-  Vec3 behind_u;
-  EXPECT_FALSE(anchor.parameters(anchor.p_w_a - 2.0 * anchor.R_w_a.col(2), behind_u.data()));
-  Mat3 dp_du;
-  anchor.point(u.data(), &dp_du);
-  for (int i = 0; i < 3; ++i) {  // dp_w/du against central differences
-    Vec3 up = u, um = u;
-    up[i] += 1e-6;
-    um[i] -= 1e-6;
-    EXPECT_NEAR((dp_du.col(i) - (anchor.point(up.data()) - anchor.point(um.data())) / 2e-6).norm(), 0, 1e-6);
-  }
-
-  const Eigen::Vector2d xn = measure(c.m, c.T_tau, c.l) + Eigen::Vector2d(0.002, -0.001);
-  auto* inner = new CtProjectionFactor(c.m, c.interp.coefficients(c.tau), xn);
-  const InverseDepthCost f(std::unique_ptr<ceres::CostFunction>(inner), 4, anchor);
-  double r_inner[2], r[2];
-  const double* p_inner[5] = {c.T1.data(), c.w1.data(), c.T2.data(), c.w2.data(), c.l.data()};
-  const double* p[5] = {c.T1.data(), c.w1.data(), c.T2.data(), c.w2.data(), u.data()};
-  ASSERT_TRUE(inner->Evaluate(p_inner, r_inner, nullptr));
-  ASSERT_TRUE(f.Evaluate(p, r, nullptr));
-  EXPECT_NEAR(r[0], r_inner[0], 1e-9);
-  EXPECT_NEAR(r[1], r_inner[1], 1e-9);
-  EXPECT_GT(std::hypot(r[0], r[1]), 1e-3);  // the measurement is off: a non-trivial residual
-
-  const Vec3 u_off = u + Vec3(0.01, -0.02, 0.05 * u.z());
-  SE3Manifold se3;
-  std::vector<const ceres::Manifold*> mans = {&se3, nullptr, &se3, nullptr, nullptr};
-  ceres::GradientChecker checker(&f, &mans, ceres::NumericDiffOptions());
-  ceres::GradientChecker::ProbeResults res;
-  const double* pp[5] = {c.T1.data(), c.w1.data(), c.T2.data(), c.w2.data(), u_off.data()};
-  EXPECT_TRUE(checker.Probe(pp, 1e-6, &res)) << res.error_log;
-  // A zero inverse depth (a point at infinity) is not evaluated.
-  const Vec3 u_inf(u.x(), u.y(), 0.0);
-  const double* p_inf[5] = {c.T1.data(), c.w1.data(), c.T2.data(), c.w2.data(), u_inf.data()};
-  EXPECT_FALSE(f.Evaluate(p_inf, r, nullptr));
-}
-
-TEST(ProjectionFactors, CtFactorWithGyroRotation) {
-  // The body pose at the observation is (R_1 dR, p(tau)): a measurement made there gives a zero
-  // residual, the WNOA pose does not, and the Jacobians (rotation from the first knot only,
-  // position from the interpolation) match numeric differentiation.
-  const CtInterval c;
-  const SO3d dR = SO3d::exp(Vec3(0.2, -0.15, 0.1));
-  const SE3d T_obs(c.motion.pose(0.40).so3() * dR, c.T_tau.translation());
-  const Eigen::Vector2d xn = measure(c.m, T_obs, c.l);
-  backend::GyroRotationAtObs g;
-  g.dR = dR;
-  const CtProjectionFactor f(c.m, c.interp.coefficients(c.tau), xn, nullptr,
-                             Eigen::Matrix2d::Identity(), g);
-  const CtProjectionFactor wnoa(c.m, c.interp.coefficients(c.tau), xn);
-  EXPECT_NEAR(c.residualNorm(f), 0, 1e-9);
-  EXPECT_GT(c.residualNorm(wnoa), 1e-2);
-  std::string log;
-  EXPECT_TRUE(c.jacobiansMatchNumeric(f, &log)) << log;
-  // The bias is read at each evaluation: dR was integrated with b_g_lin, the knot now holds
-  // b_g_lin + d, and the factor uses dR Exp(J_bg d).
-  std::array<double, 6> bias = {0, 0, 0, 0.011, -0.007, 0.004};
-  g.dR = dR * SO3d::exp(Vec3(0.002, 0.001, -0.003));
-  g.J_bg = -0.03 * Mat3::Identity();
-  g.b_g_lin = Vec3(0.001, 0.0, 0.002);
-  g.bias = bias.data();
-  const Vec3 d = Vec3(bias[3], bias[4], bias[5]) - g.b_g_lin;
-  EXPECT_LT((g.rotation().inverse() * g.dR * SO3d::exp(g.J_bg * d)).log().norm(), 1e-15);
-  const CtProjectionFactor fb(c.m, c.interp.coefficients(c.tau),
-                              measure(c.m, SE3d(c.motion.pose(0.40).so3() * g.rotation(),
-                                                c.T_tau.translation()), c.l),
-                              nullptr, Eigen::Matrix2d::Identity(), g);
-  EXPECT_NEAR(c.residualNorm(fb), 0, 1e-9);
-  EXPECT_TRUE(c.jacobiansMatchNumeric(fb, &log)) << log;
 }
 
 TEST(ProjectionFactors, CtFactorWithSharedSegmentCacheIsBitIdentical) {

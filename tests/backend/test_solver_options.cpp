@@ -3,8 +3,7 @@
 // mode (the window's yaw and position), and a large cost no step can lower (the noise).
 //   * Ceres' initial trust region (1e4) damps the common mode so much that the relative
 //     function tolerance ends the solve with it barely moved: the failure this guards against;
-//   * a large initial trust region (the default, 1e8) moves it most of the way in one step;
-//   * the absolute cost tolerance ends a solve near the optimum whatever the constant cost.
+//   * a large initial trust region (the default, 1e8) moves it most of the way in one step.
 #include <cmath>
 
 #include "gpeio/backend/solver_options.h"
@@ -40,8 +39,7 @@ Solved solveWindowLike(const BackendConfig& cfg) {
   ceres::Problem problem;
   problem.AddResidualBlock(
       new ceres::AutoDiffCostFunction<WindowLike, kStates + 2, kStates>(new WindowLike), nullptr, x);
-  AbsoluteCostTolerance absolute(cfg.absolute_cost_tolerance);
-  ceres::Solver::Options opt = windowSolverOptions(cfg, 0, &absolute);
+  ceres::Solver::Options opt = windowSolverOptions(cfg);
   ceres::Solver::Summary summary;
   ceres::Solve(opt, &problem, &summary);
   Solved s;
@@ -74,22 +72,6 @@ TEST(SolverOptions, LargeInitialTrustRegionConvergesTheWeakDirection) {
   // ends the solve, as it may once a step would lower the cost by < 1e-4 of its 1e3.
   EXPECT_LT(s.max_error, 0.1);
   EXPECT_LE(s.iterations, 5);
-}
-
-TEST(SolverOptions, AbsoluteCostToleranceEndsNearTheOptimum) {
-  BackendConfig cfg = smallProblemConfig();
-  cfg.function_tolerance = 1e-15;  // the relative test alone would run to the cap
-  cfg.max_iterations = 50;
-  cfg.absolute_cost_tolerance = 1e-4;
-  const Solved s = solveWindowLike(cfg);
-  ASSERT_TRUE(s.usable);
-  // A last step lowering the cost by < 1e-4 leaves the common shift c of all states (cost
-  // (c - 1)^2, curvature 2) within ~sqrt(2e-4 / 2) = 0.01 of the optimum.
-  EXPECT_LT(s.max_error, 0.02);
-  EXPECT_LT(s.iterations, cfg.max_iterations);
-  // Off (0), the same solve runs until the relative test or the cap ends it.
-  cfg.absolute_cost_tolerance = 0;
-  EXPECT_GT(solveWindowLike(cfg).iterations, s.iterations);
 }
 
 }  // namespace

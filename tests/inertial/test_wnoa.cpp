@@ -1,8 +1,8 @@
 // WNOA SE(3) prior: zero residual on constant-twist motion, exact D term, Jacobians against
 // numeric differentiation, interpolation (coefficients, exactness, Jacobians, its posterior
 // covariance), and the twist -> world-velocity mapping used to couple WNOA states with the IMU
-// factor; and the limit of the interpolation on fast rotation that
-// BackendConfig::ct_gyro_rotation works around.
+// factor; and the limit of the interpolation on fast rotation (the gyro's rotation at the
+// observation times, reports/backend/what_did_not_work.md).
 #include <ceres/gradient_checker.h>
 #include <gtest/gtest.h>
 
@@ -354,8 +354,8 @@ SO3d fastRotation(double t0, double t) {
 TEST(Wnoa, CubicMissesAFastRotationThePreintegratedGyroFollows) {
   // The rotation part of the WNOA interpolation through the TRUE knot rotations and rates is a
   // cubic in the local variable; on this rate it is off by more than 1e-2 rad (2 px at
-  // f = 200 px) inside a 0.05 s interval. The interval's preintegrated gyro rotation (what
-  // ct_gyro_rotation uses, knots and queries off the 1 kHz grid) follows it to the midpoint
+  // f = 200 px) inside a 0.05 s interval. The interval's preintegrated gyro rotation (knots
+  // and queries off the 1 kHz grid) follows it to the midpoint
   // rule's error.
   constexpr Timestamp kMs = 1'000'000;
   const Vec3 b_g(0.004, -0.003, 0.002);

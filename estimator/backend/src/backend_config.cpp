@@ -70,12 +70,6 @@ void BackendConfig::validate() const {
   inRange("max_obs_per_interval", max_obs_per_interval, 1, 1e6);
   if (!(ct_interp_uncertainty >= 0 && ct_interp_uncertainty <= 1e6))
     bad("ct_interp_uncertainty", "must be in [0, 1e6] (0: off, 1: the WNOA posterior)");
-  if (marginalize_obs_horizon_knots < 0) bad("marginalize_obs_horizon_knots", "must be >= 0");
-  if (fej < 0 || fej > 2) bad("fej", "must be 0, 1 or 2");
-  if (!(marginalize_min_parallax_deg >= 0 && marginalize_min_parallax_deg < 180))
-    bad("marginalize_min_parallax_deg", "must be in [0, 180)");
-  if (low_parallax_into_prior && !(marginalize_min_parallax_deg > 0))
-    bad("low_parallax_into_prior", "needs marginalize_min_parallax_deg > 0");
   if (landmark_truth_init && init_mode != InitMode::GroundTruth)
     bad("landmark_truth_init", "needs the ground-truth initialisation (the truth's world frame)");
   positive("chi2_gate", chi2_gate);
@@ -91,7 +85,6 @@ void BackendConfig::validate() const {
   inRange("max_landmarks", max_landmarks, 0, 1e6);
   inRange("max_iterations", max_iterations, 1, 1e6);
   if (!(function_tolerance > 0 && function_tolerance < 1)) bad("function_tolerance", "must be in (0, 1)");
-  nonNegative("absolute_cost_tolerance", absolute_cost_tolerance);
   // Ceres refuses a solve whose initial region exceeds its max_trust_region_radius (1e16).
   if (!(initial_trust_region_radius > 0 && initial_trust_region_radius <= 1e16))
     bad("initial_trust_region_radius", "must be in (0, 1e16] (Ceres' max_trust_region_radius)");
@@ -100,7 +93,6 @@ void BackendConfig::validate() const {
   inRange("imu_gap_sigma_rate", imu_gap_sigma_rate, 0, 1e2, true);
   inRange("restart_backoff_window_s", restart_backoff_window_s, 0, 1e3);
   inRange("restart_backoff_max_s", restart_backoff_max_s, 0, 1e3, true);
-  inRange("max_iterations_after_gating", max_iterations_after_gating, 0, 1e6);
   positive("max_solver_time_s", max_solver_time_s);
   // Ceres refuses every solve with num_threads < 1 (0 iterations, no error).
   inRange("num_threads", num_threads, 1, 256);
@@ -160,8 +152,6 @@ void BackendConfig::validate() const {
       bad("inertial.wnoa.Qc", "must be symmetric positive definite (qc_scale, qc_rotation_scale > 0)");
   }
   nonNegative("inertial.wnoa.adaptive.scale", inertial.wnoa.adaptive.scale);
-  if (inertial.wnoa.gyro_rate_half_window_ns < 0)
-    bad("inertial.wnoa.gyro_rate_half_window_ns", "must be >= 0");
   positive("gp.state_freq_hz", gp.state_freq_hz);
   positive("gp.lengthscale_factor", gp.lengthscale_factor);
   inRange("gp.overlap_states", gp.overlap_states, 2, 1e6);

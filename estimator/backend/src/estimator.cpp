@@ -45,8 +45,6 @@ void Estimator::resetProblem() {
   problem_ = std::make_unique<ceres::Problem>(po);  // deletes the old prior's row factors
   prior_.reset();
   prior_ids_.clear();
-  first_estimates_.clear();  // after the problem: its factors point into it
-  landmark_first_estimates_.clear();
 }
 
 void Estimator::removePrior() {
@@ -212,8 +210,7 @@ bool Estimator::step() {
   addKnotBlocks(*b);
   Knot& bref = *b;
   knots_.push_back(std::move(b));
-  for (FactorSpec f : model_->motionFactors(iv, a, bref)) {
-    f = withFirstEstimates(f);
+  for (const FactorSpec& f : model_->motionFactors(iv, a, bref)) {
     iv.motion_factors.push_back(problem_->AddResidualBlock(f.cost, f.loss, f.blocks));
     iv.motion_specs.push_back(f);
   }
@@ -238,11 +235,8 @@ void Estimator::solveWindow(StepStats st) {
   const auto t_solve = std::chrono::steady_clock::now();
   ceres::Solver::Summary summary;
   solve(&summary);
+  // The next solve absorbs the gated observations' removal (a re-solve here only costs).
   st.outliers_removed = rejectOutliers();
-  // Re-solving at once after gating costs a second solve per step; by default the next
-  // solve absorbs the change instead.
-  if (st.outliers_removed > 0 && cfg_.max_iterations_after_gating > 0)
-    solve(&summary, cfg_.max_iterations_after_gating);
   st.t_solve_s = secondsSince(t_solve);
   st.solver_iterations = static_cast<int>(summary.iterations.size());
   st.final_cost = summary.final_cost;
@@ -287,7 +281,6 @@ void Estimator::solveWindow(StepStats st) {
   for (const auto& [id, l] : landmarks_) {
     if (!l.in_problem) continue;
     ++st.landmarks;
-    st.prior_landmarks += l.in_prior ? 1 : 0;
     for (const Observation& o : l.obs) st.projection_factors += o.residual ? 1 : 0;
   }
   for (const Interval& i : intervals_) st.motion_factors += static_cast<int>(i.motion_factors.size());
@@ -301,13 +294,11 @@ int Estimator::activeLandmarks() const {
   return n;
 }
 
-void Estimator::solve(ceres::Solver::Summary* summary, int max_iterations) {
-  AbsoluteCostTolerance absolute(cfg_.absolute_cost_tolerance);
-  ceres::Solver::Options opt = windowSolverOptions(cfg_, max_iterations, &absolute);
+void Estimator::solve(ceres::Solver::Summary* summary) {
+  ceres::Solver::Options opt = windowSolverOptions(cfg_);
   auto* ordering = new ceres::ParameterBlockOrdering;
   for (auto& [id, l] : landmarks_)
-    // A landmark the prior touches shares residuals with others: not in the independent set.
-    if (l.in_problem) ordering->AddElementToGroup(l.p_w.data(), l.in_prior ? 1 : 0);
+    if (l.in_problem) ordering->AddElementToGroup(l.p_w.data(), 0);
   for (auto& k : knots_) {
     ordering->AddElementToGroup(k->T.data(), 1);
     ordering->AddElementToGroup(k->vel.data(), 1);
@@ -336,9 +327,7 @@ int Estimator::rejectOutliers() {
         ++removed;
       }
     }
-    // A landmark the prior touches keeps its block (the prior needs it) and loses only the
-    // gated observations.
-    if (l.outliers > cfg_.max_outliers_per_track && !l.in_prior) drop.push_back(id);
+    if (l.outliers > cfg_.max_outliers_per_track) drop.push_back(id);
   }
   for (std::int64_t key : drop) {
     feature_to_landmark_.erase(landmarks_.at(key).feature_id);
@@ -439,7 +428,6 @@ void Estimator::restartAt(Timestamp t_ns, const std::string& why) {
   failures_.push_back({requested, what});
   unsolved_knots_ = 0;
   landmarks_.clear();
-  anchors_.clear();
   feature_to_landmark_.clear();
   intervals_.clear();
   knots_.clear();

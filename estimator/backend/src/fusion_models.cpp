@@ -5,7 +5,6 @@
 #include "gpeio/backend/fusion_model.h"
 #include "gpeio/backend/projection_factors.h"
 #include "gpeio/inertial/gp_preintegration.h"
-#include "gpeio/inertial/gyro_rate_factor.h"
 #include "gpeio/inertial/imu_factor.h"
 #include "gpeio/inertial/wnoa_factors.h"
 #include "gpeio/inertial/wnoa_qc.h"
@@ -38,8 +37,6 @@ struct CtData final : IntervalData {
   CtData(const PreintegrationConfig& pc, const Vec3& ba, const Vec3& bg) : pre(pc, ba, bg) {}
   Preintegrator pre;
   Vec3 gyro_end = Vec3::Zero();
-  bool have_gyro_rate = false;  ///< gyro_rate holds the end knot's gyro measurement
-  GyroRateMeasurement gyro_rate;
   Mat6 Qc = Mat6::Identity();  ///< the WNOA prior's PSD on this interval
   /// Shared by the interval's projection factors (one segment per evaluation pass).
   std::shared_ptr<WnoaSegmentCache> segments = std::make_shared<WnoaSegmentCache>();
@@ -67,16 +64,6 @@ class CtImuModel final : public FusionModel {
     d->pre.integrate(imu, iv.t0_ns, iv.t1_ns);
     const WnoaConfig& w = cfg_.inertial.wnoa;
     d->gyro_end = gyroAt(imu, iv.t1_ns);
-    if (w.gyro_rate_factor) {
-      try {
-        d->gyro_rate = gyroRateAt(imu, iv.t1_ns, w.gyro_rate_half_window_ns,
-                                  cfg_.inertial.preintegration.noise);
-        d->gyro_end = d->gyro_rate.omega;
-        d->have_gyro_rate = true;
-      } catch (const std::invalid_argument&) {
-        // No sample near the knot (an IMU gap, reported by the estimator): prior only.
-      }
-    }
     d->Qc = w.Qc;
     if (w.adaptive.enabled && !imu.empty()) {
       const Timestamp history_ns = static_cast<Timestamp>(w.adaptive.window_s * 1e9);
@@ -109,8 +96,6 @@ class CtImuModel final : public FusionModel {
     out.push_back({new WnoaPriorFactor(iv.t0_ns, iv.t1_ns, d.Qc),
                    nullptr,
                    {a.T.data(), a.vel.data(), b.T.data(), b.vel.data()}});
-    if (d.have_gyro_rate)
-      out.push_back({new GyroRateFactor(d.gyro_rate), nullptr, {b.vel.data(), b.bias.data()}});
     return out;
   }
   FactorSpec projectionFactor(const Interval& iv, Knot& a, Knot& b, Landmark& l,
@@ -118,22 +103,9 @@ class CtImuModel final : public FusionModel {
     const auto& d = static_cast<const CtData&>(*iv.data);
     const WnoaInterpolator interp(iv.t0_ns, iv.t1_ns);
     Eigen::Matrix2d W = o.W;
-    if (cfg_.ct_interp_uncertainty > 0 && !cfg_.ct_gyro_rotation)
-      W = interpolationWhitening(iv, a, b, d, o, p_w);
-    std::optional<GyroRotationAtObs> dR;
-    if (cfg_.ct_gyro_rotation) {
-      // The interval's own preintegration at the observation time: its rotation increment and
-      // that increment's gyro-bias Jacobian.
-      const PreintegratedImu q = d.pre.at(o.t_ns);
-      GyroRotationAtObs g;
-      g.dR = q.dR;
-      g.J_bg = q.dR_dbg();
-      g.b_g_lin = q.b_g_lin;
-      g.bias = a.bias.data();
-      dR = g;
-    }
+    if (cfg_.ct_interp_uncertainty > 0) W = interpolationWhitening(iv, a, b, d, o, p_w);
     return {new CtProjectionFactor(proj_, interp.coefficients(o.t_ns), o.xn,
-                                   cfg_.ct_segment_cache ? d.segments : nullptr, W, dR),
+                                   cfg_.ct_segment_cache ? d.segments : nullptr, W),
             nullptr,
             {a.T.data(), a.vel.data(), b.T.data(), b.vel.data(), l.p_w.data()}};
   }
@@ -142,10 +114,6 @@ class CtImuModel final : public FusionModel {
     SE3d T;
     interp.interpolate(t, a.pose(), Eigen::Map<const Vec6>(a.vel.data()), b.pose(),
                        Eigen::Map<const Vec6>(b.vel.data()), &T, nullptr);
-    if (cfg_.ct_gyro_rotation) {
-      const auto& d = static_cast<const CtData&>(*iv.data);
-      T = SE3d(a.pose().so3() * d.pre.at(t).correctedRotation(a.b_g()), T.translation());
-    }
     return T;
   }
 
@@ -157,7 +125,7 @@ class CtImuModel final : public FusionModel {
   Eigen::Matrix2d interpolationWhitening(const Interval& iv, const Knot& a, const Knot& b,
                                          const CtData& d, const Observation& o,
                                          const Vec3& p_w) const {
-    const SE3d T_tau = poseAt(iv, a, b, o.t_ns);  // the WNOA pose (not with ct_gyro_rotation)
+    const SE3d T_tau = poseAt(iv, a, b, o.t_ns);
     const Vec6 xi = (a.pose().inverse() * T_tau).log();
     const Mat6 Jr = SE3d::rightJacobian(xi);
     const double shared = cfg_.ct_interp_shared ? std::max(1, o.interval_count) : 1;

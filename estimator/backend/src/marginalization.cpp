@@ -124,35 +124,6 @@ void MarginalizationPrior::linearize(Eigen::MatrixXd* H, Eigen::VectorXd* g) con
   *g = std::move(v);
 }
 
-std::unique_ptr<MarginalizationPrior> MarginalizationPrior::rebased(
-    const std::vector<const double*>& x0_new) const {
-  if (x0_new.size() != blocks_.size())
-    throw std::invalid_argument("MarginalizationPrior::rebased: one entry per block is needed");
-  const int n = static_cast<int>(J_.cols());
-  Eigen::VectorXd u0 = Eigen::VectorXd::Zero(n);
-  Eigen::MatrixXd J = J_, H = H_;
-  Eigen::VectorXd b = b_;
-  std::vector<std::vector<double>> x0 = x0_;
-  for (size_t i = 0; i < blocks_.size(); ++i) {
-    if (!x0_new[i]) continue;
-    const BlockSpec& spec = blocks_[i];
-    const int o = offsets_[i], k = spec.tangentSize();
-    Eigen::MatrixXd du_dd;  // d(x ⊟ x0_new)/d delta at x0 = Jr^-1(u0)
-    blockMinus(spec, x0_[i].data(), x0_new[i], u0.data() + o, &du_dd);
-    x0[i].assign(x0_new[i], x0_new[i] + spec.ambient_size);
-    if (spec.kind == BlockKind::Euclidean) continue;
-    const Eigen::MatrixXd Jr = du_dd.inverse();  // d delta / d u
-    J.middleCols(o, k) = J.middleCols(o, k) * Jr;
-    H.middleCols(o, k) = H.middleCols(o, k) * Jr;
-    H.middleRows(o, k) = Jr.transpose() * H.middleRows(o, k);
-    b.segment(o, k) = Jr.transpose() * b.segment(o, k);
-  }
-  Eigen::VectorXd r0 = r0_ - J * u0;
-  b -= H * u0;
-  return std::make_unique<MarginalizationPrior>(blocks_, std::move(x0), std::move(J),
-                                                std::move(r0), std::move(H), std::move(b));
-}
-
 std::vector<double*> MarginalizationPrior::parameterBlocks() const {
   std::vector<double*> out;
   for (const BlockSpec& b : blocks_) out.push_back(b.ptr);

@@ -65,11 +65,6 @@ WnoaSegment WnoaSegmentCache::get(double const* const* p, bool with_jacobians) {
   return *e.segment;
 }
 
-SO3d GyroRotationAtObs::rotation() const {
-  if (!bias) return dR;
-  return PreintegratedImu::correctRotation(dR, J_bg, b_g_lin, Vec3(bias[3], bias[4], bias[5]));
-}
-
 bool CtProjectionFactor::Evaluate(double const* const* p, double* residuals,
                                   double** jacobians) const {
   const Vec3 l(p[4][0], p[4][1], p[4][2]);
@@ -78,33 +73,12 @@ bool CtProjectionFactor::Evaluate(double const* const* p, double* residuals,
   SE3d T_tau;
   WnoaPoseJacobians Ji;
   seg.interpolate(c_, &T_tau, nullptr, want ? &Ji : nullptr);
-  SE3d T_obs = T_tau;
-  SO3d dR;
-  if (gyro_rotation_) {
-    dR = gyro_rotation_->rotation();
-    T_obs = SE3d(se3FromParams(p[0]).so3() * dR, T_tau.translation());
-  }
   Mat26 J_T;
   Mat23 J_l;
-  if (!whitenedProjection(model_, T_obs, l, xn_, W_, residuals, want ? &J_T : nullptr,
+  if (!whitenedProjection(model_, T_tau, l, xn_, W_, residuals, want ? &J_T : nullptr,
                           want ? &J_l : nullptr))
     return false;
   if (!want) return true;
-  if (gyro_rotation_) {
-    // Right tangent [rho; phi] of T_obs = (R_1 dR, p(tau)): the position moves with the
-    // interpolation, delta p_w = R_tau rho_tau, so rho = R_obs^T R_tau rho_tau; the rotation
-    // moves with the first knot only, R_1 Exp(phi_1) dR = R_obs Exp(dR^T phi_1).
-    const Mat3 A = T_obs.so3().matrix().transpose() * T_tau.so3().matrix();
-    const Eigen::Matrix<double, 2, 3> J_rho = J_T.leftCols<3>() * A;
-    Mat26 J1 = J_rho * Ji.T1.topRows<3>();
-    J1.rightCols<3>() += J_T.rightCols<3>() * dR.matrix().transpose();
-    if (jacobians[0]) writeSe3(J1, p[0], jacobians[0]);
-    if (jacobians[1]) put<RowMat26>(jacobians[1], J_rho * Ji.w1.topRows<3>());
-    if (jacobians[2]) writeSe3(J_rho * Ji.T2.topRows<3>(), p[2], jacobians[2]);
-    if (jacobians[3]) put<RowMat26>(jacobians[3], J_rho * Ji.w2.topRows<3>());
-    if (jacobians[4]) put<RowMat23>(jacobians[4], J_l);
-    return true;
-  }
   if (jacobians[0]) writeSe3(J_T * Ji.T1, p[0], jacobians[0]);
   if (jacobians[1]) put<RowMat26>(jacobians[1], J_T * Ji.w1);
   if (jacobians[2]) writeSe3(J_T * Ji.T2, p[2], jacobians[2]);

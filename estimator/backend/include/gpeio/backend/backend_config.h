@@ -28,30 +28,6 @@ struct BackendConfig {
   Method method = Method::GpImu;
   Timestamp knot_dt_ns = 50'000'000;  ///< state grid spacing (0.05 s)
   int window_knots = 40;              ///< knots kept in the window before marginalization
-  /// A landmark marginalized with the oldest knot takes its observations within this many
-  /// knots of it into the prior; its later ones start a new landmark of the same feature
-  /// (0: all its observations go into the prior).
-  int marginalize_obs_horizon_knots = 0;
-  /// First-estimate Jacobians (first_estimate.h) for the blocks a marginalization prior
-  /// touches: 0 off; 1 the blocks the gauge acts on (pose; GP-IMU's world velocity); 2 every
-  /// block of such a knot (biases and CT-IMU's body twist too). With low_parallax_into_prior
-  /// (either level) a landmark the prior touches gets one too: its projection factors all take
-  /// their landmark Jacobian at its value when it first entered the prior.
-  int fej = 0;
-  /// A landmark that would leave with the oldest knot while its rays (to its current estimate,
-  /// from the cameras of its observations in the window) span less than this angle stays in
-  /// the window instead, and only its observations of the leaving interval are dropped (not
-  /// marginalized): a poorly conditioned landmark is not frozen into the prior at its current
-  /// depth. 0: off (every such landmark is marginalized).
-  double marginalize_min_parallax_deg = 0;
-  /// With marginalize_min_parallax_deg > 0: such a landmark's leaving observations are
-  /// marginalized into the prior with the landmark kept as a prior block (false: dropped).
-  /// Its rotation information stays, its depth keeps being estimated, and it is eliminated
-  /// once its rays span the angle or it leaves the window.
-  bool low_parallax_into_prior = false;
-  /// Landmark blocks hold world-anchored inverse depth (inverse_depth.h) instead of the world
-  /// point: more linear in a poorly known depth, for the prior that keeps it.
-  bool landmark_inverse_depth = false;
   /// Diagnosis only: a triangulated landmark starts at its true point
   /// (Estimator::setLandmarkTruth; needs InitMode::GroundTruth for the same world frame).
   bool landmark_truth_init = false;
@@ -85,20 +61,10 @@ struct BackendConfig {
   /// bias block throughout (4.17 / 5.65) at a cost limited to the first 3 s
   /// (reports/backend/distortion_whitening.md).
   double gp_visual_bias_jacobian_start_s = 3.0;
-  /// CT-IMU: the projection factors of one interval share one WNOA segment per evaluation
-  /// pass (WnoaSegmentCache; bit-identical output). false only to measure what it saves
-  /// (`gpeio bench-backend --variant ct_segment_cache=0`).
-  bool ct_segment_cache = true;
-  /// CT-IMU: each observation's body rotation is its interval's first knot rotation carried
-  /// by the gyro to the observation time (the interval's preintegrated rotation, bias-corrected
-  /// to first order), its position the WNOA interpolation's
-  /// (reports/backend/ct_gyro_rotation.md). false: the paper's pure WNOA interpolation of the
-  /// whole pose.
-  bool ct_gyro_rotation = false;
   /// CT-IMU: add the WNOA interpolation's own uncertainty at the observation time
   /// (wnoaInterpolationCovariance with the interval's Qc, carried to the pose's right tangent),
   /// times this scale, to the projection noise: the twin of preint_pose_uncertainty (same
-  /// whitening, evaluated once when the factor is made). Not with ct_gyro_rotation.
+  /// whitening, evaluated once when the factor is made).
   /// 0: pixel noise only (the paper); 1 (default): the WNOA posterior; other values for
   /// diagnosis. With the adaptive Qc it matters where the motion is fast: 10 s poster, 8 seeds,
   /// ANEES position / orientation 5.12 / 5.34 -> 4.29 / 4.43 and 0.300 -> 0.203 % of the path;
@@ -112,13 +78,17 @@ struct BackendConfig {
   /// count it k times. true (default): k P; false: P for each. Whole poster, 8 seeds: ANEES
   /// 3.68 / 5.75 -> 3.52 / 4.66 and 0.012 -> 0.010 % (reports/backend/ct_interp_uncertainty.md).
   bool ct_interp_shared = true;
+  /// CT-IMU: the projection factors of one interval share one WNOA segment per evaluation
+  /// pass (WnoaSegmentCache; bit-identical output). A bench switch: false only to measure
+  /// what it saves (`gpeio bench-backend --variant ct_segment_cache=0`).
+  bool ct_segment_cache = true;
   int max_obs_per_interval = 3;       ///< per feature and grid interval (kept spread in time)
   double chi2_gate = 9.21;            ///< 99 % for 2 dof on whitened residuals
   int max_outliers_per_track = 3;     ///< a track with more gated observations is dropped
   TriangulationConfig triangulation{};
-  int min_track_obs = 4;
+  int min_track_obs = 4;              ///< observations before a landmark is triangulated
   /// Landmarks optimised in the window at once (0: no cap); new tracks wait for a free slot.
-  int max_landmarks = 80;              ///< observations before a landmark is triangulated
+  int max_landmarks = 80;
 
   // Solver
   /// Solve the window once every this many new knots (1: at every knot). The knots in
@@ -126,18 +96,13 @@ struct BackendConfig {
   /// output after it. Larger values trade output latency for speed.
   int solve_every_knots = 4;
   /// Cap on Gauss-Newton iterations per solve; a solve normally ends earlier, when the cost
-  /// changes by less than function_tolerance. A tight cap (6 before) left the window
+  /// changes by less than function_tolerance. A tight cap (6) leaves the window
   /// unconverged whenever vision first enters it with the start's errors (static start:
   /// 0.2-0.3 deg of yaw the covariance no longer allows) and after fast motion; the
-  /// marginalization then froze those errors into the prior. 30 costs no measurable CPU
-  /// (most solves stop at the tolerance) and cut the 10 s boxes position ANEES (6 seeds)
-  /// from 41 to 9 (GP-IMU) and 98 to 7 (CT-IMU).
+  /// marginalization then freezes those errors into the prior. 30 costs no measurable CPU
+  /// (most solves stop at the tolerance); against 6 it gives a 10 s boxes position ANEES
+  /// (6 seeds) of 9 instead of 41 (GP-IMU) and 7 instead of 98 (CT-IMU).
   int max_iterations = 30;
-  /// Iterations of a second solve right after the chi-square gate removed outliers (0: none;
-  /// the next solve, one solve_every_knots later, absorbs the change). An A/B on 8
-  /// seeds of the four consistency scenes, both twins: 0 and 3 give the same accuracy and
-  /// ANEES within the seed noise (reports/backend/realtime.md); 0 saves one solve per step.
-  int max_iterations_after_gating = 0;
   /// Ceres linear solver. DENSE_SCHUR: the reduced knot system is dense anyway once the
   /// marginalization prior couples the window. ITERATIVE_SCHUR (conjugate gradients with a
   /// Schur-Jacobi preconditioner) never forms it. SPARSE_SCHUR for very long windows.
@@ -151,18 +116,12 @@ struct BackendConfig {
   ceres::DenseLinearAlgebraLibraryType dense_linear_algebra = ceres::LAPACK;
   int prior_rows_per_factor = 90;  ///< marginalization prior split into factors of >= this many rows
   double function_tolerance = 1e-4;     ///< relative cost change that ends a solve
-  /// Absolute cost change (cost = half the whitened chi-square) that ends a solve, on top of
-  /// function_tolerance (0: off). The relative tolerance scales with the window's cost (a few
-  /// thousand): 1e-4 stops a solve whose last step still lowered the cost by ~0.4, i.e. up to
-  /// about one sigma from the optimum along a weak direction such as yaw. Off by default: with
-  /// initial_trust_region_radius 1e8 the weak directions converge within the relative test.
-  double absolute_cost_tolerance = 0;
   /// Levenberg-Marquardt's initial trust-region radius for every solve. Ceres' default, 1e4,
   /// damps by 1e-4 of the (Jacobi-scaled) Hessian's diagonal, far above the curvature of the
   /// window's weak directions (yaw, position, scale: the prior's information against thousands
   /// of projections), so a solve stopped by function_tolerance after ~3 steps left them
-  /// unconverged and the marginalization froze the error into the prior: the whole-sequence
-  /// whole-sequence yaw drift. With 1e8 (reports/backend/trust_region.md): whole
+  /// unconverged and the marginalization froze the error into the prior: a whole-sequence
+  /// yaw drift. With 1e8 (reports/backend/trust_region.md): whole
   /// poster GP-IMU over 8 seeds, ANEES 9.10 / 6.89 -> 2.68 / 3.02 (Hermite-interpolated ground
   /// truth), 0.015 % -> 0.007 % of the path, with fewer iterations. Rejected
   /// steps still shrink the region as usual.
@@ -176,8 +135,8 @@ struct BackendConfig {
   InitMode init_mode = InitMode::Auto;
   /// Seconds of data the initialiser uses, and the length it grows to while the scale is
   /// unobservable. In seconds, not knots, so that a finer grid keeps them (counted
-  /// in knots they halved on the 0.025 s grid, and 3 of 8 10 s poster runs lost vision at
-  /// 2.4 s). Rounded to whole knots (initKnots(), initMaxKnots()).
+  /// in knots they would halve on the 0.025 s grid, where 3 of 8 10 s poster runs then lose
+  /// vision at 2.4 s). Rounded to whole knots (initKnots(), initMaxKnots()).
   double init_window_s = 1.0;
   double init_max_window_s = 5.0;
   double static_gyro_std = 0.02;      ///< rad/s: below this (and accel), the start is static
@@ -186,7 +145,7 @@ struct BackendConfig {
   /// Static start: the mean specific force of its 0.5 s measures R^T g + b_a (tilt and
   /// accelerometer bias together: a hover cannot tell them apart, but their sum is known) to
   /// this sigma, m/s^2: the mean acceleration a "static" start may still have. 0: tilt and
-  /// bias get independent priors (the behaviour before 2026-12-23).
+  /// bias get independent priors.
   double static_sigma_accel = 0.02;
   double init_min_median_depth_m = 0.3;  ///< moving start: reject a scale-collapsed solve
   double max_speed = 20.0;            ///< m/s: faster means divergence
@@ -230,9 +189,9 @@ struct BackendConfig {
   double restart_backoff_max_s = 8.0;
   /// First-knot prior on position and yaw: they are the gauge (unobservable), so the prior
   /// pins them, and the pose covariances are those relative to the first pose, which is what
-  /// an evaluation aligned on the first pose (posyaw-first) measures. At 1e-3 (measured
-  /// 2026-12-23) the prior's own spread was up to 45 % of the position covariance on 10 s
-  /// runs with mm-level errors (reports/backend/gauge_prior.md).
+  /// an evaluation aligned on the first pose (posyaw-first) measures. At 1e-3 the prior's own
+  /// spread is up to 45 % of the position covariance on 10 s runs with mm-level errors
+  /// (reports/backend/gauge_prior.md).
   double init_sigma_position = 1e-5;  ///< m
   double init_sigma_yaw = 1e-5;       ///< rad
   double init_sigma_omega = 0.1;      ///< first-knot prior: CT-IMU angular rate, rad/s

@@ -25,7 +25,6 @@
 
 #include "gpeio/backend/backend_config.h"
 #include "gpeio/backend/fusion_model.h"
-#include "gpeio/backend/inverse_depth.h"
 #include "gpeio/backend/marginalization.h"
 
 namespace gpeio::backend {
@@ -45,18 +44,9 @@ struct StepStats {
   Timestamp t_ns = 0;
   double t_preint_s = 0, t_solve_s = 0, t_marg_s = 0, t_cov_s = 0, t_total_s = 0;
   int knots = 0, landmarks = 0, projection_factors = 0, motion_factors = 0;
-  int prior_landmarks = 0;  ///< landmarks the prior touches (BackendConfig::low_parallax_into_prior)
   int solver_iterations = 0;
   int outliers_removed = 0;
   double final_cost = 0;
-};
-
-/// BackendConfig::fej: how far the knots' poses moved between entering a marginalization prior
-/// (their first estimate) and leaving the window, T = T_fe Exp([rho; phi]).
-struct FirstEstimateDrift {
-  int knots = 0;
-  double rot_sq_sum = 0, rot_max = 0;  ///< |phi|, rad
-  double pos_sq_sum = 0, pos_max = 0;  ///< |translation(T) - translation(T_fe)|, m
 };
 
 /// Diagnosis with the true landmark positions (Estimator::setLandmarkTruth): the relative depth
@@ -69,7 +59,6 @@ struct LandmarkDepthErrors {
     void add(double e) { ++n, sum += e, sq_sum += e * e; }
   };
   Sum marginalized;  ///< eliminated by a marginalization
-  Sum into_prior;    ///< kept for low parallax, leaving observations into the prior (first time)
 };
 
 /// A reported failure (divergence, no features, IMU gap) and the restart that followed.
@@ -110,10 +99,6 @@ class Estimator {
   std::vector<Estimate> takeRequested();
   const std::vector<StepStats>& stats() const { return stats_; }
   const std::vector<FailureEvent>& failures() const { return failures_; }
-  const FirstEstimateDrift& firstEstimateDrift() const { return fe_drift_; }
-  /// Landmarks kept in the window at a marginalization for low parallax
-  /// (BackendConfig::marginalize_min_parallax_deg), summed over the run.
-  std::int64_t lowParallaxKept() const { return low_parallax_kept_; }
   bool initialized() const { return initialized_; }
   const BackendConfig& config() const { return cfg_; }
   /// Body pose at t if t lies inside the current window (current estimates).
@@ -122,11 +107,8 @@ class Estimator {
   std::optional<SE3d> cameraPoseAt(Timestamp t_ns) const;
   /// Read access for tests and reports.
   const std::deque<KnotPtr>& knots() const { return knots_; }
-  /// The window's landmarks; with BackendConfig::landmark_inverse_depth a triangulated one's
-  /// p_w holds its inverse-depth parameters, so read its point through landmarkPoint().
+  /// The window's landmarks (a triangulated one's block p_w holds its world point).
   const LandmarkMap& landmarks() const { return landmarks_; }
-  /// A landmark's world point (its block holds it, or its inverse-depth parameters).
-  Vec3 landmarkPoint(const Landmark& l) const;
   /// Relative depth error of l against its true point (setLandmarkTruth), if known.
   std::optional<double> relativeDepthError(const Landmark& l) const;
   /// Compute the marginal covariance of every new estimate (costs time).
@@ -155,7 +137,7 @@ class Estimator {
   bool step();                     ///< adds the next knot; solves every solve_every_knots
   void solveWindow(StepStats st);  ///< solve, gate, check, emit, marginalize
   void addKnotBlocks(Knot& k);
-  void solve(ceres::Solver::Summary* summary, int max_iterations = 0);
+  void solve(ceres::Solver::Summary* summary);
   int rejectOutliers();
   bool healthy(std::string* why) const;
   int activeLandmarks() const;  ///< landmarks currently optimised (in the problem)
@@ -181,9 +163,6 @@ class Estimator {
   void tryTriangulate();
   void addLandmarkToProblem(Landmark& l);
   void removeLandmark(std::int64_t key);
-  /// A leaving landmark's entries in the maps kept beside it (anchor, first estimate), once
-  /// its factors are gone.
-  void eraseLandmarkExtras(std::int64_t key);
   void declareKnot(Marginalizer& m, Knot& k) const;
   NavState knotState(const Knot& k) const;  ///< pose, world velocity and biases of a knot
   DenseFactorization denseFactorization() const {
@@ -191,23 +170,11 @@ class Estimator {
                                                       : DenseFactorization::Eigen;
   }
   void addPriorTo(Marginalizer& m) const;  ///< the current prior (if any), for elimination
-  /// A landmark in the problem with its observations before before_interval; its block goes
-  /// into remove (if given) and into points (if given, and unless the prior touches it).
+  /// A landmark in the problem with all its observations; its block goes into remove and
+  /// points (both eliminated: each landmark's block is independent of the others').
   void addLandmarkTo(Marginalizer& m, const Landmark& l, std::set<double*>* remove,
-                     std::set<double*>* points,
-                     std::int64_t before_interval = std::numeric_limits<std::int64_t>::max()) const;
+                     std::set<double*>* points) const;
   void marginalizeOldest(int n);  ///< the n oldest knots at once
-  /// Largest angle (deg) between the rays from the cameras of a landmark's observations in the
-  /// problem to its current estimate (maxRayAngleDeg).
-  double landmarkParallaxDeg(const Landmark& l) const;
-  /// BackendConfig::fej > 0: the factor wrapped in a FirstEstimateCost reading the first
-  /// estimates of the knots it touches (unchanged otherwise).
-  /// l: the landmark of a projection factor (its block gets a first estimate when it enters
-  /// the prior, with low_parallax_into_prior).
-  FactorSpec withFirstEstimates(FactorSpec f, const Landmark* l = nullptr);
-  /// BackendConfig::fej > 0: records the first estimate of every block of `prior` that has
-  /// none yet (its current value) and returns the prior rebased onto the first estimates.
-  std::unique_ptr<MarginalizationPrior> onFirstEstimates(std::unique_ptr<MarginalizationPrior> prior);
   void installPrior(std::unique_ptr<MarginalizationPrior> prior);  ///< replaces the current one
   void removePrior();
   /// Marginal covariances of the poses of `knots` (all in the window), in their order.
@@ -250,13 +217,6 @@ class Estimator {
   // The current prior; problem_ holds its row factors (prior_ids_), which point into it.
   std::unique_ptr<MarginalizationPrior> prior_;
   std::vector<ceres::ResidualBlockId> prior_ids_;
-  // BackendConfig::fej: by knot index (map nodes keep their addresses: factors point to them).
-  std::map<std::int64_t, KnotFirstEstimate> first_estimates_;
-  std::map<std::int64_t, LandmarkFirstEstimate> landmark_first_estimates_;  // by landmark key
-  FirstEstimateDrift fe_drift_;
-  std::int64_t low_parallax_kept_ = 0;
-  // BackendConfig::landmark_inverse_depth: each triangulated landmark's anchor, by key.
-  std::map<std::int64_t, LandmarkAnchor> anchors_;
   std::map<std::int64_t, Vec3> landmark_truth_;  // by feature id (diagnosis)
   LandmarkDepthErrors depth_errors_;
   std::int64_t next_knot_index_ = 0;

@@ -76,14 +76,6 @@ class MarginalizationPrior final : public ceres::CostFunction {
   /// Schur-complement work of one dense 585-row block. The factors point into this prior,
   /// which must outlive them; ownership passes to the caller (a Ceres problem).
   std::vector<FactorRows> rowFactors(int min_rows) const;
-  /// The same prior expressed in the charts of other linearisation points: block i around
-  /// x0_new[i] (null: its own x0 kept), r(x) = J_u (x ⊟ x0_new) + r0_u with J_u = J* Jr(u0),
-  /// u0 = x0 ⊟ x0_new, and r0_u = r0 - J_u u0. At x0 it has the same residual and the same
-  /// Jacobian as this prior; elsewhere it is linear in the new charts (first-estimate
-  /// Jacobians, see first_estimate.h). O(n^2).
-  std::unique_ptr<MarginalizationPrior> rebased(const std::vector<const double*>& x0_new) const;
-  /// The linearisation point of block i.
-  const std::vector<double>& linearizationPoint(size_t i) const { return x0_[i]; }
   /// Information (H*) of the prior, in the tangent spaces at x0.
   const Eigen::MatrixXd& information() const { return H_; }
   /// Gauss-Newton contribution at the current values of its blocks, in their tangent spaces:

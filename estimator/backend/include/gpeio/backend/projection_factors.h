@@ -32,9 +32,7 @@ namespace gpeio::backend {
 /// the window builds each segment once, not once per observation (building it was 14 % of a
 /// CT-IMU run's CPU). Keyed on the 26 parameter values themselves (not pointers: Ceres also
 /// evaluates at candidate points in its own buffers), so results are bit-identical to
-/// building the segment every time. It holds the two segments last built: with first-estimate
-/// Jacobians (BackendConfig::fej) every Jacobian evaluation asks for the current values
-/// (residual) and then for the first estimates (Jacobians). Thread-safe.
+/// building the segment every time. It holds the two segments last built. Thread-safe.
 class WnoaSegmentCache {
  public:
   /// The segment of p[0] = T_a, p[1] = varpi_a, p[2] = T_b, p[3] = varpi_b.
@@ -51,34 +49,15 @@ class WnoaSegmentCache {
   int oldest_ = 0;  // the entry the next miss replaces
 };
 
-/// The body rotation of a CT-IMU observation from the gyro (BackendConfig::ct_gyro_rotation):
-/// R_obs = R_1 dR Exp(J_bg (b_g - b_g_lin)), dR and J_bg = dR_dbg() of the interval's
-/// preintegration at the observation time (PreintegratedImu::correctRotation, kept here as the
-/// three quantities it needs rather than the whole PreintegratedImu per factor). `bias`
-/// (optional) points at the first knot's [b_a; b_g]: it is read at every evaluation, so a bias
-/// change since the interval was integrated reaches dR (to first order); the factor does not
-/// optimise it. Without it dR is used as is.
-struct GyroRotationAtObs {
-  SO3d dR;
-  Mat3 J_bg = Mat3::Zero();
-  Vec3 b_g_lin = Vec3::Zero();
-  const double* bias = nullptr;
-  SO3d rotation() const;
-};
-
 class CtProjectionFactor final : public ceres::SizedCostFunction<2, 7, 6, 7, 6, 3> {
  public:
   /// `cache` (optional) is shared by the factors of one interval (see WnoaSegmentCache).
-  /// `W` whitens the residual (W r, e.g. the observation's distortion whitening).
-  /// `gyro_rotation` (optional): the body rotation at the observation is R_1 dR, the first
-  /// knot's rotation carried by the gyro (GyroRotationAtObs), instead of the WNOA
-  /// interpolation's; the position stays the interpolation's. Without it the pose is T(tau).
+  /// `W` whitens the residual (W r, e.g. the observation's distortion whitening). The pose
+  /// at the observation is the WNOA interpolation T(tau).
   CtProjectionFactor(const ProjectionModel& model, const WnoaInterpCoeffs& coeffs,
                      const Eigen::Vector2d& xn, std::shared_ptr<WnoaSegmentCache> cache = nullptr,
-                     const Eigen::Matrix2d& W = Eigen::Matrix2d::Identity(),
-                     std::optional<GyroRotationAtObs> gyro_rotation = std::nullopt)
-      : model_(model), c_(coeffs), xn_(xn), W_(W), cache_(std::move(cache)),
-        gyro_rotation_(gyro_rotation) {}
+                     const Eigen::Matrix2d& W = Eigen::Matrix2d::Identity())
+      : model_(model), c_(coeffs), xn_(xn), W_(W), cache_(std::move(cache)) {}
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
 
@@ -88,7 +67,6 @@ class CtProjectionFactor final : public ceres::SizedCostFunction<2, 7, 6, 7, 6, 
   Eigen::Vector2d xn_;
   Eigen::Matrix2d W_;
   std::shared_ptr<WnoaSegmentCache> cache_;
-  std::optional<GyroRotationAtObs> gyro_rotation_;
 };
 
 /// Pose at the query time from a knot state and preintegrated increments, with the tangent

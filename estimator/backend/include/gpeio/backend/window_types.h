@@ -31,24 +31,6 @@ struct Knot {
   Vec3 b_g() const { return Vec3(bias[3], bias[4], bias[5]); }
 };
 
-/// First estimates of a knot's blocks (BackendConfig::fej): their values when the knot first
-/// entered a marginalization prior; each block's flag says whether it is in use. Kept by the
-/// estimator beside the knots (not inside them, so the parameter arena's layout and hence the
-/// default's rounding are those without FEJ).
-struct KnotFirstEstimate {
-  std::array<double, 7> T{0, 0, 0, 0, 0, 0, 1};
-  std::array<double, 6> vel{};
-  std::array<double, 6> bias{};
-  bool T_set = false, vel_set = false, bias_set = false;
-};
-
-/// First estimate of a landmark block the prior touches (BackendConfig::fej with
-/// low_parallax_into_prior): its value when it first entered a prior.
-struct LandmarkFirstEstimate {
-  std::array<double, 3> p{};
-  bool set = false;
-};
-
 /// Memory for the window's parameter blocks. Ceres orders parameter blocks inside a
 /// linear-solver group by address, so the floating-point result of a solve depends on the
 /// relative addresses of the blocks. Knots and landmarks are therefore allocated from this
@@ -128,10 +110,6 @@ struct Landmark {
   std::array<double, 3> p_w{};
   bool triangulated = false;
   bool in_problem = false;
-  /// A marginalization prior touches its block (BackendConfig::low_parallax_into_prior): it
-  /// is eliminated densely, never dropped as an outlier track, and stays in the window until
-  /// it is marginalized.
-  bool in_prior = false;
   int outliers = 0;
   std::vector<Observation> obs;  ///< time-ordered
 };

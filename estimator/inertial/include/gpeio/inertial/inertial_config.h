@@ -7,8 +7,8 @@
 //     (shared/data/ecd/calibration/davis_mpu6150.yaml): accelerometer_noise_density 0.1,
 //     accelerometer_random_walk 0.002, gyroscope_noise_density 0.05, gyroscope_random_walk
 //     4e-6, 1000 Hz. They are large compared with typical MEMS figures; they are kept as given.
-//   * WNOA power spectral density Qc = 0.05 * I(6) (as in the paper), knot spacing 0.05 s;
-//     optionally adaptive: per interval, max(Qc, the twist's empirical PSD from the IMU).
+//   * WNOA power spectral density Qc = 0.05 * I(6) (as in the paper), by default
+//     adaptive: per interval, max(Qc, the twist's empirical PSD from the IMU).
 //   * Integration scheme: midpoint (trapezoidal on the samples).
 #pragma once
 
@@ -50,19 +50,13 @@ struct AdaptiveQcConfig {
   double lag_s = 0.01;
 };
 
-/// Configuration of the WNOA SE(3) prior and of the CT-IMU knot grid.
+/// Configuration of the WNOA SE(3) prior (the knot grid is BackendConfig::knot_dt_ns).
 struct WnoaConfig {
   /// Power spectral density of the white-noise generalised acceleration, 6x6, ordered like
   /// the body twist [v_b; omega_b] (translation first). Units: m^2/s^3 and rad^2/s^3.
   Mat6 Qc = 0.05 * Mat6::Identity();
-  Timestamp knot_dt_ns = 50'000'000;  ///< spacing of the CT-IMU state grid (0.05 s)
   /// Qc above is the floor when this is enabled (the default).
   AdaptiveQcConfig adaptive{};
-  /// CT-IMU: tie each knot's angular rate to the gyroscope (GyroRateFactor, a line fitted to
-  /// the samples within +-gyro_rate_half_window_ns); false (default) leaves it to the WNOA
-  /// prior. Opt-in, see AdaptiveQcConfig.
-  bool gyro_rate_factor = false;
-  Timestamp gyro_rate_half_window_ns = 2'000'000;
 };
 
 /// Everything the inertial module needs, bundled for the back-end configuration files.
