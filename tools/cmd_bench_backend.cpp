@@ -31,6 +31,7 @@ double threadCpuSeconds() {
 struct BenchOptions {
   std::string dataset, tracks, method = "gp-imu";
   std::vector<std::string> sets, variant;
+  std::string profile;  ///< --profile, for both runs, before --set
   double max_duration_s = 10;
   int rounds = 2;
   bool no_covariance = false;
@@ -75,6 +76,7 @@ int runBench(const BenchOptions& o) {
   if (o.rounds < 1) throw std::invalid_argument("--rounds must be >= 1");
   const pipeline::RunDataset data = pipeline::loadRunDataset(o.dataset);
   backend::BackendConfig base = pipeline::backendConfigFor(data, o.method);
+  applyProfile(base, o.profile);
   for (const auto& s : o.sets) applyOverride(base, s);
   backend::BackendConfig var = base;
   for (const auto& s : o.variant) applyOverride(var, s);
@@ -133,6 +135,7 @@ void registerBenchBackend(CLI::App& app, std::shared_ptr<CommandResult> result) 
   cmd->add_option("--dataset", o->dataset, "Dataset folder (imu.txt, camera)")->required();
   cmd->add_option("--tracks", o->tracks, "Feature-track file (# gpeio tracks v1)")->required();
   cmd->add_option("--method", o->method, "ct-imu or gp-imu (default gp-imu)");
+  cmd->add_option("--profile", o->profile, "Named back-end profile for both runs, before --set (paper)");
   cmd->add_option("--set", o->sets, "Override for both runs, key=value (repeatable); keys:" + keys);
   cmd->add_option("--variant", o->variant, "Override for the variant only (repeatable)")->required();
   cmd->add_option("--max-duration", o->max_duration_s, "Seconds of data (default 10; <= 0: all)")

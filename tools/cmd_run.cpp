@@ -75,6 +75,7 @@ class StopSignals {
 struct RunOptions {
   std::string dataset, method = "gp-imu", tracks, out, init = "auto", frame = "body";
   std::vector<std::string> sets;
+  std::string profile;  ///< --profile, applied before the --set overrides
   bool force = false, no_covariance = false, quiet = false, landmark_truth = false;
   double max_duration_s = 0;
   double contrast_hint = 0.3;
@@ -98,6 +99,7 @@ void writeTiming(const std::string& path, const std::vector<backend::StepStats>&
 /// The back-end configuration of the run; warns about what the dataset does not give.
 backend::BackendConfig runConfig(const RunOptions& o, const pipeline::RunDataset& data) {
   backend::BackendConfig cfg = pipeline::backendConfigFor(data, o.method);
+  applyProfile(cfg, o.profile);
   for (const auto& s : o.sets) applyOverride(cfg, s);
   if (o.init == "gt") {
     if (!data.first_gt)
@@ -279,6 +281,7 @@ int runRun(const RunOptions& o) {
     }
     j["frame"] = o.frame;
     j["init"] = o.init;
+    j["profile"] = o.profile;
     j["overrides"] = o.sets;
     j["poses"] = traj.size();
     j["observations_read"] = n_obs;
@@ -344,6 +347,9 @@ void registerRun(CLI::App& app, std::shared_ptr<CommandResult> result) {
                   "Front-end tracker threads (1; features split by id, identical output)")
       ->check(CLI::Range(1, 64));
   cmd->add_option("--out", o->out, "Output folder (must not exist unless --force)")->required();
+  cmd->add_option("--profile", o->profile,
+                  "Named back-end profile, applied before --set: paper (the paper's fixed Qc, "
+                  "pixel noise only and Ceres' trust region; estimator/backend/README.md)");
   cmd->add_option("--set", o->sets, "Back-end override key=value (repeatable); keys:" + keys);
   cmd->add_option("--init", o->init, "auto (from IMU + tracks) or gt (diagnosis only)");
   cmd->add_option("--frame", o->frame, "Pose frame written: body (IMU, default) or camera");

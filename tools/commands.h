@@ -50,6 +50,7 @@ void registerMontecarlo(CLI::App& app, std::shared_ptr<CommandResult> result);
 void registerMerge(CLI::App& app, std::shared_ptr<CommandResult> result);
 void registerReport(CLI::App& app, std::shared_ptr<CommandResult> result);
 void registerRun(CLI::App& app, std::shared_ptr<CommandResult> result);
+void registerSettings(CLI::App& app, std::shared_ptr<CommandResult> result);
 void registerTrack(CLI::App& app, std::shared_ptr<CommandResult> result);
 void registerEvalTracks(CLI::App& app, std::shared_ptr<CommandResult> result);
 

@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   gpeio::tools::registerMerge(app, result);
   gpeio::tools::registerReport(app, result);
   gpeio::tools::registerRun(app, result);
+  gpeio::tools::registerSettings(app, result);
   gpeio::tools::registerTrack(app, result);
   gpeio::tools::registerEvalTracks(app, result);
   try {

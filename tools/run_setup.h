@@ -12,11 +12,14 @@
 namespace gpeio::tools {
 
 #if GPEIO_HAVE_BACKEND
-/// Keys accepted by applyOverride, with a one-line description each (for --help).
+/// Keys accepted by applyOverride, each with its doc, default and range (for --help).
 const std::map<std::string, std::string>& overrideKeys();
-/// Applies "key=value"; throws std::invalid_argument naming the key on an unknown key or a
-/// value that does not parse. The config is validated afterwards by the estimator.
+/// Applies "key=value" (backend::applySetting); throws std::invalid_argument naming the key on
+/// an unknown, renamed or removed key or a value that does not parse. The config is validated
+/// afterwards by the estimator.
 void applyOverride(backend::BackendConfig& cfg, const std::string& assignment);
+/// Applies a named profile (backend::applyProfile; "" = none) before the overrides.
+void applyProfile(backend::BackendConfig& cfg, const std::string& name);
 #endif
 
 }  // namespace gpeio::tools

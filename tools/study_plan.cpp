@@ -15,6 +15,7 @@
 #include "gpeio/sim/scene.h"
 #endif
 #if GPEIO_HAVE_BACKEND
+#include "gpeio/backend/backend_settings.h"
 #include "run_setup.h"
 #endif
 
@@ -24,8 +25,21 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const char* kBackendKeys[] = {"qc_scale", "window_knots", "pixel_sigma", "knot_dt_s",
-                              "max_iterations"};
+/// The back-end keys a study may write without backend. (the settings table's
+/// study_shortcut rows; the same list where the loader is built without the back-end).
+const std::vector<std::string>& backendShortcuts() {
+#if GPEIO_HAVE_BACKEND
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> k;
+    for (const backend::Setting& s : backend::backendSettings())
+      if (s.study_shortcut) k.push_back(s.key);
+    return k;
+  }();
+#else
+  static const std::vector<std::string> keys = {"knot_dt_s", "window_knots", "qc_scale", "max_iterations"};
+#endif
+  return keys;
+}
 
 [[noreturn]] void failAt(const std::string& file, const YAML::Node& n, const std::string& key,
                          const std::string& what) {
@@ -124,15 +138,21 @@ std::string hex(std::uint64_t v, int digits) {
 ParamKind paramKind(const std::string& name) {
   if (name == "imu_noise_scale") return ParamKind::ImuNoiseScale;
   if (name.rfind("backend.", 0) == 0 && name.size() > 8) return ParamKind::Backend;
-  for (const char* k : kBackendKeys) {
+  std::string shortcuts;
+  for (const std::string& k : backendShortcuts()) {
     if (name == k) return ParamKind::Backend;
+    shortcuts += (shortcuts.empty() ? "" : ", ") + k;
   }
   if (name.find('.') != std::string::npos && name.front() != '.' && name.back() != '.') {
     return ParamKind::Scene;
   }
+  if (name == "pixel_sigma")
+    throw std::invalid_argument(
+        "ambiguous parameter: backend.assumed_pixel_sigma (the noise the estimator assumes) or "
+        "tracks.pixel_sigma (the simulated tracks' noise)");
   throw std::invalid_argument(
       "unknown parameter (expected imu_noise_scale, a scene key <section>.<key>, backend.<key> "
-      "or one of qc_scale, window_knots, pixel_sigma, knot_dt_s, max_iterations)");
+      "or one of " + shortcuts + ")");
 }
 
 std::string backendKey(const std::string& name) {

@@ -5,7 +5,7 @@
 # alignment), the single-run NEES (position, orientation; time averages) and the restarts.
 # Runs are kept in WORK/v_NAME_* and reused.
 #   reports/report/track_variants.sh GPEIO WORK NAME [gpeio run args...]
-#   e.g. ... build/tools/gpeio W ps10 --set pixel_sigma=1.0
+#   e.g. ... build/tools/gpeio W ps10 --set assumed_pixel_sigma=1.0
 set -euo pipefail
 G="$1"; W="$2"; name="$3"; shift 3
 source "$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/eval_text.sh"

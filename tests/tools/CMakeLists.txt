@@ -4,7 +4,7 @@
 set(_gpeio $<TARGET_FILE:gpeio>)
 add_test(NAME cli.help COMMAND ${_gpeio} --help)
 foreach(cmd inspect convert bench-io demo eval simulate bench-sim bench-preint bench-inertial bench-frontend bench-backend run track
-    eval-tracks)
+    eval-tracks settings)
   add_test(NAME cli.help.${cmd} COMMAND ${_gpeio} ${cmd} --help)
   set_tests_properties(cli.help.${cmd} PROPERTIES LABELS cli)
 endforeach()

@@ -90,5 +90,16 @@ refuse "study solve_every_knots" "solve_every_knots must be >= 1 and below windo
 study unknown $'set:\n  backend.no_such_key: 1\n'
 refuse "study unknown key" "$tmp/unknown.yaml:8: key 'set.backend.no_such_key'" "unknown key 'no_such_key'" -- \
   "$gpeio" montecarlo --study "$tmp/unknown.yaml" --out "$tmp/mc" --list
+study bare_sigma $'set:\n  pixel_sigma: 1\n'
+refuse "study bare pixel_sigma" "$tmp/bare_sigma.yaml" "backend.assumed_pixel_sigma" "tracks.pixel_sigma" -- \
+  "$gpeio" montecarlo --study "$tmp/bare_sigma.yaml" --out "$tmp/mc" --list
+study old_sigma $'set:\n  backend.pixel_sigma: 1\n'
+refuse "study backend.pixel_sigma" "$tmp/old_sigma.yaml:8: key 'set.backend.pixel_sigma'" \
+  "renamed assumed_pixel_sigma" -- \
+  "$gpeio" montecarlo --study "$tmp/old_sigma.yaml" --out "$tmp/mc" --list
+refuse "run --set fej=1" "setting fej: removed" "what_did_not_work.md" -- \
+  "$gpeio" run --dataset "$tmp/ds" --tracks "$tmp/ds/tracks_ideal.txt" --out "$tmp/r2" --set fej=1
+refuse "run --profile nopaper" "--profile" "unknown profile 'nopaper'" "paper" -- \
+  "$gpeio" run --dataset "$tmp/ds" --tracks "$tmp/ds/tracks_ideal.txt" --out "$tmp/r3" --profile nopaper
 [ -e "$tmp/mc" ] && { echo "FAIL: a refused study created its output folder"; fail=1; }
 exit $fail

@@ -46,7 +46,8 @@ struct BackendConfig {
   bool whiten_distortion = true;
   double huber_px = 1.5;              ///< Huber threshold in pixel standard deviations
   /// GP-IMU: add the preintegrated pose's uncertainty at the observation time to the
-  /// projection noise (see PreintProjectionFactor); false: pixel noise only.
+  /// projection noise (see PreintProjectionFactor); false: pixel noise only (the paper's,
+  /// part of the paper profile, backend_settings.h).
   bool preint_pose_uncertainty = true;
   /// GP-IMU: the projection factors also optimise the knot's bias (true), or read it as a
   /// constant per solve (false, default; see PreintProjectionFactorFixedBias: about 3x less

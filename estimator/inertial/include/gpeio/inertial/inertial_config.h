@@ -39,7 +39,7 @@ struct PreintegrationConfig {
 /// (reports/backend/ct_fine_grid.md; the failed starts of reports/backend/adaptive_qc.md
 /// were the damped solver's).
 struct AdaptiveQcConfig {
-  bool enabled = true;     ///< off: every prior factor uses the fixed WnoaConfig::Qc (the paper)
+  bool enabled = true;     ///< off: every prior factor uses the fixed Qc (the paper profile's)
   double window_s = 0.25;  ///< IMU history ending at the interval's end [s]
   double scale = 1.0;      ///< multiplies the empirical PSD before the floor is applied
   /// Lag of the twist differences [s]; 0: the interval's length (the knot spacing). The PSD
