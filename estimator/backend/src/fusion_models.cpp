@@ -1,5 +1,4 @@
 // The CT-IMU and GP-IMU fusion modules (see fusion_model.h).
-#include <optional>
 #include <stdexcept>
 
 #include "gpeio/backend/fusion_model.h"
