@@ -9,6 +9,8 @@ foreach(case
     Expansion.test_per_scene_duration
     Reeval.test_reeval_repeats_only_the_eval_step
     ShardMerge.test_resume_then_two_shards_merged_equal_unsharded
+    Sharding.test_three_shards_one_after_another_merged_equal_unsharded
+    Sharding.test_slurm_example_matches_the_cli
     Resume.test_sigint_then_resume
     Interrupts.test_sigkill_then_resume_gives_identical_metrics
     Interrupts.test_damaged_row_is_redone
@@ -22,6 +24,10 @@ foreach(case
     SceneSet.test_simulate_set_and_imu_noise_scale
     Report.test_study_and_run_reports
     Report.test_report_names_paths_relative_to_the_study_folder
+    InProcess.test_in_process_run_equals_the_text_dataset_run
+    InProcess.test_in_process_sigint_stops_within_two_seconds_then_resumes
+    InProcess.test_in_process_timeout_is_recorded
+    InProcess.test_in_process_refuses_another_run_executable
     E2E.test_real_run)
   string(REGEX REPLACE "^([A-Za-z]+)\\.test_" "\\1." _name ${case})
   string(TOLOWER "harness.${_name}" _name)
@@ -39,3 +45,13 @@ foreach(script bias_error gauge_decomp gyro_drift mc_consistency table1_compare 
            COMMAND ${_py} ${CMAKE_SOURCE_DIR}/reports/report/${script}.py --help)
   set_tests_properties(reports.help.${script} PROPERTIES LABELS "harness;cli")
 endforeach()
+# The harness library in C++: study expansion, the run cap, shards, merge, damaged rows.
+if(TARGET gpeio::harness)
+  gpeio_add_test(test_harness SOURCES test_study_plan.cpp test_merge.cpp
+                 LIBS gpeio::harness LABELS "harness")
+endif()
+# Simulated datasets read in memory (needs the simulator).
+if(TARGET gpeio::harness AND TARGET gpeio::simulator)
+  gpeio_add_test(test_simulated_dataset SOURCES test_simulated_dataset.cpp
+                 LIBS gpeio::harness gpeio::simulator LABELS "harness;simulator")
+endif()
