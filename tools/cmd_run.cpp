@@ -81,6 +81,7 @@ class StopSignals {
 struct RunOptions {
   std::string dataset, method = "gp-imu", tracks, out, init = "auto", frame = "body";
   std::vector<std::string> sets;
+  std::string profile;  ///< --profile, applied before the --set overrides
   DatasetCliOptions open;
   bool force = false, no_covariance = false, quiet = false, landmark_truth = false;
   double max_duration_s = 0;
@@ -111,6 +112,7 @@ backend::BackendConfig runConfig(const RunOptions& o, const pipeline::RunDataset
     backend::applyTrackErrorModel(cfg, frontend::eventTrackerErrorModel());
   else if (std::filesystem::exists(o.tracks))
     if (const auto m = io::readTrackErrorModel(o.tracks)) backend::applyTrackErrorModel(cfg, *m);
+  applyProfile(cfg, o.profile);
   for (const auto& s : o.sets) applyOverride(cfg, s);
   if (o.init == "gt") {
     if (!data.first_gt)
@@ -296,17 +298,11 @@ int runRun(const RunOptions& o) {
     }
     j["frame"] = o.frame;
     j["init"] = o.init;
+    j["profile"] = o.profile;
     j["overrides"] = o.sets;
     j["poses"] = traj.size();
     j["observations_read"] = n_obs;
     j["failures"] = est.failures().size();
-    if (const auto& d = est.firstEstimateDrift(); d.knots > 0)
-      j["fej_drift"] = {{"knots", d.knots},
-                        {"rot_rms_rad", std::sqrt(d.rot_sq_sum / d.knots)},
-                        {"rot_max_rad", d.rot_max},
-                        {"pos_rms_m", std::sqrt(d.pos_sq_sum / d.knots)},
-                        {"pos_max_m", d.pos_max}};
-    if (est.lowParallaxKept() > 0) j["marginalization_low_parallax_kept"] = est.lowParallaxKept();
     if (o.landmark_truth) {
       auto summary = [](const backend::LandmarkDepthErrors::Sum& s) {
         nlohmann::json r = {{"n", s.n}};
@@ -316,17 +312,7 @@ int runRun(const RunOptions& o) {
         }
         return r;
       };
-      j["landmark_relative_depth_error"] = {{"marginalized", summary(est.landmarkDepthErrors().marginalized)},
-                                            {"into_prior", summary(est.landmarkDepthErrors().into_prior)}};
-    }
-    if (cfg.low_parallax_into_prior) {
-      int most = 0;
-      double sum = 0;
-      for (const auto& s : est.stats()) {
-        most = std::max(most, s.prior_landmarks);
-        sum += s.prior_landmarks;
-      }
-      j["prior_landmarks"] = {{"max", most}, {"mean", est.stats().empty() ? 0.0 : sum / est.stats().size()}};
+      j["landmark_relative_depth_error"] = {{"marginalized", summary(est.landmarkDepthErrors().marginalized)}};
     }
     j["wall_s"] = wall_s;
     j["backend_s"] = solve_total;
@@ -386,6 +372,9 @@ void registerRun(CLI::App& app, std::shared_ptr<CommandResult> result) {
                   "Front-end tracker threads (1; features split by id, identical output)")
       ->check(CLI::Range(1, 64));
   cmd->add_option("--out", o->out, "Output folder (must not exist unless --force)")->required();
+  cmd->add_option("--profile", o->profile,
+                  "Named back-end profile, applied before --set: paper (the paper's fixed Qc, "
+                  "pixel noise only and Ceres' trust region; estimator/backend/README.md)");
   cmd->add_option("--set", o->sets, "Back-end override key=value (repeatable); keys:" + keys);
   cmd->add_option("--init", o->init, "auto (from IMU + tracks) or gt (diagnosis only)");
   cmd->add_option("--frame", o->frame, "Pose frame written: body (IMU, default) or camera");

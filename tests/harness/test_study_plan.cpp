@@ -103,7 +103,7 @@ TEST(StudyPlan, RefusesAStudyOfMoreRunsThanTheCapNamingItsFactors) {
 
 TEST(StudyPlan, RefusesAnAbsurdGridWithoutExpandingIt) {
   std::string sweeps = "sweeps:\n";
-  const char* keys[] = {"qc_scale", "window_knots", "pixel_sigma", "knot_dt_s", "max_iterations",
+  const char* keys[] = {"qc_scale", "window_knots", "backend.assumed_pixel_sigma", "knot_dt_s", "max_iterations",
                         "events.C_pos", "events.C_neg", "events.sigma_C", "tracks.pixel_sigma",
                         "imu_noise_scale"};
   for (const char* k : keys) sweeps += std::string("  ") + k + ": [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]\n";

@@ -68,7 +68,7 @@ class ObservationModel(unittest.TestCase):
         run("run", "--dataset", self.data, "--tracks", dst, "--quiet", "--out", self.out("declared"))
         self.assertEqual(model(self.out("declared")),
                          {"pixel_sigma": 0.3, "obs_corr_share": 0.4, "obs_corr_time_s": 0.1})
-        run("run", "--dataset", self.data, "--tracks", dst, "--quiet", "--set", "pixel_sigma=0.45",
+        run("run", "--dataset", self.data, "--tracks", dst, "--quiet", "--set", "assumed_pixel_sigma=0.45",
             "--out", self.out("overridden"))
         self.assertEqual(model(self.out("overridden")),
                          {"pixel_sigma": 0.45, "obs_corr_share": 0.4, "obs_corr_time_s": 0.1})

@@ -32,7 +32,8 @@
 //   <section>.<key>               a scene key (e.g. events.C_pos, events.sigma_C,
 //                                 events.leak_rate_hz, tracks.pixel_sigma), passed as
 //                                 `gpeio simulate --set`; validated against the scene loader
-//   backend.<key> or one of qc_scale, window_knots, pixel_sigma, knot_dt_s, max_iterations
+//   backend.<key> or one of knot_dt_s, window_knots, qc_scale, max_iterations (the study
+//                                 shortcuts of backend_settings.h; a bare pixel_sigma is refused)
 //                                 passed as `gpeio run --set <key>=<value>`
 //   a+b                           one value for several parameters, e.g.
 //                                 events.C_pos+events.C_neg: [0.2, 0.3, 0.5]
