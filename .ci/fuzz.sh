@@ -5,6 +5,8 @@
 # crash, leak, UB report, timeout or out-of-memory fails the job and prints the reproducer.
 # Environment: FUZZ_BUILD_DIR (build_fuzz), FUZZ_SECONDS per target (30), FUZZ_SEED (1),
 # FUZZ_TARGETS (default: every corpus folder), JOBS (nproc; targets run this many at a time).
+# Inputs are capped at 4096 bytes, 16384 for the binary recordings (aedat4, rosbag), whose seeds
+# carry a 3 KB header.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 source .ci/stage.sh
@@ -20,11 +22,12 @@ fuzz_one() {
   local t="$1" bin="$dir/tests/fuzz/fuzz_$1" w="$work/$1"
   rm -rf "$w" && mkdir -p "$w/corpus" "$w/artifacts"
   if [ ! -x "$bin" ]; then echo "[fuzz] $t: FAILED, no binary $bin" >&2; return 1; fi
-  local rc=0
+  local rc=0 max_len=4096
+  case "$t" in aedat4|rosbag) max_len=16384 ;; esac
   UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
   LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp" \
     "$bin" -max_total_time="$seconds" -rss_limit_mb=2048 -malloc_limit_mb=2048 -timeout=10 \
-      -max_len=4096 -seed="$seed" -print_final_stats=1 -artifact_prefix="$w/artifacts/" \
+      -max_len="$max_len" -seed="$seed" -print_final_stats=1 -artifact_prefix="$w/artifacts/" \
       "$w/corpus" "tests/fuzz/corpus/$t" > "$w/log.txt" 2>&1 || rc=$?
   local execs
   execs="$(sed -n 's/^stat::number_of_executed_units: *//p' "$w/log.txt" | tail -1)"

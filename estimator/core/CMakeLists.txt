@@ -14,7 +14,8 @@ find_path(GPEIO_RCPPUTILS_INCLUDE rcpputils/shared_library.hpp PATH_SUFFIXES rcp
 find_path(GPEIO_RCUTILS_INCLUDE rcutils/types.h PATH_SUFFIXES rcutils)
 find_path(GPEIO_AMENT_INDEX_INCLUDE ament_index_cpp/get_package_prefix.hpp PATH_SUFFIXES ament_index_cpp)
 set(_rosbag_libs "")
-foreach(_lib rosbag_storage roscpp_serialization rostime cpp_common console_bridge boost_filesystem)
+foreach(_lib rosbag_storage roscpp_serialization rostime cpp_common console_bridge boost_filesystem
+    roslz4 bz2)
   find_library(GPEIO_LIB_${_lib} ${_lib})
   if(GPEIO_LIB_${_lib})
     list(APPEND _rosbag_libs ${GPEIO_LIB_${_lib}})

@@ -1,4 +1,5 @@
-# Fuzz entry points of the io text parsers and of the scene and study loaders; the committed
+# Fuzz entry points of the io text parsers, the AEDAT4 and ROS1 bag readers, and the scene
+# and study loaders; the committed
 # seed corpus is corpus/<target>/ (valid_* accepted, reject_* rejected).
 #  * Always: test_io_fuzz_replay and test_loaders_fuzz_replay (gcc/gtest) replay the corpus
 #    and deterministic mutations of it.
@@ -27,7 +28,7 @@ if(GPEIO_BUILD_FUZZERS)
       EcdImages:ecd_images EcdCalib:ecd_calib GroundTruthFull:groundtruth_full
       Landmarks:landmarks EurocImu:euroc_imu EurocGroundTruth:euroc_groundtruth Tum:tum
       CsvTrajectory:csv_trajectory Tracks:tracks KalibrCamchain:kalibr_camchain
-      KalibrImu:kalibr_imu EurocSensor:euroc_sensor)
+      KalibrImu:kalibr_imu EurocSensor:euroc_sensor Aedat4:aedat4 Rosbag:rosbag)
   if(TARGET gpeio_fuzz_loaders)
     list(APPEND _targets runSceneTarget:scene runStudyTarget:study)
   endif()

@@ -1,10 +1,17 @@
 #include "fuzz_entry.h"
 
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <stdexcept>
 
+#include "gpeio/core/io/aedat4.h"
 #include "gpeio/core/io/ecd.h"
 #include "gpeio/core/io/euroc.h"
 #include "gpeio/core/io/kalibr.h"
+#include "gpeio/core/io/rosbag.h"
 #include "gpeio/core/io/tracks.h"
 #include "gpeio/core/io/tum.h"
 
@@ -40,6 +47,105 @@ CameraModel fuzzCamera() {
   c.distortion = Distortion::RadTan;
   c.dist = {-0.368436311798, 0.150947243557, -0.000296130534385, -0.000759431726241, 0};
   return c;
+}
+
+/// One scratch file per process and extension (the readers take a path), removed at exit.
+class ScratchFile {
+ public:
+  explicit ScratchFile(const char* ext)
+      : path_((std::filesystem::temp_directory_path() /
+               ("gpeio_fuzz_" + std::to_string(::getpid()) + ext)).string()) {}
+  ~ScratchFile() { std::remove(path_.c_str()); }
+  const std::string& write(const std::string& bytes) const {
+    std::remove(path_.c_str());  // a new file: truncating one in place is slow on some file systems
+    std::ofstream f(path_, std::ios::binary | std::ios::trunc);
+    f << bytes;
+    if (!f) throw std::logic_error("fuzz scratch file: cannot write " + path_);
+    return path_;
+  }
+
+ private:
+  std::string path_;
+};
+
+void requireEvents(const std::vector<Event>& v, Timestamp* last, int width, int height) {
+  for (const Event& e : v) {
+    require(e.t_ns >= *last, "events sorted");
+    require(e.polarity == 1 || e.polarity == -1, "polarity");
+    require((width <= 0 || e.x < width) && (height <= 0 || e.y < height), "inside sensor");
+    *last = e.t_ns;
+  }
+}
+
+void requireImu(const std::vector<ImuSample>& v, Timestamp* last) {
+  for (const ImuSample& m : v) {
+    require(m.t_ns > *last, "imu strictly increasing");
+    require(m.accel.allFinite() && m.gyro.allFinite(), "finite imu");
+    *last = m.t_ns;
+  }
+}
+
+void requireFrame(const RecordedFrame& f, Timestamp* last) {
+  require(f.t_ns > *last, "frames strictly increasing");
+  require(f.width > 0 && f.height > 0 && f.channels > 0, "frame size");
+  require(f.pixels.size() == static_cast<std::size_t>(f.width) * f.height * f.channels, "frame pixels");
+  *last = f.t_ns;
+}
+
+/// Every IMU sample and frame of the recording at path, one reader (of type R) each.
+template <class R>
+void readImuAndFrames(const std::string& path) {
+  {
+    R r(path);
+    std::vector<ImuSample> b;
+    Timestamp last = INT64_MIN;
+    while (r.nextImu(b, 3)) requireImu(b, &last);
+  }
+  R r(path);
+  RecordedFrame f;
+  Timestamp last = INT64_MIN;
+  while (r.nextFrame(f)) requireFrame(f, &last);
+}
+
+/// Every stream of an AEDAT4 file: packet counts, events, IMU and frames (one reader each).
+void readAedat4(const std::string& path) {
+  Aedat4Reader(path).countPackets();
+  {
+    Aedat4Reader r(path);
+    std::vector<Event> b;
+    Timestamp last = INT64_MIN;
+    while (r.nextEvents(b, 7)) {
+      require(!b.empty() && b.size() <= 7, "batch size");
+      requireEvents(b, &last, r.stream()->width, r.stream()->height);
+    }
+  }
+  readImuAndFrames<Aedat4Reader>(path);
+}
+
+/// Every topic type of a ROS1 bag the reader decodes (one reader each).
+void readRosbag(const std::string& path) {
+  {
+    RosbagReader r(path);
+    for (const RosbagTopic& t : r.topics()) require(t.first_ns <= t.last_ns, "topic time span");
+    std::vector<Event> b;
+    Timestamp last = INT64_MIN;
+    while (r.nextEvents(b, 7)) requireEvents(b, &last, 0, 0);
+  }
+  readImuAndFrames<RosbagReader>(path);
+  {
+    RosbagReader r(path);
+    RosCameraInfo c;
+    while (r.nextCameraInfo(c)) require(c.width <= 65535 && c.height <= 65535, "camera size");
+  }
+  RosbagReader r(path);
+  std::vector<StampedPose> b;
+  Timestamp last = INT64_MIN;
+  while (r.nextPoses(b, 3)) {
+    requireUnitQuats(b);
+    requireIncreasing(b, [](const StampedPose& x) { return x.t_ns; }, true);
+    require(b.front().t_ns > last, "poses strictly increasing");
+    last = b.back().t_ns;
+  }
 }
 
 void run(Target t, const std::string& s) {
@@ -160,6 +266,16 @@ void run(Target t, const std::string& s) {
     case Target::EurocSensor:
       parseEurocSensorYaml(s, "fuzz.yaml");
       return;
+    case Target::Aedat4: {
+      static const ScratchFile file(".aedat4");
+      readAedat4(file.write(s));
+      return;
+    }
+    case Target::Rosbag: {
+      static const ScratchFile file(".bag");
+      readRosbag(file.write(s));
+      return;
+    }
   }
 }
 
@@ -167,7 +283,7 @@ void run(Target t, const std::string& s) {
 
 std::vector<Target> allTargets() {
   std::vector<Target> v;
-  for (int i = 0; i <= static_cast<int>(Target::EurocSensor); ++i) v.push_back(static_cast<Target>(i));
+  for (int i = 0; i <= static_cast<int>(Target::Rosbag); ++i) v.push_back(static_cast<Target>(i));
   return v;
 }
 
@@ -175,7 +291,8 @@ const char* targetName(Target t) {
   static const char* names[] = {"seconds", "events", "ecd_imu", "ecd_groundtruth", "ecd_images",
                                 "ecd_calib", "groundtruth_full", "landmarks", "euroc_imu",
                                 "euroc_groundtruth", "tum", "csv_trajectory", "tracks",
-                                "kalibr_camchain", "kalibr_imu", "euroc_sensor"};
+                                "kalibr_camchain", "kalibr_imu", "euroc_sensor", "aedat4",
+                                "rosbag"};
   return names[static_cast<int>(t)];
 }
 

@@ -1,4 +1,5 @@
-// Fuzz entry points of the text parsers, shared by the libFuzzer binaries (clang,
+// Fuzz entry points of the text parsers and of the binary recording readers (AEDAT4, ROS1
+// bag: they open files, so the input is written to a scratch file first), shared by the libFuzzer binaries (clang,
 // -DGPEIO_BUILD_FUZZERS=ON) and by the gcc replay test (test_io_fuzz_replay).
 // Each entry parses the bytes with one reader. Rejecting input with gpeio::io::ParseError or
 // std::runtime_error is fine; any other exception, a crash, or a broken invariant on
@@ -17,6 +18,7 @@ namespace gpeio::fuzz {
 enum class Target {
   Seconds, Events, EcdImu, EcdGroundTruth, EcdImages, EcdCalib, GroundTruthFull, Landmarks,
   EurocImu, EurocGroundTruth, Tum, CsvTrajectory, Tracks, KalibrCamchain, KalibrImu, EurocSensor,
+  Aedat4, Rosbag,
 };
 
 std::vector<Target> allTargets();

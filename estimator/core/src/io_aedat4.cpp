@@ -45,6 +45,14 @@ std::int32_t readI32(const std::uint8_t* p) {
   return v;
 }
 
+// A verified flatbuffer vector or string at p (a uint32 length, then the elements): its
+// length and first element. Read through bytes, not flatbuffers::Vector's members, because
+// the vector need not be 4-byte aligned (see verifierOptions).
+const std::uint8_t* vectorElements(const std::uint8_t* p, std::uint32_t* n) {
+  *n = static_cast<std::uint32_t>(readI32(p));
+  return p + 4;
+}
+
 // Decodes XML character entities of the header's attribute values.
 std::string unescapeXml(const std::string& s) {
   std::string out;
@@ -236,9 +244,11 @@ Aedat4Reader::Aedat4Reader(const std::string& path, const Aedat4ReaderConfig& cf
   if (data_table_pos_ != -1 && data_table_pos_ < first_packet_pos_)
     bad("data table position " + std::to_string(data_table_pos_) + " is inside the header (packets start at byte " +
         std::to_string(first_packet_pos_) + ")");
-  const auto* info = t->GetPointer<const flatbuffers::String*>(slot(2));
+  const auto* info = t->GetPointer<const std::uint8_t*>(slot(2));
   if (!info) bad("IOHeader has no stream description (infoNode)");
-  streams_ = parseStreams(info->str(), path);
+  std::uint32_t info_len = 0;
+  const auto* info_chars = reinterpret_cast<const char*>(vectorElements(info, &info_len));
+  streams_ = parseStreams(std::string(info_chars, info_len), path);
   if (streams_.empty()) bad("the header declares no streams");
   std::map<int, int> seen;
   for (const auto& s : streams_)
@@ -419,14 +429,17 @@ void Aedat4Reader::decodeImu() {
   std::unique_ptr<flatbuffers::Verifier> v;
   const flatbuffers::Table* t = root("IMUS", v);
   if (!t->VerifyOffset(*v, slot(0))) fail("IMU vector offset is malformed");
-  const auto* vec = t->GetPointer<const flatbuffers::Vector<flatbuffers::Offset<flatbuffers::Table>>*>(slot(0));
-  if (vec && !v->VerifyVector(vec)) fail("IMU vector is malformed");
+  const auto* vec = t->GetPointer<const std::uint8_t*>(slot(0));
+  if (vec && !v->VerifyVectorOrString(vec, sizeof(flatbuffers::uoffset_t))) fail("IMU vector is malformed");
   imu_.clear();
   cursor_ = 0;
   if (!vec) return;
-  for (flatbuffers::uoffset_t i = 0; i < vec->size(); ++i) {
+  std::uint32_t n = 0;
+  const std::uint8_t* offsets = vectorElements(vec, &n);
+  for (std::uint32_t i = 0; i < n; ++i) {
     const std::string where = "IMU sample " + std::to_string(i) + ": ";
-    const flatbuffers::Table* s = vec->Get(i);
+    const std::uint8_t* at = offsets + 4 * static_cast<std::size_t>(i);
+    const auto* s = reinterpret_cast<const flatbuffers::Table*>(at + static_cast<std::uint32_t>(readI32(at)));
     bool ok = s->VerifyTableStart(*v) && s->VerifyField<std::int64_t>(*v, slot(0), 8);
     for (int k = 1; k <= 10 && ok; ++k) ok = s->VerifyField<float>(*v, slot(k), 4);
     if (!ok || !v->EndTable()) fail(where + "table is malformed");
@@ -454,8 +467,8 @@ void Aedat4Reader::decodeFrame() {
   ok = ok && t->VerifyField<std::int8_t>(*v, slot(5), 1);
   for (int k = 6; k <= 9 && ok; ++k) ok = t->VerifyField<std::int16_t>(*v, slot(k), 2);
   if (!ok || !t->VerifyOffset(*v, slot(10))) fail("frame table is malformed");
-  const auto* px = t->GetPointer<const flatbuffers::Vector<std::uint8_t>*>(slot(10));
-  if (px && !v->VerifyVector(px)) fail("frame pixel vector is malformed");
+  const auto* px = t->GetPointer<const std::uint8_t*>(slot(10));
+  if (px && !v->VerifyVectorOrString(px, 1)) fail("frame pixel vector is malformed");
   frames_.clear();
   cursor_ = 0;
   RecordedFrame fr;
@@ -470,12 +483,13 @@ void Aedat4Reader::decodeFrame() {
   if (fr.width <= 0 || fr.height <= 0)
     fail("frame size " + std::to_string(fr.width) + "x" + std::to_string(fr.height) + " is not positive");
   const std::size_t need = static_cast<std::size_t>(fr.width) * fr.height * fr.channels;
-  const std::size_t have = px ? px->size() : 0;
+  std::uint32_t have = 0;
+  const std::uint8_t* pixels = px ? vectorElements(px, &have) : nullptr;
   if (have != need)
     fail("frame of " + std::to_string(fr.width) + "x" + std::to_string(fr.height) + "x" +
          std::to_string(fr.channels) + " needs " + std::to_string(need) + " pixel bytes, has " +
          std::to_string(have));
-  if (px) fr.pixels.assign(px->begin(), px->end());
+  if (px) fr.pixels.assign(pixels, pixels + have);
   frames_.push_back(std::move(fr));
 }
 

@@ -1,13 +1,16 @@
 #include "gpeio/core/io/rosbag.h"
 
+#include <bzlib.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
+#include <roslz4/lz4s.h>
 
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <map>
+#include <set>
 
 namespace gpeio::io {
 
@@ -105,29 +108,118 @@ std::string formatStamp(Timestamp t) {
   return buf;
 }
 
-// Value of field `name` in a bag record header (fields: uint32 length, "name=value").
-bool headerField(const std::vector<std::uint8_t>& h, const std::string& name, std::string* value,
-                 std::string* why) {
+// Checks a field list (fields: uint32 length, "name=value"; the layout of record headers and
+// of connection records' data) and gives the value of field `name` if asked. librosbag's
+// parser trusts the field lengths, so every list it will parse is checked here first.
+bool fieldList(const std::uint8_t* h, std::size_t n, const char* what, const std::string& name,
+               std::string* value, std::string* why) {
   std::size_t i = 0;
   bool found = false;
-  while (i < h.size()) {
-    if (h.size() - i < 4) { *why = "record header ends inside a field length"; return false; }
+  while (i < n) {
+    if (n - i < 4) { *why = std::string(what) + " ends inside a field length"; return false; }
     std::uint32_t len;
-    std::memcpy(&len, h.data() + i, 4);
+    std::memcpy(&len, h + i, 4);
     i += 4;
-    if (len > h.size() - i) { *why = "record header field of " + std::to_string(len) + " bytes overruns the header"; return false; }
-    const char* f = reinterpret_cast<const char*>(h.data() + i);
+    if (len > n - i) { *why = std::string(what) + " field of " + std::to_string(len) + " bytes overruns it"; return false; }
+    const char* f = reinterpret_cast<const char*>(h + i);
     const void* eq = std::memchr(f, '=', len);
-    if (!eq) { *why = "record header field without '='"; return false; }
+    if (!eq) { *why = std::string(what) + " field without '='"; return false; }
     const std::size_t klen = static_cast<std::size_t>(static_cast<const char*>(eq) - f);
-    if (std::string(f, klen) == name) {
+    if (value && std::string(f, klen) == name) {
       *value = std::string(f + klen + 1, len - klen - 1);
       found = true;
     }
     i += len;
   }
-  if (!found) *why = "record header has no '" + name + "' field";
-  return found;
+  if (value && !found) *why = std::string(what) + " has no '" + name + "' field";
+  return found || !value;
+}
+
+// Value of field `name` in a bag record header.
+bool headerField(const std::vector<std::uint8_t>& h, const std::string& name, std::string* value,
+                 std::string* why) {
+  return fieldList(h.data(), h.size(), "record header", name, value, why);
+}
+
+// The uncompressed bytes of a chunk record's data into *out; false with *why set.
+bool chunkContents(const std::string& compression, std::vector<std::uint8_t>& stored, std::uint32_t size,
+                   std::vector<std::uint8_t>* out, std::string* why) {
+  if (compression == "none") {
+    if (stored.size() != size) {
+      *why = "uncompressed chunk of " + std::to_string(stored.size()) + " bytes declares size " + std::to_string(size);
+      return false;
+    }
+    out->swap(stored);
+    return true;
+  }
+  out->assign(size, 0);
+  unsigned int got = size;
+  int rc = 0;
+  if (compression == "bz2") {
+    rc = BZ2_bzBuffToBuffDecompress(reinterpret_cast<char*>(out->data()), &got,
+                                    reinterpret_cast<char*>(stored.data()),
+                                    static_cast<unsigned int>(stored.size()), 0, 0);
+    if (rc != BZ_OK) { *why = "bz2 chunk data is corrupt (bzip2 error " + std::to_string(rc) + ")"; return false; }
+  } else if (compression == "lz4") {
+    rc = roslz4_buffToBuffDecompress(reinterpret_cast<char*>(stored.data()),
+                                     static_cast<unsigned int>(stored.size()),
+                                     reinterpret_cast<char*>(out->data()), &got);
+    if (rc != ROSLZ4_OK) { *why = "lz4 chunk data is corrupt (roslz4 error " + std::to_string(rc) + ")"; return false; }
+  } else {
+    *why = "chunk compression '" + compression + "' unknown (allowed none, bz2, lz4)";
+    return false;
+  }
+  if (got != size) {
+    *why = "chunk decompresses to " + std::to_string(got) + " bytes, declares " + std::to_string(size);
+    return false;
+  }
+  return true;
+}
+
+// A 4-byte field of a record header (conn, count, ver, ...) as a uint32.
+bool u32Field(const std::uint8_t* h, std::size_t n, const char* name, std::uint32_t* v, std::string* why) {
+  std::string s;
+  if (!fieldList(h, n, "record header", name, &s, why)) return false;
+  if (s.size() != 4) { *why = std::string("record header field ") + name + " of " + std::to_string(s.size()) + " bytes (expected 4)"; return false; }
+  std::memcpy(v, s.data(), 4);
+  return true;
+}
+
+// What the index records of a chunk may point to: its message data records (offset in the
+// uncompressed chunk -> connection id), and the connection ids declared anywhere.
+struct ChunkIndexTargets {
+  std::map<std::uint32_t, std::uint32_t> messages;
+  std::set<std::uint32_t>* connections = nullptr;
+};
+
+// Checks the records inside an uncompressed chunk as the file's are: lengths within the chunk,
+// each header a valid field list with an op, a connection record's data a valid field list;
+// notes where its message data records start, for the index records that follow the chunk.
+bool chunkRecords(const std::vector<std::uint8_t>& c, ChunkIndexTargets* targets, std::string* why) {
+  targets->messages.clear();
+  std::size_t pos = 0;
+  for (std::size_t rec = 0; pos < c.size(); ++rec) {
+    const std::string at = "record " + std::to_string(rec) + " of the chunk (byte " + std::to_string(pos) + "): ";
+    std::uint32_t hlen = 0, dlen = 0;
+    if (c.size() - pos < 4) { *why = at + "ends inside its header length"; return false; }
+    std::memcpy(&hlen, c.data() + pos, 4);
+    if (hlen > c.size() - pos - 4 || c.size() - pos - 4 - hlen < 4) { *why = at + "header overruns the chunk"; return false; }
+    const std::uint8_t* h = c.data() + pos + 4;
+    std::memcpy(&dlen, h + hlen, 4);
+    if (dlen > c.size() - pos - 8 - hlen) { *why = at + "data overruns the chunk"; return false; }
+    std::string op, w;
+    if (!fieldList(h, hlen, "record header", "op", &op, &w)) { *why = at + w; return false; }
+    if (op.size() != 1) { *why = at + "op field of " + std::to_string(op.size()) + " bytes (expected 1)"; return false; }
+    if (op[0] == 0x07 && !fieldList(h + hlen + 4, dlen, "connection data", "", nullptr, &w)) { *why = at + w; return false; }
+    if (op[0] == 0x02 || op[0] == 0x07) {
+      std::uint32_t conn = 0;
+      if (!u32Field(h, hlen, "conn", &conn, &w)) { *why = at + w; return false; }
+      if (op[0] == 0x02) targets->messages[static_cast<std::uint32_t>(pos)] = conn;
+      else targets->connections->insert(conn);
+    }
+    pos += 8 + static_cast<std::size_t>(hlen) + dlen;
+  }
+  return true;
 }
 
 }  // namespace
@@ -143,7 +235,8 @@ struct RosbagReader::Impl {
 RosbagReader::RosbagReader(const std::string& path, const RosbagReaderConfig& cfg)
     : path_(path), cfg_(cfg) {
   // Record layout (uint32 header length, header, uint32 data length, data), checked before
-  // librosbag reads the file: it trusts these lengths when it allocates.
+  // librosbag reads the file: it trusts these lengths when it allocates and parses. Chunks are
+  // decompressed here and the records inside them checked the same way (one chunk in memory).
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
   if (!f) throw RecordError(path, "file", -1, std::string("cannot open: ") + std::strerror(errno));
   fseeko(f.get(), 0, SEEK_END);
@@ -154,8 +247,16 @@ RosbagReader::RosbagReader(const std::string& path, const RosbagReaderConfig& cf
       std::memcmp(magic, kBagMagic, kBagMagicLen) != 0)
     throw RecordError(path, "header", 0, "not a ROS1 bag of format 2.0 (no '#ROSBAG V2.0' line)");
   std::int64_t pos = kBagMagicLen, index_pos = -1;
-  std::vector<std::uint8_t> h;
+  std::vector<std::uint8_t> h, stored, chunk;
+  // Cross-references librosbag follows without checking: the index section's position, chunk
+  // positions in chunk info records, index entries' offsets into their chunk, connection ids.
+  std::set<std::int64_t> record_starts, chunk_starts;
+  std::set<std::uint32_t> connections, indexed;
+  ChunkIndexTargets targets;
+  targets.connections = &connections;
+  bool after_chunk = false;  // index data records follow their chunk
   for (std::int64_t rec = 0; pos < size; ++rec) {
+    record_starts.insert(pos);
     const std::string name = rec == 0 ? "bag header record" : "record " + std::to_string(rec);
     auto bad = [&](const std::string& what) { throw RecordError(path, name, pos, what); };
     std::uint32_t hlen = 0, dlen = 0;
@@ -183,14 +284,67 @@ RosbagReader::RosbagReader(const std::string& path, const RosbagReaderConfig& cf
       if (index_pos < pos || index_pos > size)
         bad("index_pos " + std::to_string(index_pos) + " outside the file of " + std::to_string(size) + " bytes (truncated)");
     } else if (op[0] == 0x05) {
-      std::string sz;
+      std::string sz, compression;
       if (!headerField(h, "size", &sz, &why) || sz.size() != 4) bad("chunk without a 4-byte size");
+      if (!headerField(h, "compression", &compression, &why)) bad(why);
       std::uint32_t usize;
       std::memcpy(&usize, sz.data(), 4);
       if (usize > cfg_.max_chunk_bytes) bad("chunk of " + std::to_string(usize) + " uncompressed bytes exceeds " + std::to_string(cfg_.max_chunk_bytes));
+      stored.resize(dlen);
+      if (dlen && std::fread(stored.data(), 1, dlen, f.get()) != dlen) bad("read error");
+      if (!chunkContents(compression, stored, usize, &chunk, &why) || !chunkRecords(chunk, &targets, &why)) bad(why);
+      chunk_starts.insert(pos);
+    } else if (op[0] == 0x07) {
+      std::uint32_t conn = 0;
+      if (!u32Field(h.data(), h.size(), "conn", &conn, &why)) bad(why);
+      connections.insert(conn);
+      stored.resize(dlen);
+      if (dlen && std::fread(stored.data(), 1, dlen, f.get()) != dlen) bad("read error");
+      if (!fieldList(stored.data(), stored.size(), "connection data", "", nullptr, &why)) bad(why);
+    } else if (op[0] == 0x04) {
+      // Index data (version 1): count entries of (time, uint32 offset of a message record of
+      // connection conn in the chunk before).
+      std::uint32_t ver = 0, conn = 0, count = 0;
+      if (!u32Field(h.data(), h.size(), "ver", &ver, &why) || !u32Field(h.data(), h.size(), "conn", &conn, &why) ||
+          !u32Field(h.data(), h.size(), "count", &count, &why))
+        bad(why);
+      if (ver != 1) bad("index data version " + std::to_string(ver) + " (expected 1)");
+      if (!after_chunk) bad("index data record not after a chunk");
+      if (static_cast<std::uint64_t>(count) * 12 != dlen)
+        bad("index data of " + std::to_string(dlen) + " bytes for " + std::to_string(count) + " entries of 12 bytes");
+      stored.resize(dlen);
+      if (dlen && std::fread(stored.data(), 1, dlen, f.get()) != dlen) bad("read error");
+      for (std::uint32_t i = 0; i < count; ++i) {
+        std::uint32_t off;
+        std::memcpy(&off, stored.data() + 12 * static_cast<std::size_t>(i) + 8, 4);
+        const auto m = targets.messages.find(off);
+        if (m == targets.messages.end() || m->second != conn)
+          bad("index entry " + std::to_string(i) + " points to chunk offset " + std::to_string(off) +
+              ", which is not a message of connection " + std::to_string(conn));
+      }
+      indexed.insert(conn);
+    } else if (op[0] == 0x06) {
+      // Chunk info (version 1): the chunk's position, then count (connection, messages) pairs.
+      std::uint32_t ver = 0, count = 0;
+      std::string cp;
+      if (!u32Field(h.data(), h.size(), "ver", &ver, &why) || !u32Field(h.data(), h.size(), "count", &count, &why))
+        bad(why);
+      if (ver != 1) bad("chunk info version " + std::to_string(ver) + " (expected 1)");
+      if (!headerField(h, "chunk_pos", &cp, &why) || cp.size() != 8) bad("chunk info without an 8-byte chunk_pos");
+      std::int64_t chunk_pos;
+      std::memcpy(&chunk_pos, cp.data(), 8);
+      if (!chunk_starts.count(chunk_pos)) bad("chunk info names chunk_pos " + std::to_string(chunk_pos) + ", where no chunk starts");
+      if (static_cast<std::uint64_t>(count) * 8 != dlen)
+        bad("chunk info data of " + std::to_string(dlen) + " bytes for " + std::to_string(count) + " pairs of 8 bytes");
     }
+    after_chunk = op[0] == 0x05 || (after_chunk && op[0] == 0x04);
     pos += 8 + static_cast<std::int64_t>(hlen) + dlen;
   }
+  auto badIndex = [&](const std::string& what) { throw RecordError(path, "bag index", index_pos, what); };
+  if (index_pos >= 0 && index_pos < size && !record_starts.count(index_pos))
+    badIndex("index_pos " + std::to_string(index_pos) + " is not the start of a record");
+  for (std::uint32_t c : indexed)
+    if (!connections.count(c)) badIndex("messages of connection " + std::to_string(c) + ", which no connection record declares");
   try {
     impl_ = std::make_unique<Impl>();  // after the checks: a Bag loads its encryption plugins
     impl_->bag.open(path, rosbag::bagmode::Read);
