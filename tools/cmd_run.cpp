@@ -79,6 +79,7 @@ struct RunOptions {
   double max_duration_s = 0;
   double contrast_hint = 0.3;
   int frontend_threads = 1;
+  pipeline::FrontendBacklogConfig backlog;  ///< --frontend-max-rate, --frontend-max-lag
 };
 
 void writeTiming(const std::string& path, const std::vector<backend::StepStats>& st) {
@@ -186,6 +187,7 @@ int runRun(const RunOptions& o) {
   po.tracks_file = tracks;
   po.frontend.tracker.contrast_hint = o.contrast_hint;
   po.frontend.tracker.num_threads = o.frontend_threads;
+  po.backlog = o.backlog;
   const nlohmann::json fe_config =
       use_frontend ? frontendConfigJson(po.frontend) : nlohmann::json();  // for run.json
   std::vector<StampedPose> traj;
@@ -223,6 +225,13 @@ int runRun(const RunOptions& o) {
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   if (!o.quiet) std::cerr << "\n";
+  if (const pipeline::FrontendBacklogStats& b = fe_stats.backlog; b.engaged)
+    std::cerr << "gpeio run: warning: events outran the front-end's budget of " << o.backlog.rate_hz
+              << " events/s by more than " << o.backlog.max_lag_s << " s of lag; "
+              << b.events_decimated << " events decimated between t = " << std::fixed
+              << std::setprecision(6) << toSeconds(b.first_ns) << " and " << toSeconds(b.last_ns)
+              << " s (run.json frontend_backlog)\n"
+              << std::defaultfloat;
 
   if (fs::exists(partial)) {
     std::cerr << "gpeio run: replacing the incomplete output of an earlier run in "
@@ -276,6 +285,14 @@ int runRun(const RunOptions& o) {
       j["frontend_reader_cpu_s"] = fe_stats.reader_cpu_s;
       const double fe_data = toSeconds(fe_stats.t_last_ns - fe_stats.t_first_ns);
       j["frontend_realtime_factor"] = fe_stats.cpu_s > 0 ? fe_data / fe_stats.cpu_s : 0.0;
+      const pipeline::FrontendBacklogStats& b = fe_stats.backlog;
+      j["frontend_backlog"] = {{"engaged", b.engaged},
+                               {"rate_hz", o.backlog.rate_hz},
+                               {"lag_limit_s", o.backlog.max_lag_s},
+                               {"max_lag_s", b.max_lag_s},
+                               {"events_decimated", b.events_decimated},
+                               {"first_t_s", b.engaged ? nlohmann::json(toSeconds(b.first_ns)) : nlohmann::json()},
+                               {"last_t_s", b.engaged ? nlohmann::json(toSeconds(b.last_ns)) : nlohmann::json()}};
     }
     j["frame"] = o.frame;
     j["init"] = o.init;
@@ -360,6 +377,13 @@ void registerRun(CLI::App& app, std::shared_ptr<CommandResult> result) {
   cmd->add_option("--frontend-threads", o->frontend_threads,
                   "Front-end tracker threads (1; features split by id, identical output)")
       ->check(CLI::Range(1, 64));
+  cmd->add_option("--frontend-max-rate", o->backlog.rate_hz,
+                  "Front-end: events per second of data it keeps up with; beyond that and the lag "
+                  "below, events are decimated and counted in run.json (4e6; 0: no limit)")
+      ->check(finiteIn(0, 1e12));
+  cmd->add_option("--frontend-max-lag", o->backlog.max_lag_s,
+                  "Front-end: seconds of backlog at that rate before events are decimated (0.25)")
+      ->check(finiteIn(0, 1e6, true));
   cmd->add_option("--out", o->out, "Output folder (must not exist unless --force)")->required();
   cmd->add_option("--set", o->sets, "Back-end override key=value (repeatable); keys:" + keys);
   cmd->add_option("--init", o->init, "auto (from IMU + tracks) or gt (diagnosis only)");

@@ -5,9 +5,11 @@
 // name.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <iostream>
+#include <random>
 
 #include "gpeio/pipeline/pipeline.h"
 #include "pipeline_fixture.h"
@@ -123,14 +125,31 @@ TEST_F(PipelineRun, EventRunIsIdenticalForAnyTrackerThreadCountAndQueueBound) {
   }
 }
 
-// The simulated recording with one defect: its events fail after some batches, or it has no
-// frames (a source plugging in beside the ECD one; the rest is forwarded to it). Counts the
-// events its streams returned.
+/// Extra noise events: rate_hz over [t0_ns, t0_ns + duration_ns), uniform pixels (fixed seed).
+struct EventBurst {
+  Timestamp t0_ns = 0, duration_ns = 0;
+  double rate_hz = 0;
+  std::vector<Event> events(int width, int height) const {
+    std::vector<Event> out;
+    std::mt19937_64 rng(7);
+    const auto n = static_cast<std::size_t>(rate_hz * toSeconds(duration_ns));
+    for (std::size_t i = 0; i < n; ++i)
+      out.push_back(Event{t0_ns + static_cast<Timestamp>(double(i) / rate_hz * 1e9),
+                          static_cast<std::uint16_t>(rng() % width), static_cast<std::uint16_t>(rng() % height),
+                          static_cast<std::int8_t>(rng() % 2 ? 1 : -1)});
+    return out;
+  }
+};
+
+// The simulated recording with one defect: its events fail after some batches, it has no
+// frames, or an event burst is merged into its events (a source plugging in beside the ECD
+// one; the rest is forwarded to it). Counts the events its streams returned.
 class AlteredSource final : public io::DatasetSource {
  public:
   AlteredSource(std::shared_ptr<const io::DatasetSource> inner, int fail_after_batches,
-                bool hide_frames)
-      : inner_(std::move(inner)), fail_after_(fail_after_batches), hide_frames_(hide_frames) {}
+                bool hide_frames, const EventBurst& burst = {})
+      : inner_(std::move(inner)), fail_after_(fail_after_batches), hide_frames_(hide_frames),
+        burst_(burst) {}
   std::string format() const override { return "test source"; }
   const std::string& path() const override { return inner_->path(); }
   bool has(io::DatasetStream s) const override {
@@ -142,17 +161,26 @@ class AlteredSource final : public io::DatasetSource {
       std::unique_ptr<io::EventStream> in;
       int left = -1;
       std::atomic<std::uint64_t>* pulled = nullptr;
+      std::vector<Event> burst;
+      std::size_t burst_next = 0;
       bool next(std::vector<Event>& b) override {
         if (left-- == 0) throw std::runtime_error("test recording: events broken here");
         const bool more = in->next(b);
+        // The burst's events up to this batch's last stamp (all of them at the end), merged.
+        const std::size_t mid = b.size();
+        while (burst_next < burst.size() && (!more || (mid > 0 && burst[burst_next].t_ns <= b[mid - 1].t_ns)))
+          b.push_back(burst[burst_next++]);
+        std::inplace_merge(b.begin(), b.begin() + mid, b.end(),
+                           [](const Event& x, const Event& y) { return x.t_ns < y.t_ns; });
         *pulled += b.size();
-        return more;
+        return !b.empty();
       }
     };
     auto f = std::make_unique<Failing>();
     f->in = inner_->openEvents(o);
     f->left = fail_after_;
     f->pulled = &pulled_;
+    f->burst = burst_.events(o.width, o.height);
     return f;
   }
   std::vector<ImuSample> imu() const override { return inner_->imu(); }
@@ -172,8 +200,63 @@ class AlteredSource final : public io::DatasetSource {
   std::shared_ptr<const io::DatasetSource> inner_;
   int fail_after_;
   bool hide_frames_;
+  EventBurst burst_;
   mutable std::atomic<std::uint64_t> pulled_{0};
 };
+
+TEST_F(PipelineRun, EventBurstBeyondTheBudgetIsDecimatedCountedAndBoundedInLag) {
+  // 3 M noise events/s for 0.3 s from 1.0 s, against a budget of 1 M events/s and 0.05 s of
+  // lag: events are decimated inside the burst only, every event is either fed or counted,
+  // and the modelled lag never passes its limit.
+  const Timestamp t0 = data_.imu.front().t_ns + fromSeconds(1.0);
+  const EventBurst burst{t0, fromSeconds(0.3), 3e6};
+  const RunDataset data = loadRunDataset(std::make_shared<AlteredSource>(data_.source, -1, false, burst));
+  PipelineOptions o;
+  o.t_stop_ns = data_.imu.front().t_ns + fromSeconds(2.0);
+  o.backlog.rate_hz = 1e6;
+  o.backlog.max_lag_s = 0.05;
+  const PipelineOutput r = runOn(data, "gp-imu", o);
+  o.backlog.rate_hz = 0;  // no limit: every event reaches the tracker
+  const PipelineOutput all = runOn(data, "gp-imu", o);
+  const FrontendBacklogStats& b = r.result.frontend.backlog;
+  std::cout << "decimated " << b.events_decimated << " of " << all.result.frontend.events
+            << " events between " << toSeconds(b.first_ns - t0) << " and " << toSeconds(b.last_ns - t0)
+            << " s into the burst; max lag " << b.max_lag_s << " s\n";
+  EXPECT_TRUE(b.engaged);
+  EXPECT_FALSE(all.result.frontend.backlog.engaged);
+  EXPECT_EQ(all.result.frontend.backlog.events_decimated, 0u);
+  EXPECT_EQ(r.result.frontend.events + b.events_decimated, all.result.frontend.events);
+  // The burst alone brings 2 M events/s beyond the budget: 0.6 M in 0.3 s, less the 0.05 s
+  // of lag allowed (and the scene's own events, which add to the excess).
+  EXPECT_GT(b.events_decimated, 400000u);
+  EXPECT_GE(b.first_ns, t0);
+  EXPECT_LE(b.last_ns, t0 + fromSeconds(0.3));
+  EXPECT_LE(b.max_lag_s, 0.05);
+  EXPECT_GT(b.max_lag_s, 0.049);
+  ASSERT_FALSE(r.estimates.empty());
+  for (const auto& e : r.estimates) EXPECT_TRUE(finite(e));
+}
+
+TEST_F(PipelineRun, BacklogPolicyThatNeverEngagesLeavesTheRunIdentical) {
+  // The default budget is far above this scene's event rate: the run equals one without a
+  // budget, bit for bit, and reports the largest lag it modelled.
+  PipelineOptions o;
+  o.t_stop_ns = data_.imu.front().t_ns + fromSeconds(1.5);
+  const PipelineOutput a = runOn(data_, "gp-imu", o);
+  o.backlog.rate_hz = 0;
+  const PipelineOutput b = runOn(data_, "gp-imu", o);
+  const FrontendBacklogStats& s = a.result.frontend.backlog;
+  EXPECT_FALSE(s.engaged);
+  EXPECT_EQ(s.events_decimated, 0u);
+  EXPECT_GT(s.max_lag_s, 0.0);
+  EXPECT_LT(s.max_lag_s, FrontendBacklogConfig{}.max_lag_s);
+  EXPECT_EQ(a.result.frontend.events, b.result.frontend.events);
+  ASSERT_EQ(a.estimates.size(), b.estimates.size());
+  for (std::size_t i = 0; i < a.estimates.size(); ++i) {
+    EXPECT_EQ(a.estimates[i].state.T_w_b.translation(), b.estimates[i].state.T_w_b.translation());
+    EXPECT_EQ(a.estimates[i].pose_cov, b.estimates[i].pose_cov);
+  }
+}
 
 TEST_F(PipelineRun, StopFlagEndsAnEventRunWithinAnUpdateAndABatch) {
   // Stop is requested after the update at 0.5 s of data: the back-end loop ends at its next
@@ -247,6 +330,21 @@ TEST_F(PipelineRun, InvalidOptionsAreRefusedByName) {
   o = PipelineOptions{};
   o.read_ahead = 0;
   EXPECT_THROW(o.validate(), std::invalid_argument);
+  const std::pair<double, double> bad_backlog[] = {{-1, 0.25}, {NAN, 0.25}, {INFINITY, 0.25},
+                                                   {4e6, 0}, {4e6, -0.1}, {4e6, NAN}};
+  for (const auto& [rate, lag] : bad_backlog) {
+    o = PipelineOptions{};
+    o.backlog.rate_hz = rate;
+    o.backlog.max_lag_s = lag;
+    try {
+      o.validate();
+      ADD_FAILURE() << "accepted rate " << rate << ", lag " << lag;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(lag > 0 ? "backlog.rate_hz" : "backlog.max_lag_s"),
+                std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 TEST_F(PipelineRun, FrontendErrorEndsTheRunAndIsRethrownWithItsMessage) {

@@ -45,6 +45,12 @@ add_test(NAME run_outputs.memory.peak_memory_is_flat_in_input_length
                  Memory.test_peak_memory_is_flat_in_input_length)
 set_tests_properties(run_outputs.memory.peak_memory_is_flat_in_input_length PROPERTIES
                      LABELS "cli;memory" TIMEOUT 300)
+# The same from events through the front-end, and under an event burst (run.json reports it).
+add_test(NAME run_outputs.memory.peak_memory_from_events_is_flat_and_bounded_under_a_burst
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_run_outputs.py ${_gpeio}
+                 Memory.test_peak_memory_from_events_is_flat_in_length_and_bounded_under_a_burst)
+set_tests_properties(run_outputs.memory.peak_memory_from_events_is_flat_and_bounded_under_a_burst
+                     PROPERTIES LABELS "cli;memory" TIMEOUT 300)
 add_test(NAME cli.bad_inputs_are_refused
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_inputs.sh ${_gpeio} ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli.bad_inputs_are_refused PROPERTIES LABELS cli TIMEOUT 600)

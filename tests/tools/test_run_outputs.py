@@ -26,9 +26,11 @@ GPEIO = None
 OUTPUTS = ("trajectory.txt", "covariance.txt", "states.txt", "timing.csv", "failures.txt", "run.json")
 
 
-def simulate(out, duration, render=False, seed=1, scene="shapes", env=None):
+def simulate(out, duration, render=False, seed=1, scene="shapes", env=None, sets=()):
     cmd = [GPEIO, "simulate", "--scene", f"{SRC}/scenes/{scene}.yaml", "--duration", str(duration),
            "--seed", str(seed), "--out", out]
+    for s in sets:
+        cmd += ["--set", s]
     if not render:
         cmd.append("--no-render")
     p = subprocess.run(cmd, capture_output=True, text=True, env=env)
@@ -231,6 +233,29 @@ class Memory(Base):
                for k, d in enumerate((short, long_))]
         print(f"peak RSS: 3 s of data {rss[0]} KiB, 9 s {rss[1]} KiB, ratio {rss[1] / rss[0]:.3f}")
         self.assertLess(rss[1] / rss[0], 1.25, rss)
+
+    def test_peak_memory_from_events_is_flat_in_length_and_bounded_under_a_burst(self):
+        """Through the event front-end (rendered shapes scene): three times the data, or 6 M
+        noise events/s for 1 s (the fault gate's event_burst), must not need much more memory,
+        and the burst must be reported in run.json, not dropped silently."""
+        burst = "faults=[{type: event_burst, start_s: 0.5, duration_s: 1, rate_hz: 6.0e6}]"
+        data = [simulate(self.path("ev2"), 2, render=True), simulate(self.path("ev6"), 6, render=True),
+                simulate(self.path("ev2_burst"), 2, render=True, sets=[burst])]
+        outs = [self.path(f"run_{k}") for k in range(3)]
+        rss = [self.peak_rss_kb(self.run_args(d, o, "--quiet", tracks=False)) for d, o in zip(data, outs)]
+        backlog = [json.load(open(os.path.join(o, "run.json")))["frontend_backlog"] for o in outs]
+        print(f"peak RSS from events: 2 s {rss[0]} KiB, 6 s {rss[1]} KiB (ratio {rss[1] / rss[0]:.3f}), "
+              f"2 s with the burst {rss[2]} KiB (ratio {rss[2] / rss[0]:.3f}); burst backlog {backlog[2]}")
+        self.assertLess(rss[1] / rss[0], 1.3, rss)
+        self.assertLess(rss[2] / rss[0], 1.3, rss)
+        for b in backlog[:2]:
+            self.assertFalse(b["engaged"], b)
+            self.assertEqual(b["events_decimated"], 0, b)
+        b = backlog[2]
+        self.assertTrue(b["engaged"], b)
+        self.assertGreater(b["events_decimated"], 1000000, b)  # 6 M in, 4 M/s budget
+        self.assertLessEqual(b["max_lag_s"], b["lag_limit_s"], b)
+        self.assertTrue(0.5 <= b["first_t_s"] <= b["last_t_s"] <= 1.5, b)
 
 
 if __name__ == "__main__":

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <deque>
 #include <exception>
@@ -95,7 +96,51 @@ class BatchPrefetcher {
   double cpu_s_ = 0;
   std::thread thread_;  // last: starts after the members above exist
 };
+// The backlog policy (FrontendBacklogConfig): a leaky bucket drained at rate_hz in data time;
+// an event that would take the backlog beyond rate_hz * max_lag_s is decimated.
+class BacklogGate {
+ public:
+  explicit BacklogGate(const FrontendBacklogConfig& c)
+      : rate_(c.rate_hz), depth_(c.rate_hz * c.max_lag_s) {}
+  /// Removes from batch[0, n) the events the budget has no room for; returns the events kept
+  /// (at the front, in order).
+  std::size_t filter(std::vector<Event>& batch, std::size_t n, FrontendBacklogStats* st) {
+    if (rate_ <= 0) return n;
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Event& e = batch[i];
+      if (have_t_) backlog_ = std::max(0.0, backlog_ - rate_ * 1e-9 * double(e.t_ns - t_ns_));
+      t_ns_ = e.t_ns;
+      have_t_ = true;
+      if (backlog_ + 1 > depth_) {
+        if (!st->engaged) st->first_ns = e.t_ns;
+        st->engaged = true;
+        st->last_ns = e.t_ns;
+        ++st->events_decimated;
+        continue;
+      }
+      backlog_ += 1;
+      st->max_lag_s = std::max(st->max_lag_s, backlog_ / rate_);
+      batch[kept++] = e;
+    }
+    return kept;
+  }
+
+ private:
+  const double rate_, depth_;
+  double backlog_ = 0;  ///< events accepted beyond the budget so far
+  Timestamp t_ns_ = 0;
+  bool have_t_ = false;
+};
 }  // namespace
+
+void FrontendBacklogConfig::validate() const {
+  if (!(std::isfinite(rate_hz) && rate_hz >= 0))
+    throw std::invalid_argument("backlog.rate_hz must be finite and >= 0 (0: no limit), got " +
+                                std::to_string(rate_hz));
+  if (!(std::isfinite(max_lag_s) && max_lag_s > 0))
+    throw std::invalid_argument("backlog.max_lag_s must be finite and > 0, got " + std::to_string(max_lag_s));
+}
 
 std::vector<io::FrameRef> requireFrames(const io::DatasetSource& source) {
   if (!source.has(io::DatasetStream::Frames))
@@ -117,6 +162,7 @@ FrontendStreamStats streamFrontend(const io::DatasetSource& source, const Camera
     throw std::invalid_argument("front-end stream: event_batch and read_ahead must be >= 1, got " +
                                 std::to_string(opt.event_batch) + " and " +
                                 std::to_string(opt.read_ahead));
+  opt.backlog.validate();
   const Timestamp t_end_ns = opt.t_end_ns;
   const double cpu0 = threadCpuSeconds();
   FrontendStreamStats st;
@@ -149,10 +195,16 @@ FrontendStreamStats streamFrontend(const io::DatasetSource& source, const Camera
 
   std::size_t next_frame = 0;
   std::vector<Event> batch;
+  BacklogGate gate(opt.backlog);
   bool done = false;
   while (!done && !stop() && reader.next(batch)) {
     std::size_t a = 0;
     if (st.events == 0 && !batch.empty()) st.t_first_ns = batch.front().t_ns;
+    // Events at or after t_end_ns are not read, so they are not counted as decimated either.
+    const auto end = std::find_if(batch.begin(), batch.end(), [&](const Event& e) { return e.t_ns >= t_end_ns; });
+    const std::size_t n_before_end = static_cast<std::size_t>(end - batch.begin());
+    const std::size_t kept = gate.filter(batch, n_before_end, &st.backlog);
+    if (kept < n_before_end) batch.erase(batch.begin() + kept, batch.begin() + n_before_end);
     while (a < batch.size()) {
       if (batch[a].t_ns >= t_end_ns) {
         done = true;

@@ -165,6 +165,7 @@ void PipelineOptions::validate() const {
   positive("queue_bound", queue_bound);
   positive("event_batch", event_batch);
   positive("read_ahead", read_ahead);
+  backlog.validate();
 }
 
 PipelineResult runPipeline(const RunDataset& data, backend::Estimator& est,
@@ -186,6 +187,7 @@ PipelineResult runPipeline(const RunDataset& data, backend::Estimator& est,
   fo.t_end_ns = o.t_stop_ns == t_max ? t_max : o.t_stop_ns + 1;
   fo.event_batch = o.event_batch;
   fo.read_ahead = o.read_ahead;
+  fo.backlog = o.backlog;
   FrontendFeed feed(data.source, frontendCamera(data, est.config().calib.camera), fo,
                     o.queue_bound, stop);
   res.drive = driveEstimator(est, data.imu, o.t_stop_ns, feed, stop, sink, progress);
