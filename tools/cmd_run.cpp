@@ -9,7 +9,8 @@
 //                   estimated accelerometer / gyroscope biases (t_s vx vy vz bax bay baz bgx bgy bgz)
 //   timing.csv      per step: preintegration / solve / marginalization / covariance times,
 //                   window knots, landmarks, factor counts, iterations, outliers
-//   failures.txt    detected failures (time, reason) and the restarts that followed
+//   failures.txt    detected failures (time, reason) and the restarts that followed, and
+//                   vision outages (no observation for more than 0.5 s of data: IMU only)
 //   run.json        summary: method, dataset, wall time, real-time factor, counts
 // SIGINT / SIGTERM stop the run within a second: what was estimated is written to OUT.partial
 // (run.json says "interrupted": true), OUT is left as it was, exit 130. With --force an
@@ -23,6 +24,7 @@
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "commands.h"
 #include "run_provenance.h"
@@ -111,6 +113,11 @@ backend::BackendConfig runConfig(const RunOptions& o, const pipeline::RunDataset
     throw std::runtime_error(data.source->where(io::DatasetStream::Frames) +
                              ": missing; the event front-end needs intensity frames for corner "
                              "detection (give --tracks FILE to run the back-end alone)");
+  if (const io::ImuRepairs& r = data.imu_repairs; r.first_line > 0)
+    std::cerr << "gpeio run: warning: " << data.source->where(io::DatasetStream::Imu) << ": dropped "
+              << r.duplicates_dropped << " exact duplicate sample(s) and reordered " << r.pairs_reordered
+              << " swapped neighbour pair(s), the first at line " << r.first_line
+              << " (run.json imu_repairs)\n";
   if (!data.calib.imu_noise_known)
     std::cerr << "gpeio run: no imu.yaml in " << o.dataset
               << "; assuming the DAVIS (ECD) IMU noise densities\n";
@@ -268,7 +275,20 @@ int runRun(const RunOptions& o) {
       io::OutputFile file((partial / "failures.txt").string());
       std::ostream& f = file.stream();
       f << "# t_s reason\n";
-      for (const auto& fl : est.failures()) f << toSeconds(fl.t_ns) << ' ' << fl.what << '\n';
+      // The estimator's failures and the vision outages, in time order.
+      std::vector<std::pair<Timestamp, std::string>> lines;
+      for (const auto& fl : est.failures()) lines.emplace_back(fl.t_ns, fl.what);
+      for (const pipeline::VisionOutage& v : res.vision_outages) {
+        std::ostringstream why;
+        why << std::fixed << std::setprecision(3) << "vision outage: no observations for "
+            << toSeconds(v.to_ns - v.from_ns) << " s (IMU only) from " << toSeconds(v.from_ns) << " s to ";
+        if (v.to_end) why << "the end of the run";
+        else why << toSeconds(v.to_ns) << " s";
+        lines.emplace_back(v.from_ns, why.str());
+      }
+      std::stable_sort(lines.begin(), lines.end(),
+                       [](const auto& a, const auto& b) { return a.first < b.first; });
+      for (const auto& [t, why] : lines) f << toSeconds(t) << ' ' << why << '\n';
       file.commit();
     }
     nlohmann::json j;
@@ -300,6 +320,13 @@ int runRun(const RunOptions& o) {
     j["poses"] = traj.size();
     j["observations_read"] = n_obs;
     j["failures"] = est.failures().size();
+    j["imu_repairs"] = {{"duplicates_dropped", data.imu_repairs.duplicates_dropped},
+                        {"pairs_reordered", data.imu_repairs.pairs_reordered},
+                        {"first_line", data.imu_repairs.first_line}};
+    j["vision_outages"] = nlohmann::json::array();
+    for (const pipeline::VisionOutage& v : res.vision_outages)
+      j["vision_outages"].push_back({{"from_s", toSeconds(v.from_ns)}, {"to_s", toSeconds(v.to_ns)},
+                                     {"duration_s", toSeconds(v.to_ns - v.from_ns)}, {"to_end", v.to_end}});
     if (const auto& d = est.firstEstimateDrift(); d.knots > 0)
       j["fej_drift"] = {{"knots", d.knots},
                         {"rot_rms_rad", std::sqrt(d.rot_sq_sum / d.knots)},

@@ -23,18 +23,15 @@ THRESHOLDS = os.path.join(ROOT, "tests", "gate", "fault_thresholds.json")
 
 FINDINGS = """## What the readers and `gpeio run` do, and what would be right
 
-- `imu_duplicate`: the ECD reader refuses the first repeated stamp (`imu.txt:<line>: timestamp
-  ... is repeated`), exit 1. Right for a repeat with different values (which sample is true is
-  unknown); an exact repeat (same stamp, same six values) carries no information, so the
-  reader should drop it and `gpeio run` print one warning with the count and the first line.
-  Not implemented: readEcdImu and its time-order check are being changed for input validation
-  on another branch; the change is about ten lines there (skip when the stamp and values equal
-  the previous sample, count it) plus the warning in tools/run_setup.cpp.
-- `imu_out_of_order`: refused at the first decreasing stamp (`imu.txt:<line>: ... smaller than
-  the previous`), exit 1. A swapped neighbour pair (a sample older than the previous one but
-  newer than the one before that) is lossless to repair: sort the pair, count it, warn once. A
-  larger disorder should stay an error (it is not a transport swap but a broken clock or two
-  files concatenated).
+- `imu_duplicate`: an exact repeat (same stamp, same six values) carries no information: the
+  ECD reader drops it when `gpeio run` reads the dataset, which prints one warning with the
+  count and the first line and writes `imu_repairs` to run.json; the run is then identical to
+  the fault-free one (difference 0 in the table). A repeated stamp with other values is still
+  refused (`imu.txt:<line>: timestamp ... is repeated`): which sample is true is unknown.
+- `imu_out_of_order`: a swapped neighbour pair (a sample older than the previous one but newer
+  than the one before that) is put back in order, counted and warned about the same way; the
+  run is identical to the fault-free one. A larger disorder stays an error naming the line (it
+  is not a transport swap but a broken clock or two files concatenated).
 - `nan_imu`: refused with the line and the column (`non-finite value 'nan' in column az`; the
   column named is the last NaN of the accelerometer triple because the three fields are parsed
   in an unspecified order). Right as is: dropping NaN samples would turn corrupt data into a
@@ -54,11 +51,17 @@ FINDINGS = """## What the readers and `gpeio run` do, and what would be right
   motion over the "gap"). It should be reported as a clock step and the stamps after it
   corrected (or the run refused with the time of the step), not dead-reckoned.
 - `blackout`: bridged by the IMU with no restart, in the same world frame (post-fault errors
-  in the tables); but nothing in `failures.txt` says that vision was lost for the blackout's length, so a
-  user cannot tell from the outputs. The estimator should record a vision outage (no
-  observation for longer than a threshold) with its start and length.
+  in the tables), and reported in `failures.txt` as a vision outage (`runPipeline` notes every
+  stretch of more than 0.5 s of data without an observation): on ideal tracks from the
+  blackout's start for its length, through the front-end from the last observation the
+  front-end released before it (tracks are released in pieces, so a little earlier) until it
+  tracks again after the blackout. Restarts in the tables do not count these lines.
 - `event_burst`: on ideal tracks nothing changes (identical trajectories); through the event
-  front-end the run continues without a restart, with a larger error after the burst.
+  front-end the run continues without a restart, with a larger error after the burst. The
+  burst (about 7 M events/s with the scene's own) outruns the front-end's budget of 4 M events
+  per second of data: after 0.25 s of modelled lag the events beyond the budget are decimated,
+  counted in run.json `frontend_backlog` and warned about (estimator/pipeline/README.md,
+  "Backlog"); memory stays flat either way (the buffers are bounded).
 - `frozen_frames`: on ideal tracks nothing changes; through the event front-end the error after
   the frozen frames is the largest of the event faults. Likely cause (not measured here): the
   front-end checks every live track against each new frame, and a repeated image asks it to
@@ -130,7 +133,8 @@ def main():
              "front-end on every event cost far more per simulated second than ideal tracks, so the "
              "whole gate stays within a few CPU minutes.\n")
     L.append("Columns: outcome (`ran`; `refused` = exit 1 with the reader's `file:line` error; "
-             "`hang` = killed at the bound); restarts = lines of `failures.txt`; post RMS = RMS "
+             "`hang` = killed at the bound); restarts = lines of `failures.txt` other than vision "
+             "outages; post RMS = RMS "
              "position error of the poses after the fault's window; fault-free = the same poses "
              "of the fault-free run; difference = RMS distance between the two trajectories over "
              "those poses.\n")

@@ -22,7 +22,8 @@ Checks per fault and method, each printed as ok / FAIL:
             "report_tol_s" of the fault's window;
   continues the trajectory has poses up to within 1 s of the end;
   accuracy  RMS position error after the fault's window (same alignment as above) at most
-            "post_rms_m_max", and the restart count at most "restarts_max";
+            "post_rms_m_max", and the restart count (failures.txt lines other than vision
+            outages) at most "restarts_max";
   same      (where set) RMS distance to the fault-free trajectory after the fault at most
             "post_diff_rms_m_max" (a fault the run cannot see must change nothing).
 Also recorded: the fault-free run's RMS over the same poses, the RMS position difference to the
@@ -121,6 +122,12 @@ def read_failures(path):
     return out
 
 
+def restarts(failures):
+    """Lines of failures.txt that are estimator failures (each followed by a restart); vision
+    outages are reported there too but restart nothing."""
+    return len([1 for _, why in failures if not why.startswith("vision outage")])
+
+
 def per_pose(a, gt, traj, work, tag):
     """{t_ns: position error} after the first-5-s yaw + position fit."""
     ev = os.path.join(work, f"eval_{tag}.json")
@@ -208,7 +215,7 @@ def run_sequence(a, th, seq_name, seq, only, failures):
             sys.exit(2)
         clean_err[m] = per_pose(a, gt, os.path.join(out, "trajectory.txt"), work, f"clean_{m}")
         clean_pos[m] = read_positions(os.path.join(out, "trajectory.txt"), [])
-        results["clean"][m] = {"wall_s": wall, "restarts": len(read_failures(os.path.join(out, "failures.txt"))),
+        results["clean"][m] = {"wall_s": wall, "restarts": restarts(read_failures(os.path.join(out, "failures.txt"))),
                                "rms_m": rms(list(clean_err[m].values()))}
         print(f"{seq_name:12s} clean            {m:7s} rms {results['clean'][m]['rms_m']:.4f} m  wall {wall:.1f} s")
     drop_events(clean)
@@ -249,7 +256,7 @@ def run_sequence(a, th, seq_name, seq, only, failures):
             check(name, m, "finite", not bad, "non-finite values in " + ", ".join(bad) if bad else "no nan/inf")
             fl = read_failures(os.path.join(out, "failures.txt"))
             r["failures"] = fl
-            r["restarts"] = len(fl)
+            r["restarts"] = restarts(fl)
             tol = th["report_tol_s"]
             near = [t for t, _ in fl if f_rec_start - tol <= t <= f_rec_end + tol]
             if spec.get("reported"):

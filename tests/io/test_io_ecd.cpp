@@ -189,13 +189,19 @@ TEST(IoEcdImu, ReadsAndRoundTrips) {
   EXPECT_THROW(writeEcdImu(d + "/imu2.txt", imu), std::runtime_error);
 }
 
+// check(name, text, line, needle): imu.txt `text` written as d/name is refused at `line` with a
+// message containing `needle` (read with `repairs` when given).
+auto imuErrorCheck(const std::string& d, io::ImuRepairs* repairs = nullptr) {
+  return [d, repairs](const std::string& name, const std::string& text, long line, const char* needle) {
+    const std::string p = writeRaw(d, name, text);
+    expectParseError([&] { readEcdImu(p, repairs); }, p, line, needle);
+  };
+}
+
 TEST(IoEcdImu, RejectsBadInput) {
   const std::string d = test::makeTempDir("io_imu");
   const std::string ok = "1.0 0 0 9.8 0 0 0\n";
-  auto check = [&](const std::string& name, const std::string& text, long line, const char* needle) {
-    const std::string p = writeRaw(d, name, text);
-    expectParseError([&] { readEcdImu(p); }, p, line, needle);
-  };
+  const auto check = imuErrorCheck(d);
   check("a.txt", ok + "1.0 0 0 9.8 0 0 0\n", 2, "is repeated");
   check("b.txt", ok + "0.9 0 0 9.8 0 0 0\n", 2, "smaller than the previous 1.000000000 s");
   check("c.txt", ok + "1.1 0 nan 9.8 0 0 0\n", 2, "non-finite value 'nan' in column ay");
@@ -205,6 +211,42 @@ TEST(IoEcdImu, RejectsBadInput) {
   check("g.txt", ok + "1.1 0 0 9.8 0", 2, "truncated last line");
   check("h.txt", ok + "1.1 0 0 9.8 0 0 0abc\n", 2, "invalid number '0abc' in column gz");
   expectParseError([&] { readEcdImu(d + "/none.txt"); }, d + "/none.txt", 0, "cannot open file");
+}
+
+TEST(IoEcdImu, WithRepairsDropsExactRepeatsAndReordersSwappedNeighboursCountingThem) {
+  const std::string d = test::makeTempDir("io_imu_repair");
+  const std::string p = writeRaw(d, "imu.txt",
+                                 "# t ax ay az gx gy gz\n1.000 0 0 9.8 0 0 0\n1.001 0 0 9.8 0 0 1\n"
+                                 "1.001 0 0 9.8 0 0 1\n1.003 0 0 9.8 0 0 3\n1.002 0 0 9.8 0 0 2\n"
+                                 "1.004 0 0 9.8 0 0 4\n");
+  io::ImuRepairs r;
+  const auto imu = readEcdImu(p, &r);
+  ASSERT_EQ(imu.size(), 5u);
+  for (std::size_t i = 0; i < imu.size(); ++i) {
+    EXPECT_EQ(imu[i].t_ns, 1000000000LL + 1000000LL * static_cast<long long>(i)) << i;
+    EXPECT_EQ(imu[i].gyro.z(), static_cast<double>(i)) << i;
+  }
+  EXPECT_EQ(r.duplicates_dropped, 1u);
+  EXPECT_EQ(r.pairs_reordered, 1u);
+  EXPECT_EQ(r.first_line, 4);
+  // Without a place to count them, the same file is refused at the repeat.
+  expectParseError([&] { readEcdImu(p); }, p, 4, "is repeated");
+  io::ImuRepairs none;
+  EXPECT_EQ(readEcdImu(writeRaw(d, "clean.txt", "1.0 0 0 9.8 0 0 0\n1.1 0 0 9.8 0 0 0\n"), &none).size(), 2u);
+  EXPECT_EQ(none.first_line, 0);
+}
+
+TEST(IoEcdImu, WithRepairsStillRefusesWhatIsNotALosslessRepair) {
+  const std::string d = test::makeTempDir("io_imu_repair");
+  const std::string a = "1.000 0 0 9.8 0 0 0\n1.001 0 0 9.8 0 0 1\n";
+  io::ImuRepairs r;
+  const auto check = imuErrorCheck(d, &r);
+  // The same stamp with other values: which sample is true is unknown.
+  check("a.txt", a + "1.001 0 0 9.8 0 0 7\n", 3, "is repeated");
+  // Older than the sample before the previous one: not a swapped pair.
+  check("b.txt", a + "1.002 0 0 9.8 0 0 2\n0.999 0 0 9.8 0 0 9\n", 4, "smaller than the previous");
+  // Globally unsorted (two files concatenated).
+  check("c.txt", a + "1.002 0 0 9.8 0 0 2\n" + a, 4, "smaller than the previous");
 }
 
 TEST(IoEcdGroundTruth, ReadsRenormalisesAndRejects) {

@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <random>
 
@@ -290,6 +292,46 @@ TEST_F(PipelineRun, StopFlagEndsAnEventRunWithinAnUpdateAndABatch) {
   for (const auto& e : r.estimates) EXPECT_TRUE(finite(e));
 }
 
+TEST_F(PipelineRun, AGapOfEveryObservationIsReportedAsAVisionOutage) {
+  // The ideal tracks without their observations in [1.0, 1.8) s: one outage, from the last
+  // sample with observations before the gap to the first after it (IMU samples are 1 ms
+  // apart, the tracks' observations denser than that); the full tracks give none.
+  const Timestamp t0 = data_.imu.front().t_ns;
+  const Timestamp cut_from = t0 + fromSeconds(1.0), cut_to = t0 + fromSeconds(1.8);
+  const std::string cut = ::testing::TempDir() + "tracks_with_a_gap.txt";
+  {
+    std::ifstream in(dir_ + "/tracks_ideal.txt");
+    std::ofstream out(cut);
+    for (std::string line; std::getline(in, line);) {
+      if (!line.empty() && line[0] != '#') {
+        const Timestamp t = std::stoll(line);
+        if (t >= cut_from && t < cut_to) continue;
+      }
+      out << line << '\n';
+    }
+  }
+  PipelineOptions o;
+  o.tracks_file = cut;
+  const PipelineOutput r = runOn(data_, "gp-imu", o);
+  ASSERT_EQ(r.result.vision_outages.size(), 1u);
+  const VisionOutage& v = r.result.vision_outages[0];
+  EXPECT_FALSE(v.to_end);
+  EXPECT_LE(v.from_ns, cut_from);  // the sample that added the last observation before the gap
+  EXPECT_GT(v.from_ns, cut_from - fromSeconds(0.05));
+  EXPECT_GE(v.to_ns, cut_to);
+  EXPECT_LT(v.to_ns, cut_to + fromSeconds(0.05));
+  o.tracks_file = dir_ + "/tracks_ideal.txt";
+  EXPECT_TRUE(runOn(data_, "gp-imu", o).result.vision_outages.empty());
+  // Observations that stop for good: an outage to the end of the run.
+  o.tracks_file = cut;
+  o.vision_outage_s = 0.5;
+  o.t_stop_ns = cut_to - fromSeconds(0.1);
+  const PipelineOutput early = runOn(data_, "gp-imu", o);
+  ASSERT_EQ(early.result.vision_outages.size(), 1u);
+  EXPECT_TRUE(early.result.vision_outages[0].to_end);
+  std::remove(cut.c_str());
+}
+
 TEST_F(PipelineRun, StopFlagSetBeforeTheStartFeedsNothing) {
   std::atomic<bool> stop{true};
   PipelineOptions o;
@@ -330,6 +372,16 @@ TEST_F(PipelineRun, InvalidOptionsAreRefusedByName) {
   o = PipelineOptions{};
   o.read_ahead = 0;
   EXPECT_THROW(o.validate(), std::invalid_argument);
+  for (double bad : {0.0, -1.0, double(NAN), double(INFINITY)}) {
+    o = PipelineOptions{};
+    o.vision_outage_s = bad;
+    try {
+      o.validate();
+      ADD_FAILURE() << "accepted vision_outage_s " << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("vision_outage_s"), std::string::npos) << e.what();
+    }
+  }
   const std::pair<double, double> bad_backlog[] = {{-1, 0.25}, {NAN, 0.25}, {INFINITY, 0.25},
                                                    {4e6, 0}, {4e6, -0.1}, {4e6, NAN}};
   for (const auto& [rate, lag] : bad_backlog) {

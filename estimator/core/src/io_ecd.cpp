@@ -13,7 +13,7 @@ using detail::forEachRecord;
 using detail::TextOut;
 
 // ---------------------------------------------------------------------------- imu.txt
-std::vector<ImuSample> readEcdImu(LineReader& lr) {
+std::vector<ImuSample> readEcdImu(LineReader& lr, ImuRepairs* repairs) {
   std::vector<ImuSample> out;
   Timestamp last = 0;
   forEachRecord(lr, [&](std::string_view line) {
@@ -25,15 +25,31 @@ std::vector<ImuSample> readEcdImu(LineReader& lr) {
     s.gyro = Vec3(fieldDouble(lr, f[4], "gx"), fieldDouble(lr, f[5], "gy"), fieldDouble(lr, f[6], "gz"));
     detail::checkBounded(lr, s.accel, detail::kMaxAbsRate, "accel", "m/s^2");
     detail::checkBounded(lr, s.gyro, detail::kMaxAbsRate, "gyro", "rad/s");
+    if (repairs && !out.empty()) {
+      const ImuSample& prev = out.back();
+      const bool repeat = s.t_ns == prev.t_ns && s.accel == prev.accel && s.gyro == prev.gyro;
+      // A transport swap of two neighbours is lossless to undo; a larger disorder is not.
+      const bool swapped = s.t_ns < prev.t_ns && (out.size() < 2 || s.t_ns > out[out.size() - 2].t_ns);
+      if (repeat || swapped) {
+        if (repairs->first_line == 0) repairs->first_line = lr.lineNumber();
+        if (repeat) {
+          ++repairs->duplicates_dropped;
+        } else {
+          ++repairs->pairs_reordered;
+          out.insert(out.end() - 1, s);
+        }
+        return;
+      }
+    }
     checkTimeOrder(lr, s.t_ns, &last, true, out.empty());
     out.push_back(s);
   });
   return out;
 }
 
-std::vector<ImuSample> readEcdImu(const std::string& path) {
+std::vector<ImuSample> readEcdImu(const std::string& path, ImuRepairs* repairs) {
   LineReader lr(path);
-  return readEcdImu(lr);
+  return readEcdImu(lr, repairs);
 }
 
 void writeEcdImu(const std::string& path, const std::vector<ImuSample>& imu, bool overwrite,

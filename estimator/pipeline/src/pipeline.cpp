@@ -2,6 +2,7 @@
 #include "gpeio/pipeline/pipeline.h"
 
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <deque>
 #include <filesystem>
@@ -158,6 +159,39 @@ DriveResult driveEstimator(backend::Estimator& est, const std::vector<ImuSample>
   return r;
 }
 
+namespace {
+// Passes the observations through and notes the stretches of data time without any: the
+// back-end then runs on the IMU alone (a blackout, a front-end that lost every track).
+class OutageWatch final : public ObservationFeed {
+ public:
+  OutageWatch(ObservationFeed& inner, Timestamp min_ns) : inner_(inner), min_ns_(min_ns) {}
+  std::size_t feedUpTo(Timestamp t, backend::Estimator& est) override {
+    const std::size_t n = inner_.feedUpTo(t, est);
+    t_ = t;
+    if (n > 0) {
+      if (have_last_ && t - last_ns_ > min_ns_) outages_.push_back({last_ns_, t, false});
+      last_ns_ = t;
+      have_last_ = true;
+    }
+    return n;
+  }
+  void close() override { inner_.close(); }
+  /// The outages, with a last one to the end of the run if the observations stopped early.
+  std::vector<VisionOutage> outages() const {
+    std::vector<VisionOutage> v = outages_;
+    if (have_last_ && t_ - last_ns_ > min_ns_) v.push_back({last_ns_, t_, true});
+    return v;
+  }
+
+ private:
+  ObservationFeed& inner_;
+  const Timestamp min_ns_;
+  Timestamp last_ns_ = 0, t_ = 0;
+  bool have_last_ = false;
+  std::vector<VisionOutage> outages_;
+};
+}  // namespace
+
 void PipelineOptions::validate() const {
   auto positive = [](const char* name, std::size_t v) {
     if (v < 1) throw std::invalid_argument(std::string(name) + " must be >= 1, got 0");
@@ -166,6 +200,8 @@ void PipelineOptions::validate() const {
   positive("event_batch", event_batch);
   positive("read_ahead", read_ahead);
   backlog.validate();
+  if (!(std::isfinite(vision_outage_s) && vision_outage_s > 0))
+    throw std::invalid_argument("vision_outage_s must be finite and > 0, got " + std::to_string(vision_outage_s));
 }
 
 PipelineResult runPipeline(const RunDataset& data, backend::Estimator& est,
@@ -176,7 +212,9 @@ PipelineResult runPipeline(const RunDataset& data, backend::Estimator& est,
   if (!o.tracks_file.empty()) {
     const CameraModel& cam = est.config().calib.camera;  // a pixel outside it is refused
     TrackFileFeed feed(o.tracks_file, cam.width, cam.height);
-    res.drive = driveEstimator(est, data.imu, o.t_stop_ns, feed, stop, sink, progress);
+    OutageWatch watch(feed, fromSeconds(o.vision_outage_s));
+    res.drive = driveEstimator(est, data.imu, o.t_stop_ns, watch, stop, sink, progress);
+    res.vision_outages = watch.outages();
     return res;
   }
   res.used_frontend = true;
@@ -190,7 +228,9 @@ PipelineResult runPipeline(const RunDataset& data, backend::Estimator& est,
   fo.backlog = o.backlog;
   FrontendFeed feed(data.source, frontendCamera(data, est.config().calib.camera), fo,
                     o.queue_bound, stop);
-  res.drive = driveEstimator(est, data.imu, o.t_stop_ns, feed, stop, sink, progress);
+  OutageWatch watch(feed, fromSeconds(o.vision_outage_s));
+  res.drive = driveEstimator(est, data.imu, o.t_stop_ns, watch, stop, sink, progress);
+  res.vision_outages = watch.outages();
   res.frontend = feed.stats();
   return res;
 }

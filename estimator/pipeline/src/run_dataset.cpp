@@ -3,6 +3,8 @@
 
 #include <stdexcept>
 
+#include "gpeio/core/io/detect.h"
+#include "gpeio/core/io/ecd.h"
 #include "gpeio/frontend/image_io.h"
 #include "gpeio/pipeline/frontend_stream.h"
 
@@ -24,7 +26,12 @@ RunDataset loadRunDataset(std::shared_ptr<const io::DatasetSource> source) {
   d.calib = source->calibration();
   if (!d.calib.has_camera)
     throw std::runtime_error(dir + ": no camera.yaml or calib.txt (camera calibration needed)");
-  d.imu = source->imu();
+  // An ECD imu.txt is read with its repairs counted (duplicates, swapped pairs); other
+  // containers go through the source, which refuses any disorder.
+  if (source->format() == io::formatName(io::FileFormat::EcdFolder))
+    d.imu = io::readEcdImu(source->where(DatasetStream::Imu), &d.imu_repairs);
+  else
+    d.imu = source->imu();
   if (d.imu.size() < 100)
     throw std::runtime_error(source->where(DatasetStream::Imu) + ": fewer than 100 IMU samples");
   d.groundtruth = source->groundTruthPoses();

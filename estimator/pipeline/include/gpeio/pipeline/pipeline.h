@@ -119,12 +119,22 @@ struct PipelineOptions {
   std::size_t event_batch = 10000;     ///< events per batch pulled from the source
   std::size_t read_ahead = 8;          ///< event batches the reader thread parses ahead
   FrontendBacklogConfig backlog;       ///< event decimation when the tracker's budget is exceeded
+  double vision_outage_s = 0.5;        ///< data time without any observation reported as an outage (> 0)
   /// Throws std::invalid_argument naming the field and its value when a setting is invalid.
   void validate() const;
 };
 
+/// A stretch of the run in which no observation reached the back-end (IMU only), in IMU
+/// sample times: the last sample with observations before it and the first after it (the run's
+/// last sample when none came after).
+struct VisionOutage {
+  Timestamp from_ns = 0, to_ns = 0;
+  bool to_end = false;  ///< no observation came after it
+};
+
 struct PipelineResult {
   DriveResult drive;
+  std::vector<VisionOutage> vision_outages;  ///< longer than PipelineOptions::vision_outage_s
   bool used_frontend = false;    ///< observations came from the event front-end
   FrontendStreamStats frontend;  ///< when used_frontend
 };

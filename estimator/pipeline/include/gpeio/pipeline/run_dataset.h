@@ -10,6 +10,7 @@
 
 #include "gpeio/backend/backend_config.h"
 #include "gpeio/core/io/dataset_source.h"
+#include "gpeio/core/io/ecd.h"
 #include "gpeio/core/types.h"
 
 namespace gpeio::pipeline {
@@ -18,6 +19,7 @@ struct RunDataset {
   std::shared_ptr<const io::DatasetSource> source;  ///< the recording (events, frames)
   io::DatasetCalibration calib;       ///< has_camera is true (loadRunDataset checks)
   std::vector<ImuSample> imu;         ///< at least 100 samples
+  io::ImuRepairs imu_repairs;         ///< what reading an ECD imu.txt repaired (none elsewhere)
   std::optional<NavState> first_gt;   ///< ground-truth state for --init gt (full states)
   std::vector<StampedPose> groundtruth;
 };

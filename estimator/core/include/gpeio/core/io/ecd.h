@@ -107,8 +107,20 @@ class EventWriter {
 };
 void writeEvents(const std::string& path, const std::vector<Event>& events, bool overwrite = false);
 
-std::vector<ImuSample> readEcdImu(const std::string& path);
-std::vector<ImuSample> readEcdImu(LineReader& lines);
+/// What readEcdImu repaired when given somewhere to count it (estimator/core/README.md,
+/// "imu.txt repairs").
+struct ImuRepairs {
+  std::uint64_t duplicates_dropped = 0;  ///< exact repeats of the previous line's stamp and values
+  std::uint64_t pairs_reordered = 0;     ///< swapped neighbour pairs put back in time order
+  long first_line = 0;                   ///< line of the first repair (0: none)
+};
+
+/// Time order is strict: a repeated or decreasing stamp throws naming the line. With `repairs`
+/// an exact repeat of the previous sample is dropped and a sample older than the previous one
+/// but newer than the one before it (a swapped neighbour pair) is put back in order, both
+/// counted; any other disorder still throws.
+std::vector<ImuSample> readEcdImu(const std::string& path, ImuRepairs* repairs = nullptr);
+std::vector<ImuSample> readEcdImu(LineReader& lines, ImuRepairs* repairs = nullptr);
 /// Refuses a non-finite sample naming its time, unless allow_non_finite (the simulator's nan_imu
 /// fault, which records them on purpose).
 void writeEcdImu(const std::string& path, const std::vector<ImuSample>& imu, bool overwrite = false,
