@@ -61,12 +61,15 @@ FINDINGS = """## What the readers and `gpeio run` do, and what would be right
   burst (about 7 M events/s with the scene's own) outruns the front-end's budget of 4 M events
   per second of data: after 0.25 s of modelled lag the events beyond the budget are decimated,
   counted in run.json `frontend_backlog` and warned about (estimator/pipeline/README.md,
-  "Backlog"); memory stays flat either way (the buffers are bounded).
+  "Backlog"); memory stays flat either way (the buffers are bounded). The front-end loses
+  every track in the noise (post-fault errors equal to the blackout's), so `failures.txt`
+  reports a vision outage over the burst, as for the blackout.
 - `frozen_frames`: on ideal tracks nothing changes; through the event front-end the error after
   the frozen frames is the largest of the event faults. Likely cause (not measured here): the
   front-end checks every live track against each new frame, and a repeated image asks it to
   align moving features to a stale picture. A frame identical to the previous one (same
-  pixels) should be skipped and counted.
+  pixels) should be skipped and counted. The tracks the stale frames kill leave a vision
+  outage in `failures.txt`, the only trace of this fault in the outputs.
 - No fault gave a NaN in any output, and with the IMU gap restart fix (estimator, in main) no
   run hangs; before it, `imu_dropout` at 10 s of 20 s was killed at the time bound for both
   twins.

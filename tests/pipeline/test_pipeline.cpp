@@ -322,6 +322,13 @@ TEST_F(PipelineRun, AGapOfEveryObservationIsReportedAsAVisionOutage) {
   EXPECT_LT(v.to_ns, cut_to + fromSeconds(0.05));
   o.tracks_file = dir_ + "/tracks_ideal.txt";
   EXPECT_TRUE(runOn(data_, "gp-imu", o).result.vision_outages.empty());
+  // A gap of the IMU itself (the estimator's failure to report) is not a vision outage: the
+  // observations of the gap arrive with the first sample after it.
+  RunDataset imu_gap = data_;
+  imu_gap.imu.erase(std::remove_if(imu_gap.imu.begin(), imu_gap.imu.end(),
+                                   [&](const ImuSample& m) { return m.t_ns >= cut_from && m.t_ns < cut_to; }),
+                    imu_gap.imu.end());
+  EXPECT_TRUE(runOn(imu_gap, "gp-imu", o).result.vision_outages.empty());
   // Observations that stop for good: an outage to the end of the run.
   o.tracks_file = cut;
   o.vision_outage_s = 0.5;

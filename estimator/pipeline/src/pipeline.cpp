@@ -161,17 +161,22 @@ DriveResult driveEstimator(backend::Estimator& est, const std::vector<ImuSample>
 
 namespace {
 // Passes the observations through and notes the stretches of data time without any: the
-// back-end then runs on the IMU alone (a blackout, a front-end that lost every track).
+// back-end then runs on the IMU alone (a blackout, a front-end that lost every track). Only
+// IMU samples that brought no observation count, so a gap of the IMU itself (no samples,
+// reported by the estimator) is not taken for a vision outage.
 class OutageWatch final : public ObservationFeed {
  public:
   OutageWatch(ObservationFeed& inner, Timestamp min_ns) : inner_(inner), min_ns_(min_ns) {}
   std::size_t feedUpTo(Timestamp t, backend::Estimator& est) override {
     const std::size_t n = inner_.feedUpTo(t, est);
-    t_ = t;
     if (n > 0) {
-      if (have_last_ && t - last_ns_ > min_ns_) outages_.push_back({last_ns_, t, false});
+      if (longEnough()) outages_.push_back({last_ns_, t, false});
       last_ns_ = t;
       have_last_ = true;
+      have_empty_ = false;
+    } else {
+      empty_ns_ = t;
+      have_empty_ = true;
     }
     return n;
   }
@@ -179,15 +184,18 @@ class OutageWatch final : public ObservationFeed {
   /// The outages, with a last one to the end of the run if the observations stopped early.
   std::vector<VisionOutage> outages() const {
     std::vector<VisionOutage> v = outages_;
-    if (have_last_ && t_ - last_ns_ > min_ns_) v.push_back({last_ns_, t_, true});
+    if (longEnough()) v.push_back({last_ns_, empty_ns_, true});
     return v;
   }
 
  private:
+  /// IMU samples without observations for more than min_ns since the last observation.
+  bool longEnough() const { return have_last_ && have_empty_ && empty_ns_ - last_ns_ > min_ns_; }
   ObservationFeed& inner_;
   const Timestamp min_ns_;
-  Timestamp last_ns_ = 0, t_ = 0;
-  bool have_last_ = false;
+  Timestamp last_ns_ = 0;   ///< last sample that brought observations
+  Timestamp empty_ns_ = 0;  ///< last sample after it that brought none
+  bool have_last_ = false, have_empty_ = false;
   std::vector<VisionOutage> outages_;
 };
 }  // namespace
