@@ -9,7 +9,8 @@
 //                   estimated accelerometer / gyroscope biases (t_s vx vy vz bax bay baz bgx bgy bgz)
 //   timing.csv      per step: preintegration / solve / marginalization / covariance times,
 //                   window knots, landmarks, factor counts, iterations, outliers
-//   failures.txt    detected failures (time, reason) and the restarts that followed
+//   failures.txt    detected failures (time, reason) and the restarts that followed, and
+//                   vision outages (no observation for more than 0.5 s of data: IMU only)
 //   run.json        summary: method, dataset, wall time, real-time factor, counts
 // SIGINT / SIGTERM stop the run within a second: what was estimated is written to OUT.partial
 // (run.json says "interrupted": true), OUT is left as it was, exit 130. With --force an
@@ -24,6 +25,7 @@
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "commands.h"
 #include "run_provenance.h"
@@ -87,6 +89,7 @@ struct RunOptions {
   double max_duration_s = 0;
   double contrast_hint = 0.3;
   int frontend_threads = 1;
+  pipeline::FrontendBacklogConfig backlog;  ///< --frontend-max-rate, --frontend-max-lag
 };
 
 void writeTiming(const std::string& path, const std::vector<backend::StepStats>& st) {
@@ -125,6 +128,11 @@ backend::BackendConfig runConfig(const RunOptions& o, const pipeline::RunDataset
     throw std::runtime_error(data.source->where(io::DatasetStream::Frames) +
                              ": missing; the event front-end needs intensity frames for corner "
                              "detection (give --tracks FILE to run the back-end alone)");
+  if (const io::ImuRepairs& r = data.imu_repairs; r.first_line > 0)
+    std::cerr << "gpeio run: warning: " << data.source->where(io::DatasetStream::Imu) << ": dropped "
+              << r.duplicates_dropped << " exact duplicate sample(s) and reordered " << r.pairs_reordered
+              << " swapped neighbour pair(s), the first at line " << r.first_line
+              << " (run.json imu_repairs)\n";
   if (!data.calib.imu_noise_known)
     std::cerr << "gpeio run: no imu.yaml in " << o.dataset << " and no --imu-calib"
               << "; assuming the DAVIS (ECD) IMU noise densities\n";
@@ -205,6 +213,7 @@ int runRun(const RunOptions& o) {
   po.tracks_file = tracks;
   po.frontend.tracker.contrast_hint = o.contrast_hint;
   po.frontend.tracker.num_threads = o.frontend_threads;
+  po.backlog = o.backlog;
   const nlohmann::json fe_config =
       use_frontend ? frontendConfigJson(po.frontend) : nlohmann::json();  // for run.json
   std::vector<StampedPose> traj;
@@ -242,6 +251,13 @@ int runRun(const RunOptions& o) {
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   if (!o.quiet) std::cerr << "\n";
+  if (const pipeline::FrontendBacklogStats& b = fe_stats.backlog; b.engaged)
+    std::cerr << "gpeio run: warning: events outran the front-end's budget of " << o.backlog.rate_hz
+              << " events/s by more than " << o.backlog.max_lag_s << " s of lag; "
+              << b.events_decimated << " events decimated between t = " << std::fixed
+              << std::setprecision(6) << toSeconds(b.first_ns) << " and " << toSeconds(b.last_ns)
+              << " s (run.json frontend_backlog)\n"
+              << std::defaultfloat;
 
   if (fs::exists(partial)) {
     std::cerr << "gpeio run: replacing the incomplete output of an earlier run in "
@@ -278,7 +294,20 @@ int runRun(const RunOptions& o) {
       io::OutputFile file((partial / "failures.txt").string());
       std::ostream& f = file.stream();
       f << "# t_s reason\n";
-      for (const auto& fl : est.failures()) f << toSeconds(fl.t_ns) << ' ' << fl.what << '\n';
+      // The estimator's failures and the vision outages, in time order.
+      std::vector<std::pair<Timestamp, std::string>> lines;
+      for (const auto& fl : est.failures()) lines.emplace_back(fl.t_ns, fl.what);
+      for (const pipeline::VisionOutage& v : res.vision_outages) {
+        std::ostringstream why;
+        why << std::fixed << std::setprecision(3) << "vision outage: no observations for "
+            << toSeconds(v.to_ns - v.from_ns) << " s (IMU only) from " << toSeconds(v.from_ns) << " s to ";
+        if (v.to_end) why << "the end of the run";
+        else why << toSeconds(v.to_ns) << " s";
+        lines.emplace_back(v.from_ns, why.str());
+      }
+      std::stable_sort(lines.begin(), lines.end(),
+                       [](const auto& a, const auto& b) { return a.first < b.first; });
+      for (const auto& [t, why] : lines) f << toSeconds(t) << ' ' << why << '\n';
       file.commit();
     }
     nlohmann::json j;
@@ -295,6 +324,14 @@ int runRun(const RunOptions& o) {
       j["frontend_reader_cpu_s"] = fe_stats.reader_cpu_s;
       const double fe_data = toSeconds(fe_stats.t_last_ns - fe_stats.t_first_ns);
       j["frontend_realtime_factor"] = fe_stats.cpu_s > 0 ? fe_data / fe_stats.cpu_s : 0.0;
+      const pipeline::FrontendBacklogStats& b = fe_stats.backlog;
+      j["frontend_backlog"] = {{"engaged", b.engaged},
+                               {"rate_hz", o.backlog.rate_hz},
+                               {"lag_limit_s", o.backlog.max_lag_s},
+                               {"max_lag_s", b.max_lag_s},
+                               {"events_decimated", b.events_decimated},
+                               {"first_t_s", b.engaged ? nlohmann::json(toSeconds(b.first_ns)) : nlohmann::json()},
+                               {"last_t_s", b.engaged ? nlohmann::json(toSeconds(b.last_ns)) : nlohmann::json()}};
     }
     j["frame"] = o.frame;
     j["init"] = o.init;
@@ -303,6 +340,13 @@ int runRun(const RunOptions& o) {
     j["poses"] = traj.size();
     j["observations_read"] = n_obs;
     j["failures"] = est.failures().size();
+    j["imu_repairs"] = {{"duplicates_dropped", data.imu_repairs.duplicates_dropped},
+                        {"pairs_reordered", data.imu_repairs.pairs_reordered},
+                        {"first_line", data.imu_repairs.first_line}};
+    j["vision_outages"] = nlohmann::json::array();
+    for (const pipeline::VisionOutage& v : res.vision_outages)
+      j["vision_outages"].push_back({{"from_s", toSeconds(v.from_ns)}, {"to_s", toSeconds(v.to_ns)},
+                                     {"duration_s", toSeconds(v.to_ns - v.from_ns)}, {"to_end", v.to_end}});
     if (o.landmark_truth) {
       auto summary = [](const backend::LandmarkDepthErrors::Sum& s) {
         nlohmann::json r = {{"n", s.n}};
@@ -371,6 +415,13 @@ void registerRun(CLI::App& app, std::shared_ptr<CommandResult> result) {
   cmd->add_option("--frontend-threads", o->frontend_threads,
                   "Front-end tracker threads (1; features split by id, identical output)")
       ->check(CLI::Range(1, 64));
+  cmd->add_option("--frontend-max-rate", o->backlog.rate_hz,
+                  "Front-end: events per second of data it keeps up with; beyond that and the lag "
+                  "below, events are decimated and counted in run.json (4e6; 0: no limit)")
+      ->check(finiteIn(0, 1e12));
+  cmd->add_option("--frontend-max-lag", o->backlog.max_lag_s,
+                  "Front-end: seconds of backlog at that rate before events are decimated (0.25)")
+      ->check(finiteIn(0, 1e6, true));
   cmd->add_option("--out", o->out, "Output folder (must not exist unless --force)")->required();
   cmd->add_option("--profile", o->profile,
                   "Named back-end profile, applied before --set: paper (the paper's fixed Qc, "

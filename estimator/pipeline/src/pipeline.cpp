@@ -2,6 +2,7 @@
 #include "gpeio/pipeline/pipeline.h"
 
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <deque>
 #include <filesystem>
@@ -158,6 +159,47 @@ DriveResult driveEstimator(backend::Estimator& est, const std::vector<ImuSample>
   return r;
 }
 
+namespace {
+// Passes the observations through and notes the stretches of data time without any: the
+// back-end then runs on the IMU alone (a blackout, a front-end that lost every track). Only
+// IMU samples that brought no observation count, so a gap of the IMU itself (no samples,
+// reported by the estimator) is not taken for a vision outage.
+class OutageWatch final : public ObservationFeed {
+ public:
+  OutageWatch(ObservationFeed& inner, Timestamp min_ns) : inner_(inner), min_ns_(min_ns) {}
+  std::size_t feedUpTo(Timestamp t, backend::Estimator& est) override {
+    const std::size_t n = inner_.feedUpTo(t, est);
+    if (n > 0) {
+      if (longEnough()) outages_.push_back({last_ns_, t, false});
+      last_ns_ = t;
+      have_last_ = true;
+      have_empty_ = false;
+    } else {
+      empty_ns_ = t;
+      have_empty_ = true;
+    }
+    return n;
+  }
+  void close() override { inner_.close(); }
+  /// The outages, with a last one to the end of the run if the observations stopped early.
+  std::vector<VisionOutage> outages() const {
+    std::vector<VisionOutage> v = outages_;
+    if (longEnough()) v.push_back({last_ns_, empty_ns_, true});
+    return v;
+  }
+
+ private:
+  /// IMU samples without observations for more than min_ns since the last observation.
+  bool longEnough() const { return have_last_ && have_empty_ && empty_ns_ - last_ns_ > min_ns_; }
+  ObservationFeed& inner_;
+  const Timestamp min_ns_;
+  Timestamp last_ns_ = 0;   ///< last sample that brought observations
+  Timestamp empty_ns_ = 0;  ///< last sample after it that brought none
+  bool have_last_ = false, have_empty_ = false;
+  std::vector<VisionOutage> outages_;
+};
+}  // namespace
+
 void PipelineOptions::validate() const {
   auto positive = [](const char* name, std::size_t v) {
     if (v < 1) throw std::invalid_argument(std::string(name) + " must be >= 1, got 0");
@@ -165,6 +207,9 @@ void PipelineOptions::validate() const {
   positive("queue_bound", queue_bound);
   positive("event_batch", event_batch);
   positive("read_ahead", read_ahead);
+  backlog.validate();
+  if (!(std::isfinite(vision_outage_s) && vision_outage_s > 0))
+    throw std::invalid_argument("vision_outage_s must be finite and > 0, got " + std::to_string(vision_outage_s));
 }
 
 PipelineResult runPipeline(const RunDataset& data, backend::Estimator& est,
@@ -175,7 +220,9 @@ PipelineResult runPipeline(const RunDataset& data, backend::Estimator& est,
   if (!o.tracks_file.empty()) {
     const CameraModel& cam = est.config().calib.camera;  // a pixel outside it is refused
     TrackFileFeed feed(o.tracks_file, cam.width, cam.height);
-    res.drive = driveEstimator(est, data.imu, o.t_stop_ns, feed, stop, sink, progress);
+    OutageWatch watch(feed, fromSeconds(o.vision_outage_s));
+    res.drive = driveEstimator(est, data.imu, o.t_stop_ns, watch, stop, sink, progress);
+    res.vision_outages = watch.outages();
     return res;
   }
   res.used_frontend = true;
@@ -186,9 +233,12 @@ PipelineResult runPipeline(const RunDataset& data, backend::Estimator& est,
   fo.t_end_ns = o.t_stop_ns == t_max ? t_max : o.t_stop_ns + 1;
   fo.event_batch = o.event_batch;
   fo.read_ahead = o.read_ahead;
+  fo.backlog = o.backlog;
   FrontendFeed feed(data.source, frontendCamera(data, est.config().calib.camera), fo,
                     o.queue_bound, stop);
-  res.drive = driveEstimator(est, data.imu, o.t_stop_ns, feed, stop, sink, progress);
+  OutageWatch watch(feed, fromSeconds(o.vision_outage_s));
+  res.drive = driveEstimator(est, data.imu, o.t_stop_ns, watch, stop, sink, progress);
+  res.vision_outages = watch.outages();
   res.frontend = feed.stats();
   return res;
 }
