@@ -163,6 +163,7 @@ json managerJson(const frontend::FeatureManagerConfig& c) {
   GPEIO_FIELD(smoothness_check) GPEIO_FIELD(max_innovation_px) GPEIO_FIELD(tau_pos_s)
   GPEIO_FIELD(tau_vel_s) GPEIO_FIELD(smooth_warmup_ns) GPEIO_FIELD(ransac)
   GPEIO_FIELD(ransac_interval_ns) GPEIO_FIELD(ransac_window_ns) GPEIO_FIELD(ransac_lag_ns)
+  GPEIO_FIELD(ransac_min_window_ns) GPEIO_FIELD(ransac_cover_fraction)
   GPEIO_FIELD(ransac_threshold_px) GPEIO_FIELD(ransac_iterations)
   GPEIO_FIELD(ransac_min_tracks) GPEIO_FIELD(ransac_min_disparity_px)
   GPEIO_FIELD(release_unverified_if_few_tracks) GPEIO_FIELD(seed)

@@ -18,6 +18,17 @@ FeatureObservation obs(std::int64_t id, Timestamp t, double u, double v) {
   return o;
 }
 
+// A 240 x 180 pinhole camera, f = 200 px, no distortion.
+CameraModel testCamera() {
+  CameraModel cam;
+  cam.width = 240;
+  cam.height = 180;
+  cam.fx = cam.fy = 200;
+  cam.cx = 120;
+  cam.cy = 90;
+  return cam;
+}
+
 std::map<std::int64_t, int> countById(const std::vector<FeatureObservation>& v) {
   std::map<std::int64_t, int> m;
   for (const auto& o : v) ++m[o.feature_id];
@@ -122,12 +133,7 @@ TEST(FeatureManager, EightPointSatisfiesEpipolarConstraint) {
 }
 
 TEST(FeatureManager, RansacRejectsInconsistentTracks) {
-  CameraModel cam;
-  cam.width = 240;
-  cam.height = 180;
-  cam.fx = cam.fy = 200;
-  cam.cx = 120;
-  cam.cy = 90;
+  const CameraModel cam = testCamera();
   FeatureManagerConfig cfg;
   FeatureManager fm(cfg, cam);
   std::mt19937_64 rng(9);
@@ -182,6 +188,109 @@ TEST(FeatureManager, RansacRejectsInconsistentTracks) {
     ASSERT_NEAR(o.normalized.x(), (o.pixel.x() - cam.cx) / cam.fx, 1e-9);
     ASSERT_NEAR(o.normalized.y(), (o.pixel.y() - cam.cy) / cam.fy, 1e-9);
   }
+}
+
+
+// A rigid scene seen by a camera translating along x at 5 m/s (about 330 px/s at 3 m, a fast
+// shake) where every track lives only `life_ns`: n_alive tracks at any time, born one after
+// the other at random pixels. Every `outlier_every`-th track (0: none) moves vertically at
+// 200 px/s instead, off its epipolar line. Returns the ids the manager released and rejected.
+struct ShortLivedResult {
+  std::set<std::int64_t> released, rejected, outliers;
+  FeatureManagerStats stats;
+};
+ShortLivedResult runShortLivedTracks(Timestamp life_ns, int n_alive, int outlier_every,
+                                     const FeatureManagerConfig& cfg) {
+  const CameraModel cam = testCamera();
+  FeatureManager fm(cfg, cam);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  std::normal_distribution<double> N(0.0, 0.1);
+  struct Tr {
+    std::int64_t id;
+    Timestamp birth;
+    Eigen::Vector3d p_w;  // world point (camera frame at t = 0)
+    Eigen::Vector2d uv0;  // outliers: pixel at birth
+  };
+  std::vector<Tr> live;
+  ShortLivedResult res;
+  const Timestamp birth_every = life_ns / n_alive, dt = 1'000'000;
+  std::int64_t next_id = 0;
+  Timestamp next_birth = 0;
+  for (Timestamp t = 0; t < 1'500'000'000; t += dt) {
+    const Eigen::Vector3d p_c(5.0 * toSeconds(t), 0, 0);  // camera position
+    while (next_birth <= t) {
+      const double u = 30 + 180 * U(rng), v = 20 + 140 * U(rng), z = 2.5 + U(rng);
+      Tr tr{next_id++, t, p_c + z * Eigen::Vector3d((u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy, 1),
+            Eigen::Vector2d(u, v)};
+      if (outlier_every > 0 && tr.id % outlier_every == 0) res.outliers.insert(tr.id);
+      live.push_back(tr);
+      next_birth += birth_every;
+    }
+    for (auto it = live.begin(); it != live.end();) {
+      if (t - it->birth >= life_ns) {
+        fm.featureLost(it->id);
+        it = live.erase(it);
+        continue;
+      }
+      Eigen::Vector2d uv;
+      if (res.outliers.count(it->id))
+        uv = it->uv0 + Eigen::Vector2d(0, 200 * toSeconds(t - it->birth));
+      else
+        EXPECT_TRUE(cam.project(it->p_w - p_c, &uv));
+      fm.add(obs(it->id, t, uv.x() + N(rng), uv.y() + N(rng)));
+      ++it;
+    }
+    for (const auto& o : fm.takeReady()) res.released.insert(o.feature_id);
+    for (const auto& r : fm.takeRejected()) res.rejected.insert(r.feature_id);
+  }
+  res.stats = fm.stats();
+  return res;
+}
+
+TEST(FeatureManager, VerifiesTracksThatLiveShorterThanTheRansacWindow) {
+  // Tracks live 150 ms, less than the 200 ms window: the round shortens its window until
+  // enough tracks span it, so tracks are still verified and released, and the off-epipolar
+  // ones are still caught.
+  FeatureManagerConfig cfg;
+  const ShortLivedResult r = runShortLivedTracks(150'000'000, 40, 6, cfg);
+  EXPECT_GT(r.stats.ransac_rounds, 20u);
+  EXPECT_GT(r.released.size(), 200u);
+  size_t outliers_released = 0, outliers_rejected = 0, inliers_rejected = 0;
+  for (const auto id : r.outliers) {
+    outliers_released += r.released.count(id);
+    outliers_rejected += r.rejected.count(id);
+  }
+  for (const auto id : r.rejected) inliers_rejected += r.outliers.count(id) ? 0 : 1;
+  EXPECT_GT(outliers_rejected, r.outliers.size() * 8 / 10);
+  EXPECT_LT(outliers_released, r.outliers.size() * 15 / 100);
+  EXPECT_LE(inliers_rejected, r.released.size() / 20);
+}
+
+TEST(FeatureManager, ReleasesTracksThatDieBeforeEnoughOfThemCanBeVerified) {
+  // 16 tracks alive at any time but each lives only 90 ms: fewer than ransac_min_tracks span
+  // even the shortest window, so no round can fit; tracks old enough to have taken part are
+  // released unverified (as when the scene has too few tracks) instead of never.
+  FeatureManagerConfig cfg;
+  const ShortLivedResult r = runShortLivedTracks(90'000'000, 16, 0, cfg);
+  EXPECT_EQ(r.stats.ransac_rounds, 0u);
+  EXPECT_GT(r.released.size(), 150u);  // of about 270 tracks
+  cfg.release_unverified_if_few_tracks = false;  // the setting still turns it off
+  EXPECT_EQ(runShortLivedTracks(90'000'000, 16, 0, cfg).released.size(), 0u);
+}
+
+TEST(FeatureManager, RejectsABadRansacWindowByName) {
+  FeatureManagerConfig cfg;
+  cfg.ransac_min_window_ns = cfg.ransac_window_ns + 1;
+  try {
+    FeatureManager fm(cfg);
+    FAIL() << "accepted ransac_min_window_ns > ransac_window_ns";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("ransac_min_window_ns"), std::string::npos) << e.what();
+  }
+  cfg = FeatureManagerConfig();
+  cfg.ransac_cover_fraction = 1.5;
+  EXPECT_THROW(FeatureManager fm(cfg), std::invalid_argument);
 }
 
 }  // namespace

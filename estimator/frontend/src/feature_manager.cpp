@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <deque>
+#include <functional>
 #include <limits>
 #include <random>
 #include <stdexcept>
@@ -145,9 +146,31 @@ struct FeatureManager::Impl {
     tr.pending.clear();
   }
 
+  // The round's window: the longest up to ransac_window_ns that at least
+  // max(ransac_min_tracks, ransac_cover_fraction x tracks seen at t_b) tracks span, and never
+  // shorter than ransac_min_window_ns. Where features live shorter than the full window
+  // (fast motion), a fixed window would leave too few participants and no track verified.
+  Timestamp ransacWindow(Timestamp tb, Timestamp tol) const {
+    std::vector<Timestamp> spans;  // longest window each track alive at t_b can take part in
+    for (const auto& [id, tr] : tracks)
+      if (!tr.hist.empty() && tr.hist.front().t - tol <= tb && tr.hist.back().t + tol >= tb)
+        spans.push_back(tb - (tr.hist.front().t - tol));
+    const size_t need = std::max<size_t>(
+        size_t(std::max(cfg.ransac_min_tracks, 8)),
+        size_t(std::ceil(cfg.ransac_cover_fraction * double(spans.size()))));
+    Timestamp w = cfg.ransac_min_window_ns;
+    if (spans.size() >= need) {
+      std::nth_element(spans.begin(), spans.begin() + std::ptrdiff_t(need - 1), spans.end(),
+                       std::greater<Timestamp>());
+      w = std::max(w, std::min(cfg.ransac_window_ns, spans[need - 1]));
+    }
+    return w;
+  }
+
   void runRansac() {
-    const Timestamp tb = t_now - cfg.ransac_lag_ns, ta = tb - cfg.ransac_window_ns;
+    const Timestamp tb = t_now - cfg.ransac_lag_ns;
     const Timestamp tol = 5'000'000;
+    const Timestamp ta = tb - ransacWindow(tb, tol);
     std::vector<std::int64_t> ids;
     std::vector<Eigen::Vector2d> xa, xb;
     std::vector<double> disp;
@@ -172,10 +195,13 @@ struct FeatureManager::Impl {
     permute(xb);
     permute(disp);
     const int min_tracks = std::max(cfg.ransac_min_tracks, 8);
-    // "few": the scene has too few live tracks to ever verify; participants may also be
-    // missing just because tracks are younger than the window (then wait).
+    // "few": the scene has too few live tracks to ever verify; tracks younger than the
+    // shortest window are not participants yet (then wait).
     const bool few = int(tracks.size()) < min_tracks;
-    bool feasible = int(ids.size()) >= min_tracks;
+    // "short-lived": even the shortest window has too few participants, although tracks have
+    // had time to span it: they die before they can ever be verified (then release them).
+    const bool short_lived = int(ids.size()) < min_tracks;
+    bool feasible = !short_lived;
     if (feasible) {
       std::vector<double> d = disp;
       std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
@@ -240,11 +266,20 @@ struct FeatureManager::Impl {
       }
     } else {
       ++stats.ransac_skipped;
-      // Too few live tracks to verify anything: release unverified ones (configurable) rather
-      // than starve the back-end. Too little motion or young tracks: wait.
-      if (few && cfg.release_unverified_if_few_tracks)
-        for (auto& [id, tr] : tracks)
-          if (tr.gate_t >= 0) tr.checked = true;
+      // Too few live tracks to verify anything, or too few that live long enough: release
+      // unverified ones (configurable) rather than starve the back-end. Too little motion or
+      // young tracks: wait.
+      if (cfg.release_unverified_if_few_tracks) {
+        if (few) {
+          for (auto& [id, tr] : tracks)
+            if (tr.gate_t >= 0) tr.checked = true;
+        } else if (short_lived) {
+          for (const std::int64_t id : ids) {
+            auto it = tracks.find(id);
+            if (it->second.gate_t >= 0) it->second.checked = true;
+          }
+        }
+      }
     }
     for (auto& [id, tr] : tracks)
       if (!tr.released && tr.checked) release(tr);
@@ -265,6 +300,14 @@ FeatureManager::FeatureManager(const FeatureManagerConfig& cfg, std::optional<Ca
   if (cfg.min_track_length < 1 || cfg.min_parallax_px < 0 || cfg.max_pending < 1 ||
       cfg.ransac_iterations < 1 || cfg.ransac_window_ns <= 0 || cfg.ransac_interval_ns <= 0)
     throw std::invalid_argument("FeatureManager: bad config (lengths/iterations >= 1, windows > 0)");
+  if (cfg.ransac_min_window_ns <= 0 || cfg.ransac_min_window_ns > cfg.ransac_window_ns)
+    throw std::invalid_argument("FeatureManager: ransac_min_window_ns = " +
+                                std::to_string(cfg.ransac_min_window_ns) +
+                                " must be in (0, ransac_window_ns = " +
+                                std::to_string(cfg.ransac_window_ns) + "]");
+  if (!(cfg.ransac_cover_fraction >= 0 && cfg.ransac_cover_fraction <= 1))
+    throw std::invalid_argument("FeatureManager: ransac_cover_fraction = " +
+                                std::to_string(cfg.ransac_cover_fraction) + " must be in [0, 1]");
   impl_->cfg = cfg;
   impl_->cam = std::move(camera);
   impl_->rng.seed(cfg.seed);

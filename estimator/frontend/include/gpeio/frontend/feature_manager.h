@@ -10,8 +10,12 @@
 //      innovation exceeds max_innovation_px is rejected (jumps inconsistent with its flow,
 //      e.g. a patch latching onto a different texture).
 //   2. epipolar RANSAC, every ransac_interval_ns of observation time: all tracks with
-//      observations around both t_b = t_now - ransac_lag_ns and t_a = t_b - ransac_window_ns
-//      are linearly interpolated at t_a and t_b; a fundamental matrix (8-point, Hartley
+//      observations around both t_b = t_now - ransac_lag_ns and t_a = t_b - W are linearly
+//      interpolated at t_a and t_b. The window W is the longest up to ransac_window_ns that
+//      keeps at least max(ransac_min_tracks, ransac_cover_fraction x the tracks seen at t_b),
+//      but at least ransac_min_window_ns: in fast motion features leave the image before they
+//      span a fixed 200 ms window, and no track would ever be verified. A fundamental matrix
+//      (8-point, Hartley
 //      normalised, on undistorted normalised coordinates if a camera is given, pixels
 //      otherwise) is fitted with RANSAC (MSAC score, mt19937_64 seeded by config) and refitted
 //      on its inliers; tracks with Sampson distance above ransac_threshold_px (converted by
@@ -25,8 +29,10 @@
 //   3. push: a track is released once it has >= min_track_length observations, has moved
 //      >= min_parallax_px from its first observation, and (if RANSAC is on) was an inlier of
 //      a fitted round after that (or a round found too few tracks to verify anything and
-//      release_unverified_if_few_tracks is set); then its pending observations are pushed,
-//      and every later one.
+//      release_unverified_if_few_tracks is set; so is a round where fewer than
+//      ransac_min_tracks tracks span even ransac_min_window_ns: then the tracks that do span
+//      it are released unverified, since they die before enough of them can ever be checked);
+//      then its pending observations are pushed, and every later one.
 // Rejected ids are reported (takeRejected) so the caller can kill them in the tracker.
 // Memory: pending observations per unreleased track are capped (max_pending, oldest dropped,
 // the first observation kept for the parallax test); histories keep only the RANSAC window;
@@ -57,7 +63,9 @@ struct FeatureManagerConfig {
 
   bool ransac = true;
   Timestamp ransac_interval_ns = 50'000'000;
-  Timestamp ransac_window_ns = 200'000'000;
+  Timestamp ransac_window_ns = 200'000'000;      ///< longest window t_b - t_a
+  Timestamp ransac_min_window_ns = 50'000'000;   ///< shortest window (short-lived tracks)
+  double ransac_cover_fraction = 0.75;           ///< tracks at t_b the window must keep
   Timestamp ransac_lag_ns = 10'000'000;  ///< t_b behind the newest observation time
   double ransac_threshold_px = 1.0;      ///< Sampson distance
   int ransac_iterations = 200;
