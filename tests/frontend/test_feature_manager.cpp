@@ -267,18 +267,6 @@ TEST(FeatureManager, VerifiesTracksThatLiveShorterThanTheRansacWindow) {
   EXPECT_LE(inliers_rejected, r.released.size() / 20);
 }
 
-TEST(FeatureManager, ReleasesTracksThatDieBeforeEnoughOfThemCanBeVerified) {
-  // 16 tracks alive at any time but each lives only 90 ms: fewer than ransac_min_tracks span
-  // even the shortest window, so no round can fit; tracks old enough to have taken part are
-  // released unverified (as when the scene has too few tracks) instead of never.
-  FeatureManagerConfig cfg;
-  const ShortLivedResult r = runShortLivedTracks(90'000'000, 16, 0, cfg);
-  EXPECT_EQ(r.stats.ransac_rounds, 0u);
-  EXPECT_GT(r.released.size(), 150u);  // of about 270 tracks
-  cfg.release_unverified_if_few_tracks = false;  // the setting still turns it off
-  EXPECT_EQ(runShortLivedTracks(90'000'000, 16, 0, cfg).released.size(), 0u);
-}
-
 TEST(FeatureManager, RejectsABadRansacWindowByName) {
   FeatureManagerConfig cfg;
   cfg.ransac_min_window_ns = cfg.ransac_window_ns + 1;

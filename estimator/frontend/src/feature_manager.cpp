@@ -198,10 +198,7 @@ struct FeatureManager::Impl {
     // "few": the scene has too few live tracks to ever verify; tracks younger than the
     // shortest window are not participants yet (then wait).
     const bool few = int(tracks.size()) < min_tracks;
-    // "short-lived": even the shortest window has too few participants, although tracks have
-    // had time to span it: they die before they can ever be verified (then release them).
-    const bool short_lived = int(ids.size()) < min_tracks;
-    bool feasible = !short_lived;
+    bool feasible = int(ids.size()) >= min_tracks;
     if (feasible) {
       std::vector<double> d = disp;
       std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
@@ -266,20 +263,12 @@ struct FeatureManager::Impl {
       }
     } else {
       ++stats.ransac_skipped;
-      // Too few live tracks to verify anything, or too few that live long enough: release
-      // unverified ones (configurable) rather than starve the back-end. Too little motion or
-      // young tracks: wait.
-      if (cfg.release_unverified_if_few_tracks) {
-        if (few) {
-          for (auto& [id, tr] : tracks)
-            if (tr.gate_t >= 0) tr.checked = true;
-        } else if (short_lived) {
-          for (const std::int64_t id : ids) {
-            auto it = tracks.find(id);
-            if (it->second.gate_t >= 0) it->second.checked = true;
-          }
-        }
-      }
+      // Too few live tracks to verify anything: release unverified ones (configurable) rather
+      // than starve the back-end. Too little motion, or tracks too short-lived for even the
+      // shortest window: wait (unverified, such tracks let wrong-direction ones through).
+      if (few && cfg.release_unverified_if_few_tracks)
+        for (auto& [id, tr] : tracks)
+          if (tr.gate_t >= 0) tr.checked = true;
     }
     for (auto& [id, tr] : tracks)
       if (!tr.released && tr.checked) release(tr);

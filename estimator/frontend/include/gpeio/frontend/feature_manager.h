@@ -29,10 +29,8 @@
 //   3. push: a track is released once it has >= min_track_length observations, has moved
 //      >= min_parallax_px from its first observation, and (if RANSAC is on) was an inlier of
 //      a fitted round after that (or a round found too few tracks to verify anything and
-//      release_unverified_if_few_tracks is set; so is a round where fewer than
-//      ransac_min_tracks tracks span even ransac_min_window_ns: then the tracks that do span
-//      it are released unverified, since they die before enough of them can ever be checked);
-//      then its pending observations are pushed, and every later one.
+//      release_unverified_if_few_tracks is set); then its pending observations are pushed,
+//      and every later one.
 // Rejected ids are reported (takeRejected) so the caller can kill them in the tracker.
 // Memory: pending observations per unreleased track are capped (max_pending, oldest dropped,
 // the first observation kept for the parallax test); histories keep only the RANSAC window;
