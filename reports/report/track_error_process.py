@@ -20,7 +20,9 @@ Measured, per scene:
   the image border; on tracks whose error stays above the threshold for their last quarter,
   i.e. slid tracks; or isolated);
 - the time lag of the observations: the least-squares lag in e = -lag v, v the true image
-  velocity (a track stamped later than the events that placed it);
+  velocity (a track stamped later than the events that placed it), overall and per bin of the
+  true image speed with the mean error along the flow (which tells a late stamp from a
+  position bias along the flow);
 - the rate of observations per track per second the tracker emits, the rate the back-end keeps
   (its sub-sampling: at most max_obs_per_interval per track and knot interval, at least
   knot_dt / max_obs_per_interval apart; defaults 3 and 50 ms), and how many of those are
@@ -45,6 +47,7 @@ import sys
 LAGS_S = [0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0]
 AGE_BINS_S = [0.0, 0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 1e9]
 SINCE_FRAME_BINS_S = [0.0, 0.005, 0.01, 0.02, 0.03, 0.04, 0.05, 1e9]
+SPEED_BINS_PX_S = [0.0, 50.0, 100.0, 200.0, 400.0, 1e9]
 
 
 def git_describe():
@@ -234,6 +237,10 @@ def analyse(name, dataset, evaldir, a):
     # Time lag: e = -lag * (true image velocity), least squares over inliers (the velocity from
     # the truth two observations either side, 2-50 ms apart).
     sev = svv = 0.0
+    # Per true image speed bin: the same fit, and the mean error along the flow (-e . v/|v|,
+    # positive = behind): a time lag gives a constant lag and an along-flow error growing with
+    # speed; a position bias along the flow gives the reverse, a lag falling as 1/speed.
+    speed_acc = [[0.0, 0.0, 0.0, 0] for _ in SPEED_BINS_PX_S[:-1]]
     for obs in tracks.values():
         for i in range(2, len(obs) - 2):
             dt = (obs[i + 2][0] - obs[i - 2][0]) * 1e-9
@@ -244,7 +251,18 @@ def analyse(name, dataset, evaldir, a):
             vu, vv = (g1[0] - g0[0]) / dt, (g1[1] - g0[1]) / dt
             sev += obs[i][4] * vu + obs[i][5] * vv
             svv += vu * vu + vv * vv
+            speed = math.hypot(vu, vv)
+            k = bisect.bisect_right(SPEED_BINS_PX_S, speed) - 1
+            if speed > 0 and 0 <= k < len(speed_acc):
+                ev = obs[i][4] * vu + obs[i][5] * vv
+                acc = speed_acc[k]
+                acc[0] += ev
+                acc[1] += vu * vu + vv * vv
+                acc[2] += -ev / speed
+                acc[3] += 1
     lag_ms = -sev / svv * 1e3 if svv > 0 else float("nan")
+    lag_by_speed = [(-c[0] / c[1] * 1e3 if c[1] > 0 else float("nan"),
+                     c[2] / c[3] if c[3] else float("nan"), c[3]) for c in speed_acc]
     # Outliers and where they are.
     out_obs = [(tid, o) for tid, obs in tracks.items() for o in obs if math.hypot(o[4], o[5]) > a.outlier_px]
     slid_tracks = set()
@@ -263,6 +281,7 @@ def analyse(name, dataset, evaldir, a):
                 age=binned_rms(age_vals, AGE_BINS_S), since=binned_rms(since, SINCE_FRAME_BINS_S),
                 out_frac=len(out_obs) / n, out_border=n_border, out_slid=n_slid, out_iso=n_iso,
                 out_n=len(out_obs), slid_tracks=len(slid_tracks), size=(w, h), lag_ms=lag_ms,
+                lag_by_speed=lag_by_speed,
                 frame_dt=(frames[-1] - frames[0]) * 1e-9 / max(1, len(frames) - 1))
 
 
@@ -344,6 +363,15 @@ def main():
     L.append("|---|---:|" + "---:|" * (len(SINCE_FRAME_BINS_S) - 1))
     for r in results:
         L.append(f"| {r['name']} | {r['frame_dt'] * 1e3:.0f} ms | " + " | ".join(f"{fmt(b[3])}" for b in r["since"]) + " |")
+    L.append("\n## Time lag against the true image speed\n")
+    L.append("Per speed bin: the fitted lag in ms / the mean error along the flow in px (positive: "
+             "behind the truth) / observations. A late time stamp gives the same lag in every bin; "
+             "a position bias along the flow gives the same along-flow error and a lag falling as "
+             "1/speed.\n")
+    L.append("| scene | " + " | ".join(f"{lo:g}-{hi:g} px/s" if hi < 1e8 else f">{lo:g} px/s" for lo, hi in zip(SPEED_BINS_PX_S, SPEED_BINS_PX_S[1:])) + " |")
+    L.append("|---|" + "---:|" * (len(SPEED_BINS_PX_S) - 1))
+    for r in results:
+        L.append(f"| {r['name']} | " + " | ".join(f"{fmt(b[0])} / {fmt(b[1], 3)} / {b[2]}" for b in r["lag_by_speed"]) + " |")
     L.append("\n## Outliers (|e| above the threshold) and where they are\n")
     L.append("| scene | outlier obs | near the border | on slid tracks (tracks) | isolated |")
     L.append("|---|---:|---:|---:|---:|")
