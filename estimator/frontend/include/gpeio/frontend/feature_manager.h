@@ -15,15 +15,14 @@
 //      keeps at least max(ransac_min_tracks, ransac_cover_fraction x the tracks seen at t_b),
 //      but at least ransac_min_window_ns: in fast motion features leave the image before they
 //      span a fixed 200 ms window, and no track would ever be verified. A fundamental matrix
-//      (8-point, Hartley
-//      normalised, on undistorted normalised coordinates if a camera is given, pixels
-//      otherwise) is fitted with RANSAC (MSAC score, mt19937_64 seeded by config) and refitted
-//      on its inliers; tracks with Sampson distance above ransac_threshold_px (converted by
-//      fx when normalised) are rejected. A round is skipped when fewer than
-//      ransac_min_tracks tracks qualify or the median disparity is below
+//      (8-point, Hartley normalised, on undistorted normalised coordinates if a camera is
+//      given, pixels otherwise) is fitted with RANSAC (MSAC score, mt19937_64 seeded by
+//      config) and refitted on its inliers; tracks with Sampson distance above
+//      ransac_threshold_px (converted by fx when normalised) are rejected. A round is skipped
+//      when fewer than ransac_min_tracks tracks qualify or the median disparity is below
 //      ransac_min_disparity_px (too little motion to tell). Caveats: with a short baseline
 //      the translation direction is weak (near a homography) and a wrong model can absorb a
-//      few outliers (the MSAC score and a 200 ms window help); a track sliding along its
+//      few outliers (the MSAC score and a long window help); a track sliding along its
 //      epipolar line is undetectable by construction. An IMU-rotation 2-point variant is not
 //      implemented.
 //   3. push: a track is released once it has >= min_track_length observations, has moved
