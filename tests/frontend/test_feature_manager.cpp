@@ -249,7 +249,7 @@ ShortLivedResult runShortLivedTracks(Timestamp life_ns, int n_alive, int outlier
 }
 
 TEST(FeatureManager, VerifiesTracksThatLiveShorterThanTheRansacWindow) {
-  // Tracks live 150 ms, less than the 200 ms window: the round shortens its window until
+  // Tracks live 150 ms, less than the 200 ms window: the RANSAC check shortens its window until
   // enough tracks span it, so tracks are still verified and released, and the off-epipolar
   // ones are still caught.
   FeatureManagerConfig cfg;

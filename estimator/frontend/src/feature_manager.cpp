@@ -146,7 +146,7 @@ struct FeatureManager::Impl {
     tr.pending.clear();
   }
 
-  // The round's window: the longest up to ransac_window_ns that at least
+  // The window of a RANSAC check: the longest up to ransac_window_ns that at least
   // max(ransac_min_tracks, ransac_cover_fraction x tracks seen at t_b) tracks span, and never
   // shorter than ransac_min_window_ns. Where features live shorter than the full window
   // (fast motion), a fixed window would leave too few participants and no track verified.
