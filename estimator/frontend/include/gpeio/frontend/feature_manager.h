@@ -10,16 +10,19 @@
 //      innovation exceeds max_innovation_px is rejected (jumps inconsistent with its flow,
 //      e.g. a patch latching onto a different texture).
 //   2. epipolar RANSAC, every ransac_interval_ns of observation time: all tracks with
-//      observations around both t_b = t_now - ransac_lag_ns and t_a = t_b - ransac_window_ns
-//      are linearly interpolated at t_a and t_b; a fundamental matrix (8-point, Hartley
-//      normalised, on undistorted normalised coordinates if a camera is given, pixels
-//      otherwise) is fitted with RANSAC (MSAC score, mt19937_64 seeded by config) and refitted
-//      on its inliers; tracks with Sampson distance above ransac_threshold_px (converted by
-//      fx when normalised) are rejected. A round is skipped when fewer than
-//      ransac_min_tracks tracks qualify or the median disparity is below
+//      observations around both t_b = t_now - ransac_lag_ns and t_a = t_b - W are linearly
+//      interpolated at t_a and t_b. The window W is the longest up to ransac_window_ns that
+//      keeps at least max(ransac_min_tracks, ransac_cover_fraction x the tracks seen at t_b),
+//      but at least ransac_min_window_ns: in fast motion features leave the image before they
+//      span a fixed 200 ms window, and no track would ever be verified. A fundamental matrix
+//      (8-point, Hartley normalised, on undistorted normalised coordinates if a camera is
+//      given, pixels otherwise) is fitted with RANSAC (MSAC score, mt19937_64 seeded by
+//      config) and refitted on its inliers; tracks with Sampson distance above
+//      ransac_threshold_px (converted by fx when normalised) are rejected. A round is skipped
+//      when fewer than ransac_min_tracks tracks qualify or the median disparity is below
 //      ransac_min_disparity_px (too little motion to tell). Caveats: with a short baseline
 //      the translation direction is weak (near a homography) and a wrong model can absorb a
-//      few outliers (the MSAC score and a 200 ms window help); a track sliding along its
+//      few outliers (the MSAC score and a long window help); a track sliding along its
 //      epipolar line is undetectable by construction. An IMU-rotation 2-point variant is not
 //      implemented.
 //   3. push: a track is released once it has >= min_track_length observations, has moved
@@ -57,7 +60,9 @@ struct FeatureManagerConfig {
 
   bool ransac = true;
   Timestamp ransac_interval_ns = 50'000'000;
-  Timestamp ransac_window_ns = 200'000'000;
+  Timestamp ransac_window_ns = 200'000'000;      ///< longest window t_b - t_a
+  Timestamp ransac_min_window_ns = 50'000'000;   ///< shortest window (short-lived tracks)
+  double ransac_cover_fraction = 0.75;           ///< tracks at t_b the window must keep
   Timestamp ransac_lag_ns = 10'000'000;  ///< t_b behind the newest observation time
   double ransac_threshold_px = 1.0;      ///< Sampson distance
   int ransac_iterations = 200;
