@@ -184,7 +184,7 @@ std::vector<Setting> makeSettings() {
   t.push_back(GPEIO_INT("solve_every_knots", solve_every_knots,
                         "solve the window once every this many new knots (below window_knots)", 1, 100000));
   t.push_back(GPEIO_NUM("assumed_pixel_sigma", pixel_sigma,
-                        "observation noise the estimator assumes, px (isotropic in the distorted image)", kPositive));
+                        "observation noise the estimator assumes, px (in the distorted image; gpeio run: the track source's unless set)", kPositive));
   t.push_back(GPEIO_BOOL("whiten_distortion", whiten_distortion,
                          "1: each observation whitened by the lens distortion's Jacobian; 0: f / sigma on the undistorted plane"));
   t.push_back(GPEIO_NUM("huber_px", huber_px, "Huber threshold, pixel standard deviations", kPositive));
