@@ -45,9 +45,10 @@ target_link_libraries(gpeio PRIVATE gpeio::core gpeio::harness gpeio_cli_common 
                       ${OpenCV_LIBS})
 target_include_directories(gpeio SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 gpeio_link_optional(gpeio PRIVATE)
-# Where `gpeio report` finds its generator and `gpeio montecarlo` the scenes by default (on
-# those two files only: the other objects stay shared in the compiler cache across checkouts).
-set_source_files_properties(cmd_report.cpp cmd_montecarlo.cpp PROPERTIES
+# Where `gpeio report` finds its generator, `gpeio montecarlo` the scenes and `gpeio table1`
+# the shipped calibrations and published figures by default (on those three files only: the
+# other objects stay shared in the compiler cache across checkouts).
+set_source_files_properties(cmd_report.cpp cmd_montecarlo.cpp cmd_table1.cpp PROPERTIES
                             COMPILE_DEFINITIONS GPEIO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(gpeio gpeio_source_version)
 target_include_directories(gpeio PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -53,5 +53,6 @@ void registerRun(CLI::App& app, std::shared_ptr<CommandResult> result);
 void registerSettings(CLI::App& app, std::shared_ptr<CommandResult> result);
 void registerTrack(CLI::App& app, std::shared_ptr<CommandResult> result);
 void registerEvalTracks(CLI::App& app, std::shared_ptr<CommandResult> result);
+void registerTable1(CLI::App& app, std::shared_ptr<CommandResult> result);
 
 }  // namespace gpeio::tools

@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   gpeio::tools::registerSettings(app, result);
   gpeio::tools::registerTrack(app, result);
   gpeio::tools::registerEvalTracks(app, result);
+  gpeio::tools::registerTable1(app, result);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -34,7 +34,21 @@ foreach(case
   add_test(NAME ${_name} COMMAND ${_py} ${_t} $<TARGET_FILE:gpeio> ${case})
   set_tests_properties(${_name} PROPERTIES LABELS "harness" TIMEOUT 180 SKIP_RETURN_CODE 77)
 endforeach()
-foreach(cmd montecarlo merge report)
+# gpeio table1 on simulated sequences named as Table-I sequences (real `gpeio run`s).
+foreach(case
+    Runs.test_simulated_sequences_give_rows_and_the_others_are_not_found
+    Runs.test_sigint_stops_the_runs_and_writes_no_table
+    Refusals.test_a_missing_data_folder_is_a_clear_error
+    Refusals.test_no_sequence_found_names_the_files_and_writes_nothing
+    Refusals.test_a_foreign_output_folder_is_refused
+    Refusals.test_bad_published_figures_name_the_line
+    Refusals.test_an_unknown_sequence_or_twin_is_refused_by_name)
+  string(REGEX REPLACE "^([A-Za-z0-9]+)\\.test_" "\\1." _name ${case})
+  string(TOLOWER "table1.${_name}" _name)
+  add_test(NAME ${_name} COMMAND ${_py} ${CMAKE_CURRENT_SOURCE_DIR}/test_table1.py $<TARGET_FILE:gpeio> ${case})
+  set_tests_properties(${_name} PROPERTIES LABELS "harness;cli" TIMEOUT 300)
+endforeach()
+foreach(cmd montecarlo merge report table1)
   add_test(NAME harness.help.${cmd} COMMAND $<TARGET_FILE:gpeio> ${cmd} --help)
   set_tests_properties(harness.help.${cmd} PROPERTIES LABELS "harness;cli")
 endforeach()
@@ -47,7 +61,7 @@ foreach(script bias_error gauge_decomp gyro_drift mc_consistency table1_compare 
 endforeach()
 # The harness library in C++: study expansion, the run cap, shards, merge, damaged rows.
 if(TARGET gpeio::harness)
-  gpeio_add_test(test_harness SOURCES test_study_plan.cpp test_merge.cpp
+  gpeio_add_test(test_harness SOURCES test_study_plan.cpp test_merge.cpp test_table1.cpp
                  LIBS gpeio::harness LABELS "harness")
 endif()
 # Simulated datasets read in memory (needs the simulator).

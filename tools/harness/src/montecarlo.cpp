@@ -54,12 +54,6 @@ extern "C" void onMcSignal(int) { g_mc_cancel.store(true); }
 
 using McOptions = StudyRunOptions;
 
-std::string selfExe() {
-  std::error_code ec;
-  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string("/proc/self/exe") : p.string();
-}
-
 std::string fmtDuration(double s) {
   char b[32];
   if (!std::isfinite(s) || s < 0) return "?";

@@ -88,6 +88,12 @@ ChildResult runChild(const std::vector<std::string>& argv, const std::string& lo
   return res;
 }
 
+std::string selfExe() {
+  std::error_code ec;
+  const std::filesystem::path p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string("/proc/self/exe") : p.string();
+}
+
 std::string datasetGroundTruth(const std::string& dataset_dir) {
   const std::filesystem::path d(dataset_dir);
   const auto full = d / "groundtruth_full.txt";

@@ -24,6 +24,9 @@ struct ChildResult {
 ChildResult runChild(const std::vector<std::string>& argv, const std::string& log_path,
                      double timeout_s, const std::atomic<bool>* cancel);
 
+/// The path of the running executable (/proc/self/exe), which the harness starts as its steps.
+std::string selfExe();
+
 /// The ground-truth file of a dataset folder for evaluation: groundtruth_full.txt (the
 /// simulator's: the same poses plus velocities, which give the Hermite association) when it
 /// exists, else groundtruth.txt.
