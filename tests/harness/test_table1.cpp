@@ -89,6 +89,7 @@ TEST(LocateSequence, ReadsTheLeftCameraOfAnMvsecBagPair) {
   EXPECT_EQ(l.dataset_path, (d / "indoor_flying2_data.bag").string());
   EXPECT_EQ(l.groundtruth_path, (d / "indoor_flying2_gt.bag").string());
   EXPECT_NE(std::find(l.topics.begin(), l.topics.end(), "events=/davis/left/events"), l.topics.end());
+  EXPECT_EQ(l.groundtruth_topic, "/davis/left/pose");
 }
 
 TEST(LocateSequence, NamesTheMissingHalfOfAnMvsecPair) {

@@ -210,13 +210,14 @@ struct Metrics {
 #if GPEIO_HAVE_EVAL
 /// The ground truth of a located sequence: the simulator's groundtruth_full.txt with its rates,
 /// a TUM file, a bag's pose topic, or an MVSEC ground-truth HDF5 file.
-eval::GroundTruthTrajectory readTruth(const std::string& path) {
-  if (io::detectFormat(path) == io::FileFormat::MvsecHdf5) {
+eval::GroundTruthTrajectory readTruth(const SequenceLocation& l) {
+  if (io::detectFormat(l.groundtruth_path) == io::FileFormat::MvsecHdf5) {
     eval::GroundTruthTrajectory g;
-    g.poses = io::openDataset(path)->groundTruthPoses();
+    g.poses = io::openDataset(l.groundtruth_path)->groundTruthPoses();
     return g;
   }
-  return eval::readGroundTruthFile(path);
+  return eval::readGroundTruthFile(l.groundtruth_topic.empty() ? l.groundtruth_path
+                                                               : l.groundtruth_path + ":" + l.groundtruth_topic);
 }
 #endif
 
@@ -225,7 +226,7 @@ eval::GroundTruthTrajectory readTruth(const std::string& path) {
 Metrics evaluateRun(const SequencePlan& p, const fs::path& run_dir) {
   Metrics m;
 #if GPEIO_HAVE_EVAL
-  const eval::GroundTruthTrajectory g = readTruth(p.loc.groundtruth_path);
+  const eval::GroundTruthTrajectory g = readTruth(p.loc);
   const std::vector<StampedPose> est = eval::readPoseFile((run_dir / "trajectory.txt").string());
   const eval::EvalResult r = eval::evaluate(g.poses, est, eval::EvalConfig{}, nullptr, g.ratesOrNull());
   json j = json::parse(eval::toJson(r, false));
@@ -567,6 +568,7 @@ json manifestJson(const Table1Options& o, const Table1Runner& run, const std::st
       s["recording"] = p.loc.dataset_path;
       s["container"] = p.loc.container;
       s["ground_truth"] = p.loc.groundtruth_path;
+      if (!p.loc.groundtruth_topic.empty()) s["ground_truth_topic"] = p.loc.groundtruth_topic;
       s["ground_truth_frame"] = p.gt_frame;
       s["calibration"] = p.calibration;
       if (!p.error.empty()) s["error"] = p.error;
@@ -600,7 +602,9 @@ json manifestJson(const Table1Options& o, const Table1Runner& run, const std::st
 std::vector<Table1Sequence> selectedSequences(const std::vector<std::string>& names) {
   if (names.empty()) return table1Sequences();
   std::vector<Table1Sequence> r;
+  std::set<std::string> seen;
   for (const std::string& n : names) {
+    if (!seen.insert(n).second) throw std::runtime_error("--sequences: '" + n + "' given twice");
     bool ok = false;
     for (const Table1Sequence& s : table1Sequences())
       if (s.name == n) r.push_back(s), ok = true;
@@ -666,6 +670,7 @@ SequenceLocation locateSequence(const std::string& data_dir, const Table1Sequenc
     // MVSEC's bags hold both DAVIS cameras: the left one's streams, as the paper uses.
     l.topics = {"events=/davis/left/events", "imu=/davis/left/imu", "frames=/davis/left/image_raw",
                 "camera_info=/davis/left/camera_info"};
+    l.groundtruth_topic = "/davis/left/pose";
   }
   return l;
 }
@@ -726,8 +731,8 @@ int runTable1(const Table1Options& o) {
       ++found;
   }
   if (found == 0) {
-    std::cerr << "gpeio table1: no Table-I sequence found in " << o.data_dir << " (see the lines "
-              << "above); nothing written\n";
+    std::cerr << "gpeio table1: no Table-I sequence found and readable in " << o.data_dir
+              << " (see the lines above); nothing written\n";
     return 4;
   }
   Table1Runner runner(o, std::move(plans));

@@ -26,6 +26,7 @@ struct SequenceLocation {
   bool found = false;
   std::string dataset_path;       ///< what `gpeio run --dataset` reads
   std::string groundtruth_path;   ///< the file the ground truth is read from
+  std::string groundtruth_topic;  ///< its pose topic when a bag may hold several; "": the only one
   std::string container;          ///< "ecd-folder", "bag", "mvsec-hdf5", "mvsec-bag"
   std::vector<std::string> looked_for;  ///< every path tried, in order (relative to the folder)
   std::string problem;            ///< found but unreadable as is (e.g. a zip: "unzip it")
