@@ -241,7 +241,7 @@ Metrics evaluateRun(const SequencePlan& p, const fs::path& run_dir) {
   m.ate_m = r.ate.trans_m.rmse;
   m.duration_s = r.duration_s;
   m.matched = r.n_matched;
-  m.alignment = j["windowed"]["alignment"].value("method_used", std::string("se3"));
+  m.alignment = r.windowed.alignment.method_used;
 #else
   (void)p, (void)run_dir;
   throw std::runtime_error("this build has no gpeio::eval library");
@@ -485,8 +485,8 @@ std::string tableMarkdown(const Table1Options& o, const Table1Runner& run, const
   md << "\n## Mean position error [% of the path length] (the peers' metric)\n\n";
   table(true);
   md << "\n## Runs\n\n| sequence | twin | status | recording | calibration | ground truth | "
-        "matched poses | seconds | path m | ATE m | restarts | wall s | reason |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "matched poses | seconds | alignment | path m | ATE m | restarts | wall s | reason |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   const fs::path data(o.data_dir);
   for (std::size_t i = 0; i < run.plans().size(); ++i) {
     const SequencePlan& p = run.plans()[i];
@@ -494,7 +494,7 @@ std::string tableMarkdown(const Table1Options& o, const Table1Runner& run, const
       const std::string why = !p.error.empty() ? p.error
                               : !p.loc.problem.empty() ? p.loc.problem
                                                        : "looked for " + joinNames(p.loc.looked_for);
-      md << "| " << p.seq.name << " | - | " << sequenceStatus(p, run.rows(i)) << " | - | - | - | - | - | - | - | - | - | "
+      md << "| " << p.seq.name << " | - | " << sequenceStatus(p, run.rows(i)) << " | - | - | - | - | - | - | - | - | - | - | "
          << mdEscape(why) << " |\n";
       continue;
     }
@@ -503,6 +503,7 @@ std::string tableMarkdown(const Table1Options& o, const Table1Runner& run, const
          << fs::relative(p.loc.dataset_path, data).string() << " (" << p.loc.container << ") | "
          << mdEscape(p.calibration) << " | " << fs::relative(p.loc.groundtruth_path, data).string() << " ("
          << p.gt_frame << ") | " << r.m.matched << " | " << fmt(r.m.duration_s, 1) << " | "
+         << (r.m.alignment.empty() ? "-" : r.m.alignment) << " | "
          << fmt(r.m.path_m, 2) << " | " << fmt(r.m.ate_m, 3) << " | " << fmt(r.restarts, 0) << " | "
          << fmt(r.wall_s, 0) << " | " << mdEscape(r.reason) << " |\n";
     }
@@ -519,7 +520,8 @@ std::string tableCsv(const Table1Options& o, const Table1Runner& run, const Publ
   std::ostringstream f;
   f << "sequence,status";
   for (const std::string& t : o.twins)
-    for (const char* k : {"status", "rms_m", "mpe_pct", "path_m", "ate_m", "restarts"}) f << ',' << t << '_' << k;
+    for (const char* k : {"status", "rms_m", "mpe_pct", "path_m", "ate_m", "restarts", "alignment"})
+      f << ',' << t << '_' << k;
   for (const auto& c : pub.columns)
     f << ',' << csvField("published " + c.method + " " + c.modality + " " + c.metric + " [" + c.source + "]");
   f << ",recording,calibration,ground_truth,looked_for\n";
@@ -529,7 +531,7 @@ std::string tableCsv(const Table1Options& o, const Table1Runner& run, const Publ
     for (const std::string& t : o.twins) {
       const auto it = run.rows(i).find(t);
       if (it == run.rows(i).end()) {
-        f << ",,,,,,";
+        f << ",,,,,,,";
         continue;
       }
       const RunRow& r = it->second;
@@ -537,7 +539,7 @@ std::string tableCsv(const Table1Options& o, const Table1Runner& run, const Publ
         << ',' << (std::isfinite(r.m.mpe_pct) ? fmt(r.m.mpe_pct, 4) : "") << ','
         << (std::isfinite(r.m.path_m) ? fmt(r.m.path_m, 3) : "") << ','
         << (std::isfinite(r.m.ate_m) ? fmt(r.m.ate_m, 6) : "") << ','
-        << (std::isfinite(r.restarts) ? fmt(r.restarts, 0) : "");
+        << (std::isfinite(r.restarts) ? fmt(r.restarts, 0) : "") << ',' << r.m.alignment;
     }
     for (const auto& c : pub.columns) {
       const auto it = c.value.find(p.seq.name);
