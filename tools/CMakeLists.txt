@@ -44,6 +44,11 @@ target_link_libraries(gpeio PRIVATE gpeio::core gpeio::harness gpeio_cli_common 
                       CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp Threads::Threads
                       ${OpenCV_LIBS})
 target_include_directories(gpeio SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+# bench-io writes its HDF5 and AEDAT4 (LZ4 flatbuffer) files itself: the libraries core found.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GPEIO_BENCH_LZ4 REQUIRED IMPORTED_TARGET liblz4)
+target_link_libraries(gpeio PRIVATE PkgConfig::GPEIO_HDF5 PkgConfig::GPEIO_BENCH_LZ4)
+target_include_directories(gpeio SYSTEM PRIVATE ${GPEIO_FLATBUFFERS_INCLUDE})
 gpeio_link_optional(gpeio PRIVATE)
 # Where `gpeio report` finds its generator and `gpeio montecarlo` the scenes by default (on
 # those two files only: the other objects stay shared in the compiler cache across checkouts).

@@ -899,7 +899,7 @@ struct RosbagWriter::Impl {
   }
 };
 
-RosbagWriter::RosbagWriter(const std::string& path, bool overwrite)
+RosbagWriter::RosbagWriter(const std::string& path, bool overwrite, RosbagCompression compression)
     : path_(path), partial_(path + ".partial"), overwrite_(overwrite), impl_(std::make_unique<Impl>()) {
   if (std::filesystem::exists(path) && !overwrite)
     throw std::runtime_error(path + ": exists (refusing to overwrite)");
@@ -907,6 +907,7 @@ RosbagWriter::RosbagWriter(const std::string& path, bool overwrite)
   std::filesystem::remove(partial_, ec);
   try {
     impl_->bag.open(partial_, rosbag::bagmode::Write);
+    if (compression == RosbagCompression::Lz4) impl_->bag.setCompression(rosbag::compression::LZ4);
   } catch (const std::exception& e) {
     throw std::runtime_error(partial_ + ": cannot create the bag: " + e.what());
   }

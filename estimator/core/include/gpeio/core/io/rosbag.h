@@ -94,7 +94,10 @@ class RosbagReader {
   Timestamp last_t_ = INT64_MIN;
 };
 
-/// Writes a ROS1 bag (format 2.0, uncompressed chunks) of the types RosbagReader decodes, with
+/// How RosbagWriter stores its chunks.
+enum class RosbagCompression { None, Lz4 };
+
+/// Writes a ROS1 bag (format 2.0, uncompressed or LZ4 chunks) of the types RosbagReader decodes, with
 /// the ROS message definitions in the connection headers so that ROS's own tools read it too.
 /// Written to PATH.partial and renamed to PATH by close(); a writer destroyed before close()
 /// removes the partial file. Stamps are int64 ns >= 0 (ROS time is unsigned); a message's
@@ -102,7 +105,8 @@ class RosbagReader {
 class RosbagWriter {
  public:
   /// Throws std::runtime_error naming `path` when it exists and !overwrite, or cannot be opened.
-  explicit RosbagWriter(const std::string& path, bool overwrite = false);
+  explicit RosbagWriter(const std::string& path, bool overwrite = false,
+                        RosbagCompression compression = RosbagCompression::None);
   ~RosbagWriter();
   RosbagWriter(const RosbagWriter&) = delete;
   RosbagWriter& operator=(const RosbagWriter&) = delete;
