@@ -34,6 +34,7 @@
 #if defined(GPEIO_HAVE_FRONTEND) && defined(GPEIO_HAVE_SIMULATOR) && defined(GPEIO_HAVE_EVAL)
 #include <nlohmann/json.hpp>
 
+#include "gpeio/core/io/dataset_source.h"
 #include "gpeio/core/io/ecd.h"
 #include "gpeio/core/io/output_file.h"
 #include "gpeio/core/io/tracks.h"
@@ -80,14 +81,12 @@ int runEvalTracks(const EvalTracksOpts& o) {
     std::cerr << "gpeio eval-tracks: '" << json_path.string() << "' exists; pass --force\n";
     return 2;
   }
-  io::DatasetCalibration dataset_calib;
-  if (const auto c = io::loadEcdCamera(folder)) {
-    dataset_calib.camera_imu = *c;
-    dataset_calib.has_camera = true;
-    dataset_calib.extrinsics_known = !folder.camera_yaml.empty();  // calib.txt has no T_b_c
-  }
-  std::cerr << "gpeio eval-tracks: calibration\n"
-            << indentLines(io::applyCalibrationFiles(dataset_calib, o.dataset, o.calib), "  ");
+  io::DatasetOpenOptions open;
+  open.calibration = o.calib;  // --calib / --imu-calib by openDataset's rule, as track and run
+  std::string sources;
+  open.calibration_sources = &sources;
+  const io::DatasetCalibration dataset_calib = io::openDataset(o.dataset, open)->calibration();
+  std::cerr << "gpeio eval-tracks: calibration\n" << indentLines(sources, "  ");
   if (!dataset_calib.has_camera) throw std::runtime_error(o.dataset + ": no camera");
   const CameraImuCalib* calib = &dataset_calib.camera_imu;
   const CameraModel& cam = calib->camera;

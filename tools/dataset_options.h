@@ -2,7 +2,6 @@
 // io::openDataset with the front-end's image decoder. Include only where gpeio::frontend is.
 #pragma once
 
-#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -43,22 +42,17 @@ inline void addDatasetOptions(CLI::App* cmd, DatasetCliOptions& o) {
 inline std::unique_ptr<io::DatasetSource> openCameraDataset(const std::string& command,
                                                             const std::string& path,
                                                             const DatasetCliOptions& o) {
+  if (!o.calib.imu.empty() && !io::isKalibrYaml(o.calib.imu))
+    throw std::runtime_error(o.calib.imu + ": --imu-calib takes a Kalibr IMU yaml (.yaml / .yml)");
   io::DatasetOpenOptions open;
   open.decode_image = frontend::readIntensityImage;
-  io::CalibrationFiles files = o.calib;
-  const std::string ext = std::filesystem::path(files.camchain).extension().string();
-  if (!files.camchain.empty() && ext != ".yaml" && ext != ".yml") {
-    open.calibration_file = files.camchain;  // an ECD calib.txt: the camera model alone
-    files.camchain.clear();
-  }
+  open.calibration = o.calib;  // the one rule of applyCalibrationFiles, in openDataset
+  std::string sources;
+  open.calibration_sources = &sources;
   for (const std::string& t : o.topics) io::addTopicChoice(open, t);
   std::unique_ptr<io::DatasetSource> source = io::openDataset(path, open);
-  if (!files.camchain.empty() || !files.imu.empty()) {
-    io::DatasetCalibration c = source->calibration();
-    std::cerr << "gpeio " << command << ": calibration\n"
-              << indentLines(io::applyCalibrationFiles(c, path, files), "  ");
-    source = io::withCalibration(std::move(source), c);
-  }
+  if (!o.calib.camchain.empty() || !o.calib.imu.empty())
+    std::cerr << "gpeio " << command << ": calibration\n" << indentLines(sources, "  ");
   if (source->calibration().has_camera) return source;
   std::cerr << "gpeio " << command << ": " << path
             << ": the recording gives no camera calibration (ECD: camera.yaml or calib.txt; bag: "

@@ -178,6 +178,56 @@ TEST(CalibOverride, NoiseKeysInsideTheCamchainAreUsed) {
   EXPECT_NE(msg.find("IMU noise: " + p + " (--calib)"), std::string::npos) << msg;
 }
 
+DatasetCalibration withExtrinsics() {
+  DatasetCalibration c = calibTxtOnly();
+  c.camera_imu.camera.width = 346;
+  c.camera_imu.camera.height = 260;
+  c.extrinsics_known = true;
+  c.camera_imu.T_b_c = SE3d(SO3d::exp(Vec3(0, 0, 0.1)), Vec3(0.01, 0.02, 0.5));
+  c.camera_imu.time_shift_s = 0.003;
+  return c;
+}
+
+TEST(CalibOverride, ACalibTxtGivenToARecordingWithTbcKeepsTheRecordingsTbc) {
+  const std::string d = test::makeTempDir("calib_files_txt");
+  const std::string txt = writeRaw(d, "calib.txt", "310 311 170.5 130.5 -0.1 0.01 0 0 0\n");
+  DatasetCalibration c = withExtrinsics();
+  const std::string msg = applyCalibrationFiles(c, "DS", {txt, ""});
+  EXPECT_EQ(c.camera_imu.camera.fx, 310);
+  EXPECT_EQ(c.camera_imu.camera.distortion, Distortion::RadTan);
+  EXPECT_EQ(c.camera_imu.camera.width, 346);  // the recording's size: calib.txt has none
+  EXPECT_TRUE(c.extrinsics_known);
+  EXPECT_EQ(c.camera_imu.T_b_c.translation().z(), 0.5);
+  EXPECT_NEAR(c.camera_imu.T_b_c.so3().log().z(), 0.1, 1e-12);
+  EXPECT_EQ(c.camera_imu.time_shift_s, 0.003);
+  EXPECT_NE(msg.find("camera: " + txt + " (--calib, ECD calib.txt)"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("T_b_c: the dataset (DS)"), std::string::npos) << msg;
+}
+
+TEST(CalibOverride, CalibrationFromFileFollowsTheSameRuleForACalibTxt) {
+  const std::string d = test::makeTempDir("calib_files_txt_base");
+  const std::string txt = writeRaw(d, "calib.txt", "310 311 170.5 130.5\n");
+  const DatasetCalibration c = calibrationFromFile(txt, withExtrinsics());
+  EXPECT_EQ(c.camera_imu.camera.fy, 311);
+  EXPECT_TRUE(c.extrinsics_known);
+  EXPECT_EQ(c.camera_imu.T_b_c.translation().y(), 0.02);
+}
+
+TEST(CalibOverride, AYamlWithTCamImuReplacesTheRecordingsTbc) {
+  DatasetCalibration c = withExtrinsics();
+  const DatasetCalibration f = calibrationFromFile(calibPath("ecd_davis240c.yaml"), c);
+  EXPECT_TRUE(f.extrinsics_known);
+  EXPECT_NEAR(f.camera_imu.T_b_c.translation().z(), 0.0342573613538, 1e-9);
+  EXPECT_EQ(f.camera_imu.camera.width, 240);
+}
+
+TEST(CalibOverride, KalibrYamlIsTheYamlExtensionInAnyCase) {
+  EXPECT_TRUE(isKalibrYaml("a/camchain.yaml"));
+  EXPECT_TRUE(isKalibrYaml("B.YML"));
+  EXPECT_FALSE(isKalibrYaml("calib.txt"));
+  EXPECT_FALSE(isKalibrYaml("yaml"));
+}
+
 TEST(CalibOverride, AMissingCalibFileIsNamed) {
   DatasetCalibration c = calibTxtOnly();
   expectParseError([&] { applyCalibrationFiles(c, "DS", {"/nonexistent/calib.yaml", ""}); },

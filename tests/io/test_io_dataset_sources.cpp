@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "gpeio/core/io/dataset_source.h"
+#include "gpeio/core/io/kalibr.h"
 #include "gpeio/core/io/text.h"
 #include "test_support.h"
 
@@ -122,7 +123,7 @@ TEST(IoDatasetSources, ACalibrationFileReplacesTheRecordingsCamera) {
   std::ofstream(yaml) << "cam0:\n  camera_model: pinhole\n  intrinsics: [300, 300, 172.5, 129.5]\n"
                          "  distortion_model: none\n  distortion_coeffs: []\n  resolution: [346, 260]\n";
   DatasetOpenOptions o;
-  o.calibration_file = yaml;
+  o.calibration.camchain = yaml;
   const auto s = openDataset(test::sharedDataPath(kAedat4), o);
   const DatasetCalibration c = s->calibration();
   ASSERT_TRUE(c.has_camera);
@@ -130,8 +131,43 @@ TEST(IoDatasetSources, ACalibrationFileReplacesTheRecordingsCamera) {
   EXPECT_EQ(c.camera_imu.camera.fx, 300);
   EXPECT_EQ(c.camera_imu.camera.width, 346);
   EXPECT_EQ(s->imu().size(), 130u);  // the streams are still the recording's
-  o.calibration_file = dir + "/missing.yaml";
+  o.calibration.camchain = dir + "/missing.yaml";
   EXPECT_THROW(openDataset(test::sharedDataPath(kAedat4), o), std::runtime_error);
+}
+
+TEST(IoDatasetSources, OpenDatasetKeepsTheRecordingsTbcUnlessTheCalibrationFileGivesOne) {
+  const std::string dir = test::makeTempDir("dataset_sources_tbc");
+  std::ofstream(dir + "/events.txt") << "0.001 1 2 1\n";
+  CameraImuCalib rec;
+  rec.camera.fx = rec.camera.fy = 200;
+  rec.camera.cx = 120;
+  rec.camera.cy = 90;
+  rec.camera.width = 240;
+  rec.camera.height = 180;
+  rec.T_b_c = SE3d(SO3d(), Vec3(0.1, 0.2, 0.3));
+  writeKalibrCamchain(dir + "/camera.yaml", rec);
+  const std::string other = test::makeTempDir("dataset_sources_tbc_files");
+  std::ofstream(other + "/calib.txt") << "210 211 121 91\n";
+  CameraImuCalib file = rec;
+  file.T_b_c = SE3d(SO3d(), Vec3(-0.5, 0, 0));
+  writeKalibrCamchain(other + "/camchain.yaml", file);
+
+  DatasetOpenOptions o;
+  std::string sources;
+  o.calibration_sources = &sources;
+  o.calibration.camchain = other + "/calib.txt";
+  const DatasetCalibration txt = openDataset(dir, o)->calibration();
+  EXPECT_EQ(txt.camera_imu.camera.fx, 210);
+  EXPECT_TRUE(txt.extrinsics_known);
+  EXPECT_NEAR(txt.camera_imu.T_b_c.translation().y(), 0.2, 1e-12);
+  EXPECT_NE(sources.find("T_b_c: the dataset (" + dir + ")"), std::string::npos) << sources;
+  o.calibration.camchain = other + "/camchain.yaml";
+  const DatasetCalibration yaml = openDataset(dir, o)->calibration();
+  EXPECT_NEAR(yaml.camera_imu.T_b_c.translation().x(), -0.5, 1e-12);
+  EXPECT_NE(sources.find("T_b_c: " + other + "/camchain.yaml (--calib)"), std::string::npos) << sources;
+  o.calibration.camchain.clear();  // no file: the recording's, and still where it comes from
+  EXPECT_NEAR(openDataset(dir, o)->calibration().camera_imu.T_b_c.translation().z(), 0.3, 1e-12);
+  EXPECT_NE(sources.find("camera: the dataset (" + dir + ")"), std::string::npos) << sources;
 }
 
 TEST(IoDatasetSources, TopicChoicesNameAnExistingTopicOrStream) {

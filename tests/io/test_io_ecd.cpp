@@ -421,5 +421,18 @@ TEST(IoEcdFolder, FindsFilesAndCamera) {
   EXPECT_EQ(cam->camera.fx, 200);
 }
 
+TEST(IoEcdFolder, ListingAFolderNeedsNoEventsTxt) {
+  const std::string d = test::makeTempDir("io_folder_list");
+  writeRaw(d, "imu.txt", "1.0 0 0 9.81 0 0 0\n");
+  writeRaw(d, "camera.yaml", "cam0: {}\n");
+  const EcdFolder f = listEcdFolder(d);
+  EXPECT_EQ(f.root, d);
+  EXPECT_TRUE(f.events.empty());
+  EXPECT_EQ(f.imu, d + "/imu.txt");
+  EXPECT_EQ(f.camera_yaml, d + "/camera.yaml");
+  EXPECT_THROW(findEcdFolder(d), std::runtime_error);  // the check is findEcdFolder's
+  EXPECT_THROW(listEcdFolder(d + "/imu.txt"), std::runtime_error);
+}
+
 }  // namespace
 }  // namespace gpeio::io

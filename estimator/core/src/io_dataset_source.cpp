@@ -199,23 +199,7 @@ DatasetCalibration calibrationFromFile(const std::string& path, const DatasetCal
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) throw std::runtime_error(path + ": no such calibration file");
   DatasetCalibration c = base;
-  const std::string ext = fs::path(path).extension().string();
-  if (ext == ".yaml" || ext == ".yml") {
-    try {
-      c.camera_imu = readKalibrCamchain(path, 0, true);
-      c.extrinsics_known = true;
-    } catch (const ParseError&) {
-      // No T_cam_imu / T_B_C: the camera alone (a malformed one throws again below).
-      c.camera_imu = readKalibrCamchain(path, 0, false);
-      c.extrinsics_known = false;
-    }
-  } else {
-    // Any other name is read as an ECD calib.txt, whose errors name the file and line.
-    c.camera_imu = CameraImuCalib{};
-    c.camera_imu.camera = readEcdCalib(path);
-    c.extrinsics_known = false;
-  }
-  c.has_camera = true;
+  applyCalibrationFiles(c, "", CalibrationFiles{path, ""});
   return c;
 }
 
@@ -250,8 +234,14 @@ std::unique_ptr<DatasetSource> openDataset(const std::string& path, const Datase
     throw std::runtime_error(path + looks + ": not a dataset this build reads (known: " +
                              joined(knownDatasetFormats(), "; ") + ")");
   }
-  if (o.calibration_file.empty()) return s;
-  const DatasetCalibration c = calibrationFromFile(o.calibration_file, s->calibration());
+  const bool files = !o.calibration.camchain.empty() || !o.calibration.imu.empty();
+  if (!files && !o.calibration_sources) return s;
+  for (const std::string& f : {o.calibration.camchain, o.calibration.imu})
+    if (!f.empty() && !fs::is_regular_file(f, ec)) throw std::runtime_error(f + ": no such calibration file");
+  DatasetCalibration c = s->calibration();
+  const std::string sources = applyCalibrationFiles(c, path, o.calibration);
+  if (o.calibration_sources) *o.calibration_sources = sources;
+  if (!files) return s;
   return withCalibration(std::move(s), c);
 }
 

@@ -274,7 +274,7 @@ void writeLandmarks(const std::string& path, const std::vector<Landmark>& landma
 }
 
 // ---------------------------------------------------------------------------- folder
-EcdFolder findEcdFolder(const std::string& dir) {
+EcdFolder listEcdFolder(const std::string& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw std::runtime_error(dir + ": not a directory");
   EcdFolder f;
@@ -284,7 +284,6 @@ EcdFolder findEcdFolder(const std::string& dir) {
     return fs::is_regular_file(p, ec) ? p.string() : std::string();
   };
   f.events = pick("events.txt");
-  if (f.events.empty()) throw std::runtime_error(dir + ": not an ECD folder (no events.txt)");
   f.imu = pick("imu.txt");
   f.groundtruth = pick("groundtruth.txt");
   f.images = pick("images.txt");
@@ -294,6 +293,12 @@ EcdFolder findEcdFolder(const std::string& dir) {
   f.groundtruth_full = pick("groundtruth_full.txt");
   f.landmarks = pick("landmarks.txt");
   f.tracks_ideal = pick("tracks_ideal.txt");
+  return f;
+}
+
+EcdFolder findEcdFolder(const std::string& dir) {
+  EcdFolder f = listEcdFolder(dir);
+  if (f.events.empty()) throw std::runtime_error(dir + ": not an ECD folder (no events.txt)");
   return f;
 }
 

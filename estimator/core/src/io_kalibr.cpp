@@ -1,6 +1,10 @@
 // Kalibr camchain / IMU YAML readers and writers (and the rpg "ncamera" layout).
 #include "gpeio/core/io/kalibr.h"
 
+#include <cctype>
+#include <filesystem>
+
+#include "gpeio/core/io/ecd.h"
 #include "io_util.h"
 #include "io_yaml_util.h"
 
@@ -241,6 +245,12 @@ bool holdsImuNoise(const YAML::Node& root) {
 
 }  // namespace
 
+bool isKalibrYaml(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  return ext == ".yaml" || ext == ".yml";
+}
+
 std::string applyCalibrationFiles(DatasetCalibration& calib, const std::string& dataset,
                                   const CalibrationFiles& files) {
   std::string camera = calib.has_camera ? "the dataset (" + dataset + ")" : "none";
@@ -250,7 +260,14 @@ std::string applyCalibrationFiles(DatasetCalibration& calib, const std::string& 
   std::string noise = calib.imu_noise_known
                           ? "the dataset (" + dataset + ")"
                           : "the default DAVIS densities (neither --imu-calib nor the dataset gives them)";
-  if (!files.camchain.empty()) {
+  if (!files.camchain.empty() && !isKalibrYaml(files.camchain)) {
+    // An ECD calib.txt: intrinsics only, so T_b_c and the time shift stay the dataset's.
+    const int w = calib.has_camera ? calib.camera_imu.camera.width : 0;
+    const int h = calib.has_camera ? calib.camera_imu.camera.height : 0;
+    calib.camera_imu.camera = readEcdCalib(files.camchain, w, h);
+    calib.has_camera = true;
+    camera = files.camchain + " (--calib, ECD calib.txt)";
+  } else if (!files.camchain.empty()) {
     const std::string text = readWholeFile(files.camchain);
     const YAML::Node root = loadYaml(text, files.camchain);
     const bool has_T = camchainHasExtrinsics(root);

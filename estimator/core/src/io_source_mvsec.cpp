@@ -1,7 +1,7 @@
 // MVSEC's HDF5 files as a DatasetSource (mvsec.h): the data file's davis/left events, IMU and
 // frames, the ground-truth file's davis/left/pose. Each stream call opens its own reader; the
 // frames' reader is kept for loadFrame. MVSEC's calibration is a separate yaml (give it as
-// DatasetOpenOptions::calibration_file), so calibration() has has_camera = false.
+// DatasetOpenOptions::calibration), so calibration() has has_camera = false.
 #include <algorithm>
 #include <filesystem>
 #include <mutex>

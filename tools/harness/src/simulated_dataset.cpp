@@ -249,20 +249,10 @@ class SimulatedSource final : public io::DatasetSource {
  public:
   SimulatedSource(const std::string& dir, std::shared_ptr<LiveSimulation> live,
                   std::vector<io::FrameRef> frames)
-      : path_(dir), live_(std::move(live)), frames_(std::move(frames)) {
-    const auto file = [&](const char* name) {
-      const fs::path p = fs::path(dir) / name;
-      return fs::exists(p) ? p.string() : std::string();
-    };
-    folder_.root = dir;
-    folder_.imu = file("imu.txt");
-    folder_.groundtruth = file("groundtruth.txt");
-    folder_.groundtruth_full = file("groundtruth_full.txt");
-    folder_.landmarks = file("landmarks.txt");
-    folder_.calib = file("calib.txt");
-    folder_.camera_yaml = file("camera.yaml");
-    folder_.imu_yaml = file("imu.yaml");
-    folder_.tracks_ideal = file("tracks_ideal.txt");
+      : path_(dir), folder_(io::listEcdFolder(dir)), live_(std::move(live)), frames_(std::move(frames)) {
+    // Events and frames are the live simulation's, never files of the folder.
+    folder_.events.clear();
+    folder_.images.clear();
   }
 
   std::string format() const override { return io::formatName(io::FileFormat::EcdFolder); }

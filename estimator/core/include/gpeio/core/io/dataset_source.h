@@ -89,15 +89,25 @@ class DatasetSource {
   virtual DatasetCalibration calibration() const = 0;
 };
 
+/// Calibration files given on the command line, overriding what a dataset gives (the rule is
+/// applyCalibrationFiles', kalibr.h).
+struct CalibrationFiles {
+  std::string camchain;  ///< --calib: Kalibr camchain(-imucam) yaml (cam0) or ECD calib.txt; "" = none
+  std::string imu;       ///< --imu-calib: Kalibr IMU noise yaml; "" = none
+};
+
 /// What openDataset may need besides the path.
 struct DatasetOpenOptions {
   ImageDecoder decode_image;  ///< for frames stored as image files; empty: loadFrame throws
   /// Which topic (bag) or stream (AEDAT4: id or output name) feeds a stream, keyed by one of
   /// datasetTopicKeys(); needed only when the recording has several candidates of the type.
   std::map<std::string, std::string> topics;
-  /// Camera calibration replacing the recording's (Kalibr camchain yaml or ECD calib.txt);
-  /// empty = the recording's own, if it has one.
-  std::string calibration_file;
+  /// Calibration files over the recording's own, by applyCalibrationFiles (kalibr.h): a file
+  /// that gives no T_b_c keeps the recording's. Empty = the recording's calibration.
+  CalibrationFiles calibration;
+  /// When set, receives applyCalibrationFiles' lines saying where the camera, T_b_c and IMU
+  /// noise come from (filled even without calibration files).
+  std::string* calibration_sources = nullptr;
   /// MVSEC ground-truth file; empty = NAME_gt.hdf5 beside a NAME_data.hdf5, when present.
   std::string groundtruth_file;
 };
@@ -137,9 +147,10 @@ std::unique_ptr<DatasetSource> openRosbagDataset(const std::string& path,
 std::unique_ptr<DatasetSource> openMvsecDataset(const std::string& path,
                                                 const DatasetOpenOptions& o = {});
 
-/// The calibration a file gives: a Kalibr camchain (.yaml / .yml: camera and, when present,
-/// T_b_c) or else an ECD calib.txt (camera only); `base`'s IMU noise is kept. Throws naming
-/// the file (and line or key).
+/// `base` with the calibration file `path` applied as `--calib` is (applyCalibrationFiles): a
+/// Kalibr camchain (isKalibrYaml: camera, T_b_c when it has T_cam_imu, IMU noise when it holds
+/// the noise keys) or else an ECD calib.txt (camera only); what the file does not give stays
+/// `base`'s. Throws naming the file (and line or key).
 DatasetCalibration calibrationFromFile(const std::string& path, const DatasetCalibration& base = {});
 
 /// `source` with calibration() replaced by `calib` (every stream is the source's).

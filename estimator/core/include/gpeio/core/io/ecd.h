@@ -172,7 +172,11 @@ struct EcdFolder {
   std::string root, events, imu, groundtruth, images, calib;
   std::string camera_yaml, imu_yaml, groundtruth_full, landmarks, tracks_ideal;
 };
-/// Throws std::runtime_error "<dir>: not an ECD folder (no events.txt)" if events.txt is absent.
+/// The ECD files present in `dir` (regular files of EcdFolder's names), none required; throws
+/// std::runtime_error "<dir>: not a directory".
+EcdFolder listEcdFolder(const std::string& dir);
+/// listEcdFolder, and throws std::runtime_error "<dir>: not an ECD folder (no events.txt)" if
+/// events.txt is absent.
 EcdFolder findEcdFolder(const std::string& dir);
 /// Camera of the folder: camera.yaml (Kalibr camchain, with resolution and T_b_c) if present,
 /// else calib.txt with the given size (T_b_c identity). nullopt if neither exists.

@@ -46,17 +46,18 @@ ImuNoise parseKalibrImu(const std::string& yaml_text, const std::string& name);
 void writeKalibrImu(const std::string& path, const ImuNoise& noise, bool overwrite = false);
 std::string formatKalibrImu(const ImuNoise& noise);
 
-/// Calibration files given on the command line, overriding what a dataset gives.
-struct CalibrationFiles {
-  std::string camchain;  ///< --calib: Kalibr camchain(-imucam) yaml, cam0 is read; "" = none
-  std::string imu;       ///< --imu-calib: Kalibr IMU noise yaml; "" = none
-};
+/// Whether `path` names a Kalibr yaml (extension .yaml or .yml, any case); a calibration file
+/// of any other name is read as an ECD calib.txt.
+bool isKalibrYaml(const std::string& path);
 
-/// Replaces `calib` (a dataset's, from `dataset`) by the files: the camera model and time
-/// shift from cam0 of files.camchain, T_b_c too when it has T_cam_imu / T_B_C, the IMU noise
-/// from files.imu, or from files.camchain when that file also holds the noise keys (at the top
-/// level or under imu0). Bad files throw ParseError naming the file, line and key. Returns one
-/// line per part ("camera: ...", "T_b_c: ...", "IMU noise: ...") saying where it came from.
+/// Replaces `calib` (a dataset's, from `dataset`) by the files (CalibrationFiles,
+/// dataset_source.h). files.camchain a Kalibr yaml (isKalibrYaml): the camera model and time
+/// shift from its cam0, T_b_c too when it has T_cam_imu / T_B_C, the IMU noise when it holds
+/// the noise keys (at the top level or under imu0) and files.imu is empty. files.camchain an
+/// ECD calib.txt: the camera model alone (the dataset's size when it has one). T_b_c, time
+/// shift and noise a file does not give stay the dataset's. files.imu: the IMU noise. Bad
+/// files throw ParseError naming the file, line and key. Returns one line per part
+/// ("camera: ...", "T_b_c: ...", "IMU noise: ...") saying where it came from.
 std::string applyCalibrationFiles(DatasetCalibration& calib, const std::string& dataset,
                                   const CalibrationFiles& files);
 
