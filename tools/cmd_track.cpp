@@ -44,6 +44,8 @@ struct TrackOpts {
   DatasetCliOptions open;
   bool force = false, viz = false;
   double max_duration = 0;
+  double min_parallax = -1;  ///< feature manager's release gate, px; < 0 = its default
+  bool no_ransac = false;    ///< feature manager without its epipolar RANSAC gate
   int threads = 1, viz_frames = 6;
   double viz_tail_s = 0.3;
   double contrast_hint = 0.3;
@@ -143,6 +145,8 @@ int runTrack(const TrackOpts& o) {
   if (o.verify_offset >= 0) vc.max_disagreement_px = o.verify_offset;
   if (o.reanchor >= 0) vc.reanchor_deformation = o.reanchor;
   if (o.max_deform >= 0) vc.max_deformation = o.max_deform;
+  if (o.min_parallax >= 0) pc.manager.min_parallax_px = o.min_parallax;
+  pc.manager.ransac = !o.no_ransac;
   frontend::Pipeline fe(cam, pc);
   SortedTrackWriter writer(tracks_path.string());
 
@@ -307,6 +311,13 @@ void registerTrack(CLI::App& app, std::shared_ptr<CommandResult> result) {
   cmd->add_option("--max-duration", o->max_duration, "Process only the first S seconds (0 = all)")
       ->check(finiteIn(0, 1e6));
   cmd->add_option("--threads", o->threads, "Tracker threads (1)")->check(finiteIn(1, 64));
+  cmd->add_option("--min-parallax", o->min_parallax,
+                  "Release a track once it has moved this many px (8; short real recordings with "
+                  "little motion need less)")
+      ->check(finiteIn(0, 1000));
+  cmd->add_flag("--no-ransac", o->no_ransac,
+                "Release tracks without the epipolar RANSAC verification (it needs >= 1 px median "
+                "disparity over 50 ms and 12 tracks)");
   cmd->add_option("--contrast-hint", o->contrast_hint,
                   "Tracker contrast_hint: the sensor's contrast threshold C if known (0.3, the "
                   "simulated scenes' C; 1.0 = rpg_eklt batch sizes, 3x fewer events per batch)")

@@ -23,10 +23,11 @@ struct DatasetCliOptions {
 
 inline void addDatasetOptions(CLI::App* cmd, DatasetCliOptions& o) {
   cmd->add_option("--calib", o.calib.camchain,
-                  "Camera calibration replacing the recording's: a Kalibr camchain(-imucam) yaml "
+                  "Camera calibration over the recording's: a Kalibr camchain(-imucam) yaml "
                   "(cam0's model, and T_cam_imu when it has one; estimator/core/calib/) or an ECD "
-                  "calib.txt (needed when the recording has none: AEDAT4, MVSEC, bags without "
-                  "CameraInfo)")
+                  "calib.txt (the model only); what the file does not give, T_b_c included, stays "
+                  "the recording's (needed when the recording has no camera: AEDAT4, MVSEC, bags "
+                  "without CameraInfo)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--imu-calib", o.calib.imu,
                   "Kalibr IMU yaml (noise densities, update_rate) overriding the recording's")

@@ -4,7 +4,8 @@
 # calibration: the test writes a nominal DAVIS346 pinhole (f = 300 px at the image centre,
 # no distortion) and passes it with --calib. 0.13 s of data is too short for the estimator to
 # initialise, so `run` must read the events to the end, write its outputs and exit 3 with its
-# message (or 0 should it initialise); without --calib it must exit 2 naming --calib.
+# message (or 0 should it initialise); without --calib it must exit 2 naming --calib. `track`
+# with its release gates relaxed must give at least 10 tracks of >= 8 observations over 50 ms.
 # Usage: test_readers_cli.sh GPEIO DEFAULT_DATA_DIR bag|aedat4. Exit 77 (skip) without the data.
 set -u
 gpeio="$1"
@@ -55,6 +56,15 @@ rc=$?
 [ $rc -eq 0 ] || { bad "track exited $rc:"; cat "$tmp/track.log"; }
 grep -q "117667 events, 3 frames" "$tmp/track.log" || { bad "track did not read the whole recording:"; cat "$tmp/track.log"; }
 head -1 "$tmp/track/tracks.txt" 2>/dev/null | grep -q "# gpeio tracks v1" || bad "track did not write tracks.txt"
+# The release gates (8 px parallax, epipolar RANSAC) hold everything back in 0.13 s of slow
+# rotation; relaxed, the tracker's tracks come out: 17 of 38 have >= 8 observations over
+# >= 50 ms (reports/frontend/real_davis346.md); at least 10 must.
+"$gpeio" track --dataset "$file" --calib "$tmp/davis346_nominal.yaml" --out "$tmp/relaxed" \
+  --min-parallax 0 --no-ransac >"$tmp/relaxed.log" 2>&1 || { bad "track with relaxed gates failed:"; cat "$tmp/relaxed.log"; }
+long="$(awk '!/^#/ { n[$2]++; if (!($2 in t0)) t0[$2] = $1; t1[$2] = $1 }
+             END { k = 0; for (f in n) if (n[f] >= 8 && t1[f] - t0[f] >= 50000000) k++; print k }' \
+        "$tmp/relaxed/tracks.txt" 2>/dev/null)"
+[ "${long:-0}" -ge 10 ] || { bad "track gave ${long:-no} tracks of >= 8 observations over >= 50 ms, expected >= 10"; cat "$tmp/relaxed.log"; }
 
 out="$("$gpeio" inspect "$file" 2>&1)" || { bad "inspect exited non-zero:"; echo "$out"; }
 grep -q "as a dataset" <<<"$out" || { bad "inspect does not show the dataset view:"; echo "$out"; }
