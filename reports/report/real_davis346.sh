@@ -24,5 +24,5 @@ for c in aedat4 bag; do
 done
 cmp -s "$out/aedat4_default/tracks.txt" "$out/bag_default/tracks.txt" || echo "default runs differ"
 /usr/bin/python3 "$src/reports/report/real_davis346_tracks.py" --tracks "$out/aedat4_relaxed/tracks.txt" \
-  --same-as "$out/bag_relaxed/tracks.txt" --events "$out/conv/events.txt" \
+  --same-as "$out/bag_relaxed/tracks.txt" --events "$out/conv/events.txt" --imu "$out/conv/imu.txt" \
   --frame "$out/conv/images/frame_00000000.png" --png "$src/reports/frontend/figures/real_davis346_tracks.png"

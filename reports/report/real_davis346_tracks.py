@@ -104,6 +104,8 @@ def main():
     ap.add_argument("--events", required=True, help="events.txt of the recording (gpeio convert)")
     ap.add_argument("--frame", required=True, help="first APS frame PNG (gpeio convert)")
     ap.add_argument("--png", required=True, help="picture to write")
+    ap.add_argument("--imu", help="imu.txt of the recording (gpeio convert): prints its mean rotation rate")
+    ap.add_argument("--focal", type=float, default=300.0, help="focal length of the camera model, px (300)")
     ap.add_argument("--patch", type=int, default=25, help="tracker patch size, px (25)")
     ap.add_argument("--min-obs", type=int, default=8, help="count the tracks with at least this many observations")
     ap.add_argument("--min-ms", type=float, default=50.0, help="... and spanning at least this many ms")
@@ -125,6 +127,17 @@ def main():
     if same:
         print(f"the same tracks from {a.same_as}: largest differences {same[0]} ns, {same[1]:.1e} px")
     print(f"{long_ones} tracks with >= {a.min_obs} observations spanning >= {a.min_ms:g} ms\n")
+    if a.imu:
+        rates = []
+        with open(a.imu) as f:
+            for line in f:
+                if not line.startswith("#"):
+                    p = [float(v) for v in line.split()]
+                    rates.append((p[4] ** 2 + p[5] ** 2 + p[6] ** 2) ** 0.5)
+        span_s = (times[-1] - times[0]) * 1e-9
+        mean = sum(rates) / len(rates)
+        print(f"gyroscope: mean |omega| {mean:.3f} rad/s over {len(rates)} samples; over the {span_s:.3f} s "
+              f"of events that turns the image by about {a.focal * mean * span_s:.1f} px at f = {a.focal:g} px\n")
     print("| per track | min | median | max | unit |\n|---|---|---|---|---|")
     print(summary("length in time", dur_ms, "ms", "%.1f"))
     print(summary("length in observations", n_obs, "observations", "%d"))
