@@ -72,6 +72,25 @@ TEST(CalibFiles, EcdDavis240cImuNoiseLoads) {
   EXPECT_EQ(n.rate_hz, 1000.0);
 }
 
+TEST(CalibFiles, EcdDavis240cEkltVioLoadsWithTheEcdIntrinsicsAndItsOwnRotation) {
+  const CameraImuCalib c = readKalibrCamchain(calibPath("ecd_davis240c_eklt_vio.yaml"));
+  const CameraImuCalib us = readKalibrCamchain(calibPath("ecd_davis240c.yaml"));
+  EXPECT_EQ(c.camera.width, 240);
+  EXPECT_NEAR(c.camera.fx, 199.092366542, 1e-6);  // the ECD calib.txt's (its header)
+  EXPECT_NEAR(c.camera.cy, 110.712660011, 1e-6);
+  EXPECT_EQ(c.camera.dist[0], -0.3684363117977873);
+  EXPECT_EQ(c.time_shift_s, 0.0027626144716691903);
+  // Same lever arm as Ultimate SLAM's, rotation its transpose (the file's header).
+  EXPECT_LT((c.T_b_c.translation() - us.T_b_c.translation()).norm(), 1e-9);
+  EXPECT_LT((c.T_b_c.rotationMatrix() - us.T_b_c.rotationMatrix().transpose()).norm(), 1e-9);
+  const ImuNoise n = readKalibrImu(calibPath("ecd_davis240c_eklt_vio_imu.yaml"));
+  EXPECT_EQ(n.accel_noise_density, 0.004316);
+  EXPECT_EQ(n.accel_random_walk, 0.0004316);
+  EXPECT_EQ(n.gyro_noise_density, 0.0002);
+  EXPECT_EQ(n.gyro_random_walk, 2e-5);
+  EXPECT_EQ(n.rate_hz, 1000.0);
+}
+
 TEST(CalibFiles, MvsecIndoorFlyingLeftLoadsAsEquidistantWithoutExtrinsics) {
   const std::string p = calibPath("mvsec_indoor_flying_left.yaml");
   const CameraImuCalib c = readKalibrCamchain(p, 0, false);
