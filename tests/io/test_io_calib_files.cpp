@@ -2,6 +2,7 @@
 // dataset's calibration (applyCalibrationFiles).
 #include <gtest/gtest.h>
 
+#include <array>
 #include <fstream>
 #include <sstream>
 
@@ -25,6 +26,15 @@ std::string fileText(const std::string& path) {
   std::stringstream s;
   s << f.rdbuf();
   return s.str();
+}
+
+/// The file's values exactly: accel noise, accel walk, gyro noise, gyro walk, rate.
+void expectNoise(const ImuNoise& n, const std::array<double, 5>& v) {
+  EXPECT_EQ(n.accel_noise_density, v[0]);
+  EXPECT_EQ(n.accel_random_walk, v[1]);
+  EXPECT_EQ(n.gyro_noise_density, v[2]);
+  EXPECT_EQ(n.gyro_random_walk, v[3]);
+  EXPECT_EQ(n.rate_hz, v[4]);
 }
 
 TEST(CalibFiles, EcdDavis240cLoadsWithTheUltimateSlamCameraAndExtrinsics) {
@@ -64,12 +74,7 @@ TEST(CalibFiles, EcdDavis240cEqualsTheSharedDavisIjrr17File) {
 }
 
 TEST(CalibFiles, EcdDavis240cImuNoiseLoads) {
-  const ImuNoise n = readKalibrImu(calibPath("ecd_davis240c_imu.yaml"));
-  EXPECT_EQ(n.accel_noise_density, 0.1);
-  EXPECT_EQ(n.accel_random_walk, 0.002);
-  EXPECT_EQ(n.gyro_noise_density, 0.05);
-  EXPECT_EQ(n.gyro_random_walk, 4e-6);
-  EXPECT_EQ(n.rate_hz, 1000.0);
+  expectNoise(readKalibrImu(calibPath("ecd_davis240c_imu.yaml")), {0.1, 0.002, 0.05, 4e-6, 1000.0});
 }
 
 TEST(CalibFiles, EcdDavis240cEkltVioLoadsWithTheEcdIntrinsicsAndItsOwnRotation) {
@@ -83,12 +88,8 @@ TEST(CalibFiles, EcdDavis240cEkltVioLoadsWithTheEcdIntrinsicsAndItsOwnRotation) 
   // Same lever arm as Ultimate SLAM's, rotation its transpose (the file's header).
   EXPECT_LT((c.T_b_c.translation() - us.T_b_c.translation()).norm(), 1e-9);
   EXPECT_LT((c.T_b_c.rotationMatrix() - us.T_b_c.rotationMatrix().transpose()).norm(), 1e-9);
-  const ImuNoise n = readKalibrImu(calibPath("ecd_davis240c_eklt_vio_imu.yaml"));
-  EXPECT_EQ(n.accel_noise_density, 0.004316);
-  EXPECT_EQ(n.accel_random_walk, 0.0004316);
-  EXPECT_EQ(n.gyro_noise_density, 0.0002);
-  EXPECT_EQ(n.gyro_random_walk, 2e-5);
-  EXPECT_EQ(n.rate_hz, 1000.0);
+  expectNoise(readKalibrImu(calibPath("ecd_davis240c_eklt_vio_imu.yaml")),
+              {0.004316, 0.0004316, 0.0002, 2e-5, 1000.0});
 }
 
 TEST(CalibFiles, MvsecIndoorFlyingLeftLoadsAsEquidistantWithoutExtrinsics) {
