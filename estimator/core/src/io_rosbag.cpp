@@ -3,13 +3,14 @@
 #include <bzlib.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
-#include <roslz4/lz4s.h>
+#include <lz4frame.h>
 
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <map>
+#include <memory>
 #include <set>
 
 #include <filesystem>
@@ -210,10 +211,25 @@ bool chunkContents(const std::string& compression, std::vector<std::uint8_t>& st
                                     static_cast<unsigned int>(stored.size()), 0, 0);
     if (rc != BZ_OK) { *why = "bz2 chunk data is corrupt (bzip2 error " + std::to_string(rc) + ")"; return false; }
   } else if (compression == "lz4") {
-    rc = roslz4_buffToBuffDecompress(reinterpret_cast<char*>(stored.data()),
-                                     static_cast<unsigned int>(stored.size()),
-                                     reinterpret_cast<char*>(out->data()), &got);
-    if (rc != ROSLZ4_OK) { *why = "lz4 chunk data is corrupt (roslz4 error " + std::to_string(rc) + ")"; return false; }
+    // roslz4 writes LZ4 frames; liblz4 decodes them (with their content checksum) several
+    // times faster than roslz4's own decoder, whose checksum dominated reading LZ4 bags.
+    LZ4F_dctx* ctx = nullptr;
+    if (LZ4F_isError(LZ4F_createDecompressionContext(&ctx, LZ4F_VERSION))) {
+      *why = "cannot create an LZ4 context";
+      return false;
+    }
+    std::unique_ptr<LZ4F_dctx, decltype(&LZ4F_freeDecompressionContext)> guard(ctx, &LZ4F_freeDecompressionContext);
+    std::size_t out_n = out->size(), in_n = stored.size();
+    const std::size_t ret = LZ4F_decompress(ctx, out->data(), &out_n, stored.data(), &in_n, nullptr);
+    if (LZ4F_isError(ret)) {
+      *why = std::string("lz4 chunk data is corrupt (") + LZ4F_getErrorName(ret) + ")";
+      return false;
+    }
+    if (ret != 0) {  // the frame is not complete: more input, or more output than declared
+      *why = "lz4 chunk frame is incomplete or decompresses to more than its declared size " + std::to_string(size);
+      return false;
+    }
+    got = static_cast<unsigned int>(out_n);
   } else {
     *why = "chunk compression '" + compression + "' unknown (allowed none, bz2, lz4)";
     return false;
@@ -319,6 +335,7 @@ RosbagReader::RosbagReader(const std::string& path, const RosbagReaderConfig& cf
   ChunkIndexTargets targets;
   targets.connections = &connections;
   bool after_chunk = false;  // index data records follow their chunk
+  if (cfg_.layout_checked) pos = size;  // checked by another reader: straight to librosbag
   for (std::int64_t rec = 0; pos < size; ++rec) {
     record_starts.insert(pos);
     const std::string name = rec == 0 ? "bag header record" : "record " + std::to_string(rec);
@@ -405,7 +422,7 @@ RosbagReader::RosbagReader(const std::string& path, const RosbagReaderConfig& cf
     pos += 8 + static_cast<std::int64_t>(hlen) + dlen;
   }
   auto badIndex = [&](const std::string& what) { throw RecordError(path, "bag index", index_pos, what); };
-  if (index_pos >= 0 && index_pos < size && !record_starts.count(index_pos))
+  if (!cfg_.layout_checked && index_pos >= 0 && index_pos < size && !record_starts.count(index_pos))
     badIndex("index_pos " + std::to_string(index_pos) + " is not the start of a record");
   for (std::uint32_t c : indexed)
     if (!connections.count(c)) badIndex("messages of connection " + std::to_string(c) + ", which no connection record declares");

@@ -123,6 +123,7 @@ class RosbagSource final : public detail::RecordingSource {
     if (!c.ambiguous.empty()) throw std::runtime_error(c.ambiguous);
     RosbagReaderConfig cfg;
     cfg.topic = c.name;
+    cfg.layout_checked = true;  // by the constructor's reader: one whole-file check per source
     return cfg;
   }
   const StreamChoice* choice(DatasetStream s) const {

@@ -29,6 +29,11 @@ struct RosbagReaderConfig {
   std::size_t max_record_header_bytes = 16u << 20;  ///< larger bag record headers are rejected
   std::size_t max_chunk_bytes = 512u << 20;  ///< larger chunks (stored or uncompressed) are rejected
   std::size_t max_message_bytes = 256u << 20;  ///< larger messages are rejected
+  /// Another reader of this process already checked this file's record layout (its
+  /// constructor returned): skip the whole-file check. For a second reader of the same
+  /// unchanged file (one per stream of a DatasetSource), which would otherwise read and
+  /// decompress the whole bag once more before reading it.
+  bool layout_checked = false;
 };
 
 /// One topic of the bag (a connection), with its message count and record-time span.
