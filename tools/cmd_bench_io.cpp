@@ -175,13 +175,13 @@ void writeMvsec(const std::string& path, std::uint64_t n, std::uint64_t seed) {
   const std::string partial = path + ".partial";
   const hid_t f = H5Fcreate(partial.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (f < 0) throw std::runtime_error(partial + ": cannot create the HDF5 file");
-  const hid_t gcpl = H5Pcreate(H5P_LINK_CREATE);
-  H5Pset_create_intermediate_group(gcpl, 1);
+  const hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
+  H5Pset_create_intermediate_group(lcpl, 1);
   const hsize_t dims[2] = {n, 4}, chunk[2] = {std::min<hsize_t>(n, 16384), 4};
   const hid_t space = H5Screate_simple(2, dims, nullptr);
   const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
   H5Pset_chunk(dcpl, 2, chunk);
-  const hid_t ds = H5Dcreate2(f, "davis/left/events", H5T_IEEE_F64LE, space, gcpl, dcpl, H5P_DEFAULT);
+  const hid_t ds = H5Dcreate2(f, "davis/left/events", H5T_IEEE_F64LE, space, lcpl, dcpl, H5P_DEFAULT);
   if (ds < 0) throw std::runtime_error(partial + ": cannot create davis/left/events");
   hsize_t row = 0;
   std::vector<double> rows;
@@ -199,7 +199,7 @@ void writeMvsec(const std::string& path, std::uint64_t n, std::uint64_t seed) {
   });
   H5Dclose(ds);
   H5Pclose(dcpl);
-  H5Pclose(gcpl);
+  H5Pclose(lcpl);
   H5Sclose(space);
   ok = H5Fclose(f) >= 0 && ok;
   if (!ok) throw std::runtime_error(partial + ": writing davis/left/events failed");

@@ -61,6 +61,12 @@ foreach(ext bag aedat4)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_readers_cli.sh ${_gpeio} ${GPEIO_DEFAULT_SHARED_DATA} ${ext})
   set_tests_properties(cli.readers_${ext} PROPERTIES LABELS "cli;realdata" SKIP_RETURN_CODE 77 TIMEOUT 300)
 endforeach()
+# gpeio bench-io writes one stream in every container and each reader gives the same events
+# (exit 1 and MISMATCH otherwise).
+add_test(NAME cli.bench_io_reads_the_same_events_from_every_container
+         COMMAND ${_gpeio} bench-io --out ${CMAKE_CURRENT_BINARY_DIR}/bench_io --force --events 20000)
+set_tests_properties(cli.bench_io_reads_the_same_events_from_every_container PROPERTIES LABELS cli
+                     FAIL_REGULAR_EXPRESSION "MISMATCH")
 # gpeio eval compares like frames: --est-frame / --gt-frame camera with T_b_c from --dataset /
 # --calib against the body-frame evaluation of the same simulated run.
 add_test(NAME cli.eval_compares_like_frames
