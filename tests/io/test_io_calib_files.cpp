@@ -2,6 +2,7 @@
 // dataset's calibration (applyCalibrationFiles).
 #include <gtest/gtest.h>
 
+#include <array>
 #include <fstream>
 #include <sstream>
 
@@ -25,6 +26,15 @@ std::string fileText(const std::string& path) {
   std::stringstream s;
   s << f.rdbuf();
   return s.str();
+}
+
+/// The file's values exactly: accel noise, accel walk, gyro noise, gyro walk, rate.
+void expectNoise(const ImuNoise& n, const std::array<double, 5>& v) {
+  EXPECT_EQ(n.accel_noise_density, v[0]);
+  EXPECT_EQ(n.accel_random_walk, v[1]);
+  EXPECT_EQ(n.gyro_noise_density, v[2]);
+  EXPECT_EQ(n.gyro_random_walk, v[3]);
+  EXPECT_EQ(n.rate_hz, v[4]);
 }
 
 TEST(CalibFiles, EcdDavis240cLoadsWithTheUltimateSlamCameraAndExtrinsics) {
@@ -64,12 +74,22 @@ TEST(CalibFiles, EcdDavis240cEqualsTheSharedDavisIjrr17File) {
 }
 
 TEST(CalibFiles, EcdDavis240cImuNoiseLoads) {
-  const ImuNoise n = readKalibrImu(calibPath("ecd_davis240c_imu.yaml"));
-  EXPECT_EQ(n.accel_noise_density, 0.1);
-  EXPECT_EQ(n.accel_random_walk, 0.002);
-  EXPECT_EQ(n.gyro_noise_density, 0.05);
-  EXPECT_EQ(n.gyro_random_walk, 4e-6);
-  EXPECT_EQ(n.rate_hz, 1000.0);
+  expectNoise(readKalibrImu(calibPath("ecd_davis240c_imu.yaml")), {0.1, 0.002, 0.05, 4e-6, 1000.0});
+}
+
+TEST(CalibFiles, EcdDavis240cEkltVioLoadsWithTheEcdIntrinsicsAndItsOwnRotation) {
+  const CameraImuCalib c = readKalibrCamchain(calibPath("ecd_davis240c_eklt_vio.yaml"));
+  const CameraImuCalib us = readKalibrCamchain(calibPath("ecd_davis240c.yaml"));
+  EXPECT_EQ(c.camera.width, 240);
+  EXPECT_NEAR(c.camera.fx, 199.092366542, 1e-6);  // the ECD calib.txt's (its header)
+  EXPECT_NEAR(c.camera.cy, 110.712660011, 1e-6);
+  EXPECT_EQ(c.camera.dist[0], -0.3684363117977873);
+  EXPECT_EQ(c.time_shift_s, 0.0027626144716691903);
+  // Same lever arm as Ultimate SLAM's, rotation its transpose (the file's header).
+  EXPECT_LT((c.T_b_c.translation() - us.T_b_c.translation()).norm(), 1e-9);
+  EXPECT_LT((c.T_b_c.rotationMatrix() - us.T_b_c.rotationMatrix().transpose()).norm(), 1e-9);
+  expectNoise(readKalibrImu(calibPath("ecd_davis240c_eklt_vio_imu.yaml")),
+              {0.004316, 0.0004316, 0.0002, 2e-5, 1000.0});
 }
 
 TEST(CalibFiles, MvsecIndoorFlyingLeftLoadsAsEquidistantWithoutExtrinsics) {
@@ -176,6 +196,56 @@ TEST(CalibOverride, NoiseKeysInsideTheCamchainAreUsed) {
   EXPECT_TRUE(c.imu_noise_known);
   EXPECT_EQ(c.imu_noise.rate_hz, 800.0);
   EXPECT_NE(msg.find("IMU noise: " + p + " (--calib)"), std::string::npos) << msg;
+}
+
+DatasetCalibration withExtrinsics() {
+  DatasetCalibration c = calibTxtOnly();
+  c.camera_imu.camera.width = 346;
+  c.camera_imu.camera.height = 260;
+  c.extrinsics_known = true;
+  c.camera_imu.T_b_c = SE3d(SO3d::exp(Vec3(0, 0, 0.1)), Vec3(0.01, 0.02, 0.5));
+  c.camera_imu.time_shift_s = 0.003;
+  return c;
+}
+
+TEST(CalibOverride, ACalibTxtGivenToARecordingWithTbcKeepsTheRecordingsTbc) {
+  const std::string d = test::makeTempDir("calib_files_txt");
+  const std::string txt = writeRaw(d, "calib.txt", "310 311 170.5 130.5 -0.1 0.01 0 0 0\n");
+  DatasetCalibration c = withExtrinsics();
+  const std::string msg = applyCalibrationFiles(c, "DS", {txt, ""});
+  EXPECT_EQ(c.camera_imu.camera.fx, 310);
+  EXPECT_EQ(c.camera_imu.camera.distortion, Distortion::RadTan);
+  EXPECT_EQ(c.camera_imu.camera.width, 346);  // the recording's size: calib.txt has none
+  EXPECT_TRUE(c.extrinsics_known);
+  EXPECT_EQ(c.camera_imu.T_b_c.translation().z(), 0.5);
+  EXPECT_NEAR(c.camera_imu.T_b_c.so3().log().z(), 0.1, 1e-12);
+  EXPECT_EQ(c.camera_imu.time_shift_s, 0.003);
+  EXPECT_NE(msg.find("camera: " + txt + " (--calib, ECD calib.txt)"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("T_b_c: the dataset (DS)"), std::string::npos) << msg;
+}
+
+TEST(CalibOverride, CalibrationFromFileFollowsTheSameRuleForACalibTxt) {
+  const std::string d = test::makeTempDir("calib_files_txt_base");
+  const std::string txt = writeRaw(d, "calib.txt", "310 311 170.5 130.5\n");
+  const DatasetCalibration c = calibrationFromFile(txt, withExtrinsics());
+  EXPECT_EQ(c.camera_imu.camera.fy, 311);
+  EXPECT_TRUE(c.extrinsics_known);
+  EXPECT_EQ(c.camera_imu.T_b_c.translation().y(), 0.02);
+}
+
+TEST(CalibOverride, AYamlWithTCamImuReplacesTheRecordingsTbc) {
+  DatasetCalibration c = withExtrinsics();
+  const DatasetCalibration f = calibrationFromFile(calibPath("ecd_davis240c.yaml"), c);
+  EXPECT_TRUE(f.extrinsics_known);
+  EXPECT_NEAR(f.camera_imu.T_b_c.translation().z(), 0.0342573613538, 1e-9);
+  EXPECT_EQ(f.camera_imu.camera.width, 240);
+}
+
+TEST(CalibOverride, KalibrYamlIsTheYamlExtensionInAnyCase) {
+  EXPECT_TRUE(isKalibrYaml("a/camchain.yaml"));
+  EXPECT_TRUE(isKalibrYaml("B.YML"));
+  EXPECT_FALSE(isKalibrYaml("calib.txt"));
+  EXPECT_FALSE(isKalibrYaml("yaml"));
 }
 
 TEST(CalibOverride, AMissingCalibFileIsNamed) {

@@ -29,6 +29,11 @@ struct RosbagReaderConfig {
   std::size_t max_record_header_bytes = 16u << 20;  ///< larger bag record headers are rejected
   std::size_t max_chunk_bytes = 512u << 20;  ///< larger chunks (stored or uncompressed) are rejected
   std::size_t max_message_bytes = 256u << 20;  ///< larger messages are rejected
+  /// Another reader of this process already checked this file's record layout (its
+  /// constructor returned): skip the whole-file check. For a second reader of the same
+  /// unchanged file (one per stream of a DatasetSource), which would otherwise read and
+  /// decompress the whole bag once more before reading it.
+  bool layout_checked = false;
 };
 
 /// One topic of the bag (a connection), with its message count and record-time span.
@@ -94,7 +99,10 @@ class RosbagReader {
   Timestamp last_t_ = INT64_MIN;
 };
 
-/// Writes a ROS1 bag (format 2.0, uncompressed chunks) of the types RosbagReader decodes, with
+/// How RosbagWriter stores its chunks.
+enum class RosbagCompression { None, Lz4 };
+
+/// Writes a ROS1 bag (format 2.0, uncompressed or LZ4 chunks) of the types RosbagReader decodes, with
 /// the ROS message definitions in the connection headers so that ROS's own tools read it too.
 /// Written to PATH.partial and renamed to PATH by close(); a writer destroyed before close()
 /// removes the partial file. Stamps are int64 ns >= 0 (ROS time is unsigned); a message's
@@ -102,7 +110,8 @@ class RosbagReader {
 class RosbagWriter {
  public:
   /// Throws std::runtime_error naming `path` when it exists and !overwrite, or cannot be opened.
-  explicit RosbagWriter(const std::string& path, bool overwrite = false);
+  explicit RosbagWriter(const std::string& path, bool overwrite = false,
+                        RosbagCompression compression = RosbagCompression::None);
   ~RosbagWriter();
   RosbagWriter(const RosbagWriter&) = delete;
   RosbagWriter& operator=(const RosbagWriter&) = delete;
