@@ -1,6 +1,6 @@
 // Estimator: data intake, the per-knot step, solve, outlier rejection, health and outputs.
-// Initialisation is in estimator_init.cpp, landmarks and marginalization in
-// estimator_window.cpp.
+// When and from what a window starts is decided by the Initializer (initializer.cpp); landmarks
+// and marginalization are in estimator_window.cpp.
 #include "gpeio/backend/estimator.h"
 
 #include <algorithm>
@@ -12,6 +12,7 @@
 #include "gpeio/backend/solver_options.h"
 #include "gpeio/core/manifolds.h"
 #include "gpeio/inertial/preintegration.h"
+#include "initializer.h"
 
 namespace gpeio::backend {
 
@@ -26,6 +27,7 @@ void Knot::setPose(const SE3d& T_w_b) { se3ToParams(T_w_b, T.data()); }
 
 Estimator::Estimator(const BackendConfig& cfg) : cfg_(cfg) {
   cfg_.validate();
+  init_ = std::make_unique<Initializer>(cfg_);
   proj_.T_b_c = cfg_.calib.T_b_c;
   proj_.focal_px = 0.5 * (cfg_.calib.camera.fx + cfg_.calib.camera.fy);
   proj_.sigma_px = cfg_.pixel_sigma;
@@ -98,7 +100,7 @@ void Estimator::addObservation(const FeatureObservation& o) {
   pending_obs_.push_back(u);
 }
 
-void Estimator::setInitialState(const NavState& s) { gt_init_ = s; }
+void Estimator::setInitialState(const NavState& s) { init_->setGroundTruth(s); }
 
 void Estimator::setLandmarkTruth(std::map<std::int64_t, Vec3> p_w_by_feature) {
   landmark_truth_ = std::move(p_w_by_feature);
@@ -115,7 +117,9 @@ int Estimator::update() {
   int steps = 0;
   while (true) {
     if (!initialized_) {
-      if (!tryInitialize()) break;
+      const std::optional<WindowStart> start = init_->tryStart(imu_, pending_obs_, model_->imuMarginNs());
+      if (!start) break;
+      startWindow(*start);
       ++steps;
       continue;
     }
@@ -257,13 +261,10 @@ void Estimator::solveWindow(StepStats st) {
     os << "vision lost: fewer than " << cfg_.min_landmarks << " landmarks for "
        << cfg_.vision_lost_s << " s up to t=" << toSeconds(t1) << " s";
     low_vision_knots_ = 0;
-    std::optional<NavState> warm;
-    std::optional<Mat6> warm_cov;
+    WarmStart warm;
     const bool warm_on = cfg_.warm_restart > 0 || (cfg_.warm_restart < 0 && cfg_.method == Method::GpImu);
-    if (warm_on) newestWarmState(t1, &warm, &warm_cov, os);
-    restartAt(t1, os.str());
-    warm_state_ = warm;
-    warm_cov_ = warm_cov;
+    const bool have_warm = warm_on && newestWarmState(t1, &warm, os);
+    restartAt(t1, os.str(), have_warm ? &warm : nullptr);
     return;
   }
   const auto t_cov = std::chrono::steady_clock::now();
@@ -364,18 +365,16 @@ bool Estimator::healthy(std::string* why) const {
   return true;
 }
 
-bool Estimator::newestWarmState(Timestamp t, std::optional<NavState>* s, std::optional<Mat6>* cov,
-                                std::ostream& why) const {
-  const bool recent_warm = last_warm_restart_ns_ != std::numeric_limits<Timestamp>::min() &&
-                           toSeconds(t - last_warm_restart_ns_) < cfg_.warm_min_interval_s;
-  if (knots_.empty() || recent_warm) return false;
+bool Estimator::newestWarmState(Timestamp t, WarmStart* w, std::ostream& why) const {
+  if (knots_.empty() || init_->warmRestartedWithin(t, cfg_.warm_min_interval_s)) return false;
   const NavState x = knotState(*knots_.back());
   if (!x.T_w_b.translation().allFinite() || !x.v_w.allFinite() || !(x.v_w.norm() < cfg_.max_speed))
     return false;
-  *s = x;
+  *w = WarmStart{};
+  w->state = x;
   // Its pose covariance carries the drift so far into the new window's first-knot prior.
   std::vector<Mat6> covs;
-  if (poseCovariances({knots_.back().get()}, &covs)) *cov = covs.front();
+  if (poseCovariances({knots_.back().get()}, &covs)) w->pose_cov = covs.front();
   why << "; warm restart from the state at t=" << toSeconds(x.t_ns) << " s";
   return true;
 }
@@ -384,28 +383,26 @@ void Estimator::restartAfterImuGap(Timestamp t_before, Timestamp t_after) {
   const double gap_s = toSeconds(t_after - t_before);
   std::ostringstream os;
   os << "IMU gap of " << gap_s << " s at t=" << toSeconds(t_before) << " s";
-  std::optional<NavState> warm;
-  std::optional<Mat6> warm_cov;
-  if (cfg_.warm_restart != 0 && gap_s <= cfg_.warm_max_gap_s &&
-      newestWarmState(t_after, &warm, &warm_cov, os)) {
+  WarmStart warm;
+  const bool have_warm = cfg_.warm_restart != 0 && gap_s <= cfg_.warm_max_gap_s &&
+                         newestWarmState(t_after, &warm, os);
+  if (have_warm) {
     // Dead-reckoned across the gap now (on the straight line between the samples either side),
     // so that nothing after the restart needs a sample from before the gap.
-    Preintegrator pre(cfg_.inertial.preintegration, warm->b_a, warm->b_g);
-    pre.integrate(imu_, warm->t_ns, t_after);
-    warm = pre.at(t_after).predict(*warm, cfg_.inertial.gravity_w);
+    Preintegrator pre(cfg_.inertial.preintegration, warm.state.b_a, warm.state.b_g);
+    pre.integrate(imu_, warm.state.t_ns, t_after);
+    warm.state = pre.at(t_after).predict(warm.state, cfg_.inertial.gravity_w);
+    warm.imu_gap_s = gap_s;
   }
-  restartAt(t_after, os.str());
   // The windows after the gap fit their IMU models (GP-IMU's regression, CT-IMU's adaptive Qc)
   // to samples after it only.
   const auto first_after = std::lower_bound(
       imu_.begin(), imu_.end(), t_after, [](const ImuSample& s, Timestamp t) { return s.t_ns < t; });
   imu_.erase(imu_.begin(), first_after);
-  warm_state_ = warm;
-  warm_cov_ = warm_cov;
-  warm_imu_gap_s_ = warm ? gap_s : 0.0;
+  restartAt(t_after, os.str(), have_warm ? &warm : nullptr);
 }
 
-void Estimator::restartAt(Timestamp t_ns, const std::string& why) {
+void Estimator::restartAt(Timestamp t_ns, const std::string& why, const WarmStart* warm) {
   // A failure soon after the previous restart (the same cause met again, or data that cannot
   // be used): the next attempt waits a back-off that doubles each time, so no failure is
   // re-entered at the same time and the restarts per second of data stay bounded.
@@ -434,12 +431,55 @@ void Estimator::restartAt(Timestamp t_ns, const std::string& why) {
   knots_.clear();
   resetProblem();
   initialized_ = false;
-  warm_state_.reset();
-  warm_cov_.reset();
-  warm_imu_gap_s_ = 0;
-  restart_after_ns_ = t_ns;
+  init_->restartAt(t_ns, warm ? std::optional<WarmStart>(*warm) : std::nullopt);
   // Observations before the restart are of no use any more.
   while (!pending_obs_.empty() && pending_obs_.front().t_ns < t_ns) pending_obs_.pop_front();
+}
+
+void Estimator::startWindow(const WindowStart& start) {
+  const NavState& s0 = start.state;
+  resetProblem();
+  knots_.clear();
+  intervals_.clear();
+  model_->setStartTime(s0.t_ns);
+  auto k = makeKnot(arena_);
+  k->index = next_knot_index_++;
+  k->t_ns = s0.t_ns;
+  k->setPose(s0.T_w_b);
+  // Angular rate at t0 from the IMU (bias-corrected) for the CT-IMU twist.
+  Vec3 omega = Vec3::Zero();
+  for (const ImuSample& s : imu_)
+    if (s.t_ns >= s0.t_ns) {
+      omega = s.gyro - s0.b_g;
+      break;
+    }
+  model_->setVelocity(*k, s0.v_w, omega);
+  for (int i = 0; i < 3; ++i) {
+    k->bias[i] = s0.b_a[i];
+    k->bias[3 + i] = s0.b_g[i];
+  }
+  addKnotBlocks(*k);
+  // The prior on the first knot, in tangent coordinates [rho; phi | vel | b_a; b_g], expressed
+  // as a MarginalizationPrior so that the marginalization carries it like any other prior.
+  const int nv = model_->velocitySize();
+  const int n = 6 + nv + 6;
+  const Eigen::MatrixXd J = firstKnotPriorSqrtInformation(start, nv, cfg_);
+  std::vector<BlockSpec> blocks = {{k->T.data(), 7, BlockKind::SE3},
+                                   {k->vel.data(), nv, BlockKind::Euclidean},
+                                   {k->bias.data(), 6, BlockKind::Euclidean}};
+  std::vector<std::vector<double>> x0 = {std::vector<double>(k->T.begin(), k->T.end()),
+                                         std::vector<double>(k->vel.begin(), k->vel.begin() + nv),
+                                         std::vector<double>(k->bias.begin(), k->bias.end())};
+  installPrior(std::make_unique<MarginalizationPrior>(blocks, x0, J, Eigen::VectorXd::Zero(n)));
+  knots_.push_back(std::move(k));
+  initialized_ = true;
+  // Landmarks start afresh; observations before t0 are discarded.
+  landmarks_.clear();
+  feature_to_landmark_.clear();
+  while (!pending_obs_.empty() && pending_obs_.front().t_ns < s0.t_ns) pending_obs_.pop_front();
+  Estimate e;
+  e.state = s0;
+  estimates_.push_back(e);
 }
 
 NavState Estimator::knotState(const Knot& k) const {

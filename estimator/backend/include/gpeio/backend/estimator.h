@@ -29,6 +29,10 @@
 
 namespace gpeio::backend {
 
+class Initializer;
+struct WindowStart;
+struct WarmStart;
+
 /// One output state (the newest knot after its solve, or a requested time inside the newest
 /// interval), with the marginal covariance of [rho; phi] of T_w_b when computed.
 struct Estimate {
@@ -122,24 +126,9 @@ class Estimator {
   void setComputeCovariance(bool on) { compute_cov_ = on; }
 
  private:
-  // estimator_init.cpp
-  bool tryInitialize();
-  /// The warm restart (BackendConfig::warm_restart): the saved state propagated to t0.
-  bool warmRestart(Timestamp t0);
-  /// Sets *low_excitation when the solve collapsed for lack of acceleration (scale unobservable).
-  bool initializeMoving(Timestamp t0, Timestamp t_end, bool* low_excitation);
-  /// Median image motion (px) of the features between their first and last observation in
-  /// [t0, t1] (0 without features).
-  double medianFeatureMotionPx(Timestamp t0, Timestamp t1) const;
-  /// The first knot's prior. Position and yaw get the gauge's init_sigma_position / _yaw, or,
-  /// after a warm restart, the world-frame position covariance and yaw variance given. With
-  /// static_f_b (a static start's mean specific force, body frame) roll and pitch are tied to
-  /// the accelerometer bias through f = R^T g_up + b_a (sigma static_sigma_accel) instead of
-  /// getting sigma_roll_pitch alone.
-  void startWindow(const NavState& s0, double sigma_roll_pitch, double sigma_vel,
-                   double sigma_bg, const Mat3* position_cov_w = nullptr, double yaw_var = 0,
-                   const Vec3* static_f_b = nullptr);
   // estimator.cpp
+  /// A new window from `start`: its first knot with the start's prior.
+  void startWindow(const WindowStart& start);
   void resetProblem();
   bool step();                     ///< adds the next knot; solves every solve_every_knots
   void solveWindow(StepStats st);  ///< solve, gate, check, emit, marginalize
@@ -148,14 +137,13 @@ class Estimator {
   int rejectOutliers();
   bool healthy(std::string* why) const;
   int activeLandmarks() const;  ///< landmarks currently optimised (in the problem)
-  /// Reports `why` and starts again from scratch at t_ns, or later by the back-off
-  /// (BackendConfig::restart_backoff_window_s), which the report then names.
-  void restartAt(Timestamp t_ns, const std::string& why);
+  /// Reports `why` and starts again at t_ns (from `warm` when given, else from scratch), or
+  /// later by the back-off (BackendConfig::restart_backoff_window_s), which the report names.
+  void restartAt(Timestamp t_ns, const std::string& why, const WarmStart* warm = nullptr);
   /// For a warm restart at t: the newest knot's state and pose covariance (when computable),
-  /// with a note appended to `why`; false when the last warm restart was within
+  /// into *w, with a note appended to `why`; false when the last warm restart was within
   /// warm_min_interval_s or the state is not usable.
-  bool newestWarmState(Timestamp t, std::optional<NavState>* s, std::optional<Mat6>* cov,
-                       std::ostream& why) const;
+  bool newestWarmState(Timestamp t, WarmStart* w, std::ostream& why) const;
   /// The IMU has no samples between t_before and t_after: restart after the gap, warm from the
   /// newest knot when the gap is short enough (BackendConfig::imu_gap_sigma_accel).
   void restartAfterImuGap(Timestamp t_before, Timestamp t_after);
@@ -203,17 +191,11 @@ class Estimator {
   int low_vision_knots_ = 0;  // consecutive knots of a full window with too few landmarks
   int unsolved_knots_ = 0;    // knots added since the last solve
   double pending_preint_s_ = 0, pending_total_s_ = 0;  // their time, for the next stats row
-  int init_extra_knots_ = 0;  // initialisation window grown beyond initKnots() (low excitation)
 
   bool initialized_ = false;
-  std::optional<NavState> gt_init_;
-  std::optional<NavState> warm_state_;  // last state before a "vision lost" or IMU-gap restart
-  std::optional<Mat6> warm_cov_;        // its pose covariance (right perturbation), if computed
-  Timestamp last_warm_restart_ns_ = std::numeric_limits<Timestamp>::min();
-  Timestamp restart_after_ns_ = std::numeric_limits<Timestamp>::min();
+  std::unique_ptr<Initializer> init_;  // when and from what the next window starts
   Timestamp last_restart_ns_ = std::numeric_limits<Timestamp>::min();  // its requested time
   Timestamp restart_backoff_ns_ = 0;  // the next rapid failure's back-off (0: none yet)
-  double warm_imu_gap_s_ = 0;  // the IMU gap the warm state is dead-reckoned across (0: none)
 
   ParameterArena arena_;  // before knots_ and landmarks_: they live in it
   std::deque<KnotPtr> knots_;

@@ -1,4 +1,4 @@
-// Estimator initialisation without ground truth.
+// Initializer: the start of a window without ground truth, and the warm restart.
 //
 // Static start (gyro and accelerometer standard deviations below the config thresholds over
 // the first 0.5 s, and the features' median image motion over that time below
@@ -17,15 +17,18 @@
 // expressed as a MarginalizationPrior so it is carried by the marginalization like any other
 // prior. A warm restart is not a new gauge: its position and yaw carry the lost window's pose
 // covariance and the dead reckoning's growth.
+#include "initializer.h"
+
 #include <Eigen/Cholesky>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
+#include <stdexcept>
 #include <utility>
+#include <vector>
 
-#include "gpeio/backend/estimator.h"
 #include "gpeio/inertial/preintegration.h"
 
 namespace gpeio::backend {
@@ -43,43 +46,62 @@ SO3d gravityAlignedRotation(const Vec3& f_b) {
   return SO3d::exp(Vec3(0, 0, -yaw)) * R;
 }
 
+WindowStart makeStart(const NavState& s0, double sigma_roll_pitch, double sigma_vel, double sigma_bg) {
+  WindowStart w;
+  w.state = s0;
+  w.sigma_roll_pitch = sigma_roll_pitch;
+  w.sigma_vel = sigma_vel;
+  w.sigma_bg = sigma_bg;
+  return w;
+}
+
 }  // namespace
 
-bool Estimator::tryInitialize() {
-  if (imu_.empty()) return false;
-  const Timestamp margin = model_->imuMarginNs();
-  Timestamp t0 = std::max(imu_.front().t_ns + margin, restart_after_ns_);
-  if (cfg_.init_mode == InitMode::GroundTruth && gt_init_ && failures_.empty()) {
-    if (gt_init_->t_ns < imu_.front().t_ns + margin)
+void Initializer::restartAt(Timestamp t_ns, std::optional<WarmStart> warm) {
+  restarted_ = true;
+  start_after_ns_ = t_ns;
+  warm_ = std::move(warm);
+}
+
+bool Initializer::warmRestartedWithin(Timestamp t_ns, double seconds) const {
+  return last_warm_restart_ns_ != std::numeric_limits<Timestamp>::min() &&
+         toSeconds(t_ns - last_warm_restart_ns_) < seconds;
+}
+
+std::optional<WindowStart> Initializer::tryStart(const ImuBuffer& imu,
+                                                 const std::deque<FeatureObservation>& obs,
+                                                 Timestamp margin) {
+  if (imu.empty()) return std::nullopt;
+  Timestamp t0 = std::max(imu.front().t_ns + margin, start_after_ns_);
+  if (cfg_.init_mode == InitMode::GroundTruth && gt_init_ && !restarted_) {
+    if (gt_init_->t_ns < imu.front().t_ns + margin)
       throw std::invalid_argument("ground-truth initial state precedes the IMU data (with margin)");
-    if (imu_.back().t_ns < gt_init_->t_ns + margin) return false;
-    startWindow(*gt_init_, 0.01, 0.01, 0.05);
-    return true;
+    if (imu.back().t_ns < gt_init_->t_ns + margin) return std::nullopt;
+    return makeStart(*gt_init_, 0.01, 0.01, 0.05);
   }
-  if (warm_state_) {
+  if (warm_) {
     // Wait until vision is back: 2 min_landmarks distinct features observed after the loss.
     std::set<std::int64_t> ids;
     Timestamp t_back = 0;
-    for (const FeatureObservation& o : pending_obs_) {
+    for (const FeatureObservation& o : obs) {
       if (o.t_ns < t0) continue;
       if (ids.empty()) t_back = o.t_ns;
       ids.insert(o.feature_id);
       if (static_cast<int>(ids.size()) >= 2 * cfg_.min_landmarks) break;
     }
-    if (static_cast<int>(ids.size()) < 2 * cfg_.min_landmarks) return false;
-    const Timestamp t_warm = std::max({t0, warm_state_->t_ns, t_back});
-    if (toSeconds(t_warm - warm_state_->t_ns) <= cfg_.warm_max_gap_s) return warmRestart(t_warm);
-    warm_state_.reset();  // too long without vision: the dead-reckoned state is not trusted
-    warm_imu_gap_s_ = 0;
-    warm_cov_.reset();
+    if (static_cast<int>(ids.size()) < 2 * cfg_.min_landmarks) return std::nullopt;
+    const Timestamp t_warm = std::max({t0, warm_->state.t_ns, t_back});
+    if (toSeconds(t_warm - warm_->state.t_ns) <= cfg_.warm_max_gap_s)
+      return warmStart(imu, t_warm, margin);
+    warm_.reset();  // too long without vision: the dead-reckoned state is not trusted
   }
   const int init_knots = cfg_.initKnots(), init_max_knots = cfg_.initMaxKnots();
-  const Timestamp t_end = t0 + (init_knots + init_extra_knots_) * cfg_.knot_dt_ns;
-  if (imu_.back().t_ns < t_end + margin) return false;
+  const Timestamp t_end = t0 + (init_knots + extra_knots_) * cfg_.knot_dt_ns;
+  if (imu.back().t_ns < t_end + margin) return std::nullopt;
   // Static check on the first 0.5 s.
   Vec3 mg = Vec3::Zero(), ma = Vec3::Zero(), sg = Vec3::Zero(), sa = Vec3::Zero();
   int n = 0;
-  for (const ImuSample& s : imu_) {
+  for (const ImuSample& s : imu) {
     if (s.t_ns < t0 || s.t_ns > t0 + kSToNs / 2) continue;
     mg += s.gyro;
     ma += s.accel;
@@ -87,14 +109,14 @@ bool Estimator::tryInitialize() {
     sa += s.accel.cwiseAbs2();
     ++n;
   }
-  if (n < 10) return false;
+  if (n < 10) return std::nullopt;
   mg /= n;
   ma /= n;
   const double gyro_std = std::sqrt(std::max(0.0, (sg / n - mg.cwiseAbs2()).maxCoeff()));
   const double acc_std = std::sqrt(std::max(0.0, (sa / n - ma.cwiseAbs2()).maxCoeff()));
   // A constant-velocity start looks static to the IMU: the features must not move either.
   if (gyro_std < cfg_.static_gyro_std && acc_std < cfg_.static_accel_std &&
-      medianFeatureMotionPx(t0, t0 + kSToNs / 2) < cfg_.static_max_flow_px) {
+      medianFeatureMotionPx(obs, t0, t0 + kSToNs / 2) < cfg_.static_max_flow_px) {
     NavState s0;
     s0.t_ns = t0;
     s0.T_w_b = SE3d(gravityAlignedRotation(ma), Vec3::Zero());
@@ -103,28 +125,30 @@ bool Estimator::tryInitialize() {
     // The mean specific force's magnitude beyond |g| is the vertical accelerometer bias; its
     // direction gave the tilt, which is off by the horizontal bias / g, tied to it in the prior.
     if (tie) s0.b_a = (ma.norm() - cfg_.inertial.gravity_w.norm()) * ma.normalized();
-    startWindow(s0, 0.02, 0.05, 0.005, nullptr, 0, tie ? &ma : nullptr);
-    return true;
+    WindowStart w = makeStart(s0, 0.02, 0.05, 0.005);
+    if (tie) w.static_f_b = ma;
+    return w;
   }
   bool low_excitation = false;
-  if (initializeMoving(t0, t_end, &low_excitation)) {
-    init_extra_knots_ = 0;
-    return true;
+  if (auto w = movingStart(imu, obs, t0, t_end, &low_excitation)) {
+    extra_knots_ = 0;
+    return w;
   }
   // Too little acceleration for the metric scale: use a longer window from the same start
   // (up to init_max_window_s). Otherwise (too few features yet) slide the window forward.
-  if (low_excitation && init_knots + init_extra_knots_ < init_max_knots) {
-    init_extra_knots_ = std::min(init_extra_knots_ + init_knots / 2, init_max_knots - init_knots);
-    return false;
+  if (low_excitation && init_knots + extra_knots_ < init_max_knots) {
+    extra_knots_ = std::min(extra_knots_ + init_knots / 2, init_max_knots - init_knots);
+    return std::nullopt;
   }
-  init_extra_knots_ = 0;
-  restart_after_ns_ = t0 + cfg_.knot_dt_ns;
-  return false;
+  extra_knots_ = 0;
+  start_after_ns_ = t0 + cfg_.knot_dt_ns;
+  return std::nullopt;
 }
 
-double Estimator::medianFeatureMotionPx(Timestamp t0, Timestamp t1) const {
+double Initializer::medianFeatureMotionPx(const std::deque<FeatureObservation>& obs, Timestamp t0,
+                                          Timestamp t1) const {
   std::map<std::int64_t, std::pair<Eigen::Vector2d, Eigen::Vector2d>> first_last;
-  for (const FeatureObservation& o : pending_obs_) {
+  for (const FeatureObservation& o : obs) {
     if (o.t_ns < t0 || o.t_ns > t1) continue;
     auto it = first_last.find(o.feature_id);
     if (it == first_last.end())
@@ -139,14 +163,17 @@ double Estimator::medianFeatureMotionPx(Timestamp t0, Timestamp t1) const {
   return d[d.size() / 2] * cfg_.triangulation.focal_px;
 }
 
-bool Estimator::initializeMoving(Timestamp t0, Timestamp t_end, bool* low_excitation) {
+std::optional<WindowStart> Initializer::movingStart(const ImuBuffer& imu,
+                                                    const std::deque<FeatureObservation>& obs,
+                                                    Timestamp t0, Timestamp t_end,
+                                                    bool* low_excitation) const {
   *low_excitation = false;
   PreintegrationConfig pc = cfg_.inertial.preintegration;
   Preintegrator pre(pc, Vec3::Zero(), Vec3::Zero());
-  pre.integrate(imu_, t0, t_end);
+  pre.integrate(imu, t0, t_end);
   // Collect observations per feature inside [t0, t_end] (sub-sampled to ~20 Hz per feature).
   std::map<std::int64_t, std::vector<const FeatureObservation*>> tracks;
-  for (const FeatureObservation& o : pending_obs_) {
+  for (const FeatureObservation& o : obs) {
     if (o.t_ns < t0 || o.t_ns >= t_end) continue;
     auto& v = tracks[o.feature_id];
     if (v.empty() || o.t_ns - v.back()->t_ns >= cfg_.knot_dt_ns) v.push_back(&o);
@@ -154,7 +181,7 @@ bool Estimator::initializeMoving(Timestamp t0, Timestamp t_end, bool* low_excita
   std::vector<std::int64_t> ids;
   for (auto& [id, v] : tracks)
     if (v.size() >= 5) ids.push_back(id);
-  if (ids.size() < 8) return false;
+  if (ids.size() < 8) return std::nullopt;
   if (ids.size() > 40) ids.resize(40);
   const Mat3 R_b_c = cfg_.calib.T_b_c.rotationMatrix();
   const Vec3 p_b_c = cfg_.calib.T_b_c.translation();
@@ -229,10 +256,10 @@ bool Estimator::initializeMoving(Timestamp t0, Timestamp t_end, bool* low_excita
   for (int pass = 0; pass < 2; ++pass) {
     const double cond = solve(nullptr, &v0, &g0);
     if (!(cond < 1e8) || !g0.allFinite() || std::abs(g0.norm() - gnorm) > 0.3 * gnorm)
-      return false;
+      return std::nullopt;
     g0 = g0.normalized() * gnorm;
     solve(&g0, &v0, nullptr);
-    if (!v0.allFinite() || v0.norm() > cfg_.max_speed) return false;
+    if (!v0.allFinite() || v0.norm() > cfg_.max_speed) return std::nullopt;
     // With too little acceleration the metric scale is not observable and the solve collapses
     // towards v0 = 0 with every landmark at the camera (zero depth). Require the landmarks to
     // lie in front of the camera at a plausible depth along their first ray; otherwise wait
@@ -242,7 +269,7 @@ bool Estimator::initializeMoving(Timestamp t0, Timestamp t_end, bool* low_excita
     std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
     if (!(sorted[sorted.size() / 2] > cfg_.init_min_median_depth_m)) {
       *low_excitation = true;
-      return false;
+      return std::nullopt;
     }
     for (size_t li = 0; li < ids.size(); ++li)
       w[li] = 1.0 / std::max(depth[li], cfg_.init_min_median_depth_m);
@@ -253,27 +280,25 @@ bool Estimator::initializeMoving(Timestamp t0, Timestamp t_end, bool* low_excita
   s0.t_ns = t0;
   s0.T_w_b = SE3d(R_w_b0, Vec3::Zero());
   s0.v_w = R_w_b0 * v0;
-  startWindow(s0, cfg_.init_sigma_tilt_moving, 0.3, 0.02);
-  return true;
+  return makeStart(s0, cfg_.init_sigma_tilt_moving, 0.3, 0.02);
 }
 
-bool Estimator::warmRestart(Timestamp t0) {
-  const Timestamp margin = model_->imuMarginNs();
-  if (imu_.back().t_ns < t0 + margin) return false;
-  NavState s = *warm_state_;
+std::optional<WindowStart> Initializer::warmStart(const ImuBuffer& imu, Timestamp t0,
+                                                  Timestamp margin) {
+  if (imu.back().t_ns < t0 + margin) return std::nullopt;
+  const WarmStart warm = *std::exchange(warm_, std::nullopt);
+  NavState s = warm.state;
   if (t0 > s.t_ns) {
     // Dead-reckon the saved state to t0 with its biases.
     Preintegrator pre(cfg_.inertial.preintegration, s.b_a, s.b_g);
-    pre.integrate(imu_, s.t_ns, t0);
+    pre.integrate(imu, s.t_ns, t0);
     s = pre.at(t0).predict(s, cfg_.inertial.gravity_w);
   }
-  const std::optional<Mat6> cov = warm_cov_;
-  const double gap_s = toSeconds(t0 - warm_state_->t_ns);
-  const Mat3 R_saved = warm_state_->T_w_b.rotationMatrix();
-  warm_state_.reset();
-  warm_cov_.reset();
-  const double g = std::exchange(warm_imu_gap_s_, 0.0);  // the IMU gap crossed, if any
-  if (!s.T_w_b.translation().allFinite() || !s.v_w.allFinite()) return false;
+  const std::optional<Mat6>& cov = warm.pose_cov;
+  const double gap_s = toSeconds(t0 - warm.state.t_ns);
+  const Mat3 R_saved = warm.state.T_w_b.rotationMatrix();
+  const double g = warm.imu_gap_s;  // the IMU gap crossed, if any
+  if (!s.T_w_b.translation().allFinite() || !s.v_w.allFinite()) return std::nullopt;
   last_warm_restart_ns_ = t0;
   // Position and yaw are not the gauge here: they carry the drift of the window that lost
   // vision (its last pose covariance, in the world frame) and of the dead reckoning since
@@ -281,7 +306,7 @@ bool Estimator::warmRestart(Timestamp t0) {
   const double grow_p = gap_s * cfg_.warm_sigma_velocity, grow_yaw = gap_s * cfg_.warm_sigma_bg;
   const double sp = cfg_.init_sigma_position, sy = cfg_.init_sigma_yaw;
   // Across an IMU gap g the dead reckoning follows the straight line between the samples either
-  // side; the true motion leaves it by imu_gap_sigma_accel / _rate (backend_config.h).
+  // side; the true motion leaves it by imu_gap_sigma_accel / _rate (backend README, section 6).
   const double gap_p = 0.5 * cfg_.imu_gap_sigma_accel * g * g, gap_v = cfg_.imu_gap_sigma_accel * g;
   const double gap_r = cfg_.imu_gap_sigma_rate * g;
   Mat3 P_pos = Mat3::Identity() * (sp * sp + grow_p * grow_p + gap_p * gap_p);
@@ -291,56 +316,33 @@ bool Estimator::warmRestart(Timestamp t0) {
     P_pos += R_saved * cov->topLeftCorner<3, 3>() * R_saved.transpose();
     var_yaw += (R_saved * cov->bottomRightCorner<3, 3>() * R_saved.transpose())(2, 2);
   }
-  startWindow(s, std::hypot(cfg_.warm_sigma_tilt, gap_r), std::hypot(cfg_.warm_sigma_velocity, gap_v),
-              cfg_.warm_sigma_bg, &P_pos, var_yaw);
-  return true;
+  WindowStart w = makeStart(s, std::hypot(cfg_.warm_sigma_tilt, gap_r),
+                            std::hypot(cfg_.warm_sigma_velocity, gap_v), cfg_.warm_sigma_bg);
+  w.position_cov_w = P_pos;
+  w.yaw_var = var_yaw;
+  return w;
 }
 
-void Estimator::startWindow(const NavState& s0, double sigma_roll_pitch, double sigma_vel,
-                            double sigma_bg, const Mat3* position_cov_w, double yaw_var,
-                            const Vec3* static_f_b) {
-  resetProblem();
-  knots_.clear();
-  intervals_.clear();
-  model_->setStartTime(s0.t_ns);
-  auto k = makeKnot(arena_);
-  k->index = next_knot_index_++;
-  k->t_ns = s0.t_ns;
-  k->setPose(s0.T_w_b);
-  // Angular rate at t0 from the IMU (bias-corrected) for the CT-IMU twist.
-  Vec3 omega = Vec3::Zero();
-  for (const ImuSample& s : imu_)
-    if (s.t_ns >= s0.t_ns) {
-      omega = s.gyro - s0.b_g;
-      break;
-    }
-  model_->setVelocity(*k, s0.v_w, omega);
-  for (int i = 0; i < 3; ++i) {
-    k->bias[i] = s0.b_a[i];
-    k->bias[3 + i] = s0.b_g[i];
-  }
-  addKnotBlocks(*k);
-  // Prior on the first knot, in tangent coordinates [rho; phi | vel | b_a; b_g].
-  const int nv = model_->velocitySize();
+Eigen::MatrixXd firstKnotPriorSqrtInformation(const WindowStart& s, int nv, const BackendConfig& cfg) {
   const int n = 6 + nv + 6;
   Eigen::MatrixXd J = Eigen::MatrixXd::Zero(n, n);
-  const Mat3 R0 = s0.T_w_b.rotationMatrix();
+  const Mat3 R0 = s.state.T_w_b.rotationMatrix();
   // World position R0 rho, whitened: by 1 / init_sigma_position, or by L^-1 with L L^T the
   // given covariance.
   Eigen::LLT<Mat3> llt_pos;
-  if (position_cov_w) llt_pos.compute(*position_cov_w);
-  if (position_cov_w && llt_pos.info() == Eigen::Success)
+  if (s.position_cov_w) llt_pos.compute(*s.position_cov_w);
+  if (s.position_cov_w && llt_pos.info() == Eigen::Success)
     J.block<3, 3>(0, 0) = llt_pos.matrixL().solve(R0);
   else
-    J.block<3, 3>(0, 0) = R0 / cfg_.init_sigma_position;
-  const double sigma_yaw = yaw_var > 0 ? std::sqrt(yaw_var) : cfg_.init_sigma_yaw;
-  const Eigen::Vector3d w_rot(1 / sigma_roll_pitch, 1 / sigma_roll_pitch, 1 / sigma_yaw);
+    J.block<3, 3>(0, 0) = R0 / cfg.init_sigma_position;
+  const double sigma_yaw = s.yaw_var > 0 ? std::sqrt(s.yaw_var) : cfg.init_sigma_yaw;
+  const Eigen::Vector3d w_rot(1 / s.sigma_roll_pitch, 1 / s.sigma_roll_pitch, 1 / sigma_yaw);
   J.block<3, 3>(3, 3) = w_rot.asDiagonal() * R0;                            // world roll/pitch/yaw
-  J.block(6, 6, nv, nv) = Eigen::MatrixXd::Identity(nv, nv) / sigma_vel;
-  if (nv == 6) J.block<3, 3>(9, 9) = Mat3::Identity() / cfg_.init_sigma_omega;
-  J.block<3, 3>(6 + nv, 6 + nv) = Mat3::Identity() / cfg_.init_sigma_ba;
-  J.block<3, 3>(9 + nv, 9 + nv) = Mat3::Identity() / sigma_bg;
-  if (static_f_b) {
+  J.block(6, 6, nv, nv) = Eigen::MatrixXd::Identity(nv, nv) / s.sigma_vel;
+  if (nv == 6) J.block<3, 3>(9, 9) = Mat3::Identity() / cfg.init_sigma_omega;
+  J.block<3, 3>(6 + nv, 6 + nv) = Mat3::Identity() / cfg.init_sigma_ba;
+  J.block<3, 3>(9 + nv, 9 + nv) = Mat3::Identity() / s.sigma_bg;
+  if (s.static_f_b) {
     // Static start: f = R^T g_up + b_a with R = R0 Exp(phi) gives
     //   f - f0 = [R0^T g_up]x phi + d b_a    (to first order; f0 = R0^T g_up + b_a0 = f),
     // three rows of sigma static_sigma_accel in place of the roll and pitch rows. The tilt's
@@ -352,31 +354,16 @@ void Estimator::startWindow(const NavState& s0, double sigma_roll_pitch, double 
     Jr.row(3).setZero();
     Jr.row(4).setZero();
     Jr.bottomRows(3).setZero();
-    const Vec3 g_up_b = R0.transpose() * (-cfg_.inertial.gravity_w);
-    Jr.block<3, 3>(n, 3) = hat<double>(g_up_b) / cfg_.static_sigma_accel;
-    Jr.block<3, 3>(n, 6 + nv) = Mat3::Identity() / cfg_.static_sigma_accel;
+    const Vec3 g_up_b = R0.transpose() * (-cfg.inertial.gravity_w);
+    Jr.block<3, 3>(n, 3) = hat<double>(g_up_b) / cfg.static_sigma_accel;
+    Jr.block<3, 3>(n, 6 + nv) = Mat3::Identity() / cfg.static_sigma_accel;
     const Eigen::MatrixXd H = Jr.transpose() * Jr;
     const Eigen::LLT<Eigen::MatrixXd> llt(H);
     if (llt.info() != Eigen::Success)
-      throw std::logic_error("startWindow: the static start's prior is not positive definite");
+      throw std::logic_error("the static start's first-knot prior is not positive definite");
     J = llt.matrixU();
   }
-  std::vector<BlockSpec> blocks = {{k->T.data(), 7, BlockKind::SE3},
-                                   {k->vel.data(), nv, BlockKind::Euclidean},
-                                   {k->bias.data(), 6, BlockKind::Euclidean}};
-  std::vector<std::vector<double>> x0 = {std::vector<double>(k->T.begin(), k->T.end()),
-                                         std::vector<double>(k->vel.begin(), k->vel.begin() + nv),
-                                         std::vector<double>(k->bias.begin(), k->bias.end())};
-  installPrior(std::make_unique<MarginalizationPrior>(blocks, x0, J, Eigen::VectorXd::Zero(n)));
-  knots_.push_back(std::move(k));
-  initialized_ = true;
-  // Landmarks start afresh; observations before t0 are discarded.
-  landmarks_.clear();
-  feature_to_landmark_.clear();
-  while (!pending_obs_.empty() && pending_obs_.front().t_ns < s0.t_ns) pending_obs_.pop_front();
-  Estimate e;
-  e.state = s0;
-  estimates_.push_back(e);
+  return J;
 }
 
 }  // namespace gpeio::backend
