@@ -273,8 +273,7 @@ void Estimator::solveWindow(StepStats st) {
   st.t_cov_s = secondsSince(t_cov);
 
   const auto t_marg = std::chrono::steady_clock::now();
-  if (static_cast<int>(knots_.size()) > cfg_.window_knots)
-    marginalizeOldest(static_cast<int>(knots_.size()) - cfg_.window_knots);
+  marginalizeOldest();
   st.t_marg_s = secondsSince(t_marg);
   trimBuffers();
 

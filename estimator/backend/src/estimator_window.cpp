@@ -1,19 +1,8 @@
 // Estimator: landmarks (attachment of observations, triangulation, removal) and the
 // marginalization of the oldest knot.
 //
-// Marginalization strategy. When the oldest knot k0 leaves the window, the factors that
-// touch it are the prior of the previous marginalization, the motion factors of [k0, k1] and
-// the projection factors of observations inside [k0, k1]. Every landmark with an observation
-// in [k0, k1] is marginalized together with k0, with ALL its observations: the vision
-// information that ties the old trajectory to the current window is kept in the prior (without
-// it the window's orientation would drift like the gyro alone). The prior therefore couples
-// the knots that observed those landmarks, while the landmark block of the Hessian stays
-// block-diagonal (each landmark is still eliminated independently by the Schur step). Later
-// observations of a marginalized feature start a new landmark. The prior's Jacobian is fixed at
-// the marginalization point (first-estimate linearisation of the prior). The alternatives
-// measured and not adopted (first-estimate Jacobians on the other factors, an observation
-// horizon, low-parallax landmarks kept out of or in the prior, inverse depth) are in
-// reports/backend/what_did_not_work.md.
+// The marginalization policy (what leaves, when) is MarginalizationPolicy's
+// (marginalization_policy.h); the Marginalizer does the Schur algebra.
 #include <algorithm>
 #include <cmath>
 #include <utility>
@@ -21,6 +10,7 @@
 
 #include "gpeio/backend/estimator.h"
 #include "gpeio/backend/triangulation.h"
+#include "marginalization_policy.h"
 
 namespace gpeio::backend {
 
@@ -202,11 +192,12 @@ bool Estimator::poseCovariances(const std::vector<const Knot*>& wanted,
   return true;
 }
 
-void Estimator::marginalizeOldest(int n) {
-  n = std::min<int>(n, static_cast<int>(knots_.size()) - 1);
+void Estimator::marginalizeOldest() {
+  const std::int64_t first_interval = intervals_.empty() ? 0 : intervals_.front().index;
+  const MarginalizationPlan plan = MarginalizationPolicy(cfg_.window_knots)
+                                       .plan(static_cast<int>(knots_.size()), first_interval, landmarks_);
+  const int n = plan.knots;
   if (n <= 0) return;
-  const std::int64_t first_iv = intervals_.front().index, end_iv = first_iv + n;
-  auto leaving = [&](const Observation& o) { return o.interval >= first_iv && o.interval < end_iv; };
   Marginalizer m(denseFactorization());
   for (auto& k : knots_) declareKnot(m, *k);
   std::set<double*> remove;
@@ -215,15 +206,10 @@ void Estimator::marginalizeOldest(int n) {
   addPriorTo(m);
   for (int i = 0; i < n; ++i)
     for (const FactorSpec& f : intervals_[i].motion_specs) m.addResidual(f.cost, f.loss, f.blocks);
-
-  // Every landmark with an observation in the leaving intervals goes into the prior with all
-  // its observations; later observations of its feature start a new landmark.
-  std::vector<std::int64_t> marginalized;
   std::set<double*> points;
-  for (auto& [key, l] : landmarks_) {
-    if (!l.in_problem || std::none_of(l.obs.begin(), l.obs.end(), leaving)) continue;
+  for (std::int64_t key : plan.into_prior) {
+    const Landmark& l = landmarks_.at(key);
     addLandmarkTo(m, l, &remove, &points);
-    marginalized.push_back(key);
     if (const auto e = relativeDepthError(l)) depth_errors_.marginalized.add(*e);
   }
   std::unique_ptr<MarginalizationPrior> next = m.marginalize(remove, points);
@@ -231,7 +217,7 @@ void Estimator::marginalizeOldest(int n) {
   // Remove the marginalized landmarks and the leaving knots; every residual touching them goes
   // too (the old prior always touches the oldest knot: it was created when that knot was the
   // oldest kept one).
-  for (std::int64_t key : marginalized) {
+  for (std::int64_t key : plan.into_prior) {
     feature_to_landmark_.erase(landmarks_.at(key).feature_id);
     removeLandmark(key);
   }
@@ -245,17 +231,15 @@ void Estimator::marginalizeOldest(int n) {
     problem_->RemoveParameterBlock(knots_[i]->vel.data());
     problem_->RemoveParameterBlock(knots_[i]->bias.data());
   }
-  // Landmarks not in the problem lose their observations of the leaving intervals.
-  for (auto it = landmarks_.begin(); it != landmarks_.end();) {
-    auto& obs = it->second.obs;
-    obs.erase(std::remove_if(obs.begin(), obs.end(), leaving), obs.end());
-    if (obs.empty()) {
-      feature_to_landmark_.erase(it->second.feature_id);
-      if (it->second.in_problem) problem_->RemoveParameterBlock(it->second.p_w.data());
-      it = landmarks_.erase(it);
-    } else {
-      ++it;
-    }
+  // The other landmarks lose their observations of the leaving intervals.
+  const auto leaving = [&plan](const Observation& o) { return plan.leaves(o); };
+  for (auto& [key, l] : landmarks_)
+    l.obs.erase(std::remove_if(l.obs.begin(), l.obs.end(), leaving), l.obs.end());
+  for (std::int64_t key : plan.dropped) {
+    Landmark& l = landmarks_.at(key);
+    feature_to_landmark_.erase(l.feature_id);
+    if (l.in_problem) problem_->RemoveParameterBlock(l.p_w.data());
+    landmarks_.erase(key);
   }
   for (int i = 0; i < n; ++i) {
     intervals_.pop_front();

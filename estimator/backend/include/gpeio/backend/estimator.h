@@ -169,7 +169,8 @@ class Estimator {
   /// points (both eliminated: each landmark's block is independent of the others').
   void addLandmarkTo(Marginalizer& m, const Landmark& l, std::set<double*>* remove,
                      std::set<double*>* points) const;
-  void marginalizeOldest(int n);  ///< the n oldest knots at once
+  /// The knots, landmarks and observations the MarginalizationPolicy says leave, at once.
+  void marginalizeOldest();
   void installPrior(std::unique_ptr<MarginalizationPrior> prior);  ///< replaces the current one
   void removePrior();
   /// Marginal covariances of the poses of `knots` (all in the window), in their order.
