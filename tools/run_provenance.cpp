@@ -80,13 +80,17 @@ json backendConfigJson(const backend::BackendConfig& c) {
   j["method"] = backend::methodName(c.method);
   GPEIO_FIELD(knot_dt_ns) GPEIO_FIELD(window_knots) GPEIO_FIELD(landmark_truth_init)
   j["inertial"] = inertialJson(c.inertial);
-  j["gp"] = gpJson(c.gp);
+  j["gp"] = gpJson(c.gp_imu.preint);
   j["calib"] = calibJson(c.calib);
   GPEIO_FIELD(pixel_sigma) GPEIO_FIELD(whiten_distortion) GPEIO_FIELD(huber_px)
-  GPEIO_FIELD(preint_pose_uncertainty) GPEIO_FIELD(gp_visual_bias_jacobian)
-  GPEIO_FIELD(gp_visual_bias_jacobian_start_s) GPEIO_FIELD(ct_segment_cache)
-  GPEIO_FIELD(ct_interp_uncertainty)
-  GPEIO_FIELD(ct_interp_shared) GPEIO_FIELD(max_obs_per_interval) GPEIO_FIELD(obs_corr_share)
+  // The per-twin sub-structs' fields under their setting keys, as before the sub-structs.
+  j["preint_pose_uncertainty"] = c.gp_imu.preint_pose_uncertainty;
+  j["gp_visual_bias_jacobian"] = c.gp_imu.visual_bias_jacobian;
+  j["gp_visual_bias_jacobian_start_s"] = c.gp_imu.visual_bias_jacobian_start_s;
+  j["ct_segment_cache"] = c.ct_imu.segment_cache;
+  j["ct_interp_uncertainty"] = c.ct_imu.interp_uncertainty;
+  j["ct_interp_shared"] = c.ct_imu.interp_shared;
+  GPEIO_FIELD(max_obs_per_interval) GPEIO_FIELD(obs_corr_share)
   GPEIO_FIELD(obs_corr_time_s) GPEIO_FIELD(chi2_gate)
   GPEIO_FIELD(max_outliers_per_track)
   j["triangulation"] = triangulationJson(c.triangulation);

@@ -268,7 +268,7 @@ TEST(Estimator, CtInterpSharedCountsEachLandmarksObservationsInTheInterval) {
     auto cfg = sc.cfg;
     cfg.init_mode = backend::InitMode::GroundTruth;
     cfg.max_obs_per_interval = max_obs;
-    cfg.ct_interp_shared = shared;
+    cfg.ct_imu.interp_shared = shared;
     backend::Estimator est(cfg);
     est.setComputeCovariance(true);
     return test::runScenario(sc, est, true);
@@ -432,8 +432,8 @@ TEST(Estimator, SolveCadenceAndBiasBlockGiveTheSameKnotsAndAccuracy) {
     auto cfg = sc.cfg;
     cfg.init_mode = backend::InitMode::GroundTruth;
     cfg.solve_every_knots = variant == 1 ? 1 : 4;
-    cfg.gp_visual_bias_jacobian = variant == 2;
-    cfg.gp_visual_bias_jacobian_start_s = variant == 3 ? 1.5 : 0.0;
+    cfg.gp_imu.visual_bias_jacobian = variant == 2;
+    cfg.gp_imu.visual_bias_jacobian_start_s = variant == 3 ? 1.5 : 0.0;
     backend::Estimator est(cfg);
     est.setComputeCovariance(true);
     outs.push_back(test::runScenario(sc, est, true));
@@ -524,8 +524,8 @@ TEST(Estimator, RejectsBadInput) {
       {"inertial.wnoa.adaptive.window_s", [](auto& c) { c.inertial.wnoa.adaptive.window_s = 0; }},
       {"inertial.wnoa.adaptive.lag_s", [](auto& c) { c.inertial.wnoa.adaptive.lag_s = -0.01; }},
       {"inertial.wnoa.adaptive.lag_s", [](auto& c) { c.inertial.wnoa.adaptive.lag_s = 0.3; }},
-      {"ct_interp_uncertainty", [](auto& c) { c.ct_interp_uncertainty = -1; }},
-      {"gp_visual_bias_jacobian_start_s", [](auto& c) { c.gp_visual_bias_jacobian_start_s = -1; }},
+      {"ct_interp_uncertainty", [](auto& c) { c.ct_imu.interp_uncertainty = -1; }},
+      {"gp_visual_bias_jacobian_start_s", [](auto& c) { c.gp_imu.visual_bias_jacobian_start_s = -1; }},
       // without the ground-truth initialisation
       {"landmark_truth_init", [](auto& c) { c.landmark_truth_init = true; }},
       {"initial_trust_region_radius", [](auto& c) { c.initial_trust_region_radius = 0; }},
@@ -561,7 +561,7 @@ TEST(Estimator, RejectsBadInput) {
       {"prior_rows_per_factor", [](auto& c) { c.prior_rows_per_factor = 0; }},
       {"max_obs_per_interval", [](auto& c) { c.max_obs_per_interval = 0; }},
       {"gp_visual_bias_jacobian_start_s",
-       [](auto& c) { c.gp_visual_bias_jacobian_start_s = std::numeric_limits<double>::infinity(); }},
+       [](auto& c) { c.gp_imu.visual_bias_jacobian_start_s = std::numeric_limits<double>::infinity(); }},
       {"triangulation.min_parallax_deg", [](auto& c) { c.triangulation.min_parallax_deg = -1; }},
       {"triangulation.max_depth_m", [](auto& c) { c.triangulation.max_depth_m = 0.01; }},
       {"triangulation.gauss_newton_iterations",
@@ -593,14 +593,14 @@ TEST(Estimator, RejectsBadInput) {
        [](auto& c) { c.inertial.preintegration.noise.rate_hz = std::numeric_limits<double>::infinity(); }},
       {"inertial.gravity_w", [](auto& c) { c.inertial.gravity_w.z() = std::nan(""); }},
       {"inertial.wnoa.adaptive.scale", [](auto& c) { c.inertial.wnoa.adaptive.scale = -1; }},
-      {"gp.state_freq_hz", [](auto& c) { c.gp.state_freq_hz = 0; }},
-      {"gp.lengthscale_factor", [](auto& c) { c.gp.lengthscale_factor = std::nan(""); }},
-      {"gp.overlap_states", [](auto& c) { c.gp.overlap_states = 1; }},
-      {"gp.max_iterations", [](auto& c) { c.gp.max_iterations = 0; }},
-      {"gp.tolerance_rad", [](auto& c) { c.gp.tolerance_rad = 0; }},
-      {"gp.prior_weight", [](auto& c) { c.gp.prior_weight = -1; }},
-      {"gp.jitter", [](auto& c) { c.gp.jitter = std::numeric_limits<double>::infinity(); }},
-      {"gp.cache_capacity", [](auto& c) { c.gp.cache_capacity = 0; }},
+      {"gp_imu.preint.state_freq_hz", [](auto& c) { c.gp_imu.preint.state_freq_hz = 0; }},
+      {"gp_imu.preint.lengthscale_factor", [](auto& c) { c.gp_imu.preint.lengthscale_factor = std::nan(""); }},
+      {"gp_imu.preint.overlap_states", [](auto& c) { c.gp_imu.preint.overlap_states = 1; }},
+      {"gp_imu.preint.max_iterations", [](auto& c) { c.gp_imu.preint.max_iterations = 0; }},
+      {"gp_imu.preint.tolerance_rad", [](auto& c) { c.gp_imu.preint.tolerance_rad = 0; }},
+      {"gp_imu.preint.prior_weight", [](auto& c) { c.gp_imu.preint.prior_weight = -1; }},
+      {"gp_imu.preint.jitter", [](auto& c) { c.gp_imu.preint.jitter = std::numeric_limits<double>::infinity(); }},
+      {"gp_imu.preint.cache_capacity", [](auto& c) { c.gp_imu.preint.cache_capacity = 0; }},
   };
   for (const auto& [what, set] : invalid) {
     backend::BackendConfig cfg = sc.cfg;

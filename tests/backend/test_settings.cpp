@@ -170,15 +170,15 @@ TEST(BackendSettings, ToolsReadmeReferenceIsTheGeneratedTable) {
 TEST(BackendProfiles, PaperSetsExactlyTheFixedQcPixelNoiseAndCeresTrustRegion) {
   const std::vector<std::string> expected = {"inertial.wnoa.adaptive.enabled=0",
                                              "ct_interp_uncertainty=0",
-                                             "preint_pose_uncertainty=0",
+                                             "gp_imu.preint_pose_uncertainty=0",
                                              "initial_trust_region_radius=1e4"};
   EXPECT_EQ(profileAssignments("paper"), expected);
   BackendConfig c;
   const BackendConfig d;
   applyProfile(c, "paper");
   EXPECT_FALSE(c.inertial.wnoa.adaptive.enabled);
-  EXPECT_EQ(c.ct_interp_uncertainty, 0.0);
-  EXPECT_FALSE(c.preint_pose_uncertainty);
+  EXPECT_EQ(c.ct_imu.interp_uncertainty, 0.0);
+  EXPECT_FALSE(c.gp_imu.preint_pose_uncertainty);
   EXPECT_EQ(c.initial_trust_region_radius, 1e4);
   for (const Setting& s : backendSettings()) {
     if (s.key != "ct_interp_uncertainty" && s.key != "initial_trust_region_radius") {

@@ -214,20 +214,20 @@ std::vector<Setting> makeSettings() {
   t.push_back(GPEIO_BOOL("landmark_truth_init", landmark_truth_init,
                          "diagnosis only, with gpeio run --landmark-truth: a triangulated landmark starts at its true point"));
   // GP-IMU
-  t.push_back(GPEIO_BOOL("gp_visual_bias_jacobian", gp_visual_bias_jacobian,
+  t.push_back(GPEIO_BOOL("gp_visual_bias_jacobian", gp_imu.visual_bias_jacobian,
                          "GP-IMU: 1 = projection factors also optimise the knot bias throughout (1.5x the CPU)"));
-  t.push_back(GPEIO_NUM("gp_visual_bias_jacobian_start_s", gp_visual_bias_jacobian_start_s,
+  t.push_back(GPEIO_NUM("gp_visual_bias_jacobian_start_s", gp_imu.visual_bias_jacobian_start_s,
                         "GP-IMU: projection factors optimise the knot bias this long after each (re)start, s", kNonNegative));
-  t.push_back(GPEIO_NUM("gp_state_freq_hz", gp.state_freq_hz, "GP-IMU: latent states of the GP preintegration per second (clamped to the IMU rate), Hz", kPositive));
-  t.push_back(GPEIO_NUM("gp_lengthscale_factor", gp.lengthscale_factor,
+  t.push_back(GPEIO_NUM("gp_state_freq_hz", gp_imu.preint.state_freq_hz, "GP-IMU: latent states of the GP preintegration per second (clamped to the IMU rate), Hz", kPositive));
+  t.push_back(GPEIO_NUM("gp_lengthscale_factor", gp_imu.preint.lengthscale_factor,
                         "GP-IMU: the GP's lengthscale in latent-state spacings (l = factor / state frequency)", kPositive));
-  t.push_back(GPEIO_INT("gp_overlap_states", gp.overlap_states,
+  t.push_back(GPEIO_INT("gp_overlap_states", gp_imu.preint.overlap_states,
                         "GP-IMU: latent states (and data) before and after the interval", 2, 1000000));
-  t.push_back(GPEIO_INT("gp_max_iterations", gp.max_iterations, "GP-IMU: rotation fixed-point iterations of the preintegration (not converged: an error)", 1, 1000000));
-  t.push_back(GPEIO_NUM("gp_tolerance_rad", gp.tolerance_rad, "GP-IMU: the iterations stop once the rotation vectors move less than this, rad", kPositive));
-  t.push_back(GPEIO_NUM("gp_prior_weight", gp.prior_weight, "GP-IMU: GP prior precision relative to the data term (only regularises)", kNonNegative));
-  t.push_back(GPEIO_NUM("gp_jitter", gp.jitter, "GP-IMU: added to the normal matrix's diagonal (relative), keeps it positive definite", kNonNegative));
-  t.push_back(GPEIO_INT("gp_cache_capacity", gp.cache_capacity, "GP-IMU: layouts (normal-matrix factorisations) kept in the preintegrator's cache", 1, 1000000));
+  t.push_back(GPEIO_INT("gp_max_iterations", gp_imu.preint.max_iterations, "GP-IMU: rotation fixed-point iterations of the preintegration (not converged: an error)", 1, 1000000));
+  t.push_back(GPEIO_NUM("gp_tolerance_rad", gp_imu.preint.tolerance_rad, "GP-IMU: the iterations stop once the rotation vectors move less than this, rad", kPositive));
+  t.push_back(GPEIO_NUM("gp_prior_weight", gp_imu.preint.prior_weight, "GP-IMU: GP prior precision relative to the data term (only regularises)", kNonNegative));
+  t.push_back(GPEIO_NUM("gp_jitter", gp_imu.preint.jitter, "GP-IMU: added to the normal matrix's diagonal (relative), keeps it positive definite", kNonNegative));
+  t.push_back(GPEIO_INT("gp_cache_capacity", gp_imu.preint.cache_capacity, "GP-IMU: layouts (normal-matrix factorisations) kept in the preintegrator's cache", 1, 1000000));
   // CT-IMU
   t.push_back(factor("qc_scale", "inertial.wnoa.Qc",
                      "CT-IMU: multiply the WNOA power spectral density Qc (0.05 I; the adaptive Qc's floor)",
@@ -242,12 +242,12 @@ std::vector<Setting> makeSettings() {
                         kNonNegative));
   t.push_back(GPEIO_NUM("qc_adaptive_window_s", inertial.wnoa.adaptive.window_s,
                         "CT-IMU: IMU history of the adaptive Qc, s", kPositive));
-  t.push_back(GPEIO_NUM("ct_interp_uncertainty", ct_interp_uncertainty,
+  t.push_back(GPEIO_NUM("ct_interp_uncertainty", ct_imu.interp_uncertainty,
                         "CT-IMU: scale of the WNOA interpolation covariance added to the projection noise (1: the GP posterior, 0: none)",
                         (Bounds{0, 1e6})));
-  t.push_back(GPEIO_BOOL("ct_interp_shared", ct_interp_shared,
+  t.push_back(GPEIO_BOOL("ct_interp_shared", ct_imu.interp_shared,
                          "CT-IMU: 1 = a landmark's k observations in one interval each get k times the interpolation covariance"));
-  t.push_back(GPEIO_BOOL("ct_segment_cache", ct_segment_cache,
+  t.push_back(GPEIO_BOOL("ct_segment_cache", ct_imu.segment_cache,
                          "CT-IMU bench switch: 1 = projection factors share the interval's WNOA segment (identical output)"));
   // IMU
   t.push_back(factor("assumed_imu_noise_scale", "inertial.preintegration.noise",
@@ -369,7 +369,7 @@ std::vector<ProfileEntry> profile(const std::string& name) {
         // The paper's fixed WNOA Qc = 0.05 I, and its projections with pixel noise only.
         {"inertial.wnoa.adaptive.enabled", "0", [](BackendConfig& c) { c.inertial.wnoa.adaptive.enabled = false; }},
         key("ct_interp_uncertainty", "0"),
-        {"preint_pose_uncertainty", "0", [](BackendConfig& c) { c.preint_pose_uncertainty = false; }},
+        {"gp_imu.preint_pose_uncertainty", "0", [](BackendConfig& c) { c.gp_imu.preint_pose_uncertainty = false; }},
         // Ceres' default initial trust region.
         key("initial_trust_region_radius", "1e4"),
     };

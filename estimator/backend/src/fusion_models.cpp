@@ -102,9 +102,9 @@ class CtImuModel final : public FusionModel {
     const auto& d = static_cast<const CtData&>(*iv.data);
     const WnoaInterpolator interp(iv.t0_ns, iv.t1_ns);
     Eigen::Matrix2d W = o.W;
-    if (cfg_.ct_interp_uncertainty > 0) W = interpolationWhitening(iv, a, b, d, o, p_w);
+    if (cfg_.ct_imu.interp_uncertainty > 0) W = interpolationWhitening(iv, a, b, d, o, p_w);
     return {new CtProjectionFactor(proj_, interp.coefficients(o.t_ns), o.xn,
-                                   cfg_.ct_segment_cache ? d.segments : nullptr, W),
+                                   cfg_.ct_imu.segment_cache ? d.segments : nullptr, W),
             nullptr,
             {a.T.data(), a.vel.data(), b.T.data(), b.vel.data(), l.p_w.data()}};
   }
@@ -127,8 +127,8 @@ class CtImuModel final : public FusionModel {
     const SE3d T_tau = poseAt(iv, a, b, o.t_ns);
     const Vec6 xi = (a.pose().inverse() * T_tau).log();
     const Mat6 Jr = SE3d::rightJacobian(xi);
-    const double shared = cfg_.ct_interp_shared ? std::max(1, o.interval_count) : 1;
-    const Mat6 P = shared * cfg_.ct_interp_uncertainty * Jr *
+    const double shared = cfg_.ct_imu.interp_shared ? std::max(1, o.interval_count) : 1;
+    const Mat6 P = shared * cfg_.ct_imu.interp_uncertainty * Jr *
                    wnoaInterpolationCovariance(toSeconds(o.t_ns - iv.t0_ns),
                                                toSeconds(iv.t1_ns - iv.t0_ns), d.Qc) *
                    Jr.transpose();
@@ -181,20 +181,20 @@ class GpImuModel final : public FusionModel {
                               const Observation& o, const Vec3& p_w) const override {
     const auto& d = static_cast<const GpData&>(*iv.data);
     GpQueryOptions qo;
-    qo.covariance = cfg_.preint_pose_uncertainty;
+    qo.covariance = cfg_.gp_imu.preint_pose_uncertainty;
     const GpPreintegratedImu q = d.gp.query(o.t_ns, qo);
     // W = W_pose * o.W: the distortion whitening first (pixel noise -> I), then the pose's
     // uncertainty projected through the whitened Jacobian.
     Eigen::Matrix2d W = o.W;
-    if (cfg_.preint_pose_uncertainty && q.has_covariance) {
+    if (cfg_.gp_imu.preint_pose_uncertainty && q.has_covariance) {
       const Vec6 bias = Eigen::Map<const Vec6>(a.bias.data());
       const SE3d T_t = preintPose(q, cfg_.inertial.gravity_w, a.pose(), worldVelocity(a), bias);
       W = observationWhitening(proj_, T_t, p_w, o.xn, o.W, preintPoseCovariance(q));
     }
     const Vec3& g = cfg_.inertial.gravity_w;
     const bool bias_block =
-        cfg_.gp_visual_bias_jacobian ||
-        toSeconds(o.t_ns - start_ns_) < cfg_.gp_visual_bias_jacobian_start_s;
+        cfg_.gp_imu.visual_bias_jacobian ||
+        toSeconds(o.t_ns - start_ns_) < cfg_.gp_imu.visual_bias_jacobian_start_s;
     if (bias_block)
       return {new PreintProjectionFactor(proj_, q, g, o.xn, W), nullptr,
               {a.T.data(), a.vel.data(), a.bias.data(), l.p_w.data()}};
@@ -210,7 +210,7 @@ class GpImuModel final : public FusionModel {
 
  private:
   static GpPreintConfig gpConfig(const BackendConfig& cfg) {
-    GpPreintConfig g = cfg.gp;
+    GpPreintConfig g = cfg.gp_imu.preint;
     g.noise = cfg.inertial.preintegration.noise;
     return g;
   }

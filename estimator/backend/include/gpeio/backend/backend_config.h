@@ -25,6 +25,53 @@ enum class InitMode {
   GroundTruth,  ///< first state from a supplied ground-truth state (diagnosis only)
 };
 
+/// CT-IMU's settings beyond the WNOA prior (inertial.wnoa): its projection factors.
+struct CtImuConfig {
+  /// Add the WNOA interpolation's own uncertainty at the observation time
+  /// (wnoaInterpolationCovariance with the interval's Qc, carried to the pose's right tangent),
+  /// times this scale, to the projection noise: the twin of GpImuConfig::preint_pose_uncertainty (same
+  /// whitening, evaluated once when the factor is made).
+  /// 0: pixel noise only (the paper); 1 (default): the WNOA posterior; other values for
+  /// diagnosis. With the adaptive Qc it matters where the motion is fast: 10 s poster, 8 seeds,
+  /// ANEES position / orientation 5.12 / 5.34 -> 4.29 / 4.43 and 0.300 -> 0.203 % of the path;
+  /// boxes and room (Qc at its floor, where P is below 1e-7 rad^2) do not change
+  /// (reports/backend/ct_interp_uncertainty.md).
+  double interp_uncertainty = 1.0;
+  /// A landmark's k observations in one interval share one interpolation error (their
+  /// times are a few ms apart), so each gets k times the interpolation covariance: for fully
+  /// correlated errors, k observations with k P together carry the information of one
+  /// observation of the error (1 / (P + sigma^2 / k)), where k independent ones with P would
+  /// count it k times. true (default): k P; false: P for each. Whole poster, 8 seeds: ANEES
+  /// 3.68 / 5.75 -> 3.52 / 4.66 and 0.012 -> 0.010 % (reports/backend/ct_interp_uncertainty.md).
+  bool interp_shared = true;
+  /// The projection factors of one interval share one WNOA segment per evaluation
+  /// pass (WnoaSegmentCache; bit-identical output). A bench switch: false only to measure
+  /// what it saves (`gpeio bench-backend --variant ct_segment_cache=0`).
+  bool segment_cache = true;
+};
+
+/// GP-IMU's settings: its preintegration and its projection factors.
+struct GpImuConfig {
+  GpPreintConfig preint{};  ///< the GP preintegration (its noise is taken from inertial)
+  /// Add the preintegrated pose's uncertainty at the observation time to the
+  /// projection noise (see PreintProjectionFactor); false: pixel noise only (the paper's,
+  /// part of the paper profile, backend_settings.h).
+  bool preint_pose_uncertainty = true;
+  /// The projection factors also optimise the knot's bias (true), or read it as a
+  /// constant per solve (false, default; see PreintProjectionFactorFixedBias: about 3x less
+  /// Schur work for a pose change of 5e-4 rad per 0.01 rad/s of gyro bias error).
+  bool visual_bias_jacobian = false;
+  /// The bias block as above, but only for observations within this many seconds of
+  /// each (re)start, while the accelerometer bias and the tilt are still entangled
+  /// (0: never; visual_bias_jacobian = true overrides it). With the fixed-bias factor
+  /// from the start, poster's accelerometer bias drifts while vision first enters the window
+  /// (seed 5: 0.46 m/s^2 and 2.7 deg of tilt in 2 s). 10 s poster, 8 seeds: ANEES position /
+  /// orientation 7.62 / 9.34 -> 4.03 / 5.37 and 0.164 -> 0.133 % of the path, the same as the
+  /// bias block throughout (4.17 / 5.65) at a cost limited to the first 3 s
+  /// (reports/backend/distortion_whitening.md).
+  double visual_bias_jacobian_start_s = 3.0;
+};
+
 struct BackendConfig {
   Method method = Method::GpImu;
   Timestamp knot_dt_ns = 50'000'000;  ///< state grid spacing (0.05 s)
@@ -33,7 +80,8 @@ struct BackendConfig {
   /// (Estimator::setLandmarkTruth; needs InitMode::GroundTruth for the same world frame).
   bool landmark_truth_init = false;
   InertialConfig inertial{};          ///< IMU noise, WNOA Qc, gravity
-  GpPreintConfig gp{};                ///< GP-IMU preintegration (its noise is taken from inertial)
+  CtImuConfig ct_imu{};               ///< CT-IMU only
+  GpImuConfig gp_imu{};               ///< GP-IMU only
 
   // Vision
   CameraImuCalib calib{};             ///< camera model and T_b_c
@@ -46,44 +94,6 @@ struct BackendConfig {
   /// k1 = -0.37: up to 2.05x in information at the image corners).
   bool whiten_distortion = true;
   double huber_px = 1.5;              ///< Huber threshold in pixel standard deviations
-  /// GP-IMU: add the preintegrated pose's uncertainty at the observation time to the
-  /// projection noise (see PreintProjectionFactor); false: pixel noise only (the paper's,
-  /// part of the paper profile, backend_settings.h).
-  bool preint_pose_uncertainty = true;
-  /// GP-IMU: the projection factors also optimise the knot's bias (true), or read it as a
-  /// constant per solve (false, default; see PreintProjectionFactorFixedBias: about 3x less
-  /// Schur work for a pose change of 5e-4 rad per 0.01 rad/s of gyro bias error).
-  bool gp_visual_bias_jacobian = false;
-  /// GP-IMU: the bias block as above, but only for observations within this many seconds of
-  /// each (re)start, while the accelerometer bias and the tilt are still entangled
-  /// (0: never; gp_visual_bias_jacobian = true overrides it). With the fixed-bias factor
-  /// from the start, poster's accelerometer bias drifts while vision first enters the window
-  /// (seed 5: 0.46 m/s^2 and 2.7 deg of tilt in 2 s). 10 s poster, 8 seeds: ANEES position /
-  /// orientation 7.62 / 9.34 -> 4.03 / 5.37 and 0.164 -> 0.133 % of the path, the same as the
-  /// bias block throughout (4.17 / 5.65) at a cost limited to the first 3 s
-  /// (reports/backend/distortion_whitening.md).
-  double gp_visual_bias_jacobian_start_s = 3.0;
-  /// CT-IMU: add the WNOA interpolation's own uncertainty at the observation time
-  /// (wnoaInterpolationCovariance with the interval's Qc, carried to the pose's right tangent),
-  /// times this scale, to the projection noise: the twin of preint_pose_uncertainty (same
-  /// whitening, evaluated once when the factor is made).
-  /// 0: pixel noise only (the paper); 1 (default): the WNOA posterior; other values for
-  /// diagnosis. With the adaptive Qc it matters where the motion is fast: 10 s poster, 8 seeds,
-  /// ANEES position / orientation 5.12 / 5.34 -> 4.29 / 4.43 and 0.300 -> 0.203 % of the path;
-  /// boxes and room (Qc at its floor, where P is below 1e-7 rad^2) do not change
-  /// (reports/backend/ct_interp_uncertainty.md).
-  double ct_interp_uncertainty = 1.0;
-  /// CT-IMU: a landmark's k observations in one interval share one interpolation error (their
-  /// times are a few ms apart), so each gets k times the interpolation covariance: for fully
-  /// correlated errors, k observations with k P together carry the information of one
-  /// observation of the error (1 / (P + sigma^2 / k)), where k independent ones with P would
-  /// count it k times. true (default): k P; false: P for each. Whole poster, 8 seeds: ANEES
-  /// 3.68 / 5.75 -> 3.52 / 4.66 and 0.012 -> 0.010 % (reports/backend/ct_interp_uncertainty.md).
-  bool ct_interp_shared = true;
-  /// CT-IMU: the projection factors of one interval share one WNOA segment per evaluation
-  /// pass (WnoaSegmentCache; bit-identical output). A bench switch: false only to measure
-  /// what it saves (`gpeio bench-backend --variant ct_segment_cache=0`).
-  bool ct_segment_cache = true;
   int max_obs_per_interval = 3;       ///< per feature and grid interval (kept spread in time)
   /// The observation errors of one track correlate in time (estimator/backend/README.md,
   /// "Observation model"): by obs_corr_share * exp(-dt / obs_corr_time_s) for two

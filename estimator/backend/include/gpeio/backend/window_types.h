@@ -97,7 +97,7 @@ struct Observation {
   Eigen::Matrix2d W = Eigen::Matrix2d::Identity();
   std::int64_t interval = -1;                   ///< interval index it belongs to
   /// Observations of its landmark in its interval when its factor was made (itself included;
-  /// BackendConfig::ct_interp_shared).
+  /// CtImuConfig::interp_shared).
   int interval_count = 1;
   /// Its pixel variance over pixel_sigma^2 (BackendConfig::obs_corr_share; W carries
   /// 1 / sqrt of it): the outlier gate tests the error against pixel_sigma alone.
