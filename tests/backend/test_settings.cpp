@@ -2,8 +2,10 @@
 // parser and its reader, an unknown, renamed or removed key and an out-of-range value are
 // refused by name, the tools/README.md reference is the generated table, and the paper profile
 // sets exactly its settings.
+#include <array>
 #include <cmath>
 #include <fstream>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -165,6 +167,50 @@ TEST(BackendSettings, ToolsReadmeReferenceIsTheGeneratedTable) {
   ASSERT_NE(e, std::string::npos);
   EXPECT_EQ(text.substr(b + begin.size(), e - b - begin.size()), settingsMarkdown())
       << "replace the section between the markers with `gpeio settings --markdown`";
+}
+
+/// The fields of struct `name` in the header at `path` (under the source tree), each with
+/// whether it carries a doc comment of its own (a trailing ///< or /// lines above it).
+std::vector<std::pair<std::string, bool>> structFields(const std::string& path, const std::string& name) {
+  std::ifstream f(test::sourceDir() + "/" + path);
+  EXPECT_TRUE(f.good()) << path;
+  const std::regex field(R"(^\s+[\w:<>]+\s+(\w+)\s*(\{\}|=[^;]*)?;.*$)");
+  std::vector<std::pair<std::string, bool>> out;
+  bool inside = false, doc_above = false;
+  for (std::string line; std::getline(f, line);) {
+    if (!inside) {
+      inside = line == "struct " + name + " {";
+      continue;
+    }
+    if (line == "};") break;
+    std::smatch m;
+    if (line.find('(') == std::string::npos && std::regex_match(line, m, field))
+      out.emplace_back(m[1], doc_above || line.find("///<") != std::string::npos);
+    doc_above = line.find("  ///") == 0;
+  }
+  EXPECT_FALSE(out.empty()) << name << " in " << path;
+  return out;
+}
+
+TEST(BackendSettings, EverySettingIsDocumentedOnceInTheTable) {
+  std::set<std::string> members;
+  for (const Setting& s : backendSettings()) members.insert(s.member);
+  const std::vector<std::array<std::string, 3>> structs = {
+      {"estimator/backend/include/gpeio/backend/backend_config.h", "BackendConfig", ""},
+      {"estimator/backend/include/gpeio/backend/backend_config.h", "CtImuConfig", "ct_imu."},
+      {"estimator/backend/include/gpeio/backend/backend_config.h", "GpImuConfig", "gp_imu."},
+      {"estimator/backend/include/gpeio/backend/triangulation.h", "TriangulationConfig", "triangulation."},
+      {"estimator/inertial/include/gpeio/inertial/inertial_config.h", "AdaptiveQcConfig",
+       "inertial.wnoa.adaptive."}};
+  int keyed = 0;
+  for (const auto& [path, name, prefix] : structs)
+    for (const auto& [field, documented] : structFields(path, name)) {
+      const bool in_table = members.count(prefix + field) > 0;
+      keyed += in_table ? 1 : 0;
+      // A setting's doc is its table row; a field without a key needs its own one line.
+      EXPECT_NE(in_table, documented) << prefix << field << (in_table ? ": documented beside the table" : ": no doc");
+    }
+  EXPECT_GT(keyed, 50);
 }
 
 TEST(BackendProfiles, PaperSetsExactlyTheFixedQcPixelNoiseAndCeresTrustRegion) {

@@ -13,10 +13,13 @@
 
 namespace gpeio::backend {
 
+/// The gates with a --set key are documented once, in the settings table (backend_settings.cpp,
+/// `gpeio settings`: min_parallax_deg, triangulation_max_rms_px, _min_depth_m, _max_depth_m,
+/// _gauss_newton_iterations).
 struct TriangulationConfig {
-  double min_parallax_deg = 1.0;   ///< smallest acceptable max angle between two rays
-  double max_rms_px = 2.0;         ///< RMS reprojection error gate (pixels)
-  double focal_px = 200.0;         ///< to convert normalised residuals to pixels
+  double min_parallax_deg = 1.0;
+  double max_rms_px = 2.0;
+  double focal_px = 200.0;  ///< converts normalised residuals to pixels (the estimator sets it)
   double min_depth_m = 0.05;
   double max_depth_m = 100.0;
   int gauss_newton_iterations = 5;

@@ -32,21 +32,14 @@ struct PreintegrationConfig {
 };
 
 /// Adaptive WNOA power spectral density (gpeio/inertial/wnoa_qc.h): each prior factor's Qc is
-/// the larger of the fixed Qc and the twist's empirical PSD over the IMU history. On by default
-/// because with the converged solver it makes CT-IMU follow poster_6dof's fast half
-/// (whole poster, 8 seeds: 0.028 % of the path against 0.395 % with 21 restarts over 2 seeds)
-/// without a restart in 142 runs, and leaves smooth motion at the floor
-/// (reports/backend/ct_fine_grid.md; the failed starts of reports/backend/adaptive_qc.md
-/// were the damped solver's).
+/// the larger of the fixed Qc and the twist's empirical PSD over the IMU history. window_s,
+/// scale and lag_s are back-end settings, documented once in its settings table
+/// (backend_settings.cpp, `gpeio settings`: qc_adaptive_window_s, _scale, _lag_s); the reasons
+/// and measurements behind the defaults are in estimator/backend/README.md, section 2.
 struct AdaptiveQcConfig {
-  bool enabled = true;     ///< off: every prior factor uses the fixed Qc (the paper profile's)
-  double window_s = 0.25;  ///< IMU history ending at the interval's end [s]
-  double scale = 1.0;      ///< multiplies the empirical PSD before the floor is applied
-  /// Lag of the twist differences [s]; 0: the interval's length (the knot spacing). The PSD
-  /// of a true random walk does not depend on it; a motion rougher than the knot spacing
-  /// shows more at a shorter lag, and the interpolation between knots misses that roughness
-  /// (10 s poster, 8 seeds: ANEES 4.09 / 4.06 at 0.05 s, 3.19 / 3.13 at 0.01 s;
-  /// reports/backend/ct_interp_uncertainty.md, part 3).
+  bool enabled = true;  ///< off: every prior factor uses the fixed Qc (the paper profile's)
+  double window_s = 0.25;
+  double scale = 1.0;
   double lag_s = 0.01;
 };
 
