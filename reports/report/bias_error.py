@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Estimated IMU biases against the simulator's true ones over time, for gpeio runs on
-simulated data (reports/backend/ct_gyro_rotation.md).
+simulated data (reports/backend/what_did_not_work.md, the CT-IMU gyro-rotation and window entries).
 
   /usr/bin/python3 reports/report/bias_error.py RUN_FOLDER [...] [--times 2 5 10 20 30 40 50 59]
 

@@ -4,7 +4,7 @@ imu.txt's gyro minus the TRUE bias (midpoint rule at the IMU rate) from the true
 orientation and prints the world-frame rotation error (yaw = about the world z axis, tilt =
 the rest) against the ground truth every few seconds. Only the white noise should remain
 (DAVIS: ~0.04 deg after 60 s), so an estimator's larger yaw drift is its own
-(reports/backend/ct_gyro_rotation.md).
+(reports/backend/what_did_not_work.md, the CT-IMU gyro-rotation and window entries).
 
   /usr/bin/python3 reports/report/gyro_drift.py DATASET [--every 5]
 

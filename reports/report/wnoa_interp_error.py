@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """How far CT-IMU's WNOA interpolation is from the true motion inside a knot interval, with the
-TRUE knot states (reports/backend/ct_gyro_rotation.md).
+TRUE knot states (reports/backend/what_did_not_work.md, the CT-IMU gyro-rotation and window entries).
 
   /usr/bin/python3 reports/report/wnoa_interp_error.py DATASET [--dt 0.05] [--tracks-every 40]
       [--t0 1 --t1 9]

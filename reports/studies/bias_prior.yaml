@@ -5,7 +5,7 @@
 # covariance loose. Both twins on every shipped scene, 10 s, 8 seeds (consistency25's first 8),
 # ideal tracks, init_sigma_ba 0.05 instead of 0.2. The reference is consistency25's seeds 1-8.
 #   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/bias_prior.yaml --out DIR --jobs 2
-#   /usr/bin/python3 reports/report/mc_consistency.py --study DIR --gpeio build/tools/gpeio --accuracy --out reports/results/trust_region/bias_prior.md
+#   reports/regenerate.sh bias_prior   (runs it, then the `report:` commands below)
 name: bias_prior
 description: both twins x 4 scenes x 8 seeds, 10 s, accelerometer-bias prior 0.05 m/s^2
 scenes: [shapes, poster, boxes, room]
@@ -17,3 +17,5 @@ set:
   backend.init_sigma_ba: 0.05
 timeout_s: 1200
 diverge_threshold_m: 5
+report:  # the commands that make the committed tables (DIR: the study folder; reports/studies/README.md)
+  - '/usr/bin/python3 reports/report/mc_consistency.py --study "$DIR" --gpeio "$GPEIO" --accuracy --out "$RESULTS/trust_region/bias_prior.md"'

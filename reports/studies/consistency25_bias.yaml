@@ -7,8 +7,7 @@
 # and b_g0 ~ N(0, 0.005^2 I) (its static-start gyro-bias prior), one draw per seed (the IMU's
 # streams 5 and 6; the noise streams are those of consistency25).
 #   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/consistency25_bias.yaml --out DIR --jobs 2
-#   gpeio report DIR --out reports/results/consistency25_bias
-#   /usr/bin/python3 reports/report/mc_consistency.py --study DIR --gpeio build/tools/gpeio --accuracy --align posyaw-first --out reports/results/consistency25_bias/consistency_posyaw_first.md
+#   reports/regenerate.sh consistency25_bias   (runs it, then the `report:` commands below)
 name: consistency25_bias
 description: both twins x 4 scenes x 25 seeds, 10 s, ideal tracks, initial IMU biases drawn per seed
 scenes: [shapes, poster, boxes, room]
@@ -23,3 +22,7 @@ set:
   imu.initial_gyro_bias_sigma: 0.005
 timeout_s: 1200
 diverge_threshold_m: 5
+report:  # the commands that make the committed tables (DIR: the study folder; reports/studies/README.md)
+  - '"$GPEIO" report "$DIR" --out "$RESULTS/consistency25_bias"'
+  - '/usr/bin/python3 reports/report/mc_consistency.py --study "$DIR" --gpeio "$GPEIO" --accuracy --out "$RESULTS/consistency25_bias/consistency.md"'
+  - '/usr/bin/python3 reports/report/mc_consistency.py --study "$DIR" --gpeio "$GPEIO" --accuracy --align posyaw-first --out "$RESULTS/consistency25_bias/consistency_posyaw_first.md"'

@@ -3,7 +3,7 @@
 # back-end with the event tracker's observation model), every default. The ideal-track twin of
 # this study is consistency25.yaml (the same scenes, seeds and durations).
 #   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/consistency25_events.yaml --out DIR --jobs 2
-#   /usr/bin/python3 reports/report/mc_consistency.py --study DIR --gpeio build/tools/gpeio --align posyaw-first --accuracy --out reports/results/consistency25_events/consistency.md
+#   reports/regenerate.sh consistency25_events   (runs it, then the `report:` commands below)
 name: consistency25_events
 description: both twins x 4 scenes x 25 seeds, 10 s, from events
 scenes: [shapes, poster, boxes, room]
@@ -14,3 +14,6 @@ input: events
 execution: in_process
 timeout_s: 1800
 diverge_threshold_m: 5
+report:  # the commands that make the committed tables (DIR: the study folder; reports/studies/README.md)
+  - '/usr/bin/python3 reports/report/mc_consistency.py --study "$DIR" --gpeio "$GPEIO" --align posyaw-first --accuracy --out "$RESULTS/consistency25_events/consistency.md"'
+  - 'cp "$DIR/results.csv" "$RESULTS/consistency25_events/results.csv"'

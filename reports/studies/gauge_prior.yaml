@@ -4,8 +4,8 @@
 # the prior's share of each covariance and the NEES with it removed; consistency25's seeds 1-8
 # (default) are the runs with the prior pinned.
 #   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/gauge_prior.yaml --out DIR --jobs 2
+#   reports/regenerate.sh gauge_prior   (runs it, then the `report:` commands below)
 #   /usr/bin/python3 reports/report/gauge_share.py "DIR/runs/shapes_gp-imu_s*"
-#   /usr/bin/python3 reports/report/mc_consistency.py --study DIR --gpeio build/tools/gpeio --accuracy --align posyaw-first --out reports/results/gauge_prior/gauge_1e-3.md
 name: gauge_prior
 description: shapes and room, 10 s, both twins, 8 seeds, gauge prior 1e-3 instead of the default 1e-5
 scenes: [shapes, room]
@@ -18,3 +18,5 @@ set:
   backend.init_sigma_yaw: 1e-3
 timeout_s: 1200
 diverge_threshold_m: 5
+report:  # the commands that make the committed tables (DIR: the study folder; reports/studies/README.md)
+  - '/usr/bin/python3 reports/report/mc_consistency.py --study "$DIR" --gpeio "$GPEIO" --accuracy --align posyaw-first --out "$RESULTS/gauge_prior/gauge_1e-3.md"'

@@ -5,7 +5,7 @@
 # for inliers. 10 s shapes and room, both twins, 8 seeds; the reference is consistency25's
 # seeds 1-8 (reports/results/ct_fine_grid/default_grid_seeds1-8.md).
 #   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/huber_shapes.yaml --out DIR --jobs 2
-#   /usr/bin/python3 reports/report/mc_consistency.py --study DIR --gpeio build/tools/gpeio --accuracy --align posyaw-first --out reports/results/trust_region/huber_shapes.md
+#   reports/regenerate.sh huber_shapes   (runs it, then the `report:` commands below)
 name: huber_shapes
 description: shapes and room, 10 s, both twins, 8 seeds, Huber threshold 1e3 sigma
 scenes: [shapes, room]
@@ -17,3 +17,5 @@ set:
   backend.huber_px: 1e3
 timeout_s: 1200
 diverge_threshold_m: 5
+report:  # the commands that make the committed tables (DIR: the study folder; reports/studies/README.md)
+  - '/usr/bin/python3 reports/report/mc_consistency.py --study "$DIR" --gpeio "$GPEIO" --accuracy --align posyaw-first --out "$RESULTS/trust_region/huber_shapes.md"'

@@ -4,7 +4,7 @@
 # interpolation error, so ct_interp_shared has no effect here (test
 # Estimator.CtInterpSharedCountsEachLandmarksObservationsInTheInterval).
 #   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/max_obs1.yaml --out DIR --jobs 2
-#   /usr/bin/python3 reports/report/mc_consistency.py --study DIR --gpeio build/tools/gpeio --accuracy --align posyaw-first --out reports/results/ct_fine_grid/max_obs1.md
+#   reports/regenerate.sh max_obs1   (runs it, then the `report:` commands below)
 name: max_obs1
 description: both twins, one observation per feature and interval, 4 scenes x 8 seeds, 10 s
 scenes: [shapes, poster, boxes, room]
@@ -16,3 +16,5 @@ set:
   backend.max_obs_per_interval: 1
 timeout_s: 1200
 diverge_threshold_m: 5
+report:  # the commands that make the committed tables (DIR: the study folder; reports/studies/README.md)
+  - '/usr/bin/python3 reports/report/mc_consistency.py --study "$DIR" --gpeio "$GPEIO" --accuracy --align posyaw-first --out "$RESULTS/ct_fine_grid/max_obs1.md"'

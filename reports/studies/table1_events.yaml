@@ -4,7 +4,7 @@
 # poster and boxes 59.5 s, room 40 s of its 41.5 s flight. One seed (the poster dataset alone
 # holds about 144 M events, 3.5 GB of text; two runs at a time need about 8 GB of disk).
 #   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/table1_events.yaml --out DIR --jobs 2
-#   gpeio report DIR --out reports/results/table1_events
+#   reports/regenerate.sh table1_events   (runs it, then the `report:` commands below)
 # The ideal-track figures to compare with are reports/results/whole_sequences, whole_room and
 # consistency25 (shapes). Every default (both twins; CT-IMU's adaptive Qc, interpolation
 # covariance and 10 ms lag; the 1e-5 gauge prior).
@@ -17,3 +17,5 @@ seeds: {first: 1, count: 1}
 input: events
 timeout_s: 3600
 diverge_threshold_m: 10
+report:  # the commands that make the committed tables (DIR: the study folder; reports/studies/README.md)
+  - '"$GPEIO" report "$DIR" --out "$RESULTS/table1_events"'

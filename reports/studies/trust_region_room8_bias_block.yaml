@@ -4,7 +4,7 @@
 # room, 40 s, 8 seeds, ideal tracks, default back-end except that window: 0 (no bias block) or
 # 1.5 s. The reference is trust_region_room8.yaml (3 s, the default).
 #   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/trust_region_room8_bias_block.yaml --out DIR --jobs 2
-#   /usr/bin/python3 reports/report/mc_consistency.py --study DIR --gpeio build/tools/gpeio --accuracy --out reports/results/trust_region/room8_bias_block.md
+#   reports/regenerate.sh trust_region_room8_bias_block   (runs it, then the `report:` commands below)
 name: trust_region_room8_bias_block
 description: the room flight (40 s), GP-IMU, 8 seeds, projection-factor bias block for 0 or 1.5 s
 scenes: [room]
@@ -16,3 +16,5 @@ sweeps:
   backend.gp_visual_bias_jacobian_start_s: [0, 1.5]
 timeout_s: 1800
 diverge_threshold_m: 5
+report:  # the commands that make the committed tables (DIR: the study folder; reports/studies/README.md)
+  - '/usr/bin/python3 reports/report/mc_consistency.py --study "$DIR" --gpeio "$GPEIO" --accuracy --out "$RESULTS/trust_region/room8_bias_block.md"'

@@ -2,7 +2,7 @@
 # default settings (reports/backend/gauge_prior.md): whole-sequence consistency with
 # the pinned gauge (init_sigma 1e-5), where whole_sequences has 2 seeds.
 #   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/whole_poster8.yaml --out DIR --jobs 2
-#   /usr/bin/python3 reports/report/mc_consistency.py --study DIR --gpeio build/tools/gpeio --accuracy --align posyaw-first --out reports/results/gauge_prior/whole_poster8.md
+#   reports/regenerate.sh whole_poster8   (runs it, then the `report:` commands below)
 name: whole_poster8
 description: whole poster, both twins, 8 seeds, defaults
 scenes: [poster]
@@ -12,3 +12,5 @@ seeds: {first: 1, count: 8}
 input: ideal
 timeout_s: 1800
 diverge_threshold_m: 5
+report:  # the commands that make the committed tables (DIR: the study folder; reports/studies/README.md)
+  - '/usr/bin/python3 reports/report/mc_consistency.py --study "$DIR" --gpeio "$GPEIO" --accuracy --align posyaw-first --out "$RESULTS/gauge_prior/whole_poster8.md"'

@@ -2,7 +2,7 @@
 # events and frames -> the event front-end -> the back-end with the event tracker's
 # observation model), every default.
 #   GPEIO_SHARED_DATA=../shared/data gpeio montecarlo --study reports/studies/whole_poster_events.yaml --out DIR --jobs 2
-#   /usr/bin/python3 reports/report/mc_consistency.py --study DIR --gpeio build/tools/gpeio --align posyaw-first --accuracy --out reports/results/whole_poster_events/consistency.md
+#   reports/regenerate.sh whole_poster_events   (runs it, then the `report:` commands below)
 name: whole_poster_events
 description: both twins, whole poster (59.5 s), 2 seeds, from events
 scenes: [poster]
@@ -13,3 +13,6 @@ input: events
 execution: in_process
 timeout_s: 3600
 diverge_threshold_m: 10
+report:  # the commands that make the committed tables (DIR: the study folder; reports/studies/README.md)
+  - '/usr/bin/python3 reports/report/mc_consistency.py --study "$DIR" --gpeio "$GPEIO" --align posyaw-first --accuracy --out "$RESULTS/whole_poster_events/consistency.md"'
+  - 'cp "$DIR/results.csv" "$RESULTS/whole_poster_events/results.csv"'

@@ -19,6 +19,7 @@ foreach(case
     DiskFull.test_run_folder_output_on_a_full_disk_stops_then_resumes
     DiskFull.test_step_exiting_74_stops_then_resumes
     Provenance.test_study_manifest_records_source_version_and_settings
+    Provenance.test_study_manifest_records_the_tree_the_study_file_and_each_runs_settings
     Failures.test_failing_diverging_timeout_recorded
     Failures.test_every_run_failed_is_not_success
     SceneSet.test_simulate_set_and_imu_noise_scale

@@ -401,6 +401,43 @@ class Provenance(Base):
         self.assertEqual(eff["input"], "ideal")
         self.assertTrue(eff["scene_paths"][0].endswith("shapes.yaml"))
 
+    def test_study_manifest_records_the_tree_the_study_file_and_each_runs_settings(self):
+        s = self.study("prov", "scenes: [shapes]\nmethods: [gp-imu]\nseeds: [1, 2]\n")
+        out = os.path.join(self.tmp, "out")
+        self.mc(s, out)
+        sj = json.load(open(os.path.join(out, "study.json")))
+        # the study file sits outside any checkout here: its tree is unknown, the binary's is not
+        self.assertEqual(sj["tree_version"], "unknown")
+        self.assertNotEqual(sj["source_version"], "")
+        self.assertRegex(sj["study_file_hash"], r"^[0-9a-f]{16}$")
+        scene_hash = sj["effective"]["scene_hashes"]["shapes"]
+        self.assertRegex(scene_hash, r"^[0-9a-f]{16}$")
+        shutil.copy(os.path.join(SRC, "scenes", "shapes.yaml"), os.path.join(self.tmp, "shapes.yaml"))
+        os.symlink(os.path.join(SRC, "scenes", "assets"), os.path.join(self.tmp, "assets"))
+        with open(os.path.join(self.tmp, "shapes.yaml"), "a") as f:
+            f.write("# an edit\n")
+        s2 = self.study("prov2", "scenes: [shapes.yaml]\nmethods: [gp-imu]\nseeds: [1]\n")
+        self.mc(s2, os.path.join(self.tmp, "out2"))
+        sj2 = json.load(open(os.path.join(self.tmp, "out2", "study.json")))
+        self.assertNotEqual(sj2["effective"]["scene_hashes"]["shapes"], scene_hash)  # content, not name
+        self.assertNotEqual(sj2["study_file_hash"], sj["study_file_hash"])
+        for r in sj["runs"]:
+            rj = os.path.join(out, r["run_json"])
+            self.assertEqual(r["run_json"], "runs/" + r["id"] + "/run/run.json")
+            self.assertTrue(os.path.isfile(rj), rj)  # each run's effective back-end settings
+            self.assertTrue(os.path.isfile(os.path.join(out, r["scene_effective_yaml"])))
+        # inside a checkout the tree's own describe is recorded
+        tree = os.path.join(self.tmp, "tree")
+        os.makedirs(tree)
+        g = ["git", "-C", tree, "-c", "user.name=t", "-c", "user.email=t@t"]
+        shutil.copy(s, os.path.join(tree, "prov.yaml"))
+        for c in (["init", "-q"], ["add", "-A"], ["commit", "-qm", "t"]):
+            subprocess.run((g[:3] if c[0] == "init" else g) + c, check=True, capture_output=True)
+        head = subprocess.run(g + ["rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
+        self.mc(os.path.join(tree, "prov.yaml"), os.path.join(self.tmp, "out3"))
+        sj3 = json.load(open(os.path.join(self.tmp, "out3", "study.json")))
+        self.assertTrue(sj3["tree_version"].startswith(head[:7]), sj3["tree_version"])
+
 
 class Failures(Base):
     def test_failing_diverging_timeout_recorded(self):

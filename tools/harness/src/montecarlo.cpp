@@ -69,6 +69,31 @@ std::string fmtDuration(double s) {
   return b;
 }
 
+/// `git describe --always --dirty` of the checkout holding dir at run time ("unknown" outside
+/// git): the tree the study file came from, which may differ from the binary's source_version.
+std::string treeVersion(const fs::path& dir) {
+  std::string quoted = "'";
+  for (char c : dir.string()) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  quoted += "'";
+  FILE* p = ::popen(("git -C " + quoted + " describe --always --dirty 2>/dev/null").c_str(), "r");
+  if (!p) return "unknown";
+  std::string out;
+  char buf[256];
+  while (std::fgets(buf, sizeof buf, p)) out += buf;
+  const int rc = ::pclose(p);
+  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+  return rc == 0 && !out.empty() ? out : "unknown";
+}
+
+/// Hash of a file's bytes (16 hex digits, the study hash's FNV-1a), "" if unreadable.
+std::string fileHash(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return "";
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  return hex(fnv1a64(ss.str()), 16);
+}
+
 json specJson(const RunSpec& r) {
   json p = json::object();
   for (const Param& q : r.swept) p[q.name] = q.value;
@@ -332,7 +357,16 @@ int runMontecarlo(const McOptions& o) {
   fs::create_directories(dir / "runs");
   if (!fs::exists(dir / "study.json")) {
     json runs = json::array();
-    for (const RunSpec& r : mine) runs.push_back(specJson(r));
+    for (const RunSpec& r : mine) {
+      // each run's effective back-end / front-end settings and scene, once it has run
+      json j = specJson(r);
+      j["run_json"] = "runs/" + r.id + "/run/run.json";
+      j["scene_effective_yaml"] = "runs/" + r.id + "/dataset/scene_effective.yaml";
+      runs.push_back(j);
+    }
+    json scene_hashes = json::object();
+    for (std::size_t k = 0; k < s.scene_names.size() && k < s.scene_paths.size(); ++k)
+      scene_hashes[s.scene_names[k]] = fileHash(s.scene_paths[k]);
     json fixed = json::object();
     for (const Param& p : s.fixed) fixed[p.name] = p.value;
     json sweeps = json::object();
@@ -342,10 +376,13 @@ int runMontecarlo(const McOptions& o) {
                      {"shard", shard_text}, {"n_runs_total", all.size()}, {"methods", s.methods},
                      {"scenes", s.scene_names}, {"seeds", s.seeds}, {"sweep_mode", s.sweep_mode},
                      {"sweeps", sweeps}, {"fixed", fixed}, {"runs", runs},
-                     {"source_version", sourceVersion()},
+                     {"source_version", sourceVersion()},  // of this binary, at its build
+                     {"tree_version", treeVersion(fs::absolute(o.study).parent_path())},
+                     {"study_file_hash", fileHash(o.study)},
                      // every study setting in effect, defaults included (each run's back-end
                      // settings are in its run/run.json, the scene's in scene_effective.yaml)
                      {"effective", {{"scene_paths", s.scene_paths}, {"duration_s", s.duration_s},
+                                    {"scene_hashes", scene_hashes},
                                     {"scene_duration_s", s.scene_duration_s}, {"input", s.input},
                                     {"init", s.init}, {"execution", s.execution}, {"timeout_s", s.timeout_s},
                                     {"diverge_threshold_m", s.diverge_threshold_m},

@@ -182,13 +182,17 @@ Study loadStudy(const std::string& path, const std::string& default_scene_dir) {
   const std::set<std::string> known = {"name",       "description", "scene_dir", "scenes",
                                        "duration_s", "methods",     "seeds",     "input",
                                        "init",       "sweep_mode",  "sweeps",    "set",
-                                       "timeout_s",  "diverge_threshold_m", "execution"};
+                                       "timeout_s",  "diverge_threshold_m", "execution",
+                                       "report"};
   for (const auto& kv : root) {
     if (!known.count(kv.first.Scalar())) failAt(path, kv.first, kv.first.Scalar(), "unknown key");
   }
   for (const char* req : {"name", "scenes", "duration_s", "methods", "seeds"}) {
     if (!root[req]) failAt(path, root, req, "required key is missing");
   }
+  // report: the commands that make the study's committed tables (reports/regenerate.sh runs
+  // them); checked to be a list of text, not used by the runs
+  if (root["report"]) (void)stringList(path, root["report"], "report");
   Study s;
   s.file = path;
   const fs::path base = fs::absolute(path).parent_path();

@@ -27,6 +27,8 @@
 //   timeout_s: 900                per child process (simulate, run, eval)
 //   diverge_threshold_m: 10       windowed position RMSE above this (or non-finite) =>
 //                                 status "diverged"
+//   report: [<command>, ...]      the shell commands that make the committed tables from
+//                                 the study's folder (reports/regenerate.sh); not run here
 // Parameters:
 //   imu_noise_scale               multiplies the scene's four Kalibr IMU densities
 //   <section>.<key>               a scene key (e.g. events.C_pos, events.sigma_C,

@@ -1,0 +1,20 @@
+# Reports: regenerate.sh end to end (--smoke on whole_room: 2 runs of 3 s), the study files'
+# `report:` recipes, and the tree checks (paths named in markdown exist; PNGs few and small).
+set(_py /usr/bin/python3)
+set(_t ${CMAKE_CURRENT_SOURCE_DIR}/test_reports.py)
+foreach(case
+    Regenerate.test_smoke_run_rebuilds_and_compares_a_committed_report
+    Regenerate.test_refuses_a_missing_binary_or_one_built_from_another_commit
+    Regenerate.test_refuses_an_out_folder_that_is_not_empty
+    Regenerate.test_names_an_unknown_study_and_a_study_without_recipe
+    Recipes.test_every_results_folder_is_written_by_a_study_recipe
+    Recipes.test_every_committed_study_file_is_accepted_by_the_harness
+    TreeChecks.test_every_study_and_results_path_named_in_markdown_exists
+    TreeChecks.test_a_missing_path_or_a_path_absent_at_its_commit_is_named
+    TreeChecks.test_committed_pngs_are_few_per_folder_and_small
+    TreeChecks.test_a_large_png_or_a_crowded_results_folder_is_named)
+  string(REGEX REPLACE "^([A-Za-z]+)\\.test_" "\\1." _name ${case})
+  string(TOLOWER "reports.${_name}" _name)
+  add_test(NAME ${_name} COMMAND ${_py} ${_t} ${CMAKE_BINARY_DIR} ${case})
+  set_tests_properties(${_name} PROPERTIES LABELS "reports" TIMEOUT 120 SKIP_RETURN_CODE 77)
+endforeach()

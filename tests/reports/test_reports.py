@@ -1,0 +1,204 @@
+#!/usr/bin/python3
+"""Tests of reports/regenerate.sh, the study files' `report:` recipes and the tree checks
+(tests/reports/check_report_paths.py, tests/reports/check_pngs.py).
+
+Run by ctest (tests/reports/CMakeLists.txt) as
+  /usr/bin/python3 test_reports.py BUILD_DIR TestCase.test_name
+BUILD_DIR holds tools/gpeio (the smoke test runs it: whole_room, one seed, 3 s, both twins).
+"""
+import glob
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+import yaml
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SRC = os.path.dirname(os.path.dirname(HERE))
+REGENERATE = os.path.join(SRC, "reports", "regenerate.sh")
+BUILD = None
+
+
+def run(cmd, env=None, cwd=None):
+    return subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=cwd)
+
+
+class Base(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="gpeio_reports_")
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def regenerate(self, *args, build=None):
+        env = dict(os.environ, GPEIO_BUILD_DIR=build or BUILD, TMPDIR=self.tmp)
+        return run([REGENERATE, *args], env=env)
+
+    def git_tree(self, files):
+        """A scratch git checkout holding files {path: bytes or text}, committed."""
+        root = os.path.join(self.tmp, "tree")
+        for path, body in files.items():
+            p = os.path.join(root, path)
+            os.makedirs(os.path.dirname(p), exist_ok=True)
+            with open(p, "wb") as f:
+                f.write(body if isinstance(body, bytes) else body.encode())
+        g = ["git", "-C", root, "-c", "user.name=t", "-c", "user.email=t@t"]
+        for c in (["init", "-q"], ["add", "-A"], ["commit", "-qm", "t"]):
+            p = run((g[:3] if c[0] == "init" else g) + c)
+            self.assertEqual(p.returncode, 0, p.stderr)
+        return root
+
+
+class Regenerate(Base):
+    def test_smoke_run_rebuilds_and_compares_a_committed_report(self):
+        before = run(["git", "-C", SRC, "status", "--porcelain", "--", "reports"]).stdout
+        out = os.path.join(self.tmp, "regen")
+        p = self.regenerate("whole_room", "--smoke", "--jobs", "2", "--out", out)
+        self.assertEqual(p.returncode, 0, p.stderr[-3000:] + p.stdout[-3000:])
+        # the study ran into the scratch folder with the smoke settings, from the study file
+        self.assertTrue(os.path.isfile(os.path.join(out, "study", "study.json")))
+        smoke = yaml.safe_load(open(os.path.join(out, "smoke_whole_room.yaml")))
+        self.assertEqual(smoke["seeds"], [1])
+        self.assertEqual(smoke["duration_s"], 3)
+        # each report command wrote under RESULTS, and the summary compared the committed tables
+        for f in ("report.md", "consistency.md", "consistency_posyaw_first.md"):
+            self.assertTrue(os.path.isfile(os.path.join(out, "results", "whole_room", f)), f)
+            self.assertRegex(p.stdout, r"(same|CHANGED) +whole_room/" + re.escape(f))
+        self.assertRegex(p.stdout, r"'room', 'ct-imu: ok/runs': 2/2 -> 1/1")  # a changed cell
+        self.assertRegex(p.stdout, r"\d+ committed files compared")
+        # nothing committed was touched
+        self.assertEqual(run(["git", "-C", SRC, "status", "--porcelain", "--", "reports"]).stdout, before)
+
+    def test_refuses_a_missing_binary_or_one_built_from_another_commit(self):
+        fake = os.path.join(self.tmp, "build")
+        p = self.regenerate("whole_room", "--smoke", build=fake)
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn(f"'{fake}/tools/gpeio' does not exist", p.stderr)
+        os.makedirs(os.path.join(fake, "tools", "generated"))
+        exe = os.path.join(fake, "tools", "gpeio")
+        with open(exe, "w") as f:
+            f.write("#!/bin/sh\necho ran >> \"$0.calls\"\n")
+        os.chmod(exe, 0o755)
+        parent = run(["git", "-C", SRC, "rev-parse", "--short", "HEAD~1"]).stdout.strip()
+        if not parent:
+            self.skipTest("the checkout has a single commit")
+        with open(os.path.join(fake, "tools", "generated", "gpeio_source_version.h"), "w") as f:
+            f.write(f'#pragma once\n#define GPEIO_SOURCE_VERSION "{parent}"\n')
+        p = self.regenerate("whole_room", "--smoke", build=fake)
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn(f"was built from '{parent}'", p.stderr)
+        self.assertIn("rebuild it", p.stderr)
+        self.assertFalse(os.path.exists(exe + ".calls"))  # refused before running anything
+
+    def test_refuses_an_out_folder_that_is_not_empty(self):
+        out = os.path.join(self.tmp, "taken")
+        os.makedirs(out)
+        with open(os.path.join(out, "mine.txt"), "w") as f:
+            f.write("keep me\n")
+        p = self.regenerate("whole_room", "--smoke", "--out", out)
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn(f"--out '{out}' exists and is not empty", p.stderr)
+        self.assertEqual(os.listdir(out), ["mine.txt"])
+        self.assertEqual(open(os.path.join(out, "mine.txt")).read(), "keep me\n")
+
+    def test_names_an_unknown_study_and_a_study_without_recipe(self):
+        p = self.regenerate("no_such_study")
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn("no study file reports/studies/no_such_study.yaml", p.stderr)
+        self.assertIn("whole_room", p.stderr)  # the committed studies are listed
+        p = run(["/usr/bin/python3", os.path.join(SRC, "reports", "report", "regenerate_tool.py"),
+                 "commands", os.path.join(SRC, "reports", "studies", "smoke.yaml")])
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("smoke.yaml: key 'report'", p.stderr)
+        p = self.regenerate("whole_room", "--jobs", "0")
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("--jobs '0'", p.stderr)
+
+
+class Recipes(Base):
+    def test_every_results_folder_is_written_by_a_study_recipe(self):
+        written = {}
+        for f in sorted(glob.glob(os.path.join(SRC, "reports", "studies", "*.yaml"))):
+            for c in yaml.safe_load(open(f)).get("report", []):
+                for folder in re.findall(r'"\$RESULTS/([^/"]+)', c):
+                    written.setdefault(folder, []).append(os.path.basename(f))
+        folders = sorted(d for d in os.listdir(os.path.join(SRC, "reports", "results"))
+                         if os.path.isdir(os.path.join(SRC, "reports", "results", d)))
+        self.assertTrue(folders)
+        for d in folders:
+            self.assertIn(d, written, f"reports/results/{d} is written by no study's report: list")
+        for d, studies in written.items():
+            self.assertIn(d, folders, f"{studies} write reports/results/{d}, which does not exist")
+
+
+    def test_every_committed_study_file_is_accepted_by_the_harness(self):
+        gpeio = os.path.join(BUILD, "tools", "gpeio")
+        if not os.path.isfile(gpeio):
+            self.skipTest(f"{gpeio} not built")
+        shared = os.path.abspath(os.environ.get("GPEIO_SHARED_DATA") or os.path.join(SRC, "..", "shared", "data"))
+        env = dict(os.environ, GPEIO_SHARED_DATA=shared)
+        for f in sorted(glob.glob(os.path.join(SRC, "reports", "studies", "*.yaml"))):
+            if "poster" in open(f).read() and not os.path.isdir(shared):
+                continue  # the poster scene's trajectory is in the shared data
+            p = run([gpeio, "montecarlo", "--study", f, "--out", os.path.join(self.tmp, "x"), "--list"], env=env)
+            self.assertEqual(p.returncode, 0, f"{f}: {p.stderr}")
+        bad = os.path.join(self.tmp, "bad.yaml")
+        with open(bad, "w") as fh:
+            fh.write("name: bad\nscenes: [shapes]\nduration_s: 1\nmethods: [gp-imu]\nseeds: [1]\n"
+                     "report: 3\n")
+        p = run([gpeio, "montecarlo", "--study", bad, "--out", os.path.join(self.tmp, "y"), "--list"])
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("bad.yaml:6: key 'report': expected a non-empty list", p.stderr)
+
+
+class TreeChecks(Base):
+    def check(self, script, root):
+        return run(["/usr/bin/python3", os.path.join(HERE, script), root])
+
+    def test_every_study_and_results_path_named_in_markdown_exists(self):
+        p = self.check("check_report_paths.py", SRC)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertRegex(p.stdout, r"[1-9]\d* study / results paths named in markdown files, 0 missing")
+
+    def test_a_missing_path_or_a_path_absent_at_its_commit_is_named(self):
+        root = self.git_tree({"reports/studies/a.yaml": "name: a\n",
+                              "doc.md": "ok `reports/studies/a.yaml`, placeholder reports/results/NAME\n"})
+        p = self.check("check_report_paths.py", root)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        head = run(["git", "-C", root, "rev-parse", "--short", "HEAD"]).stdout.strip()
+        with open(os.path.join(root, "doc.md"), "a") as f:
+            f.write(f"gone: `reports/studies/b.yaml`\nat its commit: `{head}:reports/studies/a.yaml`\n"
+                    f"never there: `{head}:reports/results/c`\n")
+        run(["git", "-C", root, "add", "doc.md"])
+        p = self.check("check_report_paths.py", root)
+        self.assertEqual(p.returncode, 1)
+        self.assertIn("doc.md:2: 'reports/studies/b.yaml' does not exist", p.stderr)
+        self.assertIn(f"doc.md:4: '{head}:reports/results/c' does not exist at commit {head}", p.stderr)
+        self.assertNotIn("doc.md:3", p.stderr)
+        self.assertIn("2 missing", p.stdout)
+
+    def test_committed_pngs_are_few_per_folder_and_small(self):
+        p = self.check("check_pngs.py", SRC)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn(", 0 problems", p.stdout)
+
+    def test_a_large_png_or_a_crowded_results_folder_is_named(self):
+        png = b"\x89PNG\r\n\x1a\n"
+        files = {f"reports/results/s/f{i}.png": png for i in range(4)}
+        files["reports/frontend/big.png"] = png + b"\0" * (100 * 1024)
+        p = self.check("check_pngs.py", self.git_tree(files))
+        self.assertEqual(p.returncode, 1)
+        self.assertIn("reports/frontend/big.png: 102408 bytes (at most 102400", p.stderr)
+        self.assertIn("reports/results/s/: 4 PNGs (at most 3", p.stderr)
+        self.assertIn("2 problems", p.stdout)
+
+
+if __name__ == "__main__":
+    if len(sys.argv) < 3:
+        sys.exit("usage: test_reports.py BUILD_DIR TestCase.test_name")
+    BUILD = os.path.abspath(sys.argv[1])
+    sys.exit(0 if unittest.main(argv=[sys.argv[0], sys.argv[2]], exit=False).result.wasSuccessful() else 1)
