@@ -24,6 +24,9 @@ function(gpeio_add_test name)
     PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS "${T_LABELS}")
 endfunction()
 
+# The test helpers' own tests (scratch folders removed at each test's end).
+gpeio_add_test(test_support_scratch SOURCES support/test_scratch_dir.cpp LABELS support)
+
 file(GLOB _areas LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(area ${_areas})
   if(NOT area STREQUAL "support" AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)

@@ -1,12 +1,11 @@
 #include "fuzz_entry.h"
 
-#include <unistd.h>
-
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
+#include "fuzz_scratch.h"
 #include "gpeio/core/io/aedat4.h"
 #include "gpeio/core/io/ecd.h"
 #include "gpeio/core/io/euroc.h"
@@ -49,13 +48,10 @@ CameraModel fuzzCamera() {
   return c;
 }
 
-/// One scratch file per process and extension (the readers take a path), removed at exit.
+/// One scratch file per process and extension (fuzz_scratch.h), removed at exit.
 class ScratchFile {
  public:
-  explicit ScratchFile(const char* ext)
-      : path_((std::filesystem::temp_directory_path() /
-               ("gpeio_fuzz_" + std::to_string(::getpid()) + ext)).string()) {}
-  ~ScratchFile() { std::remove(path_.c_str()); }
+  explicit ScratchFile(const char* ext) : scratch_(std::string("io") + ext), path_(scratch_.path().string()) {}
   const std::string& write(const std::string& bytes) const {
     std::remove(path_.c_str());  // a new file: truncating one in place is slow on some file systems
     std::ofstream f(path_, std::ios::binary | std::ios::trunc);
@@ -65,6 +61,7 @@ class ScratchFile {
   }
 
  private:
+  ScratchPath scratch_;
   std::string path_;
 };
 

@@ -1,6 +1,5 @@
 #include "fuzz_loaders.h"
 
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -11,6 +10,7 @@
 #include <vector>
 
 #include "fuzz_entry.h"
+#include "fuzz_scratch.h"
 #include "gpeio/sim/scene.h"
 #include "gpeio/harness/study_plan.h"
 
@@ -32,13 +32,12 @@ void writeFile(const fs::path& p, const std::string& text) {
   if (!f) throw std::logic_error("fuzz sandbox: cannot write " + p.string());
 }
 
-/// Scratch folder (one per process, removed at exit) with the files inputs may reference:
+/// Scratch folder (one per process, removed at exit: fuzz_scratch.h) with the files inputs may reference:
 /// assets/plane.obj, assets/texture.png, trajectory.csv (also as ${GPEIO_SHARED_DATA}/...),
 /// scenes/basic.yaml. The loaders check that these exist; only a cpu_planar scene reads the mesh.
 class LoaderSandbox {
  public:
-  LoaderSandbox()
-      : dir_(fs::temp_directory_path() / ("gpeio_fuzz_loaders_" + std::to_string(::getpid()))) {
+  LoaderSandbox() : scratch_("loaders"), dir_(scratch_.path()) {
     fs::create_directories(dir_ / "assets");
     fs::create_directories(dir_ / "scenes");
     // The unit square with UVs (scenes/assets/plane.obj): cpu_planar scenes load it.
@@ -49,13 +48,10 @@ class LoaderSandbox {
     writeFile(dir_ / "trajectory.csv", "");
     writeFile(dir_ / "scenes" / "basic.yaml", kBasicScene);
   }
-  ~LoaderSandbox() {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
   const fs::path& dir() const { return dir_; }
 
  private:
+  ScratchPath scratch_;
   fs::path dir_;
 };
 

@@ -1,6 +1,5 @@
 #include "fuzz_mvsec.h"
 
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -10,6 +9,7 @@
 
 #include "../io/mvsec_test_util.h"
 #include "fuzz_entry.h"
+#include "fuzz_scratch.h"
 #include "gpeio/core/io/dataset_source.h"
 
 namespace gpeio::fuzz {
@@ -22,23 +22,18 @@ void require(bool ok, const std::string& what) {
   if (!ok) throw std::logic_error("fuzz invariant broken: " + what);
 }
 
-/// A per-process scratch file, removed at exit.
+/// A per-process scratch file (fuzz_scratch.h), removed at exit.
 class ScratchFile {
  public:
-  ScratchFile() : path_(fs::temp_directory_path() / ("gpeio_fuzz_mvsec_" + std::to_string(::getpid()) + ".hdf5")) {}
-  ~ScratchFile() {
-    std::error_code ec;
-    fs::remove(path_, ec);
-  }
   const std::string& write(const std::uint8_t* data, std::size_t size) {
-    std::ofstream f(path_, std::ios::binary | std::ios::trunc);
+    std::ofstream f(scratch_.path(), std::ios::binary | std::ios::trunc);
     f.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
-    if (!f) throw std::logic_error("fuzz sandbox: cannot write " + path_.string());
-    return text_ = path_.string();
+    if (!f) throw std::logic_error("fuzz sandbox: cannot write " + scratch_.path().string());
+    return text_ = scratch_.path().string();
   }
 
  private:
-  fs::path path_;
+  ScratchPath scratch_{"mvsec.hdf5"};
   std::string text_;
 };
 
@@ -74,12 +69,10 @@ void readAll(const std::string& path) {
 }
 
 std::string fileBytes(const std::vector<test::H5Array>& arrays) {
-  const fs::path p = fs::temp_directory_path() / ("gpeio_fuzz_mvsec_seed_" + std::to_string(::getpid()) + ".hdf5");
-  test::writeH5(p.string(), arrays);
-  std::ifstream f(p, std::ios::binary);
-  std::string s((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-  fs::remove(p);
-  return s;
+  const ScratchPath p("mvsec_seed.hdf5");
+  test::writeH5(p.path().string(), arrays);
+  std::ifstream f(p.path(), std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
 }
 
 }  // namespace

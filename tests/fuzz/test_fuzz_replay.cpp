@@ -3,16 +3,53 @@
 // input must be accepted or rejected with a ParseError/runtime_error; crashes, other
 // exceptions and broken invariants fail the test.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <filesystem>
+#include <fstream>
 #include <random>
 #include <string>
 #include <utility>
 
 #include "fuzz_entry.h"
 #include "fuzz_replay.h"
+#include "fuzz_scratch.h"
 
 namespace gpeio::fuzz {
 namespace {
+
+TEST(FuzzScratch, APathGoesWithItsOwner) {
+  std::filesystem::path p;
+  {
+    const ScratchPath scratch("test_owner.bin");
+    p = scratch.path();
+    EXPECT_EQ(p.filename().string(), "gpeio_fuzz_" + std::to_string(::getpid()) + "_test_owner.bin");
+    std::ofstream(p) << "x";
+    ASSERT_TRUE(std::filesystem::exists(p));
+  }
+  EXPECT_FALSE(std::filesystem::exists(p));
+}
+
+TEST(FuzzScratch, ThePathsOfAProcessThatNoLongerRunsAreRemoved) {
+  namespace fs = std::filesystem;
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) ::_exit(0);  // a process that has ended (and been reaped below)
+  ASSERT_EQ(::waitpid(child, nullptr, 0), child);
+  const fs::path tmp = fs::temp_directory_path();
+  const fs::path dead = tmp / ("gpeio_fuzz_" + std::to_string(child) + "_test_stale");
+  const fs::path alive = tmp / ("gpeio_fuzz_" + std::to_string(::getppid()) + "_test_alive");
+  const fs::path mine = tmp / ("gpeio_fuzz_" + std::to_string(::getpid()) + "_test_mine");
+  fs::create_directories(dead / "sub");
+  for (const fs::path& p : {alive, mine}) std::ofstream(p) << "x";
+  removeStaleScratch();
+  EXPECT_FALSE(fs::exists(dead)) << dead;
+  EXPECT_TRUE(fs::exists(alive)) << alive;  // its process still runs
+  EXPECT_TRUE(fs::exists(mine)) << mine;
+  fs::remove(alive);
+  fs::remove(mine);
+}
 
 TEST(IoFuzzReplay, CorpusInputsHaveTheOutcomeTheirNamesSay) {
   for (Target t : allTargets()) {

@@ -14,13 +14,16 @@ namespace gpeio::test {
 
 std::string simulatedBoxes() {
   namespace fs = std::filesystem;
-  // Keyed by the binary's size and time, so a rebuilt simulator makes a new dataset.
+  // Keyed by the binary's size and time, so a rebuilt simulator makes a new dataset. Cached in
+  // the build folder beside the binary (shared by the test processes, never left in the
+  // temporary folder).
   const auto stamp = fs::last_write_time(GPEIO_CLI).time_since_epoch();
-  const std::string prefix = "gpeio_test_pipeline_boxes_";
+  const std::string prefix = "pipeline_boxes_";
   const std::string key =
       std::to_string(fs::file_size(GPEIO_CLI)) + "_" +
       std::to_string(std::chrono::duration_cast<std::chrono::seconds>(stamp).count());
-  const fs::path tmp = fs::temp_directory_path(), dir = tmp / (prefix + key);
+  const fs::path tmp = fs::path(GPEIO_CLI).parent_path() / "test_datasets", dir = tmp / (prefix + key);
+  fs::create_directories(tmp);
   if (fs::is_directory(dir)) return dir.string();  // complete: simulate renames when done
   // A private output first, renamed into place: another test process may be simulating too.
   const fs::path mine = dir.string() + "_" + std::to_string(::getpid());

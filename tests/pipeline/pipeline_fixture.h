@@ -1,5 +1,5 @@
 // A short simulated dataset (boxes scene, 3 s, seed 1) shared by the pipeline tests: made by
-// `gpeio simulate` into the temporary directory and reused while the CLI binary is unchanged
+// `gpeio simulate` into the build folder beside the CLI and reused while it is unchanged
 // (ctest runs every test in its own process).
 #pragma once
 

@@ -1,7 +1,13 @@
 #include "test_support.h"
 
+#include <unistd.h>
+
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <mutex>
+#include <utility>
+#include <vector>
 
 namespace gpeio::test {
 
@@ -33,17 +39,100 @@ std::string sharedDataPath(const std::string& relative) {
 
 std::string sourceDir() { return GPEIO_SOURCE_DIR; }
 
-std::string makeTempDir(const std::string& tag) {
-  namespace fs = std::filesystem;
+namespace {
+
+namespace fs = std::filesystem;
+
+bool keepRequested() {
+  const char* env = std::getenv("GPEIO_KEEP_TEST_DIRS");
+  return env && std::string(env) == "1";
+}
+
+/// Removes dir, or keeps it (saying so) after a failure or with GPEIO_KEEP_TEST_DIRS=1.
+void removeOrKeep(const std::string& dir, bool failed) {
+  if (failed || keepRequested()) {
+    std::fprintf(stderr, "gpeio test: kept scratch folder %s (%s)\n", dir.c_str(),
+                 failed ? "the test failed" : "GPEIO_KEEP_TEST_DIRS=1");
+    return;
+  }
+  std::error_code ec;
+  fs::remove_all(dir, ec);
+}
+
+bool currentTestFailed() {
+  const auto* unit = ::testing::UnitTest::GetInstance();
+  const auto* info = unit->current_test_info();
+  return info ? info->result()->Failed() : unit->Failed();
+}
+
+/// The folders of makeTempDir, each owned by the test that made it ("" outside a test),
+/// removed by removeOrKeep when their owner ends.
+class TempDirCleaner : public ::testing::EmptyTestEventListener {
+ public:
+  static TempDirCleaner& instance() {
+    static TempDirCleaner* c = [] {
+      auto* l = new TempDirCleaner;  // owned by gtest's listener list once appended
+      ::testing::UnitTest::GetInstance()->listeners().Append(l);
+      return l;
+    }();
+    return *c;
+  }
+  void add(const std::string& owner, const std::string& dir) {
+    std::lock_guard<std::mutex> lk(mu_);
+    dirs_.emplace_back(owner, dir);
+  }
+  void OnTestEnd(const ::testing::TestInfo& info) override {
+    release(ownerName(&info), info.result()->Failed());
+  }
+  void OnTestProgramEnd(const ::testing::UnitTest& unit) override { release("", unit.Failed()); }
+
+  static std::string ownerName(const ::testing::TestInfo* info) {
+    return info ? std::string(info->test_suite_name()) + "." + info->name() : std::string();
+  }
+
+ private:
+  void release(const std::string& owner, bool failed) {
+    std::vector<std::string> mine;
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      for (auto it = dirs_.begin(); it != dirs_.end();) {
+        if (it->first == owner) {
+          mine.push_back(it->second);
+          it = dirs_.erase(it);
+        } else {
+          ++it;
+        }
+      }
+    }
+    for (const std::string& d : mine) removeOrKeep(d, failed);
+  }
+  std::mutex mu_;
+  std::vector<std::pair<std::string, std::string>> dirs_;
+};
+
+std::string freshDir(const std::string& tag) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  std::string name = tag;
+  std::string name = std::to_string(::getpid()) + "_" + tag;
   if (info) name += std::string("_") + info->test_suite_name() + "_" + info->name();
   for (char& c : name)
     if (c == '/') c = '_';
-  fs::path p = fs::temp_directory_path() / ("gpeio_test_" + name);
+  const fs::path p = fs::temp_directory_path() / ("gpeio_test_" + name);
   fs::remove_all(p);
   fs::create_directories(p);
   return p.string();
+}
+
+}  // namespace
+
+ScratchDir::ScratchDir(const std::string& tag) : path_(freshDir(tag)) {}
+
+ScratchDir::~ScratchDir() { removeOrKeep(path_, currentTestFailed()); }
+
+std::string makeTempDir(const std::string& tag) {
+  TempDirCleaner& cleaner = TempDirCleaner::instance();
+  const std::string dir = freshDir(tag);
+  cleaner.add(TempDirCleaner::ownerName(::testing::UnitTest::GetInstance()->current_test_info()), dir);
+  return dir;
 }
 
 Eigen::MatrixXd numericJacobian(

@@ -24,7 +24,24 @@ std::optional<std::string> sharedDataDir();
 std::string sharedDataPath(const std::string& relative);
 /// The repository's source directory (for scenes/ and other committed inputs).
 std::string sourceDir();
-/// A fresh empty temporary directory for a test (removed by the OS, not by the test).
+/// A fresh empty directory in the temporary folder, named
+/// gpeio_test_<pid>_<tag>_<suite>_<test> (the pid keeps concurrent test processes apart), and
+/// removed when the object goes: kept, with a message naming it, when the current test has
+/// failed or GPEIO_KEEP_TEST_DIRS=1.
+class ScratchDir {
+ public:
+  explicit ScratchDir(const std::string& tag);
+  ~ScratchDir();
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+/// A ScratchDir owned by the current test: removed when the test ends (kept as above when it
+/// failed), or at the end of the program when made outside a test.
 std::string makeTempDir(const std::string& tag);
 
 /// Numeric Jacobian d f / d delta at delta = 0 by central differences. f_of_delta applies the
