@@ -12,9 +12,9 @@
 # Exit: 0 done (the summary says what differs), 2 bad usage or input, else the failing step's.
 set -euo pipefail
 
-usage() {
+usage() {  # usage [EXIT]: the first lines of this header; 2 (bad usage) unless told
   sed -n '2,3p' "$0" | sed 's/^# *//' >&2
-  exit 2
+  exit "${1:-2}"
 }
 die() {
   echo "regenerate: error: $*" >&2
@@ -28,7 +28,7 @@ while (($#)); do
     --jobs) (($# >= 2)) || usage; jobs=$2; shift 2 ;;
     --out) (($# >= 2)) || usage; out=$2; shift 2 ;;
     --smoke) smoke=1; shift ;;
-    -h | --help) usage ;;
+    -h | --help) usage 0 ;;
     -*) die "unknown option '$1' (allowed: --jobs N, --out DIR, --smoke)" ;;
     *) [ -z "$study" ] || die "one STUDY only (got '$study' and '$1')"; study=$1; shift ;;
   esac

@@ -195,7 +195,9 @@ def diff(committed, new):
 
 
 def main():
-    if len(sys.argv) >= 3 and sys.argv[1] == "commands":
+    if len(sys.argv) == 2 and sys.argv[1] in ("-h", "--help"):
+        print(__doc__)
+    elif len(sys.argv) >= 3 and sys.argv[1] == "commands":
         commands(sys.argv[2])
     elif len(sys.argv) == 4 and sys.argv[1] == "smoke":
         smoke(sys.argv[2], sys.argv[3])
