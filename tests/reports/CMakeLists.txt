@@ -1,5 +1,6 @@
 # Reports: regenerate.sh end to end (--smoke on whole_room: 2 runs of 3 s), the study files'
-# `report:` recipes, and the tree checks (paths named in markdown exist; PNGs few and small).
+# `report:` recipes, and the tree checks (paths named in markdown exist; PNGs few and small;
+# no absolute path of a machine in a committed file).
 set(_py /usr/bin/python3)
 set(_t ${CMAKE_CURRENT_SOURCE_DIR}/test_reports.py)
 foreach(case
@@ -11,6 +12,8 @@ foreach(case
     Recipes.test_every_committed_study_file_is_accepted_by_the_harness
     TreeChecks.test_every_study_and_results_path_named_in_markdown_exists
     TreeChecks.test_a_missing_path_or_a_path_absent_at_its_commit_is_named
+    TreeChecks.test_no_committed_file_holds_an_absolute_path_of_a_machine
+    TreeChecks.test_a_machine_path_in_a_committed_file_is_named
     TreeChecks.test_committed_pngs_are_few_per_folder_and_small
     TreeChecks.test_a_large_png_or_a_crowded_results_folder_is_named)
   string(REGEX REPLACE "^([A-Za-z]+)\\.test_" "\\1." _name ${case})

@@ -181,6 +181,22 @@ class TreeChecks(Base):
         self.assertNotIn("doc.md:3", p.stderr)
         self.assertIn("2 missing", p.stdout)
 
+    def test_no_committed_file_holds_an_absolute_path_of_a_machine(self):
+        p = self.check("check_machine_paths.py", SRC)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertRegex(p.stdout, r"[1-9]\d* committed text files, 0 machine paths")
+
+    def test_a_machine_path_in_a_committed_file_is_named(self):
+        home, tmp = "/" + "home/alice/gpeio/out", "/" + "tmp/run_1"  # not literal: this file is checked too
+        root = self.git_tree({"reports/a.md": f"fine: reports/results/x, https://host{home}\nmade in {home}\n",
+                              "reports/b.json": f'{{"run_dir": "{tmp}"}}\n',
+                              "reports/c.png": b"\x89PNG\r\n\x1a\n\xff\xfe" + home.encode()})
+        p = self.check("check_machine_paths.py", root)
+        self.assertEqual(p.returncode, 1)
+        self.assertIn(f"reports/a.md:2: '{home}'", p.stderr)
+        self.assertIn(f"reports/b.json:1: '{tmp}'", p.stderr)
+        self.assertIn("2 machine paths", p.stdout)
+
     def test_committed_pngs_are_few_per_folder_and_small(self):
         p = self.check("check_pngs.py", SRC)
         self.assertEqual(p.returncode, 0, p.stderr)
