@@ -10,8 +10,7 @@ import re
 
 from tree_files import committed, report, source_dir
 
-# /home/..., /root/..., /tmp/..., /work/..., /mnt/..., /scratch/..., /Users/... not inside a
-# longer path or a URL
+# a path starting at the root with one of these folders, not inside a longer path or a URL
 MACHINE = re.compile(r"(?:^|[^A-Za-z0-9_.~/:-])(/(?:home|root|tmp|work|mnt|scratch|Users)/[^\s'\"`)]*)")
 
 
