@@ -7,7 +7,8 @@
                                                   exists under COMMITTED; prints a summary
 
 The diff compares markdown tables cell by cell (rows keyed by their leading text cells,
-columns by the header), JSON by leaf (numbers exactly), CSV by cell and anything else by bytes.
+columns by the header), JSON and JSON lines by leaf (numbers exactly), CSV by cell and
+anything else by bytes.
 It exits 0 whether or not the files differ; 2 on bad input.
 """
 import csv
@@ -131,9 +132,17 @@ def leaves(j, prefix=""):
         yield prefix, j
 
 
+def load_json(path):
+    """A JSON file, or a JSON-lines file (.jsonl) as the list of its rows."""
+    with open(path) as f:
+        if path.endswith(".jsonl"):
+            return [json.loads(line) for line in f if line.strip()]
+        return json.load(f)
+
+
 def diff_json(a, b):
     try:
-        la, lb = dict(leaves(json.load(open(a)))), dict(leaves(json.load(open(b))))
+        la, lb = dict(leaves(load_json(a))), dict(leaves(load_json(b)))
     except (OSError, ValueError) as e:
         return [f"unreadable JSON: {e}"], 0, "values"
     changes = [f"'{k}' missing" for k in la.keys() - lb.keys()]
@@ -172,7 +181,7 @@ def diff(committed, new):
             ext = os.path.splitext(name)[1]
             if ext == ".md":
                 changes, n, unit = diff_md(a, b)
-            elif ext == ".json":
+            elif ext in (".json", ".jsonl"):
                 changes, n, unit = diff_json(a, b)
             elif ext == ".csv":
                 changes, n, unit = diff_csv(a, b)
