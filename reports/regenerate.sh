@@ -7,7 +7,7 @@
 # empty, default a fresh temporary folder), then each command of the study file's `report:`
 # list with DIR set to that folder, GPEIO to the binary and RESULTS to DIR/results (in place of
 # reports/results), and compares every file they made with the committed one of the same path
-# (markdown tables cell by cell, JSON by value). --smoke runs one seed of 1 s per scene (sparse
+# (markdown tables cell by cell, JSON by value). --smoke runs one seed of 3 s per scene (sparse
 # ideal tracks, one value per sweep): a test of the recipe, not of its numbers.
 # Exit: 0 done (the summary says what differs), 2 bad usage or input, else the failing step's.
 set -euo pipefail

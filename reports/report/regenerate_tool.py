@@ -2,7 +2,7 @@
 """Helpers of reports/regenerate.sh (see reports/studies/README.md, "Regenerating a report").
 
   regenerate_tool.py commands STUDY.yaml          the study's `report:` list, NUL-separated
-  regenerate_tool.py smoke STUDY.yaml OUT.yaml    a copy with one seed and 1 s per scene
+  regenerate_tool.py smoke STUDY.yaml OUT.yaml    a copy with one seed and 3 s per scene
   regenerate_tool.py diff COMMITTED NEW           compares every file under NEW that also
                                                   exists under COMMITTED; prints a summary
 
