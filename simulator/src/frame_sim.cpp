@@ -64,7 +64,8 @@ ApsFrame FrameSimulator::expose(Timestamp t_mid, const RenderFn& render) {
   std::fill(accum_.begin(), accum_.end(), 0.0);
   for (int k = 0; k < n_s; ++k) {
     const Timestamp t_k = t_mid + std::llround(-0.5 * E + (k + 0.5) * E / n_s);
-    render_buf_ = ImageF(width_, height_);
+    // reused buffer: the renderers overwrite every pixel (and resize a wrong size)
+    if (render_buf_.width != width_ || render_buf_.height != height_) render_buf_ = ImageF(width_, height_);
     render(t_k, render_buf_);
     if (render_buf_.width != width_ || render_buf_.height != height_ ||
         render_buf_.data.size() != accum_.size()) {

@@ -3,9 +3,11 @@
 #include <GL/gl.h>
 #include <GL/glext.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <iomanip>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -89,6 +91,16 @@ void main() {
 }
 )";
 
+// Writes the footprint stencil: the quads cover runs of virtual pixels no read-back uses.
+constexpr const char* kMaskVertexShader = R"(#version 330 core
+layout(location = 0) in vec2 a_ndc;
+void main() { gl_Position = vec4(a_ndc, 0.0, 1.0); }
+)";
+constexpr const char* kMaskFragmentShader = R"(#version 330 core
+layout(location = 0) out float o_unused;
+void main() { o_unused = 0.0; }
+)";
+
 void checkGl(const char* where) {
   const GLenum e = glGetError();
   if (e != GL_NO_ERROR) {
@@ -111,6 +123,20 @@ GLuint compileShader(GLenum type, const char* src) {
     throw std::runtime_error(std::string("renderer: shader compilation failed: ") + log);
   }
   return s;
+}
+
+/// Links a program from two compiled shaders (deleted here); throws naming `what`.
+GLuint linkProgram(GLuint vs, GLuint fs, const char* what) {
+  const GLuint prog = glCreateProgram();
+  glAttachShader(prog, vs);
+  glAttachShader(prog, fs);
+  glLinkProgram(prog);
+  glDeleteShader(vs);
+  glDeleteShader(fs);
+  GLint ok = 0;
+  glGetProgramiv(prog, GL_LINK_STATUS, &ok);
+  if (!ok) throw std::runtime_error(std::string("renderer: ") + what + " link failed");
+  return prog;
 }
 
 Eigen::Matrix4f toFloat(const Eigen::Matrix4d& m) { return m.cast<float>(); }
@@ -200,6 +226,7 @@ class OsmesaRenderer final : public Renderer {
     checkGl("renderer set-up");
     read_i_.resize(size_t(plan_.virt.width) * plan_.virt.height);
     read_d_.resize(read_i_.size());
+    updateFootprintMask();
   }
 
   ~OsmesaRenderer() override {
@@ -212,6 +239,7 @@ class OsmesaRenderer final : public Renderer {
       }
       for (GLuint t : textures_) glDeleteTextures(1, &t);
       glDeleteRenderbuffers(3, rbs_);
+      if (mask_prog_) glDeleteProgram(mask_prog_);
       glDeleteFramebuffers(1, &fbo_);
       glDeleteProgram(prog_);
     } catch (...) {
@@ -232,6 +260,7 @@ class OsmesaRenderer final : public Renderer {
     if (near->cell != rects_cell_) {
       cell_rects_ = detail::makeCellRects(plan_, near->cell);
       rects_cell_ = near->cell;
+      updateFootprintMask();  // the cells' rectangles are read too
     }
     drawAndRead(T_w_c);
     const Clock::time_point c2 = Clock::now();
@@ -297,6 +326,10 @@ class OsmesaRenderer final : public Renderer {
        << ", supersample " << cfg_.supersample << ", anisotropy " << anisotropy_
        << ", exact magnification " << (cfg_.exact_magnification ? "on" : "off")
        << (depth_test_ ? "" : ", single planar mesh: no depth test");
+    if (mask_on_) {
+      os << ", footprint mask: shades " << std::fixed << std::setprecision(1)
+         << 100.0 * double(mask_needed_) / double(read_i_.size()) << " % of the virtual pixels";
+    }
     return os.str();
   }
 
@@ -319,16 +352,7 @@ class OsmesaRenderer final : public Renderer {
     std::string fsrc = kFragmentShader;  // insert the define after the #version line
     fsrc.insert(fsrc.find('\n') + 1, std::string("#define EXACT_MAGNIFICATION ") +
                                          (cfg_.exact_magnification ? "1\n" : "0\n"));
-    const GLuint fs = compileShader(GL_FRAGMENT_SHADER, fsrc.c_str());
-    prog_ = glCreateProgram();
-    glAttachShader(prog_, vs);
-    glAttachShader(prog_, fs);
-    glLinkProgram(prog_);
-    glDeleteShader(vs);
-    glDeleteShader(fs);
-    GLint ok = 0;
-    glGetProgramiv(prog_, GL_LINK_STATUS, &ok);
-    if (!ok) throw std::runtime_error("renderer: shader program link failed");
+    prog_ = linkProgram(vs, compileShader(GL_FRAGMENT_SHADER, fsrc.c_str()), "shader program");
     glUseProgram(prog_);
     loc_model_view_ = glGetUniformLocation(prog_, "u_model_view");
     loc_normal_ = glGetUniformLocation(prog_, "u_normal_world");
@@ -355,8 +379,11 @@ class OsmesaRenderer final : public Renderer {
     glGenFramebuffers(1, &fbo_);
     glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
     glGenRenderbuffers(3, rbs_);
-    const GLenum formats[3] = {GL_R32F, GL_R32F, GL_DEPTH_COMPONENT32F};
-    const GLenum points[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_DEPTH_ATTACHMENT};
+    // With the footprint mask the depth buffer carries a stencil (same 32-bit float depth).
+    const GLenum formats[3] = {GL_R32F, GL_R32F,
+                               GLenum(cfg_.footprint_mask ? GL_DEPTH32F_STENCIL8 : GL_DEPTH_COMPONENT32F)};
+    const GLenum points[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1,
+                              GLenum(cfg_.footprint_mask ? GL_DEPTH_STENCIL_ATTACHMENT : GL_DEPTH_ATTACHMENT)};
     for (int i = 0; i < 3; ++i) {
       glBindRenderbuffer(GL_RENDERBUFFER, rbs_[i]);
       glRenderbufferStorage(GL_RENDERBUFFER, formats[i], w, h);
@@ -404,6 +431,85 @@ class OsmesaRenderer final : public Renderer {
     return t;
   }
 
+  /// Marks the virtual pixels some read-back consumer uses (bilinear taps of every output
+  /// sample, depth taps of the pixel centres, the nearest-depth cells' rectangles) and writes
+  /// stencil 1 on all others, so that the early stencil test rejects them before shading.
+  /// Pixels outside the mask keep the clear value, which nothing reads: images are unchanged.
+  void updateFootprintMask() {
+    if (!cfg_.footprint_mask || plan_.identity) return;
+    const int vw = plan_.virt.width, vh = plan_.virt.height;
+    std::vector<std::uint8_t> need(size_t(vw) * vh, 0);
+    const auto markTap = [&](const detail::Tap& t) {  // bilinear(): idx, +1, -vw, -vw + 1
+      for (const std::int32_t k : {t.idx, t.idx + 1, t.idx - vw, t.idx - vw + 1})
+        if (k >= 0 && size_t(k) < need.size()) need[size_t(k)] = 1;
+    };
+    for (const detail::Tap& t : plan_.taps) markTap(t);
+    for (const detail::Tap& t : plan_.centres) markTap(t);
+    for (const detail::BufferRect& b : cell_rects_)
+      for (int r = std::max(0, b.row0); r <= std::min(vh - 1, b.row1); ++r)
+        for (int x = std::max(0, b.x0); x <= std::min(vw - 1, b.x1); ++x) need[size_t(r) * vw + x] = 1;
+    mask_needed_ = size_t(std::count(need.begin(), need.end(), std::uint8_t(1)));
+    // Quads (two triangles each) over the runs of unused pixels of every buffer row.
+    std::vector<float> ndc;
+    for (int r = 0; r < vh; ++r) {
+      for (int x = 0; x < vw;) {
+        if (need[size_t(r) * vw + x]) {
+          ++x;
+          continue;
+        }
+        int x1 = x;
+        while (x1 < vw && !need[size_t(r) * vw + x1]) ++x1;
+        const float xa = 2.f * float(x) / float(vw) - 1.f, xb = 2.f * float(x1) / float(vw) - 1.f;
+        const float ya = 2.f * float(r) / float(vh) - 1.f, yb = 2.f * float(r + 1) / float(vh) - 1.f;
+        for (const float v : {xa, ya, xb, ya, xb, yb, xa, ya, xb, yb, xa, yb}) ndc.push_back(v);
+        x = x1;
+      }
+    }
+    ctx_->makeCurrent();
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
+    glViewport(0, 0, vw, vh);
+    const GLint zero = 0;
+    glStencilMask(0xFF);
+    glClearBufferiv(GL_STENCIL, 0, &zero);
+    if (!ndc.empty()) {
+      if (!mask_prog_) {
+        mask_prog_ = linkProgram(compileShader(GL_VERTEX_SHADER, kMaskVertexShader),
+                                 compileShader(GL_FRAGMENT_SHADER, kMaskFragmentShader),
+                                 "footprint mask program");
+      }
+      GLuint vao = 0, vbo = 0;
+      glGenVertexArrays(1, &vao);
+      glBindVertexArray(vao);
+      glGenBuffers(1, &vbo);
+      glBindBuffer(GL_ARRAY_BUFFER, vbo);
+      glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(ndc.size() * sizeof(float)), ndc.data(), GL_STATIC_DRAW);
+      glEnableVertexAttribArray(0);
+      glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
+      glUseProgram(mask_prog_);
+      glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+      glDepthMask(GL_FALSE);
+      glDisable(GL_DEPTH_TEST);
+      glEnable(GL_STENCIL_TEST);
+      glStencilFunc(GL_ALWAYS, 1, 0xFF);
+      glStencilOp(GL_REPLACE, GL_REPLACE, GL_REPLACE);
+      glDrawArrays(GL_TRIANGLES, 0, GLsizei(ndc.size() / 2));
+      glFinish();
+      glBindVertexArray(0);
+      glDeleteBuffers(1, &vbo);
+      glDeleteVertexArrays(1, &vao);
+      glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+      glDepthMask(GL_TRUE);
+      if (depth_test_) glEnable(GL_DEPTH_TEST);
+    }
+    // From now on: shade only where the stencil is 0, never write it.
+    glEnable(GL_STENCIL_TEST);
+    glStencilFunc(GL_EQUAL, 0, 0xFF);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+    glStencilMask(0);
+    checkGl("footprint mask");
+    mask_on_ = true;
+  }
+
   size_t uploadMesh(const detail::SubMesh& part) {
     GpuMesh m;
     glGenVertexArrays(1, &m.vao);
@@ -438,6 +544,9 @@ class OsmesaRenderer final : public Renderer {
   GLint loc_model_view_ = -1, loc_normal_ = -1, loc_albedo_ = -1, loc_has_tex_ = -1, loc_tex_size_ = -1;
   float anisotropy_ = 1.f;
   bool depth_test_ = true;
+  GLuint mask_prog_ = 0;     // footprint stencil writer
+  bool mask_on_ = false;     // the stencil test is active
+  size_t mask_needed_ = 0;   // virtual pixels inside the footprint
   std::vector<GpuMesh> gpu_meshes_;
   std::vector<GLuint> textures_;
   std::vector<Draw> draws_;

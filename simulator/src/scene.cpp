@@ -120,6 +120,7 @@ void loadRenderer(MapReader r, RendererConfig* c) {
   c->z_near = r.real("z_near", c->z_near, 0, 100, true);
   c->z_far = r.real("z_far", c->z_far, c->z_near, 1e6, true);
   c->lp_num_threads = static_cast<int>(r.integer("lp_num_threads", c->lp_num_threads, -1, 64));
+  c->footprint_mask = r.boolean("footprint_mask", c->footprint_mask);
   r.done();
 }
 

@@ -139,6 +139,7 @@ std::string sceneToYaml(const SceneConfig& s) {
   kv(e, "z_near", r.z_near);
   kv(e, "z_far", r.z_far);
   kv(e, "lp_num_threads", r.lp_num_threads);
+  kv(e, "footprint_mask", r.footprint_mask);
   e << YAML::EndMap;
 
   e << YAML::Key << "meshes" << YAML::Value << YAML::BeginSeq;

@@ -3,6 +3,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <condition_variable>
+#include <ctime>
+#include <exception>
+#include <mutex>
+#include <thread>
 #include <filesystem>
 #include <cmath>
 #include <sstream>
@@ -22,6 +27,91 @@ using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
+double seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+/// CPU time of the calling thread (s).
+double threadCpuNow() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+/// One event sample handed from the render side to the event side.
+struct RenderedSample {
+  Timestamp t_prev = 0, t = 0;   // the interval the sample ends (t == t0: the first render)
+  ImageF intensity;
+  std::vector<ApsFrame> frames;  // APS frames due before this sample (faults applied)
+  std::uint64_t renders = 0, frame_count = 0;  // totals up to this sample
+};
+
+/// Bounded FIFO of reused sample slots between one render thread and one event thread. The
+/// event side takes the samples in the order they were rendered, so the outputs do not
+/// depend on the timing of the two threads.
+class SampleRing {
+ public:
+  explicit SampleRing(std::size_t n) : slots_(n) {}
+  /// Render side: a free slot to fill (waits), or nullptr once stop() was called.
+  RenderedSample* beginWrite() {
+    std::unique_lock<std::mutex> lock(m_);
+    cv_.wait(lock, [&] { return stopped_ || tail_ - head_ < slots_.size(); });
+    return stopped_ ? nullptr : &slots_[tail_ % slots_.size()];
+  }
+  void endWrite() {
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      ++tail_;
+    }
+    cv_.notify_all();
+  }
+  /// Event side: the next sample (waits, adding the wait to *wait_s), or nullptr when the
+  /// render side has finished and everything was taken.
+  RenderedSample* beginRead(double* wait_s) {
+    std::unique_lock<std::mutex> lock(m_);
+    if (head_ == tail_ && !finished_) {
+      const Clock::time_point w0 = Clock::now();
+      cv_.wait(lock, [&] { return finished_ || head_ < tail_; });
+      *wait_s += seconds(w0, Clock::now());
+    }
+    return head_ < tail_ ? &slots_[head_ % slots_.size()] : nullptr;
+  }
+  void endRead() {
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      ++head_;
+    }
+    cv_.notify_all();
+  }
+  /// Render side done (error: what it threw, or null).
+  void finish(std::exception_ptr error) {
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      finished_ = true;
+      error_ = error;
+    }
+    cv_.notify_all();
+  }
+  /// Event side done: the render side stops at its next slot.
+  void stop() {
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      stopped_ = true;
+    }
+    cv_.notify_all();
+  }
+  std::exception_ptr error() {
+    std::lock_guard<std::mutex> lock(m_);
+    return error_;
+  }
+
+ private:
+  std::mutex m_;
+  std::condition_variable cv_;
+  std::vector<RenderedSample> slots_;
+  std::size_t head_ = 0, tail_ = 0;  // samples taken / published
+  bool finished_ = false, stopped_ = false;
+  std::exception_ptr error_;
+};
 
 /// Bound of the image motion (px/s) of a static scene seen by a camera with twist (w_c, v_c)
 /// whose nearest visible depth is z_min (per grid point: the nearest depth of the 16 px cells
@@ -150,8 +240,17 @@ SimulationOutput Simulator::run(const SimulationOptions& options, SimulationSink
   std::tie(out.t0_ns, out.t1_ns) = timeRange(options);
   const Timestamp t0 = out.t0_ns, t1 = out.t1_ns;
   checkFaultsInRange(scene_.faults, t0, t1, scene_.path);
+  SimulationStageCpu& cpu = out.timings.cpu;
+  double u = threadCpuNow();
+  const auto lap = [&](double* stage) {
+    const double v = threadCpuNow();
+    *stage += v - u;
+    u = v;
+  };
   out.imu = simulateImu(*traj_, scene_.imu, t0, t1, &out.imu_biases);
+  lap(&cpu.imu_s);
   out.groundtruth = sampleGroundTruth(*traj_, scene_.groundtruth_rate_hz, t0, t1, out.imu_biases);
+  lap(&cpu.groundtruth_s);
   {
     const RayCaster geometry(scene_.meshes);
     out.landmarks = sampleLandmarks(*traj_, scene_.calib, geometry, scene_.tracks, t0, t1);
@@ -160,7 +259,9 @@ SimulationOutput Simulator::run(const SimulationOptions& options, SimulationSink
   }
   // Faults change what is recorded, after the ground truth has been taken from the clean data.
   out.imu = applyImuFaults(scene_.faults, std::move(out.imu));
+  lap(&cpu.imu_s);
   out.tracks = applyTrackFaults(scene_.faults, std::move(out.tracks));
+  lap(&cpu.tracks_s);
   if (sink) sink->onStreams(out);
   if (options.render) {
     const Clock::time_point r0 = Clock::now();
@@ -198,6 +299,11 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
   }
   out->renderer_backend = backend;
   out->renderer_info = renderer->info();
+  if (options.render_ahead < 0)
+    throw std::invalid_argument("SimulationOptions.render_ahead must be >= 0 (got " +
+                                std::to_string(options.render_ahead) + ")");
+  // The next sample time depends on the last event pass only through max_log_change.
+  const bool ahead = options.render_ahead > 0 && !(scene_.sampling.max_log_change > 0.0);
   EventSimulator events(cam.width, cam.height, scene_.events);
   EventFaults event_faults(scene_.faults, cam.width, cam.height);
   FrameFaults frame_faults(scene_.faults);
@@ -205,17 +311,18 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
   if (scene_.frames_enabled) {
     frames = std::make_unique<FrameSimulator>(cam.width, cam.height, scene_.frames, t0);
   }
-  ImageF intensity, frame_depth;
-  NearestDepthGrid near;  // nearest depth per FlowBound cell of the last event sample
+  SimulationTimings render_tm, event_tm;  // written by the render side / the event side only
+
+  // Render side: sample times, APS frames, renders, in sample order.
+  NearestDepthGrid near, frame_near;  // near: of the last event sample, for the flow bound
   near.cell = FlowBound::kStep;
-  auto renderAt = [&](Timestamp t, ImageF& img) {
-    renderer->renderNearest(traj_->sample(t).T_w_b * scene_.calib.T_b_c, img, &near);
-    ++out->num_renders;
-  };
+  frame_near.cell = FlowBound::kStep;
+  std::uint64_t renders = 0, frame_count = 0;
   const RenderFn frame_render = [&](Timestamp t, ImageF& img) {
     const Timestamp tc = std::clamp(t, traj_->startTime(), traj_->endTime());
-    renderer->render(traj_->sample(tc).T_w_b * scene_.calib.T_b_c, img, frame_depth);
-    ++out->num_renders;
+    // renderNearest: the same intensity as render() without the unused full depth remap
+    renderer->renderNearest(traj_->sample(tc).T_w_b * scene_.calib.T_b_c, img, &frame_near);
+    ++renders;
   };
   const FlowBound flow_bound(cam);
   const double C = std::min(scene_.events.C_pos, scene_.events.C_neg);
@@ -228,55 +335,92 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
                               s.omega_b.cross(scene_.calib.T_b_c.translation()));
     return flow_bound(w_c, v_c, near);
   };
+  const auto renderSide = [&](const auto& acquire, const auto& publish, const auto& stopped) {
+    Timestamp t = t0, last_dt = 0;
+    for (bool first = true; first || t < t1; first = false) {
+      if (!first && stopped()) return;
+      RenderedSample* slot = acquire();
+      if (!slot) return;
+      slot->frames.clear();
+      const Clock::time_point c0 = Clock::now();
+      const double u0 = threadCpuNow();
+      Timestamp t_next = t0;
+      Clock::time_point c1 = c0;
+      double u1 = u0;
+      if (!first) {
+        const double rate = ahead ? 0.0 : events.lastMaxLogRate();  // unused when ahead
+        const Timestamp dt = proposeSampleInterval(rate, maxFlow(t), C, scene_.sampling, last_dt);
+        t_next = std::min(t1, t + dt);
+        c1 = Clock::now();
+        u1 = threadCpuNow();
+        render_tm.sampling_s += seconds(c0, c1);
+        render_tm.cpu.sampling_s += u1 - u0;
+        // APS frames whose mid-exposure time falls in (t, t_next] and whose exposure ends by
+        // t1; they are rendered separately, so the event samples are unaffected.
+        while (frames && frames->nextFrameTime() <= t_next &&
+               frames->nextFrameTime() + frames->config().exposure_ns / 2 <= t1) {
+          slot->frames.push_back(frames->captureNext(frame_render));
+          frame_faults.apply(&slot->frames.back());
+          ++frame_count;
+        }
+        const Clock::time_point c2 = Clock::now();
+        const double u2 = threadCpuNow();
+        render_tm.frames_s += seconds(c1, c2);
+        render_tm.cpu.frames_s += u2 - u1;
+        c1 = c2;
+        u1 = u2;
+      }
+      renderer->renderNearest(traj_->sample(t_next).T_w_b * scene_.calib.T_b_c, slot->intensity,
+                              &near);
+      ++renders;
+      if (!first) {
+        render_tm.render_s += seconds(c1, Clock::now());
+        render_tm.cpu.render_s += threadCpuNow() - u1;
+      }
+      slot->t_prev = t;
+      slot->t = t_next;
+      slot->renders = renders;
+      slot->frame_count = frame_count;
+      publish();
+      last_dt = t_next - t;
+      t = t_next;
+    }
+  };
 
-  SimulationTimings& tm = out->timings;
-  renderAt(t0, intensity);
-  events.reset(t0, intensity);
+  // Event side: events (and the frames due before them) in sample order, to the sink.
   std::vector<Event> batch;
-  Timestamp t = t0, last_dt = 0;
   Clock::time_point last_report = Clock::now();
-  while (t < t1) {
-    if (options.cancel && options.cancel->load()) {
-      out->cancelled = true;
-      break;
+  const auto eventSide = [&](RenderedSample& s) {
+    out->num_renders = s.renders;
+    out->num_frames = s.frame_count;
+    if (s.t == t0) {
+      events.reset(t0, s.intensity);
+      return;
     }
-    Clock::time_point c0 = Clock::now();
-    Timestamp dt = proposeSampleInterval(events.lastMaxLogRate(), maxFlow(t), C, scene_.sampling,
-                                         last_dt);
-    const Timestamp t_next = std::min(t1, t + dt);
-    Clock::time_point c1 = Clock::now();
-    tm.sampling_s += std::chrono::duration<double>(c1 - c0).count();
-    // APS frames whose mid-exposure time falls in (t, t_next] and whose exposure ends by t1;
-    // they are rendered separately, so the event samples are unaffected.
-    while (frames && frames->nextFrameTime() <= t_next &&
-           frames->nextFrameTime() + frames->config().exposure_ns / 2 <= t1) {
-      ApsFrame fr = frames->captureNext(frame_render);
-      frame_faults.apply(&fr);
-      ++out->num_frames;
+    for (const ApsFrame& fr : s.frames) {
       const Clock::time_point f0 = Clock::now();
-      tm.frames_s += std::chrono::duration<double>(f0 - c1).count();
+      const double u0 = threadCpuNow();
       if (sink) sink->onFrame(fr);
-      c1 = Clock::now();
-      tm.sink_s += std::chrono::duration<double>(c1 - f0).count();
+      event_tm.sink_s += seconds(f0, Clock::now());
+      event_tm.cpu.sink_frames_s += threadCpuNow() - u0;
     }
-    renderAt(t_next, intensity);
     const Clock::time_point c2 = Clock::now();
+    const double u2 = threadCpuNow();
     batch.clear();
-    events.addSample(t_next, intensity, &batch);
-    event_faults.apply(t, t_next, &batch);
+    events.addSample(s.t, s.intensity, &batch);
+    event_faults.apply(s.t_prev, s.t, &batch);
     const Clock::time_point c3 = Clock::now();
+    const double u3 = threadCpuNow();
     out->num_events += batch.size();
     if (sink && !batch.empty()) sink->onEvents(batch);
-    const Clock::time_point c4 = Clock::now();
-    tm.render_s += std::chrono::duration<double>(c2 - c1).count();
-    tm.events_s += std::chrono::duration<double>(c3 - c2).count();
-    tm.sink_s += std::chrono::duration<double>(c4 - c3).count();
-    last_dt = t_next - t;
-    t = t_next;
+    event_tm.events_s += seconds(c2, c3);
+    event_tm.cpu.events_s += u3 - u2;
+    event_tm.sink_s += seconds(c3, Clock::now());
+    event_tm.cpu.sink_events_s += threadCpuNow() - u3;
     if (sink && since(last_report) > 0.25) {
       last_report = Clock::now();
       SimulationProgress p;
-      p.t_ns = t;
+      p.t_ns = s.t;
       p.t_end_ns = t1;
       p.events = out->num_events;
       p.renders = out->num_renders;
@@ -284,7 +428,54 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
       p.wall_s = since(start);
       sink->onProgress(p);
     }
+  };
+  const auto cancelled = [&] { return options.cancel && options.cancel->load(); };
+
+  if (!ahead) {
+    RenderedSample slot;
+    renderSide([&] { return cancelled() ? nullptr : &slot; }, [&] { eventSide(slot); },
+               [&] { return cancelled(); });
+    out->cancelled = cancelled();
+  } else {
+    SampleRing ring(std::size_t(options.render_ahead));
+    std::thread worker([&] {
+      try {
+        renderSide([&] { return ring.beginWrite(); }, [&] { ring.endWrite(); },
+                   [&] { return cancelled(); });
+        ring.finish(nullptr);
+      } catch (...) {
+        ring.finish(std::current_exception());
+      }
+    });
+    try {
+      while (RenderedSample* s = ring.beginRead(&event_tm.wait_s)) {
+        if (cancelled()) break;
+        eventSide(*s);
+        ring.endRead();
+      }
+    } catch (...) {
+      ring.stop();
+      worker.join();
+      throw;
+    }
+    ring.stop();
+    worker.join();
+    out->cancelled = cancelled();
+    if (ring.error() && !out->cancelled) std::rethrow_exception(ring.error());
   }
+  SimulationTimings& tm = out->timings;
+  const SimulationStageCpu setup = tm.cpu;  // the stages before the render loop
+  tm = render_tm;
+  tm.cpu.imu_s = setup.imu_s;
+  tm.cpu.groundtruth_s = setup.groundtruth_s;
+  tm.cpu.tracks_s = setup.tracks_s;
+  tm.events_s = event_tm.events_s;
+  tm.sink_s = event_tm.sink_s;
+  tm.wait_s = event_tm.wait_s;
+  tm.cpu.events_s = event_tm.cpu.events_s;
+  tm.cpu.sink_events_s = event_tm.cpu.sink_events_s;
+  tm.cpu.sink_frames_s = event_tm.cpu.sink_frames_s;
+  tm.render_ahead = ahead;
   const RenderTimings rt = renderer->timings();
   tm.draw_s = rt.draw_s;
   tm.readback_s = rt.readback_s;

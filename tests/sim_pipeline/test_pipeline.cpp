@@ -90,6 +90,99 @@ TEST(Pipeline, RenderedRunMakesSortedDeterministicEventsAndFrames) {
   EXPECT_EQ(a.frames[3].image.data, b.frames[3].image.data);
 }
 
+/// Runs `scene` for `duration_ns` with the given render-ahead depth and footprint mask.
+SimulationOutput runVariant(SceneConfig scene, Timestamp duration_ns, int render_ahead,
+                            bool footprint_mask, CollectSink* sink) {
+  scene.renderer.footprint_mask = footprint_mask;
+  Simulator sim(scene);
+  SimulationOptions opt;
+  opt.duration_ns = duration_ns;
+  opt.render_ahead = render_ahead;
+  return sim.run(opt, sink);
+}
+
+void expectSameStreams(const CollectSink& a, const CollectSink& b) {
+  ASSERT_EQ(a.events.size(), b.events.size());
+  for (size_t i = 0; i < a.events.size(); ++i) {
+    ASSERT_EQ(a.events[i].t_ns, b.events[i].t_ns) << "event " << i;
+    ASSERT_EQ(a.events[i].x, b.events[i].x) << "event " << i;
+    ASSERT_EQ(a.events[i].y, b.events[i].y) << "event " << i;
+    ASSERT_EQ(a.events[i].polarity, b.events[i].polarity) << "event " << i;
+  }
+  ASSERT_EQ(a.frames.size(), b.frames.size());
+  for (size_t i = 0; i < a.frames.size(); ++i) {
+    EXPECT_EQ(a.frames[i].t_ns, b.frames[i].t_ns);
+    EXPECT_EQ(a.frames[i].image.data, b.frames[i].image.data) << "frame " << i;
+  }
+}
+
+// The fast paths (render thread ahead of the events, stencilled pinhole footprint) against
+// the plain reference (one thread, every virtual pixel shaded): identical streams.
+TEST(Pipeline, RenderAheadAndFootprintMaskGiveTheReferenceEventsAndFrames) {
+  SceneConfig scene = loadScene(scenePath("shapes"));  // radtan lens: a real footprint
+  scene.tracks.num_landmarks = 10;
+  CollectSink ref, fast, ahead1;
+  const SimulationOutput r = runVariant(scene, 300'000'000, 0, false, &ref);
+  const SimulationOutput f = runVariant(scene, 300'000'000, 4, true, &fast);
+  runVariant(scene, 300'000'000, 1, true, &ahead1);
+  ASSERT_GT(ref.events.size(), 1000u);
+  EXPECT_FALSE(r.timings.render_ahead);
+  EXPECT_TRUE(f.timings.render_ahead);
+  EXPECT_EQ(r.num_renders, f.num_renders);
+  EXPECT_EQ(r.num_frames, f.num_frames);
+  EXPECT_NE(f.renderer_info.find("footprint mask"), std::string::npos) << f.renderer_info;
+  expectSameStreams(ref, fast);
+  expectSameStreams(ref, ahead1);
+}
+
+// 3-D meshes with the depth test (room: fisheye, the pinhole is 1.8x its footprint).
+TEST(Pipeline, RoomFootprintMaskGivesTheReferenceEventsAndFrames) {
+  SceneConfig scene = loadScene(scenePath("room"));
+  scene.tracks.num_landmarks = 10;
+  scene.frames.rate_hz = 100;  // more frames in the short run
+  CollectSink ref, fast;
+  runVariant(scene, 50'000'000, 0, false, &ref);
+  runVariant(scene, 50'000'000, 4, true, &fast);
+  ASSERT_GT(ref.frames.size(), 3u);
+  expectSameStreams(ref, fast);
+}
+
+// With sampling.max_log_change > 0 the next sample time needs the last event pass: one thread.
+TEST(Pipeline, RenderAheadIsNotUsedWhenSamplingNeedsTheEventPass) {
+  SceneConfig scene = loadScene(scenePath("shapes"));
+  scene.sampling.max_log_change = 0.5;
+  CollectSink a, b;
+  const SimulationOutput r = runVariant(scene, 50'000'000, 4, true, &a);
+  runVariant(scene, 50'000'000, 0, true, &b);
+  EXPECT_FALSE(r.timings.render_ahead);
+  expectSameStreams(a, b);
+}
+
+TEST(Pipeline, RenderAheadRejectsANegativeDepth) {
+  Simulator sim(loadScene(scenePath("shapes")));
+  SimulationOptions opt;
+  opt.duration_ns = 10'000'000;
+  opt.render_ahead = -1;
+  try {
+    sim.run(opt);
+    FAIL() << "a negative render_ahead was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("render_ahead"), std::string::npos) << e.what();
+  }
+}
+
+// A sink that throws stops the run (the render thread is joined, the error reaches the caller).
+TEST(Pipeline, RenderAheadPassesASinkErrorToTheCaller) {
+  class ThrowingSink final : public SimulationSink {
+   public:
+    void onEvents(const std::vector<Event>&) override { throw std::runtime_error("disk full"); }
+  } sink;
+  Simulator sim(loadScene(scenePath("shapes")));
+  SimulationOptions opt;
+  opt.duration_ns = 300'000'000;
+  EXPECT_THROW(sim.run(opt, &sink), std::runtime_error);
+}
+
 #ifdef GPEIO_CLI
 std::string readAll(const fs::path& p) {
   std::ifstream f(p, std::ios::binary);

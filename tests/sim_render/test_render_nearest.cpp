@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 
 #include "render_test_utils.h"
 
@@ -122,6 +123,39 @@ TEST(RenderNearest, SinglePlaneWithoutDepthTestIsUnchanged) {
     }
     EXPECT_GT(lit, 3000);  // the plane covers part of the view at every pose
   }
+}
+
+// The footprint stencil (RendererConfig::footprint_mask) against the plain reference that
+// shades every virtual pixel: bit-identical intensity, depth and nearest-depth cells, with
+// and without the depth test (plane + box / plane alone), distorted and supersampled.
+TEST(RenderNearest, FootprintMaskGivesTheUnmaskedImagesBitForBit) {
+  for (bool both : {true, false})
+    for (int s : {1, 2}) {
+      SCOPED_TRACE(std::string(both ? "plane + box" : "plane") + ", supersample " + std::to_string(s));
+      std::vector<MeshInstance> meshes = scene();
+      if (!both) meshes.pop_back();
+      RendererConfig plain, masked;
+      plain.supersample = masked.supersample = s;
+      plain.footprint_mask = false;
+      auto r0 = makeOsmesaRenderer(meshes, ecdCamera(true), plain);
+      auto r1 = makeOsmesaRenderer(meshes, ecdCamera(true), masked);
+      EXPECT_EQ(r0->info().find("footprint mask"), std::string::npos) << r0->info();
+      EXPECT_NE(r1->info().find("footprint mask"), std::string::npos) << r1->info();
+      for (double a : {0.0, 0.25, -0.4}) {
+        const SE3d T_w_c(SO3d::exp(Vec3(0.02, a, 0.1)), Vec3(0.05, 0, -0.1));
+        ImageF I0, D0, I1, D1;
+        r0->render(T_w_c, I0, D0);
+        r1->render(T_w_c, I1, D1);
+        EXPECT_EQ(I0.data, I1.data);
+        EXPECT_EQ(D0.data, D1.data);
+        NearestDepthGrid g0, g1;
+        r0->renderNearest(T_w_c, I0, &g0);
+        r1->renderNearest(T_w_c, I1, &g1);
+        EXPECT_EQ(I0.data, I1.data);
+        EXPECT_EQ(g0.z_min, g1.z_min);
+        EXPECT_EQ(g0.overall, g1.overall);
+      }
+    }
 }
 
 TEST(RenderNearest, RejectsBadGrid) {

@@ -93,6 +93,10 @@ struct RendererConfig {
   /// less wall and ~10 % less CPU per render than 1 thread, measured on the poster replay);
   /// n > 0: n rasteriser threads; -1: leave the environment as it is.
   int lp_num_threads = 0;
+  /// OSMesa: stencil out the virtual pinhole pixels that no remap tap or nearest-depth cell
+  /// reads, so llvmpipe skips their shading (identical images; the room's fisheye reads 57 %
+  /// of its 630x467 pinhole). false: shade every virtual pixel (the plain reference).
+  bool footprint_mask = true;
 };
 
 /// Nearest depth per cell of the output image, the input of the simulator's flow bound

@@ -29,6 +29,10 @@ struct SimulationOptions {
   Timestamp duration_ns = 0;  ///< 0: the scene's duration_s, else the whole trajectory
   bool render = true;         ///< false: IMU + ground truth + landmarks + ideal tracks only
   const std::atomic<bool>* cancel = nullptr;  ///< polled; when it becomes true run() stops
+  /// Samples a second thread may render ahead of the event generation (0: everything in the
+  /// calling thread). The outputs do not depend on it. Used only when the scene's
+  /// sampling.max_log_change is 0 (otherwise the next sample time needs the last event pass).
+  int render_ahead = 4;
 };
 
 struct SimulationOutput;
@@ -52,7 +56,22 @@ class SimulationSink {
   virtual void onProgress(const SimulationProgress& p) { (void)p; }
 };
 
-/// Wall-time breakdown of the render loop (steady clock), for `gpeio bench-sim`.
+/// CPU time (s) of one stage, summed over the thread that runs it (CLOCK_THREAD_CPUTIME_ID).
+struct SimulationStageCpu {
+  double imu_s = 0;          ///< simulateImu + IMU faults
+  double groundtruth_s = 0;  ///< sampleGroundTruth
+  double tracks_s = 0;       ///< landmarks + ideal tracks (+ track faults)
+  double render_s = 0;       ///< renders of the event samples
+  double events_s = 0;       ///< EventSimulator::addSample + event faults
+  double sampling_s = 0;     ///< choosing the next sample time (flow bound)
+  double frames_s = 0;       ///< APS frames (their renders included)
+  double sink_events_s = 0;  ///< SimulationSink::onEvents (e.g. formatting events.txt)
+  double sink_frames_s = 0;  ///< SimulationSink::onFrame (e.g. PNG encoding)
+};
+
+/// Time breakdown of the run, for `gpeio bench-sim`. The wall fields use the steady clock;
+/// with render_ahead the render side (render, sampling, frames) and the event side (events,
+/// sink) run in two threads, so their wall times overlap and may sum to more than the loop.
 struct SimulationTimings {
   double render_s = 0;    ///< Renderer::render for event samples (draw + readback + remap)
   double draw_s = 0, readback_s = 0, remap_s = 0;  ///< its stages (all renders incl. frames)
@@ -60,6 +79,9 @@ struct SimulationTimings {
   double sampling_s = 0;  ///< choosing the next sample time (flow bound)
   double frames_s = 0;    ///< APS frames (their renders included)
   double sink_s = 0;      ///< SimulationSink::onEvents / onFrame (e.g. writing events.txt)
+  double wait_s = 0;      ///< event side waiting for the render side (render_ahead only)
+  SimulationStageCpu cpu;  ///< CPU time per stage
+  bool render_ahead = false;  ///< the render side ran in its own thread
 };
 
 struct SimulationOutput {
