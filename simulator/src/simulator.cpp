@@ -288,6 +288,7 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
   const Clock::time_point start = Clock::now();
   // One renderer (one back-end) for event samples and APS frames alike.
   std::unique_ptr<Renderer> renderer;
+  const double setup_u0 = threadCpuNow();
   const RendererBackend backend = selectRendererBackend(scene_.meshes, scene_.renderer);
   try {
     RendererConfig rc = scene_.renderer;
@@ -299,6 +300,7 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
   }
   out->renderer_backend = backend;
   out->renderer_info = renderer->info();
+  const double renderer_setup_s = threadCpuNow() - setup_u0;
   if (options.render_ahead < 0)
     throw std::invalid_argument("SimulationOptions.render_ahead must be >= 0 (got " +
                                 std::to_string(options.render_ahead) + ")");
@@ -469,6 +471,7 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
   tm.cpu.imu_s = setup.imu_s;
   tm.cpu.groundtruth_s = setup.groundtruth_s;
   tm.cpu.tracks_s = setup.tracks_s;
+  tm.cpu.renderer_setup_s = renderer_setup_s;
   tm.events_s = event_tm.events_s;
   tm.sink_s = event_tm.sink_s;
   tm.wait_s = event_tm.wait_s;

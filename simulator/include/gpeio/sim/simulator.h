@@ -61,6 +61,7 @@ struct SimulationStageCpu {
   double imu_s = 0;          ///< simulateImu + IMU faults
   double groundtruth_s = 0;  ///< sampleGroundTruth
   double tracks_s = 0;       ///< landmarks + ideal tracks (+ track faults)
+  double renderer_setup_s = 0;  ///< makeRenderer (context, shaders, textures, mask)
   double render_s = 0;       ///< renders of the event samples
   double events_s = 0;       ///< EventSimulator::addSample + event faults
   double sampling_s = 0;     ///< choosing the next sample time (flow bound)
