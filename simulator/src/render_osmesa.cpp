@@ -85,8 +85,12 @@ float sampleTexture(vec2 uv) {
 void main() {
   float a = u_albedo;
   if (u_has_tex != 0) a *= sampleTexture(v_uv);
+#if HAS_DIFFUSE
   float lambert = u_diffuse > 0.0 ? abs(dot(normalize(v_n_w), u_light_w)) : 0.0;
   o_intensity = clamp(a * (u_ambient + u_diffuse * lambert), 0.0, 1.0);
+#else
+  o_intensity = clamp(a * u_ambient, 0.0, 1.0);  // = ambient + 0 * 0: the same value
+#endif
   o_depth = 1.0 / v_z;  // inverse depth: affine on planes, so the remap needs no division
 }
 )";
@@ -350,8 +354,10 @@ class OsmesaRenderer final : public Renderer {
   void setupProgram() {
     const GLuint vs = compileShader(GL_VERTEX_SHADER, kVertexShader);
     std::string fsrc = kFragmentShader;  // insert the define after the #version line
+    // Without a diffuse term the normal is neither normalised nor interpolated per fragment.
     fsrc.insert(fsrc.find('\n') + 1, std::string("#define EXACT_MAGNIFICATION ") +
-                                         (cfg_.exact_magnification ? "1\n" : "0\n"));
+                                         (cfg_.exact_magnification ? "1\n" : "0\n") +
+                                         "#define HAS_DIFFUSE " + (cfg_.diffuse > 0.f ? "1\n" : "0\n"));
     prog_ = linkProgram(vs, compileShader(GL_FRAGMENT_SHADER, fsrc.c_str()), "shader program");
     glUseProgram(prog_);
     loc_model_view_ = glGetUniformLocation(prog_, "u_model_view");
