@@ -1,12 +1,14 @@
 // gpeio bench-sim: real-time factor of the full simulator (render + events + frames + IMU +
-// ground truth + ideal tracks) per shipped scene, single thread, at 240x180 and 346x260.
+// ground truth + ideal tracks) per shipped scene at 240x180 and 346x260 (the "fast" variant
+// renders in a second thread ahead of the event generation, SimulationOptions::render_ahead).
 // RTF = simulated seconds / wall seconds (>= 1 means faster than real time). The baseline
 // measured in the same process is one log pass over an image of the same size (the events
 // helper's benchmarkEventStep baseline), so "x baseline" is machine-independent. On a loaded
 // machine wall time is inflated; "RTF (CPU)" divides by the process CPU time of the run
-// instead (all threads; llvmpipe rasterises in the calling thread, lp_num_threads = 0), the
-// figure a quiet machine would show. A second table splits the render loop per stage (see
-// SimulationTimings); --set moves e.g. a replay to its fast part (trajectory.start_s=50).
+// instead (all threads; llvmpipe rasterises in the thread that renders, lp_num_threads = 0),
+// the figure a quiet machine with one core would show. Further tables split the CPU per stage
+// (thread CPU time, SimulationTimings::cpu) and the render loop's wall time per stage; --set
+// moves e.g. a replay to its fast part (trajectory.start_s=50).
 // --backend osmesa,cpu_planar runs every scene with each renderer back-end and adds a table
 // of same-process ratios against the first (a back-end a scene does not support is an error
 // for that scene, reported and skipped). --variants plain,fast runs each also as the plain
