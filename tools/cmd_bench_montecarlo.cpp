@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "bench_util.h"
 #include "commands.h"
 #include "gpeio/core/io/output_file.h"
 #include "gpeio/harness/montecarlo.h"
@@ -37,18 +38,6 @@ struct BenchMcOptions {
   long long seed = 1;
   int rounds = 1;
 };
-
-double cpuSeconds(int who) {
-  rusage u{};
-  getrusage(who, &u);
-  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
-
-std::string slurp(const fs::path& p) {
-  std::ostringstream s;
-  s << std::ifstream(p, std::ios::binary).rdbuf();
-  return s.str();
-}
 
 struct Measured {
   double wall_s = 0, cpu_s = 0;

@@ -322,6 +322,7 @@ int runRun(const RunOptions& o) {
       j["frontend_cpu_s"] = fe_stats.cpu_s;
       j["frontend_threads"] = o.frontend_threads;
       j["frontend_reader_cpu_s"] = fe_stats.reader_cpu_s;
+      j["frontend_workers_cpu_s"] = fe_stats.workers_cpu_s;
       const double fe_data = toSeconds(fe_stats.t_last_ns - fe_stats.t_first_ns);
       j["frontend_realtime_factor"] = fe_stats.cpu_s > 0 ? fe_data / fe_stats.cpu_s : 0.0;
       const pipeline::FrontendBacklogStats& b = fe_stats.backlog;

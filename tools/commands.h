@@ -46,6 +46,7 @@ void registerBenchPreint(CLI::App& app, std::shared_ptr<CommandResult> result);
 void registerBenchInertial(CLI::App& app, std::shared_ptr<CommandResult> result);
 void registerBenchFrontend(CLI::App& app, std::shared_ptr<CommandResult> result);
 void registerBenchBackend(CLI::App& app, std::shared_ptr<CommandResult> result);
+void registerBenchPipeline(CLI::App& app, std::shared_ptr<CommandResult> result);
 void registerMontecarlo(CLI::App& app, std::shared_ptr<CommandResult> result);
 void registerMerge(CLI::App& app, std::shared_ptr<CommandResult> result);
 void registerReport(CLI::App& app, std::shared_ptr<CommandResult> result);

@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   gpeio::tools::registerBenchInertial(app, result);
   gpeio::tools::registerBenchFrontend(app, result);
   gpeio::tools::registerBenchBackend(app, result);
+  gpeio::tools::registerBenchPipeline(app, result);
   gpeio::tools::registerMontecarlo(app, result);
   gpeio::tools::registerMerge(app, result);
   gpeio::tools::registerReport(app, result);

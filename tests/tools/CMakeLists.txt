@@ -3,7 +3,7 @@
 # error exits on bad input.
 set(_gpeio $<TARGET_FILE:gpeio>)
 add_test(NAME cli.help COMMAND ${_gpeio} --help)
-foreach(cmd inspect convert bench-io demo eval simulate bench-sim bench-preint bench-inertial bench-frontend bench-backend run track
+foreach(cmd inspect convert bench-io demo eval simulate bench-sim bench-preint bench-inertial bench-frontend bench-backend bench-pipeline run track
     eval-tracks settings)
   add_test(NAME cli.help.${cmd} COMMAND ${_gpeio} ${cmd} --help)
   set_tests_properties(cli.help.${cmd} PROPERTIES LABELS cli)
@@ -75,3 +75,9 @@ set_tests_properties(cli.simulate_bag_round_trip PROPERTIES LABELS cli TIMEOUT 3
 add_test(NAME cli.run_takes_the_observation_model_of_its_track_source
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_observation_model.py ${_gpeio})
 set_tests_properties(cli.run_takes_the_observation_model_of_its_track_source PROPERTIES LABELS cli TIMEOUT 300)
+# `gpeio bench-pipeline` on 1.5 s of the poster scene (its dataset cache, a build
+# against itself, refused arguments).
+add_test(NAME cli.bench_pipeline_end_to_end
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_bench_pipeline.sh ${_gpeio} ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli.bench_pipeline_end_to_end PROPERTIES LABELS cli TIMEOUT 600 SKIP_RETURN_CODE 77
+                     ENVIRONMENT GPEIO_SHARED_DATA=${GPEIO_DEFAULT_SHARED_DATA})

@@ -234,7 +234,8 @@ FrontendStreamStats streamFrontend(const io::DatasetSource& source, const Camera
   st.reader_cpu_s = reader.close();
   // This thread (worker 0, manager, frames), the reader thread (reading, parsing) and the
   // tracker's worker threads.
-  st.cpu_s = threadCpuSeconds() - cpu0 + st.reader_cpu_s + fe.tracker().workerThreadsCpuSeconds();
+  st.workers_cpu_s = fe.tracker().workerThreadsCpuSeconds();
+  st.cpu_s = threadCpuSeconds() - cpu0 + st.reader_cpu_s + st.workers_cpu_s;
   return st;
 }
 

@@ -43,6 +43,7 @@ struct FrontendStreamStats {
   double busy_s = 0;        ///< wall time spent inside the front-end (reading excluded)
   double cpu_s = 0;         ///< CPU time of the front-end, reader and tracker worker threads
   double reader_cpu_s = 0;  ///< of which the event reader thread (reading + parsing)
+  double workers_cpu_s = 0; ///< of which the tracker's worker threads beside the front-end's own
   Timestamp t_first_ns = 0, t_last_ns = 0;
   FrontendBacklogStats backlog;
 };
