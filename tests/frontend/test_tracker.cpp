@@ -235,5 +235,59 @@ TEST(EventTracker, RejectsBadInput) {
   EXPECT_EQ(tr.numAlive(), 0u);
 }
 
+TEST(EventTracker, FrameVerificationOnTheWorkerThreadsGivesTheSameTracksAndStatsForAnyThreadCount) {
+  Scenario s = baseScenario();
+  s.motion.velocity_px_s = Eigen::Vector2d(45, -25);
+  s.duration_ns = 600'000'000;
+  SyntheticTexture tex(s.texture);
+  struct Out {
+    std::vector<TrackUpdate> updates;
+    std::vector<LostFeature> lost;
+    TrackerStats stats;
+  };
+  auto run = [&](int threads) {
+    TrackerConfig cfg = baseConfig();
+    cfg.num_threads = threads;
+    SyntheticEventGenerator gen(s.gen, movingTexture(tex, s.motion));
+    EventTracker tracker(s.gen.width, s.gen.height, cfg);
+    gen.reset(0);
+    Out out;
+    std::vector<Event> ev;
+    for (Timestamp tf = 0; tf < s.duration_ns; tf += 50'000'000) {
+      tracker.addFrame(tf, gen.render(tf));
+      ev.clear();
+      gen.advance(tf + 50'000'000, &ev);
+      tracker.addEvents(ev);
+      for (auto& u : tracker.takeUpdates()) out.updates.push_back(u);
+      for (auto& l : tracker.takeLost()) out.lost.push_back(l);
+    }
+    out.stats = tracker.stats();
+    return out;
+  };
+  const Out r1 = run(1);
+  ASSERT_TRUE(baseConfig().verify.enabled);
+  ASSERT_GT(r1.stats.frame_checks, 50u);  // the frames verified features
+  ASSERT_GT(r1.updates.size(), 1000u);
+  for (int threads : {2, 3}) {
+    const Out r = run(threads);
+    ASSERT_EQ(r.updates.size(), r1.updates.size()) << threads;
+    for (size_t i = 0; i < r1.updates.size(); ++i) {
+      ASSERT_EQ(r.updates[i].feature_id, r1.updates[i].feature_id) << i;
+      ASSERT_EQ(r.updates[i].pixel, r1.updates[i].pixel) << i;
+    }
+    ASSERT_EQ(r.lost.size(), r1.lost.size());
+    for (size_t i = 0; i < r1.lost.size(); ++i) {
+      EXPECT_EQ(r.lost[i].feature_id, r1.lost[i].feature_id) << i;
+      EXPECT_EQ(r.lost[i].reason, r1.lost[i].reason) << i;
+    }
+    EXPECT_EQ(r.stats.frame_checks, r1.stats.frame_checks);
+    EXPECT_EQ(r.stats.frame_dropped_ncc, r1.stats.frame_dropped_ncc);
+    EXPECT_EQ(r.stats.frame_dropped_offset, r1.stats.frame_dropped_offset);
+    EXPECT_EQ(r.stats.frame_reanchored, r1.stats.frame_reanchored);
+    // Summed per worker in worker order: the same terms, rounded in another order.
+    EXPECT_DOUBLE_EQ(r.stats.frame_mean_offset_px, r1.stats.frame_mean_offset_px);
+  }
+}
+
 }  // namespace
 }  // namespace gpeio::frontend

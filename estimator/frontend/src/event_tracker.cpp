@@ -9,6 +9,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <functional>
 #include <thread>
 
 #include "tracker_worker.h"
@@ -55,9 +56,7 @@ struct EventTracker::Impl {
   std::uint64_t generation = 0;
   int pending = 0;
   bool stop = false;
-  const Event* chunk = nullptr;
-  size_t chunk_n = 0;
-  std::uint64_t chunk_base = 0;
+  const std::function<void(int)>* task = nullptr;  ///< run by every worker w, this generation
 
   void threadLoop(int w) {
     std::uint64_t seen = 0;
@@ -68,7 +67,7 @@ struct EventTracker::Impl {
         if (stop) return;
         seen = generation;
       }
-      workers[w]->process(chunk, chunk_n, chunk_base);
+      (*task)(w);
       {
         std::lock_guard<std::mutex> lk(m);
         if (--pending == 0) cv_done.notify_one();
@@ -76,23 +75,28 @@ struct EventTracker::Impl {
     }
   }
 
-  void runChunk(const Event* ev, size_t n) {
+  /// f(w) for every worker, worker 0 on the caller's thread, the others on theirs; returns
+  /// when all are done. Workers own disjoint features, so f may change worker w only.
+  void runOnWorkers(const std::function<void(int)>& f) {
     if (threads.empty()) {
-      workers[0]->process(ev, n, event_counter);
-    } else {
-      {
-        std::lock_guard<std::mutex> lk(m);
-        chunk = ev;
-        chunk_n = n;
-        chunk_base = event_counter;
-        pending = int(threads.size());
-        ++generation;
-      }
-      cv_start.notify_all();
-      workers[0]->process(ev, n, event_counter);
-      std::unique_lock<std::mutex> lk(m);
-      cv_done.wait(lk, [&] { return pending == 0; });
+      f(0);
+      return;
     }
+    {
+      std::lock_guard<std::mutex> lk(m);
+      task = &f;
+      pending = int(threads.size());
+      ++generation;
+    }
+    cv_start.notify_all();
+    f(0);
+    std::unique_lock<std::mutex> lk(m);
+    cv_done.wait(lk, [&] { return pending == 0; });
+  }
+
+  void runChunk(const Event* ev, size_t n) {
+    const std::uint64_t base = event_counter;
+    runOnWorkers([&](int w) { workers[size_t(w)]->process(ev, n, base); });
     event_counter += n;
     collect();
   }
@@ -181,10 +185,23 @@ void EventTracker::addFrame(Timestamp t_ns, const ImageF& img) {
   if (I.cfg.verify.enabled && I.numAlive() > 0) {
     tmpl = makeLogGradient(img, I.cfg.log_eps, t_ns);
     I.templates.push_back(tmpl);
-    double off_sum = 0;
     const std::uint64_t checks0 = I.stats.frame_checks, drop0 = I.stats.frame_dropped_ncc +
                                                                  I.stats.frame_dropped_offset;
-    for (auto& w : I.workers) w->verifyOnFrame(tmpl, t_ns, &I.stats, &off_sum);
+    // Each worker verifies its own features on its thread; the counts and offsets are merged
+    // in worker order, so the mean offset is summed in the same order for any thread count.
+    std::vector<TrackerStats> wst(I.workers.size());
+    std::vector<std::vector<double>> offsets(I.workers.size());
+    I.runOnWorkers([&](int w) {
+      I.workers[size_t(w)]->verifyOnFrame(tmpl, t_ns, &wst[size_t(w)], &offsets[size_t(w)]);
+    });
+    double off_sum = 0;
+    for (size_t w = 0; w < I.workers.size(); ++w) {
+      I.stats.frame_checks += wst[w].frame_checks;
+      I.stats.frame_dropped_ncc += wst[w].frame_dropped_ncc;
+      I.stats.frame_dropped_offset += wst[w].frame_dropped_offset;
+      I.stats.frame_reanchored += wst[w].frame_reanchored;
+      for (const double off : offsets[w]) off_sum += off;
+    }
     const std::uint64_t kept = (I.stats.frame_checks - checks0) -
                                (I.stats.frame_dropped_ncc + I.stats.frame_dropped_offset - drop0);
     if (kept > 0) {

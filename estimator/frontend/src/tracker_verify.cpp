@@ -19,7 +19,8 @@ inline double eventTheta(const Eigen::Matrix2d& A) {
 }  // namespace
 
 void TrackerWorker::verifyOnFrame(const std::shared_ptr<const GradientImage>& frame,
-                                  Timestamp t_ns, TrackerStats* stats, double* offset_sum) {
+                                  Timestamp t_ns, TrackerStats* stats,
+                                  std::vector<double>* offsets) {
   const FrameVerifyConfig& vc = cfg_.verify;
   for (size_t slot = 0; slot < slots_.size(); ++slot) {
     if (!slots_[slot] || !slots_[slot]->alive) continue;
@@ -51,7 +52,7 @@ void TrackerWorker::verifyOnFrame(const std::shared_ptr<const GradientImage>& fr
       remove(int(slot), t_ns, LossReason::FrameMismatch);
       continue;
     }
-    *offset_sum += off;
+    offsets->push_back(off);
     if (r.c.x() < half_ || r.c.y() < half_ || r.c.x() > width_ - 1 - half_ ||
         r.c.y() > height_ - 1 - half_)
       continue;  // the event update will report LeftImage

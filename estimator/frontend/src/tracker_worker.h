@@ -72,8 +72,9 @@ class TrackerWorker {
   void process(const Event* events, size_t n, std::uint64_t base);
   void kill(std::int64_t id, Timestamp t_ns);
   /// Frame verification of every alive feature (FrameVerifyConfig); frame: log image with L.
+  /// Adds to the frame_* counts of `stats` and appends each kept feature's offset, in order.
   void verifyOnFrame(const std::shared_ptr<const GradientImage>& frame, Timestamp t_ns,
-                     TrackerStats* stats, double* offset_sum);
+                     TrackerStats* stats, std::vector<double>* offsets);
 
   std::vector<PendingUpdate> updates;
   std::vector<LostFeature> lost;

@@ -104,7 +104,7 @@ struct TrackerConfig {
   int min_corners = 60;           ///< re-detect on a frame when fewer are alive (0: first frame only)
   double log_eps = 1e-2;          ///< template is log(I + log_eps), I in [0, 1]
   int num_threads = 1;            ///< workers (the calling thread is one of them)
-  int chunk_events = 4096;        ///< events per parallel chunk
+  int chunk_events = 65536;       ///< events per parallel chunk (one thread hand-off each)
   int grid_cell_px = 8;           ///< routing grid cell size
   PatchSolver solver = PatchSolver::Linearized;
   PatchSolverOptions solver_options;
