@@ -88,7 +88,7 @@ struct RunOptions {
   bool force = false, no_covariance = false, quiet = false, landmark_truth = false;
   double max_duration_s = 0;
   double contrast_hint = 0.3;
-  int frontend_threads = 1;
+  int frontend_threads = 2;  ///< the tracker beside the back-end uses both cores of a 2-core machine
   pipeline::FrontendBacklogConfig backlog;  ///< --frontend-max-rate, --frontend-max-lag
 };
 
@@ -414,7 +414,7 @@ void registerRun(CLI::App& app, std::shared_ptr<CommandResult> result) {
                   "Front-end: the sensor's contrast threshold C if known (0.3)")
       ->check(finiteIn(0, 10, true));
   cmd->add_option("--frontend-threads", o->frontend_threads,
-                  "Front-end tracker threads (1; features split by id, identical output)")
+                  "Front-end tracker threads (2; features split by id, identical output for any count)")
       ->check(CLI::Range(1, 64));
   cmd->add_option("--frontend-max-rate", o->backlog.rate_hz,
                   "Front-end: events per second of data it keeps up with; beyond that and the lag "

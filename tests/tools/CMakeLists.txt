@@ -81,3 +81,8 @@ add_test(NAME cli.bench_pipeline_end_to_end
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_bench_pipeline.sh ${_gpeio} ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli.bench_pipeline_end_to_end PROPERTIES LABELS cli TIMEOUT 600 SKIP_RETURN_CODE 77
                      ENVIRONMENT GPEIO_SHARED_DATA=${GPEIO_DEFAULT_SHARED_DATA})
+# `gpeio run` splits the tracker over two threads by default (the output is the same for any
+# count; the second core is then the tracker's while the back-end waits).
+add_test(NAME cli.run_uses_two_tracker_threads_by_default COMMAND ${_gpeio} run --help)
+set_tests_properties(cli.run_uses_two_tracker_threads_by_default PROPERTIES LABELS cli
+                     PASS_REGULAR_EXPRESSION "Front-end tracker threads \\(2;")
