@@ -130,7 +130,12 @@ class Recipes(Base):
                          if os.path.isdir(os.path.join(SRC, "reports", "results", d)))
         self.assertTrue(folders)
         for d in folders:
-            self.assertIn(d, written, f"reports/results/{d} is written by no study's report: list")
+            # A folder made by another command than a study (e.g. gpeio table1) carries its recipe.
+            own = os.path.join(SRC, "reports", "results", d, "REGENERATE.sh")
+            if os.access(own, os.X_OK):
+                continue
+            self.assertIn(d, written, f"reports/results/{d} is written by no study's report: list "
+                                      "and holds no executable REGENERATE.sh")
         for d, studies in written.items():
             self.assertIn(d, folders, f"{studies} write reports/results/{d}, which does not exist")
 
