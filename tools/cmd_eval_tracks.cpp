@@ -135,7 +135,7 @@ int runEvalTracks(const EvalTracksOpts& o) {
   if (o.details) {
     fs::create_directories(out);
     det = std::make_unique<io::OutputFile>((out / "track_errors.csv").string());
-    det->stream() << "feature_id,t_ns,age_s,u,v,u_gt,v_gt\n";
+    det->stream() << "feature_id,t_ns,age_s,u,v,u_gt,v_gt,depth_m\n";
   }
   const int half = o.anchor == "best" ? 2 : 0;  // grid of (2 half + 1)^2 pixels, 0.5 px apart
   for (auto& [id, a] : acc) {
@@ -174,14 +174,16 @@ int runEvalTracks(const EvalTracksOpts& o) {
     }
     for (const auto& [obs, T_c_w] : later) {
       Eigen::Vector2d uv;
-      if (!cam.project(T_c_w * a.p_w, &uv)) {
+      const Vec3 p_c = T_c_w * a.p_w;
+      if (!cam.project(p_c, &uv)) {
         ++not_projected;
         continue;
       }
       const double e = (uv - obs->pixel).norm();
       if (det)
         det->stream() << obs->feature_id << "," << obs->t_ns << "," << toSeconds(obs->t_ns - a.t0) << ","
-             << obs->pixel.x() << "," << obs->pixel.y() << "," << uv.x() << "," << uv.y() << "\n";
+             << obs->pixel.x() << "," << obs->pixel.y() << "," << uv.x() << "," << uv.y() << ","
+             << p_c.z() << "\n";
       if (e > o.max_error_px) ++far;
       errs.push_back(e);
       a.sum += e;

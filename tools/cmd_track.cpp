@@ -42,13 +42,14 @@ void onTrackSigint(int) { g_interrupted = 1; }
 struct TrackOpts {
   std::string dataset, out;
   DatasetCliOptions open;
-  bool force = false, viz = false;
+  bool force = false, viz = false, lifecycle = false;
   double max_duration = 0;
   int threads = 1, viz_frames = 6;
   double viz_tail_s = 0.3;
   double contrast_hint = 0.3;
   std::string solver = "linear";
   bool no_verify = false, no_correct = false;
+  double verify_qspeed = -1;  ///< --verify-quadrant-speed (FrameVerifyConfig)
   double verify_qdamp = -1, verify_qshift = -1, verify_qncc = -2, verify_ncc = -2, verify_offset = -1, reanchor = -1, max_deform = -1;
 };
 
@@ -139,11 +140,30 @@ int runTrack(const TrackOpts& o) {
   if (o.verify_ncc > -2) vc.min_ncc = o.verify_ncc;
   if (o.verify_qncc > -2) vc.min_quadrant_ncc = o.verify_qncc;
   if (o.verify_qshift >= 0) vc.max_quadrant_shift_px = o.verify_qshift;
+  if (o.verify_qspeed >= 0) vc.quadrant_shift_per_speed_s = o.verify_qspeed;
   if (o.verify_qdamp >= 0) vc.align.quadrant_damping = o.verify_qdamp;
   if (o.verify_offset >= 0) vc.max_disagreement_px = o.verify_offset;
   if (o.reanchor >= 0) vc.reanchor_deformation = o.reanchor;
   if (o.max_deform >= 0) vc.max_deformation = o.max_deform;
+  pc.record_tracks = o.lifecycle;
   frontend::Pipeline fe(cam, pc);
+  std::unique_ptr<io::OutputFile> life;
+  if (o.lifecycle) {
+    life = std::make_unique<io::OutputFile>((out / "track_lifecycle.csv").string());
+    life->write("feature_id,first_t_ns,last_t_ns,updates,released,end,last_u,last_v\n");
+  }
+  auto writeEnded = [&] {
+    if (!life) return;
+    for (const auto& r : fe.takeEndedTracks()) {
+      char line[160];
+      const int len = std::snprintf(line, sizeof line, "%lld,%lld,%lld,%llu,%d,%s,%.2f,%.2f\n",
+                                    (long long)r.feature_id, (long long)r.first_t_ns,
+                                    (long long)r.last_t_ns, (unsigned long long)r.updates,
+                                    r.released ? 1 : 0, frontend::trackEndName(r.end),
+                                    r.last_pixel.x(), r.last_pixel.y());
+      life->write(std::string_view(line, static_cast<std::size_t>(len)));
+    }
+  };
   SortedTrackWriter writer(tracks_path.string());
 
   io::EventStreamOptions eo;
@@ -198,6 +218,7 @@ int runTrack(const TrackOpts& o) {
     for (const auto& ob : obs) released.insert(ob.feature_id);
     writer.add(obs);
     writer.flush(fe.outputTimeBound());
+    writeEnded();
   };
   auto feedFrame = [&](size_t i) {
     const auto& s = stamps[i];
@@ -264,6 +285,7 @@ int runTrack(const TrackOpts& o) {
   pushOut();
   writer.flush(std::numeric_limits<Timestamp>::max());
   writer.close();
+  if (life) life->commit();
   const auto& st = fe.stats();
   const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   std::printf("gpeio track: %llu events, %llu frames, %.2f s of data in %.1f s wall (%.2f M events/s)\n",
@@ -303,6 +325,8 @@ void registerTrack(CLI::App& app, std::shared_ptr<CommandResult> result) {
   addDatasetOptions(cmd, o->open);
   cmd->add_option("--out", o->out, "Output directory (tracks.txt, viz/)")->required();
   cmd->add_flag("--force", o->force, "Replace an existing tracks.txt");
+  cmd->add_flag("--lifecycle", o->lifecycle,
+                "Also write track_lifecycle.csv: every track's span, updates, release and end");
   cmd->add_flag("--viz", o->viz, "Write PNGs of a few frames with the recent track tails");
   cmd->add_option("--max-duration", o->max_duration, "Process only the first S seconds (0 = all)")
       ->check(finiteIn(0, 1e6));
@@ -323,6 +347,9 @@ void registerTrack(CLI::App& app, std::shared_ptr<CommandResult> result) {
   cmd->add_option("--verify-quadrant-ncc", o->verify_qncc,
                   "Frame verification: min NCC of each textured patch quadrant (-1 = off)")
       ->check(finiteIn(-1, 1));
+  cmd->add_option("--verify-quadrant-speed", o->verify_qspeed,
+                  "Frame verification: quadrant-shift limit added per px/s of track speed, s (0.002)")
+      ->check(finiteIn(0, 1));
   cmd->add_option("--verify-quadrant-shift", o->verify_qshift,
                   "Frame verification: max shift a patch quadrant pulls away, px (0.3)")
       ->check(finiteIn(0, 1e3));

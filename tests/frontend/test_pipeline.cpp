@@ -17,9 +17,10 @@ struct PipelineRun {
   std::vector<FeatureObservation> obs;
   std::vector<Timestamp> bound_before;  ///< outputTimeBound() just before obs[i] was returned
   PipelineStats stats;
+  std::vector<TrackRecord> ended;  ///< record_tracks only
 };
 
-PipelineRun runPipeline(int threads) {
+PipelineRun runPipeline(int threads, bool record_tracks = false) {
   EventGenConfig gc;
   gc.width = 160;
   gc.height = 120;
@@ -43,6 +44,7 @@ PipelineRun runPipeline(int threads) {
   pc.tracker.contrast_hint = 0.2;
   pc.tracker.num_threads = threads;
   pc.event_slice = 3000;
+  pc.record_tracks = record_tracks;
   Pipeline fe(cam, pc);
   PipelineRun r;
   gen.reset(0);
@@ -54,6 +56,7 @@ PipelineRun runPipeline(int threads) {
       r.bound_before.push_back(bound);
     }
     bound = fe.outputTimeBound();
+    for (const auto& t : fe.takeEndedTracks()) r.ended.push_back(t);
   };
   for (Timestamp tf = 0; tf < 500'000'000; tf += 50'000'000) {
     fe.addFrame(tf, gen.render(tf));
@@ -98,6 +101,35 @@ TEST(Pipeline, PushesGatedTracksWithValidTimeBound) {
     for (const auto& o : t) maxd = std::max(maxd, (o.pixel - t.front().pixel).norm());
     EXPECT_GE(maxd, 8.0 - 1e-9) << id;
   }
+}
+
+TEST(Pipeline, RecordsEveryTrackOnceWithItsEndWithoutChangingTheOutput) {
+  const PipelineRun plain = runPipeline(1), rec = runPipeline(1, true);
+  EXPECT_TRUE(plain.ended.empty());
+  ASSERT_EQ(plain.obs.size(), rec.obs.size());
+  for (size_t i = 0; i < plain.obs.size(); ++i) {
+    ASSERT_EQ(plain.obs[i].feature_id, rec.obs[i].feature_id) << i;
+    ASSERT_EQ(plain.obs[i].pixel, rec.obs[i].pixel) << i;
+  }
+  std::map<std::int64_t, std::vector<Timestamp>> pushed;
+  for (const auto& o : rec.obs) pushed[o.feature_id].push_back(o.t_ns);
+  std::set<std::int64_t> seen;
+  std::uint64_t updates = 0;
+  int stream_end = 0;
+  for (const auto& t : rec.ended) {
+    ASSERT_TRUE(seen.insert(t.feature_id).second) << "track " << t.feature_id << " recorded twice";
+    updates += t.updates;
+    EXPECT_LE(t.first_t_ns, t.last_t_ns);
+    EXPECT_EQ(t.released, pushed.count(t.feature_id) == 1) << t.feature_id;
+    if (t.released) {
+      EXPECT_GE(pushed[t.feature_id].front(), t.first_t_ns);
+      EXPECT_LE(pushed[t.feature_id].back(), t.last_t_ns);
+    }
+    stream_end += t.end == TrackEnd::StreamEnd;
+  }
+  EXPECT_EQ(updates, rec.stats.tracker_updates);  // every track with an update is recorded
+  EXPECT_GT(stream_end, 0);                        // finish() closes the live ones
+  EXPECT_LT(stream_end, int(rec.ended.size()));    // and others ended earlier (left the image)
 }
 
 TEST(Pipeline, DeterministicAndIndependentOfThreads) {

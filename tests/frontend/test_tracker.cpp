@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <set>
+#include <string>
 
 #include "tracker_scenario.h"
 
@@ -146,6 +147,26 @@ TEST(EventTracker, LosesFeaturesWhenTextureChanges) {
   ASSERT_GE(outside, 5);
   EXPECT_GE(inside_lost, int(0.9 * inside)) << inside_lost << " of " << inside;
   EXPECT_GE(outside_kept, int(0.8 * outside)) << outside_kept << " of " << outside;
+}
+
+TEST(EventTracker, RaisesTheQuadrantShiftLimitWithTheTrackSpeed) {
+  FrameVerifyConfig vc;
+  EXPECT_DOUBLE_EQ(quadrantShiftLimit(vc, 0), vc.max_quadrant_shift_px);
+  // 400 px/s (the simulated shake's fastest seconds): 0.3 + 0.002 * 400 = 1.1 px.
+  EXPECT_NEAR(quadrantShiftLimit(vc, 400), 1.1, 1e-12);
+  vc.quadrant_shift_per_speed_s = 0;
+  EXPECT_DOUBLE_EQ(quadrantShiftLimit(vc, 400), vc.max_quadrant_shift_px);
+}
+
+TEST(EventTracker, RejectsANegativeQuadrantShiftPerSpeed) {
+  TrackerConfig cfg = baseConfig();
+  cfg.verify.quadrant_shift_per_speed_s = -0.001;
+  try {
+    EventTracker t(64, 48, cfg);
+    FAIL() << "accepted a negative quadrant_shift_per_speed_s";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("quadrant_shift_per_speed_s"), std::string::npos) << e.what();
+  }
 }
 
 TEST(EventTracker, OutputIndependentOfThreadsAndChunking) {

@@ -4,6 +4,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <cmath>
 #include <condition_variable>
 #include <limits>
 #include <mutex>
@@ -148,6 +149,9 @@ EventTracker::EventTracker(int width, int height, const TrackerConfig& cfg)
       cfg.max_corners < 0 || cfg.min_corners < 0 || !(cfg.log_eps > 0))
     throw std::invalid_argument("EventTracker: displacement_px, contrast_hint, log_eps must be > 0, "
                                 "chunk_events >= 1, corner counts >= 0");
+  if (!(cfg.verify.quadrant_shift_per_speed_s >= 0) || !std::isfinite(cfg.verify.quadrant_shift_per_speed_s))
+    throw std::invalid_argument("EventTracker: verify.quadrant_shift_per_speed_s must be finite and >= 0, got " +
+                                std::to_string(cfg.verify.quadrant_shift_per_speed_s));
   Impl& I = *impl_;
   I.cfg = cfg;
   I.width = width;

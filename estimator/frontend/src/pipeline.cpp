@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 #include <stdexcept>
+#include <unordered_map>
 
 namespace gpeio::frontend {
 
@@ -16,7 +17,29 @@ struct Pipeline::Impl {
   std::vector<FeatureObservation> out;
   PipelineStats stats;
   bool finished = false;
+  std::unordered_map<std::int64_t, TrackRecord> live;  ///< record_tracks only
+  std::vector<TrackRecord> ended;
+  void endTrack(std::int64_t id, TrackEnd e) {
+    auto it = live.find(id);
+    if (it == live.end()) return;
+    it->second.end = e;
+    ended.push_back(it->second);
+    live.erase(it);
+  }
 };
+
+const char* trackEndName(TrackEnd e) {
+  switch (e) {
+    case TrackEnd::LowQuality: return "low_quality";
+    case TrackEnd::LeftImage: return "left_image";
+    case TrackEnd::Diverged: return "diverged";
+    case TrackEnd::FrameMismatch: return "frame_mismatch";
+    case TrackEnd::Smoothness: return "smoothness";
+    case TrackEnd::Epipolar: return "epipolar";
+    case TrackEnd::StreamEnd: return "stream_end";
+  }
+  return "?";
+}
 
 namespace {
 const CameraModel& checkedCamera(const CameraModel& cam) {
@@ -39,14 +62,32 @@ void Pipeline::drain() {
   Impl& I = *impl_;
   auto updates = I.tracker.takeUpdates();
   I.stats.tracker_updates += updates.size();
+  if (I.cfg.record_tracks) {
+    for (const auto& u : updates) {
+      auto [it, fresh] = I.live.try_emplace(u.feature_id);
+      TrackRecord& r = it->second;
+      if (fresh) r.feature_id = u.feature_id, r.first_t_ns = u.t_ns;
+      r.last_t_ns = u.t_ns;
+      r.last_pixel = u.pixel;
+      ++r.updates;
+    }
+  }
   I.manager.add(updates);
+  std::vector<std::pair<std::int64_t, TrackEnd>> ends;  // closed after this drain's release
   for (const auto& l : I.tracker.takeLost()) {
     I.manager.featureLost(l.feature_id);
     ++I.stats.tracks_lost;
+    const TrackEnd e = l.reason == LossReason::LeftImage       ? TrackEnd::LeftImage
+                       : l.reason == LossReason::Diverged      ? TrackEnd::Diverged
+                       : l.reason == LossReason::FrameMismatch ? TrackEnd::FrameMismatch
+                       : l.reason == LossReason::Killed        ? TrackEnd::StreamEnd
+                                                               : TrackEnd::LowQuality;
+    ends.emplace_back(l.feature_id, e);
   }
   for (const auto& r : I.manager.takeRejected()) {
     I.tracker.killFeature(r.feature_id, r.t_ns);
     ++I.stats.tracks_rejected;
+    ends.emplace_back(r.feature_id, r.reason == RejectReason::Epipolar ? TrackEnd::Epipolar : TrackEnd::Smoothness);
   }
   for (const auto& l : I.tracker.takeLost()) {  // the kills just made
     I.manager.featureLost(l.feature_id);
@@ -55,6 +96,13 @@ void Pipeline::drain() {
   auto ready = I.manager.takeReady();
   I.stats.observations_out += ready.size();
   I.out.insert(I.out.end(), ready.begin(), ready.end());
+  if (I.cfg.record_tracks) {
+    for (const auto& o : ready) {
+      auto it = I.live.find(o.feature_id);
+      if (it != I.live.end()) it->second.released = true;
+    }
+    for (const auto& [id, e] : ends) I.endTrack(id, e);
+  }
   I.stats.tracks_born = I.tracker.stats().born;
   I.stats.tracks_released = I.manager.stats().tracks_released;
 }
@@ -102,6 +150,12 @@ Timestamp Pipeline::outputTimeBound() const {
   if (I.stats.events > 0) t = std::min(t, I.tracker.pendingTimeBound());
   else t = std::numeric_limits<Timestamp>::min();
   return t;
+}
+
+std::vector<TrackRecord> Pipeline::takeEndedTracks() {
+  std::vector<TrackRecord> r;
+  r.swap(impl_->ended);
+  return r;
 }
 
 std::vector<FeatureState> Pipeline::features() const { return impl_->tracker.features(); }

@@ -45,8 +45,9 @@ void TrackerWorker::verifyOnFrame(const std::shared_ptr<const GradientImage>& fr
       remove(int(slot), t_ns, LossReason::FrameMismatch);
       continue;
     }
+    const double max_qshift = quadrantShiftLimit(vc, f.vel.norm());
     if (off > vc.max_disagreement_px || deform > vc.max_deformation ||
-        r.max_quadrant_shift > vc.max_quadrant_shift_px) {
+        r.max_quadrant_shift > max_qshift) {
       ++stats->frame_dropped_offset;
       remove(int(slot), t_ns, LossReason::FrameMismatch);
       continue;

@@ -68,8 +68,9 @@ enum class PatchSolver { Linearized, GaussNewton, Ceres };
 ///   drop     if the alignment fails, NCC < min_ncc (occlusion boundary, appearance change),
 ///            the aligned position is more than max_disagreement_px from the prediction (the
 ///            event track slid), the patch deformed by more than max_deformation, or one
-///            quadrant of the patch pulls away by more than max_quadrant_shift_px (two
-///            surfaces moving differently: a corner on an occlusion boundary);
+///            quadrant of the patch pulls away by more than max_quadrant_shift_px +
+///            quadrant_shift_per_speed_s |v| (two surfaces moving differently: a corner on
+///            an occlusion boundary; the speed term absorbs the frame's motion blur);
 ///   correct  otherwise (correct_position): position and rotation := the frame's;
 ///   re-anchor when the deformation relative to the event template exceeds
 ///            reanchor_deformation: the new frame becomes the event template (same id;
@@ -83,7 +84,11 @@ struct FrameVerifyConfig {
   bool enabled = true;
   double min_ncc = 0.95;
   double min_quadrant_ncc = -1;        ///< also drop if a textured quadrant's NCC is below (off)
-  double max_quadrant_shift_px = 0.3;  ///< FrameAlignResult::max_quadrant_shift limit
+  double max_quadrant_shift_px = 0.3;  ///< FrameAlignResult::max_quadrant_shift limit at rest
+  /// The limit grows by this times the track's image speed (px/s): motion blur in the frame
+  /// makes one quadrant's step noisy, while a corner on an occlusion boundary stays one and is
+  /// caught at a slower frame.
+  double quadrant_shift_per_speed_s = 0.002;
   double max_disagreement_px = 1.5;
   double max_deformation = 0.6;        ///< singular values of A outside [0.4, 1.6]: drop
   double reanchor_deformation = 0.05;  ///< re-anchor beyond 5 % scale/shear
@@ -91,6 +96,11 @@ struct FrameVerifyConfig {
   double velocity_tau_s = 0.02;        ///< low-pass time constant of the track velocity
   FrameAlignOptions align;
 };
+
+/// The quadrant-shift drop limit of a feature moving at speed_px_s in the image (px).
+inline double quadrantShiftLimit(const FrameVerifyConfig& vc, double speed_px_s) {
+  return vc.max_quadrant_shift_px + vc.quadrant_shift_per_speed_s * speed_px_s;
+}
 
 struct TrackerConfig {
   int patch_size = 25;            ///< P (odd); rpg_eklt 25

@@ -42,6 +42,7 @@ struct PipelineConfig {
   /// Events per internal tracker call (smaller: finer interleaving of the manager; any value
   /// gives the same tracker output).
   size_t event_slice = 20000;
+  bool record_tracks = false;  ///< keep a TrackRecord per track (takeEndedTracks)
 };
 
 struct PipelineStats {
@@ -50,6 +51,21 @@ struct PipelineStats {
   std::uint64_t observations_out = 0;    ///< pushed (released) observations
   std::uint64_t tracks_born = 0, tracks_lost = 0, tracks_rejected = 0, tracks_released = 0;
   Timestamp last_event_t_ns = 0;
+};
+
+/// How a track ended (diagnostics): a tracker loss reason, a manager rejection, or the end
+/// of the stream (finish()).
+enum class TrackEnd { LowQuality, LeftImage, Diverged, FrameMismatch, Smoothness, Epipolar, StreamEnd };
+const char* trackEndName(TrackEnd e);
+
+/// One ended track (diagnostics, reports/report/track_set.py).
+struct TrackRecord {
+  std::int64_t feature_id = 0;
+  Timestamp first_t_ns = 0, last_t_ns = 0;  ///< first and last tracker observation
+  Eigen::Vector2d last_pixel = Eigen::Vector2d::Zero();
+  std::uint64_t updates = 0;                ///< tracker observations
+  bool released = false;                    ///< reached the back-end
+  TrackEnd end = TrackEnd::StreamEnd;
 };
 
 class Pipeline {
@@ -77,6 +93,9 @@ class Pipeline {
   /// Live features with their current pixel (visualisation).
   std::vector<FeatureState> features() const;
   const PipelineStats& stats() const;
+  /// Tracks that ended (with at least one tracker observation) since the last call; recorded
+  /// only when record_tracks is set.
+  std::vector<TrackRecord> takeEndedTracks();
   const EventTracker& tracker() const;
   const FeatureManager& manager() const;
 
