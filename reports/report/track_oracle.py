@@ -34,6 +34,8 @@ def main():
     ap.add_argument("--threshold", type=float, default=3.0, help="px, for the drop modes (3)")
     ap.add_argument("--sigma", type=float, default=0.26, help="px per axis for iid and bias (0.26)")
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--image-size", type=int, nargs=2, default=(240, 180), metavar=("W", "H"),
+                    help="replaced pixels outside the image are dropped (gpeio run refuses them; 240 180)")
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
     if not a.sigma >= 0:
@@ -54,7 +56,7 @@ def main():
                 bad_tracks.add(key[0])
     rng = random.Random(a.seed)
     offsets = collections.defaultdict(lambda: (rng.gauss(0, a.sigma), rng.gauss(0, a.sigma)))
-    replaced = kept = 0
+    replaced = kept = outside = 0
     tmp = a.out + ".partial"
     with open(a.tracks) as fin, open(tmp, "w") as fout:
         for n, line in enumerate(fin, 1):
@@ -84,10 +86,14 @@ def main():
                 d = (rng.gauss(0, a.sigma), rng.gauss(0, a.sigma))
             else:
                 d = offsets[fid]
-            fout.write(f"{t} {fid} {g[0] + d[0]:.6f} {g[1] + d[1]:.6f}\n")
+            u, v = g[0] + d[0], g[1] + d[1]
+            if not (-0.5 <= u < a.image_size[0] - 0.5 and -0.5 <= v < a.image_size[1] - 0.5):
+                outside += 1  # the truth of a track at the image edge
+                continue
+            fout.write(f"{t} {fid} {u:.6f} {v:.6f}\n")
             replaced += 1
     os.replace(tmp, a.out)
-    print(f"{a.out}: {replaced} observations {'dropped' if a.mode.startswith('drop') else 'replaced'} ({a.mode}), {kept} kept as tracked")
+    print(f"{a.out}: {replaced} observations {'dropped' if a.mode.startswith('drop') else 'replaced'} ({a.mode}), {kept} kept as tracked, {outside} outside the image dropped")
 
 
 if __name__ == "__main__":

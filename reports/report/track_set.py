@@ -17,7 +17,9 @@ Measured per scene (means over its seeds) and track source:
 - depth: the spread of the tracks' median depths (p10, p90 over tracks, m; depth_m column);
 - for the event tracks: the first observation's delay after the previous frame (detection
   happens on frames), and how tracks end (track_lifecycle.csv: all born tracks and the
-  released ones, by reason).
+  released ones, by reason);
+- the event tracks' pixel error against track age (age_s of track_errors.csv): RMS per axis of
+  the observations within GROSS_PX of the truth, and the share beyond it.
 
   /usr/bin/python3 reports/report/track_set.py --case shapes W/sim_shapes_101 W/trk_shapes_101 \\
       W/ideal_shapes_101 [--case ...] [--label NAME]
@@ -35,6 +37,8 @@ from track_error_process import git_describe
 BIN_S = 0.1
 RANSAC_MIN = 12
 MAX_LANDMARKS = 80
+GROSS_PX = 3.0
+AGE_BINS_S = [0, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 1e9]
 ENDS = ["left_image", "low_quality", "diverged", "frame_mismatch", "smoothness", "epipolar",
         "stream_end"]
 
@@ -81,6 +85,20 @@ def read_depths(path):
         for row in r:
             d[int(row["feature_id"])].append(float(row["depth_m"]))
     return {k: quantile(v, 0.5) for k, v in d.items()}
+
+
+def age_errors(path, acc):
+    """Adds (sum of squared inlier errors, inliers, gross) per age bin of a track_errors.csv."""
+    with open(path) as f:
+        for row in csv.DictReader(f):
+            a = float(row["age_s"])
+            e2 = (float(row["u"]) - float(row["u_gt"])) ** 2 + (float(row["v"]) - float(row["v_gt"])) ** 2
+            i = min(len(AGE_BINS_S) - 2, max(0, bisect.bisect_right(AGE_BINS_S, a) - 1))
+            if e2 > GROSS_PX ** 2:
+                acc[i][2] += 1
+            else:
+                acc[i][0] += e2
+                acc[i][1] += 1
 
 
 def read_size(dataset):
@@ -176,6 +194,7 @@ def main():
     a = ap.parse_args()
     per = collections.defaultdict(lambda: collections.defaultdict(list))
     extras = collections.defaultdict(list)
+    ages = collections.defaultdict(lambda: collections.defaultdict(lambda: [0.0, 0, 0]))
     seeds = collections.Counter()
     for scene, ds, ev, ideal in a.case:
         w, h = read_size(ds)
@@ -187,6 +206,7 @@ def main():
         per[scene][a.label].append(set_stats(tre, read_depths(os.path.join(ev, "track_errors.csv")),
                                              w, h, a.duration))
         extras[scene].append(event_extras(ev, ds, tre))
+        age_errors(os.path.join(ev, "track_errors.csv"), ages[scene])
     print(f"track_set.py at {git_describe()}; bins {BIN_S} s; cases: "
           + ", ".join(f"{s} x{n}" for s, n in sorted(seeds.items())))
     print()
@@ -212,6 +232,20 @@ def main():
         rel = mean_dicts(per[scene][a.label])["tracks"]
         ends = " | ".join(f"{m['ends_all'].get(e, 0):.0f} ({m['ends_rel'].get(e, 0):.0f})" for e in ENDS)
         print(f"| {scene} | {m['born']:.0f} | {rel:.0f} | {m['delay50']:.1f} | {m['unrel50']:.2f} | {ends} |")
+
+    print()
+    print(f"{a.label} tracks: pixel error against track age, RMS per axis (px) of the observations "
+          f"within {GROSS_PX} px of the truth / share beyond it (all seeds pooled):")
+    print()
+    names = [f"{lo:g}-{hi:g} s" if hi < 1e8 else f">= {lo:g} s" for lo, hi in zip(AGE_BINS_S, AGE_BINS_S[1:])]
+    print("| scene | " + " | ".join(names) + " |")
+    print("|---|" + "---:|" * len(names))
+    for scene in sorted(ages):
+        cells = []
+        for i in range(len(names)):
+            sq, n, g = ages[scene][i]
+            cells.append(f"{(sq / n / 2) ** 0.5:.2f} / {100 * g / max(1, n + g):.2f} %" if n else "-")
+        print(f"| {scene} | " + " | ".join(cells) + " |")
 
 
 if __name__ == "__main__":
