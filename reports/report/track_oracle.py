@@ -34,8 +34,8 @@ def main():
     ap.add_argument("--threshold", type=float, default=3.0, help="px, for the drop modes (3)")
     ap.add_argument("--sigma", type=float, default=0.26, help="px per axis for iid and bias (0.26)")
     ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--image-size", type=int, nargs=2, default=(240, 180), metavar=("W", "H"),
-                    help="replaced pixels outside the image are dropped (gpeio run refuses them; 240 180)")
+    ap.add_argument("--image-size", type=int, nargs=2, metavar=("W", "H"),
+                    help="drop replaced pixels outside this image (gpeio run refuses them); default: keep all")
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
     if not a.sigma >= 0:
@@ -87,7 +87,7 @@ def main():
             else:
                 d = offsets[fid]
             u, v = g[0] + d[0], g[1] + d[1]
-            if not (-0.5 <= u < a.image_size[0] - 0.5 and -0.5 <= v < a.image_size[1] - 0.5):
+            if a.image_size and not (-0.5 <= u < a.image_size[0] - 0.5 and -0.5 <= v < a.image_size[1] - 0.5):
                 outside += 1  # the truth of a track at the image edge
                 continue
             fout.write(f"{t} {fid} {u:.6f} {v:.6f}\n")
