@@ -45,7 +45,9 @@ void TrackerWorker::verifyOnFrame(const std::shared_ptr<const GradientImage>& fr
       remove(int(slot), t_ns, LossReason::FrameMismatch);
       continue;
     }
-    const double max_qshift = quadrantShiftLimit(vc, f.vel.norm());
+    // A track's own speed only counts once a frame has confirmed it: a track that follows a
+    // wrong direction from birth is fast too.
+    const double max_qshift = quadrantShiftLimit(vc, f.frames_passed > 0 ? f.vel.norm() : 0.0);
     if (off > vc.max_disagreement_px || deform > vc.max_deformation ||
         r.max_quadrant_shift > max_qshift) {
       ++stats->frame_dropped_offset;
@@ -53,6 +55,7 @@ void TrackerWorker::verifyOnFrame(const std::shared_ptr<const GradientImage>& fr
       continue;
     }
     *offset_sum += off;
+    ++f.frames_passed;
     if (r.c.x() < half_ || r.c.y() < half_ || r.c.x() > width_ - 1 - half_ ||
         r.c.y() > height_ - 1 - half_)
       continue;  // the event update will report LeftImage

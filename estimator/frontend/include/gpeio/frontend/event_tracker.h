@@ -70,7 +70,8 @@ enum class PatchSolver { Linearized, GaussNewton, Ceres };
 ///            event track slid), the patch deformed by more than max_deformation, or one
 ///            quadrant of the patch pulls away by more than max_quadrant_shift_px +
 ///            quadrant_shift_per_speed_s |v| (two surfaces moving differently: a corner on
-///            an occlusion boundary; the speed term absorbs the frame's motion blur);
+///            an occlusion boundary; the speed term, from the second check on, absorbs the
+///            frame's motion blur);
 ///   correct  otherwise (correct_position): position and rotation := the frame's;
 ///   re-anchor when the deformation relative to the event template exceeds
 ///            reanchor_deformation: the new frame becomes the event template (same id;
@@ -85,9 +86,10 @@ struct FrameVerifyConfig {
   double min_ncc = 0.95;
   double min_quadrant_ncc = -1;        ///< also drop if a textured quadrant's NCC is below (off)
   double max_quadrant_shift_px = 0.3;  ///< FrameAlignResult::max_quadrant_shift limit at rest
-  /// The limit grows by this times the track's image speed (px/s): motion blur in the frame
-  /// makes one quadrant's step noisy, while a corner on an occlusion boundary stays one and is
-  /// caught at a slower frame.
+  /// The limit grows by this times the track's image speed (px/s), once the track has passed
+  /// a frame check: motion blur in the frame makes one quadrant's step noisy, while a corner on
+  /// an occlusion boundary stays one and is caught at a slower frame (a track that follows a
+  /// wrong direction from birth is fast too, hence the first check uses the limit at rest).
   double quadrant_shift_per_speed_s = 0.002;
   double max_disagreement_px = 1.5;
   double max_deformation = 0.6;        ///< singular values of A outside [0.4, 1.6]: drop
