@@ -17,9 +17,10 @@ JOBS="${JOBS:-$(nproc)}"
 # libopenblas0-serial becomes the system's liblapack.so.3 (update-alternatives): the back-end's
 # dense factorisations run on it (single-threaded, the CPU's own vector kernels).
 # clang-14 + libclang-rt-14-dev: the libFuzzer job (.ci/fuzz.sh); g++ brings ASan/UBSan/TSan.
+# python3-yaml: the report tools and their tests read study files.
 pkgs=(cmake make g++ pkg-config libeigen3-dev libceres-dev libopencv-dev libosmesa6-dev
       libassimp-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev
-      python3 python3-matplotlib libopenblas0-serial clang-14 libclang-rt-14-dev
+      python3 python3-matplotlib python3-yaml libopenblas0-serial clang-14 libclang-rt-14-dev
       liblz4-dev libzstd-dev libflatbuffers-dev librosbag-storage-dev libhdf5-dev)
 missing=()
 for p in "${pkgs[@]}"; do
