@@ -15,7 +15,7 @@ seconds="${FUZZ_SECONDS:-30}"
 seed="${FUZZ_SEED:-1}"
 jobs="${JOBS:-$(nproc)}"
 targets="${FUZZ_TARGETS:-$(ls tests/fuzz/corpus)}"
-work="$PWD/$dir/fuzz_work"
+case "$dir" in /*) work="$dir/fuzz_work" ;; *) work="$PWD/$dir/fuzz_work" ;; esac  # absolute or repo-relative
 
 # One target: fuzz from a scratch copy of the corpus, then report.
 fuzz_one() {
