@@ -16,6 +16,7 @@
 // (run.json says "interrupted": true), OUT is left as it was, exit 130. With --force an
 // existing OUT is replaced only by a complete new run (swapped in at the end). A complete run
 // that estimated no pose (the estimator never initialised) writes OUT and exits 3.
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -382,6 +383,14 @@ int runRun(const RunOptions& o) {
     return 130;
   }
   io::commitDirectory(partial.string(), out.string());
+  // Each restart is a warning too: a run that recovered from a failure is not a clean one.
+  const std::size_t n_warn = std::min<std::size_t>(est.failures().size(), 20);
+  for (std::size_t i = 0; i < n_warn; ++i)
+    std::cerr << "gpeio run: warning: t=" << toSeconds(est.failures()[i].t_ns) << " s: "
+              << est.failures()[i].what << "\n";
+  if (est.failures().size() > n_warn)
+    std::cerr << "gpeio run: warning: " << est.failures().size() - n_warn << " more failures in "
+              << (out / "failures.txt").string() << "\n";
   std::cout << "gpeio run: " << traj.size() << " poses over " << std::setprecision(4) << data_s
             << " s in " << wall_s << " s wall (" << (wall_s > 0 ? data_s / wall_s : 0)
             << "x real time), " << est.failures().size() << " failures -> " << o.out << "\n";

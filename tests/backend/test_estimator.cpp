@@ -492,6 +492,64 @@ TEST(Estimator, LandmarkTruthDiagnosis) {
   EXPECT_NEAR(rms[1], rms[0], 0.1 * rms[0]);
 }
 
+// A landmark that starts behind the camera (here: a wrong start point given through the
+// truth diagnosis) makes its observations' residuals unevaluable at the solve's starting point;
+// Ceres then stops without an iteration ("Residual and Jacobian evaluation failed") and the
+// window's new knots stay the IMU's prediction. Those observations are gated before the solve.
+TEST_P(EstimatorTwins, ObservationsOfALandmarkBehindTheCameraAreGatedBeforeTheSolve) {
+  const auto sc = test::makeScenario(GetParam(), 3.0, 0.5, true, 3);
+  auto cfg = sc.cfg;
+  cfg.init_mode = backend::InitMode::GroundTruth;
+  cfg.landmark_truth_init = true;
+  std::map<std::int64_t, Vec3> truth;
+  for (size_t i = 0; i < sc.landmarks.size(); ++i) truth[static_cast<std::int64_t>(i)] = sc.landmarks[i];
+  const SE3d T_w_c0 = sc.motion.pose(0.0) * cfg.calib.T_b_c;
+  for (std::int64_t id = 0; id < 5; ++id) truth[id] = T_w_c0 * Vec3(0.1 * id, 0, -3.0);
+  backend::Estimator est(cfg);
+  est.setLandmarkTruth(truth);
+  test::runScenario(sc, est, true);
+  EXPECT_TRUE(est.failures().empty());
+  ASSERT_GT(est.stats().size(), 10u);
+  int gated = 0;
+  for (const auto& st : est.stats()) {
+    EXPECT_GT(st.solver_iterations, 0) << "the solve at t=" << toSeconds(st.t_ns) << " s did not run";
+    gated += st.outliers_removed;
+  }
+  EXPECT_GT(gated, 0);
+  for (const auto& [key, l] : est.landmarks()) EXPECT_GE(l.feature_id, 5) << "landmark " << key;
+}
+
+// A solve that Ceres ends in FAILURE (a NaN residual, injected at 2 s) is not ignored: it is
+// reported with its time and the state whose residual is not finite, and the window restarts
+// (warm here) so the trajectory goes on in the same world frame.
+TEST_P(EstimatorTwins, AFailedSolveIsReportedWithItsStateAndTheWindowRestarts) {
+  auto sc = test::makeScenario(GetParam(), 5.0, 0.5, true, 13);
+  sc.cfg.init_mode = backend::InitMode::GroundTruth;
+  sc.cfg.warm_restart = 1;
+  backend::Estimator est(sc.cfg);
+  est.injectNonFiniteResidualForTesting(fromSeconds(2.0));
+  const auto out = test::runScenario(sc, est, true);
+  ASSERT_EQ(est.failures().size(), 1u);
+  const auto& f = est.failures().front();
+  EXPECT_NE(f.what.find("solver failure at t=2"), std::string::npos) << f.what;
+  EXPECT_NE(f.what.find("evaluation failed"), std::string::npos) << f.what;
+  EXPECT_NE(f.what.find("injected for testing on the pose of the knot at t=2"), std::string::npos) << f.what;
+  EXPECT_NE(f.what.find("warm restart"), std::string::npos) << f.what;
+  EXPECT_GE(f.t_ns, fromSeconds(2.0));
+  EXPECT_LE(f.t_ns, fromSeconds(2.0) + 2 * sc.cfg.knot_dt_ns);
+  std::vector<backend::Estimate> after;
+  for (const auto& e : out) {
+    ASSERT_TRUE(e.state.T_w_b.translation().allFinite());
+    if (e.state.t_ns > f.t_ns) after.push_back(e);
+  }
+  ASSERT_GT(after.size(), 30u) << "no estimates after the failure";
+  const Errors e = errorsVsTruth(sc, after, false);  // no alignment: the same world frame
+  std::cout << "after the failed solve: pos RMS " << e.pos_rms << " m, rot RMS " << e.rot_rms_deg
+            << " deg over " << e.n << " knots\n";
+  EXPECT_LT(e.pos_rms, 0.05);
+  EXPECT_LT(e.rot_rms_deg, 1.5);
+}
+
 TEST(BackendConfig, InitialiserWindowIsInSecondsWhateverTheGrid) {
   // Counted in knots, the initialiser's 1 s / 5 s halved on a 0.025 s grid, and 3 of 8
   // ten-second poster runs then lost vision at 2.4 s (reports/backend/ct_fine_grid.md).

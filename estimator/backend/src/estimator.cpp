@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -17,6 +18,15 @@
 namespace gpeio::backend {
 
 namespace {
+/// A residual on a pose block that is NaN: the testing fault (injectNonFiniteResidualForTesting).
+struct NonFiniteResidual : ceres::SizedCostFunction<1, 7> {
+  bool Evaluate(double const* const*, double* r, double** J) const override {
+    r[0] = std::numeric_limits<double>::quiet_NaN();
+    if (J && J[0]) std::fill(J[0], J[0] + 7, 0.0);
+    return true;
+  }
+};
+
 double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -237,10 +247,24 @@ void Estimator::solveWindow(StepStats st) {
   tryTriangulate();
 
   const auto t_solve = std::chrono::steady_clock::now();
+  // An observation that cannot be evaluated at the starting point (its landmark at or behind
+  // the camera at the predicted pose) would fail the whole solve: Ceres stops at once.
+  st.outliers_removed = rejectOutliers(true);
   ceres::Solver::Summary summary;
-  solve(&summary);
+  const bool solved = solve(&summary);
+  if (solved && summary.termination_type == ceres::FAILURE) {
+    // Nothing was optimised: the window's new knots are only the IMU's prediction.
+    std::ostringstream os;
+    os << "solver failure at t=" << toSeconds(t1) << " s (" << summary.message << "); "
+       << invalidResidual() << ", window t=" << toSeconds(knots_.front()->t_ns) << ".."
+       << toSeconds(t1) << " s";
+    removeInjectedFault();
+    restartAfterFailure(t1, os);
+    return;
+  }
+  removeInjectedFault();
   // The next solve absorbs the gated observations' removal (a re-solve here only costs).
-  st.outliers_removed = rejectOutliers();
+  st.outliers_removed += rejectOutliers(false);
   st.t_solve_s = secondsSince(t_solve);
   st.solver_iterations = static_cast<int>(summary.iterations.size());
   st.final_cost = summary.final_cost;
@@ -261,10 +285,7 @@ void Estimator::solveWindow(StepStats st) {
     os << "vision lost: fewer than " << cfg_.min_landmarks << " landmarks for "
        << cfg_.vision_lost_s << " s up to t=" << toSeconds(t1) << " s";
     low_vision_knots_ = 0;
-    WarmStart warm;
-    const bool warm_on = cfg_.warm_restart > 0 || (cfg_.warm_restart < 0 && cfg_.method == Method::GpImu);
-    const bool have_warm = warm_on && newestWarmState(t1, &warm, os);
-    restartAt(t1, os.str(), have_warm ? &warm : nullptr);
+    restartAfterFailure(t1, os);
     return;
   }
   const auto t_cov = std::chrono::steady_clock::now();
@@ -294,7 +315,15 @@ int Estimator::activeLandmarks() const {
   return n;
 }
 
-void Estimator::solve(ceres::Solver::Summary* summary) {
+void Estimator::restartAfterFailure(Timestamp t1, std::ostringstream& why) {
+  WarmStart warm;
+  const bool warm_on =
+      cfg_.warm_restart > 0 || (cfg_.warm_restart < 0 && cfg_.method == Method::GpImu);
+  const bool have_warm = warm_on && newestWarmState(t1, &warm, why);
+  restartAt(t1, why.str(), have_warm ? &warm : nullptr);
+}
+
+bool Estimator::solve(ceres::Solver::Summary* summary) {
   ceres::Solver::Options opt = windowSolverOptions(cfg_);
   auto* ordering = new ceres::ParameterBlockOrdering;
   for (auto& [id, l] : landmarks_)
@@ -305,11 +334,61 @@ void Estimator::solve(ceres::Solver::Summary* summary) {
     ordering->AddElementToGroup(k->bias.data(), 1);
   }
   opt.linear_solver_ordering.reset(ordering);
-  if (ordering->NumElements() == 0) return;
+  if (ordering->NumElements() == 0) return false;
+  if (fault_at_ns_ && knots_.back()->t_ns >= *fault_at_ns_) {
+    fault_at_ns_.reset();
+    fault_t_ns_ = knots_.back()->t_ns;
+    fault_id_ =
+        problem_->AddResidualBlock(new NonFiniteResidual, nullptr, knots_.back()->T.data());
+  }
   ceres::Solve(opt, problem_.get(), summary);
+  return true;
 }
 
-int Estimator::rejectOutliers() {
+void Estimator::injectNonFiniteResidualForTesting(Timestamp t_ns) { fault_at_ns_ = t_ns; }
+
+void Estimator::removeInjectedFault() {
+  if (fault_id_) problem_->RemoveResidualBlock(fault_id_);
+  fault_id_ = nullptr;
+}
+
+std::string Estimator::invalidResidual() const {
+  // The first residual (prior, motion factors, observations) that cannot be evaluated at the
+  // starting point of the failed solve, named by its state: where the fault is.
+  const auto bad = [this](ceres::ResidualBlockId id) {
+    const int n = problem_->GetCostFunctionForResidualBlock(id)->num_residuals();
+    std::vector<double> r(n);
+    double cost = 0;
+    if (!problem_->EvaluateResidualBlock(id, false, &cost, r.data(), nullptr)) return true;
+    const auto finite = [](double x) { return std::isfinite(x); };
+    return !std::isfinite(cost) || !std::all_of(r.begin(), r.end(), finite);
+  };
+  std::ostringstream os;
+  if (fault_id_ && bad(fault_id_)) {
+    os << "non-finite residual injected for testing on the pose of the knot at t="
+       << toSeconds(fault_t_ns_) << " s";
+    return os.str();
+  }
+  for (ceres::ResidualBlockId id : prior_ids_)
+    if (bad(id)) return "non-finite marginalization prior on the window's oldest knots";
+  for (const Interval& iv : intervals_)
+    for (ceres::ResidualBlockId id : iv.motion_factors)
+      if (bad(id)) {
+        os << "non-finite motion factor of the interval t=" << toSeconds(iv.t0_ns) << ".."
+           << toSeconds(iv.t1_ns) << " s";
+        return os.str();
+      }
+  for (const auto& [key, l] : landmarks_)
+    for (const Observation& o : l.obs)
+      if (o.residual && bad(o.residual)) {
+        os << "non-finite projection of landmark " << key << " (feature " << l.feature_id
+           << ") observed at t=" << toSeconds(o.t_ns) << " s";
+        return os.str();
+      }
+  return "every residual is finite at the starting point (a linear-solver failure)";
+}
+
+int Estimator::rejectOutliers(bool unevaluable_only) {
   int removed = 0;
   std::vector<std::int64_t> drop;
   for (auto& [id, l] : landmarks_) {
@@ -320,7 +399,7 @@ int Estimator::rejectOutliers() {
       double r[2];
       const bool ok = problem_->EvaluateResidualBlock(o.residual, false, &cost, r, nullptr);
       const double sq = o.noise_scale * (r[0] * r[0] + r[1] * r[1]);
-      if (!ok || sq > cfg_.chi2_gate) {
+      if (!ok || (!unevaluable_only && sq > cfg_.chi2_gate)) {
         problem_->RemoveResidualBlock(o.residual);
         o.residual = nullptr;
         o.outlier = true;

@@ -124,6 +124,9 @@ class Estimator {
   std::optional<double> relativeDepthError(const Landmark& l) const;
   /// Compute the marginal covariance of every new estimate (costs time).
   void setComputeCovariance(bool on) { compute_cov_ = on; }
+  /// Testing only: the first solve whose newest knot is at or after t_ns gets a NaN residual on
+  /// that knot's pose (a fault like a non-finite factor), which fails the solve.
+  void injectNonFiniteResidualForTesting(Timestamp t_ns);
 
  private:
   // estimator.cpp
@@ -133,8 +136,17 @@ class Estimator {
   bool step();                     ///< adds the next knot; solves every solve_every_knots
   void solveWindow(StepStats st);  ///< solve, gate, check, emit, marginalize
   void addKnotBlocks(Knot& k);
-  void solve(ceres::Solver::Summary* summary);
-  int rejectOutliers();
+  /// False when there was nothing to optimise (the summary is then not filled).
+  bool solve(ceres::Solver::Summary* summary);
+  /// Removes the observations whose residual cannot be evaluated (landmark at or behind the
+  /// camera) and, unless unevaluable_only, those beyond the chi-square gate; returns how many.
+  int rejectOutliers(bool unevaluable_only);
+  /// A failure at t1 (why: the report): restarts warm from the newest knot when the
+  /// configuration allows it (BackendConfig::warm_restart), else from scratch.
+  void restartAfterFailure(Timestamp t1, std::ostringstream& why);
+  /// After a failed solve: the first residual that is not finite at its starting point, named.
+  std::string invalidResidual() const;
+  void removeInjectedFault();
   bool healthy(std::string* why) const;
   int activeLandmarks() const;  ///< landmarks currently optimised (in the problem)
   /// Reports `why` and starts again at t_ns (from `warm` when given, else from scratch), or
@@ -215,6 +227,9 @@ class Estimator {
   std::vector<StepStats> stats_;
   std::vector<FailureEvent> failures_;
   bool compute_cov_ = false;
+  std::optional<Timestamp> fault_at_ns_;        // injectNonFiniteResidualForTesting's time
+  ceres::ResidualBlockId fault_id_ = nullptr;   // the injected residual, during one solve
+  Timestamp fault_t_ns_ = 0;                    // the knot it is on
 };
 
 }  // namespace gpeio::backend
