@@ -60,9 +60,11 @@ foreach(script bias_error gauge_decomp gyro_drift mc_consistency table1_compare 
            COMMAND ${_py} ${CMAKE_SOURCE_DIR}/reports/report/${script}.py --help)
   set_tests_properties(reports.help.${script} PROPERTIES LABELS "harness;cli")
 endforeach()
-# The harness library in C++: study expansion, the run cap, shards, merge, damaged rows.
+# The harness library in C++: study expansion, the run cap, shards, merge, damaged rows, the
+# job pool.
 if(TARGET gpeio::harness)
   gpeio_add_test(test_harness SOURCES test_study_plan.cpp test_merge.cpp test_table1.cpp
+                 test_job_pool.cpp
                  LIBS gpeio::harness LABELS "harness")
 endif()
 # Simulated datasets read in memory (needs the simulator).

@@ -10,7 +10,6 @@
 // no row, so rerunning the same command redoes it.
 // --reeval repeats only the eval step of the finished runs (after a change of the evaluation;
 // the estimates are not recomputed) and rewrites results.jsonl / results.csv.
-#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -20,7 +19,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <mutex>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -44,13 +42,11 @@ using json = nlohmann::json;
 using namespace tools::study;
 using tools::sourceVersion;
 
-std::atomic<bool> g_mc_cancel{false};
 constexpr int kExitOutputError = 74;  // EX_IOERR: gpeio's exit code for an unwritable output
 /// A step (child process) that exited kExitOutputError: stops the study like io::OutputError.
 struct StepOutputError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
-extern "C" void onMcSignal(int) { g_mc_cancel.store(true); }
 
 using McOptions = StudyRunOptions;
 
@@ -227,8 +223,9 @@ class Runner {
     return true;
   }
 
-  /// Executes one run; returns false if it was cancelled (no row written).
-  bool execute(const RunSpec& r, json* row) {
+  /// Executes one run, its children stopped by *cancel; returns false if it was cancelled (no
+  /// row written).
+  bool execute(const RunSpec& r, const std::atomic<bool>* cancel, json* row) {
     const fs::path rd = dir_ / "runs" / r.id;
     fs::remove_all(rd);  // partial output of an interrupted attempt
     fs::create_directories(rd);
@@ -268,7 +265,7 @@ class Runner {
       const std::string name = step[1];
       const std::string log = (rd / (name + ".log")).string();
       const ChildResult c =
-          name == "eval" ? evalStep(rd) : runChild(step, log, s_.timeout_s, &g_mc_cancel);
+          name == "eval" ? evalStep(rd) : runChild(step, log, s_.timeout_s, cancel);
       steps[name] = {{"exit_code", c.exit_code}, {"wall_s", c.wall_s}};
       if (c.cancelled) return false;
       if (c.exit_code == kExitOutputError)
@@ -391,7 +388,6 @@ int runMontecarlo(const McOptions& o) {
     std::size_t k = 0, missing = 0;
     std::string text;
     for (json& row : rows) {
-      if (g_mc_cancel) break;
       if (!runner.reevaluate(&row)) ++missing;
       text += row.dump() + "\n";
       ++k;
@@ -420,82 +416,78 @@ int runMontecarlo(const McOptions& o) {
             << " to run with " << jobs << " jobs -> " << o.out << "\n";
 
   Runner runner(o, s, hash, dir);
-  std::mutex mu;
-  std::size_t next = 0, started = 0, running = 0, session_done = 0;
+  JobPool pool(jobs);
   const bool tty = isatty(2) != 0;
-  const auto t0 = std::chrono::steady_clock::now();
+  std::size_t session_done = 0;  // runs recorded by this invocation
   const auto progress = [&](bool final_line) {
-    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double el = pool.elapsedSeconds();
     const std::size_t left = total - finished;
     const double eta = session_done > 0 ? el / double(session_done) * double(left) : NAN;
     const int w = 24, fill = total ? static_cast<int>(w * double(finished) / double(total)) : w;
     std::fprintf(stderr, "%s[%.*s%*s] %zu/%zu runs, %zu failed, %zu running, %s elapsed, ETA %s%s",
                  tty ? "\r" : "", fill, "########################", w - fill, "", finished, total,
-                 failed, running, fmtDuration(el).c_str(),
+                 failed, pool.running(), fmtDuration(el).c_str(),
                  left ? fmtDuration(eta).c_str() : "0m00s", tty && !final_line ? "" : "\n");
   };
-  g_mc_cancel = false;
-  struct sigaction sa {}, old_int{}, old_term{};
-  sa.sa_handler = onMcSignal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, &old_int);
-  sigaction(SIGTERM, &sa, &old_term);
   bool limited = false, output_error = false;
   std::string error;
-  const auto worker = [&] {
-    for (;;) {
-      const RunSpec* r = nullptr;
-      {
-        std::lock_guard<std::mutex> lk(mu);
-        if (g_mc_cancel || next >= todo.size() || !error.empty()) return;
-        if (o.max_runs >= 0 && static_cast<long long>(started) >= o.max_runs) {
-          limited = true;
-          return;
-        }
-        r = todo[next++];
-        ++started;
-        ++running;
-      }
-      json row;
-      bool complete = false;
-      try {
-        complete = runner.execute(*r, &row);
-      } catch (const std::exception& e) {
-        std::lock_guard<std::mutex> lk(mu);
-        if (error.empty()) error = r->id + ": " + e.what();
-        output_error = output_error || dynamic_cast<const io::OutputError*>(&e) ||
-                       dynamic_cast<const StepOutputError*>(&e);
-        g_mc_cancel = true;  // the other runs stop too: the next write would fail the same way
-        --running;
-        return;
-      }
-      std::lock_guard<std::mutex> lk(mu);
-      --running;
-      if (!complete) continue;
-      try {
-        appendResult(results, row);
-      } catch (const io::OutputError& e) {
-        if (error.empty()) error = std::string(e.what()) + " (run " + r->id + " not recorded)";
-        output_error = true;
-        g_mc_cancel = true;
-        return;
-      }
-      rows.push_back(row);
-      ++finished;
-      ++session_done;
-      if (row["status"] != "ok") {
-        ++failed;
-        std::fprintf(stderr, "%srun %s: %s (%s)\n", tty ? "\r\033[K" : "", r->id.c_str(),
-                     row["status"].get<std::string>().c_str(), row["reason"].get<std::string>().c_str());
-      }
-      progress(false);
+  struct Outcome {
+    json row;
+    bool complete = false;  ///< not cancelled: the row is to be recorded
+    std::string error;      ///< the run could not be made (stops the study)
+    bool output_error = false;
+  };
+  std::vector<Outcome> outcomes(todo.size());
+  JobPool::Hooks h;
+  h.start = [&](std::size_t) {
+    if (!error.empty()) return false;
+    if (o.max_runs >= 0 && static_cast<long long>(pool.started()) >= o.max_runs) {
+      limited = true;
+      return false;
+    }
+    return true;
+  };
+  h.work = [&](std::size_t k) {
+    Outcome& out = outcomes[k];
+    try {
+      out.complete = runner.execute(*todo[k], pool.cancelFlag(), &out.row);
+    } catch (const std::exception& e) {
+      out.error = todo[k]->id + ": " + e.what();
+      out.output_error = dynamic_cast<const io::OutputError*>(&e) ||
+                         dynamic_cast<const StepOutputError*>(&e);
     }
   };
-  std::vector<std::thread> threads;
-  for (int k = 0; k < jobs; ++k) threads.emplace_back(worker);
-  for (auto& t : threads) t.join();
-  sigaction(SIGINT, &old_int, nullptr);
-  sigaction(SIGTERM, &old_term, nullptr);
+  h.done = [&](std::size_t k) {
+    const RunSpec* r = todo[k];
+    const Outcome& out = outcomes[k];
+    const json& row = out.row;
+    if (!out.error.empty()) {
+      if (error.empty()) error = out.error;
+      output_error = output_error || out.output_error;
+      pool.cancel();  // the other runs stop too: the next write would fail the same way
+      return;
+    }
+    if (!out.complete) return;
+    try {
+      appendResult(results, row);
+    } catch (const io::OutputError& e) {
+      if (error.empty()) error = std::string(e.what()) + " (run " + r->id + " not recorded)";
+      output_error = true;
+      pool.cancel();
+      return;
+    }
+    rows.push_back(row);
+    ++finished;
+    ++session_done;
+    if (row["status"] != "ok") {
+      ++failed;
+      std::fprintf(stderr, "%srun %s: %s (%s)\n", tty ? "\r\033[K" : "", r->id.c_str(),
+                   row["status"].get<std::string>().c_str(), row["reason"].get<std::string>().c_str());
+    }
+    progress(false);
+  };
+  const bool cancelled = pool.run(todo.size(), h);
+  const std::size_t started = pool.started();
   if (tty || session_done == 0) progress(true);  // non-tty: the last completion printed it
   if (!error.empty()) {
     std::cerr << "gpeio montecarlo: error: " << error << "\n"
@@ -504,7 +496,7 @@ int runMontecarlo(const McOptions& o) {
     return output_error ? kExitOutputError : 1;
   }
   writeResultsCsv((dir / "results.csv").string(), rows);
-  if (g_mc_cancel) {
+  if (cancelled) {
     std::cerr << "gpeio montecarlo: interrupted: " << finished << "/" << total
               << " runs done; rerun the same command to resume\n";
     return 130;

@@ -1,4 +1,4 @@
-// Child processes and results files (see study_exec.h).
+// Child processes, the job pool and results files (see study_exec.h).
 #include "gpeio/harness/study_exec.h"
 
 #include <fcntl.h>
@@ -12,8 +12,10 @@
 #include <chrono>
 #include <cstring>
 #include <filesystem>
+#include <exception>
 #include <fstream>
 #include <iostream>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -86,6 +88,114 @@ ChildResult runChild(const std::vector<std::string>& argv, const std::string& lo
   if (WIFEXITED(status)) res.exit_code = WEXITSTATUS(status);
   if (WIFSIGNALED(status)) res.term_signal = WTERMSIG(status);
   return res;
+}
+
+namespace {
+// The flag of the pool whose run() handles signals (null when none does).
+std::atomic<std::atomic<bool>*> g_signal_pool{nullptr};
+static_assert(std::atomic<std::atomic<bool>*>::is_always_lock_free &&
+                  std::atomic<bool>::is_always_lock_free,
+              "the signal handler may only touch lock-free atomics");
+extern "C" void onPoolSignal(int) {
+  if (std::atomic<bool>* f = g_signal_pool.load()) f->store(true);
+}
+
+/// Installs the SIGINT / SIGTERM handlers for one pool's flag; the destructor puts the old
+/// ones back.
+class PoolSignals {
+ public:
+  PoolSignals(bool on, std::atomic<bool>* flag) : on_(on) {
+    if (!on_) return;
+    std::atomic<bool>* none = nullptr;
+    if (!g_signal_pool.compare_exchange_strong(none, flag))
+      throw std::logic_error("JobPool: another pool already handles SIGINT / SIGTERM");
+    struct sigaction sa {};
+    sa.sa_handler = onPoolSignal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~PoolSignals() {
+    if (!on_) return;
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+    g_signal_pool.store(nullptr);
+  }
+  PoolSignals(const PoolSignals&) = delete;
+  PoolSignals& operator=(const PoolSignals&) = delete;
+
+ private:
+  bool on_;
+  struct sigaction old_int_ {}, old_term_{};
+};
+}  // namespace
+
+JobPool::JobPool(int jobs, bool handle_signals)
+    : jobs_(std::max(1, jobs)),
+      handle_signals_(handle_signals),
+      t0_(std::chrono::steady_clock::now()) {}
+
+double JobPool::elapsedSeconds() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+}
+
+bool JobPool::run(std::size_t n, const Hooks& hooks) {
+  cancel_ = false;
+  started_ = running_ = finished_ = 0;
+  t0_ = std::chrono::steady_clock::now();
+  const PoolSignals signals(handle_signals_, &cancel_);
+  std::mutex mu;
+  std::size_t next = 0;
+  bool no_more = false;
+  std::exception_ptr error;
+  // Under mu: the first exception of any hook is kept and stops the pool.
+  const auto fail = [&] {
+    if (!error) error = std::current_exception();
+    cancel_ = true;
+  };
+  const auto worker = [&] {
+    for (;;) {
+      std::size_t k;
+      {
+        std::lock_guard<std::mutex> lk(mu);
+        if (cancel_ || no_more || next >= n) return;
+        try {
+          if (hooks.start && !hooks.start(next)) {
+            no_more = true;
+            return;
+          }
+        } catch (...) {
+          fail();
+          return;
+        }
+        k = next++;
+        ++started_;
+        ++running_;
+      }
+      try {
+        hooks.work(k);
+      } catch (...) {
+        std::lock_guard<std::mutex> lk(mu);
+        --running_;
+        fail();
+        return;
+      }
+      std::lock_guard<std::mutex> lk(mu);
+      --running_;
+      ++finished_;
+      try {
+        if (hooks.done) hooks.done(k);
+      } catch (...) {
+        fail();
+        return;
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int k = 0; k < jobs_; ++k) threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+  if (error) std::rethrow_exception(error);
+  return cancel_;
 }
 
 std::string selfExe() {

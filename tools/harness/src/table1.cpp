@@ -3,7 +3,6 @@
 // timeouts and cancellation), evaluate in-process with gpeio::eval and write the tables.
 #include "gpeio/harness/table1.h"
 
-#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -15,11 +14,9 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
-#include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
-#include <thread>
 
 #include "gpeio/core/io/dataset_source.h"
 #include "gpeio/core/io/detect.h"
@@ -41,8 +38,6 @@ using json = nlohmann::json;
 using tools::study::ChildResult;
 using tools::study::selfExe;
 
-std::atomic<bool> g_t1_cancel{false};
-extern "C" void onTable1Signal(int) { g_t1_cancel.store(true); }
 constexpr int kExitOutputError = 74;  // EX_IOERR, as every gpeio command
 
 std::string joinNames(const std::vector<std::string>& v, const char* sep = ", ") {
@@ -288,57 +283,49 @@ class Table1Runner {
     return a;
   }
 
-  /// Runs every job, o.jobs at a time; returns 0, 74 (an output error) or 130 (cancelled).
+  /// Runs every job, o.jobs at a time; returns 0, 74 (an output error) or 130 (cancelled:
+  /// SIGINT / SIGTERM, which the pool handles while it runs).
   int runAll() {
-    std::mutex mu;
-    std::size_t next = 0, done = 0;
+    tools::study::JobPool pool(o_.jobs);
     int code = 0;
     const std::size_t n = jobs_.size();
-    const auto worker = [&] {
-      for (;;) {
-        std::size_t k;
-        {
-          std::lock_guard<std::mutex> lk(mu);
-          if (g_t1_cancel || code != 0 || next >= n) return;
-          k = next++;
-          const Job& j = jobs_[k];
-          std::cerr << "gpeio table1: [" << k + 1 << "/" << n << "] " << plans_[j.plan].seq.name << " "
-                    << j.twin << ": running (" << plans_[j.plan].loc.dataset_path << ")\n";
-        }
-        const Job& j = jobs_[k];
-        RunRow row;
-        int c = 0;
-        try {
-          c = runOne(plans_[j.plan], j.twin, &row);
-        } catch (const io::OutputError& e) {
-          std::lock_guard<std::mutex> lk(mu);
-          std::cerr << "gpeio table1: error: " << e.what() << "\n";
-          code = kExitOutputError;
-          g_t1_cancel = true;
-          return;
-        }
-        std::lock_guard<std::mutex> lk(mu);
-        if (c != 0) {
-          if (code == 0) code = c;
-          g_t1_cancel = true;
-          return;
-        }
-        rows_[j.plan][j.twin] = row;
-        ++done;
-        std::cerr << "gpeio table1: [" << k + 1 << "/" << n << "] " << plans_[j.plan].seq.name << " "
-                  << j.twin << ": " << row.status;
-        if (std::isfinite(row.m.rms_m))
-          std::cerr << ", RMS " << fmt(row.m.rms_m, 3) << " m, mean " << fmt(row.m.mpe_pct, 2) << " % of "
-                    << fmt(row.m.path_m, 1) << " m";
-        if (!row.reason.empty()) std::cerr << " (" << row.reason << ")";
-        std::cerr << ", " << fmtSeconds(row.wall_s) << " wall; " << done << "/" << n << " done\n";
+    std::vector<RunRow> rows(n);
+    std::vector<int> codes(n, 0);
+    tools::study::JobPool::Hooks h;
+    h.start = [&](std::size_t k) {
+      const Job& j = jobs_[k];
+      std::cerr << "gpeio table1: [" << k + 1 << "/" << n << "] " << plans_[j.plan].seq.name << " "
+                << j.twin << ": running (" << plans_[j.plan].loc.dataset_path << ")\n";
+      return true;
+    };
+    h.work = [&](std::size_t k) {
+      try {
+        codes[k] = runOne(plans_[jobs_[k].plan], jobs_[k].twin, pool.cancelFlag(), &rows[k]);
+      } catch (const io::OutputError& e) {
+        codes[k] = kExitOutputError;
+        std::cerr << "gpeio table1: error: " << e.what() << "\n";
       }
     };
-    std::vector<std::thread> threads;
-    for (int k = 0; k < std::max(1, o_.jobs); ++k) threads.emplace_back(worker);
-    for (auto& t : threads) t.join();
+    h.done = [&](std::size_t k) {
+      const Job& j = jobs_[k];
+      const RunRow& row = rows[k];
+      if (codes[k] != 0) {
+        if (code == 0) code = codes[k];
+        pool.cancel();
+        return;
+      }
+      rows_[j.plan][j.twin] = row;
+      std::cerr << "gpeio table1: [" << k + 1 << "/" << n << "] " << plans_[j.plan].seq.name << " "
+                << j.twin << ": " << row.status;
+      if (std::isfinite(row.m.rms_m))
+        std::cerr << ", RMS " << fmt(row.m.rms_m, 3) << " m, mean " << fmt(row.m.mpe_pct, 2) << " % of "
+                  << fmt(row.m.path_m, 1) << " m";
+      if (!row.reason.empty()) std::cerr << " (" << row.reason << ")";
+      std::cerr << ", " << fmtSeconds(row.wall_s) << " wall; " << pool.finished() << "/" << n << " done\n";
+    };
+    const bool cancelled = pool.run(n, h);
     if (code != 0) return code;
-    return g_t1_cancel ? 130 : 0;
+    return cancelled ? 130 : 0;
   }
 
   const std::map<std::string, RunRow>& rows(std::size_t plan) const { return rows_[plan]; }
@@ -351,14 +338,15 @@ class Table1Runner {
   };
 
   /// One twin on one sequence; 0, 74 (the run could not write its output) or 130 (cancelled).
-  int runOne(const SequencePlan& p, const std::string& twin, RunRow* row) const {
+  int runOne(const SequencePlan& p, const std::string& twin, const std::atomic<bool>* cancel,
+             RunRow* row) const {
     const fs::path dir = fs::path(o_.out) / p.seq.name, rd = dir / twin;
     const std::string log = (dir / (twin + ".log")).string();
     fs::create_directories(dir);
     // What an earlier attempt left (the folder is this runner's): redo it from nothing.
     for (const fs::path& f : {rd, fs::path(rd.string() + ".partial"), fs::path(log)}) fs::remove_all(f);
     const double timeout_s = o_.timeout_s > 0 ? o_.timeout_s : INFINITY;  // 0: no limit
-    const ChildResult c = tools::study::runChild(runArgv(p, twin), log, timeout_s, &g_t1_cancel);
+    const ChildResult c = tools::study::runChild(runArgv(p, twin), log, timeout_s, cancel);
     row->wall_s = c.wall_s;
     if (c.cancelled) return 130;
     if (c.exit_code == kExitOutputError) {
@@ -745,22 +733,7 @@ int runTable1(const Table1Options& o) {
             << runner.runCount() << " runs (" << joinNames(o.twins) << "), " << o.jobs
             << " at a time -> " << o.out << "\n";
 
-  g_t1_cancel = false;
-  struct sigaction sa {}, old_int{}, old_term{};
-  sa.sa_handler = onTable1Signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, &old_int);
-  sigaction(SIGTERM, &sa, &old_term);
-  int code = 0;
-  try {
-    code = runner.runAll();
-  } catch (...) {
-    sigaction(SIGINT, &old_int, nullptr);
-    sigaction(SIGTERM, &old_term, nullptr);
-    throw;
-  }
-  sigaction(SIGINT, &old_int, nullptr);
-  sigaction(SIGTERM, &old_term, nullptr);
+  const int code = runner.runAll();
   if (code == 130) {
     std::cerr << "gpeio table1: interrupted; no table written (the finished runs are in " << o.out
               << "; rerun the same command to redo them all)\n";
