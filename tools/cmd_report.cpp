@@ -84,6 +84,8 @@ int runReport(const ReportOptions& o) {
               << "study folder (study.json)\n";
     return 2;
   }
+  // Every path in the manifest is relative to the report folder (README.md, "Reports").
+  harness::relativePaths(&manifest, out);
   const fs::path mpath = out / "manifest.json";
   study::writeFileAtomic(mpath.string(), manifest.dump(2) + "\n");
   const std::string cmd = "'" + o.python + "' '" + gen.string() + "' '" + mpath.string() + "'";

@@ -5,7 +5,8 @@ Usage: gpeio_report.py MANIFEST.json
 The manifest (written by tools/cmd_report.cpp, "gpeio report manifest v1") lists per-run error
 CSVs (aligned estimate vs ground truth, errors in the ground-truth world frame, 1-sigma from the
 covariance, NEES), the runs' timing.csv files and, for a study, the results.jsonl rows and the
-Monte-Carlo NEES CSVs. Everything is written next to the manifest.
+Monte-Carlo NEES CSVs. Every path in the manifest is relative to the manifest's folder (the
+report folder); everything is written there.
 """
 import csv
 import json
@@ -20,6 +21,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 CHI2_NOTE = "95% chi-square band"
+OUT = "."  # the report folder, which the manifest's paths are relative to (set by main)
 COLORS = {"gt": "#222222", "est": "#1f77b4", "ct-imu": "#d62728", "gp-imu": "#1f77b4"}
 
 
@@ -126,8 +128,9 @@ def plot_run(sec, out):
         axs[1].set_xlabel("time since first pose [s]")
         pngs.append(("NEES over time", save(fig, out, f"{tag}_nees.png")))
 
-    if sec.get("timing_csv") and os.path.exists(sec["timing_csv"]):
-        tm = read_csv(sec["timing_csv"])
+    timing = os.path.join(out, sec["timing_csv"]) if sec.get("timing_csv") else None
+    if timing and os.path.exists(timing):
+        tm = read_csv(timing)
         if "t_s" in tm and len(tm["t_s"]):
             tt = tm["t_s"] - tm["t_s"][0]
             fig, axs = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
@@ -151,10 +154,11 @@ def plot_run(sec, out):
 
 
 def rel(path, base):
-    """A path relative to the study (or run) folder: committed reports must not name the machine."""
-    if not isinstance(path, str) or not os.path.isabs(path) or not base:
+    """A manifest path (relative to the report folder) relative to base, the study (or run)
+    folder (also relative to the report folder): committed reports must not name the machine."""
+    if not isinstance(path, str) or base is None or path == "?":
         return path
-    return os.path.relpath(path, base)
+    return os.path.relpath(os.path.join(OUT, path), os.path.join(OUT, base))
 
 
 def run_summary(sec, base=None):
@@ -301,7 +305,9 @@ def main():
     mpath = sys.argv[1]
     man = json.load(open(mpath))
     out = os.path.dirname(os.path.abspath(mpath))
-    base = man.get("source")  # paths in the report are relative to the study or run folder
+    global OUT
+    OUT = out
+    base = man.get("source")  # the study or run folder: the report names paths relative to it
     md = []
     if man["mode"] == "study":
         st = man["study"]

@@ -25,6 +25,7 @@ foreach(case
     SceneSet.test_simulate_set_and_imu_noise_scale
     Report.test_study_and_run_reports
     Report.test_report_names_paths_relative_to_the_study_folder
+    Report.test_report_manifest_holds_no_absolute_path
     InProcess.test_in_process_run_equals_the_text_dataset_run
     InProcess.test_in_process_sigint_stops_within_two_seconds_then_resumes
     InProcess.test_in_process_timeout_is_recorded

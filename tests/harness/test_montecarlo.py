@@ -535,6 +535,37 @@ class Report(Base):
         r = rows_of(out)[0]
         self.assertIn(f"Run folder `{os.path.relpath(os.path.join(out, r['run_dir'], 'run'), out)}`", md)
 
+    def test_report_manifest_holds_no_absolute_path(self):
+        # manifest.json names its paths relative to the report folder, which they resolve from
+        s = self.study("man", "scenes: [shapes]\nmethods: [gp-imu]\nseeds: [1]\n", duration=2)
+        out = os.path.join(self.tmp, "mc")
+        self.mc(s, out)
+        r = rows_of(out)[0]
+        single = os.path.join(self.tmp, "elsewhere", "single")
+        for src, rep in ((out, os.path.join(out, "report")),
+                         (os.path.join(out, r["run_dir"], "run"), single)):
+            p = subprocess.run([GPEIO, "report", src, "--out", rep], capture_output=True, text=True)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            man = json.load(open(os.path.join(rep, "manifest.json")))
+            absolute = []
+
+            def walk(x, where):
+                if isinstance(x, dict):
+                    for k, v in x.items():
+                        walk(v, f"{where}.{k}")
+                elif isinstance(x, list):
+                    for i, v in enumerate(x):
+                        walk(v, f"{where}[{i}]")
+                elif isinstance(x, str) and os.path.isabs(x):
+                    absolute.append(f"{where} = {x}")
+            walk(man, "manifest")
+            self.assertEqual(absolute, [], rep)
+            self.assertEqual(os.path.realpath(os.path.join(rep, man["source"])), os.path.realpath(src))
+            sec = man["examples"][0]
+            self.assertTrue(os.path.isfile(os.path.join(rep, sec["run_dir"], "run.json")), sec["run_dir"])
+            self.assertTrue(os.path.isfile(os.path.join(rep, sec["timing_csv"])), sec["timing_csv"])
+            self.assertTrue(os.path.isdir(os.path.join(rep, sec["run"]["dataset"])), sec["run"]["dataset"])
+
 
 class InProcess(Base):
     """execution: in_process: one child simulates and runs, events and frames in memory."""

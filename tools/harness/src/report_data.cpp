@@ -12,6 +12,27 @@
 #include "gpeio/core/io/output_file.h"
 #include "gpeio/harness/study_exec.h"
 
+namespace gpeio::harness {
+
+void relativePaths(nlohmann::json* j, const std::filesystem::path& base) {
+  namespace fs = std::filesystem;
+  if (j->is_object() || j->is_array()) {
+    for (auto& v : *j) relativePaths(&v, base);
+    return;
+  }
+  if (!j->is_string()) return;
+  const std::string s = j->get<std::string>();
+  if (s.empty() || s.front() != '/' || s.find('\n') != std::string::npos) return;
+  std::error_code ec;
+  const fs::path from = fs::weakly_canonical(fs::absolute(base), ec);
+  const fs::path to = ec ? fs::path(s) : fs::weakly_canonical(fs::path(s), ec);
+  if (ec) return;
+  const fs::path r = to.lexically_relative(from);
+  if (!r.empty()) *j = r.string();
+}
+
+}  // namespace gpeio::harness
+
 #if GPEIO_HAVE_EVAL
 namespace gpeio::harness {
 

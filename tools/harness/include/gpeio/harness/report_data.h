@@ -13,6 +13,11 @@
 
 namespace gpeio::harness {
 
+/// Rewrites every string in j that is an absolute path as a path relative to base (both with
+/// their symbolic links resolved), so that a manifest names no folder of the machine it was
+/// made on and stays valid when its folder moves with the runs beside it.
+void relativePaths(nlohmann::json* j, const std::filesystem::path& base);
+
 #if GPEIO_HAVE_EVAL
 /// One run folder (run.json naming its dataset): OUT/<tag>_errors.csv, per pose the aligned
 /// estimate and ground truth, the errors, 1-sigma from the covariance and the NEES; returns the
