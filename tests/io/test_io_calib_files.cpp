@@ -77,7 +77,7 @@ TEST(CalibFiles, EcdDavis240cImuNoiseLoads) {
   expectNoise(readKalibrImu(calibPath("ecd_davis240c_imu.yaml")), {0.1, 0.002, 0.05, 4e-6, 1000.0});
 }
 
-TEST(CalibFiles, EcdDavis240cEkltVioLoadsWithTheEcdIntrinsicsAndItsOwnRotation) {
+TEST(CalibFiles, EcdDavis240cEkltVioLoadsWithTheEcdIntrinsicsAndUltimateSlamsExtrinsics) {
   const CameraImuCalib c = readKalibrCamchain(calibPath("ecd_davis240c_eklt_vio.yaml"));
   const CameraImuCalib us = readKalibrCamchain(calibPath("ecd_davis240c.yaml"));
   EXPECT_EQ(c.camera.width, 240);
@@ -85,11 +85,31 @@ TEST(CalibFiles, EcdDavis240cEkltVioLoadsWithTheEcdIntrinsicsAndItsOwnRotation) 
   EXPECT_NEAR(c.camera.cy, 110.712660011, 1e-6);
   EXPECT_EQ(c.camera.dist[0], -0.3684363117977873);
   EXPECT_EQ(c.time_shift_s, 0.0027626144716691903);
-  // Same lever arm as Ultimate SLAM's, rotation its transpose (the file's header).
-  EXPECT_LT((c.T_b_c.translation() - us.T_b_c.translation()).norm(), 1e-9);
-  EXPECT_LT((c.T_b_c.rotationMatrix() - us.T_b_c.rotationMatrix().transpose()).norm(), 1e-9);
+  // EKLT-VIO's own rotation is Ultimate SLAM's inverted; the file carries Ultimate SLAM's
+  // transform (the file's header).
+  EXPECT_LT((c.T_b_c.matrix() - us.T_b_c.matrix()).norm(), 1e-12);
   expectNoise(readKalibrImu(calibPath("ecd_davis240c_eklt_vio_imu.yaml")),
               {0.004316, 0.0004316, 0.0002, 2e-5, 1000.0});
+}
+
+// The chosen convention: T_b_c (Ultimate SLAM's T_B_C, ze's reading) takes camera points to the
+// body and its rotation is the matrix as DAVIS-IJRR17.yaml gives it, row-major; EKLT-VIO's
+// cam1_q_ic ([w x y z], Hamilton) is the conjugate of that rotation's quaternion, which is why
+// its copy was corrected.
+TEST(CalibFiles, EcdDavis240cTbcIsUltimateSlamsCameraToBodyAndEkltVioHasItsConjugate) {
+  const CameraImuCalib us = readKalibrCamchain(calibPath("ecd_davis240c.yaml"));
+  const Mat3 R_source = (Mat3() << 0.999905117246, -0.0122374970355, 0.00632456886338,
+                         0.0121780171243, 0.999882045134, 0.00935904469797,
+                         -0.00643835413146, -0.00928113597812, 0.99993620202).finished();
+  EXPECT_LT((us.T_b_c.rotationMatrix() - R_source).norm(), 1e-9);
+  // The camera's origin in the body frame: 3.4 cm along the body's z axis.
+  EXPECT_LT((us.T_b_c * Vec3::Zero() - Vec3(0.00674696422488, 0.0007279224709, 0.0342573613538)).norm(),
+            1e-9);
+  const Eigen::Quaterniond q_b_c(us.T_b_c.rotationMatrix());
+  const Eigen::Quaterniond q_ic_eklt(0.999965419952174, 0.004660206319180, -0.003190841088148,
+                                     -0.006104089619662);
+  EXPECT_LT(q_b_c.angularDistance(q_ic_eklt.conjugate()), 1e-9);
+  EXPECT_NEAR(q_b_c.angularDistance(q_ic_eklt) * 180 / M_PI, 1.91, 0.01);
 }
 
 TEST(CalibFiles, MvsecIndoorFlyingLeftLoadsAsEquidistantWithoutExtrinsics) {
