@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "gpeio/harness/table1.h"
 #include "test_support.h"
@@ -88,7 +89,11 @@ TEST(LocateSequence, ReadsTheLeftCameraOfAnMvsecBagPair) {
   EXPECT_EQ(l.container, "mvsec-bag");
   EXPECT_EQ(l.dataset_path, (d / "indoor_flying2_data.bag").string());
   EXPECT_EQ(l.groundtruth_path, (d / "indoor_flying2_gt.bag").string());
-  EXPECT_NE(std::find(l.topics.begin(), l.topics.end(), "events=/davis/left/events"), l.topics.end());
+  // MVSEC's own topic names (daniilidis-group/mvsec, the data format page and mvsec_reader.py).
+  const std::vector<std::string> topics = {"events=/davis/left/events", "imu=/davis/left/imu",
+                                           "frames=/davis/left/image_raw",
+                                           "camera_info=/davis/left/camera_info"};
+  EXPECT_EQ(l.topics, topics);
   EXPECT_EQ(l.groundtruth_topic, "/davis/left/pose");
 }
 

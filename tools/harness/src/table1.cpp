@@ -657,7 +657,12 @@ SequenceLocation locateSequence(const std::string& data_dir, const Table1Sequenc
   if (pair("hdf5", "mvsec-hdf5")) return l;
   if (pair("bag", "mvsec-bag")) {
     l.problem.clear();
-    // MVSEC's bags hold both DAVIS cameras: the left one's streams, as the paper uses.
+    // MVSEC's bags hold both DAVIS cameras: the left one's streams, as the paper uses. The
+    // names are MVSEC's (daniilidis-group/mvsec: website/content/data_format/index.md lists
+    // /davis/left/{events,image_raw,imu} in NAME_data.bag and /davis/left/pose, a PoseStamped,
+    // in NAME_gt.bag; tools/mvsec_simple_reader/mvsec_reader.py, load_bag, reads
+    // /davis/left/camera_info beside image_raw in the data bag, and mvsec_h5py.py, convert_gt,
+    // writes the gt bag's pose topic as the HDF5 ground truth that io/mvsec.h reads).
     l.topics = {"events=/davis/left/events", "imu=/davis/left/imu", "frames=/davis/left/image_raw",
                 "camera_info=/davis/left/camera_info"};
     l.groundtruth_topic = "/davis/left/pose";

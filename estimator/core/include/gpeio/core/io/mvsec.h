@@ -5,6 +5,9 @@
 //   imu, imu_ts   N x 6 float64 (accelerometer x y z in m/s^2, gyroscope x y z in rad/s), N
 //   image_raw, image_raw_ts   N x H x W uint8 (gray), N
 //   pose, pose_ts N x 4 x 4 float64 (T_w_c: the left camera in the world), N      (gt file)
+// as MVSEC's converter writes them (daniilidis-group/mvsec tools/mvsec_simple_reader/
+// mvsec_h5py.py: convert_events, convert_imu, convert_images, convert_odom(..., 'pose'); the
+// IMU columns and the event polarity are mvsec_reader.py's IMUReader and EventReader).
 // Every read is a hyperslab of at most a batch of rows, so memory stays one batch whatever
 // the file size. Times are float64 seconds -> int64 ns rounded to the nearest ns.
 #pragma once
