@@ -138,8 +138,8 @@ backend::BackendConfig runConfig(const RunOptions& o, const pipeline::RunDataset
     std::cerr << "gpeio run: no imu.yaml in " << o.dataset << " and no --imu-calib"
               << "; assuming the DAVIS (ECD) IMU noise densities\n";
   if (!data.calib.extrinsics_known)
-    std::cerr << "gpeio run: no camera.yaml in " << o.dataset << " and no --calib with T_cam_imu"
-              << "; using T_b_c = identity\n";
+    std::cerr << "gpeio run: warning: no camera.yaml in " << o.dataset
+              << " and no --calib with T_cam_imu; using T_b_c = identity\n";
   return cfg;
 }
 

@@ -1,5 +1,5 @@
-// gpeio simulate: run a scene file and write an ECD folder plus the simulator's extras
-// (shared_specs item 3), or with --format bag a ROS1 bag in the ECD topic layout. Output goes
+// gpeio simulate: run a scene file and write an ECD folder plus the simulator's extras, or
+// with --format bag a ROS1 bag in the ECD topic layout plus its calibration files. Output goes
 // to OUT.partial first and is renamed to OUT only when complete, so an interrupted run
 // (Ctrl-C) never leaves an output that looks finished.
 #include <unistd.h>
@@ -120,6 +120,17 @@ class BagSink final : public sim::SimulationSink {
   ProgressBar progress_;
 };
 
+/// The Kalibr files written beside a bag OUT: OUT without its .bag, plus .camchain.yaml / .imu.yaml.
+struct BagCalibFiles {
+  std::string camchain;
+  std::string imu;
+};
+BagCalibFiles bagCalibFiles(const std::filesystem::path& bag) {
+  std::filesystem::path stem = bag;
+  if (stem.extension() == ".bag") stem.replace_extension();
+  return {stem.string() + ".camchain.yaml", stem.string() + ".imu.yaml"};
+}
+
 /// The rest of a bag after the run: IMU, camera info, and the ground truth as the camera's
 /// pose T_w_c = T_w_b T_b_c (what the ECD's motion capture gives on /optitrack/davis).
 void writeBagRest(io::RosbagWriter& bag, const sim::SceneConfig& scene, const sim::SimulationOutput& out) {
@@ -142,6 +153,15 @@ int runSimulate(const std::string& scene_path, double duration, long long seed,
     std::cerr << "gpeio simulate: output '" << out_dir << "' exists; pass --force to replace it\n";
     return 2;
   }
+  // A bag has no field for T_b_c or the IMU noise (the ECD's bags do not either): they go
+  // beside it as Kalibr files, so a run can be given the scene's own calibration.
+  const BagCalibFiles bag_calib = bagCalibFiles(out);
+  if (format == "bag" && !force)
+    for (const std::string& f : {bag_calib.camchain, bag_calib.imu})
+      if (fs::exists(f)) {
+        std::cerr << "gpeio simulate: '" << f << "' exists; pass --force to replace it\n";
+        return 2;
+      }
   sim::SceneLoadOptions load_opt;
   for (const std::string& kv : sets) {
     const size_t eq = kv.find('=');
@@ -174,6 +194,8 @@ int runSimulate(const std::string& scene_path, double duration, long long seed,
     }
     sink.flush();
     writeBagRest(bag, scene, res);
+    io::writeKalibrCamchain(bag_calib.camchain, scene.calib, force);
+    io::writeKalibrImu(bag_calib.imu, scene.imu.noise, force);
     bag.close();
   } else {
     fs::remove_all(partial);
@@ -198,6 +220,9 @@ int runSimulate(const std::string& scene_path, double duration, long long seed,
             << " frames, "
             << res.landmarks.size() << " landmarks, " << res.tracks.size()
             << " track observations -> " << out_dir << "\n";
+  if (format == "bag")
+    std::cout << "gpeio simulate: calibration beside the bag; run it with --calib "
+              << bag_calib.camchain << " --imu-calib " << bag_calib.imu << "\n";
   return 0;
 }
 
@@ -221,7 +246,8 @@ void registerSimulate(CLI::App& app, std::shared_ptr<CommandResult> result) {
   cmd->add_option("--format", *format,
                   "folder: ECD text folder plus the simulator's extras; bag: a ROS1 bag in the "
                   "ECD layout (/dvs/events dvs_msgs/EventArray, /dvs/imu, /dvs/image_raw, "
-                  "/dvs/camera_info, /optitrack/davis PoseStamped of the camera)")
+                  "/dvs/camera_info, /optitrack/davis PoseStamped of the camera), with OUT.camchain.yaml "
+                  "and OUT.imu.yaml (Kalibr: T_cam_imu, IMU noise) beside it for --calib / --imu-calib")
       ->capture_default_str();
   cmd->add_option("--duration", *duration,
                   "Simulated seconds (default: the scene's duration_s, else the whole trajectory)")

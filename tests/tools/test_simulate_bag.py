@@ -3,7 +3,8 @@
 folder and as a bag; the bag read back by the repository's own bag reader (gpeio convert) gives
 byte-identical events.txt, imu.txt, images.txt and frame PNGs, and its /optitrack/davis poses
 (the camera's, as the ECD's motion capture) evaluated against the folder's body-frame ground
-truth with --gt-frame camera have zero error. A second bag on the same path needs --force.
+truth with --gt-frame camera have zero error; the Kalibr files written beside the bag equal the
+folder's camera.yaml and imu.yaml. A second bag on the same path needs --force.
 Usage: test_simulate_bag.py GPEIO SOURCE_DIR"""
 import filecmp
 import json
@@ -31,6 +32,10 @@ def main():
     fail = []
     if os.path.exists(bag + ".partial"):
         fail.append("the partial bag was left behind")
+    for name, sidecar in (("camera.yaml", "sim.camchain.yaml"), ("imu.yaml", "sim.imu.yaml")):
+        side = os.path.join(tmp, sidecar)
+        if not os.path.exists(side) or not filecmp.cmp(os.path.join(folder, name), side, shallow=False):
+            fail.append("%s beside the bag is missing or differs from the folder's %s" % (sidecar, name))
     p = run(gpeio, "simulate", *common, "--out", bag, "--format", "bag", ok=False)
     if p.returncode == 0 or "exists; pass --force" not in p.stderr:
         fail.append("an existing bag was replaced without --force: %s" % p.stderr)
