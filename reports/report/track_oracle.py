@@ -9,13 +9,21 @@ times whose pixels are:
   bias   the truth plus one N(0, sigma^2) offset per track and axis;
 or, keeping the tracked pixels, without some observations:
   drop-obs     the observations whose error is above --threshold px;
-  drop-tracks  every track with an observation whose error is above --threshold px.
+  drop-tracks  every track with an observation whose error is above --threshold px;
+or, keeping every pixel (no --errors needed), with the track set reshaped:
+  reshape      each track cut into pieces under new ids, a piece's life drawn from the track
+               lives of --life-like (an event track file) or fixed (--life s); a gap above
+               --max-gap s (1.5) also ends a piece (event tracks never return under their id); with
+               --max-concurrent N (or the median concurrency of --cap-like, in 0.1 s bins) a
+               piece starting while N are alive is dropped.
 A track's first observation has no truth in track_errors.csv (it defines the point) and is kept
 as tracked. Seeded (--seed), so the same inputs give the same file.
 
   /usr/bin/python3 reports/report/track_oracle.py --tracks T/tracks.txt --errors T/track_errors.csv \\
       --mode exact --out exact.txt
   gpeio run --dataset D --tracks exact.txt --out R
+  /usr/bin/python3 reports/report/track_oracle.py --tracks D/tracks_ideal.txt --mode reshape \\
+      --life-like T/tracks.txt --cap-like T/tracks.txt --out chopped_capped.txt
 """
 import argparse
 import collections
@@ -29,8 +37,13 @@ import sys
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--tracks", required=True, help="track file (gpeio tracks v1)")
-    ap.add_argument("--errors", required=True, help="its track_errors.csv (gpeio eval-tracks --details)")
-    ap.add_argument("--mode", choices=["exact", "iid", "bias", "drop-obs", "drop-tracks"], required=True)
+    ap.add_argument("--errors", help="its track_errors.csv (gpeio eval-tracks --details); not for reshape")
+    ap.add_argument("--mode", choices=["exact", "iid", "bias", "drop-obs", "drop-tracks", "reshape"], required=True)
+    ap.add_argument("--life", type=float, help="s, reshape: every piece's life")
+    ap.add_argument("--life-like", help="reshape: draw each piece's life from this track file's track lives")
+    ap.add_argument("--max-gap", type=float, default=1.5, help="s, reshape: a longer gap ends a piece (1.5)")
+    ap.add_argument("--max-concurrent", type=int, default=0, help="reshape: at most N pieces alive (0: no cap)")
+    ap.add_argument("--cap-like", help="reshape: cap at the median concurrency (0.1 s bins) of this track file")
     ap.add_argument("--threshold", type=float, default=3.0, help="px, for the drop modes (3)")
     ap.add_argument("--sigma", type=float, default=0.26, help="px per axis for iid and bias (0.26)")
     ap.add_argument("--seed", type=int, default=1)
@@ -42,6 +55,10 @@ def main():
         sys.exit(f"--sigma {a.sigma}: must be >= 0")
     if os.path.exists(a.out):
         sys.exit(f"{a.out} exists")
+    if a.mode == "reshape":
+        return reshape(a)
+    if not a.errors:
+        sys.exit(f"--mode {a.mode} needs --errors")
     truth, bad_obs, bad_tracks = {}, set(), set()
     with open(a.errors) as f:
         for n, r in enumerate(csv.DictReader(f), 2):
@@ -94,6 +111,102 @@ def main():
             replaced += 1
     os.replace(tmp, a.out)
     print(f"{a.out}: {replaced} observations {'dropped' if a.mode.startswith('drop') else 'replaced'} ({a.mode}), {kept} kept as tracked, {outside} outside the image dropped")
+
+
+def read_tracks(path):
+    """(header lines, rows (t_ns, feature_id, line) in file order)."""
+    header, rows = [], []
+    with open(path) as f:
+        for n, line in enumerate(f, 1):
+            if line.startswith("#") or not line.strip():
+                header.append(line)
+                continue
+            p = line.split()
+            try:
+                rows.append((int(p[0]), int(p[1]), p[2], p[3]))
+            except (IndexError, ValueError):
+                sys.exit(f"{path}:{n}: bad row (t_ns feature_id u v)")
+    return header, rows
+
+
+def spans(rows):
+    """Each feature's (first, last) observation time in ns."""
+    s = {}
+    for t, fid, _u, _v in rows:
+        a, b = s.get(fid, (t, t))
+        s[fid] = (min(a, t), max(b, t))
+    return s
+
+
+def median_concurrency(rows):
+    """Median over 0.1 s bins of the tracks alive (first <= bin centre <= last)."""
+    s = list(spans(rows).values())
+    if not s:
+        return 0
+    t0, t1 = min(a for a, _ in s), max(b for _, b in s)
+    counts = []
+    c = t0 + 50_000_000
+    while c < t1:
+        counts.append(sum(1 for a, b in s if a <= c <= b))
+        c += 100_000_000
+    counts.sort()
+    return counts[len(counts) // 2] if counts else 0
+
+
+def reshape(a):
+    if (a.life is None) == (a.life_like is None):
+        sys.exit("--mode reshape needs exactly one of --life S and --life-like FILE")
+    if a.life is not None and not a.life > 0:
+        sys.exit(f"--life {a.life}: must be > 0 s")
+    if not a.max_gap > 0:
+        sys.exit(f"--max-gap {a.max_gap}: must be > 0 s")
+    if a.max_concurrent < 0:
+        sys.exit(f"--max-concurrent {a.max_concurrent}: must be >= 0")
+    header, rows = read_tracks(a.tracks)
+    lives = None
+    if a.life_like:
+        lives = sorted((b - t) / 1e9 for t, b in spans(read_tracks(a.life_like)[1]).values())
+        lives = [x for x in lives if x > 0]
+        if not lives:
+            sys.exit(f"{a.life_like}: no track with two observations to draw a life from")
+    cap = a.max_concurrent
+    if a.cap_like:
+        cap = median_concurrency(read_tracks(a.cap_like)[1])
+    rng = random.Random(a.seed)
+    by_track = collections.defaultdict(list)
+    for r in rows:
+        by_track[r[1]].append(r)
+    pieces = []  # (first t, last t, rows)
+    for fid in sorted(by_track):
+        obs = sorted(by_track[fid])
+        cur, end = [], 0
+        for r in obs:
+            if cur and (r[0] > end or r[0] - cur[-1][0] > a.max_gap * 1e9):
+                pieces.append(cur)
+                cur = []
+            if not cur:
+                end = r[0] + int(1e9 * (a.life if lives is None else rng.choice(lives)))
+            cur.append(r)
+        if cur:
+            pieces.append(cur)
+    pieces.sort(key=lambda p: (p[0][0], p[0][1]))
+    alive, kept, dropped, out = [], 0, 0, []
+    for p in pieces:
+        alive = [e for e in alive if e >= p[0][0]]
+        if cap > 0 and len(alive) >= cap:
+            dropped += 1
+            continue
+        alive.append(p[-1][0])
+        kept += 1
+        out.extend((t, kept, u, v) for t, _fid, u, v in p)
+    out.sort(key=lambda r: (r[0], r[1]))
+    tmp = a.out + ".partial"
+    with open(tmp, "w") as f:
+        f.writelines(header)
+        f.writelines(f"{t} {fid} {u} {v}\n" for t, fid, u, v in out)
+    os.replace(tmp, a.out)
+    print(f"{a.out}: {len(pieces)} pieces of {len(by_track)} tracks, {kept} kept, {dropped} dropped by the cap "
+          f"of {cap or 'none'}, {len(out)} observations")
 
 
 if __name__ == "__main__":
