@@ -11,6 +11,7 @@
 #include <iostream>
 #include <limits>
 #include <string>
+#include <set>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -614,6 +615,37 @@ TEST(Estimator, RejectsBadInput) {
   }
 }
 
+// An event track's seed point biases the first visual solve (estimator/backend/README.md,
+// "Observation model"): with drop_first_track_obs=1 a feature id's first observation never
+// enters the estimator, so moving it changes nothing; by default (-1) tracks with independent
+// errors (obs_corr_share 0, the simulator's) keep it.
+TEST(Estimator, ATrackersFirstObservationIsNotUsed) {
+  const auto sc = test::makeScenario(Method::GpImu, 2.0, 0.5, true, 11);
+  auto moved = sc;
+  std::set<std::int64_t> seen;
+  for (FeatureObservation& o : moved.obs)
+    if (seen.insert(o.feature_id).second) o.pixel.x() += 1.0;
+  const auto run = [](const test::Scenario& s, int drop) {
+    test::Scenario c = s;
+    c.cfg.drop_first_track_obs = drop;
+    backend::Estimator est(c.cfg);
+    return test::runScenario(c, est, false);
+  };
+  const auto same = [](const std::vector<backend::Estimate>& a, const std::vector<backend::Estimate>& b) {
+    if (a.size() != b.size()) return false;
+    for (size_t i = 0; i < a.size(); ++i)
+      if (a[i].state.T_w_b.translation() != b[i].state.T_w_b.translation()) return false;
+    return true;
+  };
+  const auto a = run(sc, 1), b = run(moved, 1);
+  ASSERT_GT(a.size(), 10u);
+  EXPECT_TRUE(same(a, b)) << "the moved first observations changed the trajectory";
+  EXPECT_FALSE(same(run(sc, -1), run(moved, -1))) << "independent tracks keep their first observation";
+  test::Scenario correlated = sc, correlated_moved = moved;
+  correlated.cfg.obs_corr_share = correlated_moved.cfg.obs_corr_share = 0.6;
+  EXPECT_TRUE(same(run(correlated, -1), run(correlated_moved, -1))) << "a tracker's seed is dropped by default";
+}
+
 }  // namespace
 }  // namespace gpeio
 
@@ -639,3 +671,4 @@ TEST(ObservationModel, KappaSumsTheCorrelationWithTheEarlierAndTheExpectedLaterO
 
 }  // namespace
 }  // namespace gpeio::backend
+

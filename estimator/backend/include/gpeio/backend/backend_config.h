@@ -61,6 +61,7 @@ struct BackendConfig {
   bool whiten_distortion = true;
   double huber_px = 1.5;
   int max_obs_per_interval = 3;
+  int drop_first_track_obs = -1;
   double obs_corr_share = 0;
   double obs_corr_time_s = 0.2;
   double chi2_gate = 9.21;

@@ -21,6 +21,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 #include "gpeio/backend/backend_config.h"
@@ -186,6 +187,7 @@ class Estimator {
   ImuBuffer imu_;
   std::deque<FeatureObservation> pending_obs_;  // not yet attached to an interval
   Timestamp last_obs_t_ns_ = std::numeric_limits<Timestamp>::min();
+  std::unordered_set<std::int64_t> seen_features_;  // ids whose first observation has arrived
   std::int64_t undistort_failures_ = 0;
   std::vector<Timestamp> requested_;
   bool finished_ = false;
