@@ -127,6 +127,41 @@ TEST_F(PipelineRun, EventRunIsIdenticalForAnyTrackerThreadCountAndQueueBound) {
   }
 }
 
+void expectSameEstimates(const PipelineOutput& a, const PipelineOutput& b, const std::string& what) {
+  ASSERT_GT(a.estimates.size(), 10u) << what;
+  ASSERT_EQ(a.estimates.size(), b.estimates.size()) << what;
+  EXPECT_EQ(a.result.frontend.observations, b.result.frontend.observations) << what;
+  EXPECT_EQ(a.result.drive.observations, b.result.drive.observations) << what;
+  for (std::size_t i = 0; i < a.estimates.size(); ++i) {
+    ASSERT_EQ(a.estimates[i].state.t_ns, b.estimates[i].state.t_ns) << what << ": estimate " << i;
+    ASSERT_EQ(a.estimates[i].state.T_w_b.translation(), b.estimates[i].state.T_w_b.translation())
+        << what << ": estimate " << i;
+    ASSERT_EQ(a.estimates[i].pose_cov, b.estimates[i].pose_cov) << what << ": estimate " << i;
+  }
+}
+
+TEST_F(PipelineRun, EventRunIsIdenticalForAnyReaderBatchSize) {
+  // The feature manager runs at fixed positions of the event stream and at the frames, not
+  // where the reader's batches end: batches of 10000, 65536, 3001 and 97 events give the same
+  // observations and estimates, with and without events decimated by the backlog budget.
+  PipelineOptions o;
+  o.t_stop_ns = data_.imu.front().t_ns + fromSeconds(2.0);
+  for (const double rate_hz : {0.0, 6e4}) {
+    o.backlog.rate_hz = rate_hz;
+    o.backlog.max_lag_s = 0.05;
+    o.event_batch = 10000;
+    const PipelineOutput a = runOn(data_, "gp-imu", o);
+    if (rate_hz > 0) {
+      EXPECT_GT(a.result.frontend.backlog.events_decimated, 0u);
+    }
+    for (const std::size_t batch : {65536, 3001, 97}) {
+      o.event_batch = batch;
+      expectSameEstimates(a, runOn(data_, "gp-imu", o),
+                          "batch " + std::to_string(batch) + ", budget " + std::to_string(rate_hz));
+    }
+  }
+}
+
 /// Extra noise events: rate_hz over [t0_ns, t0_ns + duration_ns), uniform pixels (fixed seed).
 struct EventBurst {
   Timestamp t0_ns = 0, duration_ns = 0;
@@ -378,6 +413,9 @@ TEST_F(PipelineRun, InvalidOptionsAreRefusedByName) {
   EXPECT_THROW(o.validate(), std::invalid_argument);
   o = PipelineOptions{};
   o.read_ahead = 0;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+  o = PipelineOptions{};
+  o.slice_events = 0;
   EXPECT_THROW(o.validate(), std::invalid_argument);
   for (double bad : {0.0, -1.0, double(NAN), double(INFINITY)}) {
     o = PipelineOptions{};

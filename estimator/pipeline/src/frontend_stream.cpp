@@ -102,13 +102,13 @@ class BacklogGate {
  public:
   explicit BacklogGate(const FrontendBacklogConfig& c)
       : rate_(c.rate_hz), depth_(c.rate_hz * c.max_lag_s) {}
-  /// Removes from batch[0, n) the events the budget has no room for; returns the events kept
+  /// Removes from ev[0, n) the events the budget has no room for; returns the events kept
   /// (at the front, in order).
-  std::size_t filter(std::vector<Event>& batch, std::size_t n, FrontendBacklogStats* st) {
+  std::size_t filter(Event* ev, std::size_t n, FrontendBacklogStats* st) {
     if (rate_ <= 0) return n;
     std::size_t kept = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      const Event& e = batch[i];
+      const Event e = ev[i];
       if (have_t_) backlog_ = std::max(0.0, backlog_ - rate_ * 1e-9 * double(e.t_ns - t_ns_));
       t_ns_ = e.t_ns;
       have_t_ = true;
@@ -121,7 +121,7 @@ class BacklogGate {
       }
       backlog_ += 1;
       st->max_lag_s = std::max(st->max_lag_s, backlog_ / rate_);
-      batch[kept++] = e;
+      ev[kept++] = e;
     }
     return kept;
   }
@@ -158,10 +158,11 @@ FrontendStreamStats streamFrontend(const io::DatasetSource& source, const Camera
                                    const FrontendStreamOptions& opt,
                                    const std::function<bool()>& stop, const ObservationSink& sink) {
   const std::vector<io::FrameRef> stamps = requireFrames(source);
-  if (opt.event_batch < 1 || opt.read_ahead < 1)
-    throw std::invalid_argument("front-end stream: event_batch and read_ahead must be >= 1, got " +
-                                std::to_string(opt.event_batch) + " and " +
-                                std::to_string(opt.read_ahead));
+  if (opt.event_batch < 1 || opt.read_ahead < 1 || opt.slice_events < 1)
+    throw std::invalid_argument(
+        "front-end stream: event_batch, read_ahead and slice_events must be >= 1, got " +
+        std::to_string(opt.event_batch) + ", " + std::to_string(opt.read_ahead) + " and " +
+        std::to_string(opt.slice_events));
   opt.backlog.validate();
   const Timestamp t_end_ns = opt.t_end_ns;
   const double cpu0 = threadCpuSeconds();
@@ -193,42 +194,77 @@ FrontendStreamStats streamFrontend(const io::DatasetSource& source, const Camera
     st.busy_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };
 
+  // The events go to the front-end in slices cut at fixed positions of the stream (every
+  // slice_events events read, counted before decimation) and at the frames: the feature
+  // manager runs at each cut, so the output does not depend on the reader's batch size.
   std::size_t next_frame = 0;
-  std::vector<Event> batch;
+  std::uint64_t read = 0;        // events of the stream before t_end_ns taken from batches
+  bool after_events = false;     // the last step gave events (not a frame) to the front-end
+  std::vector<Event> batch, slice;  // slice: kept events of a slice spread over batches
   BacklogGate gate(opt.backlog);
+  auto nextFrameTime = [&] {
+    return next_frame < stamps.size() ? stamps[next_frame].t_ns : std::numeric_limits<Timestamp>::max();
+  };
+  auto addNextFrame = [&] {
+    const ImageF img = source.loadFrame(stamps[next_frame]);
+    timed([&] { fe.addFrame(stamps[next_frame].t_ns, img); });
+    ++next_frame;
+    ++st.frames;
+    after_events = false;
+  };
+  // Gives ev[0, n) to the front-end, adding each frame at the first event at or after it.
+  auto feed = [&](const Event* ev, std::size_t n) {
+    std::size_t a = 0;
+    while (a < n) {
+      const Timestamp tf = nextFrameTime();
+      std::size_t b = a;
+      while (b < n && ev[b].t_ns < tf) ++b;
+      if (b > a) {
+        timed([&] { fe.addEvents(ev + a, b - a); });
+        st.events += b - a;
+        st.t_last_ns = ev[b - 1].t_ns;
+        after_events = true;
+        a = b;
+      }
+      if (a < n && tf < t_end_ns) addNextFrame();
+    }
+  };
   bool done = false;
   while (!done && !stop() && reader.next(batch)) {
-    std::size_t a = 0;
     if (st.events == 0 && !batch.empty()) st.t_first_ns = batch.front().t_ns;
     // Events at or after t_end_ns are not read, so they are not counted as decimated either.
     const auto end = std::find_if(batch.begin(), batch.end(), [&](const Event& e) { return e.t_ns >= t_end_ns; });
     const std::size_t n_before_end = static_cast<std::size_t>(end - batch.begin());
-    const std::size_t kept = gate.filter(batch, n_before_end, &st.backlog);
-    if (kept < n_before_end) batch.erase(batch.begin() + kept, batch.begin() + n_before_end);
-    while (a < batch.size()) {
-      if (batch[a].t_ns >= t_end_ns) {
-        done = true;
-        break;
+    for (std::size_t s = 0; s < n_before_end;) {
+      const std::size_t len =
+          std::min<std::size_t>(n_before_end - s, opt.slice_events - read % opt.slice_events);
+      Event* part = batch.data() + s;  // decimated in place: this part is not read again
+      const std::size_t kept = gate.filter(part, len, &st.backlog);
+      read += len;
+      s += len;
+      const bool complete = read % opt.slice_events == 0;
+      if (complete && slice.empty()) {
+        feed(part, kept);  // a whole slice in one batch: no copy
+      } else {
+        slice.insert(slice.end(), part, part + kept);
+        if (complete) {
+          feed(slice.data(), slice.size());
+          slice.clear();
+        }
       }
-      const Timestamp tf = next_frame < stamps.size() ? stamps[next_frame].t_ns
-                                                      : std::numeric_limits<Timestamp>::max();
-      std::size_t b = a;
-      while (b < batch.size() && batch[b].t_ns < tf && batch[b].t_ns < t_end_ns) ++b;
-      if (b > a) {
-        timed([&] { fe.addEvents(batch.data() + a, b - a); });
-        st.events += b - a;
-        st.t_last_ns = batch[b - 1].t_ns;
-        a = b;
-      }
-      if (a < batch.size() && batch[a].t_ns >= tf && tf < t_end_ns) {
-        const ImageF img = source.loadFrame(stamps[next_frame]);
-        timed([&] { fe.addFrame(tf, img); });
-        ++next_frame;
-        ++st.frames;
-      }
+      if (complete) deliver(fe.outputTimeBound());
     }
-    deliver(fe.outputTimeBound());
+    if (n_before_end < batch.size()) {
+      done = true;
+      feed(slice.data(), slice.size());
+      slice.clear();
+      // The first event at or after t_end_ns still brings the frame before t_end_ns that it
+      // follows, when events came last.
+      const Timestamp tf = nextFrameTime();
+      if (after_events && batch[n_before_end].t_ns >= tf && tf < t_end_ns) addNextFrame();
+    }
   }
+  feed(slice.data(), slice.size());  // the stream ended inside a slice
   timed([&] { fe.finish(); });
   deliver(std::numeric_limits<Timestamp>::max());
   st.reader_cpu_s = reader.close();

@@ -207,6 +207,7 @@ void PipelineOptions::validate() const {
   positive("queue_bound", queue_bound);
   positive("event_batch", event_batch);
   positive("read_ahead", read_ahead);
+  positive("slice_events", slice_events);
   backlog.validate();
   if (!(std::isfinite(vision_outage_s) && vision_outage_s > 0))
     throw std::invalid_argument("vision_outage_s must be finite and > 0, got " + std::to_string(vision_outage_s));
@@ -233,6 +234,7 @@ PipelineResult runPipeline(const RunDataset& data, backend::Estimator& est,
   fo.t_end_ns = o.t_stop_ns == t_max ? t_max : o.t_stop_ns + 1;
   fo.event_batch = o.event_batch;
   fo.read_ahead = o.read_ahead;
+  fo.slice_events = o.slice_events;
   fo.backlog = o.backlog;
   FrontendFeed feed(data.source, frontendCamera(data, est.config().calib.camera), fo,
                     o.queue_bound, stop);

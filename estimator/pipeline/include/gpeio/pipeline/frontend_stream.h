@@ -53,6 +53,7 @@ struct FrontendStreamOptions {
   Timestamp t_end_ns = 0;             ///< events at or after this time are not read
   std::size_t event_batch = 10000;    ///< events per batch pulled from the source
   std::size_t read_ahead = 8;         ///< batches the reader thread parses ahead
+  std::size_t slice_events = 10000;   ///< stream events (before decimation) per feature-manager pass
   FrontendBacklogConfig backlog;      ///< decimation when events outrun the tracker's budget
 };
 

@@ -118,6 +118,7 @@ struct PipelineOptions {
   std::size_t queue_bound = 200000;    ///< queued observations at which the front-end waits
   std::size_t event_batch = 10000;     ///< events per batch pulled from the source
   std::size_t read_ahead = 8;          ///< event batches the reader thread parses ahead
+  std::size_t slice_events = 10000;    ///< stream events (before decimation) per feature-manager pass
   FrontendBacklogConfig backlog;       ///< event decimation when the tracker's budget is exceeded
   double vision_outage_s = 0.5;        ///< data time without any observation reported as an outage (> 0)
   /// Throws std::invalid_argument naming the field and its value when a setting is invalid.
