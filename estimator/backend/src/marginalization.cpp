@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "dense_cholesky.h"
 #include "gpeio/core/manifolds.h"
@@ -217,30 +218,50 @@ std::unique_ptr<MarginalizationPrior> Marginalizer::marginalize(const std::set<d
 }
 
 namespace {
-/// Tangent Jacobians (residual and loss applied as Ceres does to first order) of a residual.
+/// A parameter block of the residuals being marginalized, looked up once per marginalize().
+struct BlockInfo {
+  const BlockSpec* spec = nullptr;
+  int offset = -1;          ///< column in the dense system; -1 for a point block
+  bool point = false;       ///< eliminated one by one (point_blocks)
+  Eigen::MatrixXd plus_J;   ///< blockPlusJacobian at the block's value (empty until needed)
+};
+
+/// Reused buffers of linearizeResidual (no allocation per residual once grown).
+struct LinearizeScratch {
+  std::vector<RowMatX> Ja;
+  std::vector<double*> jac_ptrs;
+  std::vector<const double*> params;
+};
+
+/// Tangent Jacobians (residual and loss applied as Ceres does to first order) of a residual;
+/// blocks[i] is described by info[idx[i]].
 bool linearizeResidual(const ceres::CostFunction* cost, const ceres::LossFunction* loss,
-                       const std::vector<double*>& blocks,
-                       const std::map<double*, BlockSpec>& specs, Eigen::VectorXd* r,
+                       const std::vector<double*>& blocks, const std::vector<int>& idx,
+                       std::vector<BlockInfo>& info, LinearizeScratch* s, Eigen::VectorXd* r,
                        std::vector<Eigen::MatrixXd>* Jt) {
   const int m = cost->num_residuals();
   r->resize(m);
-  std::vector<RowMatX> Ja(blocks.size());
-  std::vector<double*> jac_ptrs(blocks.size());
+  if (s->Ja.size() < blocks.size()) s->Ja.resize(blocks.size());
+  s->jac_ptrs.resize(blocks.size());
   for (size_t i = 0; i < blocks.size(); ++i) {
-    Ja[i].resize(m, specs.at(blocks[i]).ambient_size);
-    jac_ptrs[i] = Ja[i].data();
+    s->Ja[i].resize(m, info[size_t(idx[i])].spec->ambient_size);
+    s->jac_ptrs[i] = s->Ja[i].data();
   }
-  std::vector<const double*> params(blocks.begin(), blocks.end());
-  if (!cost->Evaluate(params.data(), r->data(), jac_ptrs.data())) return false;
+  s->params.assign(blocks.begin(), blocks.end());
+  if (!cost->Evaluate(s->params.data(), r->data(), s->jac_ptrs.data())) return false;
   Jt->resize(blocks.size());
-  for (size_t i = 0; i < blocks.size(); ++i)
-    (*Jt)[i] = Ja[i] * blockPlusJacobian(specs.at(blocks[i]), blocks[i]);
+  for (size_t i = 0; i < blocks.size(); ++i) {
+    BlockInfo& b = info[size_t(idx[i])];
+    // The same product as with a fresh Jacobian each time: it only depends on the block's value.
+    if (b.plus_J.size() == 0) b.plus_J = blockPlusJacobian(*b.spec, blocks[i]);
+    (*Jt)[i] = s->Ja[i] * b.plus_J;
+  }
   if (loss) {
     double rho[3];
     loss->Evaluate(r->squaredNorm(), rho);
-    const double s = std::sqrt(std::max(rho[1], 0.0));
-    *r *= s;
-    for (auto& J : *Jt) J *= s;
+    const double s2 = std::sqrt(std::max(rho[1], 0.0));
+    *r *= s2;
+    for (auto& J : *Jt) J *= s2;
   }
   return true;
 }
@@ -273,22 +294,49 @@ std::unique_ptr<MarginalizationPrior> Marginalizer::marginalize(
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(dim, dim);
   Eigen::VectorXd g = Eigen::VectorXd::Zero(dim);
 
+  // Every block's spec, offset and kind once, and each residual's blocks as indices into them
+  // (no map lookup in the loops below).
+  std::vector<BlockInfo> info;
+  std::unordered_map<const double*, int> index;
+  std::vector<std::vector<int>> res_idx(residuals_.size());
+  for (size_t k = 0; k < residuals_.size(); ++k)
+    for (double* b : residuals_[k].blocks) {
+      auto [it, fresh] = index.try_emplace(b, int(info.size()));
+      if (fresh) {
+        BlockInfo bi;
+        bi.spec = &specs_.at(b);
+        bi.point = point_blocks.count(b) > 0;
+        const auto o = offset.find(b);
+        if (o != offset.end()) bi.offset = o->second;
+        info.push_back(std::move(bi));
+      }
+      res_idx[k].push_back(it->second);
+    }
+  LinearizeScratch scratch;
+  Eigen::VectorXd r;               // one residual's value and tangent Jacobians (reused)
+  std::vector<Eigen::MatrixXd> Jt;
+
   // Residuals of each point block, in order of appearance.
   std::vector<double*> points;
-  std::map<double*, std::vector<const Residual*>> by_point;
-  for (const Residual& res : residuals_) {
+  std::vector<char> has_point(residuals_.size(), 0);
+  std::map<double*, std::vector<size_t>> by_point;
+  for (size_t k = 0; k < residuals_.size(); ++k) {
+    const Residual& res = residuals_[k];
     double* pt = nullptr;
-    for (double* b : res.blocks)
-      if (point_blocks.count(b)) {
+    for (size_t i = 0; i < res.blocks.size(); ++i)
+      if (info[size_t(res_idx[k][i])].point) {
         if (pt) throw std::logic_error("Marginalizer: a residual touches two point blocks");
-        pt = b;
+        pt = res.blocks[i];
       }
     if (!pt) continue;
+    has_point[k] = 1;
     if (!by_point.count(pt)) points.push_back(pt);
-    by_point[pt].push_back(&res);
+    by_point[pt].push_back(k);
   }
 
-  for (const Residual& res : residuals_) {
+  for (size_t k = 0; k < residuals_.size(); ++k) {
+    const Residual& res = residuals_[k];
+    if (has_point[k]) continue;  // handled with its point below (a prior has no point block)
     if (const auto* prior = dynamic_cast<const MarginalizationPrior*>(res.cost)) {
       // Linear prior: its Gauss-Newton block in O(n^2) (see linearize()).
       Eigen::MatrixXd Hp;
@@ -307,18 +355,14 @@ std::unique_ptr<MarginalizationPrior> Marginalizer::marginalize(
       }
       continue;
     }
-    bool has_point = false;
-    for (double* b : res.blocks) has_point = has_point || point_blocks.count(b) > 0;
-    if (has_point) continue;  // handled with its point below
-    Eigen::VectorXd r;
-    std::vector<Eigen::MatrixXd> Jt;
-    if (!linearizeResidual(res.cost, res.loss, res.blocks, specs_, &r, &Jt))
+    const std::vector<int>& idx = res_idx[k];
+    if (!linearizeResidual(res.cost, res.loss, res.blocks, idx, info, &scratch, &r, &Jt))
       throw std::runtime_error("Marginalizer: a residual failed to evaluate");
     for (size_t i = 0; i < res.blocks.size(); ++i) {
-      const int oi = offset.at(res.blocks[i]);
+      const int oi = info[size_t(idx[i])].offset;
       g.segment(oi, Jt[i].cols()) += Jt[i].transpose() * r;
       for (size_t j = 0; j < res.blocks.size(); ++j) {
-        const int oj = offset.at(res.blocks[j]);
+        const int oj = info[size_t(idx[j])].offset;
         H.block(oi, oj, Jt[i].cols(), Jt[j].cols()) += Jt[i].transpose() * Jt[j];
       }
     }
@@ -332,22 +376,24 @@ std::unique_ptr<MarginalizationPrior> Marginalizer::marginalize(
       int local, global, size;  // columns [local, local + size) of Hpd = [global, ...) of H
     };
     std::vector<Span> spans;  // the dense blocks this point couples to, in order of appearance
-    std::map<double*, int> local;
+    std::unordered_map<int, int> local;  // block index -> column of Hpd
     int d = 0;
-    for (const Residual* res : by_point[pt])
-      for (double* b : res->blocks) {
-        if (b == pt || local.count(b)) continue;
-        local[b] = d;
-        const int n = specs_.at(b).tangentSize();
-        spans.push_back({d, offset.at(b), n});
+    const std::vector<size_t>& of_point = by_point[pt];
+    for (const size_t k : of_point)
+      for (size_t i = 0; i < residuals_[k].blocks.size(); ++i) {
+        const int bi = res_idx[k][i];
+        if (residuals_[k].blocks[i] == pt || local.count(bi)) continue;
+        local[bi] = d;
+        const int n = info[size_t(bi)].spec->tangentSize();
+        spans.push_back({d, info[size_t(bi)].offset, n});
         d += n;
       }
     Eigen::MatrixXd Hpp = Eigen::MatrixXd::Zero(np, np), Hpd = Eigen::MatrixXd::Zero(np, d);
     Eigen::VectorXd gpp = Eigen::VectorXd::Zero(np);
-    for (const Residual* res : by_point[pt]) {
-      Eigen::VectorXd r;
-      std::vector<Eigen::MatrixXd> Jt;
-      if (!linearizeResidual(res->cost, res->loss, res->blocks, specs_, &r, &Jt))
+    for (const size_t k : of_point) {
+      const Residual* res = &residuals_[k];
+      const std::vector<int>& idx = res_idx[k];
+      if (!linearizeResidual(res->cost, res->loss, res->blocks, idx, info, &scratch, &r, &Jt))
         throw std::runtime_error("Marginalizer: a residual failed to evaluate");
       int ip = -1;
       for (size_t i = 0; i < res->blocks.size(); ++i)
@@ -356,12 +402,12 @@ std::unique_ptr<MarginalizationPrior> Marginalizer::marginalize(
       gpp += Jt[ip].transpose() * r;
       for (size_t i = 0; i < res->blocks.size(); ++i) {
         if (static_cast<int>(i) == ip) continue;
-        const int li = local.at(res->blocks[i]), oi = offset.at(res->blocks[i]);
+        const int li = local.at(idx[i]), oi = info[size_t(idx[i])].offset;
         Hpd.middleCols(li, Jt[i].cols()) += Jt[ip].transpose() * Jt[i];
         g.segment(oi, Jt[i].cols()) += Jt[i].transpose() * r;
         for (size_t j = 0; j < res->blocks.size(); ++j) {
           if (static_cast<int>(j) == ip) continue;
-          const int oj = offset.at(res->blocks[j]);
+          const int oj = info[size_t(idx[j])].offset;
           H.block(oi, oj, Jt[i].cols(), Jt[j].cols()) += Jt[i].transpose() * Jt[j];
         }
       }
