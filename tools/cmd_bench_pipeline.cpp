@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -167,6 +168,14 @@ std::string compareOutputs(const fs::path& a, const fs::path& b) {
   return diff.empty() ? "identical" : "differ:" + diff;
 }
 
+/// Whether a table cell is a plain decimal number (no unit).
+bool isNumber(const std::string& cell) {
+  if (cell.empty()) return false;
+  char* end = nullptr;
+  std::strtod(cell.c_str(), &end);
+  return end == cell.c_str() + cell.size();
+}
+
 /// The columns of the rows of a markdown table in text whose first cell is `first`.
 std::vector<std::vector<std::string>> tableRows(const std::string& text, const std::string& first) {
   std::vector<std::vector<std::string>> rows;
@@ -291,7 +300,7 @@ int runBench(const BenchPipelineOptions& o) {
     std::ostringstream d;
     d << o.sim_duration_s;
     std::cout << "\nSimulator (`gpeio bench-sim --scenes " << o.scene << " --sizes 240x180 --duration "
-              << d.str() << "`, single thread), per renderer:\n\n"
+              << d.str() << "`, bench-sim's default threads), per renderer:\n\n"
               << "| build | renderer | RTF (wall) | RTF (CPU) |\n|---|---|---|---|\n";
     for (std::size_t w = 0; w < builds.size(); ++w) {
       std::string list;
@@ -301,8 +310,9 @@ int runBench(const BenchPipelineOptions& o) {
                   "--sizes", "240x180", "--duration", d.str(), "--backend", list},
                  log);
       // columns: scene, backend, resolution, simulated s, wall s, RTF, CPU s, RTF (CPU), ...
+      // (the later tables of bench-sim start alike but have no number in columns 3 and 5)
       for (const auto& row : tableRows(slurp(log), o.scene))
-        if (row.size() >= 14 && row[2] == "240x180")  // the first table's rows (14 columns)
+        if (row.size() >= 14 && row[2] == "240x180" && isNumber(row[3]) && isNumber(row[5]))
           std::cout << "| " << builds[w].label << " | " << row[1] << " | " << row[5] << " | " << row[7] << " |\n";
     }
   }
