@@ -70,6 +70,21 @@ TEST(FeatureManager, GatesByParallaxAndLength) {
   EXPECT_EQ(fm.storedObservations(), 0u);
 }
 
+TEST(FeatureManager, ReleasesARevivedIdAgainAfterItsGates) {
+  FeatureManagerConfig cfg;
+  cfg.ransac = false;
+  cfg.smoothness_check = false;
+  FeatureManager fm(cfg);
+  for (int i = 0; i < 10; ++i) fm.add(obs(7, 1000 + i * 1000, 50 + 1.0 * i, 40));
+  EXPECT_EQ(countById(fm.takeReady())[7], 10);
+  fm.featureLost(7);
+  fm.add(obs(7, 20'000, 30, 40));  // a lost id: ignored
+  EXPECT_TRUE(fm.takeReady().empty());
+  fm.featureRevived(7);  // the tracker continues it: a new track under the same id
+  for (int i = 0; i < 10; ++i) fm.add(obs(7, 30'000 + i * 1000, 30 + 1.0 * i, 40));
+  EXPECT_EQ(countById(fm.takeReady())[7], 10);
+}
+
 TEST(FeatureManager, PendingObservationsAreBounded) {
   FeatureManagerConfig cfg;
   cfg.ransac = false;

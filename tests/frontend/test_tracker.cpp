@@ -3,6 +3,8 @@
 // bounded memory, input checks.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <map>
 #include <set>
 #include <string>
 
@@ -234,6 +236,142 @@ TEST(EventTracker, MemoryStaysBoundedOnLongStream) {
   const auto lost = tracker.takeLost();
   ASSERT_FALSE(lost.empty());
   EXPECT_EQ(lost.back().reason, LossReason::Killed);
+}
+
+TEST(EventTracker, TracksAFeatureOnThePartOfItsPatchInsideTheImage) {
+  Scenario s = baseScenario();
+  s.motion.velocity_px_s = Eigen::Vector2d(60, 0);  // features run into the right border
+  s.duration_ns = 600'000'000;
+  const int half = baseConfig().patch_size / 2;
+  const double full_limit = s.gen.width - 1 - half;  // the centre where the patch touches it
+  auto borderStats = [&](const TrackerConfig& cfg, int* n_border, double* err_border) {
+    const auto r = runScenario(s, cfg);
+    *n_border = 0;
+    double sum = 0;
+    for (const auto& u : r.updates) {
+      if (u.pixel.x() <= full_limit) continue;
+      const FeatureState& b = r.births.at(u.feature_id);
+      const Eigen::Vector2d X = s.motion.imageToTexture(b.birth_pixel, b.birth_t_ns);
+      sum += (u.pixel - s.motion.textureToImage(X, u.t_ns)).norm();
+      ++*n_border;
+    }
+    *err_border = *n_border ? sum / *n_border : 0;
+  };
+  TrackerConfig cfg = baseConfig();
+  int n = 0;
+  double err = 0;
+  borderStats(cfg, &n, &err);
+  EXPECT_GT(n, 200) << "observations with the patch clipped by the border";
+  EXPECT_LT(err, 0.5) << "their mean error, px";
+  cfg.border_margin_px = half;  // the whole patch inside: none there
+  borderStats(cfg, &n, &err);
+  EXPECT_EQ(n, 0);
+}
+
+// The texture slides left by up to 45 px and back, so the features near the left border leave
+// the image and come back into view.
+struct ShuttleRun {
+  std::vector<TrackUpdate> updates;
+  std::vector<LostFeature> lost;
+  std::map<std::int64_t, FeatureState> births;
+  TrackerStats stats;
+};
+double shuttleOffset(Timestamp t) { return -45.0 * std::sin(3.14159265358979 * double(t) / 1.2e9); }
+
+ShuttleRun runShuttle(const TrackerConfig& cfg, int event_slice = 100000) {
+  Scenario s = baseScenario();
+  SyntheticTexture tex(s.texture);
+  const IntensityFn fn = [&tex](double x, double y, Timestamp t) {
+    return tex.sample(x - shuttleOffset(t) + 30, y + 10);
+  };
+  SyntheticEventGenerator gen(s.gen, fn);
+  EventTracker tracker(s.gen.width, s.gen.height, cfg);
+  gen.reset(0);
+  ShuttleRun out;
+  std::vector<Event> ev;
+  for (Timestamp tf = 0; tf < 1'200'000'000; tf += 50'000'000) {
+    tracker.addFrame(tf, gen.render(tf));
+    for (const auto& f : tracker.features()) out.births.try_emplace(f.feature_id, f);
+    ev.clear();
+    gen.advance(tf + 50'000'000, &ev);
+    for (size_t i = 0; i < ev.size(); i += size_t(event_slice))
+      tracker.addEvents(ev.data() + i, std::min(ev.size() - i, size_t(event_slice)));
+    for (auto& u : tracker.takeUpdates()) out.updates.push_back(u);
+    for (auto& l : tracker.takeLost()) out.lost.push_back(l);
+  }
+  out.stats = tracker.stats();
+  return out;
+}
+
+TEST(EventTracker, ContinuesATrackUnderItsIdWhenItsCornerComesBackIntoView) {
+  const ShuttleRun r = runShuttle(baseConfig());
+  std::map<std::int64_t, Timestamp> lost_at;
+  for (const auto& l : r.lost) lost_at.try_emplace(l.feature_id, l.t_ns);
+  // Observations of an id after its first loss, and their error against the point it was
+  // born on (a revival onto another point would be far off).
+  std::set<std::int64_t> returned;
+  int n_after = 0, far_off = 0;
+  for (const auto& u : r.updates) {
+    const auto it = lost_at.find(u.feature_id);
+    if (it == lost_at.end() || u.t_ns <= it->second) continue;
+    returned.insert(u.feature_id);
+    const FeatureState& b = r.births.at(u.feature_id);
+    const double X = b.birth_pixel.x() - shuttleOffset(b.birth_t_ns);
+    const Eigen::Vector2d gt(X + shuttleOffset(u.t_ns), b.birth_pixel.y());
+    ++n_after;
+    far_off += (u.pixel - gt).norm() > 3 ? 1 : 0;
+  }
+  EXPECT_GT(r.stats.revived, 3u);
+  EXPECT_GE(returned.size(), 3u) << "ids observed again after they were lost";
+  EXPECT_GT(n_after, 100);
+  EXPECT_LE(far_off, n_after / 50) << "observations of revived ids more than 3 px off";
+  TrackerConfig off = baseConfig();
+  off.reid.enabled = false;
+  EXPECT_EQ(runShuttle(off).stats.revived, 0u);
+}
+
+TEST(EventTracker, ReidentificationGivesTheSameTracksForAnyThreadCountAndChunking) {
+  const ShuttleRun r1 = runShuttle(baseConfig());
+  ASSERT_GT(r1.stats.revived, 0u);
+  TrackerConfig c2 = baseConfig();
+  c2.num_threads = 2;
+  c2.chunk_events = 777;
+  const ShuttleRun r2 = runShuttle(c2, 1234);
+  ASSERT_EQ(r2.stats.revived, r1.stats.revived);
+  ASSERT_EQ(r2.updates.size(), r1.updates.size());
+  for (size_t i = 0; i < r1.updates.size(); ++i) {
+    ASSERT_EQ(r2.updates[i].feature_id, r1.updates[i].feature_id) << i;
+    ASSERT_EQ(r2.updates[i].pixel, r1.updates[i].pixel) << i;
+  }
+}
+
+TEST(EventTracker, RejectsInvalidBorderAndReidentificationSettingsByName) {
+  const auto expectRejected = [](const TrackerConfig& cfg, const std::string& name) {
+    try {
+      EventTracker t(64, 48, cfg);
+      ADD_FAILURE() << "accepted an invalid " << name;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    }
+  };
+  TrackerConfig c = baseConfig();
+  c.border_margin_px = -1;
+  expectRejected(c, "border_margin_px");
+  c = baseConfig();
+  c.min_patch_fraction = 0;
+  expectRejected(c, "min_patch_fraction");
+  c = baseConfig();
+  c.min_patch_fraction = std::nan("");
+  expectRejected(c, "min_patch_fraction");
+  c = baseConfig();
+  c.reid.min_ncc = 1.5;
+  expectRejected(c, "min_ncc");
+  c = baseConfig();
+  c.reid.max_ratio = 0;
+  expectRejected(c, "max_ratio");
+  c = baseConfig();
+  c.reid.search_radius_px = -3;
+  expectRejected(c, "search_radius_px");
 }
 
 TEST(EventTracker, RejectsBadInput) {

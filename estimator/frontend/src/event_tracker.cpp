@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <condition_variable>
+#include <deque>
 #include <limits>
 #include <mutex>
 #include <stdexcept>
@@ -43,6 +44,15 @@ struct EventTracker::Impl {
   std::vector<std::weak_ptr<const GradientImage>> templates;
   std::vector<TrackUpdate> out_updates;
   std::vector<LostFeature> out_lost;
+  std::vector<detail::BankedTrack> bank;  ///< in (loss time, id) order
+  std::vector<std::int64_t> out_revived;
+  /// Positions of the live features at each recent frame (after its detection), for the
+  /// re-identification's motion prediction; the last keep_s seconds.
+  struct Snapshot {
+    Timestamp t_ns;
+    std::vector<std::pair<std::int64_t, Eigen::Vector2d>> pos;  ///< in id order
+  };
+  std::deque<Snapshot> snapshots;
   std::int64_t next_id = 0;
   bool have_frame = false;
   Timestamp last_t = std::numeric_limits<Timestamp>::min();
@@ -122,12 +132,160 @@ struct EventTracker::Impl {
     for (auto& p : all) out_updates.push_back(p.u);
     out_lost.insert(out_lost.end(), lost.begin(), lost.end());
     stats.lost += lost.size();
+    takeBanked();
     stats.patch_events = stats.updates = stats.evaluations = 0;
     for (auto& w : workers) {
       stats.patch_events += w->patch_events;
       stats.updates += w->n_updates;
       stats.evaluations += w->evaluations;
     }
+  }
+
+  // Moves the workers' newly banked tracks into the bank in (loss time, id) order: the same
+  // bank for any thread count.
+  void takeBanked() {
+    std::vector<detail::BankedTrack> fresh;
+    for (auto& w : workers) {
+      for (auto& b : w->banked) fresh.push_back(std::move(b));
+      w->banked.clear();
+    }
+    std::sort(fresh.begin(), fresh.end(), [](const auto& a, const auto& b) {
+      return a.t_ns < b.t_ns || (a.t_ns == b.t_ns && a.id < b.id);
+    });
+    stats.banked += fresh.size();
+    for (auto& b : fresh) bank.push_back(std::move(b));
+  }
+
+  // Where a banked track would be now: its position at the last frame before its loss moved
+  // by the median image motion since then of the tracks alive at both frames. False without
+  // enough such tracks (the motion is unknown).
+  bool predictPosition(const detail::BankedTrack& b,
+                       const std::vector<std::pair<std::int64_t, Eigen::Vector2d>>& now,
+                       Eigen::Vector2d* pred) const {
+    const Snapshot* ref = nullptr;
+    for (const auto& s : snapshots)
+      if (s.t_ns <= b.t_ns) ref = &s;
+    if (!ref) return false;
+    const auto byId = [](const auto& a, std::int64_t id) { return a.first < id; };
+    const auto self = std::lower_bound(ref->pos.begin(), ref->pos.end(), b.id, byId);
+    if (self == ref->pos.end() || self->first != b.id) return false;
+    std::vector<double> dx, dy;
+    size_t j = 0;
+    for (const auto& [id, p] : ref->pos) {
+      while (j < now.size() && now[j].first < id) ++j;
+      if (j < now.size() && now[j].first == id) {
+        dx.push_back(now[j].second.x() - p.x());
+        dy.push_back(now[j].second.y() - p.y());
+      }
+    }
+    if (int(dx.size()) < cfg.reid.min_common_tracks) return false;
+    const auto median = [](std::vector<double> v) {  // a copy: dx[i], dy[i] stay paired
+      std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
+      return v[v.size() / 2];
+    };
+    const Eigen::Vector2d m(median(dx), median(dy));
+    // The common tracks must agree on the motion (a rotation about the view axis or parallax
+    // spreads it): their median deviation from it within half the search radius.
+    std::vector<double> dev(dx.size());
+    for (size_t i = 0; i < dx.size(); ++i) dev[i] = std::hypot(dx[i] - m.x(), dy[i] - m.y());
+    if (median(dev) > 0.5 * cfg.reid.search_radius_px) return false;
+    *pred = self->second + m;
+    return true;
+  }
+
+  void takeSnapshot(Timestamp t_ns) {
+    Snapshot s;
+    s.t_ns = t_ns;
+    for (const auto& w : workers) w->forEachAlive([&](const detail::TrackedFeature& f) { s.pos.push_back({f.id, f.c}); });
+    std::sort(s.pos.begin(), s.pos.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    snapshots.push_back(std::move(s));
+    const Timestamp keep_ns = Timestamp(cfg.reid.keep_s * 1e9);
+    // The oldest kept snapshot must precede every banked loss (at most keep_s old).
+    while (snapshots.size() > 1 && t_ns - snapshots[1].t_ns > keep_ns) snapshots.pop_front();
+  }
+
+  // Re-identification (ReidConfig): pairs (bank entry, corner) that are each other's best
+  // aligned match, above min_ncc and clearly better than both runners-up, continue the banked
+  // track at the aligned position. Matched corners are marked in *taken.
+  void reidentify(Timestamp t_ns, const std::shared_ptr<const GradientImage>& frame,
+                  const std::vector<Eigen::Vector2d>& corners, std::vector<char>* taken) {
+    const ReidConfig& rc = cfg.reid;
+    const FrameVerifyConfig& vc = cfg.verify;
+    const Timestamp keep_ns = Timestamp(rc.keep_s * 1e9);
+    bank.erase(std::remove_if(bank.begin(), bank.end(),
+                              [&](const auto& b) { return t_ns - b.t_ns > keep_ns; }),
+               bank.end());
+    if (bank.empty() || corners.empty()) return;
+    struct Pair {
+      size_t b, k;
+      double ncc;
+      FrameAlignResult r;
+    };
+    std::vector<Pair> pairs;
+    const double r2 = rc.search_radius_px * rc.search_radius_px;
+    std::vector<std::pair<std::int64_t, Eigen::Vector2d>> now;
+    for (const auto& w : workers) w->forEachAlive([&](const detail::TrackedFeature& f) { now.push_back({f.id, f.c}); });
+    std::sort(now.begin(), now.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (size_t b = 0; b < bank.size(); ++b) {
+      Eigen::Vector2d pred;
+      if (!predictPosition(bank[b], now, &pred)) continue;
+      for (size_t k = 0; k < corners.size(); ++k) {
+        if ((corners[k] - pred).squaredNorm() > r2) continue;
+        const FrameAlignResult r = alignToFrame(bank[b].falign, *frame, corners[k], bank[b].A_last, vc.align);
+        if (!r.valid || affineDeformation(r.A) > vc.max_deformation) continue;
+        if (r.c.x() < half || r.c.y() < half || r.c.x() > width - 1 - half || r.c.y() > height - 1 - half)
+          continue;
+        pairs.push_back({b, k, r.ncc, r});
+      }
+    }
+    // Best and second-best NCC per bank entry and per corner (first in order wins ties).
+    const double none = -2;
+    std::vector<double> b1(bank.size(), none), b2(bank.size(), none);
+    std::vector<double> k1(corners.size(), none), k2(corners.size(), none);
+    std::vector<long> bbest(bank.size(), -1), kbest(corners.size(), -1);
+    for (size_t i = 0; i < pairs.size(); ++i) {
+      const Pair& p = pairs[i];
+      if (p.ncc > b1[p.b]) b2[p.b] = b1[p.b], b1[p.b] = p.ncc, bbest[p.b] = long(i);
+      else if (p.ncc > b2[p.b]) b2[p.b] = p.ncc;
+      if (p.ncc > k1[p.k]) k2[p.k] = k1[p.k], k1[p.k] = p.ncc, kbest[p.k] = long(i);
+      else if (p.ncc > k2[p.k]) k2[p.k] = p.ncc;
+    }
+    const auto unique = [&](double best, double second) {
+      return second == none || (1 - best) <= rc.max_ratio * (1 - second);
+    };
+    std::vector<char> revived(bank.size(), 0);
+    for (size_t i = 0; i < pairs.size(); ++i) {
+      const Pair& p = pairs[i];
+      if (bbest[p.b] != long(i) || kbest[p.k] != long(i) || p.ncc < rc.min_ncc) continue;
+      if (!unique(b1[p.b], b2[p.b]) || !unique(k1[p.k], k2[p.k])) continue;
+      detail::BankedTrack& b = bank[p.b];
+      auto f = std::make_unique<detail::TrackedFeature>();
+      f->id = b.id;
+      f->birth_tmpl = frame;  // only marks the frame it starts on: falign is the birth patch
+      f->birth_px = b.birth_px;
+      f->birth_t_ns = b.birth_t_ns;
+      f->falign = std::move(b.falign);
+      f->frames_passed = b.frames_passed;
+      // The event template is this frame, anchored at the aligned position (as a re-anchor).
+      f->tmpl = frame;
+      f->c_ref = f->c = f->last_obs_c = p.r.c;
+      f->anchor_t_ns = f->last_obs_t_ns = t_ns;
+      f->A_anchor = f->A_last = p.r.A;
+      f->ring.resize(size_t(cfg.batch_size));
+      f->n_e = detail::initialBatchSize(*f, half, cfg);
+      workers[size_t(f->id % cfg.num_threads)]->addFeature(std::move(f));
+      (*taken)[p.k] = 1;
+      revived[p.b] = 1;
+      out_revived.push_back(b.id);
+      ++stats.revived;
+    }
+    size_t n = 0;
+    for (size_t b = 0; b < bank.size(); ++b) {
+      if (revived[b]) continue;
+      if (n != b) bank[n] = std::move(bank[b]);  // never a self-move: it would empty the entry
+      ++n;
+    }
+    bank.resize(n);
   }
 
   size_t numAlive() const {
@@ -156,6 +314,23 @@ EventTracker::EventTracker(int width, int height, const TrackerConfig& cfg)
   if (!(cfg.verify.quadrant_shift_per_speed_s >= 0) || !std::isfinite(cfg.verify.quadrant_shift_per_speed_s))
     throw std::invalid_argument("EventTracker: verify.quadrant_shift_per_speed_s must be finite and >= 0, got " +
                                 std::to_string(cfg.verify.quadrant_shift_per_speed_s));
+  if (!(cfg.border_margin_px >= 0) || !std::isfinite(cfg.border_margin_px))
+    throw std::invalid_argument("EventTracker: border_margin_px must be finite and >= 0, got " +
+                                std::to_string(cfg.border_margin_px));
+  if (!(cfg.min_patch_fraction > 0 && cfg.min_patch_fraction <= 1))
+    throw std::invalid_argument("EventTracker: min_patch_fraction must be in (0, 1], got " +
+                                std::to_string(cfg.min_patch_fraction));
+  const ReidConfig& rc = cfg.reid;
+  if (!(rc.keep_s >= 0 && rc.keep_s <= 1e6) || !(rc.search_radius_px >= 0 && rc.search_radius_px <= 1e6) ||
+      !(rc.min_ncc >= -1 && rc.min_ncc <= 1) || !(rc.max_ratio > 0 && rc.max_ratio <= 1) ||
+      rc.min_frames_passed < 0 || rc.min_common_tracks < 1)
+    throw std::invalid_argument(
+        "EventTracker: reid needs keep_s and search_radius_px in [0, 1e6], min_ncc in [-1, 1], "
+        "max_ratio in (0, 1], min_frames_passed >= 0, min_common_tracks >= 1; got keep_s " + std::to_string(rc.keep_s) +
+        ", search_radius_px " + std::to_string(rc.search_radius_px) + ", min_ncc " +
+        std::to_string(rc.min_ncc) + ", max_ratio " + std::to_string(rc.max_ratio) +
+        ", min_frames_passed " + std::to_string(rc.min_frames_passed) + ", min_common_tracks " +
+        std::to_string(rc.min_common_tracks));
   Impl& I = *impl_;
   I.cfg = cfg;
   I.width = width;
@@ -224,7 +399,15 @@ void EventTracker::addFrame(Timestamp t_ns, const ImageF& img) {
     });
     I.out_lost.insert(I.out_lost.end(), lost.begin(), lost.end());
     I.stats.lost += lost.size();
+    I.takeBanked();
   }
+  detectOnFrame(t_ns, img, tmpl);
+  if (I.cfg.reid.enabled && I.cfg.verify.enabled) I.takeSnapshot(t_ns);
+}
+
+void EventTracker::detectOnFrame(Timestamp t_ns, const ImageF& img,
+                                 std::shared_ptr<const GradientImage> tmpl) {
+  Impl& I = *impl_;
   const size_t alive = I.numAlive();
   const bool detect = !I.have_frame || (I.cfg.min_corners > 0 && alive < size_t(I.cfg.min_corners));
   I.have_frame = true;
@@ -239,7 +422,11 @@ void EventTracker::addFrame(Timestamp t_ns, const ImageF& img) {
     tmpl = makeLogGradient(img, I.cfg.log_eps, t_ns);
     I.templates.push_back(tmpl);
   }
-  for (const auto& c : corners) {
+  std::vector<char> taken(corners.size(), 0);
+  if (I.cfg.reid.enabled && I.cfg.verify.enabled) I.reidentify(t_ns, tmpl, corners, &taken);
+  for (size_t k = 0; k < corners.size(); ++k) {
+    if (taken[k]) continue;
+    const Eigen::Vector2d& c = corners[k];
     auto f = std::make_unique<detail::TrackedFeature>();
     f->id = I.next_id++;
     f->tmpl = tmpl;
@@ -250,6 +437,7 @@ void EventTracker::addFrame(Timestamp t_ns, const ImageF& img) {
     f->birth_t_ns = t_ns;
     f->anchor_t_ns = t_ns;
     f->last_obs_t_ns = t_ns;
+    f->last_obs_c = c;
     f->ring.resize(size_t(I.cfg.batch_size));
     f->n_e = detail::initialBatchSize(*f, I.half, I.cfg);
     I.workers[size_t(f->id % I.cfg.num_threads)]->addFeature(std::move(f));
@@ -299,6 +487,13 @@ std::vector<TrackUpdate> EventTracker::takeUpdates() {
 std::vector<LostFeature> EventTracker::takeLost() {
   std::vector<LostFeature> out;
   out.swap(impl_->out_lost);
+  return out;
+}
+
+std::vector<std::int64_t> EventTracker::takeRevived() {
+  std::vector<std::int64_t> out;
+  out.swap(impl_->out_revived);
+  std::sort(out.begin(), out.end());
   return out;
 }
 

@@ -366,6 +366,11 @@ void FeatureManager::featureLost(std::int64_t id) {
   impl_->kill(id, t, std::nullopt);
 }
 
+void FeatureManager::featureRevived(std::int64_t id) {
+  impl_->dead.erase(id);
+  impl_->tracks.erase(id);
+}
+
 std::vector<FeatureObservation> FeatureManager::takeReady() {
   std::vector<FeatureObservation> out;
   out.swap(impl_->ready);

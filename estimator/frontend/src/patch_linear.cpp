@@ -23,9 +23,12 @@ inline Eigen::Vector4d zOf(const LinearPatchModel& m, const Eigen::Vector4d& q) 
 }  // namespace
 
 void buildLinearPatchModel(const GradientImage& t, const Eigen::Vector2d& c_ref, int half,
-                           const Eigen::Vector2d& d0, double theta0, LinearPatchModel* m) {
+                           const Eigen::Vector2d& d0, double theta0, LinearPatchModel* m,
+                           const PatchRect& valid) {
   const int P = 2 * half + 1;
+  const bool full = valid.x1 < 0;
   m->half = half;
+  m->valid_rect = valid;
   m->c_ref = c_ref;
   m->d0 = d0;
   m->theta0 = theta0;
@@ -37,6 +40,7 @@ void buildLinearPatchModel(const GradientImage& t, const Eigen::Vector2d& c_ref,
   for (int j = 0; j < P; ++j) {
     const double uy = j - half;
     for (int i = 0; i < P; ++i) {
+      if (!full && (i < valid.x0 || i > valid.x1 || j < valid.y0 || j > valid.y1)) continue;
       const double ux = i - half;
       const double wx = bx + ct * ux - st * uy, wy = by + st * ux + ct * uy;
       if (!detail::sampleGrad(t, wx, wy, g, H)) continue;
@@ -181,7 +185,7 @@ PatchSolveResult solvePatchLinear(const GradientImage& t, LinearPatchModel* m,
         if (off.norm() > lopt.trust_radius_px && relin < lopt.max_relinearizations) {
           // Left the region where the first-order template model holds: rebuild it here.
           ++relin;
-          buildLinearPatchModel(t, m->c_ref, m->half, res.q.head<2>(), res.q[2], m);
+          buildLinearPatchModel(t, m->c_ref, m->half, res.q.head<2>(), res.q[2], m, m->valid_rect);
           *d = accumulateLinearData(*m, dE);
           ++res.evaluations;
           cur = evaluateLinearPatch(*m, *d, res.q);

@@ -111,7 +111,8 @@ void Pipeline::addFrame(Timestamp t_ns, const ImageF& intensity) {
   if (impl_->finished) throw std::logic_error("frontend::Pipeline::addFrame after finish()");
   impl_->tracker.addFrame(t_ns, intensity);
   ++impl_->stats.frames;
-  drain();
+  drain();  // the losses of the frame check reach the manager before the revivals
+  for (const std::int64_t id : impl_->tracker.takeRevived()) impl_->manager.featureRevived(id);
 }
 
 void Pipeline::addEvents(const Event* ev, size_t n) {

@@ -59,7 +59,7 @@ void TrackerWorker::verifyOnFrame(const std::shared_ptr<const GradientImage>& fr
     ++f.frames_passed;
     if (r.c.x() < half_ || r.c.y() < half_ || r.c.x() > width_ - 1 - half_ ||
         r.c.y() > height_ - 1 - half_)
-      continue;  // the event update will report LeftImage
+      continue;  // a clipped patch: the event side keeps tracking it (border_margin_px)
     // Patch shape relative to the event template: event-template offset -> image offset.
     const Eigen::Matrix2d A_evt = r.A * f.A_anchor.inverse();
     if (vc.correct_position) {

@@ -88,7 +88,24 @@ void TrackerWorker::regrid(int slot) {
 
 void TrackerWorker::remove(int slot, Timestamp t_ns, LossReason why) {
   unregister(slot);
-  lost.push_back({slots_[slot]->id, t_ns, why});
+  TrackedFeature& f = *slots_[slot];
+  // Frame mismatches and manager rejections (Killed) are bad tracks: never revived.
+  const bool good = why == LossReason::LeftImage || why == LossReason::LowQuality ||
+                    why == LossReason::Diverged;
+  if (cfg_.reid.enabled && good && f.falign.valid && f.birth_tmpl &&
+      f.frames_passed >= cfg_.reid.min_frames_passed) {
+    BankedTrack b;
+    b.id = f.id;
+    b.t_ns = t_ns;
+    b.c = f.c;
+    b.birth_px = f.birth_px;
+    b.birth_t_ns = f.birth_t_ns;
+    b.falign = std::move(f.falign);
+    b.A_last = f.A_last;
+    b.frames_passed = f.frames_passed;
+    banked.push_back(std::move(b));
+  }
+  lost.push_back({f.id, t_ns, why});
   slots_[slot].reset();  // frees the ring buffer and drops the template reference
   free_slots_.push_back(slot);
 }
@@ -146,6 +163,18 @@ int TrackerWorker::buildPatch(const TrackedFeature& f, int n, Timestamp* t_first
   return used;
 }
 
+PatchRect TrackerWorker::insideRect(const Eigen::Vector2d& c) const {
+  // Grid pixel i is image column c.x + i - half: inside when both of its bilinear neighbours are.
+  const int P = cfg_.patch_size;
+  PatchRect r;
+  r.x0 = std::max(0, int(std::ceil(half_ - c.x())));
+  r.x1 = std::min(P - 1, int(std::floor(width_ - 1 + half_ - c.x())));
+  r.y0 = std::max(0, int(std::ceil(half_ - c.y())));
+  r.y1 = std::min(P - 1, int(std::floor(height_ - 1 + half_ - c.y())));
+  if (r.x0 == 0 && r.y0 == 0 && r.x1 == P - 1 && r.y1 == P - 1) return PatchRect();
+  return r;
+}
+
 bool TrackerWorker::update(int slot, std::uint64_t event_index, Timestamp trigger_t) {
   TrackedFeature& f = *slots_[slot];
   f.since_update = 0;
@@ -153,11 +182,21 @@ bool TrackerWorker::update(int slot, std::uint64_t event_index, Timestamp trigge
   if (buildPatch(f, f.n_e, &t0, &t1) == 0) return false;
   Eigen::Vector4d q(0, 0, f.theta, f.phi);
   PatchSolveResult res;
-  if (cfg_.solver == PatchSolver::Linearized) {
+  const bool linear = cfg_.solver == PatchSolver::Linearized;
+  if (linear) {
+    // A patch clipped by the border: the cost over the pixels inside the image only (no
+    // events exist outside, so the template there would pull the fit off).
+    const PatchRect rect = insideRect(f.c);
+    if (rect.x1 >= 0) {
+      const int P = cfg_.patch_size;
+      for (int y = 0; y < P; ++y)
+        for (int x = 0; x < P; ++x)
+          if (x < rect.x0 || x > rect.x1 || y < rect.y0 || y > rect.y1) dE_[size_t(y) * P + x] = 0.f;
+    }
     LinearPatchModel& lm = f.lin;
-    if (!lm.valid || lm.d0.x() != 0 || lm.d0.y() != 0 ||
+    if (!lm.valid || lm.d0.x() != 0 || lm.d0.y() != 0 || lm.valid_rect != rect ||
         std::abs(wrapAngle(f.theta - lm.theta0)) > cfg_.relinearize_theta) {
-      buildLinearPatchModel(*f.tmpl, f.c_ref, half_, Eigen::Vector2d::Zero(), f.theta, &lm);
+      buildLinearPatchModel(*f.tmpl, f.c_ref, half_, Eigen::Vector2d::Zero(), f.theta, &lm, rect);
       ++evaluations;
     }
     q[2] = lm.theta0 + wrapAngle(f.theta - lm.theta0);
@@ -200,8 +239,15 @@ bool TrackerWorker::update(int slot, std::uint64_t event_index, Timestamp trigge
   // c_new = c - R(theta)^T (dx, dy)
   const Eigen::Vector2d c_new(f.c.x() - (ct * res.q[0] + st * res.q[1]),
                               f.c.y() - (-st * res.q[0] + ct * res.q[1]));
-  if (c_new.x() < half_ || c_new.y() < half_ || c_new.x() > width_ - 1 - half_ ||
-      c_new.y() > height_ - 1 - half_) {
+  const double margin = linear ? std::min(cfg_.border_margin_px, double(half_)) : double(half_);
+  bool left = c_new.x() < margin || c_new.y() < margin || c_new.x() > width_ - 1 - margin ||
+              c_new.y() > height_ - 1 - margin;
+  if (!left && linear) {
+    const PatchRect r = insideRect(c_new);
+    const double P = cfg_.patch_size;
+    left = r.x1 >= 0 && double(r.x1 - r.x0 + 1) * (r.y1 - r.y0 + 1) < cfg_.min_patch_fraction * P * P;
+  }
+  if (left) {
     remove(slot, trigger_t, LossReason::LeftImage);
     return true;
   }
@@ -212,7 +258,7 @@ bool TrackerWorker::update(int slot, std::uint64_t event_index, Timestamp trigge
   if (t_obs <= f.last_obs_t_ns) t_obs = f.last_obs_t_ns + 1;  // keep per-feature order strict
   {  // track velocity (frame verification predicts the position at the frame time with it)
     const double dt = double(t_obs - f.last_obs_t_ns) * 1e-9;
-    const Eigen::Vector2d v_inst = (f.c - (f.n_obs > 0 ? f.last_obs_c : f.birth_px)) / dt;
+    const Eigen::Vector2d v_inst = (f.c - f.last_obs_c) / dt;  // last_obs_c: birth position at first
     if (f.n_obs == 0) f.vel = v_inst;
     else f.vel += (1 - std::exp(-dt / std::max(1e-6, cfg_.verify.velocity_tau_s))) * (v_inst - f.vel);
   }

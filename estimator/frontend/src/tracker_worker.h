@@ -59,6 +59,18 @@ struct TrackedFeature {
   }
 };
 
+/// A lost track waiting for re-identification (ReidConfig): what reviving it needs.
+struct BankedTrack {
+  std::int64_t id = 0;
+  Timestamp t_ns = 0;                                   ///< when it was lost
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();          ///< last position
+  Eigen::Vector2d birth_px = Eigen::Vector2d::Zero();
+  Timestamp birth_t_ns = 0;
+  FrameAlignTemplate falign;  ///< its birth patch (a copy: the birth frame itself is not kept)
+  Eigen::Matrix2d A_last = Eigen::Matrix2d::Identity();
+  int frames_passed = 0;
+};
+
 struct PendingUpdate {
   std::uint64_t event_index;
   TrackUpdate u;
@@ -79,6 +91,7 @@ class TrackerWorker {
 
   std::vector<PendingUpdate> updates;
   std::vector<LostFeature> lost;
+  std::vector<BankedTrack> banked;  ///< lost tracks eligible for re-identification
   std::uint64_t patch_events = 0, n_updates = 0, evaluations = 0;
 
   template <typename F>
@@ -96,6 +109,8 @@ class TrackerWorker {
   /// Returns true if the feature moved (needs regrid) or died.
   bool update(int slot, std::uint64_t event_index, Timestamp trigger_t);
   int buildPatch(const TrackedFeature& f, int n, Timestamp* t_first, Timestamp* t_last);
+  /// The patch pixels around centre c that lie inside the image (PatchRect() if all do).
+  PatchRect insideRect(const Eigen::Vector2d& c) const;
 
   int width_, height_, half_;
   TrackerConfig cfg_;

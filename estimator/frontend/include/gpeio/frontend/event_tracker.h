@@ -104,6 +104,20 @@ inline double quadrantShiftLimit(const FrameVerifyConfig& vc, double speed_px_s)
   return vc.max_quadrant_shift_px + vc.quadrant_shift_per_speed_s * speed_px_s;
 }
 
+/// Re-identification: a track that left the image (or was lost after a frame confirmed it)
+/// waits in a bank; a corner detected later near its predicted position whose frame patch
+/// aligns to the track's birth patch, uniquely, continues the track under its id.
+struct ReidConfig {
+  bool enabled = true;
+  double keep_s = 2.0;             ///< how long a lost track waits in the bank
+  double search_radius_px = 10;    ///< a candidate corner is at most this far from the predicted
+                                   ///< position (last one + median motion of the common tracks)
+  double min_ncc = 0.97;           ///< NCC of the birth patch aligned to the frame at the candidate
+  double max_ratio = 0.5;          ///< best (1 - NCC) at most this times the second best (unique)
+  int min_frames_passed = 1;       ///< frame checks the lost track must have passed
+  int min_common_tracks = 5;       ///< tracks alive at its loss and now that predict its position
+};
+
 struct TrackerConfig {
   int patch_size = 25;            ///< P (odd); rpg_eklt 25
   int batch_size = 300;           ///< max events per patch (ring capacity); eklt.conf 300
@@ -112,6 +126,9 @@ struct TrackerConfig {
   int min_batch_size = 5;         ///< lower clamp of N_e (rpg_eklt 5)
   int update_every_n_events = 20; ///< rpg_eklt effective value (see research note 2.2)
   double quality_threshold = 0.6; ///< eklt.conf tracking_quality
+  double border_margin_px = 2.0;  ///< lost when the centre is closer to the border (linear solver; the
+                                  ///< others need the whole patch inside: patch_size / 2)
+  double min_patch_fraction = 0.5; ///< lost when less of the patch is inside the image (linear solver)
   int max_corners = 100;          ///< features alive after a detection
   int min_corners = 60;           ///< re-detect on a frame when fewer are alive (0: first frame only)
   double log_eps = 1e-2;          ///< template is log(I + log_eps), I in [0, 1]
@@ -125,6 +142,7 @@ struct TrackerConfig {
                                        ///< (theta is noisy: 0.005 rebuilt on 86% of the updates)
   DetectorConfig detector;
   FrameVerifyConfig verify;
+  ReidConfig reid;  ///< needs verify.enabled (the birth patch and the frame checks)
 };
 
 /// One tracker update = one observation of a feature.
@@ -169,6 +187,8 @@ struct TrackerStats {
   std::uint64_t evaluations = 0;    ///< cost evaluations over all solves
   std::uint64_t born = 0;
   std::uint64_t lost = 0;
+  std::uint64_t banked = 0;   ///< lost tracks put in the re-identification bank
+  std::uint64_t revived = 0;  ///< tracks continued under their id (ReidConfig)
   std::uint64_t frame_checks = 0;         ///< frame alignments run
   std::uint64_t frame_dropped_ncc = 0;    ///< dropped: failed alignment or NCC < min_ncc
   std::uint64_t frame_dropped_offset = 0; ///< dropped: disagreement or deformation too large
@@ -201,6 +221,8 @@ class EventTracker {
   std::vector<TrackUpdate> takeUpdates();
   /// Features lost since the last call.
   std::vector<LostFeature> takeLost();
+  /// Ids continued by re-identification (ReidConfig) since the last call, in id order.
+  std::vector<std::int64_t> takeRevived();
 
   std::vector<FeatureState> features() const;  ///< alive features, by id
   size_t numAlive() const;
@@ -218,6 +240,7 @@ class EventTracker {
   double workerThreadsCpuSeconds() const;
 
  private:
+  void detectOnFrame(Timestamp t_ns, const ImageF& img, std::shared_ptr<const GradientImage> tmpl);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

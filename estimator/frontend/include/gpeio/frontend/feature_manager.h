@@ -106,6 +106,9 @@ class FeatureManager {
   }
   /// The tracker lost the feature: its data are freed (unreleased observations dropped).
   void featureLost(std::int64_t id);
+  /// The tracker continues a lost id (re-identification): its later observations start a new
+  /// track under the id, which passes the release gates again.
+  void featureRevived(std::int64_t id);
 
   /// Observations released for the back-end since the last call (release order; per
   /// feature increasing time).

@@ -27,6 +27,16 @@
 
 namespace gpeio::frontend {
 
+/// Patch pixels [x0, x1] x [y0, y1] (grid indices 0..P-1) that the cost uses: a patch clipped
+/// by the image border uses only the pixels inside the image (no events exist outside).
+struct PatchRect {
+  int x0 = 0, y0 = 0, x1 = -1, y1 = -1;  ///< x1 < 0: the whole patch
+  bool operator==(const PatchRect& o) const {
+    return x0 == o.x0 && y0 == o.y0 && x1 == o.x1 && y1 == o.y1;
+  }
+  bool operator!=(const PatchRect& o) const { return !(*this == o); }
+};
+
 /// Cached template side of one feature's patch at (d0, theta0).
 struct LinearPatchModel {
   bool valid = false;
@@ -34,6 +44,7 @@ struct LinearPatchModel {
   Eigen::Vector2d c_ref = Eigen::Vector2d::Zero();
   Eigen::Vector2d d0 = Eigen::Vector2d::Zero();
   double theta0 = 0;
+  PatchRect valid_rect;  ///< pixels outside it have B = 0
   /// b[j][k] = B(u_k)(0, j), b[4 + j][k] = B(u_k)(1, j); k = row-major patch pixel.
   std::vector<float> b[8];
   Eigen::Matrix4d S00 = Eigen::Matrix4d::Zero(), S01 = Eigen::Matrix4d::Zero(),
@@ -41,9 +52,10 @@ struct LinearPatchModel {
 };
 
 /// (Re)builds m at W0(u) = c_ref + d0 + R(theta0) u; reuses m's storage. Pixels whose W0 is
-/// within 1.5 px of the template border get B = 0 (as the exact cost).
+/// within 1.5 px of the template border, or outside `valid`, get B = 0 (as the exact cost).
 void buildLinearPatchModel(const GradientImage& tmpl, const Eigen::Vector2d& c_ref, int half,
-                           const Eigen::Vector2d& d0, double theta0, LinearPatchModel* m);
+                           const Eigen::Vector2d& d0, double theta0, LinearPatchModel* m,
+                           const PatchRect& valid = PatchRect());
 
 /// The measurement side: Q = sum dE(u) B(u) (2 x 4) and See = sum dE^2.
 struct LinearPatchData {
