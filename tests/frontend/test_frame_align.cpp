@@ -79,6 +79,29 @@ TEST(FrameAlign, RecoversKnownAffineWarpAndGain) {
   EXPECT_NEAR(affineDeformation(similarity(1.0, 0.7)), 0.0, 1e-12);
 }
 
+TEST(FrameAlign, AlignsAPatchClippedByTheFrameBorderOnItsPartInside) {
+  const auto tex = texture(3);
+  const Eigen::Vector2d c(80, 60);
+  FrameAlignTemplate t;
+  const auto anchor = anchorAt(tex, c, &t);
+  ASSERT_TRUE(t.valid);
+  // The patch moved so that its centre is 4 px from the left border: 17 of 25 columns inside.
+  const Eigen::Vector2d d(-76.0 + 0.4, 0.3);
+  const auto frame = makeLogGradient(warpedFrame(tex, c, Eigen::Matrix2d::Identity(), d), 1e-2, 1);
+  const Eigen::Vector2d start = c + d + Eigen::Vector2d(0.5, -0.4);
+  FrameAlignOptions opt;
+  const FrameAlignResult whole = alignToFrame(t, *frame, start, Eigen::Matrix2d::Identity(), opt);
+  EXPECT_FALSE(whole.valid);
+  EXPECT_TRUE(whole.out_of_image);
+  opt.min_inside_fraction = 0.5;
+  const FrameAlignResult part = alignToFrame(t, *frame, start, Eigen::Matrix2d::Identity(), opt);
+  ASSERT_TRUE(part.valid);
+  EXPECT_LT((part.c - (c + d)).norm(), 0.1) << part.c.transpose();
+  EXPECT_GT(part.ncc, 0.99);
+  opt.min_inside_fraction = 0.8;  // 17 / 25 of the patch is not enough
+  EXPECT_TRUE(alignToFrame(t, *frame, start, Eigen::Matrix2d::Identity(), opt).out_of_image);
+}
+
 TEST(FrameAlign, ForeignPatchScoresLowAndBorderIsReported) {
   const auto tex = texture(3), other = texture(99);
   const Eigen::Vector2d c(80, 60);

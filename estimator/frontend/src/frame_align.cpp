@@ -77,20 +77,58 @@ FrameAlignResult alignToFrame(const FrameAlignTemplate& t, const GradientImage& 
   const int half = t.half, P = 2 * half + 1;
   const size_t N = size_t(P) * P;
   std::vector<float> I(N);
-  // Samples the frame at W(x; c, A) into I; false if a point leaves the image.
+  // in[k]: the point is inside the frame; all_in: every point is (the plain full-patch fit).
+  std::vector<char> in(N, 1);
+  bool all_in = true;
+  const bool partial = opt.min_inside_fraction < 1;
+  // Samples the frame at W(x; c, A) into I; false if a point leaves the image (or, with
+  // partial patches allowed, if too few points stay inside).
   auto sample = [&](const Eigen::Vector2d& c, const Eigen::Matrix2d& A) {
+    size_t n_in = 0;
     for (int j = 0; j < P; ++j) {
       const double y = j - half;
       for (int i = 0; i < P; ++i) {
         const double x = i - half;
         double v;
+        const size_t k = size_t(j) * P + i;
         if (!bilinear(f.L, f.width, f.height, 1, 0, c.x() + A(0, 0) * x + A(0, 1) * y,
-                      c.y() + A(1, 0) * x + A(1, 1) * y, &v))
-          return false;
-        I[size_t(j) * P + i] = float(v);
+                      c.y() + A(1, 0) * x + A(1, 1) * y, &v)) {
+          if (!partial) return false;
+          in[k] = 0;
+          I[k] = 0.f;
+          continue;
+        }
+        in[k] = 1;
+        ++n_in;
+        I[k] = float(v);
       }
     }
-    return true;
+    all_in = n_in == N;
+    return double(n_in) >= opt.min_inside_fraction * double(N);
+  };
+  // The template mean over the inside points, and the Gauss-Newton matrix of a clipped patch.
+  auto meanT = [&] {
+    if (all_in) return t.mean_T;
+    double s = 0, n = 0;
+    for (size_t k = 0; k < N; ++k)
+      if (in[k]) s += t.T[k], n += 1;
+    return s / n;
+  };
+  auto clippedHinv = [&](Eigen::Matrix<double, 7, 7>* Hinv) {
+    Eigen::Matrix<double, 7, 7> H = Eigen::Matrix<double, 7, 7>::Zero();
+    for (int j = 0; j < P; ++j)
+      for (int i = 0; i < P; ++i) {
+        const size_t k = size_t(j) * P + i;
+        if (!in[k]) continue;
+        const double x = i - half, y = j - half, gx = t.gx[k], gy = t.gy[k];
+        const double sd[7] = {gx, gy, gx * x, gx * y, gy * x, gy * y, 1.0};
+        for (int r = 0; r < 7; ++r)
+          for (int cc = 0; cc < 7; ++cc) H(r, cc) += sd[r] * sd[cc];
+      }
+    Eigen::LDLT<Eigen::Matrix<double, 7, 7>> ldlt(H);
+    if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 1e-9 * H.trace())) return false;
+    *Hinv = ldlt.solve(Eigen::Matrix<double, 7, 7>::Identity());
+    return Hinv->allFinite();
   };
   Eigen::Vector2d c = c0;
   Eigen::Matrix2d A = A0;
@@ -98,10 +136,12 @@ FrameAlignResult alignToFrame(const FrameAlignTemplate& t, const GradientImage& 
     res.out_of_image = true;
     return res;
   }
-  double b = 0;
-  for (size_t k = 0; k < N; ++k) b += I[k];
-  b = b / double(N) - t.mean_T;
+  double b = 0, n_in = 0;
+  for (size_t k = 0; k < N; ++k)
+    if (in[k]) b += I[k], n_in += 1;
+  b = b / n_in - meanT();
   bool converged = false;
+  Eigen::Matrix<double, 7, 7> Hc;
   for (int it = 0; it < opt.max_iterations; ++it) {
     double g[7] = {0, 0, 0, 0, 0, 0, 0};
     for (int j = 0; j < P; ++j) {
@@ -109,6 +149,7 @@ FrameAlignResult alignToFrame(const FrameAlignTemplate& t, const GradientImage& 
       for (int i = 0; i < P; ++i) {
         const double x = i - half;
         const size_t k = size_t(j) * P + i;
+        if (!in[k]) continue;
         const double e = I[k] - b - t.T[k];
         const double ex = t.gx[k] * e, ey = t.gy[k] * e;
         g[0] += ex;
@@ -120,7 +161,9 @@ FrameAlignResult alignToFrame(const FrameAlignTemplate& t, const GradientImage& 
         g[6] += e;
       }
     }
-    const Eigen::Matrix<double, 7, 1> d = t.Hinv * Eigen::Map<Eigen::Matrix<double, 7, 1>>(g);
+    if (!all_in && !clippedHinv(&Hc)) return res;
+    const Eigen::Matrix<double, 7, 1> d =
+        (all_in ? t.Hinv : Hc) * Eigen::Map<Eigen::Matrix<double, 7, 1>>(g);
     if (!d.allFinite()) return res;
     Eigen::Matrix2d M;
     M << 1 + d[2], d[3], d[4], 1 + d[5];
@@ -145,11 +188,15 @@ FrameAlignResult alignToFrame(const FrameAlignTemplate& t, const GradientImage& 
   }
   (void)converged;  // an unconverged solve is still scored by its NCC
   double mI = 0;
-  for (size_t k = 0; k < N; ++k) mI += I[k];
-  mI /= double(N);
+  n_in = 0;
+  for (size_t k = 0; k < N; ++k)
+    if (in[k]) mI += I[k], n_in += 1;
+  mI /= n_in;
+  const double mT = meanT();
   double sIT = 0, sII = 0, sTT = 0;
   for (size_t k = 0; k < N; ++k) {
-    const double di = I[k] - mI, dt = t.T[k] - t.mean_T;
+    if (!in[k]) continue;
+    const double di = I[k] - mI, dt = t.T[k] - mT;
     sIT += di * dt;
     sII += di * di;
     sTT += dt * dt;
@@ -162,6 +209,7 @@ FrameAlignResult alignToFrame(const FrameAlignTemplate& t, const GradientImage& 
       for (int j = qy * half; j <= qy * half + half; ++j)
         for (int i = qx * half; i <= qx * half + half; ++i) {
           const size_t k = size_t(j) * P + i;
+          if (!in[k]) continue;
           const double vi = I[k], vt = t.T[k];
           n += 1;
           si += vi;
@@ -176,6 +224,7 @@ FrameAlignResult alignToFrame(const FrameAlignTemplate& t, const GradientImage& 
           g0 += gx * e;
           g1 += gy * e;
         }
+      if (n < 2) continue;  // a quadrant outside the frame
       const double cii = sii - si * si / n, ctt = stt - st * st / n, cit = sit - si * st / n;
       if (ctt < n * opt.min_quadrant_var) continue;  // flat quadrant: says nothing
       const double q = cii > 1e-12 ? cit / std::sqrt(cii * ctt) : 0.0;

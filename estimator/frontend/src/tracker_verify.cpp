@@ -1,5 +1,6 @@
 // Frame verification of the event tracker's features (FrameVerifyConfig in event_tracker.h).
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 
 #include "tracker_worker.h"
@@ -22,6 +23,10 @@ void TrackerWorker::verifyOnFrame(const std::shared_ptr<const GradientImage>& fr
                                   Timestamp t_ns, TrackerStats* stats,
                                   std::vector<double>* offsets) {
   const FrameVerifyConfig& vc = cfg_.verify;
+  // Features tracked on a clipped patch (border_margin_px) are checked on its part inside.
+  FrameAlignOptions ao = vc.align;
+  const bool clipped_ok = cfg_.solver == PatchSolver::Linearized && cfg_.border_margin_px < half_;
+  if (clipped_ok) ao.min_inside_fraction = std::min(ao.min_inside_fraction, cfg_.min_patch_fraction);
   for (size_t slot = 0; slot < slots_.size(); ++slot) {
     if (!slots_[slot] || !slots_[slot]->alive) continue;
     TrackedFeature& f = *slots_[slot];
@@ -36,7 +41,7 @@ void TrackerWorker::verifyOnFrame(const std::shared_ptr<const GradientImage>& fr
     // Event warp: image offset u -> template offset R(theta) u; the image has rotated by
     // theta - theta_last since A_last was measured.
     const Eigen::Matrix2d A0 = rot(f.theta - f.theta_last).transpose() * f.A_last;
-    const FrameAlignResult r = alignToFrame(f.falign, *frame, c_pred, A0, vc.align);
+    const FrameAlignResult r = alignToFrame(f.falign, *frame, c_pred, A0, ao);
     ++stats->frame_checks;
     if (!r.valid && r.out_of_image) continue;  // near the border: the event side decides
     const double off = r.valid ? (r.c - c_pred).norm() : 1e9;
@@ -57,16 +62,17 @@ void TrackerWorker::verifyOnFrame(const std::shared_ptr<const GradientImage>& fr
     }
     offsets->push_back(off);
     ++f.frames_passed;
-    if (r.c.x() < half_ || r.c.y() < half_ || r.c.x() > width_ - 1 - half_ ||
-        r.c.y() > height_ - 1 - half_)
-      continue;  // a clipped patch: the event side keeps tracking it (border_margin_px)
+    const bool clipped = r.c.x() < half_ || r.c.y() < half_ || r.c.x() > width_ - 1 - half_ ||
+                         r.c.y() > height_ - 1 - half_;
+    if (clipped && !clipped_ok) continue;  // the event update will report LeftImage
     // Patch shape relative to the event template: event-template offset -> image offset.
     const Eigen::Matrix2d A_evt = r.A * f.A_anchor.inverse();
     if (vc.correct_position) {
       f.c = r.c;
       f.theta = eventTheta(A_evt);
     }
-    if (affineDeformation(A_evt) > vc.reanchor_deformation) {
+    // Never re-anchor on a clipped patch: the new template would lack the part outside.
+    if (!clipped && affineDeformation(A_evt) > vc.reanchor_deformation) {
       // The new frame becomes the event template at the birth patch's aligned position; its
       // frame is the image frame (theta = 0), the flow angle is re-expressed in it (template
       // angle = image angle + theta).

@@ -29,6 +29,9 @@ struct FrameAlignOptions {
   double max_shift_px = 4.0;   ///< fail if the position moves farther than this from the start
   double min_quadrant_var = 1e-3;  ///< log-intensity variance below which a quadrant is flat
   double quadrant_damping = 0.1;   ///< quadrant step: (H + damping trace(H)/2 I)^-1 g
+  /// Least fraction of the warped patch inside the frame; the points outside are left out of
+  /// the fit and the scores (1: the whole patch must be inside).
+  double min_inside_fraction = 1.0;
 };
 
 /// Cached template side of one anchor (rebuilt when the anchor changes).
