@@ -52,11 +52,8 @@ struct TrackOpts {
   std::string solver = "linear";
   bool no_verify = false, no_correct = false;
   double verify_qspeed = -1;  ///< --verify-quadrant-speed (FrameVerifyConfig)
-  double border_margin = -1, min_patch_fraction = -1;  ///< TrackerConfig; < 0 = its default
-  double corner_quality = -1, corner_distance = -1;  ///< DetectorConfig; < 0 = its default
-  int min_corners = -1;  ///< TrackerConfig; < 0 = its default
+  double border_margin = -1;  ///< TrackerConfig::border_margin_px; < 0 = its default
   bool no_reid = false;
-  double reid_ncc = -2, reid_radius = -1, reid_ratio = -1;  ///< ReidConfig; out of range = its default
   double verify_qdamp = -1, verify_qshift = -1, verify_qncc = -2, verify_ncc = -2, verify_offset = -1, reanchor = -1, max_deform = -1;
 };
 
@@ -149,14 +146,7 @@ int runTrack(const TrackOpts& o) {
   if (o.verify_qshift >= 0) vc.max_quadrant_shift_px = o.verify_qshift;
   if (o.verify_qspeed >= 0) vc.quadrant_shift_per_speed_s = o.verify_qspeed;
   if (o.border_margin >= 0) pc.tracker.border_margin_px = o.border_margin;
-  if (o.min_patch_fraction >= 0) pc.tracker.min_patch_fraction = o.min_patch_fraction;
-  if (o.corner_quality >= 0) pc.tracker.detector.quality_level = o.corner_quality;
-  if (o.corner_distance >= 0) pc.tracker.detector.min_distance = o.corner_distance;
-  if (o.min_corners >= 0) pc.tracker.min_corners = o.min_corners;
   pc.tracker.reid.enabled = !o.no_reid;
-  if (o.reid_ncc > -2) pc.tracker.reid.min_ncc = o.reid_ncc;
-  if (o.reid_radius >= 0) pc.tracker.reid.search_radius_px = o.reid_radius;
-  if (o.reid_ratio >= 0) pc.tracker.reid.max_ratio = o.reid_ratio;
   if (o.verify_qdamp >= 0) vc.align.quadrant_damping = o.verify_qdamp;
   if (o.verify_offset >= 0) vc.max_disagreement_px = o.verify_offset;
   if (o.reanchor >= 0) vc.reanchor_deformation = o.reanchor;
@@ -367,28 +357,8 @@ void registerTrack(CLI::App& app, std::shared_ptr<CommandResult> result) {
                   "Track a feature until its centre is this close to the image border, px, on the "
                   "part of the patch inside the image (2; 12 = the whole patch inside)")
       ->check(finiteIn(0, 1e3));
-  cmd->add_option("--min-patch-fraction", o->min_patch_fraction,
-                  "Drop a feature when less of its patch than this is inside the image (0.5)")
-      ->check(finiteIn(0, 1, true));
-  cmd->add_option("--corner-quality", o->corner_quality,
-                  "Detector: keep corners with at least this fraction of the strongest response (0.01)")
-      ->check(finiteIn(0, 1, true));
-  cmd->add_option("--corner-distance", o->corner_distance,
-                  "Detector: min distance between corners and to live features, px (10)")
-      ->check(finiteIn(1, 1e3));
-  cmd->add_option("--min-corners", o->min_corners,
-                  "Detect new corners on a frame when fewer features are alive (60)")
-      ->check(finiteIn(0, 1e6));
   cmd->add_flag("--no-reid", o->no_reid,
                 "Never continue a lost track under its id when its corner is detected again");
-  cmd->add_option("--reid-ncc", o->reid_ncc, "Re-identification: min NCC of the aligned birth patch (0.97)")
-      ->check(finiteIn(-1, 1));
-  cmd->add_option("--reid-radius", o->reid_radius,
-                  "Re-identification: search radius around the predicted position, px (10)")
-      ->check(finiteIn(0, 1e3));
-  cmd->add_option("--reid-ratio", o->reid_ratio,
-                  "Re-identification: best (1 - NCC) at most this times the second best (0.5)")
-      ->check(finiteIn(0, 1, true));
   cmd->add_option("--viz-frames", o->viz_frames, "Number of visualised frames (6)")->check(finiteIn(1, 1000));
   cmd->add_flag("--no-verify", o->no_verify,
                 "Disable the frame verification (align each feature's patch to every frame)");
