@@ -52,6 +52,8 @@ struct TrackOpts {
   std::string solver = "linear";
   bool no_verify = false, no_correct = false;
   double verify_qspeed = -1;  ///< --verify-quadrant-speed (FrameVerifyConfig)
+  double border_margin = -1;  ///< TrackerConfig::border_margin_px; < 0 = its default
+  bool no_reid = false;
   double verify_qdamp = -1, verify_qshift = -1, verify_qncc = -2, verify_ncc = -2, verify_offset = -1, reanchor = -1, max_deform = -1;
 };
 
@@ -143,6 +145,8 @@ int runTrack(const TrackOpts& o) {
   if (o.verify_qncc > -2) vc.min_quadrant_ncc = o.verify_qncc;
   if (o.verify_qshift >= 0) vc.max_quadrant_shift_px = o.verify_qshift;
   if (o.verify_qspeed >= 0) vc.quadrant_shift_per_speed_s = o.verify_qspeed;
+  if (o.border_margin >= 0) pc.tracker.border_margin_px = o.border_margin;
+  pc.tracker.reid.enabled = !o.no_reid;
   if (o.verify_qdamp >= 0) vc.align.quadrant_damping = o.verify_qdamp;
   if (o.verify_offset >= 0) vc.max_disagreement_px = o.verify_offset;
   if (o.reanchor >= 0) vc.reanchor_deformation = o.reanchor;
@@ -349,6 +353,12 @@ void registerTrack(CLI::App& app, std::shared_ptr<CommandResult> result) {
   cmd->add_option("--solver", o->solver,
                   "Patch solver: linear (cached linearised model, default), exact (LM on the "
                   "exact cost), ceres");
+  cmd->add_option("--border-margin", o->border_margin,
+                  "Track a feature until its centre is this close to the image border, px, on the "
+                  "part of the patch inside the image (2; 12 = the whole patch inside)")
+      ->check(finiteIn(0, 1e3));
+  cmd->add_flag("--no-reid", o->no_reid,
+                "Never continue a lost track under its id when its corner is detected again");
   cmd->add_option("--viz-frames", o->viz_frames, "Number of visualised frames (6)")->check(finiteIn(1, 1000));
   cmd->add_flag("--no-verify", o->no_verify,
                 "Disable the frame verification (align each feature's patch to every frame)");
