@@ -16,6 +16,7 @@
 // ahead, footprint stencil); --baseline BINARY first runs another gpeio's bench-sim with the
 // same scenes and prints the before/after ratios; --write-dir also writes events.txt, the
 // frame PNGs and imu.txt, so their formatting and encoding are in the per-stage CPU table.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -343,6 +344,19 @@ int runBench(const BenchOptions& o) {
         << std::setprecision(1) << (r.cpu_s > 0 ? 100.0 * v / r.cpu_s : 0) << " %)";
     }
     t << " | " << std::setprecision(2) << sum << " / " << r.cpu_s << " |\n";
+  }
+  // The two sides of the render loop (render thread / event thread with render_ahead): the
+  // larger bounds the wall time of the loop when each has a core of its own.
+  t << "\n| scene | backend | resolution | variant | render side CPU ms/sample | event side CPU "
+       "ms/sample | 2-core bound RTF (loop) |\n"
+    << "|---|---|---|---|---|---|---|\n";
+  for (const Row& r : rows) {
+    const double n = r.renders > 0 ? double(r.renders) : 1.0;
+    const double side = std::max(r.tm.render_side_cpu_s, r.tm.event_side_cpu_s);
+    t << "| " << r.scene << " | " << r.backend << " | " << r.w << "x" << r.h << " | " << r.variant
+      << " | " << std::fixed << std::setprecision(3) << 1e3 * r.tm.render_side_cpu_s / n << " | "
+      << 1e3 * r.tm.event_side_cpu_s / n << " | " << std::setprecision(2)
+      << (side > 0 ? r.sim_s / side : 0) << " |\n";
   }
   if (!baseline.empty()) {
     t << "\n| scene | backend | resolution | variant | baseline wall s | wall s | wall ratio | "

@@ -1,8 +1,10 @@
-// Renderer::renderNearest's default implementation and reduceNearestDepth (see renderer.h).
+// Renderer::renderNearest's and renderDeferred's default implementations and
+// reduceNearestDepth (see renderer.h).
 #include <algorithm>
 #include <stdexcept>
 
 #include <string>
+#include <utility>
 
 #include "gpeio/sim/renderer.h"
 #include "render_camera.h"
@@ -39,6 +41,15 @@ void Renderer::renderNearest(const SE3d& T_w_c, ImageF& intensity, NearestDepthG
   ImageF depth;
   render(T_w_c, intensity, depth);
   reduceNearestDepth(depth, near);
+}
+
+void Renderer::renderDeferred(const SE3d& T_w_c, DeferredIntensity* raw, NearestDepthGrid* near) {
+  NearestDepthGrid unused;  // the caller wants no depth; this back-end computes it anyway
+  renderNearest(T_w_c, raw->image, near ? near : &unused);
+}
+
+void Renderer::resolve(DeferredIntensity* raw, ImageF& intensity) const {
+  std::swap(intensity, raw->image);  // both keep their buffers for the next use
 }
 
 }  // namespace gpeio::sim

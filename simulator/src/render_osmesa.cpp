@@ -252,7 +252,7 @@ class OsmesaRenderer final : public Renderer {
   }
 
   void render(const SE3d& T_w_c, ImageF& intensity, ImageF& depth) override {
-    drawAndRead(T_w_c);
+    drawAndRead(T_w_c, read_i_, true);
     const Clock::time_point c2 = Clock::now();
     detail::applyRemap(plan_, read_i_, read_d_, intensity, depth);
     timings_.remap_s += seconds(c2, Clock::now());
@@ -261,17 +261,34 @@ class OsmesaRenderer final : public Renderer {
 
   void renderNearest(const SE3d& T_w_c, ImageF& intensity, NearestDepthGrid* near) override {
     detail::checkNearestGrid(near, "Renderer::renderNearest");
-    if (near->cell != rects_cell_) {
-      cell_rects_ = detail::makeCellRects(plan_, near->cell);
-      rects_cell_ = near->cell;
-      updateFootprintMask();  // the cells' rectangles are read too
-    }
-    drawAndRead(T_w_c);
+    renderDeferred(T_w_c, &own_raw_, near);
     const Clock::time_point c2 = Clock::now();
-    detail::applyRemapIntensity(plan_, read_i_, intensity);
-    detail::nearestFromInverseDepth(plan_, cell_rects_, read_d_, near);
+    resolve(&own_raw_, intensity);
     timings_.remap_s += seconds(c2, Clock::now());
+  }
+
+  void renderDeferred(const SE3d& T_w_c, DeferredIntensity* raw, NearestDepthGrid* near) override {
+    if (near) {
+      detail::checkNearestGrid(near, "Renderer::renderDeferred");
+      if (near->cell != rects_cell_) {
+        cell_rects_ = detail::makeCellRects(plan_, near->cell);
+        rects_cell_ = near->cell;
+        updateFootprintMask();  // the cells' rectangles are read too
+      }
+    }
+    raw->raw.resize(read_i_.size());
+    drawAndRead(T_w_c, raw->raw, near != nullptr);
+    if (near) {
+      const Clock::time_point c2 = Clock::now();
+      detail::nearestFromInverseDepth(plan_, cell_rects_, read_d_, near);
+      timings_.remap_s += seconds(c2, Clock::now());
+    }
     ++timings_.renders;
+  }
+
+  void resolve(DeferredIntensity* raw, ImageF& intensity) const override {
+    // plan_ is fixed after construction: safe beside a concurrent renderDeferred
+    detail::applyRemapIntensity(plan_, raw->raw, intensity);
   }
 
  private:
@@ -280,8 +297,9 @@ class OsmesaRenderer final : public Renderer {
     return std::chrono::duration<double>(b - a).count();
   }
 
-  /// Rasterises the scene and reads intensity and inverse depth back into read_i_, read_d_.
-  void drawAndRead(const SE3d& T_w_c) {
+  /// Rasterises the scene and reads the intensity back into `intensity` and, if `with_depth`,
+  /// the inverse depth into read_d_ (APS frames need no depth).
+  void drawAndRead(const SE3d& T_w_c, std::vector<float>& intensity, bool with_depth) {
     const Clock::time_point c0 = Clock::now();
     ctx_->makeCurrent();
     glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
@@ -310,9 +328,11 @@ class OsmesaRenderer final : public Renderer {
     const Clock::time_point c1 = Clock::now();
     glPixelStorei(GL_PACK_ALIGNMENT, 4);
     glReadBuffer(GL_COLOR_ATTACHMENT0);
-    glReadPixels(0, 0, plan_.virt.width, plan_.virt.height, GL_RED, GL_FLOAT, read_i_.data());
-    glReadBuffer(GL_COLOR_ATTACHMENT1);
-    glReadPixels(0, 0, plan_.virt.width, plan_.virt.height, GL_RED, GL_FLOAT, read_d_.data());
+    glReadPixels(0, 0, plan_.virt.width, plan_.virt.height, GL_RED, GL_FLOAT, intensity.data());
+    if (with_depth) {
+      glReadBuffer(GL_COLOR_ATTACHMENT1);
+      glReadPixels(0, 0, plan_.virt.width, plan_.virt.height, GL_RED, GL_FLOAT, read_d_.data());
+    }
     checkGl("render");
     timings_.draw_s += seconds(c0, c1);
     timings_.readback_s += seconds(c1, Clock::now());
@@ -557,6 +577,7 @@ class OsmesaRenderer final : public Renderer {
   std::vector<GLuint> textures_;
   std::vector<Draw> draws_;
   std::vector<float> read_i_, read_d_;
+  DeferredIntensity own_raw_;  // renderNearest's read-back
   std::vector<detail::BufferRect> cell_rects_;  // for renderNearest, cell size rects_cell_
   int rects_cell_ = 0;
   RenderTimings timings_;

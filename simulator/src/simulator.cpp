@@ -37,11 +37,21 @@ double threadCpuNow() {
   return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 
-/// One event sample handed from the render side to the event side.
+/// An APS frame rendered on the render side, resolved and exposed on the event side.
+struct PendingFrame {
+  Timestamp t_mid = 0;
+  std::vector<DeferredIntensity> renders;  // blur_samples renders, in exposure order
+};
+
+/// One event sample handed from the render side to the event side. The resampling of the
+/// renders into the output image (Renderer::resolve) is left to the event side, which has
+/// the lighter load, so the render side (the bound of the wall time) is shorter.
 struct RenderedSample {
   Timestamp t_prev = 0, t = 0;   // the interval the sample ends (t == t0: the first render)
-  ImageF intensity;
-  std::vector<ApsFrame> frames;  // APS frames due before this sample (faults applied)
+  DeferredIntensity raw;         // the sample's render, not yet resolved
+  ImageF intensity;              // raw resolved (event side)
+  std::vector<PendingFrame> frames;  // reused; the first n_frames are due before this sample
+  std::size_t n_frames = 0;
   std::uint64_t renders = 0, frame_count = 0;  // totals up to this sample
 };
 
@@ -309,22 +319,29 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
   EventSimulator events(cam.width, cam.height, scene_.events);
   EventFaults event_faults(scene_.faults, cam.width, cam.height);
   FrameFaults frame_faults(scene_.faults);
-  std::unique_ptr<FrameSimulator> frames;
+  // frames: the schedule (render side); frame_exposer: the exposure (event side), same config
+  std::unique_ptr<FrameSimulator> frames, frame_exposer;
   if (scene_.frames_enabled) {
     frames = std::make_unique<FrameSimulator>(cam.width, cam.height, scene_.frames, t0);
+    frame_exposer = std::make_unique<FrameSimulator>(cam.width, cam.height, scene_.frames, t0);
   }
   SimulationTimings render_tm, event_tm;  // written by the render side / the event side only
 
   // Render side: sample times, APS frames, renders, in sample order.
-  NearestDepthGrid near, frame_near;  // near: of the last event sample, for the flow bound
+  NearestDepthGrid near;  // of the last event sample, for the flow bound
   near.cell = FlowBound::kStep;
-  frame_near.cell = FlowBound::kStep;
   std::uint64_t renders = 0, frame_count = 0;
-  const RenderFn frame_render = [&](Timestamp t, ImageF& img) {
-    const Timestamp tc = std::clamp(t, traj_->startTime(), traj_->endTime());
-    // renderNearest: the same intensity as render() without the unused full depth remap
-    renderer->renderNearest(traj_->sample(tc).T_w_b * scene_.calib.T_b_c, img, &frame_near);
-    ++renders;
+  // The renders of the next APS frame into *pf (no depth: a frame needs none).
+  const auto renderFrame = [&](PendingFrame* pf) {
+    pf->t_mid = frames->nextFrameTime();
+    pf->renders.resize(std::size_t(frames->config().blur_samples));
+    for (std::size_t k = 0; k < pf->renders.size(); ++k) {
+      const Timestamp t = frames->blurSampleTime(pf->t_mid, int(k));
+      const Timestamp tc = std::clamp(t, traj_->startTime(), traj_->endTime());
+      renderer->renderDeferred(traj_->sample(tc).T_w_b * scene_.calib.T_b_c, &pf->renders[k], nullptr);
+      ++renders;
+    }
+    frames->skipNext();
   };
   const FlowBound flow_bound(cam);
   const double C = std::min(scene_.events.C_pos, scene_.events.C_neg);
@@ -343,7 +360,7 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
       if (!first && stopped()) return;
       RenderedSample* slot = acquire();
       if (!slot) return;
-      slot->frames.clear();
+      slot->n_frames = 0;
       const Clock::time_point c0 = Clock::now();
       const double u0 = threadCpuNow();
       Timestamp t_next = t0;
@@ -361,8 +378,8 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
         // t1; they are rendered separately, so the event samples are unaffected.
         while (frames && frames->nextFrameTime() <= t_next &&
                frames->nextFrameTime() + frames->config().exposure_ns / 2 <= t1) {
-          slot->frames.push_back(frames->captureNext(frame_render));
-          frame_faults.apply(&slot->frames.back());
+          if (slot->n_frames == slot->frames.size()) slot->frames.emplace_back();
+          renderFrame(&slot->frames[slot->n_frames++]);
           ++frame_count;
         }
         const Clock::time_point c2 = Clock::now();
@@ -372,8 +389,7 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
         c1 = c2;
         u1 = u2;
       }
-      renderer->renderNearest(traj_->sample(t_next).T_w_b * scene_.calib.T_b_c, slot->intensity,
-                              &near);
+      renderer->renderDeferred(traj_->sample(t_next).T_w_b * scene_.calib.T_b_c, &slot->raw, &near);
       ++renders;
       if (!first) {
         render_tm.render_s += seconds(c1, Clock::now());
@@ -396,18 +412,35 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
     out->num_renders = s.renders;
     out->num_frames = s.frame_count;
     if (s.t == t0) {
+      renderer->resolve(&s.raw, s.intensity);
       events.reset(t0, s.intensity);
       return;
     }
-    for (const ApsFrame& fr : s.frames) {
+    for (std::size_t i = 0; i < s.n_frames; ++i) {
+      PendingFrame& pf = s.frames[i];
+      const Clock::time_point e0 = Clock::now();
+      const double v0 = threadCpuNow();
+      std::size_t k = 0;
+      ApsFrame fr = frame_exposer->expose(pf.t_mid, [&](Timestamp, ImageF& img) {
+        renderer->resolve(&pf.renders.at(k++), img);
+      });
+      frame_faults.apply(&fr);
       const Clock::time_point f0 = Clock::now();
       const double u0 = threadCpuNow();
+      event_tm.frames_s += seconds(e0, f0);
+      event_tm.cpu.frames_s += u0 - v0;
       if (sink) sink->onFrame(fr);
       event_tm.sink_s += seconds(f0, Clock::now());
       event_tm.cpu.sink_frames_s += threadCpuNow() - u0;
     }
+    const Clock::time_point r0 = Clock::now();
+    const double v0 = threadCpuNow();
+    renderer->resolve(&s.raw, s.intensity);
     const Clock::time_point c2 = Clock::now();
     const double u2 = threadCpuNow();
+    event_tm.render_s += seconds(r0, c2);
+    event_tm.remap_s += seconds(r0, c2);
+    event_tm.cpu.render_s += u2 - v0;
     batch.clear();
     events.addSample(s.t, s.intensity, &batch);
     event_faults.apply(s.t_prev, s.t, &batch);
@@ -479,10 +512,18 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
   tm.cpu.sink_events_s = event_tm.cpu.sink_events_s;
   tm.cpu.sink_frames_s = event_tm.cpu.sink_frames_s;
   tm.render_ahead = ahead;
+  // the event side's resolves count as render (event samples) and frames (APS frames)
+  tm.render_s += event_tm.render_s;
+  tm.frames_s += event_tm.frames_s;
+  tm.render_side_cpu_s = render_tm.cpu.render_s + render_tm.cpu.sampling_s + render_tm.cpu.frames_s;
+  tm.event_side_cpu_s = event_tm.cpu.render_s + event_tm.cpu.frames_s + event_tm.cpu.events_s +
+                        event_tm.cpu.sink_events_s + event_tm.cpu.sink_frames_s;
+  tm.cpu.render_s += event_tm.cpu.render_s;
+  tm.cpu.frames_s += event_tm.cpu.frames_s;
   const RenderTimings rt = renderer->timings();
   tm.draw_s = rt.draw_s;
   tm.readback_s = rt.readback_s;
-  tm.remap_s = rt.remap_s;
+  tm.remap_s = rt.remap_s + event_tm.remap_s;
 }
 
 void writeFramePng(const std::string& path, const ImageF& image, bool overwrite) {

@@ -158,6 +158,42 @@ TEST(RenderNearest, FootprintMaskGivesTheUnmaskedImagesBitForBit) {
     }
 }
 
+// renderDeferred + resolve (the simulator resolves in its event thread while the render
+// thread goes on): each buffer resolved after later renders still gives renderNearest's
+// intensity of its own pose, bit for bit, with and without a nearest-depth grid, for the
+// OSMesa back-end and the CPU planar one (the default implementations).
+TEST(RenderNearest, DeferredRendersResolvedLaterGiveRenderNearestsImagesBitForBit) {
+  for (RendererBackend backend : {RendererBackend::Osmesa, RendererBackend::CpuPlanar}) {
+    SCOPED_TRACE(rendererBackendName(backend));
+    std::vector<MeshInstance> meshes = scene();
+    if (backend == RendererBackend::CpuPlanar) meshes.pop_back();  // one plane
+    RendererConfig cfg;
+    cfg.backend = backend;
+    auto r = makeRenderer(meshes, ecdCamera(true), cfg);
+    const auto pose = [](int k) {
+      const double angles[] = {0.0, 0.25, -0.4};
+      return SE3d(SO3d::exp(Vec3(0.02, angles[k], 0.1)), Vec3(0.05, 0, -0.1));
+    };
+    std::vector<ImageF> ref(3);
+    std::vector<NearestDepthGrid> ref_grids(3), grids(3);
+    for (int k = 0; k < 3; ++k) r->renderNearest(pose(k), ref[k], &ref_grids[k]);
+    std::vector<DeferredIntensity> raw(3);
+    for (int k = 0; k < 3; ++k) r->renderDeferred(pose(k), &raw[k], k == 1 ? nullptr : &grids[k]);
+    for (int k = 2; k >= 0; --k) {  // each after the later renders
+      ImageF I;
+      r->resolve(&raw[k], I);
+      ASSERT_EQ(I.width, ref[k].width);
+      ASSERT_EQ(I.height, ref[k].height);
+      EXPECT_EQ(I.data, ref[k].data) << "pose " << k;
+      if (k != 1) {
+        EXPECT_EQ(grids[k].z_min, ref_grids[k].z_min) << "pose " << k;
+        EXPECT_EQ(grids[k].overall, ref_grids[k].overall) << "pose " << k;
+      }
+    }
+    EXPECT_NE(ref[0].data, ref[2].data);  // the poses give different images
+  }
+}
+
 TEST(RenderNearest, RejectsBadGrid) {
   auto r = makeOsmesaRenderer(scene(), ecdCamera(true), RendererConfig());
   ImageF I;

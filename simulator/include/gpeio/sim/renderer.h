@@ -112,6 +112,12 @@ struct NearestDepthGrid {
   float at(int cx, int cy) const { return z_min[size_t(cy) * size_t(cols) + size_t(cx)]; }
 };
 
+/// A render not yet resampled into the output image (Renderer::renderDeferred / resolve).
+struct DeferredIntensity {
+  std::vector<float> raw;  ///< back-end data (OSMesa: the virtual pinhole intensity read-back)
+  ImageF image;            ///< back-ends without a resampling step: the final image
+};
+
 /// Cumulative wall time of the stages of Renderer::render (for profiling; steady clock).
 struct RenderTimings {
   std::uint64_t renders = 0;
@@ -136,6 +142,14 @@ class Renderer {
   /// far more cheaply. intensity is identical to render()'s. The default implementation calls
   /// render() and reduces its depth image. Throws on near == nullptr or near->cell < 1.
   virtual void renderNearest(const SE3d& T_w_c, ImageF& intensity, NearestDepthGrid* near);
+  /// renderNearest split in two, so that the resampling into the output image can run in
+  /// another thread: renderDeferred rasterises (and fills *near unless it is null: no depth
+  /// wanted, e.g. APS frames), resolve turns *raw into the intensity renderNearest gives, bit
+  /// for bit. resolve reads only *raw and state fixed at construction, so it may run
+  /// concurrently with later renderDeferred calls of this renderer on other buffers. The
+  /// default implementations render into raw->image and move it out.
+  virtual void renderDeferred(const SE3d& T_w_c, DeferredIntensity* raw, NearestDepthGrid* near);
+  virtual void resolve(DeferredIntensity* raw, ImageF& intensity) const;
 };
 
 /// Fills *near (cols, rows, z_min, overall; near->cell is kept) from a depth image.

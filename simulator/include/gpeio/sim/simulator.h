@@ -82,6 +82,10 @@ struct SimulationTimings {
   double sink_s = 0;      ///< SimulationSink::onEvents / onFrame (e.g. writing events.txt)
   double wait_s = 0;      ///< event side waiting for the render side (render_ahead only)
   SimulationStageCpu cpu;  ///< CPU time per stage
+  /// CPU time of the render loop's two sides (sums of their stages): the render side (sample
+  /// times, rasterisation, read-back) and the event side (resolves, frame exposure, events,
+  /// sink). With render_ahead they run in two threads, so the larger one bounds the wall time.
+  double render_side_cpu_s = 0, event_side_cpu_s = 0;
   bool render_ahead = false;  ///< the render side ran in its own thread
 };
 
