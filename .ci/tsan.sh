@@ -2,8 +2,10 @@
 # ThreadSanitizer (GCC) on the threaded code (tests/README.md "Sanitizers"): the front-end
 # pipeline's tracker worker threads (tests/frontend test_pipeline) and a short `gpeio run` on
 # simulated events (event reader thread + front-end thread beside the back-end, 2 tracker
-# threads). Only the targets these need are built; the simulator is off in this build, the
-# events come from the Release build's `gpeio simulate` (RELEASE_BUILD_DIR, default build).
+# threads), and the simulator's render-thread hand-off (tests/simulator: the sample ring with a
+# fake renderer; it needs no OSMesa). Only the targets these need are built; the simulator is
+# off in this build, the events come from the Release build's `gpeio simulate`
+# (RELEASE_BUILD_DIR, default build).
 # Environment: TSAN_BUILD_DIR (build_tsan), RELEASE_BUILD_DIR (build), JOBS (nproc).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -33,8 +35,9 @@ run_events() {
 
 stage tsan-configure cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release -DGPEIO_SANITIZE=thread \
   -DGPEIO_BUILD_SIMULATOR=OFF
-stage tsan-build cmake --build "$dir" -j "$jobs" --target test_frontend_pipeline gpeio
+stage tsan-build cmake --build "$dir" -j "$jobs" --target test_frontend_pipeline test_simulator_ring gpeio
 stage tsan-pipeline ctest --test-dir "$dir" --output-on-failure --timeout 900 -R '^Pipeline\.'
+stage tsan-sample-ring ctest --test-dir "$dir" --output-on-failure --timeout 300 -R '^SampleRing\.'
 stage tsan-simulate simulate
 stage tsan-run run_events
 stage_summary

@@ -3,10 +3,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <condition_variable>
 #include <ctime>
 #include <exception>
-#include <mutex>
 #include <thread>
 #include <filesystem>
 #include <cmath>
@@ -16,6 +14,7 @@
 #include "gpeio/sim/event_sim.h"
 #include "gpeio/sim/renderer.h"
 #include "gpeio/sim/sampling.h"
+#include "sample_ring.h"
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -55,73 +54,7 @@ struct RenderedSample {
   std::uint64_t renders = 0, frame_count = 0;  // totals up to this sample
 };
 
-/// Bounded FIFO of reused sample slots between one render thread and one event thread. The
-/// event side takes the samples in the order they were rendered, so the outputs do not
-/// depend on the timing of the two threads.
-class SampleRing {
- public:
-  explicit SampleRing(std::size_t n) : slots_(n) {}
-  /// Render side: a free slot to fill (waits), or nullptr once stop() was called.
-  RenderedSample* beginWrite() {
-    std::unique_lock<std::mutex> lock(m_);
-    cv_.wait(lock, [&] { return stopped_ || tail_ - head_ < slots_.size(); });
-    return stopped_ ? nullptr : &slots_[tail_ % slots_.size()];
-  }
-  void endWrite() {
-    {
-      std::lock_guard<std::mutex> lock(m_);
-      ++tail_;
-    }
-    cv_.notify_all();
-  }
-  /// Event side: the next sample (waits, adding the wait to *wait_s), or nullptr when the
-  /// render side has finished and everything was taken.
-  RenderedSample* beginRead(double* wait_s) {
-    std::unique_lock<std::mutex> lock(m_);
-    if (head_ == tail_ && !finished_) {
-      const Clock::time_point w0 = Clock::now();
-      cv_.wait(lock, [&] { return finished_ || head_ < tail_; });
-      *wait_s += seconds(w0, Clock::now());
-    }
-    return head_ < tail_ ? &slots_[head_ % slots_.size()] : nullptr;
-  }
-  void endRead() {
-    {
-      std::lock_guard<std::mutex> lock(m_);
-      ++head_;
-    }
-    cv_.notify_all();
-  }
-  /// Render side done (error: what it threw, or null).
-  void finish(std::exception_ptr error) {
-    {
-      std::lock_guard<std::mutex> lock(m_);
-      finished_ = true;
-      error_ = error;
-    }
-    cv_.notify_all();
-  }
-  /// Event side done: the render side stops at its next slot.
-  void stop() {
-    {
-      std::lock_guard<std::mutex> lock(m_);
-      stopped_ = true;
-    }
-    cv_.notify_all();
-  }
-  std::exception_ptr error() {
-    std::lock_guard<std::mutex> lock(m_);
-    return error_;
-  }
-
- private:
-  std::mutex m_;
-  std::condition_variable cv_;
-  std::vector<RenderedSample> slots_;
-  std::size_t head_ = 0, tail_ = 0;  // samples taken / published
-  bool finished_ = false, stopped_ = false;
-  std::exception_ptr error_;
-};
+using SampleRing = detail::SampleRing<RenderedSample>;
 
 /// Bound of the image motion (px/s) of a static scene seen by a camera with twist (w_c, v_c)
 /// whose nearest visible depth is z_min (per grid point: the nearest depth of the 16 px cells
