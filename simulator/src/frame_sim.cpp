@@ -57,18 +57,13 @@ ApsFrame FrameSimulator::captureNext(const RenderFn& render) {
   return f;
 }
 
-Timestamp FrameSimulator::blurSampleTime(Timestamp t_mid, int k) const {
-  const int n_s = config_.blur_samples;
-  const double E = double(config_.exposure_ns);
-  return t_mid + std::llround(-0.5 * E + (k + 0.5) * E / n_s);
-}
-
 ApsFrame FrameSimulator::expose(Timestamp t_mid, const RenderFn& render) {
   if (!render) fail("expose: empty render callback");
   const int n_s = config_.blur_samples;
+  const double E = double(config_.exposure_ns);
   std::fill(accum_.begin(), accum_.end(), 0.0);
   for (int k = 0; k < n_s; ++k) {
-    const Timestamp t_k = blurSampleTime(t_mid, k);
+    const Timestamp t_k = t_mid + std::llround(-0.5 * E + (k + 0.5) * E / n_s);
     // reused buffer: the renderers overwrite every pixel (and resize a wrong size)
     if (render_buf_.width != width_ || render_buf_.height != height_) render_buf_ = ImageF(width_, height_);
     render(t_k, render_buf_);

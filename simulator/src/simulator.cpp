@@ -36,12 +36,6 @@ double threadCpuNow() {
   return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 
-/// An APS frame rendered on the render side, resolved and exposed on the event side.
-struct PendingFrame {
-  Timestamp t_mid = 0;
-  std::vector<DeferredIntensity> renders;  // blur_samples renders, in exposure order
-};
-
 /// One event sample handed from the render side to the event side. The resampling of the
 /// renders into the output image (Renderer::resolve) is left to the event side, which has
 /// the lighter load, so the render side (the bound of the wall time) is shorter.
@@ -49,9 +43,7 @@ struct RenderedSample {
   Timestamp t_prev = 0, t = 0;   // the interval the sample ends (t == t0: the first render)
   DeferredIntensity raw;         // the sample's render, not yet resolved
   ImageF intensity;              // raw resolved (event side)
-  std::vector<PendingFrame> frames;  // reused; the first n_frames are due before this sample
-  std::size_t n_frames = 0;
-  std::uint64_t renders = 0, frame_count = 0;  // totals up to this sample
+  std::uint64_t renders = 0;     // event-sample renders up to this one
 };
 
 using SampleRing = detail::SampleRing<RenderedSample>;
@@ -229,7 +221,8 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
                            SimulationSink* sink, SimulationOutput* out) {
   const CameraModel& cam = scene_.calib.camera;
   const Clock::time_point start = Clock::now();
-  // One renderer (one back-end) for event samples and APS frames alike.
+  // One back-end for event samples and APS frames alike (with render_ahead the event side
+  // renders the frames with a second renderer of the same back-end, see below).
   std::unique_ptr<Renderer> renderer;
   const double setup_u0 = threadCpuNow();
   const RendererBackend backend = selectRendererBackend(scene_.meshes, scene_.renderer);
@@ -252,30 +245,16 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
   EventSimulator events(cam.width, cam.height, scene_.events);
   EventFaults event_faults(scene_.faults, cam.width, cam.height);
   FrameFaults frame_faults(scene_.faults);
-  // frames: the schedule (render side); frame_exposer: the exposure (event side), same config
-  std::unique_ptr<FrameSimulator> frames, frame_exposer;
+  std::unique_ptr<FrameSimulator> frames;
   if (scene_.frames_enabled) {
     frames = std::make_unique<FrameSimulator>(cam.width, cam.height, scene_.frames, t0);
-    frame_exposer = std::make_unique<FrameSimulator>(cam.width, cam.height, scene_.frames, t0);
   }
   SimulationTimings render_tm, event_tm;  // written by the render side / the event side only
 
-  // Render side: sample times, APS frames, renders, in sample order.
+  // Render side: sample times and renders, in sample order.
   NearestDepthGrid near;  // of the last event sample, for the flow bound
   near.cell = FlowBound::kStep;
-  std::uint64_t renders = 0, frame_count = 0;
-  // The renders of the next APS frame into *pf (no depth: a frame needs none).
-  const auto renderFrame = [&](PendingFrame* pf) {
-    pf->t_mid = frames->nextFrameTime();
-    pf->renders.resize(std::size_t(frames->config().blur_samples));
-    for (std::size_t k = 0; k < pf->renders.size(); ++k) {
-      const Timestamp t = frames->blurSampleTime(pf->t_mid, int(k));
-      const Timestamp tc = std::clamp(t, traj_->startTime(), traj_->endTime());
-      renderer->renderDeferred(traj_->sample(tc).T_w_b * scene_.calib.T_b_c, &pf->renders[k], nullptr);
-      ++renders;
-    }
-    frames->skipNext();
-  };
+  std::uint64_t renders = 0;
   const FlowBound flow_bound(cam);
   const double C = std::min(scene_.events.C_pos, scene_.events.C_neg);
   const Mat3 R_c_b = scene_.calib.T_b_c.so3().inverse().matrix();
@@ -293,7 +272,6 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
       if (!first && stopped()) return;
       RenderedSample* slot = acquire();
       if (!slot) return;
-      slot->n_frames = 0;
       const Clock::time_point c0 = Clock::now();
       const double u0 = threadCpuNow();
       Timestamp t_next = t0;
@@ -307,20 +285,6 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
         u1 = threadCpuNow();
         render_tm.sampling_s += seconds(c0, c1);
         render_tm.cpu.sampling_s += u1 - u0;
-        // APS frames whose mid-exposure time falls in (t, t_next] and whose exposure ends by
-        // t1; they are rendered separately, so the event samples are unaffected.
-        while (frames && frames->nextFrameTime() <= t_next &&
-               frames->nextFrameTime() + frames->config().exposure_ns / 2 <= t1) {
-          if (slot->n_frames == slot->frames.size()) slot->frames.emplace_back();
-          renderFrame(&slot->frames[slot->n_frames++]);
-          ++frame_count;
-        }
-        const Clock::time_point c2 = Clock::now();
-        const double u2 = threadCpuNow();
-        render_tm.frames_s += seconds(c1, c2);
-        render_tm.cpu.frames_s += u2 - u1;
-        c1 = c2;
-        u1 = u2;
       }
       renderer->renderDeferred(traj_->sample(t_next).T_w_b * scene_.calib.T_b_c, &slot->raw, &near);
       ++renders;
@@ -331,33 +295,53 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
       slot->t_prev = t;
       slot->t = t_next;
       slot->renders = renders;
-      slot->frame_count = frame_count;
       publish();
       last_dt = t_next - t;
       t = t_next;
     }
   };
 
-  // Event side: events (and the frames due before them) in sample order, to the sink.
+  // Event side: APS frames and events in sample order, to the sink. The frames' times do not
+  // depend on the sampling, so with render_ahead they are rendered here, by a second renderer
+  // of the same back-end (a renderer is used by one thread only; same scene, camera and
+  // config give the same images), which takes them off the render side, the wall-time bound.
+  std::unique_ptr<Renderer> own_frame_renderer;
+  Renderer* frame_renderer = ahead ? nullptr : renderer.get();
+  DeferredIntensity frame_raw;
+  std::uint64_t frame_renders = 0, frame_count = 0;
+  double frame_renderer_setup_s = 0;
+  const RenderFn frame_render = [&](Timestamp t, ImageF& img) {
+    const Timestamp tc = std::clamp(t, traj_->startTime(), traj_->endTime());
+    // no depth: a frame needs none
+    frame_renderer->renderDeferred(traj_->sample(tc).T_w_b * scene_.calib.T_b_c, &frame_raw, nullptr);
+    frame_renderer->resolve(&frame_raw, img);
+    ++frame_renders;
+  };
   std::vector<Event> batch;
   Clock::time_point last_report = Clock::now();
   const auto eventSide = [&](RenderedSample& s) {
-    out->num_renders = s.renders;
-    out->num_frames = s.frame_count;
     if (s.t == t0) {
+      out->num_renders = s.renders;
       renderer->resolve(&s.raw, s.intensity);
       events.reset(t0, s.intensity);
       return;
     }
-    for (std::size_t i = 0; i < s.n_frames; ++i) {
-      PendingFrame& pf = s.frames[i];
+    // APS frames whose mid-exposure time falls in (t_prev, t] and whose exposure ends by t1
+    while (frames && frames->nextFrameTime() <= s.t &&
+           frames->nextFrameTime() + frames->config().exposure_ns / 2 <= t1) {
+      if (!frame_renderer) {
+        const double w0 = threadCpuNow();
+        RendererConfig rc = scene_.renderer;
+        rc.backend = backend;
+        own_frame_renderer = makeRenderer(scene_.meshes, cam, rc);
+        frame_renderer = own_frame_renderer.get();
+        frame_renderer_setup_s = threadCpuNow() - w0;
+      }
       const Clock::time_point e0 = Clock::now();
       const double v0 = threadCpuNow();
-      std::size_t k = 0;
-      ApsFrame fr = frame_exposer->expose(pf.t_mid, [&](Timestamp, ImageF& img) {
-        renderer->resolve(&pf.renders.at(k++), img);
-      });
+      ApsFrame fr = frames->captureNext(frame_render);
       frame_faults.apply(&fr);
+      ++frame_count;
       const Clock::time_point f0 = Clock::now();
       const double u0 = threadCpuNow();
       event_tm.frames_s += seconds(e0, f0);
@@ -366,6 +350,8 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
       event_tm.sink_s += seconds(f0, Clock::now());
       event_tm.cpu.sink_frames_s += threadCpuNow() - u0;
     }
+    out->num_renders = s.renders + frame_renders;
+    out->num_frames = frame_count;
     const Clock::time_point r0 = Clock::now();
     const double v0 = threadCpuNow();
     renderer->resolve(&s.raw, s.intensity);
@@ -437,7 +423,7 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
   tm.cpu.imu_s = setup.imu_s;
   tm.cpu.groundtruth_s = setup.groundtruth_s;
   tm.cpu.tracks_s = setup.tracks_s;
-  tm.cpu.renderer_setup_s = renderer_setup_s;
+  tm.cpu.renderer_setup_s = renderer_setup_s + frame_renderer_setup_s;
   tm.events_s = event_tm.events_s;
   tm.sink_s = event_tm.sink_s;
   tm.wait_s = event_tm.wait_s;
@@ -445,18 +431,19 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
   tm.cpu.sink_events_s = event_tm.cpu.sink_events_s;
   tm.cpu.sink_frames_s = event_tm.cpu.sink_frames_s;
   tm.render_ahead = ahead;
-  // the event side's resolves count as render (event samples) and frames (APS frames)
+  // the event side's resolves count as render; the frames are all on the event side
   tm.render_s += event_tm.render_s;
-  tm.frames_s += event_tm.frames_s;
-  tm.render_side_cpu_s = render_tm.cpu.render_s + render_tm.cpu.sampling_s + render_tm.cpu.frames_s;
+  tm.frames_s = event_tm.frames_s;
+  tm.render_side_cpu_s = render_tm.cpu.render_s + render_tm.cpu.sampling_s;
   tm.event_side_cpu_s = event_tm.cpu.render_s + event_tm.cpu.frames_s + event_tm.cpu.events_s +
                         event_tm.cpu.sink_events_s + event_tm.cpu.sink_frames_s;
   tm.cpu.render_s += event_tm.cpu.render_s;
-  tm.cpu.frames_s += event_tm.cpu.frames_s;
+  tm.cpu.frames_s = event_tm.cpu.frames_s;
   const RenderTimings rt = renderer->timings();
-  tm.draw_s = rt.draw_s;
-  tm.readback_s = rt.readback_s;
-  tm.remap_s = rt.remap_s + event_tm.remap_s;
+  const RenderTimings ft = own_frame_renderer ? own_frame_renderer->timings() : RenderTimings();
+  tm.draw_s = rt.draw_s + ft.draw_s;
+  tm.readback_s = rt.readback_s + ft.readback_s;
+  tm.remap_s = rt.remap_s + ft.remap_s + event_tm.remap_s;
 }
 
 void writeFramePng(const std::string& path, const ImageF& image, bool overwrite) {

@@ -49,12 +49,6 @@ class FrameSimulator {
   /// read-noise stream). Throws if render returns an image of the wrong size or non-finite
   /// values.
   ApsFrame expose(Timestamp t_mid, const RenderFn& render);
-  /// Render time of blur sample k (0 <= k < blur_samples) of the frame centred at t_mid, the
-  /// t expose() passes to its k-th render call.
-  Timestamp blurSampleTime(Timestamp t_mid, int k) const;
-  /// Advances to the next frame without exposing this one (its renders are scheduled here
-  /// and exposed by another instance of the same config, see Simulator's render thread).
-  void skipNext() { ++next_index_; }
 
   const FrameSimConfig& config() const { return config_; }
   /// The fixed gain of pixel (x, y) (1 when gain_sigma = 0).
