@@ -5,8 +5,9 @@
 // measured in the same process is one log pass over an image of the same size (the events
 // helper's benchmarkEventStep baseline), so "x baseline" is machine-independent. On a loaded
 // machine wall time is inflated; "RTF (CPU)" divides by the process CPU time of the run
-// instead (all threads; llvmpipe rasterises in the thread that renders, lp_num_threads = 0),
-// the figure a quiet machine with one core would show. Further tables split the CPU per stage
+// instead (all threads; llvmpipe rasterises in the thread that renders, lp_num_threads = 0,
+// unless --set renderer.lp_num_threads=N asks for rasteriser threads), the figure a quiet
+// machine with one core would show. Further tables split the CPU per stage
 // (thread CPU time, SimulationTimings::cpu) and the render loop's wall time per stage; --set
 // moves e.g. a replay to its fast part (trajectory.start_s=50).
 // --backend osmesa,cpu_planar runs every scene with each renderer back-end and adds a table
@@ -192,6 +193,13 @@ struct BenchOptions {
   std::string write_dir;              ///< write events.txt, PNGs, imu.txt here (must not exist)
 };
 
+/// True if one of the --set overrides is `key=...`.
+bool setsKey(const std::vector<std::string>& sets, const std::string& key) {
+  for (const std::string& kv : sets)
+    if (kv.rfind(key + "=", 0) == 0) return true;
+  return false;
+}
+
 int runBench(const BenchOptions& o) {
   namespace fs = std::filesystem;
   const std::vector<std::string>& scenes = o.scenes;
@@ -246,7 +254,8 @@ int runBench(const BenchOptions& o) {
       for (const std::string& variant : o.variants) {
       sim::SceneConfig s = base;
       resizeCamera(&s, w, h);
-      s.renderer.lp_num_threads = 0;  // llvmpipe rasterises in the thread that renders
+      // llvmpipe rasterises in the thread that renders, unless --set chooses a thread count
+      if (!setsKey(sets, "renderer.lp_num_threads")) s.renderer.lp_num_threads = 0;
       s.renderer.backend = sim::rendererBackendFromName(backend);
       const bool plain = variant == "plain";
       if (plain) s.renderer.footprint_mask = false;  // the plain reference: every pixel shaded
