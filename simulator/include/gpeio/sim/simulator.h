@@ -30,7 +30,8 @@ struct SimulationOptions {
   bool render = true;         ///< false: IMU + ground truth + landmarks + ideal tracks only
   const std::atomic<bool>* cancel = nullptr;  ///< polled; when it becomes true run() stops
   /// Samples a second thread may render ahead of the event generation (0: everything in the
-  /// calling thread). The outputs do not depend on it. Used only when the scene's
+  /// calling thread). The calling thread then resamples the renders and renders the APS frames
+  /// with a second renderer. The outputs do not depend on it. Used only when the scene's
   /// sampling.max_log_change is 0 (otherwise the next sample time needs the last event pass).
   int render_ahead = 4;
 };
@@ -71,8 +72,9 @@ struct SimulationStageCpu {
 };
 
 /// Time breakdown of the run, for `gpeio bench-sim`. The wall fields use the steady clock;
-/// with render_ahead the render side (render, sampling, frames) and the event side (events,
-/// sink) run in two threads, so their wall times overlap and may sum to more than the loop.
+/// with render_ahead the render side (sample renders, sampling) and the event side (resampling,
+/// frames, events, sink) run in two threads, so their wall times overlap and may sum to more
+/// than the loop.
 struct SimulationTimings {
   double render_s = 0;    ///< Renderer::render for event samples (draw + readback + remap)
   double draw_s = 0, readback_s = 0, remap_s = 0;  ///< its stages (all renders incl. frames)
