@@ -5,8 +5,9 @@
 // measured in the same process is one log pass over an image of the same size (the events
 // helper's benchmarkEventStep baseline), so "x baseline" is machine-independent. On a loaded
 // machine wall time is inflated; "RTF (CPU)" divides by the process CPU time of the run
-// instead (all threads; llvmpipe rasterises in the thread that renders, lp_num_threads = 0),
-// the figure a quiet machine with one core would show. Further tables split the CPU per stage
+// instead (all threads; llvmpipe rasterises in the thread that renders, lp_num_threads = 0,
+// unless --set renderer.lp_num_threads=N asks for rasteriser threads), the figure a quiet
+// machine with one core would show. Further tables split the CPU per stage
 // (thread CPU time, SimulationTimings::cpu) and the render loop's wall time per stage; --set
 // moves e.g. a replay to its fast part (trajectory.start_s=50).
 // --backend osmesa,cpu_planar runs every scene with each renderer back-end and adds a table
@@ -16,6 +17,7 @@
 // ahead, footprint stencil); --baseline BINARY first runs another gpeio's bench-sim with the
 // same scenes and prints the before/after ratios; --write-dir also writes events.txt, the
 // frame PNGs and imu.txt, so their formatting and encoding are in the per-stage CPU table.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -191,6 +193,13 @@ struct BenchOptions {
   std::string write_dir;              ///< write events.txt, PNGs, imu.txt here (must not exist)
 };
 
+/// True if one of the --set overrides is `key=...`.
+bool setsKey(const std::vector<std::string>& sets, const std::string& key) {
+  for (const std::string& kv : sets)
+    if (kv.rfind(key + "=", 0) == 0) return true;
+  return false;
+}
+
 int runBench(const BenchOptions& o) {
   namespace fs = std::filesystem;
   const std::vector<std::string>& scenes = o.scenes;
@@ -245,7 +254,8 @@ int runBench(const BenchOptions& o) {
       for (const std::string& variant : o.variants) {
       sim::SceneConfig s = base;
       resizeCamera(&s, w, h);
-      s.renderer.lp_num_threads = 0;  // llvmpipe rasterises in the thread that renders
+      // llvmpipe rasterises in the thread that renders, unless --set chooses a thread count
+      if (!setsKey(sets, "renderer.lp_num_threads")) s.renderer.lp_num_threads = 0;
       s.renderer.backend = sim::rendererBackendFromName(backend);
       const bool plain = variant == "plain";
       if (plain) s.renderer.footprint_mask = false;  // the plain reference: every pixel shaded
@@ -343,6 +353,19 @@ int runBench(const BenchOptions& o) {
         << std::setprecision(1) << (r.cpu_s > 0 ? 100.0 * v / r.cpu_s : 0) << " %)";
     }
     t << " | " << std::setprecision(2) << sum << " / " << r.cpu_s << " |\n";
+  }
+  // The two sides of the render loop (render thread / event thread with render_ahead): the
+  // larger bounds the wall time of the loop when each has a core of its own.
+  t << "\n| scene | backend | resolution | variant | render side CPU ms/sample | event side CPU "
+       "ms/sample | 2-core bound RTF (loop) |\n"
+    << "|---|---|---|---|---|---|---|\n";
+  for (const Row& r : rows) {
+    const double n = r.renders > 0 ? double(r.renders) : 1.0;
+    const double side = std::max(r.tm.render_side_cpu_s, r.tm.event_side_cpu_s);
+    t << "| " << r.scene << " | " << r.backend << " | " << r.w << "x" << r.h << " | " << r.variant
+      << " | " << std::fixed << std::setprecision(3) << 1e3 * r.tm.render_side_cpu_s / n << " | "
+      << 1e3 * r.tm.event_side_cpu_s / n << " | " << std::setprecision(2)
+      << (side > 0 ? r.sim_s / side : 0) << " |\n";
   }
   if (!baseline.empty()) {
     t << "\n| scene | backend | resolution | variant | baseline wall s | wall s | wall ratio | "

@@ -3,10 +3,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <condition_variable>
 #include <ctime>
 #include <exception>
-#include <mutex>
 #include <thread>
 #include <filesystem>
 #include <cmath>
@@ -16,6 +14,7 @@
 #include "gpeio/sim/event_sim.h"
 #include "gpeio/sim/renderer.h"
 #include "gpeio/sim/sampling.h"
+#include "sample_ring.h"
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -37,81 +36,17 @@ double threadCpuNow() {
   return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 
-/// One event sample handed from the render side to the event side.
+/// One event sample handed from the render side to the event side. The resampling of the
+/// renders into the output image (Renderer::resolve) is left to the event side, which has
+/// the lighter load, so the render side (the bound of the wall time) is shorter.
 struct RenderedSample {
   Timestamp t_prev = 0, t = 0;   // the interval the sample ends (t == t0: the first render)
-  ImageF intensity;
-  std::vector<ApsFrame> frames;  // APS frames due before this sample (faults applied)
-  std::uint64_t renders = 0, frame_count = 0;  // totals up to this sample
+  DeferredIntensity raw;         // the sample's render, not yet resolved
+  ImageF intensity;              // raw resolved (event side)
+  std::uint64_t renders = 0;     // event-sample renders up to this one
 };
 
-/// Bounded FIFO of reused sample slots between one render thread and one event thread. The
-/// event side takes the samples in the order they were rendered, so the outputs do not
-/// depend on the timing of the two threads.
-class SampleRing {
- public:
-  explicit SampleRing(std::size_t n) : slots_(n) {}
-  /// Render side: a free slot to fill (waits), or nullptr once stop() was called.
-  RenderedSample* beginWrite() {
-    std::unique_lock<std::mutex> lock(m_);
-    cv_.wait(lock, [&] { return stopped_ || tail_ - head_ < slots_.size(); });
-    return stopped_ ? nullptr : &slots_[tail_ % slots_.size()];
-  }
-  void endWrite() {
-    {
-      std::lock_guard<std::mutex> lock(m_);
-      ++tail_;
-    }
-    cv_.notify_all();
-  }
-  /// Event side: the next sample (waits, adding the wait to *wait_s), or nullptr when the
-  /// render side has finished and everything was taken.
-  RenderedSample* beginRead(double* wait_s) {
-    std::unique_lock<std::mutex> lock(m_);
-    if (head_ == tail_ && !finished_) {
-      const Clock::time_point w0 = Clock::now();
-      cv_.wait(lock, [&] { return finished_ || head_ < tail_; });
-      *wait_s += seconds(w0, Clock::now());
-    }
-    return head_ < tail_ ? &slots_[head_ % slots_.size()] : nullptr;
-  }
-  void endRead() {
-    {
-      std::lock_guard<std::mutex> lock(m_);
-      ++head_;
-    }
-    cv_.notify_all();
-  }
-  /// Render side done (error: what it threw, or null).
-  void finish(std::exception_ptr error) {
-    {
-      std::lock_guard<std::mutex> lock(m_);
-      finished_ = true;
-      error_ = error;
-    }
-    cv_.notify_all();
-  }
-  /// Event side done: the render side stops at its next slot.
-  void stop() {
-    {
-      std::lock_guard<std::mutex> lock(m_);
-      stopped_ = true;
-    }
-    cv_.notify_all();
-  }
-  std::exception_ptr error() {
-    std::lock_guard<std::mutex> lock(m_);
-    return error_;
-  }
-
- private:
-  std::mutex m_;
-  std::condition_variable cv_;
-  std::vector<RenderedSample> slots_;
-  std::size_t head_ = 0, tail_ = 0;  // samples taken / published
-  bool finished_ = false, stopped_ = false;
-  std::exception_ptr error_;
-};
+using SampleRing = detail::SampleRing<RenderedSample>;
 
 /// Bound of the image motion (px/s) of a static scene seen by a camera with twist (w_c, v_c)
 /// whose nearest visible depth is z_min (per grid point: the nearest depth of the 16 px cells
@@ -286,7 +221,8 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
                            SimulationSink* sink, SimulationOutput* out) {
   const CameraModel& cam = scene_.calib.camera;
   const Clock::time_point start = Clock::now();
-  // One renderer (one back-end) for event samples and APS frames alike.
+  // One back-end for event samples and APS frames alike (with render_ahead the event side
+  // renders the frames with a second renderer of the same back-end, see below).
   std::unique_ptr<Renderer> renderer;
   const double setup_u0 = threadCpuNow();
   const RendererBackend backend = selectRendererBackend(scene_.meshes, scene_.renderer);
@@ -315,17 +251,10 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
   }
   SimulationTimings render_tm, event_tm;  // written by the render side / the event side only
 
-  // Render side: sample times, APS frames, renders, in sample order.
-  NearestDepthGrid near, frame_near;  // near: of the last event sample, for the flow bound
+  // Render side: sample times and renders, in sample order.
+  NearestDepthGrid near;  // of the last event sample, for the flow bound
   near.cell = FlowBound::kStep;
-  frame_near.cell = FlowBound::kStep;
-  std::uint64_t renders = 0, frame_count = 0;
-  const RenderFn frame_render = [&](Timestamp t, ImageF& img) {
-    const Timestamp tc = std::clamp(t, traj_->startTime(), traj_->endTime());
-    // renderNearest: the same intensity as render() without the unused full depth remap
-    renderer->renderNearest(traj_->sample(tc).T_w_b * scene_.calib.T_b_c, img, &frame_near);
-    ++renders;
-  };
+  std::uint64_t renders = 0;
   const FlowBound flow_bound(cam);
   const double C = std::min(scene_.events.C_pos, scene_.events.C_neg);
   const Mat3 R_c_b = scene_.calib.T_b_c.so3().inverse().matrix();
@@ -343,7 +272,6 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
       if (!first && stopped()) return;
       RenderedSample* slot = acquire();
       if (!slot) return;
-      slot->frames.clear();
       const Clock::time_point c0 = Clock::now();
       const double u0 = threadCpuNow();
       Timestamp t_next = t0;
@@ -357,23 +285,8 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
         u1 = threadCpuNow();
         render_tm.sampling_s += seconds(c0, c1);
         render_tm.cpu.sampling_s += u1 - u0;
-        // APS frames whose mid-exposure time falls in (t, t_next] and whose exposure ends by
-        // t1; they are rendered separately, so the event samples are unaffected.
-        while (frames && frames->nextFrameTime() <= t_next &&
-               frames->nextFrameTime() + frames->config().exposure_ns / 2 <= t1) {
-          slot->frames.push_back(frames->captureNext(frame_render));
-          frame_faults.apply(&slot->frames.back());
-          ++frame_count;
-        }
-        const Clock::time_point c2 = Clock::now();
-        const double u2 = threadCpuNow();
-        render_tm.frames_s += seconds(c1, c2);
-        render_tm.cpu.frames_s += u2 - u1;
-        c1 = c2;
-        u1 = u2;
       }
-      renderer->renderNearest(traj_->sample(t_next).T_w_b * scene_.calib.T_b_c, slot->intensity,
-                              &near);
+      renderer->renderDeferred(traj_->sample(t_next).T_w_b * scene_.calib.T_b_c, &slot->raw, &near);
       ++renders;
       if (!first) {
         render_tm.render_s += seconds(c1, Clock::now());
@@ -382,32 +295,71 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
       slot->t_prev = t;
       slot->t = t_next;
       slot->renders = renders;
-      slot->frame_count = frame_count;
       publish();
       last_dt = t_next - t;
       t = t_next;
     }
   };
 
-  // Event side: events (and the frames due before them) in sample order, to the sink.
+  // Event side: APS frames and events in sample order, to the sink. The frames' times do not
+  // depend on the sampling, so with render_ahead they are rendered here, by a second renderer
+  // of the same back-end (a renderer is used by one thread only; same scene, camera and
+  // config give the same images), which takes them off the render side, the wall-time bound.
+  std::unique_ptr<Renderer> own_frame_renderer;
+  Renderer* frame_renderer = ahead ? nullptr : renderer.get();
+  DeferredIntensity frame_raw;
+  std::uint64_t frame_renders = 0, frame_count = 0;
+  double frame_renderer_setup_s = 0;
+  const RenderFn frame_render = [&](Timestamp t, ImageF& img) {
+    const Timestamp tc = std::clamp(t, traj_->startTime(), traj_->endTime());
+    // no depth: a frame needs none
+    frame_renderer->renderDeferred(traj_->sample(tc).T_w_b * scene_.calib.T_b_c, &frame_raw, nullptr);
+    frame_renderer->resolve(&frame_raw, img);
+    ++frame_renders;
+  };
   std::vector<Event> batch;
   Clock::time_point last_report = Clock::now();
   const auto eventSide = [&](RenderedSample& s) {
-    out->num_renders = s.renders;
-    out->num_frames = s.frame_count;
     if (s.t == t0) {
+      out->num_renders = s.renders;
+      renderer->resolve(&s.raw, s.intensity);
       events.reset(t0, s.intensity);
       return;
     }
-    for (const ApsFrame& fr : s.frames) {
+    // APS frames whose mid-exposure time falls in (t_prev, t] and whose exposure ends by t1
+    while (frames && frames->nextFrameTime() <= s.t &&
+           frames->nextFrameTime() + frames->config().exposure_ns / 2 <= t1) {
+      if (!frame_renderer) {
+        const double w0 = threadCpuNow();
+        RendererConfig rc = scene_.renderer;
+        rc.backend = backend;
+        own_frame_renderer = makeRenderer(scene_.meshes, cam, rc);
+        frame_renderer = own_frame_renderer.get();
+        frame_renderer_setup_s = threadCpuNow() - w0;
+      }
+      const Clock::time_point e0 = Clock::now();
+      const double v0 = threadCpuNow();
+      ApsFrame fr = frames->captureNext(frame_render);
+      frame_faults.apply(&fr);
+      ++frame_count;
       const Clock::time_point f0 = Clock::now();
       const double u0 = threadCpuNow();
+      event_tm.frames_s += seconds(e0, f0);
+      event_tm.cpu.frames_s += u0 - v0;
       if (sink) sink->onFrame(fr);
       event_tm.sink_s += seconds(f0, Clock::now());
       event_tm.cpu.sink_frames_s += threadCpuNow() - u0;
     }
+    out->num_renders = s.renders + frame_renders;
+    out->num_frames = frame_count;
+    const Clock::time_point r0 = Clock::now();
+    const double v0 = threadCpuNow();
+    renderer->resolve(&s.raw, s.intensity);
     const Clock::time_point c2 = Clock::now();
     const double u2 = threadCpuNow();
+    event_tm.render_s += seconds(r0, c2);
+    event_tm.remap_s += seconds(r0, c2);
+    event_tm.cpu.render_s += u2 - v0;
     batch.clear();
     events.addSample(s.t, s.intensity, &batch);
     event_faults.apply(s.t_prev, s.t, &batch);
@@ -471,7 +423,7 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
   tm.cpu.imu_s = setup.imu_s;
   tm.cpu.groundtruth_s = setup.groundtruth_s;
   tm.cpu.tracks_s = setup.tracks_s;
-  tm.cpu.renderer_setup_s = renderer_setup_s;
+  tm.cpu.renderer_setup_s = renderer_setup_s + frame_renderer_setup_s;
   tm.events_s = event_tm.events_s;
   tm.sink_s = event_tm.sink_s;
   tm.wait_s = event_tm.wait_s;
@@ -479,10 +431,19 @@ void Simulator::renderLoop(Timestamp t0, Timestamp t1, const SimulationOptions& 
   tm.cpu.sink_events_s = event_tm.cpu.sink_events_s;
   tm.cpu.sink_frames_s = event_tm.cpu.sink_frames_s;
   tm.render_ahead = ahead;
+  // the event side's resolves count as render; the frames are all on the event side
+  tm.render_s += event_tm.render_s;
+  tm.frames_s = event_tm.frames_s;
+  tm.render_side_cpu_s = render_tm.cpu.render_s + render_tm.cpu.sampling_s;
+  tm.event_side_cpu_s = event_tm.cpu.render_s + event_tm.cpu.frames_s + event_tm.cpu.events_s +
+                        event_tm.cpu.sink_events_s + event_tm.cpu.sink_frames_s;
+  tm.cpu.render_s += event_tm.cpu.render_s;
+  tm.cpu.frames_s = event_tm.cpu.frames_s;
   const RenderTimings rt = renderer->timings();
-  tm.draw_s = rt.draw_s;
-  tm.readback_s = rt.readback_s;
-  tm.remap_s = rt.remap_s;
+  const RenderTimings ft = own_frame_renderer ? own_frame_renderer->timings() : RenderTimings();
+  tm.draw_s = rt.draw_s + ft.draw_s;
+  tm.readback_s = rt.readback_s + ft.readback_s;
+  tm.remap_s = rt.remap_s + ft.remap_s + event_tm.remap_s;
 }
 
 void writeFramePng(const std::string& path, const ImageF& image, bool overwrite) {
