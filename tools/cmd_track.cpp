@@ -47,6 +47,7 @@ struct TrackOpts {
   double min_parallax = -1;  ///< feature manager's release gate, px; < 0 = its default
   bool no_ransac = false;    ///< feature manager without its epipolar RANSAC gate
   int threads = 1, viz_frames = 6;
+  int update_every = -1;  ///< tracker update_every_n_events; < 0 = its default
   double viz_tail_s = 0.3;
   double contrast_hint = 0.3;
   std::string solver = "linear";
@@ -132,6 +133,7 @@ int runTrack(const TrackOpts& o) {
   frontend::PipelineConfig pc;
   pc.tracker.num_threads = std::max(1, o.threads);
   pc.tracker.contrast_hint = o.contrast_hint;
+  if (o.update_every > 0) pc.tracker.update_every_n_events = o.update_every;
   if (o.solver == "exact") pc.tracker.solver = frontend::PatchSolver::GaussNewton;
   else if (o.solver == "ceres") pc.tracker.solver = frontend::PatchSolver::Ceres;
   else if (o.solver != "linear")
@@ -346,6 +348,10 @@ void registerTrack(CLI::App& app, std::shared_ptr<CommandResult> result) {
                   "Tracker contrast_hint: the sensor's contrast threshold C if known (0.3, the "
                   "simulated scenes' C; 1.0 = rpg_eklt batch sizes, 3x fewer events per batch)")
       ->check(finiteIn(0, 10, true));
+  cmd->add_option("--update-every", o->update_every,
+                  "Tracker: update each feature every N of its events (update_every_n_events, " +
+                      std::to_string(frontend::TrackerConfig{}.update_every_n_events) + ")")
+      ->check(finiteIn(1, 1e6));
   cmd->add_option("--solver", o->solver,
                   "Patch solver: linear (cached linearised model, default), exact (LM on the "
                   "exact cost), ceres");
