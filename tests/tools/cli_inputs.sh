@@ -36,6 +36,8 @@ refuse "eval --t-offset nan" "--t-offset" "'nan'" -- \
   "$gpeio" eval --gt "$scene" --est "$scene" --t-offset nan
 refuse "track --threads 0" "--threads" "'0'" -- \
   "$gpeio" track --dataset "$tmp/none" --out "$tmp/o" --threads 0
+refuse "track --update-every 0" "--update-every" "'0'" "[1, 1e+06]" -- \
+  "$gpeio" track --dataset "$tmp/none" --out "$tmp/o" --update-every 0
 refuse "demo --duration nan" "--duration" "'nan'" -- "$gpeio" demo --out "$tmp/d" --duration nan
 
 # One ground-truth value of 1e308: refused by the reader, naming the file and line.

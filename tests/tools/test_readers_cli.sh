@@ -65,6 +65,12 @@ long="$(awk '!/^#/ { n[$2]++; if (!($2 in t0)) t0[$2] = $1; t1[$2] = $1 }
              END { k = 0; for (f in n) if (n[f] >= 8 && t1[f] - t0[f] >= 50000000) k++; print k }' \
         "$tmp/relaxed/tracks.txt" 2>/dev/null)"
 [ "${long:-0}" -ge 10 ] || { bad "track gave ${long:-no} tracks of >= 8 observations over >= 50 ms, expected >= 10"; cat "$tmp/relaxed.log"; }
+# --update-every sets the tracker's update interval: every 10 events gives more updates.
+"$gpeio" track --dataset "$file" --calib "$tmp/davis346_nominal.yaml" --out "$tmp/every10" \
+  --min-parallax 0 --no-ransac --update-every 10 >"$tmp/every10.log" 2>&1 || { bad "track --update-every 10 failed:"; cat "$tmp/every10.log"; }
+u_def="$(grep -o '[0-9]* updates' "$tmp/relaxed.log" | cut -d' ' -f1)"
+u_10="$(grep -o '[0-9]* updates' "$tmp/every10.log" | cut -d' ' -f1)"
+[ "${u_10:-0}" -gt "${u_def:-0}" ] || bad "track --update-every 10 gave ${u_10:-no} updates, the default ${u_def:-no}: expected more"
 
 out="$("$gpeio" inspect "$file" 2>&1)" || { bad "inspect exited non-zero:"; echo "$out"; }
 grep -q "as a dataset" <<<"$out" || { bad "inspect does not show the dataset view:"; echo "$out"; }

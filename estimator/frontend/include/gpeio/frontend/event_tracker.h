@@ -110,7 +110,7 @@ struct TrackerConfig {
   double displacement_px = 0.6;   ///< d of the adaptive batch size; rpg_eklt 0.6
   double contrast_hint = 1.0;     ///< divides ||d grad L . v||_1 (1 = rpg_eklt, which does not divide)
   int min_batch_size = 5;         ///< lower clamp of N_e (rpg_eklt 5)
-  int update_every_n_events = 40; ///< rpg_eklt 20; 40 halves the updates, accuracy kept (reports/pipeline/bench_pipeline.md)
+  int update_every_n_events = 20; ///< rpg_eklt effective value (see research note 2.2)
   double quality_threshold = 0.6; ///< eklt.conf tracking_quality
   int max_corners = 100;          ///< features alive after a detection
   int min_corners = 60;           ///< re-detect on a frame when fewer are alive (0: first frame only)
