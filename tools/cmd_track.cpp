@@ -2,11 +2,12 @@
 // Runs the front-end alone (frontend::Pipeline: detection on the dataset's frames,
 // event-by-event tracking, feature manager) over a recording opened with io::openDataset (ECD
 // folder, AEDAT4, ROS1 bag, MVSEC HDF5) and writes the pushed tracks
-// to DIR2/tracks.txt (shared_specs item 2; measured, distorted pixels), optionally PNGs of a
-// few frames with the recent track tails in DIR2/viz/. Events are streamed (memory flat);
-// observations are kept in a reorder buffer only until Pipeline::outputTimeBound() allows
-// writing them in time order. Output goes to tracks.txt.partial first and is renamed at the
-// end; Ctrl-C stops cleanly (the partial file stays, exit 130). Progress on stderr.
+// to DIR2/tracks.txt (the feature-track file of README.md; measured, distorted pixels),
+// optionally PNGs of a few frames with the recent track tails in DIR2/viz/. Events are
+// streamed (memory flat); observations are kept in a reorder buffer only until
+// Pipeline::outputTimeBound() allows writing them in time order. Output goes to
+// tracks.txt.partial first and is renamed at the end; Ctrl-C stops cleanly (the partial
+// file stays, exit 130). Progress on stderr.
 // A recording without frames (e.g. the real ECD slices, events only) or without a camera
 // calibration (and no --calib) is refused with a message naming what is missing (exit 2).
 #include <algorithm>

@@ -86,7 +86,7 @@ struct TrajectoryConfig {
   SE3d T_w_rec;                     ///< world <- recording frame
 };
 
-/// Ideal feature tracks (shared_specs item 2) generated from the ground truth.
+/// Ideal feature tracks (the feature-track file of README.md) generated from the ground truth.
 struct IdealTracksConfig {
   int num_landmarks = 200;       ///< landmarks sampled on visible surfaces
   double pixel_sigma = 0.5;      ///< Gaussian pixel noise of each observation, px

@@ -1,4 +1,4 @@
-// Feature-track text file (shared_specs item 2), namespace gpeio::io:
+// Feature-track text file (format: README.md, "Feature-track files"), namespace gpeio::io:
 //   line 1: `# gpeio tracks v1`; then optional '#' comment lines (and blank lines);
 //   then one observation per line `t_ns feature_id u v` (t_ns integer ns, feature_id
 //   integer >= 0, u v distorted pixel coordinates, finite decimals), t_ns non-decreasing.
