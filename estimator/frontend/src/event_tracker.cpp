@@ -193,12 +193,17 @@ struct EventTracker::Impl {
     return true;
   }
 
+  /// The live features' positions, in id order (the same for any thread count).
+  std::vector<std::pair<std::int64_t, Eigen::Vector2d>> livePositions() const {
+    std::vector<std::pair<std::int64_t, Eigen::Vector2d>> pos;
+    for (const auto& w : workers)
+      w->forEachAlive([&](const detail::TrackedFeature& f) { pos.push_back({f.id, f.c}); });
+    std::sort(pos.begin(), pos.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    return pos;
+  }
+
   void takeSnapshot(Timestamp t_ns) {
-    Snapshot s;
-    s.t_ns = t_ns;
-    for (const auto& w : workers) w->forEachAlive([&](const detail::TrackedFeature& f) { s.pos.push_back({f.id, f.c}); });
-    std::sort(s.pos.begin(), s.pos.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    snapshots.push_back(std::move(s));
+    snapshots.push_back({t_ns, livePositions()});
     const Timestamp keep_ns = Timestamp(cfg.reid.keep_s * 1e9);
     // The oldest kept snapshot must precede every banked loss (at most keep_s old).
     while (snapshots.size() > 1 && t_ns - snapshots[1].t_ns > keep_ns) snapshots.pop_front();
@@ -223,9 +228,7 @@ struct EventTracker::Impl {
     };
     std::vector<Pair> pairs;
     const double r2 = rc.search_radius_px * rc.search_radius_px;
-    std::vector<std::pair<std::int64_t, Eigen::Vector2d>> now;
-    for (const auto& w : workers) w->forEachAlive([&](const detail::TrackedFeature& f) { now.push_back({f.id, f.c}); });
-    std::sort(now.begin(), now.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    const std::vector<std::pair<std::int64_t, Eigen::Vector2d>> now = livePositions();
     for (size_t b = 0; b < bank.size(); ++b) {
       Eigen::Vector2d pred;
       if (!predictPosition(bank[b], now, &pred)) continue;
