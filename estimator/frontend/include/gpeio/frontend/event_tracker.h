@@ -124,7 +124,7 @@ struct TrackerConfig {
   double displacement_px = 0.6;   ///< d of the adaptive batch size; rpg_eklt 0.6
   double contrast_hint = 1.0;     ///< divides ||d grad L . v||_1 (1 = rpg_eklt, which does not divide)
   int min_batch_size = 5;         ///< lower clamp of N_e (rpg_eklt 5)
-  int update_every_n_events = 20; ///< rpg_eklt effective value (see research note 2.2)
+  int update_every_n_events = 20; ///< events between two patch updates of a feature (rpg_eklt's effective value)
   double quality_threshold = 0.6; ///< eklt.conf tracking_quality
   double border_margin_px = 2.0;  ///< lost when the centre is closer to the border (linear solver; the
                                   ///< others need the whole patch inside: patch_size / 2)
