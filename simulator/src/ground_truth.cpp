@@ -270,6 +270,7 @@ std::vector<FeatureObservation> generateIdealTracks(const Trajectory& traj,
         o.feature_id = lm.id;
         o.t_ns = t_obs;
         o.pixel = uv_obs + Eigen::Vector2d(du, dv);
+        if (!cam.inImage(o.pixel)) continue;  // the noise pushed it off the sensor: no pixel there
         try {
           o.normalized = cam.undistortToNormalized(o.pixel);
         } catch (const std::exception&) {

@@ -129,6 +129,25 @@ TEST(IdealTracks, ObservationsAreNoisyProjectionsWhileVisible) {
   EXPECT_NEAR(std::sqrt(s2 / (2 * noisy.size())), 0.5, 0.05);
 }
 
+TEST(IdealTracks, NoisyPixelsNeverLeaveTheImage) {
+  // The noise is added after the visibility check, so near the border a pixel can be pushed off
+  // the sensor; such an observation is not written (a track reader rejects it).
+  const CameraImuCalib calib = testCalib();
+  const auto traj = testTrajectory(calib);
+  const RayCaster geo(wall(3.0, 4.0));
+  IdealTracksConfig cfg;
+  cfg.num_landmarks = 200;
+  cfg.pixel_sigma = 3.0;
+  cfg.border_px = 0.0;
+  cfg.seed = 5;
+  const auto lms = sampleLandmarks(*traj, calib, geo, cfg, 0, 2 * kSToNs);
+  const auto obs = generateIdealTracks(*traj, calib, geo, lms, cfg, 0, 2 * kSToNs);
+  ASSERT_GT(obs.size(), 1000u);
+  for (const auto& o : obs)
+    ASSERT_TRUE(calib.camera.inImage(o.pixel)) << "feature " << o.feature_id << " at t " << o.t_ns
+                                               << " ns: pixel (" << o.pixel.transpose() << ")";
+}
+
 TEST(IdealTracks, OccludedLandmarksAreNotObserved) {
   const CameraImuCalib calib = testCalib();
   const auto traj = testTrajectory(calib);
