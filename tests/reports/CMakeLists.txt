@@ -1,6 +1,6 @@
 # Reports: regenerate.sh end to end (--smoke on whole_room: 2 runs of 3 s), the study files'
 # `report:` recipes, and the tree checks (paths named in markdown exist; PNGs few and small;
-# no absolute path of a machine in a committed file).
+# no absolute path of a machine in a committed file), and the front-end study scripts on small inputs.
 set(_py /usr/bin/python3)
 set(_t ${CMAKE_CURRENT_SOURCE_DIR}/test_reports.py)
 foreach(case
@@ -15,7 +15,9 @@ foreach(case
     TreeChecks.test_no_committed_file_holds_an_absolute_path_of_a_machine
     TreeChecks.test_a_machine_path_in_a_committed_file_is_named
     TreeChecks.test_committed_pngs_are_few_per_folder_and_small
-    TreeChecks.test_a_large_png_or_a_crowded_results_folder_is_named)
+    TreeChecks.test_a_large_png_or_a_crowded_results_folder_is_named
+    TrackScripts.test_a_revival_onto_another_point_is_counted_as_a_false_match
+    TrackScripts.test_track_reid_names_a_missing_input)
   string(REGEX REPLACE "^([A-Za-z]+)\\.test_" "\\1." _name ${case})
   string(TOLOWER "reports.${_name}" _name)
   add_test(NAME ${_name} COMMAND ${_py} ${_t} ${CMAKE_BINARY_DIR} ${case})

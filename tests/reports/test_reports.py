@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Tests of reports/regenerate.sh, the study files' `report:` recipes and the tree checks
-(tests/reports/check_report_paths.py, tests/reports/check_pngs.py).
+(tests/reports/check_report_paths.py, tests/reports/check_pngs.py) and reports/report/track_reid.py.
 
 Run by ctest (tests/reports/CMakeLists.txt) as
   /usr/bin/python3 test_reports.py BUILD_DIR TestCase.test_name
@@ -216,6 +216,39 @@ class TreeChecks(Base):
         self.assertIn("reports/frontend/big.png: 102408 bytes (at most 102400", p.stderr)
         self.assertIn("reports/results/s/: 4 PNGs (at most 3", p.stderr)
         self.assertIn("2 problems", p.stdout)
+
+
+class TrackScripts(Base):
+    """The front-end study scripts of reports/report on small hand-made inputs."""
+
+    def write_csv(self, path, header, rows):
+        with open(path, "w") as f:
+            f.write(",".join(header) + "\n")
+            f.writelines(",".join(str(x) for x in r) + "\n" for r in rows)
+
+    def test_a_revival_onto_another_point_is_counted_as_a_false_match(self):
+        d = os.path.join(self.tmp, "trk")
+        os.makedirs(d)
+        # Features 1 and 2 are revived at t = 1000 ns; feature 3 lives once. After its revival,
+        # feature 1 follows another point (4 px off the truth), feature 2 the same one.
+        self.write_csv(os.path.join(d, "track_lifecycle.csv"), ["feature_id", "first_t_ns"],
+                       [(1, 0), (1, 1000), (2, 0), (2, 1000), (3, 0)])
+        rows = []
+        for t in range(0, 2000, 100):
+            rows.append((1, t, 10.0 + (4.0 if t >= 1000 else 0.2), 20.0, 10.0, 20.0))
+            rows.append((2, t, 30.3, 40.0, 30.0, 40.0))
+            rows.append((3, t, 50.0, 60.0, 50.0, 60.0))
+        self.write_csv(os.path.join(d, "track_errors.csv"), ["feature_id", "t_ns", "u", "v", "u_gt", "v_gt"], rows)
+        p = run(["/usr/bin/python3", os.path.join(SRC, "reports", "report", "track_reid.py"), "--case", "sim", d])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        # 1 run, 2 revivals, 2 revived tracks, both with truth before and after, 1 false
+        self.assertIn("| sim | 1 | 2.0 | 2.0 | 2 | 1 (50.0 %) |", p.stdout)
+
+    def test_track_reid_names_a_missing_input(self):
+        p = run(["/usr/bin/python3", os.path.join(SRC, "reports", "report", "track_reid.py"),
+                 "--case", "sim", os.path.join(self.tmp, "absent")])
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("track_lifecycle.csv: missing", p.stderr)
 
 
 if __name__ == "__main__":
