@@ -153,8 +153,10 @@ bool PreintProjectionFactor::Evaluate(double const* const* p, double* residuals,
   const bool want = jacobians != nullptr;
   Mat6 JT, Jb;
   Eigen::Matrix<double, 6, 3> Jv;
-  const SE3d T_t = preintPose(pim_, g_, T_a, v_a, b, want ? &JT : nullptr, want ? &Jv : nullptr,
-                              want ? &Jb : nullptr);
+  // Only the Jacobians asked for (a fixed bias block, or the fixed-bias factor, asks none).
+  const SE3d T_t = preintPose(pim_, g_, T_a, v_a, b, want && jacobians[0] ? &JT : nullptr,
+                              want && jacobians[1] ? &Jv : nullptr,
+                              want && jacobians[2] ? &Jb : nullptr);
   Mat26 J_T;
   Mat23 J_l;
   if (!whitenedProjection(model_, T_t, l, xn_, W_, residuals, want ? &J_T : nullptr,
