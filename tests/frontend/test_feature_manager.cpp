@@ -1,6 +1,9 @@
 // Feature manager: parallax/length gates, smoothness gate, epipolar RANSAC on synthetic tracks.
 #include <gtest/gtest.h>
 
+#include <Eigen/SVD>
+
+#include <limits>
 #include <map>
 #include <random>
 #include <set>
@@ -145,6 +148,33 @@ TEST(FeatureManager, EightPointSatisfiesEpipolarConstraint) {
   E /= E.norm();
   EXPECT_LT(std::min((F - E).norm(), (F + E).norm()), 1e-6);
   EXPECT_FALSE(fundamentalEightPoint({x1.begin(), x1.begin() + 7}, {x2.begin(), x2.begin() + 7}, &F));
+}
+
+TEST(FeatureManager, MinimalSampleNullVectorIsTheSvdsToTheBit) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (int trial = 0; trial < 400; ++trial) {
+    Eigen::Matrix<double, 8, 9> A;
+    for (int i = 0; i < 8; ++i) {
+      // Rows of the epipolar design matrix b a^T, some exactly repeated (rank deficient),
+      // every fourth trial a generic matrix of mixed scales.
+      const Eigen::Vector3d a(U(rng), U(rng), 1), b(U(rng), U(rng), 1);
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) A(i, 3 * r + c) = trial % 4 == 3 ? U(rng) * (1 + 100 * c) : b[r] * a[c];
+      if (trial % 5 == 1 && i == 7) A.row(7) = A.row(2);
+    }
+    Eigen::Matrix<double, 9, 1> f;
+    ASSERT_TRUE(minimalSampleNullVector(A, &f));
+    const Eigen::JacobiSVD<Eigen::Matrix<double, 8, 9>> svd(A, Eigen::ComputeFullV);
+    const Eigen::Matrix<double, 9, 1> ref = svd.matrixV().col(8);
+    for (int k = 0; k < 9; ++k) ASSERT_EQ(f[k], ref[k]) << "trial " << trial << ", entry " << k;
+  }
+  Eigen::Matrix<double, 8, 9> Z = Eigen::Matrix<double, 8, 9>::Zero();
+  Eigen::Matrix<double, 9, 1> f;
+  ASSERT_TRUE(minimalSampleNullVector(Z, &f));
+  EXPECT_EQ(f, (Eigen::JacobiSVD<Eigen::Matrix<double, 8, 9>>(Z, Eigen::ComputeFullV).matrixV().col(8).eval()));
+  Z(3, 4) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(minimalSampleNullVector(Z, &f));
 }
 
 TEST(FeatureManager, RansacRejectsInconsistentTracks) {

@@ -1,5 +1,6 @@
 #include "gpeio/frontend/feature_manager.h"
 
+#include <Eigen/QR>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
@@ -15,6 +16,19 @@
 #include <unordered_map>
 
 namespace gpeio::frontend {
+
+bool minimalSampleNullVector(const Eigen::Matrix<double, 8, 9>& A, Eigen::Matrix<double, 9, 1>* f) {
+  // JacobiSVD's own steps up to its V = Q; its Jacobi sweeps never touch V's column 8.
+  double scale = A.cwiseAbs().maxCoeff<Eigen::PropagateNaN>();
+  if (!std::isfinite(scale)) return false;
+  if (scale == 0) scale = 1;
+  const Eigen::Matrix<double, 8, 9> As = A / scale;
+  const Eigen::Matrix<double, 9, 8> At = As.adjoint();
+  const Eigen::ColPivHouseholderQR<Eigen::Matrix<double, 9, 8>> qr(At);
+  const Eigen::Matrix<double, 9, 9> Q = qr.householderQ();
+  *f = Q.col(8);
+  return true;
+}
 
 bool fundamentalEightPoint(const std::vector<Eigen::Vector2d>& x1,
                            const std::vector<Eigen::Vector2d>& x2, Eigen::Matrix3d* F) {
@@ -33,24 +47,24 @@ bool fundamentalEightPoint(const std::vector<Eigen::Vector2d>& x1,
     return T;
   };
   const Eigen::Matrix3d T1 = normaliser(x1), T2 = normaliser(x2);
-  // Null vector of the n x 9 design matrix; fixed size (no heap) for the minimal sample of
-  // RANSAC, dynamic otherwise.
-  auto nullVector = [&](auto& A) -> Eigen::Matrix<double, 9, 1> {
+  auto design = [&](auto& A) {
     for (size_t i = 0; i < n; ++i) {
       const Eigen::Vector3d a = T1 * x1[i].homogeneous(), b = T2 * x2[i].homogeneous();
       for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c) A(Eigen::Index(i), 3 * r + c) = b[r] * a[c];
     }
-    Eigen::JacobiSVD<std::decay_t<decltype(A)>> svd(A, Eigen::ComputeFullV);
-    return svd.matrixV().col(8);
   };
+  // Null vector of the n x 9 design matrix: the last right singular vector.
   Eigen::Matrix<double, 9, 1> f;
   if (n == 8) {
-    Eigen::Matrix<double, 8, 9> A;
-    f = nullVector(A);
+    Eigen::Matrix<double, 8, 9> A;  // the minimal sample of RANSAC: fixed size, no heap
+    design(A);
+    if (!minimalSampleNullVector(A, &f)) return false;
   } else {
     Eigen::MatrixXd A(n, 9);
-    f = nullVector(A);
+    design(A);
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
+    f = svd.matrixV().col(8);
   }
   Eigen::Matrix3d Fn;
   Fn << f[0], f[1], f[2], f[3], f[4], f[5], f[6], f[7], f[8];

@@ -133,6 +133,9 @@ class FeatureManager {
 /// correspondences x2^T F x1 = 0. Returns false if degenerate.
 bool fundamentalEightPoint(const std::vector<Eigen::Vector2d>& x1,
                            const std::vector<Eigen::Vector2d>& x2, Eigen::Matrix3d* F);
+/// Null vector of an 8 x 9 design matrix: the last column of JacobiSVD's V, to the bit
+/// (README.md, "RANSAC's null vector"); false if A is not finite.
+bool minimalSampleNullVector(const Eigen::Matrix<double, 8, 9>& A, Eigen::Matrix<double, 9, 1>* f);
 /// Squared Sampson distance of a correspondence to F.
 double sampsonDistanceSq(const Eigen::Matrix3d& F, const Eigen::Vector2d& x1,
                          const Eigen::Vector2d& x2);
