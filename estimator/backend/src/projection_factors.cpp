@@ -1,5 +1,7 @@
 #include "gpeio/backend/projection_factors.h"
 
+#include <cstring>
+
 #include "gpeio/core/manifolds.h"
 
 namespace gpeio::backend {
@@ -87,16 +89,26 @@ bool CtProjectionFactor::Evaluate(double const* const* p, double* residuals,
   return true;
 }
 
-SE3d preintPose(const PreintegratedImu& pim, const Vec3& g, const SE3d& T_a, const Vec3& v_a,
-                const Vec6& bias_a, Mat6* J_T, Eigen::Matrix<double, 6, 3>* J_v, Mat6* J_b) {
+PreintBiasTerms preintBiasTerms(const PreintegratedImu& pim, const Vec6& bias_a) {
   const Vec3 b_a = bias_a.head<3>(), b_g = bias_a.tail<3>();
-  const Vec3 dbg = pim.dR_dbg() * (b_g - pim.b_g_lin);
-  const SO3d dRc = pim.dR * SO3d::exp(dbg);
-  const Vec3 dpc = pim.correctedPosition(b_a, b_g);
+  PreintBiasTerms t;
+  t.bias = bias_a;
+  t.dbg = pim.dR_dbg() * (b_g - pim.b_g_lin);
+  t.dRc = pim.dR * SO3d::exp(t.dbg);
+  t.dpc = pim.correctedPosition(b_a, b_g);
+  t.dRcT = t.dRc.matrix().transpose();
+  return t;
+}
+
+SE3d preintPose(const PreintegratedImu& pim, const PreintBiasTerms& bt, const Vec3& g,
+                const SE3d& T_a, const Vec3& v_a, Mat6* J_T, Eigen::Matrix<double, 6, 3>* J_v,
+                Mat6* J_b) {
+  const SO3d& dRc = bt.dRc;
+  const Vec3& dpc = bt.dpc;
   const double dt = pim.dt;
   const SO3d R_t = T_a.so3() * dRc;
   const Vec3 p_t = T_a.translation() + v_a * dt + 0.5 * dt * dt * g + T_a.so3() * dpc;
-  const Mat3 dRcT = dRc.matrix().transpose();
+  const Mat3& dRcT = bt.dRcT;
   if (J_T) {
     J_T->setZero();
     J_T->topLeftCorner<3, 3>() = dRcT;
@@ -111,9 +123,14 @@ SE3d preintPose(const PreintegratedImu& pim, const Vec3& g, const SE3d& T_a, con
     J_b->setZero();
     J_b->topLeftCorner<3, 3>() = dRcT * pim.dp_dba();
     J_b->topRightCorner<3, 3>() = dRcT * pim.dp_dbg();
-    J_b->bottomRightCorner<3, 3>() = SO3d::rightJacobian(dbg) * pim.dR_dbg();
+    J_b->bottomRightCorner<3, 3>() = SO3d::rightJacobian(bt.dbg) * pim.dR_dbg();
   }
   return SE3d(R_t, p_t);
+}
+
+SE3d preintPose(const PreintegratedImu& pim, const Vec3& g, const SE3d& T_a, const Vec3& v_a,
+                const Vec6& bias_a, Mat6* J_T, Eigen::Matrix<double, 6, 3>* J_v, Mat6* J_b) {
+  return preintPose(pim, preintBiasTerms(pim, bias_a), g, T_a, v_a, J_T, J_v, J_b);
 }
 
 Mat6 preintPoseCovariance(const PreintegratedImu& pim) {
@@ -153,8 +170,16 @@ bool PreintProjectionFactor::Evaluate(double const* const* p, double* residuals,
   const bool want = jacobians != nullptr;
   Mat6 JT, Jb;
   Eigen::Matrix<double, 6, 3> Jv;
+  PreintBiasTerms bt;
+  {
+    // The bias-corrected increments of the last bias seen, bit for bit (see the header).
+    std::lock_guard<std::mutex> lock(bias_mutex_);
+    if (!bias_terms_ || std::memcmp(bias_terms_->bias.data(), b.data(), sizeof(double) * 6) != 0)
+      bias_terms_ = preintBiasTerms(pim_, b);
+    bt = *bias_terms_;
+  }
   // Only the Jacobians asked for (a fixed bias block, or the fixed-bias factor, asks none).
-  const SE3d T_t = preintPose(pim_, g_, T_a, v_a, b, want && jacobians[0] ? &JT : nullptr,
+  const SE3d T_t = preintPose(pim_, bt, g_, T_a, v_a, want && jacobians[0] ? &JT : nullptr,
                               want && jacobians[1] ? &Jv : nullptr,
                               want && jacobians[2] ? &Jb : nullptr);
   Mat26 J_T;

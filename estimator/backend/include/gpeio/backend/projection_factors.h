@@ -69,6 +69,23 @@ class CtProjectionFactor final : public ceres::SizedCostFunction<2, 7, 6, 7, 6, 
   std::shared_ptr<WnoaSegmentCache> cache_;
 };
 
+/// The parts of preintPose that depend on the bias alone: the bias-corrected increments
+/// dR_c = dR Exp(dR_dbg (b_g - b_g_lin)) (with dbg = dR_dbg (b_g - b_g_lin) and dR_c^T) and
+/// dp_c, for `bias` = [b_a; b_g].
+struct PreintBiasTerms {
+  Vec6 bias = Vec6::Zero();  ///< the bias they were computed for
+  Vec3 dbg = Vec3::Zero();   ///< dR_dbg (b_g - b_g_lin)
+  SO3d dRc;                  ///< bias-corrected rotation increment
+  Vec3 dpc = Vec3::Zero();   ///< bias-corrected position increment
+  Mat3 dRcT = Mat3::Identity();  ///< dRc as a matrix, transposed
+};
+PreintBiasTerms preintBiasTerms(const PreintegratedImu& pim, const Vec6& bias_a);
+
+/// preintPose from bias terms computed before (the same arithmetic as from the bias).
+SE3d preintPose(const PreintegratedImu& pim, const PreintBiasTerms& bias_terms,
+                const Vec3& gravity_w, const SE3d& T_a, const Vec3& v_a, Mat6* J_T,
+                Eigen::Matrix<double, 6, 3>* J_v, Mat6* J_b);
+
 /// Pose at the query time from a knot state and preintegrated increments, with the tangent
 /// Jacobians of T(t) with respect to T_a (6x6), v_a (6x3) and bias [b_a; b_g] (6x6).
 SE3d preintPose(const PreintegratedImu& pim, const Vec3& gravity_w, const SE3d& T_a,
@@ -104,6 +121,11 @@ class PreintProjectionFactor final : public ceres::SizedCostFunction<2, 7, 3, 6,
   Vec3 g_;
   Eigen::Vector2d xn_;
   Eigen::Matrix2d W_;
+  // The bias terms of the last bias evaluated at, reused while the bias is bit-identical:
+  // the fixed-bias factor reads one bias through a whole solve, and Ceres evaluates an
+  // accepted point twice (its cost, then its Jacobians). Results are bit-identical.
+  mutable std::mutex bias_mutex_;
+  mutable std::optional<PreintBiasTerms> bias_terms_;
 };
 
 /// PreintProjectionFactor with the knot's bias read, not optimised: blocks T_a (7), v_a (3),
