@@ -88,7 +88,13 @@ void Estimator::addImu(const ImuSample& s) {
   imu_.push_back(s);
 }
 
-void Estimator::addObservation(const FeatureObservation& o) {
+void Estimator::addObservation(const FeatureObservation& o) { addObservation(o, false); }
+
+void Estimator::addUndistortedObservation(const FeatureObservation& o) {
+  addObservation(o, true);
+}
+
+void Estimator::addObservation(const FeatureObservation& o, bool undistorted) {
   if (!o.pixel.allFinite()) {
     std::ostringstream os;
     os << "observation of feature " << o.feature_id << " at t_ns=" << o.t_ns << " is not finite";
@@ -105,6 +111,10 @@ void Estimator::addObservation(const FeatureObservation& o) {
   const bool drop_first = cfg_.drop_first_track_obs > 0 ||
                           (cfg_.drop_first_track_obs < 0 && cfg_.obs_corr_share > 0);
   if (seen_features_.insert(o.feature_id).second && drop_first) return;
+  if (undistorted) {
+    pending_obs_.push_back(o);
+    return;
+  }
   FeatureObservation u = o;
   try {
     u.normalized = cfg_.calib.camera.undistortToNormalized(o.pixel);

@@ -15,6 +15,11 @@ namespace {
 // How often a thread waiting on the queue looks at the stop flags (a signal handler can set
 // them but cannot notify a condition variable).
 constexpr auto kPollPeriod = std::chrono::milliseconds(50);
+
+bool sameCamera(const CameraModel& a, const CameraModel& b) {
+  return a.width == b.width && a.height == b.height && a.fx == b.fx && a.fy == b.fy &&
+         a.cx == b.cx && a.cy == b.cy && a.distortion == b.distortion && a.dist == b.dist;
+}
 }  // namespace
 
 std::size_t VectorFeed::feedUpTo(Timestamp t, backend::Estimator& est) {
@@ -59,7 +64,8 @@ struct FrontendFeed::Queue {
 FrontendFeed::FrontendFeed(std::shared_ptr<const io::DatasetSource> source,
                            const CameraModel& camera, const FrontendStreamOptions& o,
                            std::size_t queue_bound, const std::atomic<bool>* stop)
-    : source_(std::move(source)), bound_(queue_bound), stop_(stop), q_(std::make_unique<Queue>()) {
+    : source_(std::move(source)), camera_(camera), bound_(queue_bound), stop_(stop),
+      q_(std::make_unique<Queue>()) {
   if (bound_ < 1) throw std::invalid_argument("queue_bound must be >= 1, got 0");
   thread_ = std::thread([this, camera, o] {
     Queue& queue = *q_;
@@ -94,6 +100,9 @@ std::size_t FrontendFeed::feedUpTo(Timestamp t, backend::Estimator& est) {
   Queue& queue = *q_;
   std::unique_lock<std::mutex> lk(queue.m);
   std::size_t n = 0;
+  // The front-end's feature manager undistorted every observation with camera_; the
+  // back-end reuses that when its camera is the same (the same arithmetic, done once).
+  const bool undistorted = sameCamera(camera_, est.config().calib.camera);
   // Returns only once every observation at or before t has been delivered, so what the
   // back-end gets does not depend on how fast the front-end thread runs. The queue is sorted
   // (each delivery is, and is later than the previous bound), so taking its head while
@@ -101,7 +110,8 @@ std::size_t FrontendFeed::feedUpTo(Timestamp t, backend::Estimator& est) {
   // bound).
   for (;;) {
     while (!queue.q.empty() && queue.q.front().t_ns <= t) {
-      est.addObservation(queue.q.front());
+      if (undistorted) est.addUndistortedObservation(queue.q.front());
+      else est.addObservation(queue.q.front());
       queue.q.pop_front();
       ++n;
     }

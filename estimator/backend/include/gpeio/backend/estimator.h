@@ -92,6 +92,10 @@ class Estimator {
   /// Observations must come in non-decreasing time. `pixel` is the measured (distorted) pixel;
   /// the estimator undistorts it with the configured camera.
   void addObservation(const FeatureObservation& o);
+  /// addObservation for an observation whose `normalized` is already
+  /// config().calib.camera.undistortToNormalized(pixel) (a front-end with the same camera
+  /// computed it): the same estimates without undistorting twice.
+  void addUndistortedObservation(const FeatureObservation& o);
   /// Ground-truth first state, used only with InitMode::GroundTruth.
   void setInitialState(const NavState& s);
   /// Diagnosis only: the true world points of the features, by feature id, in the frame of a
@@ -169,6 +173,7 @@ class Estimator {
   void attachObservations(const Interval& iv);
   void addProjection(Landmark& l, Observation& o);
   void tryTriangulate();
+  void addObservation(const FeatureObservation& o, bool undistorted);
   void addLandmarkToProblem(Landmark& l);
   void removeLandmark(std::int64_t key);
   void declareKnot(Marginalizer& m, Knot& k) const;

@@ -82,6 +82,7 @@ class FrontendFeed final : public ObservationFeed {
   bool stopped() const;
   void join();
   std::shared_ptr<const io::DatasetSource> source_;
+  CameraModel camera_;  ///< the front-end's camera (its observations are undistorted with it)
   const std::size_t bound_;
   const std::atomic<bool>* stop_;
   std::atomic<bool> quit_{false};
