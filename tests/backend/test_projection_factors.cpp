@@ -2,6 +2,7 @@
 // the SE(3) manifold (ceres::GradientChecker), and zero residual on exact data.
 #include <ceres/gradient_checker.h>
 
+#include <cmath>
 #include <iostream>
 #include <string>
 
@@ -185,6 +186,43 @@ TEST(ProjectionFactors, PreintFactorJacobiansAndExactResidual) {
   double r_moved[2];
   ASSERT_TRUE(fixed.Evaluate(pf, r_moved, nullptr));
   EXPECT_GT(std::hypot(r_moved[0] - r_fixed[0], r_moved[1] - r_fixed[1]), 1e-4);
+}
+
+TEST(ProjectionFactors, PreintFactorReusingItsBiasTermsIsBitIdenticalToAFreshOne) {
+  const test::TestMotion motion(1.0);
+  const ProjectionModel m = model();
+  const Vec3 b_a(0.02, -0.01, 0.03), b_g(0.003, -0.002, 0.001);
+  const auto imu = motion.imuSamples(0, fromSeconds(0.6), 1000.0, b_a, b_g);
+  Preintegrator pre(PreintegrationConfig{}, b_a, b_g);
+  pre.integrate(imu, fromSeconds(0.40), fromSeconds(0.45));
+  const PreintegratedImu pim = pre.at(fromSeconds(0.433));
+  const Vec3 g = test::TestMotion::gravity();
+  std::array<double, 7> Ta;
+  se3ToParams(motion.pose(0.40) * SE3d::exp(0.01 * Vec6::Ones()), Ta.data());
+  const Vec3 va = motion.velocity(0.40) + Vec3(0.1, -0.05, 0.02);
+  const Vec3 l = motion.pose(0.433) * (m.T_b_c * Vec3(-0.4, 0.1, 2.5));
+  const Eigen::Vector2d xn(0.01, -0.02);
+  Vec6 b1, b2;
+  b1 << b_a, b_g;
+  b2 = b1 + 0.01 * Vec6::Ones();
+  PreintProjectionFactor reused(m, pim, g, xn);
+  // The same bias again (cost then Jacobians, as Ceres evaluates an accepted point), another
+  // bias, a bias differing in one bit only, and the first again.
+  Vec6 b3 = b1;
+  b3[4] = std::nextafter(b3[4], 1.0);
+  for (const Vec6* b : {&b1, &b1, &b2, &b3, &b1}) {
+    const double* p[4] = {Ta.data(), va.data(), b->data(), l.data()};
+    PreintProjectionFactor fresh(m, pim, g, xn);
+    double r_a[2], r_b[2], ja[4][21], jb[4][21];
+    double* jac_a[4] = {ja[0], ja[1], ja[2], ja[3]};
+    double* jac_b[4] = {jb[0], jb[1], jb[2], jb[3]};
+    ASSERT_TRUE(reused.Evaluate(p, r_a, jac_a));
+    ASSERT_TRUE(fresh.Evaluate(p, r_b, jac_b));
+    for (int i = 0; i < 2; ++i) ASSERT_EQ(r_a[i], r_b[i]);
+    const int sizes[4] = {14, 6, 12, 6};
+    for (int k = 0; k < 4; ++k)
+      for (int i = 0; i < sizes[k]; ++i) ASSERT_EQ(ja[k][i], jb[k][i]) << "block " << k;
+  }
 }
 
 TEST(ProjectionFactors, DistortionWhiteningGivesDistortedPixelResiduals) {
