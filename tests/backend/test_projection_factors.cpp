@@ -123,15 +123,26 @@ TEST(ProjectionFactors, CtFactorWithSharedSegmentCacheIsBitIdentical) {
   EXPECT_TRUE(checker.Probe(p, 1e-6, &res)) << res.error_log;
 }
 
-TEST(ProjectionFactors, PreintFactorJacobiansAndExactResidual) {
-  const test::TestMotion motion(1.0);
+/// The test motion's IMU (biases b_a, b_g) preintegrated over [0.40 s, 0.45 s], at 0.433 s.
+struct PreintCase {
+  const test::TestMotion motion{1.0};
   const ProjectionModel m = model();
-  const Vec3 b_a(0.02, -0.01, 0.03), b_g(0.003, -0.002, 0.001);
-  const auto imu = motion.imuSamples(0, fromSeconds(0.6), 1000.0, b_a, b_g);
-  Preintegrator pre(PreintegrationConfig{}, b_a, b_g);
-  const Timestamp ta = fromSeconds(0.40), tb = fromSeconds(0.45), tau = fromSeconds(0.433);
-  pre.integrate(imu, ta, tb);
-  const PreintegratedImu pim = pre.at(tau);
+  const Vec3 b_a{0.02, -0.01, 0.03}, b_g{0.003, -0.002, 0.001};
+  PreintegratedImu pim;
+  PreintCase() {
+    const auto imu = motion.imuSamples(0, fromSeconds(0.6), 1000.0, b_a, b_g);
+    Preintegrator pre(PreintegrationConfig{}, b_a, b_g);
+    pre.integrate(imu, fromSeconds(0.40), fromSeconds(0.45));
+    pim = pre.at(fromSeconds(0.433));
+  }
+};
+
+TEST(ProjectionFactors, PreintFactorJacobiansAndExactResidual) {
+  const PreintCase c;
+  const test::TestMotion& motion = c.motion;
+  const ProjectionModel& m = c.m;
+  const Vec3 &b_a = c.b_a, &b_g = c.b_g;
+  const PreintegratedImu& pim = c.pim;
   std::array<double, 7> Ta;
   se3ToParams(motion.pose(0.40), Ta.data());
   Vec3 va = motion.velocity(0.40);
@@ -189,30 +200,24 @@ TEST(ProjectionFactors, PreintFactorJacobiansAndExactResidual) {
 }
 
 TEST(ProjectionFactors, PreintFactorReusingItsBiasTermsIsBitIdenticalToAFreshOne) {
-  const test::TestMotion motion(1.0);
-  const ProjectionModel m = model();
-  const Vec3 b_a(0.02, -0.01, 0.03), b_g(0.003, -0.002, 0.001);
-  const auto imu = motion.imuSamples(0, fromSeconds(0.6), 1000.0, b_a, b_g);
-  Preintegrator pre(PreintegrationConfig{}, b_a, b_g);
-  pre.integrate(imu, fromSeconds(0.40), fromSeconds(0.45));
-  const PreintegratedImu pim = pre.at(fromSeconds(0.433));
+  const PreintCase c;
   const Vec3 g = test::TestMotion::gravity();
   std::array<double, 7> Ta;
-  se3ToParams(motion.pose(0.40) * SE3d::exp(0.01 * Vec6::Ones()), Ta.data());
-  const Vec3 va = motion.velocity(0.40) + Vec3(0.1, -0.05, 0.02);
-  const Vec3 l = motion.pose(0.433) * (m.T_b_c * Vec3(-0.4, 0.1, 2.5));
+  se3ToParams(c.motion.pose(0.40) * SE3d::exp(0.01 * Vec6::Ones()), Ta.data());
+  const Vec3 va = c.motion.velocity(0.40) + Vec3(0.1, -0.05, 0.02);
+  const Vec3 l = c.motion.pose(0.433) * (c.m.T_b_c * Vec3(-0.4, 0.1, 2.5));
   const Eigen::Vector2d xn(0.01, -0.02);
   Vec6 b1, b2;
-  b1 << b_a, b_g;
+  b1 << c.b_a, c.b_g;
   b2 = b1 + 0.01 * Vec6::Ones();
-  PreintProjectionFactor reused(m, pim, g, xn);
+  PreintProjectionFactor reused(c.m, c.pim, g, xn);
   // The same bias again (cost then Jacobians, as Ceres evaluates an accepted point), another
   // bias, a bias differing in one bit only, and the first again.
   Vec6 b3 = b1;
   b3[4] = std::nextafter(b3[4], 1.0);
   for (const Vec6* b : {&b1, &b1, &b2, &b3, &b1}) {
     const double* p[4] = {Ta.data(), va.data(), b->data(), l.data()};
-    PreintProjectionFactor fresh(m, pim, g, xn);
+    PreintProjectionFactor fresh(c.m, c.pim, g, xn);
     double r_a[2], r_b[2], ja[4][21], jb[4][21];
     double* jac_a[4] = {ja[0], ja[1], ja[2], ja[3]};
     double* jac_b[4] = {jb[0], jb[1], jb[2], jb[3]};
