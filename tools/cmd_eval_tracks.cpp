@@ -19,11 +19,15 @@
 // simulator's ideal tracks (exact projections + N(0, sigma^2) pixel noise) score about
 // sigma sqrt(pi/2) (0.63 px at sigma 0.5) with the default anchor on every scene (test
 // frontend.eval_tracks_ideal). Writes DIR2/track_accuracy.json and prints a table.
+// --details also writes track_errors.csv (every later observation) and track_first_errors.csv
+// (each track's first observation against the point refined on the later ones alone, with the
+// true image velocity there): the first observation's own error, which the anchor hides.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -130,11 +134,14 @@ int runEvalTracks(const EvalTracksOpts& o) {
     a.t1 = ob.t_ns;
     a.obs.push_back(ob);
   }
-  std::unique_ptr<io::OutputFile> det;
+  std::unique_ptr<io::OutputFile> det, first;  ///< --details: later rows; each track's first row
   if (o.details) {
     fs::create_directories(out);
     det = std::make_unique<io::OutputFile>((out / "track_errors.csv").string());
     det->stream() << "feature_id,t_ns,age_s,u,v,u_gt,v_gt,depth_m\n";
+    first = std::make_unique<io::OutputFile>((out / "track_first_errors.csv").string());
+    first->stream() << "feature_id,t_ns,next_dt_s,later_obs,u,v,u_gt,v_gt,vu_gt,vv_gt,depth_m,"
+                       "later_mean_err_px\n";
   }
   const int half = o.anchor == "best" ? 2 : 0;  // grid of (2 half + 1)^2 pixels, 0.5 px apart
   for (auto& [id, a] : acc) {
@@ -150,26 +157,70 @@ int runEvalTracks(const EvalTracksOpts& o) {
       if (poseAt(a.obs[k].t_ns, &T)) later.emplace_back(&a.obs[k], T.inverse());
       else ++no_pose;
     }
+    // Cost of the surface point seen at pixel px at the first observation's time: the summed
+    // (capped) distance of its projections to the later observations. False: the ray misses.
+    auto pointCost = [&](const Eigen::Vector2d& px, Vec3* p_w, double* cost) {
+      const Vec3 dir = T_w_c0.so3() * cam.unprojectBearing(px);
+      double s = 0;
+      if (!caster.intersect(T_w_c0.translation(), dir, 1e-3, 1e3, &s)) return false;
+      *p_w = T_w_c0.translation() + s * dir;
+      *cost = 0;
+      for (const auto& [obs, T_c_w] : later) {
+        Eigen::Vector2d uv;
+        *cost += cam.project(T_c_w * *p_w, &uv) ? std::min((uv - obs->pixel).norm(), o.max_error_px)
+                                                : o.max_error_px;
+      }
+      return true;
+    };
     double best_cost = 1e300;
+    Eigen::Vector2d best_px = a.obs.front().pixel;
     for (int dy = -half; dy <= half; ++dy) {
       for (int dx = -half; dx <= half; ++dx) {
         const Eigen::Vector2d px = a.obs.front().pixel + 0.5 * Eigen::Vector2d(dx, dy);
-        const Vec3 dir = T_w_c0.so3() * cam.unprojectBearing(px);
-        double s = 0;
-        if (!caster.intersect(T_w_c0.translation(), dir, 1e-3, 1e3, &s)) continue;
-        const Vec3 p_w = T_w_c0.translation() + s * dir;
+        Vec3 p_w;
         double cost = 0;
-        for (const auto& [obs, T_c_w] : later) {
-          Eigen::Vector2d uv;
-          cost += cam.project(T_c_w * p_w, &uv) ? std::min((uv - obs->pixel).norm(), o.max_error_px)
-                                                : o.max_error_px;
-        }
-        if (cost < best_cost) best_cost = cost, a.p_w = p_w, a.valid = true;
+        if (!pointCost(px, &p_w, &cost)) continue;
+        if (cost < best_cost) best_cost = cost, a.p_w = p_w, a.valid = true, best_px = px;
       }
     }
     if (!a.valid) {
       ++no_hit;
       continue;
+    }
+    if (first && !later.empty()) {
+      // The first observation's own error: the point is refined on the later observations
+      // alone (pattern search from the best grid pixel down to 1/64 px), so the first
+      // observation does not fix it and its error is not quantised to the 0.5 px grid.
+      Vec3 p_ref = a.p_w;
+      for (double step = 0.25; step >= 1.0 / 64; step *= 0.5) {
+        for (bool moved = true; moved;) {
+          moved = false;
+          for (int k = 0; k < 8; ++k) {
+            static const int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1}, kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+            const Eigen::Vector2d px = best_px + step * Eigen::Vector2d(kDx[k], kDy[k]);
+            Vec3 p_w;
+            double cost = 0;
+            if (pointCost(px, &p_w, &cost) && cost < best_cost) {
+              best_cost = cost, best_px = px, p_ref = p_w, moved = true;
+            }
+          }
+        }
+      }
+      const FeatureObservation& o0 = a.obs.front();
+      const Vec3 p_c = T_w_c0.inverse() * p_ref;
+      // True image velocity at t0 (central difference over +-1 ms), px/s.
+      Eigen::Vector2d vel(std::nan(""), std::nan(""));
+      SE3d Tm, Tp;
+      Eigen::Vector2d um, up;
+      const Timestamp h_ns = 1000000;
+      if (poseAt(o0.t_ns - h_ns, &Tm) && poseAt(o0.t_ns + h_ns, &Tp) &&
+          cam.project(Tm.inverse() * p_ref, &um) && cam.project(Tp.inverse() * p_ref, &up))
+        vel = (up - um) / (2e-9 * double(h_ns));
+      // best_px is the refined point's projection at t0 (its ray was cast from there).
+      first->stream() << std::setprecision(10) << id << "," << o0.t_ns << "," << toSeconds(later.front().first->t_ns - o0.t_ns)
+                      << "," << later.size() << "," << o0.pixel.x() << "," << o0.pixel.y() << ","
+                      << best_px.x() << "," << best_px.y() << "," << vel.x() << "," << vel.y() << ","
+                      << p_c.z() << "," << best_cost / double(later.size()) << "\n";
     }
     for (const auto& [obs, T_c_w] : later) {
       Eigen::Vector2d uv;
@@ -192,6 +243,7 @@ int runEvalTracks(const EvalTracksOpts& o) {
     a.obs.shrink_to_fit();
   }
   if (det) det->commit();
+  if (first) first->commit();
   std::vector<double> life, track_mean;
   for (const auto& [id, a] : acc) {
     life.push_back(toSeconds(a.t1 - a.t0));
@@ -252,7 +304,8 @@ void registerEvalTracks(CLI::App& app, std::shared_ptr<CommandResult> result) {
   cmd->add_option("--out", o->out, "Output directory (track_accuracy.json)")->required();
   addCalibrationOptions(*cmd, o->calib);
   cmd->add_flag("--force", o->force, "Replace an existing track_accuracy.json");
-  cmd->add_flag("--details", o->details, "Also write per-observation errors (track_errors.csv)");
+  cmd->add_flag("--details", o->details, "Also write per-observation errors (track_errors.csv) and each track's first "
+                                    "observation's error (track_first_errors.csv)");
   cmd->add_option("--max-error", o->max_error_px, "Error counted as gross above this, px (20)")
       ->check(finiteIn(0, 1e6, true));
   cmd->callback([o, result] { result->exit_code = runEvalTracks(*o); });
