@@ -79,6 +79,41 @@ TEST(EventTracker, FollowsSubPixelTranslation) {
   }
 }
 
+// A texture accelerating from rest: the first batch after the birth frame spans a long time
+// while the event rate grows with the speed, so most of its events (and the position they
+// give) come late in it. A feature's first observation is stamped where that position holds:
+// along the motion it is no farther from the truth than the later observations are.
+TEST(EventTracker, StampsTheFirstObservationOfAnAcceleratingFeatureWhereItsPositionHolds) {
+  Scenario s = baseScenario();
+  s.duration_ns = 500'000'000;
+  SyntheticTexture tex(s.texture);
+  const Eigen::Vector2d dir = Eigen::Vector2d(1, 0.3).normalized();
+  const double accel = 60;  // px/s^2: 15 px/s after 0.25 s
+  auto shift = [&](Timestamp t_ns) { return 0.5 * accel * std::pow(1e-9 * double(t_ns), 2) * dir; };
+  const IntensityFn fn = [&](double x, double y, Timestamp t_ns) {
+    const Eigen::Vector2d X = Eigen::Vector2d(x, y) - shift(t_ns);
+    return tex.sample(X.x(), X.y());
+  };
+  const auto r = runScenario(s, baseConfig(), fn);
+  std::map<std::int64_t, int> seen;
+  double first_sum = 0, later_sum = 0;
+  int n_first = 0, n_later = 0;
+  for (const auto& u : r.updates) {
+    const FeatureState& b = r.births.at(u.feature_id);
+    const Eigen::Vector2d gt = b.birth_pixel - shift(b.birth_t_ns) + shift(u.t_ns);
+    const double along = (u.pixel - gt).dot(dir);
+    if (seen[u.feature_id]++ == 0) {
+      if (b.birth_t_ns == 0) first_sum += along, ++n_first;
+    } else if (u.t_ns < 400'000'000) {
+      later_sum += along, ++n_later;
+    }
+  }
+  ASSERT_GT(n_first, 30);
+  ASSERT_GT(n_later, 300);
+  const double first_mean = first_sum / n_first, later_mean = later_sum / n_later;
+  EXPECT_LT(std::abs(first_mean - later_mean), 0.15) << "first " << first_mean << " later " << later_mean;
+}
+
 TEST(EventTracker, FollowsRotationAndTranslation) {
   Scenario s = baseScenario();
   s.motion.velocity_px_s = Eigen::Vector2d(20, -10);

@@ -119,7 +119,7 @@ void TrackerWorker::kill(std::int64_t id, Timestamp t_ns) {
 }
 
 int TrackerWorker::buildPatch(const TrackedFeature& f, int n, Timestamp* t_first,
-                              Timestamp* t_last) {
+                              Timestamp* t_last, Timestamp* t_median) {
   const int P = cfg_.patch_size, Q = P + 1;
   const int m = int(std::min<size_t>(size_t(n), f.count));
   // Event pixels are integers, so every event of the batch has the same sub-pixel offset
@@ -159,6 +159,7 @@ int TrackerWorker::buildPatch(const TrackedFeature& f, int n, Timestamp* t_first
   if (m > 0) {
     *t_last = f.newest(0).t_ns;
     *t_first = f.newest(size_t(m - 1)).t_ns;
+    *t_median = f.newest(size_t(m / 2)).t_ns;
   }
   return used;
 }
@@ -178,8 +179,8 @@ PatchRect TrackerWorker::insideRect(const Eigen::Vector2d& c) const {
 bool TrackerWorker::update(int slot, std::uint64_t event_index, Timestamp trigger_t) {
   TrackedFeature& f = *slots_[slot];
   f.since_update = 0;
-  Timestamp t0 = trigger_t, t1 = trigger_t;
-  if (buildPatch(f, f.n_e, &t0, &t1) == 0) return false;
+  Timestamp t0 = trigger_t, t1 = trigger_t, t_med = trigger_t;
+  if (buildPatch(f, f.n_e, &t0, &t1, &t_med) == 0) return false;
   Eigen::Vector4d q(0, 0, f.theta, f.phi);
   PatchSolveResult res;
   const bool linear = cfg_.solver == PatchSolver::Linearized;
@@ -254,7 +255,19 @@ bool TrackerWorker::update(int slot, std::uint64_t event_index, Timestamp trigge
   f.c = c_new;
   const double n = cfg_.displacement_px * res.abs_a_sum / cfg_.contrast_hint;
   f.n_e = std::clamp(int(std::lround(n)), cfg_.min_batch_size, cfg_.batch_size);
-  Timestamp t_obs = t0 + (t1 - t0) / 2;
+  if (f.n_obs == 0 && !f.first_resolved) {
+    // The first solve started at the detector's integer corner, on all events since the birth
+    // frame, with a batch size guessed before the flow was known: solve once more from its
+    // result on the newest N_e events (N_e now adapted to the flow), and emit that one.
+    f.first_resolved = true;
+    regrid(slot);
+    update(slot, event_index, trigger_t);
+    return true;
+  }
+  // A track's first batch may span a change of speed (the birth of a track as the motion
+  // starts): half of its events, hence of the displacement they show, precede the median
+  // event, which the midpoint of the first and last event is at a constant rate only.
+  Timestamp t_obs = f.n_obs == 0 ? t_med : t0 + (t1 - t0) / 2;
   if (t_obs <= f.last_obs_t_ns) t_obs = f.last_obs_t_ns + 1;  // keep per-feature order strict
   {  // track velocity (frame verification predicts the position at the frame time with it)
     const double dt = double(t_obs - f.last_obs_t_ns) * 1e-9;

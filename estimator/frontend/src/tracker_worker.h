@@ -35,6 +35,7 @@ struct TrackedFeature {
   Eigen::Vector2d last_obs_c = Eigen::Vector2d::Zero();  ///< pixel of the last observation
   Eigen::Vector2d vel = Eigen::Vector2d::Zero();         ///< low-passed track velocity, px/s
   std::uint64_t n_obs = 0;                               ///< observations emitted
+  bool first_resolved = false;  ///< the first solve was repeated on a flow-adapted batch
   // Frame verification (tracker_verify.cpp). The birth patch stays the reference (so a track
   // sliding across an occlusion boundary keeps losing NCC); tmpl/c_ref (the event template)
   // may be re-anchored to a later frame.
@@ -108,7 +109,9 @@ class TrackerWorker {
   void remove(int slot, Timestamp t_ns, LossReason why);
   /// Returns true if the feature moved (needs regrid) or died.
   bool update(int slot, std::uint64_t event_index, Timestamp trigger_t);
-  int buildPatch(const TrackedFeature& f, int n, Timestamp* t_first, Timestamp* t_last);
+  /// t_median: the time of the batch's median event (half of its events are older).
+  int buildPatch(const TrackedFeature& f, int n, Timestamp* t_first, Timestamp* t_last,
+                 Timestamp* t_median);
   /// The patch pixels around centre c that lie inside the image (PatchRect() if all do).
   PatchRect insideRect(const Eigen::Vector2d& c) const;
 
