@@ -673,7 +673,7 @@ TEST(Estimator, RejectsBadInput) {
   }
 }
 
-// An event track's seed point biases the first visual solve (estimator/backend/README.md,
+// An event track's first observation is not used (estimator/backend/README.md,
 // "Observation model"): with drop_first_track_obs=1 a feature id's first observation never
 // enters the estimator, so moving it changes nothing; by default (-1) tracks with independent
 // errors (obs_corr_share 0, the simulator's) keep it.

@@ -191,7 +191,7 @@ std::vector<Setting> makeSettings() {
   t.push_back(GPEIO_INT("max_obs_per_interval", max_obs_per_interval,
                         "observations kept per feature and grid interval (spread in time)", 1, 1000000));
   t.push_back(GPEIO_INT("drop_first_track_obs", drop_first_track_obs,
-                        "1 = a feature id's first observation (a tracker's seed point) is not used, 0 = used, -1 = 1 when obs_corr_share > 0 (a tracker's errors)",
+                        "1 = a feature id's first observation (a tracker's first solve) is not used, 0 = used, -1 = 1 when obs_corr_share > 0 (a tracker's errors)",
                         -1, 1));
   t.push_back(GPEIO_NUM("obs_corr_share", obs_corr_share,
                         "correlation of two errors of one track (times exp(-dt / obs_corr_time_s)); 0: independent",

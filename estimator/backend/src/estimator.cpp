@@ -100,8 +100,8 @@ void Estimator::addObservation(const FeatureObservation& o) {
     throw std::invalid_argument(os.str());
   }
   last_obs_t_ns_ = o.t_ns;
-  // An event track's seed point (the detection) biases the first visual solve; independent
-  // (simulated) tracks have no seed (README "Observation model").
+  // Runs on event tracks are measured better without each track's first (most trusted) solve
+  // (README "Observation model"); independent (simulated) tracks keep theirs.
   const bool drop_first = cfg_.drop_first_track_obs > 0 ||
                           (cfg_.drop_first_track_obs < 0 && cfg_.obs_corr_share > 0);
   if (seen_features_.insert(o.feature_id).second && drop_first) return;
