@@ -7,6 +7,15 @@ times whose pixels are:
   exact  the truth (the projection of the surface point each track follows);
   iid    the truth plus independent N(0, sigma^2) noise per axis;
   bias   the truth plus one N(0, sigma^2) offset per track and axis;
+or the tracked pixels with only some of them replaced by the truth:
+  exact-gross      the observations whose error is above --threshold px;
+  exact-young      the observations of a track younger than --age s;
+  exact-unchecked  the observations before the track's first frame check (the first frame of
+                   --frames, a dataset's images.txt, after its first observation);
+  exact-doomed     every observation of a track (segment) that the front-end later dropped:
+                   its --lifecycle row (gpeio track --lifecycle) ends frame_mismatch,
+                   smoothness or epipolar;
+  debias           each track's mean error subtracted (its zero-mean part kept);
 or, keeping the tracked pixels, without some observations:
   drop-obs     the observations whose error is above --threshold px;
   drop-tracks  every track with an observation whose error is above --threshold px;
@@ -26,6 +35,7 @@ as tracked. Seeded (--seed), so the same inputs give the same file.
       --life-like T/tracks.txt --cap-like T/tracks.txt --out chopped_capped.txt
 """
 import argparse
+import bisect
 import collections
 import csv
 import math
@@ -38,13 +48,19 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--tracks", required=True, help="track file (gpeio tracks v1)")
     ap.add_argument("--errors", help="its track_errors.csv (gpeio eval-tracks --details); not for reshape")
-    ap.add_argument("--mode", choices=["exact", "iid", "bias", "drop-obs", "drop-tracks", "reshape"], required=True)
+    ap.add_argument("--mode", choices=["exact", "iid", "bias", "exact-gross", "exact-young", "exact-unchecked",
+                                       "exact-doomed", "debias", "drop-obs", "drop-tracks", "reshape"], required=True)
+    ap.add_argument("--age", type=float, help="s, exact-young: replace the observations younger than this")
+    ap.add_argument("--frames", help="exact-unchecked: the dataset's images.txt (frame times in s)")
+    ap.add_argument("--lifecycle", help="exact-doomed: track_lifecycle.csv of the same gpeio track run")
+    ap.add_argument("--drop-selected", action="store_true",
+                    help="exact-gross/-young/-unchecked/-doomed: drop the selected observations instead")
     ap.add_argument("--life", type=float, help="s, reshape: every piece's life")
     ap.add_argument("--life-like", help="reshape: draw each piece's life from this track file's track lives")
     ap.add_argument("--max-gap", type=float, default=1.5, help="s, reshape: a longer gap ends a piece (1.5)")
     ap.add_argument("--max-concurrent", type=int, default=0, help="reshape: at most N pieces alive (0: no cap)")
     ap.add_argument("--cap-like", help="reshape: cap at the median concurrency (0.1 s bins) of this track file")
-    ap.add_argument("--threshold", type=float, default=3.0, help="px, for the drop modes (3)")
+    ap.add_argument("--threshold", type=float, default=3.0, help="px, for the drop modes and exact-gross (3)")
     ap.add_argument("--sigma", type=float, default=0.26, help="px per axis for iid and bias (0.26)")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--image-size", type=int, nargs=2, metavar=("W", "H"),
@@ -59,18 +75,35 @@ def main():
         return reshape(a)
     if not a.errors:
         sys.exit(f"--mode {a.mode} needs --errors")
-    truth, bad_obs, bad_tracks = {}, set(), set()
+    if a.drop_selected and not a.mode.startswith("exact-"):
+        sys.exit(f"--drop-selected: only for exact-gross, exact-young, exact-unchecked, exact-doomed (got {a.mode})")
+    if a.mode == "exact-young" and not (a.age is not None and a.age > 0):
+        sys.exit(f"--mode exact-young needs --age S > 0 (got {a.age})")
+    if a.mode == "exact-unchecked" and not a.frames:
+        sys.exit("--mode exact-unchecked needs --frames IMAGES_TXT")
+    if a.mode == "exact-doomed" and not a.lifecycle:
+        sys.exit("--mode exact-doomed needs --lifecycle TRACK_LIFECYCLE_CSV")
+    truth, bad_obs, bad_tracks, ages = {}, set(), set(), {}
+    err_sum = collections.defaultdict(lambda: [0.0, 0.0, 0])  # per track: sum of e_u, e_v, count
     with open(a.errors) as f:
         for n, r in enumerate(csv.DictReader(f), 2):
             try:
                 key = (int(r["feature_id"]), int(r["t_ns"]))
                 truth[key] = (float(r["u_gt"]), float(r["v_gt"]))
-                err = math.hypot(float(r["u"]) - truth[key][0], float(r["v"]) - truth[key][1])
+                eu, ev = float(r["u"]) - truth[key][0], float(r["v"]) - truth[key][1]
+                ages[key] = float(r["age_s"])
             except (KeyError, ValueError):
                 sys.exit(f"{a.errors}:{n}: bad row")
-            if err > a.threshold:
+            if not (math.isfinite(eu) and math.isfinite(ev)):
+                sys.exit(f"{a.errors}:{n}: non-finite error ({eu}, {ev})")
+            acc = err_sum[key[0]]
+            acc[0] += eu
+            acc[1] += ev
+            acc[2] += 1
+            if math.hypot(eu, ev) > a.threshold:
                 bad_obs.add(key)
                 bad_tracks.add(key[0])
+    replace = select_replaced(a, truth, ages, bad_obs)
     rng = random.Random(a.seed)
     offsets = collections.defaultdict(lambda: (rng.gauss(0, a.sigma), rng.gauss(0, a.sigma)))
     replaced = kept = outside = 0
@@ -93,11 +126,19 @@ def main():
                     kept += 1
                 continue
             g = truth.get((fid, t))
-            if g is None:
+            if g is None or (replace is not None and (fid, t) not in replace):
                 fout.write(line)
                 kept += 1
                 continue
-            if a.mode == "exact":
+            if a.drop_selected:
+                replaced += 1
+                continue
+            if a.mode == "debias":
+                acc = err_sum[fid]
+                fout.write(f"{t} {fid} {float(p[2]) - acc[0] / acc[2]:.6f} {float(p[3]) - acc[1] / acc[2]:.6f}\n")
+                replaced += 1
+                continue
+            if a.mode == "exact" or a.mode.startswith("exact-"):
                 d = (0.0, 0.0)
             elif a.mode == "iid":
                 d = (rng.gauss(0, a.sigma), rng.gauss(0, a.sigma))
@@ -110,7 +151,55 @@ def main():
             fout.write(f"{t} {fid} {u:.6f} {v:.6f}\n")
             replaced += 1
     os.replace(tmp, a.out)
-    print(f"{a.out}: {replaced} observations {'dropped' if a.mode.startswith('drop') else 'replaced'} ({a.mode}), {kept} kept as tracked, {outside} outside the image dropped")
+    dropped = a.mode.startswith("drop") or a.drop_selected
+    print(f"{a.out}: {replaced} observations {'dropped' if dropped else 'replaced'} ({a.mode}), {kept} kept as tracked, {outside} outside the image dropped")
+
+
+def select_replaced(a, truth, ages, bad_obs):
+    """The (feature_id, t_ns) keys the partial modes replace by the truth; None: all of them."""
+    if a.mode == "exact-gross":
+        return bad_obs
+    if a.mode == "exact-young":
+        return {k for k, age in ages.items() if age < a.age}
+    if a.mode == "exact-unchecked":
+        frames = read_frame_times(a.frames)
+        first = {fid: s0 for fid, (s0, _s1) in spans(read_tracks(a.tracks)[1]).items()}
+        out = set()
+        for fid, t in truth:
+            i = bisect.bisect_right(frames, first[fid])
+            if i == len(frames) or t < frames[i]:
+                out.add((fid, t))
+        return out
+    if a.mode == "exact-doomed":
+        doomed = collections.defaultdict(list)  # id -> [(first, last)] of the dropped segments
+        with open(a.lifecycle) as f:
+            for n, r in enumerate(csv.DictReader(f), 2):
+                try:
+                    if r["end"] in ("frame_mismatch", "smoothness", "epipolar"):
+                        doomed[int(r["feature_id"])].append((int(r["first_t_ns"]), int(r["last_t_ns"])))
+                except (KeyError, ValueError):
+                    sys.exit(f"{a.lifecycle}:{n}: bad row (feature_id, first_t_ns, last_t_ns, end)")
+        return {(fid, t) for fid, t in truth if any(s0 <= t <= s1 for s0, s1 in doomed.get(fid, ()))}
+    return None
+
+
+def read_frame_times(path):
+    """Sorted frame times in ns of an images.txt (t in s, image path)."""
+    out = []
+    with open(path) as f:
+        for n, line in enumerate(f, 1):
+            if line.startswith("#") or not line.strip():
+                continue
+            try:
+                t = float(line.split()[0])
+            except (IndexError, ValueError):
+                sys.exit(f"{path}:{n}: bad row (t_s image_path)")
+            if not math.isfinite(t):
+                sys.exit(f"{path}:{n}: non-finite frame time {t}")
+            out.append(int(round(t * 1e9)))
+    if out != sorted(out):
+        sys.exit(f"{path}: frame times not sorted")
+    return out
 
 
 def read_tracks(path):

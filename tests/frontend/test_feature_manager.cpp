@@ -1,6 +1,7 @@
 // Feature manager: parallax/length gates, smoothness gate, epipolar RANSAC on synthetic tracks.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <map>
 #include <random>
 #include <set>
@@ -294,6 +295,122 @@ TEST(FeatureManager, RejectsABadRansacWindowByName) {
   cfg = FeatureManagerConfig();
   cfg.ransac_cover_fraction = 1.5;
   EXPECT_THROW(FeatureManager fm(cfg), std::invalid_argument);
+}
+
+// Gate 4: a released track (no RANSAC, no parallax gate) whose observations wait for frames.
+FeatureManagerConfig holdConfig() {
+  FeatureManagerConfig cfg;
+  cfg.ransac = false;
+  cfg.smoothness_check = false;
+  cfg.min_parallax_px = 0;
+  cfg.min_track_length = 1;
+  return cfg;
+}
+
+TEST(FeatureManager, HoldsObservationsUntilTheNextFrameCheck) {
+  FeatureManager fm(holdConfig());
+  fm.frameChecked(0);  // a frame-checking tracker feeds the manager
+  for (int i = 1; i <= 5; ++i) fm.add(obs(1, i * 1'000'000, 50 + i, 40));
+  EXPECT_TRUE(fm.takeReady().empty());
+  EXPECT_EQ(fm.oldestPendingTime(), 1'000'000);
+  fm.frameChecked(10'000'000);
+  EXPECT_EQ(countById(fm.takeReady())[1], 5);
+  EXPECT_EQ(fm.oldestPendingTime(), std::numeric_limits<Timestamp>::max());
+  EXPECT_EQ(fm.stats().observations_held, 5u);
+}
+
+TEST(FeatureManager, PushesAtOnceWithoutAFrameCheckingTracker) {
+  FeatureManager fm(holdConfig());
+  for (int i = 1; i <= 5; ++i) fm.add(obs(1, i * 1'000'000, 50 + i, 40));
+  EXPECT_EQ(countById(fm.takeReady())[1], 5);
+}
+
+TEST(FeatureManager, DropsTheHeldObservationsOfATrackTheFrameCheckDrops) {
+  FeatureManager fm(holdConfig());
+  fm.frameChecked(0);
+  for (int i = 1; i <= 5; ++i) fm.add(obs(1, i * 1'000'000, 50 + i, 40));
+  for (int i = 1; i <= 5; ++i) fm.add(obs(2, i * 1'000'000, 80 + i, 40));
+  fm.frameChecked(10'000'000);
+  EXPECT_EQ(fm.takeReady().size(), 10u);
+  for (int i = 11; i <= 15; ++i) fm.add(obs(1, i * 1'000'000, 50 + i, 40));
+  for (int i = 11; i <= 15; ++i) fm.add(obs(2, i * 1'000'000, 80 + i, 40));
+  fm.featureLost(1, LossReason::FrameMismatch);  // slid since the last check: never pushed
+  fm.featureLost(2, LossReason::LeftImage);      // not found wrong: pushed
+  const auto r = countById(fm.takeReady());
+  EXPECT_EQ(r.count(1), 0u);
+  EXPECT_EQ(r.at(2), 5);
+  EXPECT_EQ(fm.stats().observations_dropped_held, 5u);
+  fm.frameChecked(20'000'000);
+  EXPECT_TRUE(fm.takeReady().empty());
+}
+
+TEST(FeatureManager, DropsTheObservationsBeforeTheFirstCheckWhenAsked) {
+  FeatureManagerConfig cfg = holdConfig();
+  cfg.drop_before_first_check = true;
+  FeatureManager fm(cfg);
+  fm.frameChecked(0);
+  for (int i = 1; i <= 5; ++i) fm.add(obs(1, i * 1'000'000, 50 + i, 40));
+  fm.frameChecked(10'000'000);
+  EXPECT_TRUE(fm.takeReady().empty());
+  fm.add(obs(1, 11'000'000, 61, 40));
+  fm.frameChecked(20'000'000);
+  EXPECT_EQ(countById(fm.takeReady())[1], 1);
+  EXPECT_EQ(fm.stats().observations_dropped_unchecked, 5u);
+}
+
+TEST(FeatureManager, SpreadsAFrameCorrectionOverTheHeldObservations) {
+  FeatureManager fm(holdConfig());
+  fm.frameChecked(0);
+  for (int i = 1; i <= 5; ++i) fm.add(obs(3, i * 10'000'000, 50, 40));
+  // The check at 50 ms moved the track by (+2, -1) px: the first observation (the track's
+  // start) keeps its pixel, the later ones get (t - 10 ms) / 40 ms of the shift.
+  fm.frameChecked(50'000'000, {{3, Eigen::Vector2d(2, -1)}});
+  const auto r = fm.takeReady();
+  ASSERT_EQ(r.size(), 5u);
+  for (int i = 0; i < 5; ++i) {
+    const double w = std::min(1.0, i * 10.0 / 40.0);
+    EXPECT_NEAR(r[size_t(i)].pixel.x(), 50 + 2 * w, 1e-12) << i;
+    EXPECT_NEAR(r[size_t(i)].pixel.y(), 40 - w, 1e-12) << i;
+  }
+  // The next ones are spread from this check on.
+  fm.add(obs(3, 60'000'000, 52, 39));
+  fm.add(obs(3, 80'000'000, 52, 39));
+  fm.frameChecked(100'000'000, {{3, Eigen::Vector2d(1, 0)}});
+  const auto r2 = fm.takeReady();
+  ASSERT_EQ(r2.size(), 2u);
+  EXPECT_NEAR(r2[0].pixel.x(), 52.2, 1e-12);
+  EXPECT_NEAR(r2[1].pixel.x(), 52.6, 1e-12);
+}
+
+TEST(FeatureManager, PushesHeldObservationsUnverifiedWhenNoFrameComes) {
+  FeatureManagerConfig cfg = holdConfig();
+  cfg.max_hold_ns = 100'000'000;
+  FeatureManager fm(cfg);
+  fm.frameChecked(0);
+  for (int i = 1; i <= 30; ++i) fm.add(obs(1, i * 10'000'000, 50 + 0.1 * i, 40));
+  // Held: the last 100 ms (11 observations, 200-300 ms); older ones went on unverified.
+  EXPECT_EQ(countById(fm.takeReady())[1], 19);
+  EXPECT_EQ(fm.stats().observations_hold_expired, 19u);
+}
+
+TEST(FeatureManager, RejectsABadHoldSettingByName) {
+  FeatureManagerConfig cfg = holdConfig();
+  cfg.max_hold_ns = 0;
+  try {
+    FeatureManager fm(cfg);
+    FAIL() << "max_hold_ns = 0 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("max_hold_ns"), std::string::npos) << e.what();
+  }
+  cfg = holdConfig();
+  cfg.hold_until_frame_check = false;
+  cfg.drop_before_first_check = true;
+  try {
+    FeatureManager fm(cfg);
+    FAIL() << "drop_before_first_check without the hold accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("drop_before_first_check"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Which event observations cost the accuracy (reports/frontend/track_set.md, section 6): for each
+# partial oracle of track_oracle.py (only the gross errors, the young observations, the ones before
+# the first frame check, the tracks the front-end dropped later replaced by the truth; or each
+# track's bias removed) a track file per dataset from TRK/trk_SCENE_SEED (gpeio track --lifecycle
+# and eval-tracks --details), then the back-end on it (track_variants.sh, both twins, defaults)
+# into WORK/MODE. Existing outputs are reused. Prints the track_variants.sh table per mode.
+#   reports/report/track_oracle_parts.sh GPEIO TRK WORK "SEEDS" "SCENES" [MODE...]
+#   MODE: gross2 gross3 young50 young200 unchecked doomed debias (default: these), or
+#   unchecked-drop young50-drop doomed-drop (the selected observations dropped, not replaced)
+set -euo pipefail
+G="$1"; T="$2"; W="$3"; seeds="$4"; scenes="$5"; shift 5
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+modes=("$@")
+[ ${#modes[@]} -gt 0 ] || modes=(gross2 gross3 young50 young200 unchecked doomed debias)
+for mode in "${modes[@]}"; do
+  case $mode in
+    gross2) args=(--mode exact-gross --threshold 2);;
+    gross3) args=(--mode exact-gross --threshold 3);;
+    young50) args=(--mode exact-young --age 0.05);;
+    young200) args=(--mode exact-young --age 0.2);;
+    unchecked) args=(--mode exact-unchecked);;
+    doomed) args=(--mode exact-doomed);;
+    debias) args=(--mode debias);;
+    unchecked-drop) args=(--mode exact-unchecked --drop-selected);;
+    young50-drop) args=(--mode exact-young --age 0.05 --drop-selected);;
+    doomed-drop) args=(--mode exact-doomed --drop-selected);;
+    *) echo "track_oracle_parts.sh: unknown mode '$mode' (see the header)" >&2; exit 2;;
+  esac
+  for s in $scenes; do
+    for seed in $seeds; do
+      tag=${s}_$seed; d="$T/sim_$tag"; t="$T/trk_$tag"; o="$W/$mode/trk_$tag"
+      [ -f "$t/track_errors.csv" ] && [ -f "$t/track_lifecycle.csv" ] ||
+        { echo "track_oracle_parts.sh: $t needs track_errors.csv and track_lifecycle.csv" >&2; exit 2; }
+      size=$(sed -n 's/^ *resolution: *\[ *\([0-9]*\) *, *\([0-9]*\) *\].*/\1 \2/p' "$d/camera.yaml" | head -1)
+      [ -n "$size" ] || { echo "track_oracle_parts.sh: no 'resolution: [W, H]' in $d/camera.yaml" >&2; exit 2; }
+      mkdir -p "$o"
+      ln -sfn "$(readlink -f "$d")" "$W/$mode/sim_$tag"
+      [ -f "$o/tracks.txt" ] || /usr/bin/python3 "$here/track_oracle.py" --tracks "$t/tracks.txt" \
+          --errors "$t/track_errors.csv" --lifecycle "$t/track_lifecycle.csv" --frames "$d/images.txt" \
+          --image-size $size "${args[@]}" --out "$o/tracks.txt" > "$o.log"
+    done
+  done
+  "$here/track_variants.sh" "$G" "$W/$mode" "$mode"
+done
