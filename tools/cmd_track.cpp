@@ -50,7 +50,7 @@ struct TrackOpts {
   bool no_hold = false;        ///< FeatureManagerConfig::hold_until_frame_check off
   bool drop_unchecked = false; ///< FeatureManagerConfig::drop_before_first_check on
   bool drop_held = false;      ///< FeatureManagerConfig::keep_held_at_loss off
-  bool no_spread = false;      ///< FeatureManagerConfig::interpolate_corrections off
+  int spread_checks = -2;      ///< FeatureManagerConfig::spread_checks; -2 = its default
   int threads = 1, viz_frames = 6;
   int update_every = -1;  ///< tracker update_every_n_events; < 0 = its default
   double viz_tail_s = 0.3;
@@ -163,7 +163,7 @@ int runTrack(const TrackOpts& o) {
   pc.manager.hold_until_frame_check = !o.no_hold;
   pc.manager.drop_before_first_check = o.drop_unchecked;
   pc.manager.keep_held_at_loss = !o.drop_held;
-  pc.manager.interpolate_corrections = !o.no_spread;
+  if (o.spread_checks > -2) pc.manager.spread_checks = o.spread_checks;
   pc.record_tracks = o.lifecycle;
   frontend::Pipeline fe(cam, pc);
   std::unique_ptr<io::OutputFile> life;
@@ -370,9 +370,10 @@ void registerTrack(CLI::App& app, std::shared_ptr<CommandResult> result) {
                 "Push observations without waiting for the track's next frame check");
   cmd->add_flag("--drop-unchecked", o->drop_unchecked,
                 "Drop a track's observations before its first frame check");
-  cmd->add_flag("--no-spread-corrections", o->no_spread,
-                "Push held observations as tracked, without the frame check's correction spread "
-                "over them");
+  cmd->add_option("--spread-checks", o->spread_checks,
+                  "Spread the position correction of a track's first N frame checks over its held "
+                  "observations (1; 0 none, -1 every check)")
+      ->check(finiteIn(-1, 1e6));
   cmd->add_flag("--drop-held-at-loss", o->drop_held,
                 "Drop the unverified observations of a track lost other than by the frame check");
   cmd->add_option("--contrast-hint", o->contrast_hint,

@@ -359,7 +359,9 @@ TEST(FeatureManager, DropsTheObservationsBeforeTheFirstCheckWhenAsked) {
 }
 
 TEST(FeatureManager, SpreadsAFrameCorrectionOverTheHeldObservations) {
-  FeatureManager fm(holdConfig());
+  FeatureManagerConfig cfg = holdConfig();
+  cfg.spread_checks = -1;  // every check
+  FeatureManager fm(cfg);
   fm.frameChecked(0);
   for (int i = 1; i <= 5; ++i) fm.add(obs(3, i * 10'000'000, 50, 40));
   // The check at 50 ms moved the track by (+2, -1) px: the first observation (the track's
@@ -382,6 +384,22 @@ TEST(FeatureManager, SpreadsAFrameCorrectionOverTheHeldObservations) {
   EXPECT_NEAR(r2[1].pixel.x(), 52.6, 1e-12);
 }
 
+TEST(FeatureManager, SpreadsOnlyTheFirstFrameCheckCorrectionByDefault) {
+  FeatureManager fm(holdConfig());
+  fm.frameChecked(0);
+  fm.add(obs(3, 10'000'000, 50, 40));
+  fm.add(obs(3, 30'000'000, 50, 40));
+  fm.frameChecked(50'000'000, {{3, Eigen::Vector2d(2, 0)}});  // the drift from the start
+  auto r = fm.takeReady();
+  ASSERT_EQ(r.size(), 2u);
+  EXPECT_NEAR(r[1].pixel.x(), 51.0, 1e-12);
+  fm.add(obs(3, 60'000'000, 52, 40));
+  fm.frameChecked(100'000'000, {{3, Eigen::Vector2d(1, 0)}});  // later checks: as tracked
+  r = fm.takeReady();
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_EQ(r[0].pixel.x(), 52.0);
+}
+
 TEST(FeatureManager, PushesHeldObservationsUnverifiedWhenNoFrameComes) {
   FeatureManagerConfig cfg = holdConfig();
   cfg.max_hold_ns = 100'000'000;
@@ -401,6 +419,14 @@ TEST(FeatureManager, RejectsABadHoldSettingByName) {
     FAIL() << "max_hold_ns = 0 accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("max_hold_ns"), std::string::npos) << e.what();
+  }
+  cfg = holdConfig();
+  cfg.spread_checks = -2;
+  try {
+    FeatureManager fm(cfg);
+    FAIL() << "spread_checks = -2 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("spread_checks"), std::string::npos) << e.what();
   }
   cfg = holdConfig();
   cfg.hold_until_frame_check = false;

@@ -327,6 +327,9 @@ FeatureManager::FeatureManager(const FeatureManagerConfig& cfg, std::optional<Ca
   if (cfg.max_hold_ns <= 0)
     throw std::invalid_argument("FeatureManager: max_hold_ns = " + std::to_string(cfg.max_hold_ns) +
                                 " must be > 0 (held observations are pushed unverified after it)");
+  if (cfg.spread_checks < -1)
+    throw std::invalid_argument("FeatureManager: spread_checks = " + std::to_string(cfg.spread_checks) +
+                                " must be >= 0 (the first N frame checks) or -1 (every check)");
   if (cfg.drop_before_first_check && !cfg.hold_until_frame_check)
     throw std::invalid_argument("FeatureManager: drop_before_first_check needs hold_until_frame_check");
   impl_->cfg = cfg;
@@ -418,7 +421,7 @@ void FeatureManager::featureRevived(std::int64_t id) {
 void FeatureManager::frameChecked(Timestamp t_frame, const std::vector<FrameCorrection>& corrections) {
   Impl& I = *impl_;
   std::unordered_map<std::int64_t, Eigen::Vector2d> shift;
-  if (I.cfg.interpolate_corrections)
+  if (I.cfg.spread_checks != 0)
     for (const auto& c : corrections) shift[c.feature_id] = c.shift_px;
   I.holding = true;
   std::vector<std::int64_t> ids;  // id order: the output order does not depend on hashing
@@ -433,7 +436,8 @@ void FeatureManager::frameChecked(Timestamp t_frame, const std::vector<FrameCorr
       tr.held.clear();
     }
     const auto sh = shift.find(id);
-    if (sh != shift.end() && !tr.held.empty()) {
+    if (sh != shift.end() && !tr.held.empty() &&
+        (I.cfg.spread_checks < 0 || tr.frames_passed < I.cfg.spread_checks)) {
       // The check measured the drift since the previous one; the tracker's error grew over
       // that time, so the held observations get the share of it of their time.
       const Timestamp t0 = tr.check_t >= 0 ? tr.check_t : tr.first_t;

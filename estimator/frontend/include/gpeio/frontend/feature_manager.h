@@ -87,9 +87,10 @@ struct FeatureManagerConfig {
   bool keep_held_at_loss = true;
   /// Held observations older than this (behind the newest one) are pushed unverified.
   Timestamp max_hold_ns = 150'000'000;
-  /// A frame check's position correction is applied to the held observations, growing linearly
-  /// from zero at the track's previous check (or first observation) to all of it at the frame.
-  bool interpolate_corrections = true;
+  /// A track's first N frame checks apply their position correction to the held observations,
+  /// growing linearly from zero at the previous check (or first observation) to all of it at
+  /// the frame (0: none; -1: every check).
+  int spread_checks = 1;
 };
 
 struct FeatureManagerStats {
@@ -136,7 +137,7 @@ class FeatureManager {
   void featureLost(std::int64_t id, LossReason why = LossReason::Killed);
   /// The tracker ran its frame check on the frame at t_frame: every live track's held
   /// observations passed it. corrections: the check's position corrections (id order), spread
-  /// over the held observations when interpolate_corrections is set.
+  /// over the held observations of a track's first spread_checks checks.
   void frameChecked(Timestamp t_frame, const std::vector<FrameCorrection>& corrections = {});
   /// The tracker continues a lost id (re-identification): its later observations start a new
   /// track under the id, which passes the release gates again.
