@@ -47,10 +47,6 @@ struct TrackOpts {
   double max_duration = 0;
   double min_parallax = -1;  ///< feature manager's release gate, px; < 0 = its default
   bool no_ransac = false;    ///< feature manager without its epipolar RANSAC gate
-  bool no_hold = false;        ///< FeatureManagerConfig::hold_until_frame_check off
-  bool drop_unchecked = false; ///< FeatureManagerConfig::drop_before_first_check on
-  bool drop_held = false;      ///< FeatureManagerConfig::keep_held_at_loss off
-  int spread_checks = -2;      ///< FeatureManagerConfig::spread_checks; -2 = its default
   int threads = 1, viz_frames = 6;
   int update_every = -1;  ///< tracker update_every_n_events; < 0 = its default
   double viz_tail_s = 0.3;
@@ -160,10 +156,6 @@ int runTrack(const TrackOpts& o) {
   if (o.max_deform >= 0) vc.max_deformation = o.max_deform;
   if (o.min_parallax >= 0) pc.manager.min_parallax_px = o.min_parallax;
   pc.manager.ransac = !o.no_ransac;
-  pc.manager.hold_until_frame_check = !o.no_hold;
-  pc.manager.drop_before_first_check = o.drop_unchecked;
-  pc.manager.keep_held_at_loss = !o.drop_held;
-  if (o.spread_checks > -2) pc.manager.spread_checks = o.spread_checks;
   pc.record_tracks = o.lifecycle;
   frontend::Pipeline fe(cam, pc);
   std::unique_ptr<io::OutputFile> life;
@@ -325,15 +317,6 @@ int runTrack(const TrackOpts& o) {
               (unsigned long long)ts.frame_checks, (unsigned long long)ts.frame_dropped_ncc,
               (unsigned long long)ts.frame_dropped_offset, (unsigned long long)ts.frame_reanchored,
               ts.frame_mean_offset_px);
-  const auto& ms = fe.manager().stats();
-  std::printf("  hold until the frame check: %llu observations held and passed (mean %.1f ms, max "
-              "%.1f ms added), %llu passed unverified after %.0f ms, dropped %llu before the first "
-              "check and %llu of dropped tracks\n",
-              (unsigned long long)ms.observations_held,
-              ms.observations_held ? 1e-6 * ms.hold_delay_sum_ns / double(ms.observations_held) : 0.0,
-              1e-6 * double(ms.hold_delay_max_ns), (unsigned long long)ms.observations_hold_expired,
-              1e-6 * double(pc.manager.max_hold_ns), (unsigned long long)ms.observations_dropped_unchecked,
-              (unsigned long long)ms.observations_dropped_held);
   std::printf("  wrote %s (%zu observations)%s\n", tracks_path.string().c_str(), writer.written(),
               o.viz ? (", viz PNGs in " + (out / "viz").string()).c_str() : "");
   return 0;
@@ -366,16 +349,6 @@ void registerTrack(CLI::App& app, std::shared_ptr<CommandResult> result) {
   cmd->add_flag("--no-ransac", o->no_ransac,
                 "Release tracks without the epipolar RANSAC verification (it needs >= 1 px median "
                 "disparity over 50 ms and 12 tracks)");
-  cmd->add_flag("--no-frame-hold", o->no_hold,
-                "Push observations without waiting for the track's next frame check");
-  cmd->add_flag("--drop-unchecked", o->drop_unchecked,
-                "Drop a track's observations before its first frame check");
-  cmd->add_option("--spread-checks", o->spread_checks,
-                  "Spread the position correction of a track's first N frame checks over its held "
-                  "observations (1; 0 none, -1 every check)")
-      ->check(finiteIn(-1, 1e6));
-  cmd->add_flag("--drop-held-at-loss", o->drop_held,
-                "Drop the unverified observations of a track lost other than by the frame check");
   cmd->add_option("--contrast-hint", o->contrast_hint,
                   "Tracker contrast_hint: the sensor's contrast threshold C if known (0.3, the "
                   "simulated scenes' C; 1.0 = rpg_eklt batch sizes, 3x fewer events per batch)")

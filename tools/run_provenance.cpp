@@ -167,8 +167,6 @@ json managerJson(const frontend::FeatureManagerConfig& c) {
   GPEIO_FIELD(ransac_threshold_px) GPEIO_FIELD(ransac_iterations)
   GPEIO_FIELD(ransac_min_tracks) GPEIO_FIELD(ransac_min_disparity_px)
   GPEIO_FIELD(release_unverified_if_few_tracks) GPEIO_FIELD(seed)
-  GPEIO_FIELD(hold_until_frame_check) GPEIO_FIELD(drop_before_first_check)
-  GPEIO_FIELD(keep_held_at_loss) GPEIO_FIELD(max_hold_ns) GPEIO_FIELD(spread_checks)
   return j;
 }
 }  // namespace

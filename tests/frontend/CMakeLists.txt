@@ -17,3 +17,15 @@ if(TARGET gpeio)
   set_tests_properties(frontend.eval_tracks_ideal PROPERTIES LABELS "frontend_accuracy;cli" TIMEOUT 300)
 endif()
 gpeio_add_test(test_frontend_frame_align SOURCES test_frame_align.cpp LIBS gpeio::frontend)
+# reports/report/track_oracle.py's partial modes (the study of reports/frontend/track_set.md, section 6).
+foreach(case
+    exact_gross_replaces_only_the_observations_beyond_the_threshold
+    exact_young_replaces_only_the_observations_younger_than_the_age
+    exact_unchecked_replaces_the_observations_before_the_first_frame_after_the_start
+    exact_doomed_replaces_the_tracks_the_front_end_dropped
+    debias_subtracts_each_tracks_mean_error
+    drop_selected_removes_instead_of_replacing
+    a_partial_mode_without_its_input_is_refused_by_name)
+  add_test(NAME frontend.track_oracle.${case}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_track_oracle.py PartialModes.test_${case})
+endforeach()

@@ -402,7 +402,6 @@ TEST(EventTracker, FrameVerificationOnTheWorkerThreadsGivesTheSameTracksAndStats
   struct Out {
     std::vector<TrackUpdate> updates;
     std::vector<LostFeature> lost;
-    std::vector<FrameCorrection> corrections;
     TrackerStats stats;
   };
   auto run = [&](int threads) {
@@ -415,9 +414,6 @@ TEST(EventTracker, FrameVerificationOnTheWorkerThreadsGivesTheSameTracksAndStats
     std::vector<Event> ev;
     for (Timestamp tf = 0; tf < s.duration_ns; tf += 50'000'000) {
       tracker.addFrame(tf, gen.render(tf));
-      const auto c = tracker.takeCorrections();
-      for (size_t i = 1; i < c.size(); ++i) EXPECT_LT(c[i - 1].feature_id, c[i].feature_id);
-      out.corrections.insert(out.corrections.end(), c.begin(), c.end());
       ev.clear();
       gen.advance(tf + 50'000'000, &ev);
       tracker.addEvents(ev);
@@ -431,7 +427,6 @@ TEST(EventTracker, FrameVerificationOnTheWorkerThreadsGivesTheSameTracksAndStats
   ASSERT_TRUE(baseConfig().verify.enabled);
   ASSERT_GT(r1.stats.frame_checks, 50u);  // the frames verified features
   ASSERT_GT(r1.updates.size(), 1000u);
-  ASSERT_GT(r1.corrections.size(), 50u);  // every passed check reports its correction
   for (int threads : {2, 3}) {
     const Out r = run(threads);
     ASSERT_EQ(r.updates.size(), r1.updates.size()) << threads;
@@ -448,11 +443,6 @@ TEST(EventTracker, FrameVerificationOnTheWorkerThreadsGivesTheSameTracksAndStats
     EXPECT_EQ(r.stats.frame_dropped_ncc, r1.stats.frame_dropped_ncc);
     EXPECT_EQ(r.stats.frame_dropped_offset, r1.stats.frame_dropped_offset);
     EXPECT_EQ(r.stats.frame_reanchored, r1.stats.frame_reanchored);
-    ASSERT_EQ(r.corrections.size(), r1.corrections.size());
-    for (size_t i = 0; i < r1.corrections.size(); ++i) {
-      EXPECT_EQ(r.corrections[i].feature_id, r1.corrections[i].feature_id) << i;
-      EXPECT_EQ(r.corrections[i].shift_px, r1.corrections[i].shift_px) << i;
-    }
     // Summed per worker in worker order: the same terms, rounded in another order.
     EXPECT_DOUBLE_EQ(r.stats.frame_mean_offset_px, r1.stats.frame_mean_offset_px);
   }

@@ -46,7 +46,6 @@ struct EventTracker::Impl {
   std::vector<LostFeature> out_lost;
   std::vector<detail::BankedTrack> bank;  ///< in (loss time, id) order
   std::vector<std::int64_t> out_revived;
-  std::vector<FrameCorrection> out_corrections;
   /// Positions of the live features at each recent frame (after its detection), for the
   /// re-identification's motion prediction; the last keep_s seconds.
   struct Snapshot {
@@ -403,13 +402,6 @@ void EventTracker::addFrame(Timestamp t_ns, const ImageF& img) {
     });
     I.out_lost.insert(I.out_lost.end(), lost.begin(), lost.end());
     I.stats.lost += lost.size();
-    I.out_corrections.clear();  // only the last frame's are kept (bounded without a reader)
-    for (auto& w : I.workers) {
-      I.out_corrections.insert(I.out_corrections.end(), w->corrections.begin(), w->corrections.end());
-      w->corrections.clear();
-    }
-    std::sort(I.out_corrections.begin(), I.out_corrections.end(),
-              [](const FrameCorrection& a, const FrameCorrection& b) { return a.feature_id < b.feature_id; });
     I.takeBanked();
   }
   detectOnFrame(t_ns, img, tmpl);
@@ -498,12 +490,6 @@ std::vector<TrackUpdate> EventTracker::takeUpdates() {
 std::vector<LostFeature> EventTracker::takeLost() {
   std::vector<LostFeature> out;
   out.swap(impl_->out_lost);
-  return out;
-}
-
-std::vector<FrameCorrection> EventTracker::takeCorrections() {
-  std::vector<FrameCorrection> out;
-  out.swap(impl_->out_corrections);
   return out;
 }
 

@@ -85,13 +85,10 @@ struct Track {
   std::int64_t id = 0;
   bool released = false;
   bool checked = false;
-  int frames_passed = 0;  // frame checks passed since the manager's first observation of it
-  Timestamp check_t = -1;  // time of the last passed frame check (-1: none yet)
   Timestamp first_t = 0, last_t = 0, gate_t = -1;
   Eigen::Vector2d first_px = Eigen::Vector2d::Zero();
   int n = 0;
   std::deque<FeatureObservation> pending;
-  std::deque<std::pair<FeatureObservation, Timestamp>> held;  // (obs, t_now when held), gate 4
   std::deque<HistPoint> hist;
   Eigen::Vector2d xf = Eigen::Vector2d::Zero(), vf = Eigen::Vector2d::Zero();
 };
@@ -130,32 +127,8 @@ struct FeatureManager::Impl {
   std::mt19937_64 rng;
   Timestamp t_now = std::numeric_limits<Timestamp>::min();
   Timestamp last_round = std::numeric_limits<Timestamp>::min();
-  bool holding = false;  // a frame-checking tracker feeds the manager (gate 4)
-
-  // Past the hold: to the back-end if the track is released, else wait for the release gates.
-  void deliver(Track& tr, const FeatureObservation& obs) {
-    if (tr.released) {
-      ready.push_back(obs);
-      ++stats.observations_out;
-      return;
-    }
-    tr.pending.push_back(obs);
-    if (tr.pending.size() > cfg.max_pending) tr.pending.pop_front();
-  }
-  // t_check: the frame time, for the added latency (data time; none for a loss).
-  void releaseHeld(Track& tr, std::optional<Timestamp> t_check) {
-    for (const auto& [o, t_in] : tr.held) {
-      deliver(tr, o);
-      if (!t_check) continue;
-      ++stats.observations_held;
-      stats.hold_delay_sum_ns += double(std::max<Timestamp>(0, *t_check - t_in));
-      stats.hold_delay_max_ns = std::max(stats.hold_delay_max_ns, *t_check - t_in);
-    }
-    tr.held.clear();
-  }
 
   void kill(std::int64_t id, Timestamp t, std::optional<RejectReason> why) {
-    if (auto it = tracks.find(id); it != tracks.end()) stats.observations_dropped_held += it->second.held.size();
     tracks.erase(id);
     dead[id] = t;
     if (why) {
@@ -324,14 +297,6 @@ FeatureManager::FeatureManager(const FeatureManagerConfig& cfg, std::optional<Ca
   if (!(cfg.ransac_cover_fraction >= 0 && cfg.ransac_cover_fraction <= 1))
     throw std::invalid_argument("FeatureManager: ransac_cover_fraction = " +
                                 std::to_string(cfg.ransac_cover_fraction) + " must be in [0, 1]");
-  if (cfg.max_hold_ns <= 0)
-    throw std::invalid_argument("FeatureManager: max_hold_ns = " + std::to_string(cfg.max_hold_ns) +
-                                " must be > 0 (held observations are pushed unverified after it)");
-  if (cfg.spread_checks < -1)
-    throw std::invalid_argument("FeatureManager: spread_checks = " + std::to_string(cfg.spread_checks) +
-                                " must be >= 0 (the first N frame checks) or -1 (every check)");
-  if (cfg.drop_before_first_check && !cfg.hold_until_frame_check)
-    throw std::invalid_argument("FeatureManager: drop_before_first_check needs hold_until_frame_check");
   impl_->cfg = cfg;
   impl_->cam = std::move(camera);
   impl_->rng.seed(cfg.seed);
@@ -346,8 +311,9 @@ void FeatureManager::add(const FeatureObservation& in) {
   if (I.dead.count(in.feature_id)) return;
   FeatureObservation obs = in;
   if (I.cam) obs.normalized = I.cam->undistortToNormalized(obs.pixel);
-  Track& tr = I.tracks[obs.feature_id];
-  if (tr.n == 0) {  // new, or revived (featureRevived)
+  auto [it, fresh] = I.tracks.try_emplace(obs.feature_id);
+  Track& tr = it->second;
+  if (fresh) {
     tr.id = obs.feature_id;
     tr.first_t = tr.last_t = obs.t_ns;
     tr.first_px = tr.xf = obs.pixel;
@@ -375,21 +341,17 @@ void FeatureManager::add(const FeatureObservation& in) {
   tr.hist.push_back({obs.t_ns, obs.pixel, I.cam ? obs.normalized : obs.pixel});
   const Timestamp keep = c.ransac_window_ns + c.ransac_lag_ns + 2 * c.ransac_interval_ns;
   while (tr.hist.size() > 2 && tr.hist.front().t < obs.t_ns - keep) tr.hist.pop_front();
-  if (tr.gate_t < 0 && tr.n >= c.min_track_length &&
-      (obs.pixel - tr.first_px).norm() >= c.min_parallax_px)
-    tr.gate_t = obs.t_ns;
-  if (I.holding && c.hold_until_frame_check) {
-    tr.held.emplace_back(obs, std::max(I.t_now, obs.t_ns));
-    // No frame check for too long (frames missing): push the oldest unverified.
-    while (tr.held.front().first.t_ns < obs.t_ns - c.max_hold_ns) {
-      I.deliver(tr, tr.held.front().first);
-      tr.held.pop_front();
-      ++I.stats.observations_hold_expired;
-    }
+  if (tr.released) {
+    I.ready.push_back(obs);
+    ++I.stats.observations_out;
   } else {
-    I.deliver(tr, obs);
+    tr.pending.push_back(obs);
+    if (tr.pending.size() > c.max_pending) tr.pending.pop_front();
+    if (tr.gate_t < 0 && tr.n >= c.min_track_length &&
+        (obs.pixel - tr.first_px).norm() >= c.min_parallax_px)
+      tr.gate_t = obs.t_ns;
+    if (tr.gate_t >= 0 && !c.ransac) I.release(tr);
   }
-  if (!tr.released && tr.gate_t >= 0 && !c.ransac) I.release(tr);
   I.t_now = std::max(I.t_now, obs.t_ns);
   if (c.ransac && (I.last_round == std::numeric_limits<Timestamp>::min() ||
                    I.t_now - I.last_round >= c.ransac_interval_ns)) {
@@ -398,62 +360,15 @@ void FeatureManager::add(const FeatureObservation& in) {
   }
 }
 
-void FeatureManager::featureLost(std::int64_t id, LossReason why) {
-  Impl& I = *impl_;
-  auto it = I.tracks.find(id);
-  const Timestamp t = it != I.tracks.end() ? it->second.last_t : I.t_now;
-  // A track the frame check dropped loses what it has not verified; any other loss keeps it
-  // (a track leaving the image was not found wrong).
-  if (it != I.tracks.end() && why != LossReason::FrameMismatch && I.cfg.keep_held_at_loss &&
-      (it->second.frames_passed > 0 || !I.cfg.drop_before_first_check)) {
-    I.releaseHeld(it->second, std::nullopt);
-  }
-  I.kill(id, t, std::nullopt);
+void FeatureManager::featureLost(std::int64_t id) {
+  auto it = impl_->tracks.find(id);
+  const Timestamp t = it != impl_->tracks.end() ? it->second.last_t : impl_->t_now;
+  impl_->kill(id, t, std::nullopt);
 }
 
 void FeatureManager::featureRevived(std::int64_t id) {
   impl_->dead.erase(id);
   impl_->tracks.erase(id);
-  // Re-identified by an alignment to its birth patch on a frame: it counts as checked.
-  impl_->tracks[id].frames_passed = 1;
-}
-
-void FeatureManager::frameChecked(Timestamp t_frame, const std::vector<FrameCorrection>& corrections) {
-  Impl& I = *impl_;
-  std::unordered_map<std::int64_t, Eigen::Vector2d> shift;
-  if (I.cfg.spread_checks != 0)
-    for (const auto& c : corrections) shift[c.feature_id] = c.shift_px;
-  I.holding = true;
-  std::vector<std::int64_t> ids;  // id order: the output order does not depend on hashing
-  ids.reserve(I.tracks.size());
-  for (const auto& [id, tr] : I.tracks)
-    if (tr.n > 0) ids.push_back(id);
-  std::sort(ids.begin(), ids.end());
-  for (const std::int64_t id : ids) {
-    Track& tr = I.tracks.at(id);
-    if (tr.frames_passed == 0 && I.cfg.drop_before_first_check) {
-      I.stats.observations_dropped_unchecked += tr.held.size();
-      tr.held.clear();
-    }
-    const auto sh = shift.find(id);
-    if (sh != shift.end() && !tr.held.empty() &&
-        (I.cfg.spread_checks < 0 || tr.frames_passed < I.cfg.spread_checks)) {
-      // The check measured the drift since the previous one; the tracker's error grew over
-      // that time, so the held observations get the share of it of their time.
-      const Timestamp t0 = tr.check_t >= 0 ? tr.check_t : tr.first_t;
-      const double span = double(std::max<Timestamp>(1, t_frame - t0));
-      for (auto& [o, t_in] : tr.held) {
-        const double w = std::clamp(double(o.t_ns - t0) / span, 0.0, 1.0);
-        o.pixel += w * sh->second;
-        if (I.cam) o.normalized = I.cam->undistortToNormalized(o.pixel);
-      }
-      ++I.stats.corrections_applied;
-    }
-    tr.check_t = t_frame;
-    I.releaseHeld(tr, t_frame);
-    ++tr.frames_passed;
-    if (!tr.released && tr.gate_t >= 0 && !I.cfg.ransac) I.release(tr);
-  }
 }
 
 std::vector<FeatureObservation> FeatureManager::takeReady() {
@@ -470,10 +385,8 @@ std::vector<RejectedTrack> FeatureManager::takeRejected() {
 
 Timestamp FeatureManager::oldestPendingTime() const {
   Timestamp t = std::numeric_limits<Timestamp>::max();
-  for (const auto& [id, tr] : impl_->tracks) {
+  for (const auto& [id, tr] : impl_->tracks)
     if (!tr.released && !tr.pending.empty()) t = std::min(t, tr.pending.front().t_ns);
-    if (!tr.held.empty()) t = std::min(t, tr.held.front().first.t_ns);
-  }
   return t;
 }
 
@@ -481,7 +394,7 @@ size_t FeatureManager::numTracks() const { return impl_->tracks.size(); }
 
 size_t FeatureManager::storedObservations() const {
   size_t n = 0;
-  for (const auto& [id, tr] : impl_->tracks) n += tr.pending.size() + tr.held.size() + tr.hist.size();
+  for (const auto& [id, tr] : impl_->tracks) n += tr.pending.size() + tr.hist.size();
   return n;
 }
 

@@ -75,7 +75,7 @@ void Pipeline::drain() {
   I.manager.add(updates);
   std::vector<std::pair<std::int64_t, TrackEnd>> ends;  // closed after this drain's release
   for (const auto& l : I.tracker.takeLost()) {
-    I.manager.featureLost(l.feature_id, l.reason);
+    I.manager.featureLost(l.feature_id);
     ++I.stats.tracks_lost;
     const TrackEnd e = l.reason == LossReason::LeftImage       ? TrackEnd::LeftImage
                        : l.reason == LossReason::Diverged      ? TrackEnd::Diverged
@@ -113,11 +113,6 @@ void Pipeline::addFrame(Timestamp t_ns, const ImageF& intensity) {
   ++impl_->stats.frames;
   drain();  // the losses of the frame check reach the manager before the revivals
   for (const std::int64_t id : impl_->tracker.takeRevived()) impl_->manager.featureRevived(id);
-  // The survivors passed the check: their held observations can go (FeatureManager gate 4).
-  if (impl_->cfg.tracker.verify.enabled) {
-    impl_->manager.frameChecked(t_ns, impl_->tracker.takeCorrections());
-    drain();
-  }
 }
 
 void Pipeline::addEvents(const Event* ev, size_t n) {

@@ -68,7 +68,6 @@ void TrackerWorker::verifyOnFrame(const std::shared_ptr<const GradientImage>& fr
     // Patch shape relative to the event template: event-template offset -> image offset.
     const Eigen::Matrix2d A_evt = r.A * f.A_anchor.inverse();
     if (vc.correct_position) {
-      corrections.push_back({f.id, r.c - c_pred});
       f.c = r.c;
       f.theta = eventTheta(A_evt);
     }

@@ -91,7 +91,6 @@ class TrackerWorker {
 
   std::vector<PendingUpdate> updates;
   std::vector<LostFeature> lost;
-  std::vector<FrameCorrection> corrections;  ///< of the last verifyOnFrame, in slot order
   std::vector<BankedTrack> banked;  ///< lost tracks eligible for re-identification
   std::uint64_t patch_events = 0, n_updates = 0, evaluations = 0;
 

@@ -166,13 +166,6 @@ struct LostFeature {
   LossReason reason = LossReason::LowQuality;
 };
 
-/// A frame check's correction of a feature's position (FrameVerifyConfig::correct_position):
-/// the aligned position minus the tracker's, extrapolated to the frame time.
-struct FrameCorrection {
-  std::int64_t feature_id = 0;
-  Eigen::Vector2d shift_px = Eigen::Vector2d::Zero();
-};
-
 /// Live feature snapshot (for visualisation and tests).
 struct FeatureState {
   std::int64_t feature_id = 0;
@@ -230,8 +223,6 @@ class EventTracker {
   std::vector<LostFeature> takeLost();
   /// Ids continued by re-identification (ReidConfig) since the last call, in id order.
   std::vector<std::int64_t> takeRevived();
-  /// Position corrections of the last addFrame's check (not yet taken), in id order.
-  std::vector<FrameCorrection> takeCorrections();
 
   std::vector<FeatureState> features() const;  ///< alive features, by id
   size_t numAlive() const;

@@ -30,13 +30,6 @@
 //      a fitted round after that (or a round found too few tracks to verify anything and
 //      release_unverified_if_few_tracks is set); then its pending observations are pushed,
 //      and every later one.
-//   4. hold (once frameChecked() has been called): every observation, of released tracks too,
-//      waits until the tracker's next frame check has passed for its track; a track the check
-//      drops (featureLost with FrameMismatch) or a gate rejects loses its held observations, so
-//      the slide the check found never reaches the back-end. A track's observations before its
-//      first check are dropped (drop_before_first_check): they carry the drift from the detected
-//      corner that the first check corrects. A revived track passed an alignment at its
-//      revival and keeps its observations.
 // Rejected ids are reported (takeRejected) so the caller can kill them in the tracker.
 // Memory: pending observations per unreleased track are capped (max_pending, oldest dropped,
 // the first observation kept for the parallax test); histories keep only the RANSAC window;
@@ -77,20 +70,6 @@ struct FeatureManagerConfig {
   double ransac_min_disparity_px = 1.0;  ///< median |x_b - x_a|
   bool release_unverified_if_few_tracks = true;  ///< see gate 3
   std::uint64_t seed = 1;
-
-  /// Observations wait for the tracker's next frame check (frameChecked()) before they are
-  /// pushed; a track the check drops loses them. Off until the first frameChecked() call.
-  bool hold_until_frame_check = true;
-  /// A track's observations before its first frame check are dropped, not pushed (needs hold).
-  bool drop_before_first_check = false;
-  /// On a loss other than the frame check, the held observations are pushed (else dropped).
-  bool keep_held_at_loss = true;
-  /// Held observations older than this (behind the newest one) are pushed unverified.
-  Timestamp max_hold_ns = 150'000'000;
-  /// A track's first N frame checks apply their position correction to the held observations,
-  /// growing linearly from zero at the previous check (or first observation) to all of it at
-  /// the frame (0: none; -1: every check).
-  int spread_checks = 1;
 };
 
 struct FeatureManagerStats {
@@ -101,13 +80,6 @@ struct FeatureManagerStats {
   std::uint64_t rejected_epipolar = 0;
   std::uint64_t ransac_rounds = 0;    ///< rounds that fitted a model
   std::uint64_t ransac_skipped = 0;   ///< rounds skipped (too few tracks / too little motion)
-  std::uint64_t observations_dropped_unchecked = 0;  ///< before a track's first frame check
-  std::uint64_t observations_dropped_held = 0;       ///< held by a track that was then dropped
-  std::uint64_t observations_held = 0;          ///< held, then passed on by a frame check
-  std::uint64_t observations_hold_expired = 0;  ///< passed on unverified after max_hold_ns
-  double hold_delay_sum_ns = 0;  ///< sum over the checked ones of frame time - arrival time
-  Timestamp hold_delay_max_ns = 0;
-  std::uint64_t corrections_applied = 0;  ///< frame-check corrections spread over held ones
 };
 
 enum class RejectReason { Smoothness, Epipolar };
@@ -132,13 +104,8 @@ class FeatureManager {
   void add(const std::vector<TrackUpdate>& us) {
     for (const auto& u : us) add(u);
   }
-  /// The tracker lost the feature: its data are freed (unreleased observations dropped; held
-  /// ones pushed unless the frame check dropped it or keep_held_at_loss is off).
-  void featureLost(std::int64_t id, LossReason why = LossReason::Killed);
-  /// The tracker ran its frame check on the frame at t_frame: every live track's held
-  /// observations passed it. corrections: the check's position corrections (id order), spread
-  /// over the held observations of a track's first spread_checks checks.
-  void frameChecked(Timestamp t_frame, const std::vector<FrameCorrection>& corrections = {});
+  /// The tracker lost the feature: its data are freed (unreleased observations dropped).
+  void featureLost(std::int64_t id);
   /// The tracker continues a lost id (re-identification): its later observations start a new
   /// track under the id, which passes the release gates again.
   void featureRevived(std::int64_t id);
