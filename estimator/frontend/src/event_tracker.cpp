@@ -204,7 +204,7 @@ struct EventTracker::Impl {
 
   void takeSnapshot(Timestamp t_ns) {
     snapshots.push_back({t_ns, livePositions()});
-    const Timestamp keep_ns = Timestamp(cfg.reid.keep_s * 1e9);
+    const Timestamp keep_ns = fromSeconds(cfg.reid.keep_s);
     // The oldest kept snapshot must precede every banked loss (at most keep_s old).
     while (snapshots.size() > 1 && t_ns - snapshots[1].t_ns > keep_ns) snapshots.pop_front();
   }
@@ -216,7 +216,7 @@ struct EventTracker::Impl {
                   const std::vector<Eigen::Vector2d>& corners, std::vector<char>* taken) {
     const ReidConfig& rc = cfg.reid;
     const FrameVerifyConfig& vc = cfg.verify;
-    const Timestamp keep_ns = Timestamp(rc.keep_s * 1e9);
+    const Timestamp keep_ns = fromSeconds(rc.keep_s);
     bank.erase(std::remove_if(bank.begin(), bank.end(),
                               [&](const auto& b) { return t_ns - b.t_ns > keep_ns; }),
                bank.end());
@@ -274,9 +274,7 @@ struct EventTracker::Impl {
       f->c_ref = f->c = f->last_obs_c = p.r.c;
       f->anchor_t_ns = f->last_obs_t_ns = t_ns;
       f->A_anchor = f->A_last = p.r.A;
-      f->ring.resize(size_t(cfg.batch_size));
-      f->n_e = detail::initialBatchSize(*f, half, cfg);
-      workers[size_t(f->id % cfg.num_threads)]->addFeature(std::move(f));
+      start(std::move(f));
       (*taken)[p.k] = 1;
       revived[p.b] = 1;
       out_revived.push_back(b.id);
@@ -289,6 +287,14 @@ struct EventTracker::Impl {
       ++n;
     }
     bank.resize(n);
+  }
+
+  // Hands a born or revived feature to its worker (by id: the same for any thread count),
+  // with its event ring and first batch size.
+  void start(std::unique_ptr<detail::TrackedFeature> f) {
+    f->ring.resize(size_t(cfg.batch_size));
+    f->n_e = detail::initialBatchSize(*f, half, cfg);
+    workers[size_t(f->id % cfg.num_threads)]->addFeature(std::move(f));
   }
 
   size_t numAlive() const {
@@ -441,9 +447,7 @@ void EventTracker::detectOnFrame(Timestamp t_ns, const ImageF& img,
     f->anchor_t_ns = t_ns;
     f->last_obs_t_ns = t_ns;
     f->last_obs_c = c;
-    f->ring.resize(size_t(I.cfg.batch_size));
-    f->n_e = detail::initialBatchSize(*f, I.half, I.cfg);
-    I.workers[size_t(f->id % I.cfg.num_threads)]->addFeature(std::move(f));
+    I.start(std::move(f));
     ++I.stats.born;
   }
 }
