@@ -2,6 +2,7 @@
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <random>
 
@@ -221,3 +222,18 @@ TEST(Camera, DistortionNamesAndValidate) {
 
 }  // namespace
 }  // namespace gpeio
+
+TEST(Camera, ModelsCompareEqualOnlyWhenEveryParameterMatches) {
+  const CameraModel a = ecdCamera();
+  EXPECT_TRUE(a == ecdCamera());
+  EXPECT_FALSE(a == equidistantCamera());
+  CameraModel b = a;
+  b.dist[4] += 1e-12;  // the pipeline undistorts once only for the very model the back-end uses
+  EXPECT_TRUE(a != b);
+  b = a;
+  b.height += 1;
+  EXPECT_FALSE(a == b);
+  b = a;
+  b.cy = std::nextafter(a.cy, 1e9);
+  EXPECT_FALSE(a == b);
+}

@@ -16,10 +16,6 @@ namespace {
 // them but cannot notify a condition variable).
 constexpr auto kPollPeriod = std::chrono::milliseconds(50);
 
-bool sameCamera(const CameraModel& a, const CameraModel& b) {
-  return a.width == b.width && a.height == b.height && a.fx == b.fx && a.fy == b.fy &&
-         a.cx == b.cx && a.cy == b.cy && a.distortion == b.distortion && a.dist == b.dist;
-}
 }  // namespace
 
 std::size_t VectorFeed::feedUpTo(Timestamp t, backend::Estimator& est) {
@@ -102,7 +98,7 @@ std::size_t FrontendFeed::feedUpTo(Timestamp t, backend::Estimator& est) {
   std::size_t n = 0;
   // The front-end's feature manager undistorted every observation with camera_; the
   // back-end reuses that when its camera is the same (the same arithmetic, done once).
-  const bool undistorted = sameCamera(camera_, est.config().calib.camera);
+  const bool undistorted = camera_ == est.config().calib.camera;
   // Returns only once every observation at or before t has been delivered, so what the
   // back-end gets does not depend on how fast the front-end thread runs. The queue is sorted
   // (each delivery is, and is later than the previous bound), so taking its head while

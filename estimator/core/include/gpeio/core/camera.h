@@ -74,6 +74,13 @@ struct CameraModel {
   /// Throws std::runtime_error if the parameters are unusable (non-positive focal length or
   /// size, non-finite values). The message starts with `what` (e.g. "calib.txt:1").
   void validate(const std::string& what = "camera") const;
+
+  /// Every parameter equal (exact doubles: the same model, not a close one).
+  bool operator==(const CameraModel& o) const {
+    return width == o.width && height == o.height && fx == o.fx && fy == o.fy && cx == o.cx &&
+           cy == o.cy && distortion == o.distortion && dist == o.dist;
+  }
+  bool operator!=(const CameraModel& o) const { return !(*this == o); }
 };
 
 /// Camera plus its extrinsics to the IMU/body frame and the time offset.
