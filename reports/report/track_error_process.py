@@ -27,6 +27,18 @@ Measured, per scene:
   (its sub-sampling: at most max_obs_per_interval per track and knot interval, at least
   knot_dt / max_obs_per_interval apart; defaults 3 and 50 ms), and how many of those are
   independent: n_eff = n / (1 + 2 sum_k rho(k dt)) for observations dt apart.
+- the fit of the back-end's model rho(dt) = c exp(-dt / T) to the autocorrelation over 5 ms -
+  0.5 s (least squares over the measured lags, c in [0, 1], T in [5 ms, 5 s]);
+- the frame checks' share: over the observations the back-end keeps, the correlation of two
+  observations of one track in the same frame interval (between two frame times) against
+  two in adjacent intervals, each also at one lag band (10-35 ms) so that the lag does not
+  explain the difference; and over consecutive tracker observations, the RMS change of the
+  error per axis across a frame time against within an interval;
+- the error common to the tracks seen at one time: per 10 ms bin (one observation per track,
+  at least 8 tracks) the mean error over the tracks (a shift) and the mean of its component
+  away from the principal point (an expansion, which a depth error would look like), as RMS
+  px and as the ratio of the mean's square to the variance it would have with independent
+  tracks (1: independent; the back-end treats tracks as independent).
 Not measured here: the correlation against the number of events between observations (the
 track file does not carry event counts).
 
@@ -60,18 +72,23 @@ def git_describe():
 
 
 def read_camera(dataset):
-    """Image width and height: the `resolution: [w, h]` of the dataset's camera.yaml (Kalibr)."""
+    """(width, height, cx, cy): the `resolution: [w, h]` and `intrinsics: [fu, fv, cu, cv]` of
+    the dataset's camera.yaml (Kalibr)."""
     path = os.path.join(dataset, "camera.yaml")
+    found = {}
     with open(path) as f:
         for n, line in enumerate(f, 1):
             key, _, val = line.partition(":")
-            if key.strip() == "resolution":
+            key = key.strip()
+            if key in ("resolution", "intrinsics") and key not in found:
                 try:
-                    w, h = (int(x) for x in val.strip().strip("[]").split(","))
-                    return w, h
+                    found[key] = [float(x) for x in val.strip().strip("[]").split(",")]
                 except ValueError:
-                    sys.exit(f"{path}:{n}: bad resolution '{val.strip()}'")
-    sys.exit(f"{path}: no resolution")
+                    sys.exit(f"{path}:{n}: bad {key} '{val.strip()}'")
+    if len(found.get("resolution", [])) != 2 or len(found.get("intrinsics", [])) != 4:
+        sys.exit(f"{path}: resolution [w, h] and intrinsics [fu, fv, cu, cv] expected")
+    w, h = (int(x) for x in found["resolution"])
+    return w, h, found["intrinsics"][2], found["intrinsics"][3]
 
 
 def read_frame_times(dataset):
@@ -168,6 +185,99 @@ def interp_rho(curve, lag_s):
     return 0.0
 
 
+def fit_exp(curve, lo_s=0.005, hi_s=0.5):
+    """(c, T, rms residual): least squares of c exp(-lag / T) over the measured lags in [lo, hi]."""
+    pts = [(l, r) for l, r in curve if lo_s <= l <= hi_s and not math.isnan(r)]
+    if not pts:
+        return float("nan"), float("nan"), float("nan")
+    best = None
+    for i in range(200):
+        T = 0.005 * 1000 ** (i / 199)  # 5 ms - 5 s, log-spaced
+        g = [math.exp(-l / T) for l, _ in pts]
+        c = min(1.0, max(0.0, sum(gi * r for gi, (_, r) in zip(g, pts)) / sum(gi * gi for gi in g)))
+        res = sum((r - c * gi) ** 2 for gi, (_, r) in zip(g, pts))
+        if best is None or res < best[2]:
+            best = (c, T, res)
+    return best[0], best[1], math.sqrt(best[2] / len(pts))
+
+
+def pooled_rho(pairs):
+    """Pooled over both axes, the mean NOT removed (as autocorr): (rho, pairs, mean lag s)."""
+    sxy = sum(p[0][0] * p[1][0] + p[0][1] * p[1][1] for p in pairs)
+    sxx = sum(p[0][0] ** 2 + p[0][1] ** 2 for p in pairs)
+    syy = sum(p[1][0] ** 2 + p[1][1] ** 2 for p in pairs)
+    lag = sum(p[2] for p in pairs) / len(pairs) if pairs else float("nan")
+    rho = sxy / math.sqrt(sxx * syy) if pairs and sxx > 0 and syy > 0 else float("nan")
+    return rho, len(pairs), lag
+
+
+def frame_checks(tracks, frames, a):
+    """Correlation of kept observations in the same / adjacent frame interval, overall and at
+    a 10-35 ms lag, and the RMS error change per axis of consecutive observations across a
+    frame time / within an interval, with their mean time apart."""
+    knot_ns, lo_ns, hi_ns = round(a.knot_dt * 1e9), 10_000_000, 35_000_000
+    same, adj, same_band, adj_band = [], [], [], []
+    steps = {True: [0.0, 0, 0.0], False: [0.0, 0, 0.0]}  # across: [sum de^2, n, sum dt]
+    interval = lambda t: bisect.bisect_right(frames, t) - 1
+    inlier = lambda o: math.hypot(o[4], o[5]) <= a.outlier_px
+    for obs in tracks.values():
+        obs = [o for o in obs if inlier(o)]
+        for p, q in zip(obs, obs[1:]):
+            acc = steps[interval(p[0]) != interval(q[0])]
+            acc[0] += (q[4] - p[4]) ** 2 + (q[5] - p[5]) ** 2
+            acc[1] += 2
+            acc[2] += (q[0] - p[0]) * 1e-9
+        kept = [(interval(o[0]), o) for o in backend_kept(obs, knot_ns, a.per_interval)]
+        for i, (ki, p) in enumerate(kept):
+            for kj, q in kept[i + 1:]:
+                if kj > ki + 1:
+                    break
+                pair = ((p[4], p[5]), (q[4], q[5]), (q[0] - p[0]) * 1e-9)
+                (same if kj == ki else adj).append(pair)
+                if lo_ns <= q[0] - p[0] <= hi_ns:
+                    (same_band if kj == ki else adj_band).append(pair)
+    step = {k: (math.sqrt(v[0] / v[1]) if v[1] else float("nan"), v[2] / max(1, v[1] // 2))
+            for k, v in steps.items()}
+    return dict(same=pooled_rho(same), adj=pooled_rho(adj), same_band=pooled_rho(same_band),
+                adj_band=pooled_rho(adj_band), step_across=step[True], step_within=step[False])
+
+
+def common_error(tracks, centre, a, bin_ns=10_000_000, min_tracks=8):
+    """The error shared by the tracks seen at one time (see the module doc): (shift RMS px per
+    axis, shift ratio, expansion RMS px, expansion ratio, bins, mean tracks per bin)."""
+    bins = collections.defaultdict(dict)
+    for tid, obs in tracks.items():
+        for o in obs:
+            if math.hypot(o[4], o[5]) <= a.outlier_px:
+                bins[o[0] // bin_ns].setdefault(tid, o)
+    sh2 = shr = ex2 = exr = 0.0
+    nb = nt = 0
+    for d in bins.values():
+        n = len(d)
+        if n < min_tracks:
+            continue
+        mu = (sum(o[4] for o in d.values()) / n, sum(o[5] for o in d.values()) / n)
+        var = sum((o[4] - mu[0]) ** 2 + (o[5] - mu[1]) ** 2 for o in d.values()) / (2 * (n - 1))
+        rad = []
+        for o in d.values():
+            r = math.hypot(o[2] - centre[0], o[3] - centre[1])
+            if r > 20:  # the direction away from the centre is undefined near it
+                rad.append((o[4] * (o[2] - centre[0]) + o[5] * (o[3] - centre[1])) / r)
+        if len(rad) < 2 or var <= 0:
+            continue
+        mr = sum(rad) / len(rad)
+        varr = sum((x - mr) ** 2 for x in rad) / (len(rad) - 1)
+        sh2 += (mu[0] ** 2 + mu[1] ** 2) / 2
+        shr += (mu[0] ** 2 + mu[1] ** 2) / 2 / (var / n)
+        ex2 += mr * mr
+        exr += mr * mr / (varr / len(rad)) if varr > 0 else 0.0
+        nb += 1
+        nt += n
+    if nb == 0:
+        return (float("nan"),) * 4 + (0, float("nan"))
+    return math.sqrt(sh2 / nb), shr / nb, math.sqrt(ex2 / nb), exr / nb, nb, nt / nb
+
+
 def binned_rms(values, bins):
     """values: [(x, err_norm)] -> [(lo, hi, n, rms)]."""
     out = []
@@ -178,7 +288,7 @@ def binned_rms(values, bins):
 
 
 def analyse(name, dataset, evaldir, a):
-    w, h = read_camera(dataset)
+    w, h, cx, cy = read_camera(dataset)
     frames = read_frame_times(dataset)
     tracks = read_errors(os.path.join(evaldir, "track_errors.csv"))
     all_obs = [o for obs in tracks.values() for o in obs]
@@ -202,6 +312,9 @@ def analyse(name, dataset, evaldir, a):
         rho, pairs = autocorr(tracks, lag, a.outlier_px)
         curve.append((lag, rho, pairs))
     rho_curve = [(l, r) for l, r, _ in curve]
+    fit = fit_exp(rho_curve)
+    checks = frame_checks(tracks, frames, a)
+    common = common_error(tracks, (cx, cy), a)
     # Rates: per track, observations per second of its life (tracks living >= 0.1 s).
     rates, kept_rates, neff_rates = [], [], []
     kept_total = 0
@@ -281,7 +394,7 @@ def analyse(name, dataset, evaldir, a):
                 age=binned_rms(age_vals, AGE_BINS_S), since=binned_rms(since, SINCE_FRAME_BINS_S),
                 out_frac=len(out_obs) / n, out_border=n_border, out_slid=n_slid, out_iso=n_iso,
                 out_n=len(out_obs), slid_tracks=len(slid_tracks), size=(w, h), lag_ms=lag_ms,
-                lag_by_speed=lag_by_speed,
+                lag_by_speed=lag_by_speed, fit=fit, checks=checks, common=common,
                 frame_dt=(frames[-1] - frames[0]) * 1e-9 / max(1, len(frames) - 1))
 
 
@@ -353,6 +466,43 @@ def main():
     for r in results:
         L.append(f"| {r['name']} | " + " | ".join(fmt(c[1]) for c in r["curve"]) + f" | {fmt(r['inflation'], 1)} |")
     L.append("\nPairs per lag: " + "; ".join(r["name"] + " " + ", ".join(str(c[2]) for c in r["curve"]) for r in results) + ".\n")
+    L.append("\n## The back-end's model fitted: c exp(-dt / T)\n")
+    L.append("Least squares over the lags 5 ms - 0.5 s of the table above.\n")
+    L.append("| scene | sigma per axis px | c | T s | rms misfit |")
+    L.append("|---|---:|---:|---:|---:|")
+    for r in results:
+        c, T, res = r["fit"]
+        L.append(f"| {r['name']} | {fmt(r['sigma_axis'], 3)} | {fmt(c)} | {fmt(T, 3)} | {fmt(res, 3)} |")
+    if len(results) > 1:
+        # One model for every scene: the scenes' RMS sigma and the fit to their mean curve.
+        mean_curve = [(lag, sum(r["curve"][k][1] for r in results) / len(results))
+                      for k, lag in enumerate(LAGS_S)]
+        c, T, res = fit_exp(mean_curve)
+        sig = math.sqrt(sum(r["sigma_axis"] ** 2 for r in results) / len(results))
+        L.append(f"| every scene (RMS sigma; fit to the mean curve) | {fmt(sig, 3)} | {fmt(c)} | {fmt(T, 3)} | {fmt(res, 3)} |")
+    L.append("\n## Frame checks: same against adjacent frame interval\n")
+    L.append("Over the observations the back-end keeps: the correlation of two observations of one "
+             "track in the same frame interval and in adjacent ones (pairs, mean lag), all lags and "
+             "at 10-35 ms only. Over consecutive tracker observations: the RMS change of the error "
+             "per axis when a frame time lies between them and when none does (mean time apart).\n")
+    L.append("| scene | same interval | adjacent | same, 10-35 ms | adjacent, 10-35 ms | step across a frame px | step within px |")
+    L.append("|---|---:|---:|---:|---:|---:|---:|")
+    for r in results:
+        ch = r["checks"]
+        cell = lambda x: f"{fmt(x[0])} ({x[1]}, {x[2] * 1e3:.0f} ms)" if x[1] else "-"
+        stp = lambda x: f"{fmt(x[0], 3)} ({x[1] * 1e3:.1f} ms)"
+        L.append(f"| {r['name']} | {cell(ch['same'])} | {cell(ch['adj'])} | {cell(ch['same_band'])} | "
+                 f"{cell(ch['adj_band'])} | {stp(ch['step_across'])} | {stp(ch['step_within'])} |")
+    L.append("\n## The error common to the tracks seen at one time\n")
+    L.append("Per 10 ms bin (one observation per track, at least 8 tracks): the mean error over the "
+             "tracks (shift, RMS per axis) and the mean of its component away from the principal "
+             "point (expansion), each with the ratio of its square to the variance of a mean of "
+             "independent tracks (1: independent).\n")
+    L.append("| scene | bins | tracks per bin | shift px | shift ratio | expansion px | expansion ratio |")
+    L.append("|---|---:|---:|---:|---:|---:|---:|")
+    for r in results:
+        sh, shr, ex, exr, nb, nt = r["common"]
+        L.append(f"| {r['name']} | {nb} | {fmt(nt, 1)} | {fmt(sh, 3)} | {fmt(shr, 1)} | {fmt(ex, 3)} | {fmt(exr, 1)} |")
     L.append("\n## Drift: RMS error against track age\n")
     L.append("| scene | " + " | ".join(f"{lo:g}-{hi:g} s" if hi < 1e8 else f">{lo:g} s" for lo, hi in zip(AGE_BINS_S, AGE_BINS_S[1:])) + " |")
     L.append("|---|" + "---:|" * (len(AGE_BINS_S) - 1))
