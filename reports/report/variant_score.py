@@ -15,6 +15,8 @@ twin the mean over seeds of each; then per variant:
   or --reference NAME);
 - the seed spread of the score: the score of each seed's own runs alone (min - max), since a
   single run's time-averaged NEES is noisy;
+- the paired change per seed: each seed's score minus the reference's on the same seed
+  (min - max; all below 0 = better on every seed);
 - eligible: the error sum at most (1 + tolerance) x the reference's, and the same cells.
 The variant chosen is the eligible one with the lowest score, printed last.
 """
@@ -73,18 +75,21 @@ def main():
         sys.exit(f"--reference {ref_name}: not among {[n for n, _ in variants]}")
     err_sum = lambda c: sum(sum(r[1] for r in runs) / len(runs) for runs in c.values())
     ref_err = err_sum(ref)
-    print("| variant | runs | score mean abs ln(NEES/3) | seed spread of the score | error sum % | vs reference | restarts | eligible |")
-    print("|---|---:|---:|---|---:|---:|---:|---|")
+    print("| variant | runs | score mean abs ln(NEES/3) | seed spread of the score | per seed vs reference | error sum % | vs reference | restarts | eligible |")
+    print("|---|---:|---:|---|---|---:|---:|---:|---|")
+    ref_seeds = max(len(runs) for runs in ref.values())
+    ref_per_seed = [score(ref, k) for k in range(ref_seeds)]
     best = None
     for n, c in variants:
         seeds = max(len(runs) for runs in c.values())
-        per_seed = [score(c, s) for s in range(seeds)]
-        per_seed = [x for x in per_seed if not math.isnan(x)]
+        per_seed_all = [score(c, k) for k in range(seeds)]
+        paired = [x - y for x, y in zip(per_seed_all, ref_per_seed) if not (math.isnan(x) or math.isnan(y))]
+        per_seed = [x for x in per_seed_all if not math.isnan(x)]
         e = err_sum(c)
         ok = set(c) == set(ref) and e <= (1 + a.tolerance) * ref_err
         s = score(c)
         print(f"| {n} | {sum(len(r) for r in c.values())} | {s:.3f} | "
-              f"{min(per_seed):.3f} - {max(per_seed):.3f} | {e:.3f} | {100 * (e / ref_err - 1):+.1f} % | "
+              f"{min(per_seed):.3f} - {max(per_seed):.3f} | {min(paired):+.3f} - {max(paired):+.3f} | {e:.3f} | {100 * (e / ref_err - 1):+.1f} % | "
               f"{sum(r[4] for runs in c.values() for r in runs)} | {'yes' if ok else 'no'} |")
         if ok and (best is None or s < best[1]):
             best = (n, s)

@@ -18,7 +18,7 @@ import unittest
 HERE = os.path.dirname(os.path.abspath(__file__))
 SRC = os.path.dirname(os.path.dirname(HERE))
 GPEIO = None
-TRACKER = {"pixel_sigma": 0.27, "obs_corr_share": 0.6, "obs_corr_time_s": 0.2}
+TRACKER = {"pixel_sigma": 0.24, "obs_corr_share": 0.6, "obs_corr_time_s": 0.2}
 
 
 def run(*args):
@@ -79,7 +79,7 @@ class ObservationModel(unittest.TestCase):
         run("track", "--dataset", self.data, "--out", self.out("trk"))
         with open(os.path.join(self.out("trk"), "tracks.txt")) as f:
             head = [next(f) for _ in range(3)]
-        self.assertIn("# error model: sigma_px 0.27 corr_share 0.6 corr_time_s 0.2\n", head)
+        self.assertIn("# error model: sigma_px 0.24 corr_share 0.6 corr_time_s 0.2\n", head)
         run("run", "--dataset", self.data, "--tracks", os.path.join(self.out("trk"), "tracks.txt"),
             "--quiet", "--out", self.out("from_file"))
         self.assertEqual(model(self.out("from_file")), TRACKER)
