@@ -52,7 +52,10 @@ def run_rows(r, step):
         C = cov[int(keys[np.argmin(abs(keys - int(round(te * 1e9))))])]
         rho, phi = R.T @ (pg - p), so3_log(R.T @ Rg)
         x = np.r_[rho, phi]
-        Lp, Lo = np.linalg.cholesky(C[:3, :3]), np.linalg.cholesky(C[3:, 3:])
+        try:
+            Lp, Lo = np.linalg.cholesky(C[:3, :3]), np.linalg.cholesky(C[3:, 3:])
+        except np.linalg.LinAlgError:
+            sys.exit(f"{r}/run/covariance.txt: the covariance at t = {te:.3f} s is not positive definite")
         K = np.linalg.solve(Lp, C[:3, 3:]) @ np.linalg.inv(Lo).T  # whitened cross-covariance
         rows.append(np.r_[x @ np.linalg.solve(C, x), rho @ np.linalg.solve(C[:3, :3], rho),
                           phi @ np.linalg.solve(C[3:, 3:], phi), np.linalg.svd(K, compute_uv=False)[0],
@@ -67,12 +70,13 @@ def main():
     a = ap.parse_args()
     if a.step < 1:
         sys.exit(f"--step {a.step}: at least 1")
-    print("| runs | n | NEES6 | NEES pos | NEES ori | pos x / y / z | ori x / y / z | pos-ori canonical corr |")
-    print("|---|---:|---:|---:|---:|---|---|---:|")
-    for g in a.runs:
-        folders = sorted(glob.glob(g))
+    groups = [(g, sorted(glob.glob(g))) for g in a.runs]
+    for g, folders in groups:
         if not folders:
             sys.exit(f"no run folder matches {g}")
+    print("| runs | n | NEES6 | NEES pos | NEES ori | pos x / y / z | ori x / y / z | pos-ori canonical corr |")
+    print("|---|---:|---:|---:|---:|---|---|---:|")
+    for g, folders in groups:
         A = np.array([row for r in folders for row in run_rows(r, a.step)]).mean(0)
         print(f"| {g} | {len(folders)} | {A[0]:.2f} | {A[1]:.2f} | {A[2]:.2f} | "
               f"{A[4]:.2f} / {A[5]:.2f} / {A[6]:.2f} | {A[7]:.2f} / {A[8]:.2f} / {A[9]:.2f} | {A[3]:.2f} |")
