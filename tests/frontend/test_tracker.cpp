@@ -114,6 +114,52 @@ TEST(EventTracker, StampsTheFirstObservationOfAnAcceleratingFeatureWhereItsPosit
   EXPECT_LT(std::abs(first_mean - later_mean), 0.15) << "first " << first_mean << " later " << later_mean;
 }
 
+// Constant speed along a fixed direction: a pixel fires only once its log intensity has moved
+// by C past the last extremum it saw, so the event pattern trails the scene by ~1.5 C px on
+// this texture (0.31 px at C = 0.2, at any speed). The emitted position is corrected by the lag
+// the template predicts: along the motion it is within 0.1 px of the truth, across it unbiased.
+TEST(EventTracker, EmitsPositionsThatDoNotTrailTheMotionAtConstantSpeed) {
+  Scenario s = baseScenario();
+  const Eigen::Vector2d dir = Eigen::Vector2d(1, 0.6).normalized();
+  s.motion.velocity_px_s = 100 * dir;
+  TrackerConfig cfg = baseConfig();
+  cfg.threshold_lag_contrast = s.gen.contrast;
+  const auto r = runScenario(s, cfg);
+  std::map<std::int64_t, int> seen;
+  double along = 0, cross = 0;
+  int n = 0;
+  for (const auto& u : r.updates) {
+    if (seen[u.feature_id]++ < 2) continue;  // the birth solves are scored elsewhere
+    const FeatureState& b = r.births.at(u.feature_id);
+    const Eigen::Vector2d gt = s.motion.textureToImage(s.motion.imageToTexture(b.birth_pixel, b.birth_t_ns), u.t_ns);
+    const Eigen::Vector2d e = u.pixel - gt;
+    if (e.norm() > 3) continue;  // a track on another point
+    along += e.dot(dir);
+    cross += e.y() * dir.x() - e.x() * dir.y();
+    ++n;
+  }
+  ASSERT_GT(n, 10000);
+  EXPECT_LT(std::abs(along / n), 0.1) << "along " << along / n;
+  EXPECT_LT(std::abs(cross / n), 0.03) << "cross " << cross / n;
+}
+
+TEST(EventTracker, RejectsAnInvalidThresholdLagSettingByName) {
+  TrackerConfig cfg;
+  cfg.threshold_lag_contrast = -0.2;
+  try {
+    EventTracker t(64, 48, cfg);
+    FAIL() << "accepted a negative threshold_lag_contrast";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("threshold_lag_contrast"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("-0.2"), std::string::npos) << e.what();
+  }
+  cfg.threshold_lag_contrast = std::nan("");
+  EXPECT_THROW(EventTracker(64, 48, cfg), std::invalid_argument);
+  cfg.threshold_lag_contrast = 0.3;
+  cfg.threshold_lag_phi_step = 0;
+  EXPECT_THROW(EventTracker(64, 48, cfg), std::invalid_argument);
+}
+
 TEST(EventTracker, FollowsRotationAndTranslation) {
   Scenario s = baseScenario();
   s.motion.velocity_px_s = Eigen::Vector2d(20, -10);
@@ -211,6 +257,7 @@ TEST(EventTracker, OutputIndependentOfThreadsAndChunking) {
   s.motion.velocity_px_s = Eigen::Vector2d(-35, 20);
   s.duration_ns = 200'000'000;
   TrackerConfig c1 = baseConfig();
+  c1.threshold_lag_contrast = s.gen.contrast;  // the lag's per-feature cache too
   TrackerConfig c2 = c1;
   c2.num_threads = 2;
   c2.chunk_events = 777;

@@ -17,7 +17,9 @@ foreach(case
     TreeChecks.test_committed_pngs_are_few_per_folder_and_small
     TreeChecks.test_a_large_png_or_a_crowded_results_folder_is_named
     TrackScripts.test_a_revival_onto_another_point_is_counted_as_a_false_match
-    TrackScripts.test_track_reid_names_a_missing_input)
+    TrackScripts.test_track_reid_names_a_missing_input
+    TrackScripts.test_track_trail_splits_the_error_along_and_across_the_motion
+    TrackScripts.test_track_trail_names_a_missing_input_and_a_bad_value)
   string(REGEX REPLACE "^([A-Za-z]+)\\.test_" "\\1." _name ${case})
   string(TOLOWER "reports.${_name}" _name)
   add_test(NAME ${_name} COMMAND ${_py} ${_t} ${CMAKE_BINARY_DIR} ${case})

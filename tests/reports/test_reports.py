@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """Tests of reports/regenerate.sh, the study files' `report:` recipes and the tree checks
-(tests/reports/check_report_paths.py, tests/reports/check_pngs.py) and reports/report/track_reid.py.
+(tests/reports/check_report_paths.py, tests/reports/check_pngs.py), reports/report/track_reid.py
+and reports/report/track_trail.py.
 
 Run by ctest (tests/reports/CMakeLists.txt) as
   /usr/bin/python3 test_reports.py BUILD_DIR TestCase.test_name
@@ -249,6 +250,39 @@ class TrackScripts(Base):
                  "--case", "sim", os.path.join(self.tmp, "absent")])
         self.assertNotEqual(p.returncode, 0)
         self.assertIn("track_lifecycle.csv: missing", p.stderr)
+
+    def test_track_trail_splits_the_error_along_and_across_the_motion(self):
+        d = os.path.join(self.tmp, "trk")
+        os.makedirs(d)
+        # Feature 1 moves at 100 px/s along +u, 0.1 px behind the truth and 0.05 px to +v;
+        # feature 2 at 30 px/s along +v, 0.2 px ahead; feature 3 is 5 px off (left out).
+        rows = []
+        for k in range(10):
+            t = k * 10_000_000
+            rows.append((1, t, k * 0.01, 10 + k - 0.1, 20.05, 10 + k, 20.0))
+            rows.append((2, t, k * 0.01, 40.0, 50 + 0.3 * k + 0.2, 40.0, 50 + 0.3 * k))
+            rows.append((3, t, k * 0.01, 65.0 + k, 60.0, 60.0 + k, 60.0))
+        self.write_csv(os.path.join(d, "track_errors.csv"),
+                       ["feature_id", "t_ns", "age_s", "u", "v", "u_gt", "v_gt"], rows)
+        p = run(["/usr/bin/python3", os.path.join(SRC, "reports", "report", "track_trail.py"), "--case", "sim", d])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        # 6 inner observations per track; along (-0.1 * 6 + 0.2 * 6) / 12, cross 0.05 * 6 / 12
+        self.assertIn("| sim | 12 | +0.050 | +0.025 |", p.stdout)
+        self.assertIn("| scene | [20, 50) px/s | [100, 200) px/s |\n|---|---|---|\n| sim | +0.200 (6) | -0.100 (6) |",
+                      p.stdout)
+
+    def test_track_trail_names_a_missing_input_and_a_bad_value(self):
+        p = run(["/usr/bin/python3", os.path.join(SRC, "reports", "report", "track_trail.py"),
+                 "--case", "sim", os.path.join(self.tmp, "absent")])
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("track_errors.csv: missing", p.stderr)
+        d = os.path.join(self.tmp, "bad")
+        os.makedirs(d)
+        self.write_csv(os.path.join(d, "track_errors.csv"),
+                       ["feature_id", "t_ns", "age_s", "u", "v", "u_gt", "v_gt"], [(1, 0, 0, "nan", 1, 1, 1)])
+        p = run(["/usr/bin/python3", os.path.join(SRC, "reports", "report", "track_trail.py"), "--case", "sim", d])
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("track_errors.csv:2: non-finite value", p.stderr)
 
 
 if __name__ == "__main__":
