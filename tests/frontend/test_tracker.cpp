@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <set>
 #include <string>
@@ -114,50 +115,54 @@ TEST(EventTracker, StampsTheFirstObservationOfAnAcceleratingFeatureWhereItsPosit
   EXPECT_LT(std::abs(first_mean - later_mean), 0.15) << "first " << first_mean << " later " << later_mean;
 }
 
-// Constant speed along a fixed direction: a pixel fires only once its log intensity has moved
-// by C past the last extremum it saw, so the event pattern trails the scene by ~1.5 C px on
-// this texture (0.31 px at C = 0.2, at any speed). The emitted position is corrected by the lag
-// the template predicts: along the motion it is within 0.1 px of the truth, across it unbiased.
-TEST(EventTracker, EmitsPositionsThatDoNotTrailTheMotionAtConstantSpeed) {
+// Mean error along the motion of a texture moving at speed_px_s along (1, 0.6), over each
+// track's observations after its second (the birth solves are scored elsewhere).
+double alongMotionError(double contrast, double speed_px_s, const TrackerConfig& base) {
   Scenario s = baseScenario();
+  s.gen.contrast = contrast;
+  if (speed_px_s > 150) s.gen.dt_ns = 100'000;  // keep the motion per sample below 0.1 px
   const Eigen::Vector2d dir = Eigen::Vector2d(1, 0.6).normalized();
-  s.motion.velocity_px_s = 100 * dir;
-  TrackerConfig cfg = baseConfig();
-  cfg.threshold_lag_contrast = s.gen.contrast;
+  s.motion.velocity_px_s = speed_px_s * dir;
+  TrackerConfig cfg = base;
+  cfg.contrast_hint = contrast;
   const auto r = runScenario(s, cfg);
   std::map<std::int64_t, int> seen;
-  double along = 0, cross = 0;
+  double along = 0;
   int n = 0;
   for (const auto& u : r.updates) {
-    if (seen[u.feature_id]++ < 2) continue;  // the birth solves are scored elsewhere
+    if (seen[u.feature_id]++ < 2) continue;
     const FeatureState& b = r.births.at(u.feature_id);
-    const Eigen::Vector2d gt = s.motion.textureToImage(s.motion.imageToTexture(b.birth_pixel, b.birth_t_ns), u.t_ns);
-    const Eigen::Vector2d e = u.pixel - gt;
+    const Eigen::Vector2d e =
+        u.pixel - s.motion.textureToImage(s.motion.imageToTexture(b.birth_pixel, b.birth_t_ns), u.t_ns);
     if (e.norm() > 3) continue;  // a track on another point
     along += e.dot(dir);
-    cross += e.y() * dir.x() - e.x() * dir.y();
     ++n;
   }
-  ASSERT_GT(n, 10000);
-  EXPECT_LT(std::abs(along / n), 0.1) << "along " << along / n;
-  EXPECT_LT(std::abs(cross / n), 0.03) << "cross " << cross / n;
+  EXPECT_GT(n, 1000) << "C " << contrast << " speed " << speed_px_s;
+  return n ? along / n : 0;
 }
 
-TEST(EventTracker, RejectsAnInvalidThresholdLagSettingByName) {
-  TrackerConfig cfg;
-  cfg.threshold_lag_contrast = -0.2;
-  try {
-    EventTracker t(64, 48, cfg);
-    FAIL() << "accepted a negative threshold_lag_contrast";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("threshold_lag_contrast"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("-0.2"), std::string::npos) << e.what();
-  }
-  cfg.threshold_lag_contrast = std::nan("");
-  EXPECT_THROW(EventTracker(64, 48, cfg), std::invalid_argument);
-  cfg.threshold_lag_contrast = 0.3;
-  cfg.threshold_lag_phi_step = 0;
-  EXPECT_THROW(EventTracker(64, 48, cfg), std::invalid_argument);
+// The known bias of the event observations (README section 2): they trail the scene along the
+// motion by a distance that follows the contrast threshold C, not the speed (the threshold's
+// dead band after every turn of a pixel's intensity), and that a solver run to convergence
+// keeps (so it is not the LM's warm start either).
+TEST(EventTracker, TrailsTheMotionByADistanceThatFollowsTheContrastThresholdNotTheSpeed) {
+  const TrackerConfig cfg = baseConfig();
+  const double slow = alongMotionError(0.1, 20, cfg), fast = alongMotionError(0.1, 300, cfg);
+  const double high_c = alongMotionError(0.4, 100, cfg);
+  TrackerConfig converged = cfg;
+  converged.solver_options.max_iterations = 30;
+  converged.solver_options.step_tol_px = 1e-6;
+  converged.solver_options.angle_tol = 1e-7;
+  converged.solver_options.cost_tol = 1e-12;
+  converged.linear_options.max_iterations = 50;
+  const double high_c_converged = alongMotionError(0.4, 100, converged);
+  std::printf("along-motion error, px: C 0.1 at 20 px/s %+.3f, at 300 px/s %+.3f; C 0.4 at 100 px/s "
+              "%+.3f, converged %+.3f\n", slow, fast, high_c, high_c_converged);
+  EXPECT_LT(slow, -0.1);                     // it trails ...
+  EXPECT_LT(std::abs(fast - slow), 0.03);    // ... by the same distance at 15x the speed ...
+  EXPECT_LT(high_c, 2.5 * std::min(slow, fast));  // ... about 3x farther at 4x the threshold ...
+  EXPECT_LT(std::abs(high_c_converged - high_c), 0.01);  // ... and a converged solve keeps it
 }
 
 TEST(EventTracker, FollowsRotationAndTranslation) {
@@ -257,7 +262,6 @@ TEST(EventTracker, OutputIndependentOfThreadsAndChunking) {
   s.motion.velocity_px_s = Eigen::Vector2d(-35, 20);
   s.duration_ns = 200'000'000;
   TrackerConfig c1 = baseConfig();
-  c1.threshold_lag_contrast = s.gen.contrast;  // the lag's per-feature cache too
   TrackerConfig c2 = c1;
   c2.num_threads = 2;
   c2.chunk_events = 777;

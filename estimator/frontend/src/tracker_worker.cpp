@@ -143,7 +143,6 @@ int TrackerWorker::buildPatch(const TrackedFeature& f, int n, Timestamp* t_first
     if (unsigned(hx) > unsigned(P) || unsigned(hy) > unsigned(P)) continue;
     H[hy * Q + hx] += float(e.p);
     ++used;
-
   }
   const float fx = float(ox - fox), fy = float(oy - foy);
   const float w00 = (1 - fx) * (1 - fy), w10 = fx * (1 - fy), w01 = (1 - fx) * fy, w11 = fx * fy;
@@ -199,7 +198,6 @@ bool TrackerWorker::update(int slot, std::uint64_t event_index, Timestamp trigge
     if (!lm.valid || lm.d0.x() != 0 || lm.d0.y() != 0 || lm.valid_rect != rect ||
         std::abs(wrapAngle(f.theta - lm.theta0)) > cfg_.relinearize_theta) {
       buildLinearPatchModel(*f.tmpl, f.c_ref, half_, Eigen::Vector2d::Zero(), f.theta, &lm, rect);
-      std::fill(f.lag_by_phi.begin(), f.lag_by_phi.end(), std::nan(""));  // lags are the model's
       ++evaluations;
     }
     q[2] = lm.theta0 + wrapAngle(f.theta - lm.theta0);
@@ -270,7 +268,6 @@ bool TrackerWorker::update(int slot, std::uint64_t event_index, Timestamp trigge
   // starts): half of its events, hence of the displacement they show, precede the median
   // event, which the midpoint of the first and last event is at a constant rate only.
   Timestamp t_obs = f.n_obs == 0 ? t_med : t0 + (t1 - t0) / 2;
-
   if (t_obs <= f.last_obs_t_ns) t_obs = f.last_obs_t_ns + 1;  // keep per-feature order strict
   {  // track velocity (frame verification predicts the position at the frame time with it)
     const double dt = double(t_obs - f.last_obs_t_ns) * 1e-9;
@@ -286,23 +283,6 @@ bool TrackerWorker::update(int slot, std::uint64_t event_index, Timestamp trigge
   u.t_ns = t_obs;
   u.trigger_t_ns = trigger_t;
   u.pixel = f.c;
-  if (cfg_.threshold_lag_contrast > 0) {
-    // The event pattern trails the scene by the threshold's dead band (README section 2): emit
-    // the position the pattern was fitted for, ahead along the flow by the model's own lag.
-    // It takes a pass over the patch with a walk per pixel, so it is computed once per model
-    // and flow-angle bin (the bin's centre angle), not on every update.
-    const int bins = std::max(1, int(std::ceil(2 * kPi / cfg_.threshold_lag_phi_step)));
-    const int k = std::clamp(int(std::floor((f.phi + kPi) / (2 * kPi) * bins)), 0, bins - 1);
-    if (f.lag_by_phi.size() != size_t(bins)) f.lag_by_phi.assign(size_t(bins), std::nan(""));
-    double& lag = f.lag_by_phi[size_t(k)];
-    if (std::isnan(lag) || !linear) {
-      const double phi_k = -kPi + (k + 0.5) * 2 * kPi / bins;
-      lag = thresholdLagAlongFlow(*f.tmpl, f.c_ref, half_, Eigen::Vector2d::Zero(), f.theta, phi_k,
-                                  cfg_.threshold_lag_contrast, linear ? f.lin.valid_rect : PatchRect());
-    }
-    const double ca = std::cos(f.phi), sa = std::sin(f.phi);  // flow, template -> image frame
-    u.pixel += lag * Eigen::Vector2d(ct * ca + st * sa, -st * ca + ct * sa);
-  }
   u.quality = f.quality;
   u.flow_angle = float(f.phi);
   updates.push_back({event_index, u});
