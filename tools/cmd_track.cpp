@@ -56,6 +56,7 @@ struct TrackOpts {
   double verify_qspeed = -1;  ///< --verify-quadrant-speed (FrameVerifyConfig)
   double border_margin = -1;  ///< TrackerConfig::border_margin_px; < 0 = its default
   bool no_reid = false;
+  std::string checks_out;  ///< --checks-out: CSV of every frame check (debug output)
   double verify_qdamp = -1, verify_qshift = -1, verify_qncc = -2, verify_ncc = -2, verify_offset = -1, reanchor = -1, max_deform = -1;
 };
 
@@ -156,6 +157,11 @@ int runTrack(const TrackOpts& o) {
   if (o.max_deform >= 0) vc.max_deformation = o.max_deform;
   if (o.min_parallax >= 0) pc.manager.min_parallax_px = o.min_parallax;
   pc.manager.ransac = !o.no_ransac;
+  vc.record_checks = !o.checks_out.empty();
+  if (vc.record_checks && fs::exists(o.checks_out) && !o.force) {
+    std::cerr << "gpeio track: '" << o.checks_out << "' exists; pass --force to replace it\n";
+    return 2;
+  }
   pc.record_tracks = o.lifecycle;
   frontend::Pipeline fe(cam, pc);
   std::unique_ptr<io::OutputFile> life;
@@ -297,6 +303,22 @@ int runTrack(const TrackOpts& o) {
   writer.flush(std::numeric_limits<Timestamp>::max());
   writer.close();
   if (life) life->commit();
+  if (vc.record_checks) {
+    io::OutputFile chk(o.checks_out);
+    chk.write("feature_id,t_ns,last_obs_t_ns,birth_t_ns,u_birth,v_birth,u_last,v_last,vu,vv,u_pred,v_pred,u_aligned,"
+              "v_aligned,ncc,iterations,outcome\n");
+    for (const auto& c : fe.tracker().frameChecks()) {
+      char line[320];
+      const int len = std::snprintf(
+          line, sizeof line, "%lld,%lld,%lld,%lld,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%.4f,%.4f,%.4f,%.4f,%.5f,%d,%s\n",
+          (long long)c.feature_id, (long long)c.t_ns, (long long)c.last_obs_t_ns, (long long)c.birth_t_ns,
+          c.birth_px.x(), c.birth_px.y(), c.c_last.x(),
+          c.c_last.y(), c.vel.x(), c.vel.y(), c.c_pred.x(), c.c_pred.y(), c.c_aligned.x(),
+          c.c_aligned.y(), c.ncc, c.iterations, frontend::frameCheckOutcomeName(c.outcome));
+      chk.write(std::string_view(line, static_cast<std::size_t>(len)));
+    }
+    chk.commit();
+  }
   const auto& st = fe.stats();
   const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   std::printf("gpeio track: %llu events, %llu frames, %.2f s of data in %.1f s wall (%.2f M events/s)\n",
@@ -338,6 +360,10 @@ void registerTrack(CLI::App& app, std::shared_ptr<CommandResult> result) {
   cmd->add_flag("--force", o->force, "Replace an existing tracks.txt");
   cmd->add_flag("--lifecycle", o->lifecycle,
                 "Also write track_lifecycle.csv: every track's span, updates, release and end");
+  cmd->add_option("--checks-out", o->checks_out,
+                  "Also write this CSV: every frame check (feature, frame time, birth frame time and "
+                  "pixel, last position, "
+                  "velocity, predicted start, aligned position, NCC, iterations, outcome)");
   cmd->add_flag("--viz", o->viz, "Write PNGs of a few frames with the recent track tails");
   cmd->add_option("--max-duration", o->max_duration, "Process only the first S seconds (0 = all)")
       ->check(finiteIn(0, 1e6));

@@ -29,3 +29,11 @@ foreach(case
   add_test(NAME frontend.track_oracle.${case}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_track_oracle.py PartialModes.test_${case})
 endforeach()
+# reports/report/frame_checks.py (the frame-check study of reports/frontend/track_set.md).
+foreach(case
+    errors_along_and_cross_the_motion_and_the_kept_share
+    birth_truth_without_its_binary_is_refused_by_name
+    a_checks_file_without_its_columns_is_refused_naming_the_file)
+  add_test(NAME frontend.frame_checks.${case}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_frame_checks.py FrameChecks.test_${case})
+endforeach()

@@ -18,6 +18,16 @@
 
 namespace gpeio::frontend {
 
+const char* frameCheckOutcomeName(FrameCheckOutcome o) {
+  switch (o) {
+    case FrameCheckOutcome::Kept: return "kept";
+    case FrameCheckOutcome::OutOfImage: return "out_of_image";
+    case FrameCheckOutcome::DroppedNcc: return "dropped_ncc";
+    case FrameCheckOutcome::DroppedOffset: return "dropped_offset";
+  }
+  return "unknown";
+}
+
 const char* lossReasonName(LossReason r) {
   switch (r) {
     case LossReason::LowQuality: return "low_quality";
@@ -46,6 +56,7 @@ struct EventTracker::Impl {
   std::vector<LostFeature> out_lost;
   std::vector<detail::BankedTrack> bank;  ///< in (loss time, id) order
   std::vector<std::int64_t> out_revived;
+  std::vector<FrameCheck> frame_checks;  ///< FrameVerifyConfig::record_checks
   /// Positions of the live features at each recent frame (after its detection), for the
   /// re-identification's motion prediction; the last keep_s seconds.
   struct Snapshot {
@@ -378,9 +389,9 @@ void EventTracker::addFrame(Timestamp t_ns, const ImageF& img) {
     // Each worker verifies its own features on its thread; the counts and offsets are merged
     // in worker order, so the mean offset is summed in the same order for any thread count.
     std::vector<TrackerStats> wst(I.workers.size());
-    std::vector<std::vector<double>> offsets(I.workers.size());
+    std::vector<std::vector<FrameCheck>> checks(I.workers.size());
     I.runOnWorkers([&](int w) {
-      I.workers[size_t(w)]->verifyOnFrame(tmpl, t_ns, &wst[size_t(w)], &offsets[size_t(w)]);
+      I.workers[size_t(w)]->verifyOnFrame(tmpl, t_ns, &wst[size_t(w)], &checks[size_t(w)]);
     });
     double off_sum = 0;
     for (size_t w = 0; w < I.workers.size(); ++w) {
@@ -388,7 +399,10 @@ void EventTracker::addFrame(Timestamp t_ns, const ImageF& img) {
       I.stats.frame_dropped_ncc += wst[w].frame_dropped_ncc;
       I.stats.frame_dropped_offset += wst[w].frame_dropped_offset;
       I.stats.frame_reanchored += wst[w].frame_reanchored;
-      for (const double off : offsets[w]) off_sum += off;
+      for (const FrameCheck& c : checks[w])
+        if (c.outcome == FrameCheckOutcome::Kept) off_sum += (c.c_aligned - c.c_pred).norm();
+      if (I.cfg.verify.record_checks)
+        I.frame_checks.insert(I.frame_checks.end(), checks[w].begin(), checks[w].end());
     }
     const std::uint64_t kept = (I.stats.frame_checks - checks0) -
                                (I.stats.frame_dropped_ncc + I.stats.frame_dropped_offset - drop0);
@@ -570,6 +584,7 @@ double EventTracker::workerThreadsCpuSeconds() const {
 }
 
 const TrackerStats& EventTracker::stats() const { return impl_->stats; }
+const std::vector<FrameCheck>& EventTracker::frameChecks() const { return impl_->frame_checks; }
 const TrackerConfig& EventTracker::config() const { return impl_->cfg; }
 
 }  // namespace gpeio::frontend

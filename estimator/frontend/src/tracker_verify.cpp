@@ -21,7 +21,7 @@ inline double eventTheta(const Eigen::Matrix2d& A) {
 
 void TrackerWorker::verifyOnFrame(const std::shared_ptr<const GradientImage>& frame,
                                   Timestamp t_ns, TrackerStats* stats,
-                                  std::vector<double>* offsets) {
+                                  std::vector<FrameCheck>* checks) {
   const FrameVerifyConfig& vc = cfg_.verify;
   // Features tracked on a clipped patch (border_margin_px) are checked on its part inside.
   FrameAlignOptions ao = vc.align;
@@ -43,11 +43,27 @@ void TrackerWorker::verifyOnFrame(const std::shared_ptr<const GradientImage>& fr
     const Eigen::Matrix2d A0 = rot(f.theta - f.theta_last).transpose() * f.A_last;
     const FrameAlignResult r = alignToFrame(f.falign, *frame, c_pred, A0, ao);
     ++stats->frame_checks;
-    if (!r.valid && r.out_of_image) continue;  // near the border: the event side decides
+    FrameCheck& rec = checks->emplace_back();
+    rec.feature_id = f.id;
+    rec.t_ns = t_ns;
+    rec.last_obs_t_ns = f.last_obs_t_ns;
+    rec.birth_t_ns = f.birth_t_ns;
+    rec.birth_px = f.birth_px;
+    rec.c_last = f.c;
+    rec.vel = f.vel;
+    rec.c_pred = c_pred;
+    rec.c_aligned = r.valid ? r.c : c_pred;
+    rec.ncc = r.ncc;
+    rec.iterations = r.iterations;
+    if (!r.valid && r.out_of_image) {  // near the border: the event side decides
+      rec.outcome = FrameCheckOutcome::OutOfImage;
+      continue;
+    }
     const double off = r.valid ? (r.c - c_pred).norm() : 1e9;
     const double deform = r.valid ? affineDeformation(r.A) : 1e9;
     if (!r.valid || r.ncc < vc.min_ncc || r.ncc_min_quadrant < vc.min_quadrant_ncc) {
       ++stats->frame_dropped_ncc;
+      rec.outcome = FrameCheckOutcome::DroppedNcc;
       remove(int(slot), t_ns, LossReason::FrameMismatch);
       continue;
     }
@@ -57,10 +73,10 @@ void TrackerWorker::verifyOnFrame(const std::shared_ptr<const GradientImage>& fr
     if (off > vc.max_disagreement_px || deform > vc.max_deformation ||
         r.max_quadrant_shift > max_qshift) {
       ++stats->frame_dropped_offset;
+      rec.outcome = FrameCheckOutcome::DroppedOffset;
       remove(int(slot), t_ns, LossReason::FrameMismatch);
       continue;
     }
-    offsets->push_back(off);
     ++f.frames_passed;
     const bool clipped = r.c.x() < half_ || r.c.y() < half_ || r.c.x() > width_ - 1 - half_ ||
                          r.c.y() > height_ - 1 - half_;

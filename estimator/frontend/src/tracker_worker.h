@@ -86,9 +86,9 @@ class TrackerWorker {
   void process(const Event* events, size_t n, std::uint64_t base);
   void kill(std::int64_t id, Timestamp t_ns);
   /// Frame verification of every alive feature (FrameVerifyConfig); frame: log image with L.
-  /// Adds to the frame_* counts of `stats` and appends each kept feature's offset, in order.
+  /// Adds to the frame_* counts of `stats` and appends every check, in slot order.
   void verifyOnFrame(const std::shared_ptr<const GradientImage>& frame, Timestamp t_ns,
-                     TrackerStats* stats, std::vector<double>* offsets);
+                     TrackerStats* stats, std::vector<FrameCheck>* checks);
 
   std::vector<PendingUpdate> updates;
   std::vector<LostFeature> lost;

@@ -96,7 +96,28 @@ struct FrameVerifyConfig {
   double reanchor_deformation = 0.05;  ///< re-anchor beyond 5 % scale/shear
   bool correct_position = true;
   double velocity_tau_s = 0.02;        ///< low-pass time constant of the track velocity
+  /// Keep every check's FrameCheck (EventTracker::frameChecks; a debug output that grows with
+  /// the sequence).
+  bool record_checks = false;
   FrameAlignOptions align;
+};
+
+/// One frame check of one feature (FrameVerifyConfig::record_checks).
+enum class FrameCheckOutcome { Kept, OutOfImage, DroppedNcc, DroppedOffset };
+const char* frameCheckOutcomeName(FrameCheckOutcome o);
+struct FrameCheck {
+  std::int64_t feature_id = 0;
+  Timestamp t_ns = 0;           ///< frame time
+  Timestamp last_obs_t_ns = 0;  ///< time of the position the prediction starts from
+  Timestamp birth_t_ns = 0;     ///< birth frame time: the checked patch is the birth patch ...
+  Eigen::Vector2d birth_px = Eigen::Vector2d::Zero();  ///< ... around this pixel of it
+  Eigen::Vector2d c_last = Eigen::Vector2d::Zero();   ///< track position at last_obs_t_ns
+  Eigen::Vector2d vel = Eigen::Vector2d::Zero();      ///< track velocity used, px/s
+  Eigen::Vector2d c_pred = Eigen::Vector2d::Zero();   ///< start of the alignment
+  Eigen::Vector2d c_aligned = Eigen::Vector2d::Zero();  ///< its result (c_pred if it failed)
+  double ncc = 0;
+  int iterations = 0;
+  FrameCheckOutcome outcome = FrameCheckOutcome::Kept;
 };
 
 /// The quadrant-shift drop limit of a feature moving at speed_px_s in the image (px).
@@ -234,6 +255,8 @@ class EventTracker {
   size_t numTemplates() const;     ///< distinct gradient images still referenced
   size_t templateBytes() const;
   const TrackerStats& stats() const;
+  /// Every frame check so far, in (frame, worker, slot) order (FrameVerifyConfig::record_checks).
+  const std::vector<FrameCheck>& frameChecks() const;
   const TrackerConfig& config() const;
   /// CPU time (s) used so far by the tracker's own worker threads (num_threads - 1 of them;
   /// the calling thread's share is not included). 0 if the platform cannot tell.
