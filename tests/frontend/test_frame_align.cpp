@@ -1,9 +1,8 @@
 // Frame verification (frame_align.h and FrameVerifyConfig of the event tracker): the affine
 // alignment recovers a known warp and brightness change, scores a foreign patch low; the
 // tracker corrects its features to the frame, drops features whose event track disagrees
-// with the frame, and drops features whose template no longer matches the frame; the
-// alignment of a keypoint near a flat-shaded corner finds the truth from any start; every check can be
-// recorded (FrameVerifyConfig::record_checks).
+// with the frame, and drops features whose template no longer matches the frame; every check
+// can be recorded (FrameVerifyConfig::record_checks).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -148,51 +147,6 @@ TEST(FrameAlign, QuadrantShiftFlagsTwoMotionsInsideThePatch) {
   ASSERT_TRUE(b.valid);
   EXPECT_GT(b.max_quadrant_shift, 0.3) << "ncc " << b.ncc;
   EXPECT_GT(b.max_quadrant_shift, 5 * a.max_quadrant_shift);
-}
-
-// A flat-shaded square (a corner of it at c) with an antialiased edge: the patch of straight
-// edges where an affine fit could trade translation for scale.
-ImageF squareFrame(const Eigen::Vector2d& corner, const Eigen::Vector2d& d) {
-  ImageF img(kW, kH);
-  auto inside = [&](double x, double y) {
-    const double u = x - corner.x() - d.x(), v = y - corner.y() - d.y();
-    return u >= 0 && v >= 0 && u < 30 && v < 30;
-  };
-  for (int y = 0; y < kH; ++y)
-    for (int x = 0; x < kW; ++x) {
-      int n = 0;  // 8 x 8 supersamples: the pixel's covered area
-      for (int j = 0; j < 8; ++j)
-        for (int i = 0; i < 8; ++i) n += inside(x - 0.5 + (i + 0.5) / 8, y - 0.5 + (j + 0.5) / 8);
-      img.at(x, y) = float(0.2 + 0.6 * n / 64.0);
-    }
-  return img;
-}
-
-TEST(FrameAlign, AKeypointOffAFlatShadedCornerAlignsToTheTruthFromAnyStart) {
-  // The detected keypoint is 1.5 px from the square's corner (on real corners the detector's
-  // position is off by a pixel or so): a scaling about the corner would move it without
-  // changing the patch; the shape prior holds the shape at the start's (the identity here).
-  const Eigen::Vector2d corner(70.3, 50.6), d(0.37, -0.21);
-  const auto anchor = makeLogGradient(squareFrame(corner, Eigen::Vector2d::Zero()), 1e-2, 0);
-  const auto frame = makeLogGradient(squareFrame(corner, d), 1e-2, 1);
-  for (const Eigen::Vector2d key : {Eigen::Vector2d(1.5, 1.0), Eigen::Vector2d(-1.2, 2.0),
-                                    Eigen::Vector2d(0, 0)}) {
-    FrameAlignTemplate t;
-    buildFrameAlignTemplate(*anchor, corner + key, kHalf, &t);
-    ASSERT_TRUE(t.valid);
-    const Eigen::Vector2d truth = corner + key + d;
-    // Starts up to 0.6 px away, as the event-side prediction is.
-    for (const Eigen::Vector2d off : {Eigen::Vector2d(-0.4, -0.4), Eigen::Vector2d(0, 0),
-                                      Eigen::Vector2d(0.6, 0), Eigen::Vector2d(0.4, 0.4)}) {
-      const FrameAlignResult r =
-          alignToFrame(t, *frame, truth + off, Eigen::Matrix2d::Identity(), FrameAlignOptions{});
-      ASSERT_TRUE(r.valid) << "keypoint " << key.transpose() << ", start " << off.transpose();
-      EXPECT_LT((r.c - truth).norm(), 0.1)
-          << "keypoint " << key.transpose() << ", start " << off.transpose() << ": error "
-          << (r.c - truth).transpose();
-      EXPECT_LT(affineDeformation(r.A), 0.05) << r.A;
-    }
-  }
 }
 
 // Tracker on a translating texture; frame k+1 is replaced by `frame_fn(t)`.

@@ -58,7 +58,6 @@ void buildFrameAlignTemplate(const GradientImage& a, const Eigen::Vector2d& c_re
     }
   for (int r = 0; r < 7; ++r)
     for (int c = 0; c < r; ++c) H(r, c) = H(c, r);
-  t->H = H;
   t->mean_T = s / double(N);
   t->var_T = s2 / double(N) - t->mean_T * t->mean_T;
   if (!(t->var_T > 1e-8)) return;
@@ -115,19 +114,7 @@ FrameAlignResult alignToFrame(const FrameAlignTemplate& t, const GradientImage& 
       if (in[k]) s += t.T[k], n += 1;
     return s / n;
   };
-  // The shape prior adds lambda to the four shape diagonals (parameters 2..5).
-  auto priorLambda = [&](const Eigen::Matrix<double, 7, 7>& H) {
-    return opt.shape_prior * 0.25 * (H(2, 2) + H(3, 3) + H(4, 4) + H(5, 5));
-  };
-  auto invert = [&](Eigen::Matrix<double, 7, 7> H, Eigen::Matrix<double, 7, 7>* Hinv, double* lam) {
-    *lam = priorLambda(H);
-    for (int k = 2; k < 6; ++k) H(k, k) += *lam;
-    Eigen::LDLT<Eigen::Matrix<double, 7, 7>> ldlt(H);
-    if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 1e-9 * H.trace())) return false;
-    *Hinv = ldlt.solve(Eigen::Matrix<double, 7, 7>::Identity());
-    return Hinv->allFinite();
-  };
-  auto clippedHinv = [&](Eigen::Matrix<double, 7, 7>* Hinv, double* lam) {
+  auto clippedHinv = [&](Eigen::Matrix<double, 7, 7>* Hinv) {
     Eigen::Matrix<double, 7, 7> H = Eigen::Matrix<double, 7, 7>::Zero();
     for (int j = 0; j < P; ++j)
       for (int i = 0; i < P; ++i) {
@@ -138,7 +125,10 @@ FrameAlignResult alignToFrame(const FrameAlignTemplate& t, const GradientImage& 
         for (int r = 0; r < 7; ++r)
           for (int cc = 0; cc < 7; ++cc) H(r, cc) += sd[r] * sd[cc];
       }
-    return invert(H, Hinv, lam);
+    Eigen::LDLT<Eigen::Matrix<double, 7, 7>> ldlt(H);
+    if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 1e-9 * H.trace())) return false;
+    *Hinv = ldlt.solve(Eigen::Matrix<double, 7, 7>::Identity());
+    return Hinv->allFinite();
   };
   Eigen::Vector2d c = c0;
   Eigen::Matrix2d A = A0;
@@ -151,11 +141,7 @@ FrameAlignResult alignToFrame(const FrameAlignTemplate& t, const GradientImage& 
     if (in[k]) b += I[k], n_in += 1;
   b = b / n_in - meanT();
   bool converged = false;
-  Eigen::Matrix<double, 7, 7> Hc, Hp;
-  double lam_c = 0, lam_p = 0;
-  const bool prior = opt.shape_prior > 0;
-  if (prior && !invert(t.H, &Hp, &lam_p)) return res;
-  const Eigen::Matrix2d A0inv = A0.inverse();
+  Eigen::Matrix<double, 7, 7> Hc;
   for (int it = 0; it < opt.max_iterations; ++it) {
     double g[7] = {0, 0, 0, 0, 0, 0, 0};
     for (int j = 0; j < P; ++j) {
@@ -175,15 +161,9 @@ FrameAlignResult alignToFrame(const FrameAlignTemplate& t, const GradientImage& 
         g[6] += e;
       }
     }
-    if (!all_in && !clippedHinv(&Hc, &lam_c)) return res;
-    if (prior) {
-      // Prior lambda |D - D*|^2 on the shape increment, D* = A0^-1 A - I (the step to A0).
-      const Eigen::Matrix2d Ds = A0inv * A - Eigen::Matrix2d::Identity();
-      const double lam = all_in ? lam_p : lam_c;
-      g[2] += lam * Ds(0, 0), g[3] += lam * Ds(0, 1), g[4] += lam * Ds(1, 0), g[5] += lam * Ds(1, 1);
-    }
+    if (!all_in && !clippedHinv(&Hc)) return res;
     const Eigen::Matrix<double, 7, 1> d =
-        (all_in ? (prior ? Hp : t.Hinv) : Hc) * Eigen::Map<Eigen::Matrix<double, 7, 1>>(g);
+        (all_in ? t.Hinv : Hc) * Eigen::Map<Eigen::Matrix<double, 7, 1>>(g);
     if (!d.allFinite()) return res;
     Eigen::Matrix2d M;
     M << 1 + d[2], d[3], d[4], 1 + d[5];

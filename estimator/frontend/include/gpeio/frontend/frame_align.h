@@ -27,11 +27,6 @@ struct FrameAlignOptions {
   double step_tol_px = 0.01;   ///< stop when the position moves less than this ...
   double shape_tol = 1e-3;     ///< ... and the affine increment is below this (Frobenius)
   double max_shift_px = 4.0;   ///< fail if the position moves farther than this from the start
-  /// Weight of a prior holding the affine shape at A0, relative to the mean shape diagonal of
-  /// the Gauss-Newton matrix (0: none). On a patch of straight edges (a corner of a
-  /// flat-shaded shape) a scaling about the corner leaves the patch unchanged, so without it
-  /// the position of a keypoint off the corner drifts along that valley.
-  double shape_prior = 0.1;
   double min_quadrant_var = 1e-3;  ///< log-intensity variance below which a quadrant is flat
   double quadrant_damping = 0.1;   ///< quadrant step: (H + damping trace(H)/2 I)^-1 g
   /// Least fraction of the warped patch inside the frame; the points outside are left out of
@@ -46,7 +41,6 @@ struct FrameAlignTemplate {
   Eigen::Vector2d c_ref = Eigen::Vector2d::Zero();
   std::vector<float> T, gx, gy;  ///< P*P, row-major grid
   double mean_T = 0, var_T = 0;  ///< mean and variance of T (NCC)
-  Eigen::Matrix<double, 7, 7> H = Eigen::Matrix<double, 7, 7>::Zero();
   Eigen::Matrix<double, 7, 7> Hinv = Eigen::Matrix<double, 7, 7>::Zero();
 };
 
