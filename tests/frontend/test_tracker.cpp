@@ -438,10 +438,12 @@ TEST(EventTracker, FrameVerificationOnTheWorkerThreadsGivesTheSameTracksAndStats
     std::vector<TrackUpdate> updates;
     std::vector<LostFeature> lost;
     TrackerStats stats;
+    std::vector<FrameCheck> checks;
   };
   auto run = [&](int threads) {
     TrackerConfig cfg = baseConfig();
     cfg.num_threads = threads;
+    cfg.verify.record_checks = true;
     SyntheticEventGenerator gen(s.gen, movingTexture(tex, s.motion));
     EventTracker tracker(s.gen.width, s.gen.height, cfg);
     gen.reset(0);
@@ -456,6 +458,7 @@ TEST(EventTracker, FrameVerificationOnTheWorkerThreadsGivesTheSameTracksAndStats
       for (auto& l : tracker.takeLost()) out.lost.push_back(l);
     }
     out.stats = tracker.stats();
+    out.checks = tracker.frameChecks();
     return out;
   };
   const Out r1 = run(1);
@@ -478,6 +481,13 @@ TEST(EventTracker, FrameVerificationOnTheWorkerThreadsGivesTheSameTracksAndStats
     EXPECT_EQ(r.stats.frame_dropped_ncc, r1.stats.frame_dropped_ncc);
     EXPECT_EQ(r.stats.frame_dropped_offset, r1.stats.frame_dropped_offset);
     EXPECT_EQ(r.stats.frame_reanchored, r1.stats.frame_reanchored);
+    // The recorded checks too, in the same order.
+    ASSERT_EQ(r.checks.size(), r1.checks.size());
+    for (size_t i = 0; i < r1.checks.size(); ++i) {
+      ASSERT_EQ(r.checks[i].feature_id, r1.checks[i].feature_id) << i;
+      ASSERT_EQ(r.checks[i].c_aligned, r1.checks[i].c_aligned) << i;
+      ASSERT_EQ(r.checks[i].outcome, r1.checks[i].outcome) << i;
+    }
     // Summed per worker in worker order: the same terms, rounded in another order.
     EXPECT_DOUBLE_EQ(r.stats.frame_mean_offset_px, r1.stats.frame_mean_offset_px);
   }

@@ -404,6 +404,11 @@ void EventTracker::addFrame(Timestamp t_ns, const ImageF& img) {
       if (I.cfg.verify.record_checks)
         I.frame_checks.insert(I.frame_checks.end(), checks[w].begin(), checks[w].end());
     }
+    // By feature id within the frame: the same records for any thread count.
+    if (I.cfg.verify.record_checks)
+      std::sort(I.frame_checks.end() - std::ptrdiff_t(I.stats.frame_checks - checks0),
+                I.frame_checks.end(),
+                [](const FrameCheck& a, const FrameCheck& b) { return a.feature_id < b.feature_id; });
     const std::uint64_t kept = (I.stats.frame_checks - checks0) -
                                (I.stats.frame_dropped_ncc + I.stats.frame_dropped_offset - drop0);
     if (kept > 0) {

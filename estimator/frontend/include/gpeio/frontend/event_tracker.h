@@ -255,7 +255,7 @@ class EventTracker {
   size_t numTemplates() const;     ///< distinct gradient images still referenced
   size_t templateBytes() const;
   const TrackerStats& stats() const;
-  /// Every frame check so far, in (frame, worker, slot) order (FrameVerifyConfig::record_checks).
+  /// Every frame check so far, by frame then feature id (FrameVerifyConfig::record_checks).
   const std::vector<FrameCheck>& frameChecks() const;
   const TrackerConfig& config() const;
   /// CPU time (s) used so far by the tracker's own worker threads (num_threads - 1 of them;
