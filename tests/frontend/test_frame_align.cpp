@@ -1,7 +1,8 @@
 // Frame verification (frame_align.h and FrameVerifyConfig of the event tracker): the affine
 // alignment recovers a known warp and brightness change, scores a foreign patch low; the
 // tracker corrects its features to the frame, drops features whose event track disagrees
-// with the frame, and drops features whose template no longer matches the frame.
+// with the frame, and drops features whose template no longer matches the frame; every check
+// can be recorded (FrameVerifyConfig::record_checks).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -157,7 +158,7 @@ struct TrackRun {
 };
 
 TrackRun runTracker(const std::function<ImageF(const SyntheticEventGenerator&, Timestamp)>& last_frame,
-               bool verify = true) {
+               bool verify = true, std::vector<FrameCheck>* checks = nullptr) {
   const auto tex = texture(5);
   TrackRun out;
   out.motion.velocity_px_s = Eigen::Vector2d(60, 35);
@@ -171,6 +172,7 @@ TrackRun runTracker(const std::function<ImageF(const SyntheticEventGenerator&, T
   cfg.contrast_hint = 0.2;
   cfg.min_corners = 0;  // detection on the first frame only
   cfg.verify.enabled = verify;
+  cfg.verify.record_checks = checks != nullptr;
   EventTracker tracker(kW, kH, cfg);
   gen.reset(0);
   std::vector<Event> ev;
@@ -189,6 +191,7 @@ TrackRun runTracker(const std::function<ImageF(const SyntheticEventGenerator&, T
   out.after = tracker.features();
   out.lost = tracker.takeLost();
   out.stats = tracker.stats();
+  if (checks) *checks = tracker.frameChecks();
   return out;
 }
 
@@ -215,6 +218,38 @@ TEST(FrameVerify, CorrectsFeaturesToTheFrame) {
                              false);
   EXPECT_EQ(off.stats.frame_checks, 0u);
   EXPECT_NEAR(meanErrorAt(off, off.after, tf), meanErrorAt(off, off.before, tf), 1e-12);
+}
+
+TEST(FrameVerify, RecordsEveryCheckWithItsStartResultAndOutcome) {
+  std::vector<FrameCheck> checks;
+  const TrackRun r = runTracker([](const SyntheticEventGenerator& g, Timestamp t) { return g.render(t); },
+                                true, &checks);
+  ASSERT_GT(r.stats.frame_checks, 20u);
+  ASSERT_EQ(checks.size(), r.stats.frame_checks);
+  size_t kept = 0, ncc = 0, offset = 0;
+  double off_sum = 0;
+  for (const FrameCheck& c : checks) {
+    EXPECT_GT(c.t_ns, c.birth_t_ns);
+    EXPECT_GE(c.t_ns, c.last_obs_t_ns);
+    // The start is the last position extrapolated with the track velocity to the frame time.
+    const Eigen::Vector2d pred = c.c_last + c.vel * (double(c.t_ns - c.last_obs_t_ns) * 1e-9);
+    EXPECT_LT((c.c_pred - pred).norm(), 1e-9);
+    if (c.outcome == FrameCheckOutcome::Kept) {
+      ++kept;
+      off_sum += (c.c_aligned - c.c_pred).norm();
+      EXPECT_GE(c.ncc, 0.95);  // FrameVerifyConfig::min_ncc
+    }
+    ncc += c.outcome == FrameCheckOutcome::DroppedNcc;
+    offset += c.outcome == FrameCheckOutcome::DroppedOffset;
+  }
+  EXPECT_EQ(ncc, r.stats.frame_dropped_ncc);
+  EXPECT_EQ(offset, r.stats.frame_dropped_offset);
+  ASSERT_GT(kept, 0u);
+  EXPECT_NEAR(off_sum / double(kept), r.stats.frame_mean_offset_px, 1e-9);
+  // Not recorded unless asked.
+  const TrackRun plain =
+      runTracker([](const SyntheticEventGenerator& g, Timestamp t) { return g.render(t); });
+  EXPECT_EQ(plain.stats.frame_checks, r.stats.frame_checks);
 }
 
 TEST(FrameVerify, DropsFeaturesThatDisagreeWithTheFrame) {
