@@ -220,9 +220,6 @@ TEST(Camera, DistortionNamesAndValidate) {
   }
 }
 
-}  // namespace
-}  // namespace gpeio
-
 TEST(Camera, ModelsCompareEqualOnlyWhenEveryParameterMatches) {
   const CameraModel a = ecdCamera();
   EXPECT_TRUE(a == ecdCamera());
@@ -237,3 +234,6 @@ TEST(Camera, ModelsCompareEqualOnlyWhenEveryParameterMatches) {
   b.cy = std::nextafter(a.cy, 1e9);
   EXPECT_FALSE(a == b);
 }
+
+}  // namespace
+}  // namespace gpeio
