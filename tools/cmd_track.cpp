@@ -56,8 +56,6 @@ struct TrackOpts {
   double verify_qspeed = -1;  ///< --verify-quadrant-speed (FrameVerifyConfig)
   double border_margin = -1;  ///< TrackerConfig::border_margin_px; < 0 = its default
   bool no_reid = false;
-  bool lag_lead = false;
-  double lag_lead_max = 0;  ///< TrackerConfig::threshold_lag_max_px
   double verify_qdamp = -1, verify_qshift = -1, verify_qncc = -2, verify_ncc = -2, verify_offset = -1, reanchor = -1, max_deform = -1;
 };
 
@@ -152,8 +150,6 @@ int runTrack(const TrackOpts& o) {
   if (o.verify_qspeed >= 0) vc.quadrant_shift_per_speed_s = o.verify_qspeed;
   if (o.border_margin >= 0) pc.tracker.border_margin_px = o.border_margin;
   pc.tracker.reid.enabled = !o.no_reid;
-  pc.tracker.threshold_lag_contrast = o.lag_lead ? o.contrast_hint : 0.0;
-  pc.tracker.threshold_lag_max_px = o.lag_lead_max;
   if (o.verify_qdamp >= 0) vc.align.quadrant_damping = o.verify_qdamp;
   if (o.verify_offset >= 0) vc.max_disagreement_px = o.verify_offset;
   if (o.reanchor >= 0) vc.reanchor_deformation = o.reanchor;
@@ -368,12 +364,6 @@ void registerTrack(CLI::App& app, std::shared_ptr<CommandResult> result) {
                   "Track a feature until its centre is this close to the image border, px, on the "
                   "part of the patch inside the image (2; 12 = the whole patch inside)")
       ->check(finiteIn(0, 1e3));
-  cmd->add_flag("--lag-lead", o->lag_lead,
-                "Move the emitted positions forward along the flow by the contrast threshold's "
-                "predicted lag (contrast_hint as C)");
-  cmd->add_option("--lag-lead-max", o->lag_lead_max,
-                  "With --lag-lead: clamp the lead to this many px (0 = not clamped)")
-      ->check(finiteIn(0, 100));
   cmd->add_flag("--no-reid", o->no_reid,
                 "Never continue a lost track under its id when its corner is detected again");
   cmd->add_option("--viz-frames", o->viz_frames, "Number of visualised frames (6)")->check(finiteIn(1, 1000));

@@ -6,8 +6,8 @@ position within SAME_POINT_PX (it follows the birth observation, which the corre
 the correction is s = corrected - base position. Per scene it prints
 the distribution of |s| (median, p90, p99, max), of the angle between s and the true image
 motion (central difference over the observations two before and two after), the RMS error
-before / after, and the RMS change binned by that angle, by |s| and by the distance to the
-image border. Gross errors (above GROSS_PX in either) are left out.
+before / after, and the RMS change binned by that angle, by |s|, by the distance to the
+image border and by the track's age. Gross errors (above GROSS_PX in either) are left out.
 
   /usr/bin/python3 reports/report/track_lead.py --case SCENE BASE_FOLDER CORRECTED_FOLDER WIDTH HEIGHT [--case ...]
 """
@@ -25,6 +25,7 @@ ANGLE_EDGES = [0, 15, 30, 60, 90, 120, 180.01]  # deg between the correction and
 MAG_EDGES = [0, 0.1, 0.2, 0.3, 0.5, 1, math.inf]  # px
 SAME_POINT_PX = 0.5  # the true positions of a matched pair differ by the birth's correction only
 BORDER_EDGES = [0, 12, 24, math.inf]  # px from the nearest image border (half patch 12)
+AGE_EDGES = [0, 0.1, 0.5, 1, 2, math.inf]  # s since the track's birth
 
 
 def q(xs, p):
@@ -36,14 +37,14 @@ def rms(xs):
 
 
 def pairs(base, corr, width, height):
-    """(|s|, angle deg, |e0|, |e1|, border px) per matched observation."""
+    """(|s|, angle deg, |e0|, |e1|, border px, age s) per matched observation."""
     b = read_tracks(os.path.join(base, "track_errors.csv"))
     c = read_tracks(os.path.join(corr, "track_errors.csv"))
     out = []
     for fid, obs in b.items():
         cmap = {o[0]: o for o in c.get(fid, [])}
         for i in range(2, len(obs) - 2):
-            t, _, ex, ey, ug, vg = obs[i]
+            t, age, ex, ey, ug, vg = obs[i]
             o = cmap.get(t)
             # the true position follows the track's first observation (eval-tracks): same point
             if o is None or math.hypot(o[4] - ug, o[5] - vg) > SAME_POINT_PX:
@@ -61,7 +62,7 @@ def pairs(base, corr, width, height):
             s = math.hypot(sx, sy)
             ang = math.degrees(math.acos(max(-1, min(1, (sx * vx + sy * vy) / (s * math.hypot(vx, vy)))))) if s > 1e-6 else 0.0
             border = min(ug, vg, width - 1 - ug, height - 1 - vg)
-            out.append((s, ang, e0, e1, border))
+            out.append((s, ang, e0, e1, border, age))
     return out
 
 
@@ -102,7 +103,8 @@ def main():
               f"{q(an, .5):.1f} | {q(an, .9):.1f} | {sum(x > 90 for x in an) / len(an):.3f} | "
               f"{rms([x[2] for x in r]):.3f} | {rms([x[3] for x in r]):.3f} |")
     for scene, r in rows.items():
-        for col, edges, unit in ((1, ANGLE_EDGES, "angle deg"), (0, MAG_EDGES, "|s| px"), (4, BORDER_EDGES, "border px")):
+        for col, edges, unit in ((1, ANGLE_EDGES, "angle deg"), (0, MAG_EDGES, "|s| px"), (4, BORDER_EDGES, "border px"),
+                                  (5, AGE_EDGES, "age s")):
             print(f"\n{scene}, by {unit}\n")
             print("\n".join(binned(r, col, edges, unit)))
 

@@ -19,7 +19,9 @@ foreach(case
     TrackScripts.test_a_revival_onto_another_point_is_counted_as_a_false_match
     TrackScripts.test_track_reid_names_a_missing_input
     TrackScripts.test_track_trail_splits_the_error_along_and_across_the_motion
-    TrackScripts.test_track_trail_names_a_missing_input_and_a_bad_value)
+    TrackScripts.test_track_trail_names_a_missing_input_and_a_bad_value
+    TrackScripts.test_track_lead_measures_a_correction_along_the_motion
+    TrackScripts.test_track_lead_names_a_missing_input_and_a_bad_image_size)
   string(REGEX REPLACE "^([A-Za-z]+)\\.test_" "\\1." _name ${case})
   string(TOLOWER "reports.${_name}" _name)
   add_test(NAME ${_name} COMMAND ${_py} ${_t} ${CMAKE_BINARY_DIR} ${case})

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Tests of reports/regenerate.sh, the study files' `report:` recipes and the tree checks
 (tests/reports/check_report_paths.py, tests/reports/check_pngs.py), reports/report/track_reid.py
-and reports/report/track_trail.py.
+and reports/report/track_trail.py / track_lead.py.
 
 Run by ctest (tests/reports/CMakeLists.txt) as
   /usr/bin/python3 test_reports.py BUILD_DIR TestCase.test_name
@@ -283,6 +283,31 @@ class TrackScripts(Base):
         p = run(["/usr/bin/python3", os.path.join(SRC, "reports", "report", "track_trail.py"), "--case", "sim", d])
         self.assertNotEqual(p.returncode, 0)
         self.assertIn("track_errors.csv:2: non-finite value", p.stderr)
+
+    def test_track_lead_measures_a_correction_along_the_motion(self):
+        base, corr = os.path.join(self.tmp, "base"), os.path.join(self.tmp, "corr")
+        # One feature at 100 px/s along +u, 0.3 px behind the truth; the correction moves it
+        # 0.2 px forward, to 0.1 px behind.
+        for d, off in ((base, -0.3), (corr, -0.1)):
+            os.makedirs(d)
+            rows = [(1, k * 10_000_000, k * 0.01, 10 + k + off, 20.0, 10 + k, 20.0) for k in range(10)]
+            self.write_csv(os.path.join(d, "track_errors.csv"),
+                           ["feature_id", "t_ns", "age_s", "u", "v", "u_gt", "v_gt"], rows)
+        p = run(["/usr/bin/python3", os.path.join(SRC, "reports", "report", "track_lead.py"),
+                 "--case", "sim", base, corr, "100", "80"])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        # 6 inner observations; |s| 0.2 px along the motion; RMS 0.3 -> 0.1 px
+        self.assertIn("| sim | 6 | 0.200 | 0.200 | 0.200 | 0.200 | 0.0 | 0.0 | 0.000 | 0.300 | 0.100 |", p.stdout)
+
+    def test_track_lead_names_a_missing_input_and_a_bad_image_size(self):
+        p = run(["/usr/bin/python3", os.path.join(SRC, "reports", "report", "track_lead.py"),
+                 "--case", "sim", os.path.join(self.tmp, "absent"), self.tmp, "100", "80"])
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("track_errors.csv: missing", p.stderr)
+        p = run(["/usr/bin/python3", os.path.join(SRC, "reports", "report", "track_lead.py"),
+                 "--case", "sim", self.tmp, self.tmp, "100", "x"])
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("image size 100 x x", p.stderr)
 
 
 if __name__ == "__main__":

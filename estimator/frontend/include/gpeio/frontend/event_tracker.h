@@ -140,12 +140,6 @@ struct TrackerConfig {
   LinearSolverOptions linear_options;  ///< Linearized only
   double relinearize_theta = 0.1;      ///< rad; rebuild the cached model when theta drifts more
                                        ///< (theta is noisy: 0.005 rebuilt on 86% of the updates)
-  /// The sensor's contrast threshold C the emitted positions are corrected for: each is moved
-  /// forward along the flow by the lag of the event pattern that C's dead band predicts on the
-  /// template (thresholdLagAlongFlow, README section 2); 0 = emit the solved position.
-  double threshold_lag_contrast = 0;
-  double threshold_lag_phi_step = 0.2;  ///< rad; the lag is computed per flow-angle bin this wide
-  double threshold_lag_max_px = 0;  ///< px; |lead| clamped to this (0 = not clamped)
   DetectorConfig detector;
   FrameVerifyConfig verify;
   ReidConfig reid;  ///< needs verify.enabled (the birth patch and the frame checks)
