@@ -704,6 +704,44 @@ TEST(Estimator, ATrackersFirstObservationIsNotUsed) {
   EXPECT_TRUE(same(run(correlated, -1), run(correlated_moved, -1))) << "a tracker's seed is dropped by default";
 }
 
+// The ids the first-observation drop remembers stay bounded on a long run of fresh ids (a
+// front-end's), while every id observed within the memory is still known (its next observation
+// is used); with the drop off nothing is remembered.
+TEST(Estimator, TheFirstObservationDropRemembersABoundedSetOfIdsOnALongRun) {
+  const auto sc = test::makeScenario(Method::GpImu, 2.0, 0.5, true, 11);
+  backend::BackendConfig cfg = sc.cfg;
+  cfg.drop_first_track_obs = 1;
+  backend::Estimator est(cfg);
+  const Timestamp dt = 5'000'000;  // a fresh id every 5 ms, each seen again 50 ms later
+  const std::int64_t n = 120'000;  // 600 s
+  const auto observe = [&](std::int64_t id, Timestamp t) {
+    FeatureObservation o;
+    o.feature_id = id;
+    o.t_ns = t;
+    o.pixel = Eigen::Vector2d(100, 80);
+    est.addObservation(o);
+  };
+  size_t most = 0;
+  for (std::int64_t k = 0; k < n; ++k) {
+    observe(k, k * dt);
+    if (k >= 10) observe(k - 10, k * dt);
+    most = std::max(most, est.seenFeatureCount());
+  }
+  const size_t in_memory = size_t(backend::Estimator::kSeenFeatureMemoryNs / dt);
+  EXPECT_LE(most, 2 * std::max(backend::Estimator::kSeenFeaturesPruneSize, in_memory) + 1);
+  EXPECT_LT(most, size_t(n) / 2) << "the set grew with the run";
+  for (std::int64_t k = n - std::int64_t(in_memory); k < n; ++k)
+    ASSERT_TRUE(est.featureSeen(k)) << "id " << k << " was observed within the memory";
+  EXPECT_FALSE(est.featureSeen(0)) << "an id silent for 600 s is forgotten";
+
+  cfg.drop_first_track_obs = 0;
+  backend::Estimator off(cfg);
+  FeatureObservation o;
+  o.pixel = Eigen::Vector2d(100, 80);
+  off.addObservation(o);
+  EXPECT_EQ(off.seenFeatureCount(), 0u);
+}
+
 }  // namespace
 }  // namespace gpeio
 

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <iterator>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -110,7 +111,16 @@ void Estimator::addObservation(const FeatureObservation& o, bool undistorted) {
   // (README "Observation model"); independent (simulated) tracks keep theirs.
   const bool drop_first = cfg_.drop_first_track_obs > 0 ||
                           (cfg_.drop_first_track_obs < 0 && cfg_.obs_corr_share > 0);
-  if (seen_features_.insert(o.feature_id).second && drop_first) return;
+  if (drop_first) {
+    const auto [it, fresh] = seen_features_.try_emplace(o.feature_id, o.t_ns);
+    it->second = o.t_ns;
+    if (seen_features_.size() > seen_prune_at_) {
+      for (auto s = seen_features_.begin(); s != seen_features_.end();)
+        s = o.t_ns - s->second > kSeenFeatureMemoryNs ? seen_features_.erase(s) : std::next(s);
+      seen_prune_at_ = std::max(kSeenFeaturesPruneSize, 2 * seen_features_.size());  // amortised
+    }
+    if (fresh) return;
+  }
   if (undistorted) {
     pending_obs_.push_back(o);
     return;

@@ -21,7 +21,7 @@
 #include <optional>
 #include <set>
 #include <string>
-#include <unordered_set>
+#include <unordered_map>
 #include <vector>
 
 #include "gpeio/backend/backend_config.h"
@@ -133,6 +133,16 @@ class Estimator {
   /// that knot's pose (a fault like a non-finite factor), which fails the solve.
   void injectNonFiniteResidualForTesting(Timestamp t_ns);
 
+  /// The first-observation drop (BackendConfig::drop_first_track_obs) remembers the ids it has
+  /// seen; once more than kSeenFeaturesPruneSize are held, those silent for kSeenFeatureMemoryNs
+  /// of observation time are forgotten (a forgotten id that comes back counts as a new track).
+  static constexpr std::size_t kSeenFeaturesPruneSize = 1 << 14;
+  static constexpr Timestamp kSeenFeatureMemoryNs = 60 * kSToNs;
+  /// Ids remembered by the first-observation drop (none when it is off).
+  std::size_t seenFeatureCount() const { return seen_features_.size(); }
+  /// Whether the next observation of `feature_id` is used although the drop is on.
+  bool featureSeen(std::int64_t feature_id) const { return seen_features_.count(feature_id) > 0; }
+
  private:
   // estimator.cpp
   /// A new window from `start`: its first knot with the start's prior.
@@ -204,7 +214,12 @@ class Estimator {
   ImuBuffer imu_;
   std::deque<FeatureObservation> pending_obs_;  // not yet attached to an interval
   Timestamp last_obs_t_ns_ = std::numeric_limits<Timestamp>::min();
-  std::unordered_set<std::int64_t> seen_features_;  // ids whose first observation has arrived
+  // Ids whose first observation has arrived -> their newest observation time (drop on only).
+  // Forgetting the silent ones changes nothing in practice: front-end ids are never reused and
+  // come back only by re-identification within ReidConfig::keep_s (2 s), and the simulator's
+  // are its landmarks' (far fewer than kSeenFeaturesPruneSize).
+  std::unordered_map<std::int64_t, Timestamp> seen_features_;
+  std::size_t seen_prune_at_ = kSeenFeaturesPruneSize;  // the next size that prunes
   std::int64_t undistort_failures_ = 0;
   std::vector<Timestamp> requested_;
   bool finished_ = false;
