@@ -247,8 +247,7 @@ struct EventTracker::Impl {
         if ((corners[k] - pred).squaredNorm() > r2) continue;
         const FrameAlignResult r = alignToFrame(bank[b].falign, *frame, corners[k], bank[b].A_last, vc.align);
         if (!r.valid || affineDeformation(r.A) > vc.max_deformation) continue;
-        if (r.c.x() < half || r.c.y() < half || r.c.x() > width - 1 - half || r.c.y() > height - 1 - half)
-          continue;
+        if (detail::patchLeavesImage(r.c, half, width, height)) continue;
         pairs.push_back({b, k, r.ncc, r});
       }
     }

@@ -78,8 +78,7 @@ void TrackerWorker::verifyOnFrame(const std::shared_ptr<const GradientImage>& fr
       continue;
     }
     ++f.frames_passed;
-    const bool clipped = r.c.x() < half_ || r.c.y() < half_ || r.c.x() > width_ - 1 - half_ ||
-                         r.c.y() > height_ - 1 - half_;
+    const bool clipped = patchLeavesImage(r.c, half_, width_, height_);
     if (clipped && !clipped_ok) continue;  // the event update will report LeftImage
     // Patch shape relative to the event template: event-template offset -> image offset.
     const Eigen::Matrix2d A_evt = r.A * f.A_anchor.inverse();

@@ -241,8 +241,7 @@ bool TrackerWorker::update(int slot, std::uint64_t event_index, Timestamp trigge
   const Eigen::Vector2d c_new(f.c.x() - (ct * res.q[0] + st * res.q[1]),
                               f.c.y() - (-st * res.q[0] + ct * res.q[1]));
   const double margin = linear ? std::min(cfg_.border_margin_px, double(half_)) : double(half_);
-  bool left = c_new.x() < margin || c_new.y() < margin || c_new.x() > width_ - 1 - margin ||
-              c_new.y() > height_ - 1 - margin;
+  bool left = patchLeavesImage(c_new, margin, width_, height_);
   if (!left && linear) {
     const PatchRect r = insideRect(c_new);
     const double P = cfg_.patch_size;

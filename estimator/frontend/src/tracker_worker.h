@@ -131,6 +131,13 @@ class TrackerWorker {
   std::vector<float> hist_;          ///< polarity sum per pixel, (P+1)^2 (buildPatch)
 };
 
+/// Whether a patch centred at c, reaching `margin` px from its centre, leaves a width x height
+/// image (pixel centres 0 .. width-1): the border test of the tracker, its frame check and
+/// re-identification.
+inline bool patchLeavesImage(const Eigen::Vector2d& c, double margin, int width, int height) {
+  return c.x() < margin || c.y() < margin || c.x() > width - 1 - margin || c.y() > height - 1 - margin;
+}
+
 /// Initial batch size before the flow angle is known: d * (2/pi) * sum ||grad L|| / contrast.
 int initialBatchSize(const TrackedFeature& f, int half, const TrackerConfig& cfg);
 
