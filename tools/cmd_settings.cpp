@@ -1,5 +1,7 @@
 // gpeio settings: the back-end's settings table (gpeio/backend/backend_settings.h), as the
-// `--set` keys with their docs, or as the Markdown reference of tools/README.md.
+// `--set` keys with their docs, or as the Markdown reference of tools/README.md; with
+// --frontend the front-end's table of estimator/frontend/README.md
+// (gpeio/frontend/settings_table.h).
 #include <iostream>
 
 #include "commands.h"
@@ -7,16 +9,34 @@
 #if GPEIO_HAVE_BACKEND
 #include "gpeio/backend/backend_settings.h"
 #endif
+#if GPEIO_HAVE_FRONTEND
+#include "gpeio/frontend/settings_table.h"
+#endif
 
 namespace gpeio::tools {
 
 void registerSettings(CLI::App& app, std::shared_ptr<CommandResult> result) {
   auto* cmd = app.add_subcommand(
       "settings", "List the back-end settings (gpeio run --set keys) and the named profiles");
-#if GPEIO_HAVE_BACKEND
   auto markdown = std::make_shared<bool>(false);
+  auto frontend = std::make_shared<bool>(false);
+#if GPEIO_HAVE_BACKEND
   cmd->add_flag("--markdown", *markdown, "Print the settings table of tools/README.md instead");
-  cmd->callback([markdown, result] {
+#endif
+#if GPEIO_HAVE_FRONTEND
+  cmd->add_flag("--frontend", *frontend,
+                "Print the front-end's settings table of estimator/frontend/README.md instead "
+                "(TrackerConfig, FeatureManagerConfig: default, unit, meaning)");
+#endif
+  cmd->callback([markdown, frontend, result] {
+#if GPEIO_HAVE_FRONTEND
+    if (*frontend) {
+      std::cout << frontend::frontendSettingsMarkdown();
+      result->exit_code = 0;
+      return;
+    }
+#endif
+#if GPEIO_HAVE_BACKEND
     if (*markdown) {
       std::cout << backend::settingsMarkdown();
     } else {
@@ -29,13 +49,12 @@ void registerSettings(CLI::App& app, std::shared_ptr<CommandResult> result) {
       }
     }
     result->exit_code = 0;
-  });
 #else
-  cmd->callback([result] {
+    (void)markdown;
     std::cerr << "gpeio settings: built without the back-end\n";
     result->exit_code = 2;
-  });
 #endif
+  });
 }
 
 }  // namespace gpeio::tools

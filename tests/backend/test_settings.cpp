@@ -4,8 +4,6 @@
 // sets exactly its settings.
 #include <array>
 #include <cmath>
-#include <fstream>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -156,40 +154,10 @@ TEST(BackendSettings, RejectsAnOutOfRangeValueByName) {
 }
 
 TEST(BackendSettings, ToolsReadmeReferenceIsTheGeneratedTable) {
-  std::ifstream f(test::sourceDir() + "/tools/README.md");
-  ASSERT_TRUE(f.good());
-  std::stringstream ss;
-  ss << f.rdbuf();
-  const std::string text = ss.str(), begin = "<!-- settings table: begin -->\n",
-                    end = "<!-- settings table: end -->";
-  const auto b = text.find(begin), e = text.find(end);
-  ASSERT_NE(b, std::string::npos);
-  ASSERT_NE(e, std::string::npos);
-  EXPECT_EQ(text.substr(b + begin.size(), e - b - begin.size()), settingsMarkdown())
+  const auto section = test::markedSection("tools/README.md", "settings table");
+  ASSERT_TRUE(section) << "tools/README.md: no settings table markers";
+  EXPECT_EQ(*section, settingsMarkdown())
       << "replace the section between the markers with `gpeio settings --markdown`";
-}
-
-/// The fields of struct `name` in the header at `path` (under the source tree), each with
-/// whether it carries a doc comment of its own (a trailing ///< or /// lines above it).
-std::vector<std::pair<std::string, bool>> structFields(const std::string& path, const std::string& name) {
-  std::ifstream f(test::sourceDir() + "/" + path);
-  EXPECT_TRUE(f.good()) << path;
-  const std::regex field(R"(^\s+[\w:<>]+\s+(\w+)\s*(\{\}|=[^;]*)?;.*$)");
-  std::vector<std::pair<std::string, bool>> out;
-  bool inside = false, doc_above = false;
-  for (std::string line; std::getline(f, line);) {
-    if (!inside) {
-      inside = line == "struct " + name + " {";
-      continue;
-    }
-    if (line == "};") break;
-    std::smatch m;
-    if (line.find('(') == std::string::npos && std::regex_match(line, m, field))
-      out.emplace_back(m[1], doc_above || line.find("///<") != std::string::npos);
-    doc_above = line.find("  ///") == 0;
-  }
-  EXPECT_FALSE(out.empty()) << name << " in " << path;
-  return out;
 }
 
 TEST(BackendSettings, EverySettingIsDocumentedOnceInTheTable) {
@@ -204,7 +172,7 @@ TEST(BackendSettings, EverySettingIsDocumentedOnceInTheTable) {
        "inertial.wnoa.adaptive."}};
   int keyed = 0;
   for (const auto& [path, name, prefix] : structs)
-    for (const auto& [field, documented] : structFields(path, name)) {
+    for (const auto& [field, documented] : test::structFields(path, name)) {
       const bool in_table = members.count(prefix + field) > 0;
       keyed += in_table ? 1 : 0;
       // A setting's doc is its table row; a field without a key needs its own one line.

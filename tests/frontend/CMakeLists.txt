@@ -17,6 +17,7 @@ if(TARGET gpeio)
   set_tests_properties(frontend.eval_tracks_ideal PROPERTIES LABELS "frontend_accuracy;cli" TIMEOUT 300)
 endif()
 gpeio_add_test(test_frontend_frame_align SOURCES test_frame_align.cpp LIBS gpeio::frontend)
+gpeio_add_test(test_frontend_settings SOURCES test_settings_table.cpp LIBS gpeio::frontend)
 # reports/report/track_oracle.py's partial modes (the study of reports/frontend/track_set.md, section 6).
 foreach(case
     exact_gross_replaces_only_the_observations_beyond_the_threshold

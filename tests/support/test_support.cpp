@@ -5,7 +5,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <mutex>
+#include <regex>
+#include <sstream>
 #include <utility>
 #include <vector>
 
@@ -38,6 +41,39 @@ std::string sharedDataPath(const std::string& relative) {
 }
 
 std::string sourceDir() { return GPEIO_SOURCE_DIR; }
+
+std::optional<std::string> markedSection(const std::string& path, const std::string& marker) {
+  std::ifstream f(sourceDir() + "/" + path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  const std::string text = ss.str(), begin = "<!-- " + marker + ": begin -->\n",
+                    end = "<!-- " + marker + ": end -->";
+  const auto b = text.find(begin), e = text.find(end);
+  if (b == std::string::npos || e == std::string::npos || e < b) return std::nullopt;
+  return text.substr(b + begin.size(), e - b - begin.size());
+}
+
+std::vector<std::pair<std::string, bool>> structFields(const std::string& path, const std::string& name) {
+  std::ifstream f(sourceDir() + "/" + path);
+  EXPECT_TRUE(f.good()) << path;
+  const std::regex field(R"(^\s+[\w:<>]+\s+(\w+)\s*(\{\}|=[^;]*)?;.*$)");
+  std::vector<std::pair<std::string, bool>> out;
+  bool inside = false, doc_above = false;
+  for (std::string line; std::getline(f, line);) {
+    if (!inside) {
+      inside = line == "struct " + name + " {";
+      continue;
+    }
+    if (line == "};") break;
+    std::smatch m;
+    const std::string code = line.substr(0, line.find("//"));  // a '(' there: a function
+    if (code.find('(') == std::string::npos && std::regex_match(line, m, field))
+      out.emplace_back(m[1], doc_above || line.find("///<") != std::string::npos);
+    doc_above = line.find("  ///") == 0;
+  }
+  EXPECT_FALSE(out.empty()) << name << " in " << path;
+  return out;
+}
 
 namespace {
 

@@ -8,6 +8,8 @@
 #include <optional>
 #include <random>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "gpeio/core/camera.h"
 
@@ -43,6 +45,14 @@ class ScratchDir {
 /// A ScratchDir owned by the current test: removed when the test ends (kept as above when it
 /// failed), or at the end of the program when made outside a test.
 std::string makeTempDir(const std::string& tag);
+
+/// The text of a file under the source tree between the lines `<!-- marker: begin -->` and
+/// `<!-- marker: end -->` (a generated table in a README); std::nullopt without both.
+std::optional<std::string> markedSection(const std::string& path, const std::string& marker);
+/// The fields of struct `name` in the header at `path` (under the source tree), in order, each
+/// with whether it carries a doc comment of its own (a trailing ///< or /// lines above it).
+/// The struct opens with the line `struct NAME {` and closes with `};`.
+std::vector<std::pair<std::string, bool>> structFields(const std::string& path, const std::string& name);
 
 /// Numeric Jacobian d f / d delta at delta = 0 by central differences. f_of_delta applies the
 /// input perturbation itself (x (+) delta on a manifold) and returns the output difference
