@@ -157,10 +157,7 @@ void registerBenchBackend(CLI::App& app, std::shared_ptr<CommandResult> result) 
 #else
 namespace gpeio::tools {
 void registerBenchBackend(CLI::App& app, std::shared_ptr<CommandResult> result) {
-  app.add_subcommand("bench-backend", "Back-end CPU cost (not built: no back-end)")->callback([result] {
-    std::cerr << "gpeio bench-backend: built without the back-end\n";
-    result->exit_code = 1;
-  });
+  registerUnavailable(app, result, "bench-backend", "gpeio::pipeline");
 }
 }  // namespace gpeio::tools
 #endif

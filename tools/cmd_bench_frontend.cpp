@@ -223,11 +223,7 @@ void registerBenchFrontend(CLI::App& app, std::shared_ptr<CommandResult> result)
 #else
 namespace gpeio::tools {
 void registerBenchFrontend(CLI::App& app, std::shared_ptr<CommandResult> result) {
-  auto* cmd = app.add_subcommand("bench-frontend", "(unavailable: built without gpeio::frontend)");
-  cmd->callback([result] {
-    std::cerr << "gpeio bench-frontend: built without gpeio::frontend\n";
-    result->exit_code = 2;
-  });
+  registerUnavailable(app, result, "bench-frontend", "gpeio::frontend");
 }
 }  // namespace gpeio::tools
 #endif

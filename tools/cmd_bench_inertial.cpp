@@ -224,11 +224,7 @@ void registerBenchInertial(CLI::App& app, std::shared_ptr<CommandResult> result)
 
 namespace gpeio::tools {
 void registerBenchInertial(CLI::App& app, std::shared_ptr<CommandResult> result) {
-  auto* cmd = app.add_subcommand("bench-inertial", "(unavailable: built without gpeio::inertial)");
-  cmd->callback([result] {
-    std::cerr << "bench-inertial: gpeio was built without gpeio::inertial\n";
-    result->exit_code = 1;
-  });
+  registerUnavailable(app, result, "bench-inertial", "gpeio::inertial");
 }
 }  // namespace gpeio::tools
 

@@ -356,11 +356,7 @@ void registerBenchPreint(CLI::App& app, std::shared_ptr<CommandResult> result) {
 #else
 namespace gpeio::tools {
 void registerBenchPreint(CLI::App& app, std::shared_ptr<CommandResult> result) {
-  auto* cmd = app.add_subcommand("bench-preint", "Discrete vs GP preintegration (not built)");
-  cmd->callback([result] {
-    std::cerr << "gpeio bench-preint: built without gpeio::inertial / gpeio::simulator\n";
-    result->exit_code = 1;
-  });
+  registerUnavailable(app, result, "bench-preint", "gpeio::inertial / gpeio::simulator");
 }
 }  // namespace gpeio::tools
 #endif

@@ -217,11 +217,7 @@ void registerEval(CLI::App& app, std::shared_ptr<CommandResult> result) {
 }
 #else
 void registerEval(CLI::App& app, std::shared_ptr<CommandResult> result) {
-  auto* cmd = app.add_subcommand("eval", "Trajectory evaluation (gpeio::eval not built)");
-  cmd->callback([result] {
-    std::cerr << "gpeio eval: this build has no gpeio::eval library\n";
-    result->exit_code = 2;
-  });
+  registerUnavailable(app, result, "eval", "gpeio::eval");
 }
 #endif
 

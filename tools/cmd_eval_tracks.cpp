@@ -316,11 +316,7 @@ void registerEvalTracks(CLI::App& app, std::shared_ptr<CommandResult> result) {
 #else
 namespace gpeio::tools {
 void registerEvalTracks(CLI::App& app, std::shared_ptr<CommandResult> result) {
-  auto* cmd = app.add_subcommand("eval-tracks", "(unavailable: needs frontend, simulator, eval)");
-  cmd->callback([result] {
-    std::cerr << "gpeio eval-tracks: built without gpeio::frontend/simulator/eval\n";
-    result->exit_code = 2;
-  });
+  registerUnavailable(app, result, "eval-tracks", "gpeio::frontend / simulator / eval");
 }
 }  // namespace gpeio::tools
 #endif

@@ -17,7 +17,8 @@ namespace gpeio::tools {
 
 void registerSettings(CLI::App& app, std::shared_ptr<CommandResult> result) {
   auto* cmd = app.add_subcommand(
-      "settings", "List the back-end settings (gpeio run --set keys) and the named profiles");
+      "settings", "List the back-end settings (gpeio run --set keys) and the named profiles, or "
+                  "the front-end's settings (--frontend)");
   auto markdown = std::make_shared<bool>(false);
   auto frontend = std::make_shared<bool>(false);
 #if GPEIO_HAVE_BACKEND

@@ -427,11 +427,7 @@ void registerTrack(CLI::App& app, std::shared_ptr<CommandResult> result) {
 #else
 namespace gpeio::tools {
 void registerTrack(CLI::App& app, std::shared_ptr<CommandResult> result) {
-  auto* cmd = app.add_subcommand("track", "(unavailable: built without gpeio::frontend)");
-  cmd->callback([result] {
-    std::cerr << "gpeio track: built without gpeio::frontend\n";
-    result->exit_code = 2;
-  });
+  registerUnavailable(app, result, "track", "gpeio::frontend");
 }
 }  // namespace gpeio::tools
 #endif

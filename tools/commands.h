@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdlib>
+#include <iostream>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -34,6 +35,16 @@ inline CLI::Validator finiteIn(double lo, double hi, bool lo_open = false) {
 struct CommandResult {
   int exit_code = 0;
 };
+
+/// A command this build has not the libraries for (`missing`): listed as unavailable, and
+/// refused with a message naming them (exit 2).
+inline void registerUnavailable(CLI::App& app, std::shared_ptr<CommandResult> result,
+                                const std::string& name, const std::string& missing) {
+  app.add_subcommand(name, "(unavailable: built without " + missing + ")")->callback([=] {
+    std::cerr << "gpeio " << name << ": built without " << missing << "\n";
+    result->exit_code = 2;
+  });
+}
 
 void registerInspect(CLI::App& app, std::shared_ptr<CommandResult> result);
 void registerConvert(CLI::App& app, std::shared_ptr<CommandResult> result);
