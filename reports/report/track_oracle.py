@@ -16,6 +16,15 @@ or the tracked pixels with only some of them replaced by the truth:
                    its --lifecycle row (gpeio track --lifecycle) ends frame_mismatch,
                    smoothness or epipolar;
   debias           each track's mean error subtracted (its zero-mean part kept);
+  exact-along      the along-motion component of each observation's error set to 0 (the
+                   cross-motion one kept); the motion is the truth's central difference over
+                   the observations two before and two after (fewer at a track's ends), as in
+                   track_trail.py; an observation whose truth does not move is kept;
+  debias-along     each track's mean along-motion error removed along each observation's own
+                   motion direction (the along-motion scatter and all of the cross kept);
+or the tracked pixels perturbed by something neutral (seeded; no --errors needed):
+  jitter           plus independent N(0, sigma^2) noise per axis and observation;
+  offset           plus one constant per track of length --shift px in a random direction;
 or, keeping the tracked pixels, without some observations:
   drop-obs     the observations whose error is above --threshold px;
   drop-tracks  every track with an observation whose error is above --threshold px;
@@ -49,7 +58,8 @@ def main():
     ap.add_argument("--tracks", required=True, help="track file (gpeio tracks v1)")
     ap.add_argument("--errors", help="its track_errors.csv (gpeio eval-tracks --details); not for reshape")
     ap.add_argument("--mode", choices=["exact", "iid", "bias", "exact-gross", "exact-young", "exact-unchecked",
-                                       "exact-doomed", "debias", "drop-obs", "drop-tracks", "reshape"], required=True)
+                                       "exact-doomed", "debias", "exact-along", "debias-along", "jitter",
+                                       "offset", "drop-obs", "drop-tracks", "reshape"], required=True)
     ap.add_argument("--age", type=float, help="s, exact-young: replace the observations younger than this")
     ap.add_argument("--frames", help="exact-unchecked: the dataset's images.txt (frame times in s)")
     ap.add_argument("--lifecycle", help="exact-doomed: track_lifecycle.csv of the same gpeio track run")
@@ -61,7 +71,8 @@ def main():
     ap.add_argument("--max-concurrent", type=int, default=0, help="reshape: at most N pieces alive (0: no cap)")
     ap.add_argument("--cap-like", help="reshape: cap at the median concurrency (0.1 s bins) of this track file")
     ap.add_argument("--threshold", type=float, default=3.0, help="px, for the drop modes and exact-gross (3)")
-    ap.add_argument("--sigma", type=float, default=0.26, help="px per axis for iid and bias (0.26)")
+    ap.add_argument("--sigma", type=float, default=0.26, help="px per axis for iid, bias and jitter (0.26)")
+    ap.add_argument("--shift", type=float, default=0.05, help="px, offset: each track's constant shift (0.05)")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--image-size", type=int, nargs=2, metavar=("W", "H"),
                     help="drop replaced pixels outside this image (gpeio run refuses them); default: keep all")
@@ -69,13 +80,15 @@ def main():
     a = ap.parse_args()
     if not a.sigma >= 0:
         sys.exit(f"--sigma {a.sigma}: must be >= 0")
+    if not a.shift >= 0:
+        sys.exit(f"--shift {a.shift}: must be >= 0")
     if os.path.exists(a.out):
         sys.exit(f"{a.out} exists")
     if a.mode == "reshape":
         return reshape(a)
-    if not a.errors:
+    if not a.errors and a.mode not in ("jitter", "offset"):
         sys.exit(f"--mode {a.mode} needs --errors")
-    if a.drop_selected and not a.mode.startswith("exact-"):
+    if a.drop_selected and (not a.mode.startswith("exact-") or a.mode == "exact-along"):
         sys.exit(f"--drop-selected: only for exact-gross, exact-young, exact-unchecked, exact-doomed (got {a.mode})")
     if a.mode == "exact-young" and not (a.age is not None and a.age > 0):
         sys.exit(f"--mode exact-young needs --age S > 0 (got {a.age})")
@@ -85,7 +98,7 @@ def main():
         sys.exit("--mode exact-doomed needs --lifecycle TRACK_LIFECYCLE_CSV")
     truth, bad_obs, bad_tracks, ages = {}, set(), set(), {}
     err_sum = collections.defaultdict(lambda: [0.0, 0.0, 0])  # per track: sum of e_u, e_v, count
-    with open(a.errors) as f:
+    with open(a.errors or os.devnull) as f:
         for n, r in enumerate(csv.DictReader(f), 2):
             try:
                 key = (int(r["feature_id"]), int(r["t_ns"]))
@@ -104,8 +117,10 @@ def main():
                 bad_obs.add(key)
                 bad_tracks.add(key[0])
     replace = select_replaced(a, truth, ages, bad_obs)
+    along = along_corrections(a.mode, truth, a.errors) if a.mode in ("exact-along", "debias-along") else {}
     rng = random.Random(a.seed)
     offsets = collections.defaultdict(lambda: (rng.gauss(0, a.sigma), rng.gauss(0, a.sigma)))
+    shifts = {}
     replaced = kept = outside = 0
     tmp = a.out + ".partial"
     with open(a.tracks) as fin, open(tmp, "w") as fout:
@@ -124,6 +139,24 @@ def main():
                 else:
                     fout.write(line)
                     kept += 1
+                continue
+            if a.mode in ("exact-along", "debias-along", "jitter", "offset"):
+                if a.mode == "jitter":
+                    d = (rng.gauss(0, a.sigma), rng.gauss(0, a.sigma))
+                elif a.mode == "offset":
+                    d = shifts.setdefault(fid, random_shift(rng, a.shift))
+                elif (fid, t) in along:
+                    d = along[(fid, t)]
+                else:  # no truth or no motion: kept as tracked
+                    fout.write(line)
+                    kept += 1
+                    continue
+                u, v = float(p[2]) + d[0], float(p[3]) + d[1]
+                if a.image_size and not (-0.5 <= u < a.image_size[0] - 0.5 and -0.5 <= v < a.image_size[1] - 0.5):
+                    outside += 1
+                    continue
+                fout.write(f"{t} {fid} {u:.6f} {v:.6f}\n")
+                replaced += 1
                 continue
             g = truth.get((fid, t))
             if g is None or (replace is not None and (fid, t) not in replace):
@@ -181,6 +214,47 @@ def select_replaced(a, truth, ages, bad_obs):
                     sys.exit(f"{a.lifecycle}:{n}: bad row (feature_id, first_t_ns, last_t_ns, end)")
         return {(fid, t) for fid, t in truth if any(s0 <= t <= s1 for s0, s1 in doomed.get(fid, ()))}
     return None
+
+
+def random_shift(rng, length):
+    """A vector of the given length in a uniformly random direction."""
+    ang = rng.uniform(0, 2 * math.pi)
+    return (length * math.cos(ang), length * math.sin(ang))
+
+
+def along_corrections(mode, truth, errors_path):
+    """{(feature_id, t_ns): (du, dv)} added to the tracked pixel: minus the along-motion error
+    (exact-along) or minus the track's mean along-motion error (debias-along), each along the
+    observation's unit motion direction (the truth's central difference, two observations either
+    side, fewer at the ends)."""
+    by_track = collections.defaultdict(list)
+    for (fid, t), g in truth.items():
+        by_track[fid].append((t, g))
+    errs = {}
+    with open(errors_path) as f:
+        for r in csv.DictReader(f):
+            errs[(int(r["feature_id"]), int(r["t_ns"]))] = (float(r["u"]) - float(r["u_gt"]),
+                                                             float(r["v"]) - float(r["v_gt"]))
+    out = {}
+    for fid, obs in by_track.items():
+        obs.sort()
+        dirs = []
+        for i, (t, _g) in enumerate(obs):
+            ta, ga = obs[max(0, i - 2)]
+            tb, gb = obs[min(len(obs) - 1, i + 2)]
+            du, dv = gb[0] - ga[0], gb[1] - ga[1]
+            n = math.hypot(du, dv)
+            if tb <= ta or n <= 0:
+                continue
+            e = errs[(fid, t)]
+            dirs.append((t, du / n, dv / n, e[0] * du / n + e[1] * dv / n))
+        if not dirs:
+            continue
+        mean = sum(x[3] for x in dirs) / len(dirs)
+        for t, ux, uy, al in dirs:
+            k = al if mode == "exact-along" else mean
+            out[(fid, t)] = (-k * ux, -k * uy)
+    return out
 
 
 def read_frame_times(path):

@@ -2,12 +2,17 @@
 # Which event observations cost the accuracy (reports/frontend/track_set.md, section 6): for each
 # partial oracle of track_oracle.py (only the gross errors, the young observations, the ones before
 # the first frame check, the tracks the front-end dropped later replaced by the truth; or each
-# track's bias removed) a track file per dataset from TRK/trk_SCENE_SEED (gpeio track --lifecycle
-# and eval-tracks --details), then the back-end on it (track_variants.sh, both twins, defaults)
+# track's bias removed; or the trail along the motion removed; or the tracked pixels perturbed by
+# something neutral) a track file per dataset from TRK/trk_SCENE_SEED (gpeio track, --lifecycle for
+# the doomed modes, and eval-tracks --details), then the back-end on it (track_variants.sh, both twins, defaults)
 # into WORK/MODE. Existing outputs are reused. Prints the track_variants.sh table per mode.
 #   reports/report/track_oracle_parts.sh GPEIO TRK WORK "SEEDS" "SCENES" [MODE...]
 #   MODE: gross2 gross3 young50 young200 unchecked doomed debias (default: these), or
-#   unchecked-drop young50-drop doomed-drop (the selected observations dropped, not replaced)
+#   unchecked-drop young50-drop doomed-drop (the selected observations dropped, not replaced),
+#   exact (every observation), along (each observation's along-motion error removed), along-mean
+#   (each track's mean along-motion error removed), jitter20 / jitter20b (iid N(0, 0.02^2) px per
+#   axis, seeds 1 / 2), offset50 / offset50b (a 0.05 px shift per track in a random direction,
+#   seeds 1 / 2) (track_set.md, section 9)
 set -euo pipefail
 G="$1"; T="$2"; W="$3"; seeds="$4"; scenes="$5"; shift 5
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -25,19 +30,30 @@ for mode in "${modes[@]}"; do
     unchecked-drop) args=(--mode exact-unchecked --drop-selected);;
     young50-drop) args=(--mode exact-young --age 0.05 --drop-selected);;
     doomed-drop) args=(--mode exact-doomed --drop-selected);;
+    exact) args=(--mode exact);;
+    along) args=(--mode exact-along);;
+    along-mean) args=(--mode debias-along);;
+    jitter20) args=(--mode jitter --sigma 0.02 --seed 1);;
+    jitter20b) args=(--mode jitter --sigma 0.02 --seed 2);;
+    offset50) args=(--mode offset --shift 0.05 --seed 1);;
+    offset50b) args=(--mode offset --shift 0.05 --seed 2);;
     *) echo "track_oracle_parts.sh: unknown mode '$mode' (see the header)" >&2; exit 2;;
   esac
   for s in $scenes; do
     for seed in $seeds; do
       tag=${s}_$seed; d="$T/sim_$tag"; t="$T/trk_$tag"; o="$W/$mode/trk_$tag"
-      [ -f "$t/track_errors.csv" ] && [ -f "$t/track_lifecycle.csv" ] ||
-        { echo "track_oracle_parts.sh: $t needs track_errors.csv and track_lifecycle.csv" >&2; exit 2; }
+      [ -f "$t/track_errors.csv" ] || { echo "track_oracle_parts.sh: $t needs track_errors.csv" >&2; exit 2; }
+      life=()
+      if [[ $mode == doomed* ]]; then
+        [ -f "$t/track_lifecycle.csv" ] || { echo "track_oracle_parts.sh: $t needs track_lifecycle.csv" >&2; exit 2; }
+        life=(--lifecycle "$t/track_lifecycle.csv")
+      fi
       size=$(sed -n 's/^ *resolution: *\[ *\([0-9]*\) *, *\([0-9]*\) *\].*/\1 \2/p' "$d/camera.yaml" | head -1)
       [ -n "$size" ] || { echo "track_oracle_parts.sh: no 'resolution: [W, H]' in $d/camera.yaml" >&2; exit 2; }
       mkdir -p "$o"
       ln -sfn "$(readlink -f "$d")" "$W/$mode/sim_$tag"
       [ -f "$o/tracks.txt" ] || /usr/bin/python3 "$here/track_oracle.py" --tracks "$t/tracks.txt" \
-          --errors "$t/track_errors.csv" --lifecycle "$t/track_lifecycle.csv" --frames "$d/images.txt" \
+          --errors "$t/track_errors.csv" "${life[@]}" --frames "$d/images.txt" \
           --image-size $size "${args[@]}" --out "$o/tracks.txt" > "$o.log"
     done
   done

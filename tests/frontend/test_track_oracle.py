@@ -11,15 +11,22 @@ ORACLE = os.path.join(HERE, "..", "..", "reports", "report", "track_oracle.py")
 
 # Track 1: first observation at 10 ms (no truth), later ones 1 px off in u, one of them 5 px
 # off; frames at 0 and 50 ms, so its first check is at 50 ms. Track 2 ends at a frame check.
+# Track 3's truth moves +1 px in u per 10 ms; it trails by 0.1 / 0.3 px (mean 0.18 px) and sits
+# 0.2 px across the motion (in v).
+T3_GT = [(100_000_000 + 10_000_000 * k, 30.0 + k) for k in range(5)]
+T3_ALONG = [-0.1, -0.3, -0.1, -0.3, -0.1]
 TRACKS = ["# gpeio tracks v1\n"] + [f"{t} 1 {u} 20.0\n" for t, u in
                                    ((10_000_000, 10.0), (30_000_000, 11.0), (60_000_000, 15.0),
                                     (250_000_000, 11.0))] + ["20000000 2 50.0 50.0\n",
-                                                             "40000000 2 51.0 50.0\n"]
+                                                             "40000000 2 51.0 50.0\n",
+                                                             "90000000 3 29.0 40.0\n"] + \
+    [f"{t} 3 {u + e} 40.2\n" for (t, u), e in zip(T3_GT, T3_ALONG)]
 ERRORS = ["feature_id,t_ns,age_s,u,v,u_gt,v_gt,depth_m\n",
           "1,30000000,0.02,11.0,20.0,10.0,20.0,1\n",
           "1,60000000,0.05,15.0,20.0,10.0,20.0,1\n",
           "1,250000000,0.24,11.0,20.0,10.0,20.0,1\n",
-          "2,40000000,0.02,51.0,50.0,50.5,50.0,1\n"]
+          "2,40000000,0.02,51.0,50.0,50.5,50.0,1\n"] + \
+    [f"3,{t},{(t - 90_000_000) * 1e-9},{u + e},40.2,{u},40.0,1\n" for (t, u), e in zip(T3_GT, T3_ALONG)]
 LIFE = ["feature_id,first_t_ns,last_t_ns,updates,released,end,last_u,last_v\n",
         "1,10000000,250000000,4,1,left_image,11,20\n",
         "2,20000000,40000000,2,1,frame_mismatch,51,50\n"]
@@ -46,11 +53,12 @@ class PartialModes(unittest.TestCase):
                             os.path.join(d, "life.csv"), "--frames", os.path.join(d, "images.txt"),
                             "--out", out, *args], capture_output=True, text=True)
         self.assertEqual(r.returncode, 0, r.stderr)
-        rows = {}
+        rows, self.v = {}, {}
         for line in open(out):
             if not line.startswith("#"):
                 t, fid, u, v = line.split()
                 rows[(int(fid), int(t))] = float(u)
+                self.v[(int(fid), int(t))] = float(v)
         return rows
 
     def test_exact_gross_replaces_only_the_observations_beyond_the_threshold(self):
@@ -82,6 +90,41 @@ class PartialModes(unittest.TestCase):
         r = self.run_mode("--mode", "exact-unchecked", "--drop-selected")
         self.assertNotIn((1, 30_000_000), r)
         self.assertIn((1, 60_000_000), r)
+
+    def test_exact_along_zeroes_the_along_motion_error_and_keeps_the_cross_motion_one(self):
+        r = self.run_mode("--mode", "exact-along")
+        for t, u in T3_GT:
+            self.assertAlmostEqual(r[(3, t)], u, places=5)
+            self.assertAlmostEqual(self.v[(3, t)], 40.2, places=5)
+        self.assertEqual(r[(3, 90_000_000)], 29.0)  # the first observation has no truth: kept
+        self.assertEqual(r[(1, 60_000_000)], 15.0)  # a truth that does not move: kept
+
+    def test_debias_along_removes_each_tracks_mean_along_motion_error_only(self):
+        r = self.run_mode("--mode", "debias-along")
+        mean = sum(T3_ALONG) / len(T3_ALONG)
+        for (t, u), e in zip(T3_GT, T3_ALONG):
+            self.assertAlmostEqual(r[(3, t)], u + e - mean, places=5)
+            self.assertAlmostEqual(self.v[(3, t)], 40.2, places=5)
+
+    def test_offset_moves_every_observation_of_a_track_by_one_vector_of_the_given_length(self):
+        r = self.run_mode("--mode", "offset", "--shift", "0.05", "--seed", "3")
+        shifts = [(r[(3, t)] - u - e, self.v[(3, t)] - 40.2) for (t, u), e in zip(T3_GT, T3_ALONG)]
+        shifts.append((r[(3, 90_000_000)] - 29.0, self.v[(3, 90_000_000)] - 40.0))
+        for du, dv in shifts:
+            self.assertAlmostEqual(du, shifts[0][0], places=5)
+            self.assertAlmostEqual(dv, shifts[0][1], places=5)
+        self.assertAlmostEqual((shifts[0][0] ** 2 + shifts[0][1] ** 2) ** 0.5, 0.05, places=5)
+        d1 = (r[(1, 10_000_000)] - 10.0, self.v[(1, 10_000_000)] - 20.0)
+        self.assertNotAlmostEqual(d1[0], shifts[0][0], places=4)  # another track, another direction
+
+    def test_jitter_perturbs_every_observation_and_the_seed_repeats_it(self):
+        a = self.run_mode("--mode", "jitter", "--sigma", "0.02", "--seed", "5")
+        b = self.run_mode("--mode", "jitter", "--sigma", "0.02", "--seed", "5")
+        c = self.run_mode("--mode", "jitter", "--sigma", "0.02", "--seed", "6")
+        self.assertEqual(a, b)
+        self.assertNotEqual(a, c)
+        d = [a[(3, t)] - u - e for (t, u), e in zip(T3_GT, T3_ALONG)]
+        self.assertTrue(all(0 < abs(x) < 0.2 for x in d), d)
 
     def test_a_partial_mode_without_its_input_is_refused_by_name(self):
         d = self.dir.name
