@@ -22,6 +22,8 @@ or the tracked pixels with only some of them replaced by the truth:
                    track_trail.py; an observation whose truth does not move is kept;
   debias-along     each track's mean along-motion error removed along each observation's own
                    motion direction (the along-motion scatter and all of the cross kept);
+  lead-along       each observation moved forward along its true motion by --shift px (a lead of
+                   one size that points exactly along the motion);
 or the tracked pixels perturbed by something neutral (seeded; no --errors needed):
   jitter           plus independent N(0, sigma^2) noise per axis and observation;
   offset           plus one constant per track of length --shift px in a random direction;
@@ -58,7 +60,7 @@ def main():
     ap.add_argument("--tracks", required=True, help="track file (gpeio tracks v1)")
     ap.add_argument("--errors", help="its track_errors.csv (gpeio eval-tracks --details); not for reshape")
     ap.add_argument("--mode", choices=["exact", "iid", "bias", "exact-gross", "exact-young", "exact-unchecked",
-                                       "exact-doomed", "debias", "exact-along", "debias-along", "jitter",
+                                       "exact-doomed", "debias", "exact-along", "debias-along", "lead-along", "jitter",
                                        "offset", "drop-obs", "drop-tracks", "reshape"], required=True)
     ap.add_argument("--age", type=float, help="s, exact-young: replace the observations younger than this")
     ap.add_argument("--frames", help="exact-unchecked: the dataset's images.txt (frame times in s)")
@@ -72,7 +74,8 @@ def main():
     ap.add_argument("--cap-like", help="reshape: cap at the median concurrency (0.1 s bins) of this track file")
     ap.add_argument("--threshold", type=float, default=3.0, help="px, for the drop modes and exact-gross (3)")
     ap.add_argument("--sigma", type=float, default=0.26, help="px per axis for iid, bias and jitter (0.26)")
-    ap.add_argument("--shift", type=float, default=0.05, help="px, offset: each track's constant shift (0.05)")
+    ap.add_argument("--shift", type=float, default=0.05,
+                    help="px, offset: each track's constant shift; lead-along: the lead (0.05)")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--image-size", type=int, nargs=2, metavar=("W", "H"),
                     help="drop replaced pixels outside this image (gpeio run refuses them); default: keep all")
@@ -117,7 +120,8 @@ def main():
                 bad_obs.add(key)
                 bad_tracks.add(key[0])
     replace = select_replaced(a, truth, ages, bad_obs)
-    along = along_corrections(a.mode, truth, a.errors) if a.mode in ("exact-along", "debias-along") else {}
+    along = (along_corrections(a.mode, truth, a.errors, a.shift)
+             if a.mode in ("exact-along", "debias-along", "lead-along") else {})
     rng = random.Random(a.seed)
     offsets = collections.defaultdict(lambda: (rng.gauss(0, a.sigma), rng.gauss(0, a.sigma)))
     shifts = {}
@@ -140,7 +144,7 @@ def main():
                     fout.write(line)
                     kept += 1
                 continue
-            if a.mode in ("exact-along", "debias-along", "jitter", "offset"):
+            if a.mode in ("exact-along", "debias-along", "lead-along", "jitter", "offset"):
                 if a.mode == "jitter":
                     d = (rng.gauss(0, a.sigma), rng.gauss(0, a.sigma))
                 elif a.mode == "offset":
@@ -222,10 +226,10 @@ def random_shift(rng, length):
     return (length * math.cos(ang), length * math.sin(ang))
 
 
-def along_corrections(mode, truth, errors_path):
+def along_corrections(mode, truth, errors_path, lead):
     """{(feature_id, t_ns): (du, dv)} added to the tracked pixel: minus the along-motion error
-    (exact-along) or minus the track's mean along-motion error (debias-along), each along the
-    observation's unit motion direction (the truth's central difference, two observations either
+    (exact-along), minus the track's mean along-motion error (debias-along) or plus lead px
+    (lead-along), each along the observation's unit motion direction (the truth's central difference, two observations either
     side, fewer at the ends)."""
     by_track = collections.defaultdict(list)
     for (fid, t), g in truth.items():
@@ -252,7 +256,7 @@ def along_corrections(mode, truth, errors_path):
             continue
         mean = sum(x[3] for x in dirs) / len(dirs)
         for t, ux, uy, al in dirs:
-            k = al if mode == "exact-along" else mean
+            k = {"exact-along": al, "debias-along": mean}.get(mode, -lead)
             out[(fid, t)] = (-k * ux, -k * uy)
     return out
 

@@ -12,7 +12,8 @@
 #   exact (every observation), along (each observation's along-motion error removed), along-mean
 #   (each track's mean along-motion error removed), jitter20 / jitter20b (iid N(0, 0.02^2) px per
 #   axis, seeds 1 / 2), offset50 / offset50b (a 0.05 px shift per track in a random direction,
-#   seeds 1 / 2) (track_set.md, section 9)
+#   seeds 1 / 2), lead30 / lead50 (every observation moved 0.03 / 0.05 px forward along its true
+#   motion) (track_set.md, section 9)
 set -euo pipefail
 G="$1"; T="$2"; W="$3"; seeds="$4"; scenes="$5"; shift 5
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -33,6 +34,8 @@ for mode in "${modes[@]}"; do
     exact) args=(--mode exact);;
     along) args=(--mode exact-along);;
     along-mean) args=(--mode debias-along);;
+    lead30) args=(--mode lead-along --shift 0.03);;
+    lead50) args=(--mode lead-along --shift 0.05);;
     jitter20) args=(--mode jitter --sigma 0.02 --seed 1);;
     jitter20b) args=(--mode jitter --sigma 0.02 --seed 2);;
     offset50) args=(--mode offset --shift 0.05 --seed 1);;

@@ -106,6 +106,12 @@ class PartialModes(unittest.TestCase):
             self.assertAlmostEqual(r[(3, t)], u + e - mean, places=5)
             self.assertAlmostEqual(self.v[(3, t)], 40.2, places=5)
 
+    def test_lead_along_moves_each_observation_forward_along_its_true_motion(self):
+        r = self.run_mode("--mode", "lead-along", "--shift", "0.05")
+        for (t, u), e in zip(T3_GT, T3_ALONG):
+            self.assertAlmostEqual(r[(3, t)], u + e + 0.05, places=5)
+            self.assertAlmostEqual(self.v[(3, t)], 40.2, places=5)
+
     def test_offset_moves_every_observation_of_a_track_by_one_vector_of_the_given_length(self):
         r = self.run_mode("--mode", "offset", "--shift", "0.05", "--seed", "3")
         shifts = [(r[(3, t)] - u - e, self.v[(3, t)] - 40.2) for (t, u), e in zip(T3_GT, T3_ALONG)]
