@@ -34,6 +34,13 @@ foreach(case
   add_test(NAME frontend.track_oracle.${case}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_track_oracle.py PartialModes.test_${case})
 endforeach()
+# reports/report/variant_seeds.py (the sensitivity study of reports/frontend/track_set.md, section 9).
+foreach(case
+    pairs_each_seed_with_the_reference_seed_in_file_order
+    a_variant_with_other_seeds_than_the_reference_is_refused_by_name)
+  add_test(NAME frontend.variant_seeds.${case}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_variant_seeds.py VariantSeeds.test_${case})
+endforeach()
 # reports/report/frame_checks.py (the frame-check study of reports/frontend/track_set.md).
 foreach(case
     errors_along_and_cross_the_motion_and_the_kept_share
