@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <functional>
+#include <random>
 
 #include "gpeio/frontend/event_tracker.h"
 #include "gpeio/frontend/frame_align.h"
@@ -101,6 +102,47 @@ TEST(FrameAlign, AlignsAPatchClippedByTheFrameBorderOnItsPartInside) {
   EXPECT_GT(part.ncc, 0.99);
   opt.min_inside_fraction = 0.8;  // 17 / 25 of the patch is not enough
   EXPECT_TRUE(alignToFrame(t, *frame, start, Eigen::Matrix2d::Identity(), opt).out_of_image);
+}
+
+TEST(FrameAlign, CornerTestOfTheWarpedPatchAgreesWithTheTestOfEveryPoint) {
+  // alignToFrame skips its per-point inside test when detail::warpedPatchInside holds: it
+  // must hold only if every grid point passes that test (the plain reference here), and for a
+  // patch clearly inside. Random positions around the border, random rotation, scale, shear.
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> pos(-20, kW + 20), ang(-3.2, 3.2), sc(0.8, 1.25),
+      sh(-0.2, 0.2), near(-2e-6, 2e-6);
+  int inside = 0, outside = 0, clear = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    Eigen::Matrix2d A = similarity(sc(rng), ang(rng));
+    A(0, 1) += sh(rng);
+    Eigen::Vector2d c(pos(rng), pos(rng) * kH / kW);
+    if (trial % 4 == 0) {  // a corner within 2e-6 px of the limit x = 0
+      c.x() -= c.x() + A(0, 0) * -kHalf + A(0, 1) * -kHalf + near(rng);
+    }
+    bool every = true;
+    for (int j = 0; j <= 2 * kHalf && every; ++j)
+      for (int i = 0; i <= 2 * kHalf; ++i) {
+        const double x = i - kHalf, y = j - kHalf;
+        const double px = c.x() + A(0, 0) * x + A(0, 1) * y, py = c.y() + A(1, 0) * x + A(1, 1) * y;
+        if (!(px >= 0 && py >= 0 && px <= kW - 1.001 && py <= kH - 1.001)) {
+          every = false;
+          break;
+        }
+      }
+    const bool fast = detail::warpedPatchInside(c, A, kHalf, kW, kH);
+    if (fast) {
+      EXPECT_TRUE(every) << "trial " << trial;
+    }
+    (fast ? inside : outside) += 1;
+    // 1e-3 px inside every limit at all four corners: the fast test must accept it.
+    if (every && detail::warpedPatchInside(c, A, kHalf + 1, kW, kH)) {
+      EXPECT_TRUE(fast) << "trial " << trial;
+      ++clear;
+    }
+  }
+  EXPECT_GT(inside, 1000);
+  EXPECT_GT(outside, 1000);
+  EXPECT_GT(clear, 500);
 }
 
 TEST(FrameAlign, ForeignPatchScoresLowAndBorderIsReported) {

@@ -10,19 +10,44 @@ namespace gpeio::frontend {
 
 namespace {
 
-// Bilinear sample of a row-major float image with `stride` values per pixel (channel ch).
-inline bool bilinear(const std::vector<float>& v, int w, int h, int stride, int ch, double x,
-                     double y, double* out) {
-  if (!(x >= 0 && y >= 0 && x <= w - 1.001 && y <= h - 1.001)) return false;
+// Bilinear sample at (x, y) known to be inside (bilinear's test passes).
+inline double bilinearInside(const std::vector<float>& v, int w, int stride, int ch, double x,
+                             double y) {
   const int ix = int(x), iy = int(y);
   const double fx = x - ix, fy = y - iy;
   const float* r0 = &v[(size_t(iy) * w + ix) * stride + ch];
   const float* r1 = r0 + size_t(w) * stride;
-  *out = (1 - fy) * ((1 - fx) * r0[0] + fx * r0[stride]) + fy * ((1 - fx) * r1[0] + fx * r1[stride]);
+  return (1 - fy) * ((1 - fx) * r0[0] + fx * r0[stride]) + fy * ((1 - fx) * r1[0] + fx * r1[stride]);
+}
+
+// Bilinear sample of a row-major float image with `stride` values per pixel (channel ch).
+inline bool bilinear(const std::vector<float>& v, int w, int h, int stride, int ch, double x,
+                     double y, double* out) {
+  if (!(x >= 0 && y >= 0 && x <= w - 1.001 && y <= h - 1.001)) return false;
+  *out = bilinearInside(v, w, stride, ch, x, y);
   return true;
 }
 
 }  // namespace
+
+namespace detail {
+bool warpedPatchInside(const Eigen::Vector2d& c, const Eigen::Matrix2d& A, int half, int width,
+                       int height) {
+  // x = c + A u is affine in u, so over the grid it takes its extremes at the corners; the
+  // margin covers the rounding of the per-point sums (|x| < 1e5: a few 1e-11 px).
+  constexpr double kMargin = 1e-6;
+  const double h = half;
+  for (const double uy : {-h, h})
+    for (const double ux : {-h, h}) {
+      const double x = c.x() + A(0, 0) * ux + A(0, 1) * uy;
+      const double y = c.y() + A(1, 0) * ux + A(1, 1) * uy;
+      if (!(x >= kMargin && y >= kMargin && x <= width - 1.001 - kMargin &&
+            y <= height - 1.001 - kMargin))
+        return false;
+    }
+  return true;
+}
+}  // namespace detail
 
 void buildFrameAlignTemplate(const GradientImage& a, const Eigen::Vector2d& c_ref, int half,
                              FrameAlignTemplate* t) {
@@ -84,6 +109,20 @@ FrameAlignResult alignToFrame(const FrameAlignTemplate& t, const GradientImage& 
   // Samples the frame at W(x; c, A) into I; false if a point leaves the image (or, with
   // partial patches allowed, if too few points stay inside).
   auto sample = [&](const Eigen::Vector2d& c, const Eigen::Matrix2d& A) {
+    if (detail::warpedPatchInside(c, A, half, f.width, f.height)) {
+      // Every point inside (the usual case): the same samples without the per-point test.
+      if (!all_in) std::fill(in.begin(), in.end(), char(1));
+      for (int j = 0; j < P; ++j) {
+        const double y = j - half;
+        for (int i = 0; i < P; ++i) {
+          const double x = i - half;
+          I[size_t(j) * P + i] = float(bilinearInside(f.L, f.width, 1, 0, c.x() + A(0, 0) * x + A(0, 1) * y,
+                                                      c.y() + A(1, 0) * x + A(1, 1) * y));
+        }
+      }
+      all_in = true;
+      return double(N) >= opt.min_inside_fraction * double(N);
+    }
     size_t n_in = 0;
     for (int j = 0; j < P; ++j) {
       const double y = j - half;
@@ -114,7 +153,13 @@ FrameAlignResult alignToFrame(const FrameAlignTemplate& t, const GradientImage& 
       if (in[k]) s += t.T[k], n += 1;
     return s / n;
   };
+  // The clipped matrix depends on the inside mask only: rebuilt when the mask changes.
+  std::vector<char> in_of_Hc;
+  bool Hc_ok = false;
   auto clippedHinv = [&](Eigen::Matrix<double, 7, 7>* Hinv) {
+    if (in_of_Hc == in) return Hc_ok;
+    in_of_Hc = in;
+    Hc_ok = false;
     Eigen::Matrix<double, 7, 7> H = Eigen::Matrix<double, 7, 7>::Zero();
     for (int j = 0; j < P; ++j)
       for (int i = 0; i < P; ++i) {
@@ -128,7 +173,8 @@ FrameAlignResult alignToFrame(const FrameAlignTemplate& t, const GradientImage& 
     Eigen::LDLT<Eigen::Matrix<double, 7, 7>> ldlt(H);
     if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 1e-9 * H.trace())) return false;
     *Hinv = ldlt.solve(Eigen::Matrix<double, 7, 7>::Identity());
-    return Hinv->allFinite();
+    Hc_ok = Hinv->allFinite();
+    return Hc_ok;
   };
   Eigen::Vector2d c = c0;
   Eigen::Matrix2d A = A0;

@@ -73,6 +73,14 @@ FrameAlignResult alignToFrame(const FrameAlignTemplate& t, const GradientImage& 
                               const Eigen::Vector2d& c0, const Eigen::Matrix2d& A0,
                               const FrameAlignOptions& opt);
 
+namespace detail {
+/// True if every grid point c + A u (|ux|, |uy| <= half) of the warped patch is inside a
+/// width x height frame for bilinear sampling (alignToFrame's per-point test), from the four
+/// corners: then alignToFrame samples the patch without testing each point.
+bool warpedPatchInside(const Eigen::Vector2d& c, const Eigen::Matrix2d& A, int half, int width,
+                       int height);
+}  // namespace detail
+
 /// Largest deviation of the singular values of A from 1 (0 for a rotation): how much the
 /// patch has been scaled or sheared since the anchor.
 double affineDeformation(const Eigen::Matrix2d& A);
