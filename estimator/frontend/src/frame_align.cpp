@@ -5,6 +5,7 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 namespace gpeio::frontend {
 
@@ -189,24 +190,30 @@ FrameAlignResult alignToFrame(const FrameAlignTemplate& t, const GradientImage& 
   bool converged = false;
   Eigen::Matrix<double, 7, 7> Hc;
   for (int it = 0; it < opt.max_iterations; ++it) {
-    double g[7] = {0, 0, 0, 0, 0, 0, 0};
-    for (int j = 0; j < P; ++j) {
-      const double y = j - half;
-      for (int i = 0; i < P; ++i) {
-        const double x = i - half;
-        const size_t k = size_t(j) * P + i;
-        if (!in[k]) continue;
-        const double e = I[k] - b - t.T[k];
-        const double ex = t.gx[k] * e, ey = t.gy[k] * e;
-        g[0] += ex;
-        g[1] += ey;
-        g[2] += ex * x;
-        g[3] += ex * y;
-        g[4] += ey * x;
-        g[5] += ey * y;
-        g[6] += e;
+    // Steepest-descent sums g = sum sd(x) e(x), the (gx, gy) pairs as 2-lane packets: the
+    // same products and sums, lane by lane, as the scalar form.
+    using A2 = Eigen::Array2d;
+    A2 s01 = A2::Zero(), s24 = A2::Zero(), s35 = A2::Zero();  // (g0 g1), (g2 g4), (g3 g5)
+    double g6 = 0;
+    auto accumulate = [&](auto every_in) {
+      for (int j = 0; j < P; ++j) {
+        const double y = j - half;
+        for (int i = 0; i < P; ++i) {
+          const double x = i - half;
+          const size_t k = size_t(j) * P + i;
+          if (!decltype(every_in)::value && !in[k]) continue;
+          const double e = I[k] - b - t.T[k];
+          const A2 exy = A2(t.gx[k], t.gy[k]) * e;
+          s01 += exy;
+          s24 += exy * x;
+          s35 += exy * y;
+          g6 += e;
+        }
       }
-    }
+    };
+    if (all_in) accumulate(std::true_type());
+    else accumulate(std::false_type());
+    double g[7] = {s01[0], s01[1], s24[0], s35[0], s24[1], s35[1], g6};
     if (!all_in && !clippedHinv(&Hc)) return res;
     const Eigen::Matrix<double, 7, 1> d =
         (all_in ? t.Hinv : Hc) * Eigen::Map<Eigen::Matrix<double, 7, 1>>(g);

@@ -133,26 +133,30 @@ int TrackerWorker::buildPatch(const TrackedFeature& f, int n, Timestamp* t_first
   float* H = hist_.data();
   std::fill(hist_.begin(), hist_.end(), 0.f);
   int used = 0;
+  // The m newest events are ring[head - m, head) modulo the capacity: at most two contiguous
+  // runs. The histogram sums small integers (exact in float), so their order is free.
   const BufferedEvent* ring = f.ring.data();
-  const size_t cap = f.ring.size();
-  size_t pos = f.head;
-  for (int i = 0; i < m; ++i) {
-    pos = pos == 0 ? cap - 1 : pos - 1;
-    const BufferedEvent& e = ring[pos];
-    const int hx = e.x + hx0, hy = e.y + hy0;
-    if (unsigned(hx) > unsigned(P) || unsigned(hy) > unsigned(P)) continue;
-    H[hy * Q + hx] += float(e.p);
-    ++used;
-  }
+  const size_t cap = f.ring.size(), mm = size_t(m);
+  const size_t n1 = std::min(mm, f.head);  // [head - n1, head)
+  auto vote = [&](const BufferedEvent* e, const BufferedEvent* end) {
+    for (; e != end; ++e) {
+      const int hx = e->x + hx0, hy = e->y + hy0;
+      if (unsigned(hx) > unsigned(P) || unsigned(hy) > unsigned(P)) continue;
+      H[hy * Q + hx] += float(e->p);
+      ++used;
+    }
+  };
+  vote(ring + (f.head - n1), ring + f.head);
+  vote(ring + (cap - (mm - n1)), ring + cap);  // the older run, at the end of the ring
   const float fx = float(ox - fox), fy = float(oy - foy);
   const float w00 = (1 - fx) * (1 - fy), w10 = fx * (1 - fy), w01 = (1 - fx) * fy, w11 = fx * fy;
   // dE(X, Y) = w00 H(X, Y) + w10 H(X-1, Y) + w01 H(X, Y-1) + w11 H(X-1, Y-1), H(ix, iy) at
   // hist_[(iy + 1) Q + ix + 1].
   float* dE = dE_.data();
   for (int y = 0; y < P; ++y) {
-    const float* h0 = H + size_t(y) * Q;  // iy = y - 1
-    const float* h1 = h0 + Q;             // iy = y
-    float* out = dE + size_t(y) * P;
+    const float* __restrict h0 = H + size_t(y) * Q;  // iy = y - 1
+    const float* __restrict h1 = h0 + Q;             // iy = y
+    float* __restrict out = dE + size_t(y) * P;
     for (int x = 0; x < P; ++x)
       out[x] = w00 * h1[x + 1] + w10 * h1[x] + w01 * h0[x + 1] + w11 * h0[x];
   }
