@@ -62,6 +62,33 @@ TEST(PatchLinear, EqualsExactCostAtLinearisationPoint) {
   EXPECT_GT(dd.See, 1.0);  // the comparison is not vacuous
 }
 
+TEST(PatchLinear, ModelSumsAreExactlySymmetricAndEqualPlainSumsOverItsPlanes) {
+  // buildLinearPatchModel accumulates S_ij by 4-lane rows; the reference: plain sums of the
+  // plane products b_i b_j^T (float planes: agreement to ~1e-6 relative).
+  const auto g = makeLogGradient(textureFrame(80, 70, 4), 1e-2, 0);
+  LinearPatchModel m;
+  PatchRect clipped;
+  clipped.x0 = 2, clipped.y0 = 0, clipped.x1 = kP - 1, clipped.y1 = kP - 4;
+  for (const PatchRect& rect : {PatchRect(), clipped}) {
+    buildLinearPatchModel(*g, Eigen::Vector2d(35.0, 30.0), kHalf, Eigen::Vector2d(0.4, -0.3), 0.2,
+                          &m, rect);
+    Eigen::Matrix4d S00 = Eigen::Matrix4d::Zero(), S01 = S00, S11 = S00;
+    for (int k = 0; k < kP * kP; ++k)
+      for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) {
+          S00(r, c) += double(m.b[r][size_t(k)]) * m.b[c][size_t(k)];
+          S01(r, c) += double(m.b[r][size_t(k)]) * m.b[4 + c][size_t(k)];
+          S11(r, c) += double(m.b[4 + r][size_t(k)]) * m.b[4 + c][size_t(k)];
+        }
+    EXPECT_EQ(m.S00, m.S00.transpose());
+    EXPECT_EQ(m.S11, m.S11.transpose());
+    EXPECT_LT((m.S00 - S00).norm(), 1e-6 * S00.norm());
+    EXPECT_LT((m.S01 - S01).norm(), 1e-6 * S01.norm());
+    EXPECT_LT((m.S11 - S11).norm(), 1e-6 * S11.norm());
+    EXPECT_GT(S00(0, 0), 1.0);  // not vacuous
+  }
+}
+
 TEST(PatchLinear, GradientMatchesNumericAndApproximatesExactCost) {
   const auto g = makeLogGradient(textureFrame(80, 70, 3), 1e-2, 0);
   const Eigen::Vector2d c_ref(40.2, 33.7);

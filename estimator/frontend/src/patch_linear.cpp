@@ -35,7 +35,12 @@ void buildLinearPatchModel(const GradientImage& t, const Eigen::Vector2d& c_ref,
   for (auto& v : m->b) v.assign(size_t(P) * P, 0.f);
   const double ct = std::cos(theta0), st = std::sin(theta0);
   const double bx = c_ref.x() + d0.x(), by = c_ref.y() + d0.y();
-  double S00[16] = {0}, S01[16] = {0}, S11[16] = {0};
+  // Row r of S_ij accumulates b_i[r] b_j^T as 4-lane rows (Eigen packets): the same products
+  // and sums, entry by entry, as scalar loops. S00 and S11 get both triangles; a b = b a in
+  // floating point, so they come out exactly symmetric.
+  using A4 = Eigen::Array4d;
+  A4 S00[4], S01[4], S11[4];
+  for (int r = 0; r < 4; ++r) S00[r] = S01[r] = S11[r] = A4::Zero();
   double g[2], H[4];
   for (int j = 0; j < P; ++j) {
     const double uy = j - half;
@@ -45,29 +50,25 @@ void buildLinearPatchModel(const GradientImage& t, const Eigen::Vector2d& c_ref,
       const double wx = bx + ct * ux - st * uy, wy = by + st * ux + ct * uy;
       if (!detail::sampleGrad(t, wx, wy, g, H)) continue;
       const double dwx = -st * ux - ct * uy, dwy = ct * ux - st * uy;
-      const double r0[4] = {g[0], H[0], H[1], H[0] * dwx + H[1] * dwy};
-      const double r1[4] = {g[1], H[2], H[3], H[2] * dwx + H[3] * dwy};
+      const A4 r0(g[0], H[0], H[1], H[0] * dwx + H[1] * dwy);
+      const A4 r1(g[1], H[2], H[3], H[2] * dwx + H[3] * dwy);
       const size_t k = size_t(j) * P + i;
       for (int c = 0; c < 4; ++c) {
         m->b[c][k] = float(r0[c]);
         m->b[4 + c][k] = float(r1[c]);
       }
       for (int r = 0; r < 4; ++r) {
-        for (int c = r; c < 4; ++c) {  // S00, S11 symmetric: upper triangle only
-          S00[4 * r + c] += r0[r] * r0[c];
-          S11[4 * r + c] += r1[r] * r1[c];
-        }
-        for (int c = 0; c < 4; ++c) S01[4 * r + c] += r0[r] * r1[c];
+        S00[r] += r0[r] * r0;
+        S11[r] += r1[r] * r1;
+        S01[r] += r0[r] * r1;
       }
     }
   }
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) {
-      const int u = 4 * std::min(r, c) + std::max(r, c);
-      m->S00(r, c) = S00[u];
-      m->S11(r, c) = S11[u];
-      m->S01(r, c) = S01[4 * r + c];
-    }
+  for (int r = 0; r < 4; ++r) {
+    m->S00.row(r) = S00[r].matrix().transpose();
+    m->S11.row(r) = S11[r].matrix().transpose();
+    m->S01.row(r) = S01[r].matrix().transpose();
+  }
   m->valid = true;
 }
 
