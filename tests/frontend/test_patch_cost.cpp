@@ -2,7 +2,10 @@
 // residual, and the LM / Ceres solvers recovering a known warp and flow direction.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
+#include <utility>
 
 #include "gpeio/frontend/patch_cost.h"
 #include "gpeio/frontend/synthetic_events.h"
@@ -126,6 +129,31 @@ TEST(PatchCost, LogGradientIsSobelOfLogImage) {
   EXPECT_NEAR(g->gx(4, 4), 0.1, 1e-5);
   EXPECT_NEAR(g->gy(4, 4), -0.05, 1e-5);
   EXPECT_THROW(makeLogGradient(ImageF(), 1e-2, 0), std::invalid_argument);
+}
+
+TEST(PatchCost, LogGradientEqualsAPlainClampedSobelAtEveryPixelBitForBit) {
+  // makeLogGradient reads interior pixels without clamping; the reference clamps every read.
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<float> U(0.0f, 1.0f);
+  for (const auto& [w, h] : {std::pair{23, 17}, std::pair{2, 5}, std::pair{3, 2}}) {
+    ImageF img(w, h, 0.f);
+    for (auto& v : img.data) v = U(rng);
+    const auto g = makeLogGradient(img, 1e-2, 0);
+    auto L = [&](int x, int y) {
+      x = std::clamp(x, 0, w - 1);
+      y = std::clamp(y, 0, h - 1);
+      return g->L[size_t(y) * w + x];
+    };
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const float gx = (L(x + 1, y - 1) + 2 * L(x + 1, y) + L(x + 1, y + 1)) -
+                         (L(x - 1, y - 1) + 2 * L(x - 1, y) + L(x - 1, y + 1));
+        const float gy = (L(x - 1, y + 1) + 2 * L(x, y + 1) + L(x + 1, y + 1)) -
+                         (L(x - 1, y - 1) + 2 * L(x, y - 1) + L(x + 1, y - 1));
+        ASSERT_EQ(g->gx(x, y), gx / 8.f) << w << "x" << h << " at " << x << "," << y;
+        ASSERT_EQ(g->gy(x, y), gy / 8.f) << w << "x" << h << " at " << x << "," << y;
+      }
+  }
 }
 
 }  // namespace

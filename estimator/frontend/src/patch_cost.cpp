@@ -28,15 +28,26 @@ std::shared_ptr<const GradientImage> makeLogGradient(const ImageF& img, double l
     y = y < 0 ? 0 : (y >= h ? h - 1 : y);
     return L[size_t(y) * w + x];
   };
+  // Sobel / 8 with the border replicated; `at` clamps, so any (x, y) works. sobel(x, y, at)
+  // is the one formula; the interior rows use an unclamped lookup (the same values).
+  auto sobel = [&](int x, int y, const auto& L_at) {
+    const float gx = (L_at(x + 1, y - 1) + 2 * L_at(x + 1, y) + L_at(x + 1, y + 1)) -
+                     (L_at(x - 1, y - 1) + 2 * L_at(x - 1, y) + L_at(x - 1, y + 1));
+    const float gy = (L_at(x - 1, y + 1) + 2 * L_at(x, y + 1) + L_at(x + 1, y + 1)) -
+                     (L_at(x - 1, y - 1) + 2 * L_at(x, y - 1) + L_at(x + 1, y - 1));
+    out->g[2 * (size_t(y) * w + x)] = gx / 8.f;
+    out->g[2 * (size_t(y) * w + x) + 1] = gy / 8.f;
+  };
+  const float* Lp = L.data();
+  auto inside = [&](int x, int y) { return Lp[size_t(y) * w + x]; };
   for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const float gx = (at(x + 1, y - 1) + 2 * at(x + 1, y) + at(x + 1, y + 1)) -
-                       (at(x - 1, y - 1) + 2 * at(x - 1, y) + at(x - 1, y + 1));
-      const float gy = (at(x - 1, y + 1) + 2 * at(x, y + 1) + at(x + 1, y + 1)) -
-                       (at(x - 1, y - 1) + 2 * at(x, y - 1) + at(x + 1, y - 1));
-      out->g[2 * (size_t(y) * w + x)] = gx / 8.f;
-      out->g[2 * (size_t(y) * w + x) + 1] = gy / 8.f;
+    if (y == 0 || y == h - 1 || w < 3) {
+      for (int x = 0; x < w; ++x) sobel(x, y, at);
+      continue;
     }
+    sobel(0, y, at);
+    for (int x = 1; x < w - 1; ++x) sobel(x, y, inside);
+    sobel(w - 1, y, at);
   }
   return out;
 }
