@@ -37,3 +37,10 @@ foreach(case
   add_test(NAME frontend.frame_checks.${case}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_frame_checks.py FrameChecks.test_${case})
 endforeach()
+# reports/frontend/callgrind_table.py (the instruction tables of reports/frontend/tracker_cpu.md).
+foreach(case
+    names_drop_arguments_binary_lambdas_and_the_namespace
+    a_file_that_is_not_a_callgrind_output_is_refused_naming_it)
+  add_test(NAME frontend.callgrind_table.${case}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_callgrind_table.py CallgrindTable.test_${case})
+endforeach()
