@@ -5,24 +5,50 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 namespace gpeio::frontend {
 
 namespace {
 
-// Bilinear sample of a row-major float image with `stride` values per pixel (channel ch).
-inline bool bilinear(const std::vector<float>& v, int w, int h, int stride, int ch, double x,
-                     double y, double* out) {
-  if (!(x >= 0 && y >= 0 && x <= w - 1.001 && y <= h - 1.001)) return false;
+// Bilinear sample at (x, y) known to be inside (bilinear's test passes).
+inline double bilinearInside(const std::vector<float>& v, int w, int stride, int ch, double x,
+                             double y) {
   const int ix = int(x), iy = int(y);
   const double fx = x - ix, fy = y - iy;
   const float* r0 = &v[(size_t(iy) * w + ix) * stride + ch];
   const float* r1 = r0 + size_t(w) * stride;
-  *out = (1 - fy) * ((1 - fx) * r0[0] + fx * r0[stride]) + fy * ((1 - fx) * r1[0] + fx * r1[stride]);
+  return (1 - fy) * ((1 - fx) * r0[0] + fx * r0[stride]) + fy * ((1 - fx) * r1[0] + fx * r1[stride]);
+}
+
+// Bilinear sample of a row-major float image with `stride` values per pixel (channel ch).
+inline bool bilinear(const std::vector<float>& v, int w, int h, int stride, int ch, double x,
+                     double y, double* out) {
+  if (!(x >= 0 && y >= 0 && x <= w - 1.001 && y <= h - 1.001)) return false;
+  *out = bilinearInside(v, w, stride, ch, x, y);
   return true;
 }
 
 }  // namespace
+
+namespace detail {
+bool warpedPatchInside(const Eigen::Vector2d& c, const Eigen::Matrix2d& A, int half, int width,
+                       int height) {
+  // x = c + A u is affine in u, so over the grid it takes its extremes at the corners; the
+  // margin covers the rounding of the per-point sums (|x| < 1e5: a few 1e-11 px).
+  constexpr double kMargin = 1e-6;
+  const double h = half;
+  for (const double uy : {-h, h})
+    for (const double ux : {-h, h}) {
+      const double x = c.x() + A(0, 0) * ux + A(0, 1) * uy;
+      const double y = c.y() + A(1, 0) * ux + A(1, 1) * uy;
+      if (!(x >= kMargin && y >= kMargin && x <= width - 1.001 - kMargin &&
+            y <= height - 1.001 - kMargin))
+        return false;
+    }
+  return true;
+}
+}  // namespace detail
 
 void buildFrameAlignTemplate(const GradientImage& a, const Eigen::Vector2d& c_ref, int half,
                              FrameAlignTemplate* t) {
@@ -84,6 +110,20 @@ FrameAlignResult alignToFrame(const FrameAlignTemplate& t, const GradientImage& 
   // Samples the frame at W(x; c, A) into I; false if a point leaves the image (or, with
   // partial patches allowed, if too few points stay inside).
   auto sample = [&](const Eigen::Vector2d& c, const Eigen::Matrix2d& A) {
+    if (detail::warpedPatchInside(c, A, half, f.width, f.height)) {
+      // Every point inside (the usual case): the same samples without the per-point test.
+      if (!all_in) std::fill(in.begin(), in.end(), char(1));
+      for (int j = 0; j < P; ++j) {
+        const double y = j - half;
+        for (int i = 0; i < P; ++i) {
+          const double x = i - half;
+          I[size_t(j) * P + i] = float(bilinearInside(f.L, f.width, 1, 0, c.x() + A(0, 0) * x + A(0, 1) * y,
+                                                      c.y() + A(1, 0) * x + A(1, 1) * y));
+        }
+      }
+      all_in = true;
+      return double(N) >= opt.min_inside_fraction * double(N);
+    }
     size_t n_in = 0;
     for (int j = 0; j < P; ++j) {
       const double y = j - half;
@@ -114,7 +154,13 @@ FrameAlignResult alignToFrame(const FrameAlignTemplate& t, const GradientImage& 
       if (in[k]) s += t.T[k], n += 1;
     return s / n;
   };
+  // The clipped matrix depends on the inside mask only: rebuilt when the mask changes.
+  std::vector<char> in_of_Hc;
+  bool Hc_ok = false;
   auto clippedHinv = [&](Eigen::Matrix<double, 7, 7>* Hinv) {
+    if (in_of_Hc == in) return Hc_ok;
+    in_of_Hc = in;
+    Hc_ok = false;
     Eigen::Matrix<double, 7, 7> H = Eigen::Matrix<double, 7, 7>::Zero();
     for (int j = 0; j < P; ++j)
       for (int i = 0; i < P; ++i) {
@@ -128,7 +174,8 @@ FrameAlignResult alignToFrame(const FrameAlignTemplate& t, const GradientImage& 
     Eigen::LDLT<Eigen::Matrix<double, 7, 7>> ldlt(H);
     if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 1e-9 * H.trace())) return false;
     *Hinv = ldlt.solve(Eigen::Matrix<double, 7, 7>::Identity());
-    return Hinv->allFinite();
+    Hc_ok = Hinv->allFinite();
+    return Hc_ok;
   };
   Eigen::Vector2d c = c0;
   Eigen::Matrix2d A = A0;
@@ -143,24 +190,30 @@ FrameAlignResult alignToFrame(const FrameAlignTemplate& t, const GradientImage& 
   bool converged = false;
   Eigen::Matrix<double, 7, 7> Hc;
   for (int it = 0; it < opt.max_iterations; ++it) {
-    double g[7] = {0, 0, 0, 0, 0, 0, 0};
-    for (int j = 0; j < P; ++j) {
-      const double y = j - half;
-      for (int i = 0; i < P; ++i) {
-        const double x = i - half;
-        const size_t k = size_t(j) * P + i;
-        if (!in[k]) continue;
-        const double e = I[k] - b - t.T[k];
-        const double ex = t.gx[k] * e, ey = t.gy[k] * e;
-        g[0] += ex;
-        g[1] += ey;
-        g[2] += ex * x;
-        g[3] += ex * y;
-        g[4] += ey * x;
-        g[5] += ey * y;
-        g[6] += e;
+    // Steepest-descent sums g = sum sd(x) e(x), the (gx, gy) pairs as 2-lane packets: the
+    // same products and sums, lane by lane, as the scalar form.
+    using A2 = Eigen::Array2d;
+    A2 s01 = A2::Zero(), s24 = A2::Zero(), s35 = A2::Zero();  // (g0 g1), (g2 g4), (g3 g5)
+    double g6 = 0;
+    auto accumulate = [&](auto every_in) {
+      for (int j = 0; j < P; ++j) {
+        const double y = j - half;
+        for (int i = 0; i < P; ++i) {
+          const double x = i - half;
+          const size_t k = size_t(j) * P + i;
+          if (!decltype(every_in)::value && !in[k]) continue;
+          const double e = I[k] - b - t.T[k];
+          const A2 exy = A2(t.gx[k], t.gy[k]) * e;
+          s01 += exy;
+          s24 += exy * x;
+          s35 += exy * y;
+          g6 += e;
+        }
       }
-    }
+    };
+    if (all_in) accumulate(std::true_type());
+    else accumulate(std::false_type());
+    double g[7] = {s01[0], s01[1], s24[0], s35[0], s24[1], s35[1], g6};
     if (!all_in && !clippedHinv(&Hc)) return res;
     const Eigen::Matrix<double, 7, 1> d =
         (all_in ? t.Hinv : Hc) * Eigen::Map<Eigen::Matrix<double, 7, 1>>(g);
