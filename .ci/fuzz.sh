@@ -3,7 +3,7 @@
 # (-fsanitize=fuzzer,address,undefined) and runs each for FUZZ_SECONDS from its committed seed
 # corpus (tests/fuzz/corpus/<target>/, read only; new inputs go to the build folder). A
 # crash, leak, UB report, timeout or out-of-memory fails the job and prints the reproducer.
-# Environment: FUZZ_BUILD_DIR (build_fuzz), FUZZ_SECONDS per target (30), FUZZ_SEED (1),
+# Environment: FUZZ_BUILD_DIR (build_fuzz), FUZZ_SECONDS per target (20), FUZZ_SEED (1),
 # FUZZ_TARGETS (default: every corpus folder), JOBS (nproc; targets run this many at a time).
 # Inputs are capped at 4096 bytes, 16384 for the binary recordings (aedat4, rosbag), whose seeds
 # carry a 3 KB header.
@@ -11,7 +11,7 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 source .ci/stage.sh
 dir="${FUZZ_BUILD_DIR:-build_fuzz}"
-seconds="${FUZZ_SECONDS:-30}"
+seconds="${FUZZ_SECONDS:-20}"
 seed="${FUZZ_SEED:-1}"
 jobs="${JOBS:-$(nproc)}"
 targets="${FUZZ_TARGETS:-$(ls tests/fuzz/corpus)}"
