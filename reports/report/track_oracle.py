@@ -75,7 +75,7 @@ def main():
     ap.add_argument("--threshold", type=float, default=3.0, help="px, for the drop modes and exact-gross (3)")
     ap.add_argument("--sigma", type=float, default=0.26, help="px per axis for iid, bias and jitter (0.26)")
     ap.add_argument("--shift", type=float, default=0.05,
-                    help="px, offset: each track's constant shift; lead-along: the lead (0.05)")
+                    help="px, offset: each track's constant shift; lead-along: the forward shift (0.05)")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--image-size", type=int, nargs=2, metavar=("W", "H"),
                     help="drop replaced pixels outside this image (gpeio run refuses them); default: keep all")
