@@ -20,7 +20,6 @@
 #include <iostream>
 #include <map>
 #include <set>
-#include <sstream>
 
 #include "commands.h"
 
@@ -36,12 +35,6 @@
 namespace gpeio::tools {
 namespace {
 
-std::string shortNumber(double v) {  ///< a default in a help text (%g)
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 namespace fs = std::filesystem;
 
 volatile std::sig_atomic_t g_interrupted = 0;
@@ -56,8 +49,6 @@ struct TrackOpts {
   bool no_ransac = false;    ///< feature manager without its epipolar RANSAC gate
   int threads = 1, viz_frames = 6;
   int update_every = -1;  ///< tracker update_every_n_events; < 0 = its default
-  double min_update_interval = -1;      ///< tracker min_update_interval_s; < 0 = its default
-  double min_update_displacement = -1;  ///< tracker min_update_displacement_px; < 0 = its default
   double viz_tail_s = 0.3;
   double contrast_hint = 0.3;
   std::string solver = "linear";
@@ -147,8 +138,6 @@ int runTrack(const TrackOpts& o) {
   pc.tracker.num_threads = std::max(1, o.threads);
   pc.tracker.contrast_hint = o.contrast_hint;
   if (o.update_every > 0) pc.tracker.update_every_n_events = o.update_every;
-  if (o.min_update_interval >= 0) pc.tracker.min_update_interval_s = o.min_update_interval;
-  if (o.min_update_displacement >= 0) pc.tracker.min_update_displacement_px = o.min_update_displacement;
   if (o.solver == "exact") pc.tracker.solver = frontend::PatchSolver::GaussNewton;
   else if (o.solver == "ceres") pc.tracker.solver = frontend::PatchSolver::Ceres;
   else if (o.solver != "linear")
@@ -394,17 +383,6 @@ void registerTrack(CLI::App& app, std::shared_ptr<CommandResult> result) {
                   "Tracker: update each feature every N of its events (update_every_n_events, " +
                       std::to_string(frontend::TrackerConfig{}.update_every_n_events) + ")")
       ->check(finiteIn(1, 1e6));
-  cmd->add_option("--min-update-interval", o->min_update_interval,
-                  "Tracker time floor: a feature also waits this long (s) after its last "
-                  "observation unless N_e new events came (min_update_interval_s, " +
-                      shortNumber(frontend::TrackerConfig{}.min_update_interval_s) + "; 0 = off)")
-      ->check(finiteIn(0, 10));
-  cmd->add_option("--min-update-displacement", o->min_update_displacement,
-                  "Tracker motion floor: a feature also waits until its velocity x time since "
-                  "its last observation reaches this (px) unless N_e new events came "
-                  "(min_update_displacement_px, " +
-                      shortNumber(frontend::TrackerConfig{}.min_update_displacement_px) + "; 0 = off)")
-      ->check(finiteIn(0, 100));
   cmd->add_option("--solver", o->solver,
                   "Patch solver: linear (cached linearised model, default), exact (LM on the "
                   "exact cost), ceres");

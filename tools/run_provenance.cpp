@@ -141,7 +141,6 @@ json trackerJson(const frontend::TrackerConfig& c) {
   json j;
   GPEIO_FIELD(patch_size) GPEIO_FIELD(batch_size) GPEIO_FIELD(displacement_px)
   GPEIO_FIELD(contrast_hint) GPEIO_FIELD(min_batch_size) GPEIO_FIELD(update_every_n_events)
-  GPEIO_FIELD(min_update_interval_s) GPEIO_FIELD(min_update_displacement_px)
   GPEIO_FIELD(quality_threshold) GPEIO_FIELD(border_margin_px) GPEIO_FIELD(min_patch_fraction)
   GPEIO_FIELD(max_corners) GPEIO_FIELD(min_corners)
   GPEIO_FIELD(log_eps) GPEIO_FIELD(num_threads) GPEIO_FIELD(chunk_events)

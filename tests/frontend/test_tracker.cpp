@@ -8,8 +8,6 @@
 #include <map>
 #include <set>
 #include <string>
-#include <utility>
-#include <vector>
 
 #include "tracker_scenario.h"
 
@@ -433,59 +431,6 @@ TEST(EventTracker, ReidentificationGivesTheSameTracksForAnyThreadCountAndChunkin
   }
 }
 
-// The update floors against the plain rule (an update every 20 events of a feature): a feature
-// whose 20 events take longer than the floor is updated exactly as without it; a dense one
-// waits for the floor, so it is updated less often, about as accurately, and never twice
-// within the floor unless N_e new events came.
-std::map<std::int64_t, std::vector<Timestamp>> triggerTimes(const test::ScenarioResult& r) {
-  std::map<std::int64_t, std::vector<Timestamp>> t;
-  for (const auto& u : r.updates) t[u.feature_id].push_back(u.trigger_t_ns);
-  return t;
-}
-
-TEST(EventTracker, AFeatureWithFewEventsIsUpdatedEveryTwentyEventsUnderTheUpdateFloors) {
-  Scenario s = baseScenario();
-  s.motion.velocity_px_s = Eigen::Vector2d(4, 2.5);  // slow: 20 events of a patch take > 5 ms
-  const auto plain = runScenario(s, baseConfig());
-  ASSERT_GT(plain.updates.size(), 500u);
-  for (const auto& [interval, disp] : {std::pair{0.0025, 0.0}, std::pair{0.0, 0.002}}) {
-    TrackerConfig cfg = baseConfig();
-    cfg.min_update_interval_s = interval;
-    cfg.min_update_displacement_px = disp;
-    const auto floored = runScenario(s, cfg);
-    ASSERT_EQ(floored.updates.size(), plain.updates.size()) << interval << " " << disp;
-    for (size_t i = 0; i < plain.updates.size(); ++i) {
-      EXPECT_EQ(floored.updates[i].feature_id, plain.updates[i].feature_id);
-      EXPECT_EQ(floored.updates[i].trigger_t_ns, plain.updates[i].trigger_t_ns);
-      EXPECT_EQ(floored.updates[i].pixel, plain.updates[i].pixel);
-    }
-  }
-}
-
-TEST(EventTracker, ADenseFeatureWaitsForTheUpdateFloorAndKeepsItsAccuracy) {
-  Scenario s = baseScenario();
-  s.motion.velocity_px_s = Eigen::Vector2d(80, 50);
-  const auto plain = runScenario(s, baseConfig());
-  const Summary sp = summarize(plain);
-  for (const auto& [interval, disp] : {std::pair{0.005, 0.0}, std::pair{0.0, 0.3}}) {
-    TrackerConfig cfg = baseConfig();
-    cfg.min_update_interval_s = interval;
-    cfg.min_update_displacement_px = disp;
-    const auto floored = runScenario(s, cfg);
-    const Summary sf = summarize(floored);
-    EXPECT_LT(floored.updates.size(), plain.updates.size() * 0.7) << interval << " " << disp;
-    EXPECT_LT(sf.mean_err, sp.mean_err + 0.05) << interval << " " << disp;
-    EXPECT_GE(sf.long_tracks, int(0.8 * sp.long_tracks)) << interval << " " << disp;
-    // Consecutive updates of a feature: most are at least the floor apart (94 px/s: 0.3 px
-    // take 3.2 ms); the others are the ones N_e new events forced.
-    const double floor_s = interval > 0 ? interval : disp / Eigen::Vector2d(80, 50).norm();
-    int n = 0, apart = 0;
-    for (const auto& [id, t] : triggerTimes(floored))
-      for (size_t i = 1; i < t.size(); ++i, ++n) apart += double(t[i] - t[i - 1]) * 1e-9 >= 0.95 * floor_s;
-    EXPECT_GT(apart, 0.8 * n) << interval << " " << disp << ": " << apart << " of " << n;
-  }
-}
-
 TEST(EventTracker, RejectsInvalidBorderAndReidentificationSettingsByName) {
   const auto expectRejected = [](const TrackerConfig& cfg, const std::string& name) {
     try {
@@ -513,12 +458,6 @@ TEST(EventTracker, RejectsInvalidBorderAndReidentificationSettingsByName) {
   c = baseConfig();
   c.reid.search_radius_px = -3;
   expectRejected(c, "search_radius_px");
-  c = baseConfig();
-  c.min_update_interval_s = -0.001;
-  expectRejected(c, "min_update_interval_s");
-  c = baseConfig();
-  c.min_update_displacement_px = std::nan("");
-  expectRejected(c, "min_update_displacement_px");
 }
 
 TEST(EventTracker, RejectsBadInput) {

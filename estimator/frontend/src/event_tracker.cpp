@@ -1,6 +1,5 @@
 #include "gpeio/frontend/event_tracker.h"
 
-#include <utility>
 #include <pthread.h>
 #include <time.h>
 
@@ -14,7 +13,6 @@
 #include <string>
 #include <functional>
 #include <thread>
-#include <utility>
 
 #include "tracker_worker.h"
 
@@ -335,11 +333,6 @@ EventTracker::EventTracker(int width, int height, const TrackerConfig& cfg)
   if (!(cfg.verify.quadrant_shift_per_speed_s >= 0) || !std::isfinite(cfg.verify.quadrant_shift_per_speed_s))
     throw std::invalid_argument("EventTracker: verify.quadrant_shift_per_speed_s must be finite and >= 0, got " +
                                 std::to_string(cfg.verify.quadrant_shift_per_speed_s));
-  for (const auto& [name, v] : {std::pair<const char*, double>{"min_update_interval_s", cfg.min_update_interval_s},
-                                 {"min_update_displacement_px", cfg.min_update_displacement_px}})
-    if (!(v >= 0) || !std::isfinite(v))
-      throw std::invalid_argument(std::string("EventTracker: ") + name + " must be finite and >= 0, got " +
-                                  std::to_string(v));
   if (!(cfg.border_margin_px >= 0) || !std::isfinite(cfg.border_margin_px))
     throw std::invalid_argument("EventTracker: border_margin_px must be finite and >= 0, got " +
                                 std::to_string(cfg.border_margin_px));

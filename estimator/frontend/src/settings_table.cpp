@@ -37,8 +37,6 @@ std::vector<FrontendSetting> frontendSettings() {
   GPEIO_T(contrast_hint, "", "the sensor's contrast threshold C: divides the expected increment (1: rpg_eklt, no division)");
   GPEIO_T(min_batch_size, "events", "lower clamp of N_e");
   GPEIO_T(update_every_n_events, "events", "new events of a patch between two updates of its feature");
-  GPEIO_T(min_update_interval_s, "s", "time floor: after an observation a feature also waits this long unless N_e new events came (0: off)");
-  GPEIO_T(min_update_displacement_px, "px", "motion floor: after an observation a feature also waits until its speed x dt reaches this unless N_e new events came (0: off)");
   GPEIO_T(quality_threshold, "", "a feature is lost when its quality 1 - cost/2 is below this");
   GPEIO_T(border_margin_px, "px", "lost when the centre is closer to the border (linearised solver; the others need the whole patch inside)");
   GPEIO_T(min_patch_fraction, "", "lost when less of the patch is inside the image (linearised solver)");

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 namespace gpeio::frontend::detail {
 
@@ -181,17 +180,6 @@ PatchRect TrackerWorker::insideRect(const Eigen::Vector2d& c) const {
   return r;
 }
 
-Timestamp updateFloorNs(const TrackerConfig& c, double speed_px_s) {
-  const bool by_time = c.min_update_interval_s > 0, by_motion = c.min_update_displacement_px > 0;
-  if (!by_time && !by_motion) return 0;
-  // Either floor opens the gate: the earlier of the two when both are set.
-  double s = std::numeric_limits<double>::infinity();
-  if (by_time) s = c.min_update_interval_s;
-  if (by_motion && speed_px_s > 0) s = std::min(s, c.min_update_displacement_px / speed_px_s);
-  // Beyond 1e9 s (or infinite: a still feature under the motion floor) the n_e rule decides.
-  return s < 1e9 ? Timestamp(std::llround(s * 1e9)) : Timestamp(1e18);
-}
-
 bool TrackerWorker::update(int slot, std::uint64_t event_index, Timestamp trigger_t) {
   TrackedFeature& f = *slots_[slot];
   f.since_update = 0;
@@ -293,7 +281,6 @@ bool TrackerWorker::update(int slot, std::uint64_t event_index, Timestamp trigge
   f.last_obs_t_ns = t_obs;
   f.last_obs_c = f.c;
   ++f.n_obs;
-  f.gate_t_ns = trigger_t + updateFloorNs(cfg_, f.vel.norm());
   TrackUpdate u;
   u.feature_id = f.id;
   u.t_ns = t_obs;
@@ -325,8 +312,7 @@ void TrackerWorker::process(const Event* events, size_t n, std::uint64_t base) {
       ++patch_events;
       // Before the bootstrap since_update counts from birth, so the first solve happens as
       // soon as the initial batch is full; a failed attempt waits for the next period.
-      if (f.count >= size_t(f.n_e) && f.since_update >= std::min(upd_every, f.n_e) &&
-          (e.t_ns >= f.gate_t_ns || f.since_update >= f.n_e))
+      if (f.count >= size_t(f.n_e) && f.since_update >= std::min(upd_every, f.n_e))
         touched_.push_back(slot);
     }
     // Updates run after the routing loop: they may move features between cells (or remove

@@ -49,7 +49,6 @@ struct TrackedFeature {
   size_t head = 0;                  ///< next write position
   size_t count = 0;
   int since_update = 0;
-  Timestamp gate_t_ns = 0;  ///< no update before this event time unless n_e new events came (the floor)
   int n_e = 5;
   float quality = 1;
   int cell_x0 = 0, cell_y0 = 0, cell_x1 = -1, cell_y1 = -1;  ///< registered grid range
@@ -141,9 +140,5 @@ inline bool patchLeavesImage(const Eigen::Vector2d& c, double margin, int width,
 
 /// Initial batch size before the flow angle is known: d * (2/pi) * sum ||grad L|| / contrast.
 int initialBatchSize(const TrackedFeature& f, int half, const TrackerConfig& cfg);
-
-/// The update floor after an observation of a feature moving at speed_px_s: how long it waits
-/// (ns) before its next update unless N_e new events came; 0 when both floors are off.
-Timestamp updateFloorNs(const TrackerConfig& cfg, double speed_px_s);
 
 }  // namespace gpeio::frontend::detail

@@ -15,10 +15,7 @@
 //             events in the patch: vote the last N_e events into dE, solve for
 //             q = [dx, dy, theta, phi], move the feature to c - R(theta)^T (dx, dy), set
 //             N_e = clamp(displacement_px * ||grad L . v_hat||_1 / contrast_hint, 5, batch_size)
-//             (eq. 15) and emit an observation; once it has an observation, a feature also
-//             waits for its floor (min_update_interval_s or min_update_displacement_px, off
-//             by default) unless N_e new events came (a dense feature is updated on fresh
-//             batches of its events, none left unused);
+//             (eq. 15) and emit an observation;
 //   loss      quality = 1 - cost/2 < quality_threshold, or the patch box leaves the image,
 //             or a step larger than half a patch (Diverged), or killFeature() (outlier
 //             rejection in the feature manager);
@@ -149,8 +146,6 @@ struct TrackerConfig {
   double contrast_hint = 1.0;     ///< divides ||d grad L . v||_1 (1 = rpg_eklt, which does not divide)
   int min_batch_size = 5;         ///< lower clamp of N_e (rpg_eklt 5)
   int update_every_n_events = 20; ///< events between two patch updates of a feature (rpg_eklt's effective value)
-  double min_update_interval_s = 0;      ///< time floor: also wait this long after the last observation (0: off)
-  double min_update_displacement_px = 0; ///< motion floor: also wait until |velocity| x dt reaches this (0: off)
   double quality_threshold = 0.6; ///< eklt.conf tracking_quality
   double border_margin_px = 2.0;  ///< lost when the centre is closer to the border (linear solver; the
                                   ///< others need the whole patch inside: patch_size / 2)
