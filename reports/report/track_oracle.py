@@ -36,6 +36,12 @@ or, keeping every pixel (no --errors needed), with the track set reshaped:
                --max-gap s (1.5) also ends a piece (event tracks never return under their id); with
                --max-concurrent N (or the median concurrency of --cap-like, in 0.1 s bins) a
                piece starting while N are alive is dropped.
+exact and the exact-* modes take --select, conditions that every replaced observation must meet
+(the others are kept as tracked), e.g. --select "life>=0.5,t<2.75": KEY<VALUE or KEY>=VALUE,
+comma-separated, KEY one of t (s), age (s since the track's first observation), life (s, the
+track's last observation's age), radius (px from --principal-point CX CY), depth (m). exact also
+takes --time-shift S: each replaced pixel is the truth at t + S instead of t (the truth's velocity
+as in exact-along times S; a deliberate time offset of the observation).
 A track's first observation has no truth in track_errors.csv (it defines the point) and is kept
 as tracked. Seeded (--seed), so the same inputs give the same file.
 
@@ -52,6 +58,7 @@ import csv
 import math
 import os
 import random
+import re
 import sys
 
 
@@ -77,6 +84,12 @@ def main():
     ap.add_argument("--shift", type=float, default=0.05,
                     help="px, offset: each track's constant shift; lead-along: the forward shift (0.05)")
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--select", help="exact, exact-*: replace only observations meeting these conditions, "
+                    "e.g. 'life>=0.5,radius<100' (keys t, age, life, radius, depth; < or >=)")
+    ap.add_argument("--principal-point", type=float, nargs=2, metavar=("CX", "CY"),
+                    help="px, for --select radius")
+    ap.add_argument("--time-shift", type=float, default=0.0,
+                    help="s, exact: each replaced pixel is the truth at t + this (0)")
     ap.add_argument("--image-size", type=int, nargs=2, metavar=("W", "H"),
                     help="drop replaced pixels outside this image (gpeio run refuses them); default: keep all")
     ap.add_argument("--out", required=True)
@@ -93,13 +106,18 @@ def main():
         sys.exit(f"--mode {a.mode} needs --errors")
     if a.drop_selected and (not a.mode.startswith("exact-") or a.mode == "exact-along"):
         sys.exit(f"--drop-selected: only for exact-gross, exact-young, exact-unchecked, exact-doomed (got {a.mode})")
+    conditions = parse_select(a)
+    if a.time_shift and a.mode != "exact":
+        sys.exit(f"--time-shift: only for --mode exact (got {a.mode})")
+    if not math.isfinite(a.time_shift):
+        sys.exit(f"--time-shift {a.time_shift}: must be finite")
     if a.mode == "exact-young" and not (a.age is not None and a.age > 0):
         sys.exit(f"--mode exact-young needs --age S > 0 (got {a.age})")
     if a.mode == "exact-unchecked" and not a.frames:
         sys.exit("--mode exact-unchecked needs --frames IMAGES_TXT")
     if a.mode == "exact-doomed" and not a.lifecycle:
         sys.exit("--mode exact-doomed needs --lifecycle TRACK_LIFECYCLE_CSV")
-    truth, bad_obs, bad_tracks, ages = {}, set(), set(), {}
+    truth, bad_obs, bad_tracks, ages, depths = {}, set(), set(), {}, {}
     err_sum = collections.defaultdict(lambda: [0.0, 0.0, 0])  # per track: sum of e_u, e_v, count
     with open(a.errors or os.devnull) as f:
         for n, r in enumerate(csv.DictReader(f), 2):
@@ -108,6 +126,7 @@ def main():
                 truth[key] = (float(r["u_gt"]), float(r["v_gt"]))
                 eu, ev = float(r["u"]) - truth[key][0], float(r["v"]) - truth[key][1]
                 ages[key] = float(r["age_s"])
+                depths[key] = float(r["depth_m"])
             except (KeyError, ValueError):
                 sys.exit(f"{a.errors}:{n}: bad row")
             if not (math.isfinite(eu) and math.isfinite(ev)):
@@ -120,6 +139,11 @@ def main():
                 bad_obs.add(key)
                 bad_tracks.add(key[0])
     replace = select_replaced(a, truth, ages, bad_obs)
+    if conditions:
+        keep = selected(conditions, truth, ages, depths, a.principal_point)
+        replace = keep if replace is None else replace & keep
+    if a.time_shift:
+        truth = shifted_truth(truth, a.time_shift)
     along = (along_corrections(a.mode, truth, a.errors, a.shift)
              if a.mode in ("exact-along", "debias-along", "lead-along") else {})
     rng = random.Random(a.seed)
@@ -218,6 +242,67 @@ def select_replaced(a, truth, ages, bad_obs):
                     sys.exit(f"{a.lifecycle}:{n}: bad row (feature_id, first_t_ns, last_t_ns, end)")
         return {(fid, t) for fid, t in truth if any(s0 <= t <= s1 for s0, s1 in doomed.get(fid, ()))}
     return None
+
+
+SELECT_KEYS = ("t", "age", "life", "radius", "depth")
+
+
+def parse_select(a):
+    """--select 'KEY<VALUE,KEY>=VALUE' as [(key, op, value)]; exits naming a bad condition."""
+    if not a.select:
+        return []
+    if a.mode != "exact" and not a.mode.startswith("exact-") or a.mode == "exact-along":
+        sys.exit(f"--select: only for exact and the exact-* replacing modes (got {a.mode})")
+    out = []
+    for c in a.select.split(","):
+        m = re.fullmatch(r"\s*([a-z]+)\s*(<|>=)\s*([-+0-9.eE]+)\s*", c)
+        if not m or m.group(1) not in SELECT_KEYS:
+            sys.exit(f"--select: bad condition '{c}' (KEY<VALUE or KEY>=VALUE, KEY one of {', '.join(SELECT_KEYS)})")
+        try:
+            v = float(m.group(3))
+        except ValueError:
+            sys.exit(f"--select: bad value in '{c}'")
+        if not math.isfinite(v):
+            sys.exit(f"--select: non-finite value in '{c}'")
+        if m.group(1) == "radius" and not a.principal_point:
+            sys.exit("--select radius needs --principal-point CX CY")
+        out.append((m.group(1), m.group(2), v))
+    return out
+
+
+def selected(conditions, truth, ages, depths, pp):
+    """The (feature_id, t_ns) keys whose observation meets every condition."""
+    life = collections.defaultdict(float)
+    for (fid, _t), age in ages.items():
+        life[fid] = max(life[fid], age)
+    out = set()
+    for key, g in truth.items():
+        vals = {"t": key[1] * 1e-9, "age": ages[key], "life": life[key[0]], "depth": depths[key]}
+        if pp:
+            vals["radius"] = math.hypot(g[0] - pp[0], g[1] - pp[1])
+        if all(vals[k] < v if op == "<" else vals[k] >= v for k, op, v in conditions):
+            out.add(key)
+    return out
+
+
+def shifted_truth(truth, dt):
+    """Each truth pixel moved to t + dt along the truth's velocity (central difference over the
+    observations two before and two after, fewer at a track's ends; a lone observation stays)."""
+    by_track = collections.defaultdict(list)
+    for (fid, t), g in truth.items():
+        by_track[fid].append((t, g))
+    out = {}
+    for fid, obs in by_track.items():
+        obs.sort()
+        for i, (t, g) in enumerate(obs):
+            ta, ga = obs[max(0, i - 2)]
+            tb, gb = obs[min(len(obs) - 1, i + 2)]
+            if tb <= ta:
+                out[(fid, t)] = g
+                continue
+            k = dt / ((tb - ta) * 1e-9)
+            out[(fid, t)] = (g[0] + k * (gb[0] - ga[0]), g[1] + k * (gb[1] - ga[1]))
+    return out
 
 
 def random_shift(rng, length):

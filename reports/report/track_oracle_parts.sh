@@ -13,7 +13,10 @@
 #   (each track's mean along-motion error removed), jitter20 / jitter20b (iid N(0, 0.02^2) px per
 #   axis, seeds 1 / 2), offset50 / offset50b (a 0.05 px shift per track in a random direction,
 #   seeds 1 / 2), lead30 / lead50 (every observation moved 0.03 / 0.05 px forward along its true
-#   motion) (track_set.md, section 9)
+#   motion) (track_set.md, section 9); exact for a subset only, the rest tracked: early / late
+#   (observed before / from 2.75 s), short / long (tracks living under / from 0.5 s), centre /
+#   periphery (truth under / from 100 px from the principal point), or exact re-stamped: lag05 /
+#   lead05 (the truth 0.5 ms before / after each stamp) (track_set.md, section 11)
 set -euo pipefail
 G="$1"; T="$2"; W="$3"; seeds="$4"; scenes="$5"; shift 5
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -40,6 +43,14 @@ for mode in "${modes[@]}"; do
     jitter20b) args=(--mode jitter --sigma 0.02 --seed 2);;
     offset50) args=(--mode offset --shift 0.05 --seed 1);;
     offset50b) args=(--mode offset --shift 0.05 --seed 2);;
+    early) args=(--mode exact --select "t<2.75");;
+    late) args=(--mode exact --select "t>=2.75");;
+    short) args=(--mode exact --select "life<0.5");;
+    long) args=(--mode exact --select "life>=0.5");;
+    centre) args=(--mode exact --select "radius<100");;
+    periphery) args=(--mode exact --select "radius>=100");;
+    lag05) args=(--mode exact --time-shift -0.0005);;
+    lead05) args=(--mode exact --time-shift 0.0005);;
     *) echo "track_oracle_parts.sh: unknown mode '$mode' (see the header)" >&2; exit 2;;
   esac
   for s in $scenes; do
@@ -53,11 +64,17 @@ for mode in "${modes[@]}"; do
       fi
       size=$(sed -n 's/^ *resolution: *\[ *\([0-9]*\) *, *\([0-9]*\) *\].*/\1 \2/p' "$d/camera.yaml" | head -1)
       [ -n "$size" ] || { echo "track_oracle_parts.sh: no 'resolution: [W, H]' in $d/camera.yaml" >&2; exit 2; }
+      pp=()
+      if [[ $mode == centre || $mode == periphery ]]; then
+        pp=($(sed -n 's/^ *intrinsics: *\[ *[^,]*, *[^,]*, *\([^,]*\), *\([^] ]*\) *\].*/\1 \2/p' "$d/camera.yaml" | head -1))
+        [ ${#pp[@]} -eq 2 ] || { echo "track_oracle_parts.sh: no 'intrinsics: [fx, fy, cx, cy]' in $d/camera.yaml" >&2; exit 2; }
+        pp=(--principal-point "${pp[@]}")
+      fi
       mkdir -p "$o"
       ln -sfn "$(readlink -f "$d")" "$W/$mode/sim_$tag"
       [ -f "$o/tracks.txt" ] || /usr/bin/python3 "$here/track_oracle.py" --tracks "$t/tracks.txt" \
           --errors "$t/track_errors.csv" "${life[@]}" --frames "$d/images.txt" \
-          --image-size $size "${args[@]}" --out "$o/tracks.txt" > "$o.log"
+          --image-size $size "${args[@]}" "${pp[@]}" --out "$o/tracks.txt" > "$o.log"
     done
   done
   "$here/track_variants.sh" "$G" "$W/$mode" "$mode"

@@ -15,6 +15,10 @@ if(TARGET gpeio)
   add_test(NAME frontend.eval_tracks_ideal
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/eval_tracks_ideal.sh $<TARGET_FILE:gpeio> ${CMAKE_SOURCE_DIR})
   set_tests_properties(frontend.eval_tracks_ideal PROPERTIES LABELS "frontend_accuracy;cli" TIMEOUT 300)
+  # reports/report/imu_variant.sh (the IMU variants of reports/frontend/track_set.md, section 11).
+  add_test(NAME frontend.imu_variant_keeps_the_camera_data_and_swaps_the_imu
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/imu_variant.sh $<TARGET_FILE:gpeio> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(frontend.imu_variant_keeps_the_camera_data_and_swaps_the_imu PROPERTIES LABELS "cli" TIMEOUT 120)
 endif()
 gpeio_add_test(test_frontend_frame_align SOURCES test_frame_align.cpp LIBS gpeio::frontend)
 gpeio_add_test(test_frontend_settings SOURCES test_settings_table.cpp LIBS gpeio::frontend)
@@ -31,9 +35,19 @@ foreach(case
     lead_along_moves_each_observation_forward_along_its_true_motion
     offset_moves_every_observation_of_a_track_by_one_vector_of_the_given_length
     jitter_perturbs_every_observation_and_the_seed_repeats_it
+    select_replaces_only_the_observations_meeting_every_condition
+    time_shift_moves_each_exact_pixel_to_the_truth_at_the_shifted_time
+    a_bad_select_or_time_shift_is_refused_by_name
     a_partial_mode_without_its_input_is_refused_by_name)
   add_test(NAME frontend.track_oracle.${case}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_track_oracle.py PartialModes.test_${case})
+endforeach()
+# reports/report/along_error.py (the start study of reports/frontend/track_set.md, section 11).
+foreach(case
+    a_run_too_fast_along_the_path_is_ahead_and_its_cross_drift_is_not_along
+    a_run_without_its_states_is_refused_naming_the_file)
+  add_test(NAME frontend.along_error.${case}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_along_error.py AlongError.test_${case})
 endforeach()
 # reports/report/variant_seeds.py (the sensitivity study of reports/frontend/track_set.md, section 9).
 foreach(case

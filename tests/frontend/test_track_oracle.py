@@ -132,6 +132,35 @@ class PartialModes(unittest.TestCase):
         d = [a[(3, t)] - u - e for (t, u), e in zip(T3_GT, T3_ALONG)]
         self.assertTrue(all(0 < abs(x) < 0.2 for x in d), d)
 
+    def test_select_replaces_only_the_observations_meeting_every_condition(self):
+        r = self.run_mode("--mode", "exact", "--select", "age>=0.04,t<0.2")
+        self.assertEqual((r[(1, 30_000_000)], r[(1, 60_000_000)], r[(1, 250_000_000)]), (11.0, 10.0, 11.0))
+        r = self.run_mode("--mode", "exact", "--select", "life<0.1")  # track 2 lives 0.02 s, track 1 0.24 s
+        self.assertEqual((r[(2, 40_000_000)], r[(1, 60_000_000)]), (50.5, 15.0))
+        r = self.run_mode("--mode", "exact", "--select", "radius<15", "--principal-point", "0", "20")
+        self.assertEqual(r[(1, 60_000_000)], 10.0)  # truth 10 px from the point
+        self.assertAlmostEqual(r[(3, T3_GT[0][0])], T3_GT[0][1] + T3_ALONG[0], places=5)  # 30 px: kept
+
+    def test_time_shift_moves_each_exact_pixel_to_the_truth_at_the_shifted_time(self):
+        r = self.run_mode("--mode", "exact", "--time-shift", "0.001")
+        for t, u in T3_GT:  # the truth moves 100 px/s in u
+            self.assertAlmostEqual(r[(3, t)], u + 0.1, places=5)
+            self.assertAlmostEqual(self.v[(3, t)], 40.0, places=5)
+        self.assertEqual(r[(1, 60_000_000)], 10.0)  # a truth that does not move stays
+
+    def test_a_bad_select_or_time_shift_is_refused_by_name(self):
+        d = self.dir.name
+        for args, word in ((["--mode", "exact", "--select", "radius<5"], "--principal-point"),
+                           (["--mode", "exact", "--select", "speed<5"], "speed<5"),
+                           (["--mode", "debias", "--select", "t<1"], "--select"),
+                           (["--mode", "exact-young", "--age", "0.1", "--time-shift", "0.001"], "--time-shift")):
+            r = subprocess.run([sys.executable, ORACLE, "--tracks", os.path.join(d, "tracks.txt"),
+                                "--errors", os.path.join(d, "errors.csv"), *args,
+                                "--out", os.path.join(d, "x.txt")], capture_output=True, text=True)
+            self.assertNotEqual(r.returncode, 0, args)
+            self.assertIn(word, r.stderr)
+            self.assertFalse(os.path.exists(os.path.join(d, "x.txt")))
+
     def test_a_partial_mode_without_its_input_is_refused_by_name(self):
         d = self.dir.name
         r = subprocess.run([sys.executable, ORACLE, "--tracks", os.path.join(d, "tracks.txt"),
