@@ -56,6 +56,8 @@ struct TrackOpts {
   double verify_qspeed = -1;  ///< --verify-quadrant-speed (FrameVerifyConfig)
   double border_margin = -1;  ///< TrackerConfig::border_margin_px; < 0 = its default
   bool no_reid = false;
+  double reid_keep = -1;    ///< ReidConfig::keep_s; < 0 = its default
+  double reid_radius = -1;  ///< ReidConfig::search_radius_px; < 0 = its default
   std::string checks_out;  ///< --checks-out: CSV of every frame check (debug output)
   double verify_qdamp = -1, verify_qshift = -1, verify_qncc = -2, verify_ncc = -2, verify_offset = -1, reanchor = -1, max_deform = -1;
 };
@@ -151,6 +153,8 @@ int runTrack(const TrackOpts& o) {
   if (o.verify_qspeed >= 0) vc.quadrant_shift_per_speed_s = o.verify_qspeed;
   if (o.border_margin >= 0) pc.tracker.border_margin_px = o.border_margin;
   pc.tracker.reid.enabled = !o.no_reid;
+  if (o.reid_keep >= 0) pc.tracker.reid.keep_s = o.reid_keep;
+  if (o.reid_radius >= 0) pc.tracker.reid.search_radius_px = o.reid_radius;
   if (o.verify_qdamp >= 0) vc.align.quadrant_damping = o.verify_qdamp;
   if (o.verify_offset >= 0) vc.max_disagreement_px = o.verify_offset;
   if (o.reanchor >= 0) vc.reanchor_deformation = o.reanchor;
@@ -306,15 +310,16 @@ int runTrack(const TrackOpts& o) {
   if (vc.record_checks) {
     io::OutputFile chk(o.checks_out);
     chk.write("feature_id,t_ns,last_obs_t_ns,birth_t_ns,u_birth,v_birth,u_last,v_last,vu,vv,u_pred,v_pred,u_aligned,"
-              "v_aligned,ncc,iterations,outcome\n");
+              "v_aligned,ncc,iterations,deformation,quadrant_shift,quadrant_limit,outcome\n");
     for (const auto& c : fe.tracker().frameChecks()) {
       char line[320];
       const int len = std::snprintf(
-          line, sizeof line, "%lld,%lld,%lld,%lld,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%.4f,%.4f,%.4f,%.4f,%.5f,%d,%s\n",
+          line, sizeof line, "%lld,%lld,%lld,%lld,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%.4f,%.4f,%.4f,%.4f,%.5f,%d,%.4f,%.4f,%.4f,%s\n",
           (long long)c.feature_id, (long long)c.t_ns, (long long)c.last_obs_t_ns, (long long)c.birth_t_ns,
           c.birth_px.x(), c.birth_px.y(), c.c_last.x(),
           c.c_last.y(), c.vel.x(), c.vel.y(), c.c_pred.x(), c.c_pred.y(), c.c_aligned.x(),
-          c.c_aligned.y(), c.ncc, c.iterations, frontend::frameCheckOutcomeName(c.outcome));
+          c.c_aligned.y(), c.ncc, c.iterations, c.deformation, c.quadrant_shift, c.quadrant_limit,
+          frontend::frameCheckOutcomeName(c.outcome));
       chk.write(std::string_view(line, static_cast<std::size_t>(len)));
     }
     chk.commit();
@@ -339,6 +344,20 @@ int runTrack(const TrackOpts& o) {
               (unsigned long long)ts.frame_checks, (unsigned long long)ts.frame_dropped_ncc,
               (unsigned long long)ts.frame_dropped_offset, (unsigned long long)ts.frame_reanchored,
               ts.frame_mean_offset_px);
+  if (pc.tracker.reid.enabled && pc.tracker.verify.enabled) {
+    std::uint64_t expired = 0;
+    std::string why;
+    for (size_t k = 0; k < ts.reid_expired.size(); ++k) {
+      expired += ts.reid_expired[k];
+      why += std::string(k ? ", " : "") + frontend::reidStageName(frontend::ReidStage(k)) + " " +
+             std::to_string(ts.reid_expired[k]);
+    }
+    std::printf("  re-identification: %llu banked, %llu revived, %llu expired (furthest step: %s), "
+                "%llu waiting at the end\n",
+                (unsigned long long)ts.banked, (unsigned long long)ts.revived,
+                (unsigned long long)expired, why.c_str(),
+                (unsigned long long)(ts.banked - ts.revived - expired));
+  }
   std::printf("  wrote %s (%zu observations)%s\n", tracks_path.string().c_str(), writer.written(),
               o.viz ? (", viz PNGs in " + (out / "viz").string()).c_str() : "");
   return 0;
@@ -389,6 +408,14 @@ void registerTrack(CLI::App& app, std::shared_ptr<CommandResult> result) {
   cmd->add_option("--border-margin", o->border_margin,
                   "Track a feature until its centre is this close to the image border, px, on the "
                   "part of the patch inside the image (2; 12 = the whole patch inside)")
+      ->check(finiteIn(0, 1e3));
+  cmd->add_option("--reid-keep", o->reid_keep,
+                  "Re-identification: how long a lost track waits in the bank, s (ReidConfig::keep_s, " +
+                      std::to_string(int(frontend::ReidConfig{}.keep_s)) + ")")
+      ->check(finiteIn(0, 1e3));
+  cmd->add_option("--reid-radius", o->reid_radius,
+                  "Re-identification: a candidate corner is at most this far from the predicted position, "
+                  "px (ReidConfig::search_radius_px, " + std::to_string(int(frontend::ReidConfig{}.search_radius_px)) + ")")
       ->check(finiteIn(0, 1e3));
   cmd->add_flag("--no-reid", o->no_reid,
                 "Never continue a lost track under its id when its corner is detected again");

@@ -50,6 +50,15 @@ foreach(case
   add_test(NAME frontend.frame_checks.${case}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_frame_checks.py FrameChecks.test_${case})
 endforeach()
+# reports/report/track_kills.py and reid_stages.py (the study of reports/frontend/track_set.md, section 10).
+foreach(case
+    a_kill_within_half_a_pixel_is_false_and_named_by_its_test
+    a_frame_mismatch_end_without_its_check_is_refused_naming_the_file
+    reid_stages_averages_the_line_of_gpeio_track_per_scene
+    reid_stages_refuses_a_log_without_the_line_by_name)
+  add_test(NAME frontend.track_kills.${case}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_track_kills.py TrackKills.test_${case})
+endforeach()
 # reports/frontend/callgrind_table.py (the instruction tables of reports/frontend/tracker_cpu.md).
 foreach(case
     names_drop_arguments_binary_lambdas_and_the_namespace

@@ -416,6 +416,22 @@ TEST(EventTracker, ContinuesATrackUnderItsIdWhenItsCornerComesBackIntoView) {
   EXPECT_EQ(runShuttle(off).stats.revived, 0u);
 }
 
+TEST(EventTracker, CountsTheBankedTracksThatExpireByTheFurthestSearchStepTheyReached) {
+  // Kept 0.3 s only, the tracks that left at the left border expire while the texture still
+  // moves them away: predicted outside the image, never near a corner.
+  TrackerConfig cfg = baseConfig();
+  cfg.reid.keep_s = 0.3;
+  const ShuttleRun r = runShuttle(cfg);
+  std::uint64_t expired = 0;
+  for (std::uint64_t n : r.stats.reid_expired) expired += n;
+  EXPECT_GT(r.stats.banked, 3u);
+  EXPECT_LE(r.stats.revived + expired, r.stats.banked);
+  EXPECT_GT(r.stats.reid_expired[size_t(ReidStage::PredictedOutside)], 0u);
+  EXPECT_EQ(r.stats.reid_expired[size_t(ReidStage::NotSearched)], 0u)
+      << "detection runs on every frame here (fewer than min_corners alive)";
+  EXPECT_STREQ(reidStageName(ReidStage::PredictedOutside), "predicted_outside");
+}
+
 TEST(EventTracker, ReidentificationGivesTheSameTracksForAnyThreadCountAndChunking) {
   const ShuttleRun r1 = runShuttle(baseConfig());
   ASSERT_GT(r1.stats.revived, 0u);

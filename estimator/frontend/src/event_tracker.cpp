@@ -28,6 +28,21 @@ const char* frameCheckOutcomeName(FrameCheckOutcome o) {
   return "unknown";
 }
 
+const char* reidStageName(ReidStage s) {
+  switch (s) {
+    case ReidStage::NotSearched: return "not_searched";
+    case ReidStage::FewCommonTracks: return "few_common_tracks";
+    case ReidStage::MotionDisagrees: return "motion_disagrees";
+    case ReidStage::PredictedOutside: return "predicted_outside";
+    case ReidStage::NoCorner: return "no_corner";
+    case ReidStage::LiveFeatureNear: return "live_feature_near";
+    case ReidStage::LowNcc: return "low_ncc";
+    case ReidStage::NotUnique: return "not_unique";
+    case ReidStage::Count: break;
+  }
+  return "unknown";
+}
+
 const char* lossReasonName(LossReason r) {
   switch (r) {
     case LossReason::LowQuality: return "low_quality";
@@ -167,41 +182,50 @@ struct EventTracker::Impl {
     for (auto& b : fresh) bank.push_back(std::move(b));
   }
 
-  // Where a banked track would be now: its position at the last frame before its loss moved
-  // by the median image motion since then of the tracks alive at both frames. False without
-  // enough such tracks (the motion is unknown).
-  bool predictPosition(const detail::BankedTrack& b,
-                       const std::vector<std::pair<std::int64_t, Eigen::Vector2d>>& now,
-                       Eigen::Vector2d* pred) const {
-    const Snapshot* ref = nullptr;
-    for (const auto& s : snapshots)
-      if (s.t_ns <= b.t_ns) ref = &s;
-    if (!ref) return false;
-    const auto byId = [](const auto& a, std::int64_t id) { return a.first < id; };
-    const auto self = std::lower_bound(ref->pos.begin(), ref->pos.end(), b.id, byId);
-    if (self == ref->pos.end() || self->first != b.id) return false;
+  using Positions = std::vector<std::pair<std::int64_t, Eigen::Vector2d>>;
+
+  // The median image motion from a to b (id-ordered positions) of the tracks in both: NoCorner
+  // (known) with *m set, or why it is unknown.
+  ReidStage medianMotion(const Positions& a, const Positions& b, Eigen::Vector2d* m) const {
     std::vector<double> dx, dy;
     size_t j = 0;
-    for (const auto& [id, p] : ref->pos) {
-      while (j < now.size() && now[j].first < id) ++j;
-      if (j < now.size() && now[j].first == id) {
-        dx.push_back(now[j].second.x() - p.x());
-        dy.push_back(now[j].second.y() - p.y());
+    for (const auto& [id, p] : a) {
+      while (j < b.size() && b[j].first < id) ++j;
+      if (j < b.size() && b[j].first == id) {
+        dx.push_back(b[j].second.x() - p.x());
+        dy.push_back(b[j].second.y() - p.y());
       }
     }
-    if (int(dx.size()) < cfg.reid.min_common_tracks) return false;
+    if (int(dx.size()) < cfg.reid.min_common_tracks) return ReidStage::FewCommonTracks;
     const auto median = [](std::vector<double> v) {  // a copy: dx[i], dy[i] stay paired
       std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
       return v[v.size() / 2];
     };
-    const Eigen::Vector2d m(median(dx), median(dy));
+    *m = Eigen::Vector2d(median(dx), median(dy));
     // The common tracks must agree on the motion (a rotation about the view axis or parallax
     // spreads it): their median deviation from it within half the search radius.
     std::vector<double> dev(dx.size());
-    for (size_t i = 0; i < dx.size(); ++i) dev[i] = std::hypot(dx[i] - m.x(), dy[i] - m.y());
-    if (median(dev) > 0.5 * cfg.reid.search_radius_px) return false;
+    for (size_t i = 0; i < dx.size(); ++i) dev[i] = std::hypot(dx[i] - m->x(), dy[i] - m->y());
+    if (median(dev) > 0.5 * cfg.reid.search_radius_px) return ReidStage::MotionDisagrees;
+    return ReidStage::NoCorner;
+  }
+
+  // Where a banked track would be now: its position at the last frame before its loss moved
+  // by the median image motion since then of the tracks alive at both frames. NoCorner (the
+  // search can go on) with *pred set, or the step that failed (the motion is unknown).
+  ReidStage predictPosition(const detail::BankedTrack& b, const Positions& now,
+                            Eigen::Vector2d* pred) const {
+    const Snapshot* ref = nullptr;
+    for (const auto& s : snapshots)
+      if (s.t_ns <= b.t_ns) ref = &s;
+    if (!ref) return ReidStage::FewCommonTracks;
+    const auto self = std::lower_bound(ref->pos.begin(), ref->pos.end(), b.id,
+                                       [](const auto& a, std::int64_t id) { return a.first < id; });
+    if (self == ref->pos.end() || self->first != b.id) return ReidStage::FewCommonTracks;
+    Eigen::Vector2d m = Eigen::Vector2d::Zero();
+    const ReidStage stage = medianMotion(ref->pos, now, &m);
     *pred = self->second + m;
-    return true;
+    return stage;
   }
 
   /// The live features' positions, in id order (the same for any thread count).
@@ -214,10 +238,23 @@ struct EventTracker::Impl {
   }
 
   void takeSnapshot(Timestamp t_ns) {
+    expireBank(t_ns);
     snapshots.push_back({t_ns, livePositions()});
     const Timestamp keep_ns = fromSeconds(cfg.reid.keep_s);
     // The oldest kept snapshot must precede every banked loss (at most keep_s old).
     while (snapshots.size() > 1 && t_ns - snapshots[1].t_ns > keep_ns) snapshots.pop_front();
+  }
+
+  // Drops the banked tracks lost more than keep_s before t_ns, counted by the step they reached.
+  void expireBank(Timestamp t_ns) {
+    const Timestamp keep_ns = fromSeconds(cfg.reid.keep_s);
+    bank.erase(std::remove_if(bank.begin(), bank.end(),
+                              [&](const detail::BankedTrack& b) {
+                                const bool expired = t_ns - b.t_ns > keep_ns;
+                                if (expired) ++stats.reid_expired[size_t(b.stage)];
+                                return expired;
+                              }),
+               bank.end());
   }
 
   // Re-identification (ReidConfig): pairs (bank entry, corner) that are each other's best
@@ -227,10 +264,7 @@ struct EventTracker::Impl {
                   const std::vector<Eigen::Vector2d>& corners, std::vector<char>* taken) {
     const ReidConfig& rc = cfg.reid;
     const FrameVerifyConfig& vc = cfg.verify;
-    const Timestamp keep_ns = fromSeconds(rc.keep_s);
-    bank.erase(std::remove_if(bank.begin(), bank.end(),
-                              [&](const auto& b) { return t_ns - b.t_ns > keep_ns; }),
-               bank.end());
+    expireBank(t_ns);
     if (bank.empty() || corners.empty()) return;
     struct Pair {
       size_t b, k;
@@ -239,17 +273,27 @@ struct EventTracker::Impl {
     };
     std::vector<Pair> pairs;
     const double r2 = rc.search_radius_px * rc.search_radius_px;
-    const std::vector<std::pair<std::int64_t, Eigen::Vector2d>> now = livePositions();
+    const Positions now = livePositions();
     for (size_t b = 0; b < bank.size(); ++b) {
-      Eigen::Vector2d pred;
-      if (!predictPosition(bank[b], now, &pred)) continue;
-      for (size_t k = 0; k < corners.size(); ++k) {
+      Eigen::Vector2d pred = Eigen::Vector2d::Zero();
+      ReidStage reached = predictPosition(bank[b], now, &pred);
+      if (reached == ReidStage::NoCorner) {
+        const double lo = half + 1;  // detectCorners' border
+        if (pred.x() < lo || pred.y() < lo || pred.x() > width - 1 - lo || pred.y() > height - 1 - lo)
+          reached = ReidStage::PredictedOutside;
+        for (const auto& [id, p] : now)
+          if ((p - pred).squaredNorm() <= r2) reached = std::max(reached, ReidStage::LiveFeatureNear);
+      }
+      for (size_t k = 0; reached >= ReidStage::PredictedOutside && k < corners.size(); ++k) {
         if ((corners[k] - pred).squaredNorm() > r2) continue;
+        reached = std::max(reached, ReidStage::LowNcc);
         const FrameAlignResult r = alignToFrame(bank[b].falign, *frame, corners[k], bank[b].A_last, vc.align);
         if (!r.valid || affineDeformation(r.A) > vc.max_deformation) continue;
         if (detail::patchLeavesImage(r.c, half, width, height)) continue;
+        if (r.ncc >= rc.min_ncc) reached = ReidStage::NotUnique;
         pairs.push_back({b, k, r.ncc, r});
       }
+      bank[b].stage = std::max(bank[b].stage, reached);
     }
     // Best and second-best NCC per bank entry and per corner (first in order wins ties).
     const double none = -2;

@@ -61,15 +61,18 @@ void TrackerWorker::verifyOnFrame(const std::shared_ptr<const GradientImage>& fr
     }
     const double off = r.valid ? (r.c - c_pred).norm() : 1e9;
     const double deform = r.valid ? affineDeformation(r.A) : 1e9;
+    // A track's own speed only counts once a frame has confirmed it: a track that follows a
+    // wrong direction from birth is fast too.
+    const double max_qshift = quadrantShiftLimit(vc, f.frames_passed > 0 ? f.vel.norm() : 0.0);
+    rec.deformation = r.valid ? deform : 0;
+    rec.quadrant_shift = r.valid ? r.max_quadrant_shift : 0;
+    rec.quadrant_limit = max_qshift;
     if (!r.valid || r.ncc < vc.min_ncc || r.ncc_min_quadrant < vc.min_quadrant_ncc) {
       ++stats->frame_dropped_ncc;
       rec.outcome = FrameCheckOutcome::DroppedNcc;
       remove(int(slot), t_ns, LossReason::FrameMismatch);
       continue;
     }
-    // A track's own speed only counts once a frame has confirmed it: a track that follows a
-    // wrong direction from birth is fast too.
-    const double max_qshift = quadrantShiftLimit(vc, f.frames_passed > 0 ? f.vel.norm() : 0.0);
     if (off > vc.max_disagreement_px || deform > vc.max_deformation ||
         r.max_quadrant_shift > max_qshift) {
       ++stats->frame_dropped_offset;

@@ -70,6 +70,7 @@ struct BankedTrack {
   FrameAlignTemplate falign;  ///< its birth patch (a copy: the birth frame itself is not kept)
   Eigen::Matrix2d A_last = Eigen::Matrix2d::Identity();
   int frames_passed = 0;
+  ReidStage stage = ReidStage::NotSearched;  ///< the furthest search step reached so far
 };
 
 struct PendingUpdate {

@@ -42,6 +42,7 @@
 // per birth frame still in use; nothing grows with the sequence length.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -117,6 +118,9 @@ struct FrameCheck {
   Eigen::Vector2d c_aligned = Eigen::Vector2d::Zero();  ///< its result (c_pred if it failed)
   double ncc = 0;
   int iterations = 0;
+  double deformation = 0;     ///< largest |singular value - 1| of the aligned warp (0 if it failed)
+  double quadrant_shift = 0;  ///< largest shift a patch quadrant pulls away, px (0 if it failed)
+  double quadrant_limit = 0;  ///< the quadrant-shift limit that applied, px
   FrameCheckOutcome outcome = FrameCheckOutcome::Kept;
 };
 
@@ -131,8 +135,9 @@ inline double quadrantShiftLimit(const FrameVerifyConfig& vc, double speed_px_s)
 struct ReidConfig {
   bool enabled = true;
   double keep_s = 2.0;             ///< how long a lost track waits in the bank
-  double search_radius_px = 10;    ///< a candidate corner is at most this far from the predicted
-                                   ///< position (last one + median motion of the common tracks)
+  double search_radius_px = 20;    ///< a candidate corner is at most this far from the predicted
+                                   ///< position (last one + median motion of the common tracks;
+                                   ///< 20: shapes from events 28-31 % better than 10, track_set.md 10)
   double min_ncc = 0.97;           ///< NCC of the birth patch aligned to the frame at the candidate
   double max_ratio = 0.5;          ///< best (1 - NCC) at most this times the second best (unique)
   int min_frames_passed = 1;       ///< frame checks the lost track must have passed
@@ -201,6 +206,21 @@ struct FeatureState {
   int batch_size = 0;  ///< current N_e
 };
 
+/// How far a banked track got in the re-identification's search (the furthest step over its
+/// time in the bank), for the tracks that expired unrevived (TrackerStats::reid_expired).
+enum class ReidStage {
+  NotSearched,      ///< no frame with detected corners while it waited
+  FewCommonTracks,  ///< fewer than min_common_tracks tracks alive at its loss and now
+  MotionDisagrees,  ///< the common tracks disagree on the image motion
+  PredictedOutside, ///< predicted outside the part of the image where corners are detected
+  NoCorner,         ///< no detected corner and no live feature within search_radius_px of it
+  LiveFeatureNear,  ///< no detected corner, but a live feature within search_radius_px of it
+  LowNcc,           ///< candidates, none aligned with NCC >= min_ncc
+  NotUnique,        ///< NCC >= min_ncc, but not both sides' best or not clearly better (max_ratio)
+  Count
+};
+const char* reidStageName(ReidStage s);
+
 struct TrackerStats {
   std::uint64_t events = 0;         ///< events given to addEvents
   std::uint64_t patch_events = 0;   ///< (event, feature) pairs buffered
@@ -210,6 +230,8 @@ struct TrackerStats {
   std::uint64_t lost = 0;
   std::uint64_t banked = 0;   ///< lost tracks put in the re-identification bank
   std::uint64_t revived = 0;  ///< tracks continued under their id (ReidConfig)
+  /// Banked tracks that expired unrevived (keep_s), by the furthest ReidStage they reached.
+  std::array<std::uint64_t, size_t(ReidStage::Count)> reid_expired{};
   std::uint64_t frame_checks = 0;         ///< frame alignments run
   std::uint64_t frame_dropped_ncc = 0;    ///< dropped: failed alignment or NCC < min_ncc
   std::uint64_t frame_dropped_offset = 0; ///< dropped: disagreement or deformation too large
