@@ -56,8 +56,6 @@ struct TrackOpts {
   double verify_qspeed = -1;  ///< --verify-quadrant-speed (FrameVerifyConfig)
   double border_margin = -1;  ///< TrackerConfig::border_margin_px; < 0 = its default
   bool no_reid = false;
-  bool reid_chain = false;
-  bool reid_young = false;
   double reid_keep = -1;    ///< ReidConfig::keep_s; < 0 = its default
   double reid_radius = -1;  ///< ReidConfig::search_radius_px; < 0 = its default
   std::string checks_out;  ///< --checks-out: CSV of every frame check (debug output)
@@ -155,8 +153,6 @@ int runTrack(const TrackOpts& o) {
   if (o.verify_qspeed >= 0) vc.quadrant_shift_per_speed_s = o.verify_qspeed;
   if (o.border_margin >= 0) pc.tracker.border_margin_px = o.border_margin;
   pc.tracker.reid.enabled = !o.no_reid;
-  if (o.reid_chain) pc.tracker.reid.chain_motion = true;
-  if (o.reid_young) pc.tracker.reid.match_new_tracks = true;
   if (o.reid_keep >= 0) pc.tracker.reid.keep_s = o.reid_keep;
   if (o.reid_radius >= 0) pc.tracker.reid.search_radius_px = o.reid_radius;
   if (o.verify_qdamp >= 0) vc.align.quadrant_damping = o.verify_qdamp;
@@ -356,10 +352,10 @@ int runTrack(const TrackOpts& o) {
       why += std::string(k ? ", " : "") + frontend::reidStageName(frontend::ReidStage(k)) + " " +
              std::to_string(ts.reid_expired[k]);
     }
-    std::printf("  re-identification: %llu banked, %llu revived (%llu from a newer track), %llu expired (furthest step: %s), "
+    std::printf("  re-identification: %llu banked, %llu revived, %llu expired (furthest step: %s), "
                 "%llu waiting at the end\n",
                 (unsigned long long)ts.banked, (unsigned long long)ts.revived,
-                (unsigned long long)ts.merged, (unsigned long long)expired, why.c_str(),
+                (unsigned long long)expired, why.c_str(),
                 (unsigned long long)(ts.banked - ts.revived - expired));
   }
   std::printf("  wrote %s (%zu observations)%s\n", tracks_path.string().c_str(), writer.written(),
@@ -413,12 +409,6 @@ void registerTrack(CLI::App& app, std::shared_ptr<CommandResult> result) {
                   "Track a feature until its centre is this close to the image border, px, on the "
                   "part of the patch inside the image (2; 12 = the whole patch inside)")
       ->check(finiteIn(0, 1e3));
-  cmd->add_flag("--reid-young", o->reid_young,
-                "Re-identification: also match live tracks born after the loss; the new track ends "
-                "(ReidConfig::match_new_tracks)");
-  cmd->add_flag("--reid-chain", o->reid_chain,
-                "Re-identification: when too few tracks span a loss, predict the lost track by the sum "
-                "of the frame-to-frame median motions (ReidConfig::chain_motion)");
   cmd->add_option("--reid-keep", o->reid_keep,
                   "Re-identification: how long a lost track waits in the bank, s (ReidConfig::keep_s, " +
                       std::to_string(int(frontend::ReidConfig{}.keep_s)) + ")")

@@ -77,8 +77,6 @@ struct EventTracker::Impl {
   struct Snapshot {
     Timestamp t_ns;
     std::vector<std::pair<std::int64_t, Eigen::Vector2d>> pos;  ///< in id order
-    ReidStage step_stage;  ///< NoCorner: step is the median motion from the previous snapshot
-    Eigen::Vector2d step;
   };
   std::deque<Snapshot> snapshots;
   std::int64_t next_id = 0;
@@ -213,35 +211,21 @@ struct EventTracker::Impl {
   }
 
   // Where a banked track would be now: its position at the last frame before its loss moved
-  // by the median image motion since then of the tracks alive at both frames, or (chain_motion)
-  // when that is unknown, by the sum of the frame-to-frame motions since then (each snapshot's
-  // step, and last_step from the last snapshot to now). NoCorner (the search can go on) with
-  // *pred set, or the step that failed (the motion is unknown).
+  // by the median image motion since then of the tracks alive at both frames. NoCorner (the
+  // search can go on) with *pred set, or the step that failed (the motion is unknown).
   ReidStage predictPosition(const detail::BankedTrack& b, const Positions& now,
-                            ReidStage last_stage, const Eigen::Vector2d& last_step,
                             Eigen::Vector2d* pred) const {
-    size_t ref = snapshots.size();
-    for (size_t k = 0; k < snapshots.size(); ++k)
-      if (snapshots[k].t_ns <= b.t_ns) ref = k;
-    if (ref == snapshots.size()) return ReidStage::FewCommonTracks;
-    const Positions& rp = snapshots[ref].pos;
-    const auto self = std::lower_bound(rp.begin(), rp.end(), b.id,
+    const Snapshot* ref = nullptr;
+    for (const auto& s : snapshots)
+      if (s.t_ns <= b.t_ns) ref = &s;
+    if (!ref) return ReidStage::FewCommonTracks;
+    const auto self = std::lower_bound(ref->pos.begin(), ref->pos.end(), b.id,
                                        [](const auto& a, std::int64_t id) { return a.first < id; });
-    if (self == rp.end() || self->first != b.id) return ReidStage::FewCommonTracks;
+    if (self == ref->pos.end() || self->first != b.id) return ReidStage::FewCommonTracks;
     Eigen::Vector2d m = Eigen::Vector2d::Zero();
-    const ReidStage direct = medianMotion(rp, now, &m);
-    if (direct == ReidStage::NoCorner || !cfg.reid.chain_motion) {
-      *pred = self->second + m;
-      return direct;
-    }
-    if (last_stage != ReidStage::NoCorner) return direct;
-    m = last_step;
-    for (size_t k = ref + 1; k < snapshots.size(); ++k) {
-      if (snapshots[k].step_stage != ReidStage::NoCorner) return direct;
-      m += snapshots[k].step;
-    }
+    const ReidStage stage = medianMotion(ref->pos, now, &m);
     *pred = self->second + m;
-    return ReidStage::NoCorner;
+    return stage;
   }
 
   /// The live features' positions, in id order (the same for any thread count).
@@ -255,9 +239,7 @@ struct EventTracker::Impl {
 
   void takeSnapshot(Timestamp t_ns) {
     expireBank(t_ns);
-    Snapshot s{t_ns, livePositions(), ReidStage::FewCommonTracks, Eigen::Vector2d::Zero()};
-    if (!snapshots.empty()) s.step_stage = medianMotion(snapshots.back().pos, s.pos, &s.step);
-    snapshots.push_back(std::move(s));
+    snapshots.push_back({t_ns, livePositions()});
     const Timestamp keep_ns = fromSeconds(cfg.reid.keep_s);
     // The oldest kept snapshot must precede every banked loss (at most keep_s old).
     while (snapshots.size() > 1 && t_ns - snapshots[1].t_ns > keep_ns) snapshots.pop_front();
@@ -284,25 +266,6 @@ struct EventTracker::Impl {
     const FrameVerifyConfig& vc = cfg.verify;
     expireBank(t_ns);
     if (bank.empty() || corners.empty()) return;
-    // Candidates: the detected corners, then (match_new_tracks) the live tracks born after the
-    // earliest banked loss and never revived: a corner that came back on an earlier frame
-    // without a match was born as a new track, and the detector skips it since.
-    struct Young {
-      std::int64_t id;
-      Eigen::Vector2d c;
-      Timestamp birth_t_ns;
-    };
-    std::vector<Young> young;
-    if (rc.match_new_tracks) {
-      Timestamp t_first = bank.front().t_ns;
-      for (const auto& b : bank) t_first = std::min(t_first, b.t_ns);
-      for (const auto& w : workers)
-        w->forEachAlive([&](const detail::TrackedFeature& f) {
-          if (!f.revived && f.birth_t_ns > t_first) young.push_back({f.id, f.c, f.birth_t_ns});
-        });
-      std::sort(young.begin(), young.end(), [](const Young& a, const Young& b) { return a.id < b.id; });
-    }
-    const size_t n_cand = corners.size() + young.size();
     struct Pair {
       size_t b, k;
       double ncc;
@@ -311,12 +274,9 @@ struct EventTracker::Impl {
     std::vector<Pair> pairs;
     const double r2 = rc.search_radius_px * rc.search_radius_px;
     const Positions now = livePositions();
-    Eigen::Vector2d last_step = Eigen::Vector2d::Zero();
-    const ReidStage last_stage =
-        snapshots.empty() ? ReidStage::FewCommonTracks : medianMotion(snapshots.back().pos, now, &last_step);
     for (size_t b = 0; b < bank.size(); ++b) {
       Eigen::Vector2d pred = Eigen::Vector2d::Zero();
-      ReidStage reached = predictPosition(bank[b], now, last_stage, last_step, &pred);
+      ReidStage reached = predictPosition(bank[b], now, &pred);
       if (reached == ReidStage::NoCorner) {
         const double lo = half + 1;  // detectCorners' border
         if (pred.x() < lo || pred.y() < lo || pred.x() > width - 1 - lo || pred.y() > height - 1 - lo)
@@ -324,13 +284,10 @@ struct EventTracker::Impl {
         for (const auto& [id, p] : now)
           if ((p - pred).squaredNorm() <= r2) reached = std::max(reached, ReidStage::LiveFeatureNear);
       }
-      for (size_t k = 0; reached >= ReidStage::PredictedOutside && k < n_cand; ++k) {
-        const bool is_young = k >= corners.size();
-        if (is_young && young[k - corners.size()].birth_t_ns <= bank[b].t_ns) continue;
-        const Eigen::Vector2d& cand = is_young ? young[k - corners.size()].c : corners[k];
-        if ((cand - pred).squaredNorm() > r2) continue;
+      for (size_t k = 0; reached >= ReidStage::PredictedOutside && k < corners.size(); ++k) {
+        if ((corners[k] - pred).squaredNorm() > r2) continue;
         reached = std::max(reached, ReidStage::LowNcc);
-        const FrameAlignResult r = alignToFrame(bank[b].falign, *frame, cand, bank[b].A_last, vc.align);
+        const FrameAlignResult r = alignToFrame(bank[b].falign, *frame, corners[k], bank[b].A_last, vc.align);
         if (!r.valid || affineDeformation(r.A) > vc.max_deformation) continue;
         if (detail::patchLeavesImage(r.c, half, width, height)) continue;
         if (r.ncc >= rc.min_ncc) reached = ReidStage::NotUnique;
@@ -341,8 +298,8 @@ struct EventTracker::Impl {
     // Best and second-best NCC per bank entry and per corner (first in order wins ties).
     const double none = -2;
     std::vector<double> b1(bank.size(), none), b2(bank.size(), none);
-    std::vector<double> k1(n_cand, none), k2(n_cand, none);
-    std::vector<long> bbest(bank.size(), -1), kbest(n_cand, -1);
+    std::vector<double> k1(corners.size(), none), k2(corners.size(), none);
+    std::vector<long> bbest(bank.size(), -1), kbest(corners.size(), -1);
     for (size_t i = 0; i < pairs.size(); ++i) {
       const Pair& p = pairs[i];
       if (p.ncc > b1[p.b]) b2[p.b] = b1[p.b], b1[p.b] = p.ncc, bbest[p.b] = long(i);
@@ -366,20 +323,13 @@ struct EventTracker::Impl {
       f->birth_t_ns = b.birth_t_ns;
       f->falign = std::move(b.falign);
       f->frames_passed = b.frames_passed;
-      f->revived = true;
       // The event template is this frame, anchored at the aligned position (as a re-anchor).
       f->tmpl = frame;
       f->c_ref = f->c = f->last_obs_c = p.r.c;
       f->anchor_t_ns = f->last_obs_t_ns = t_ns;
       f->A_anchor = f->A_last = p.r.A;
       start(std::move(f));
-      if (p.k < corners.size()) {
-        (*taken)[p.k] = 1;
-      } else {  // the new track on the same point ends; the lost one continues under its id
-        const std::int64_t yid = young[p.k - corners.size()].id;
-        workers[size_t(yid % cfg.num_threads)]->kill(yid, t_ns);
-        ++stats.merged;
-      }
+      (*taken)[p.k] = 1;
       revived[p.b] = 1;
       out_revived.push_back(b.id);
       ++stats.revived;

@@ -88,8 +88,6 @@ std::vector<FrontendSetting> frontendSettings() {
   GPEIO_T(reid.max_ratio, "", "the best 1 - NCC at most this times the runner-up's (unique)");
   GPEIO_T(reid.min_frames_passed, "checks", "frame checks the lost track must have passed");
   GPEIO_T(reid.min_common_tracks, "tracks", "tracks alive at its loss and now that predict its position, at least");
-  GPEIO_T(reid.chain_motion, "", "too few such tracks: predict by the sum of the frame-to-frame median motions");
-  GPEIO_T(reid.match_new_tracks, "", "also match live tracks born after the loss (the corner born again); the new one ends");
   GPEIO_M(min_parallax_px, "px", "release a track once it moved this far from its first observation (paper Sec. IV-A)");
   GPEIO_M(min_track_length, "observations", "... and has this many (paper Sec. IV-A)");
   GPEIO_M(max_pending, "observations", "held per unreleased track at most (the oldest dropped, the first kept)");

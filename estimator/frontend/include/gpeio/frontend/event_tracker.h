@@ -142,8 +142,6 @@ struct ReidConfig {
   double max_ratio = 0.5;          ///< best (1 - NCC) at most this times the second best (unique)
   int min_frames_passed = 1;       ///< frame checks the lost track must have passed
   int min_common_tracks = 5;       ///< tracks alive at its loss and now that predict its position
-  bool chain_motion = false;       ///< too few of them: sum the frame-to-frame median motions instead
-  bool match_new_tracks = false;   ///< also match live tracks born after the loss (the new one ends)
 };
 
 struct TrackerConfig {
@@ -232,7 +230,6 @@ struct TrackerStats {
   std::uint64_t lost = 0;
   std::uint64_t banked = 0;   ///< lost tracks put in the re-identification bank
   std::uint64_t revived = 0;  ///< tracks continued under their id (ReidConfig)
-  std::uint64_t merged = 0;   ///< of them, matched to a newer live track, which ended (match_new_tracks)
   /// Banked tracks that expired unrevived (keep_s), by the furthest ReidStage they reached.
   std::array<std::uint64_t, size_t(ReidStage::Count)> reid_expired{};
   std::uint64_t frame_checks = 0;         ///< frame alignments run
