@@ -418,17 +418,23 @@ TEST(EventTracker, ContinuesATrackUnderItsIdWhenItsCornerComesBackIntoView) {
 
 TEST(EventTracker, CountsTheBankedTracksThatExpireByTheFurthestSearchStepTheyReached) {
   // Kept 0.3 s only, the tracks that left at the left border expire while the texture still
-  // moves them away: predicted outside the image, never near a corner.
+  // moves them away. The texture translates, so their motion is always known: they expire after
+  // the prediction, searched on every frame (fewer than min_corners alive).
   TrackerConfig cfg = baseConfig();
   cfg.reid.keep_s = 0.3;
   const ShuttleRun r = runShuttle(cfg);
   std::uint64_t expired = 0;
-  for (std::uint64_t n : r.stats.reid_expired) expired += n;
+  std::string counts;
+  for (size_t k = 0; k < r.stats.reid_expired.size(); ++k) {
+    expired += r.stats.reid_expired[k];
+    counts += std::string(reidStageName(ReidStage(k))) + " " + std::to_string(r.stats.reid_expired[k]) + "; ";
+  }
   EXPECT_GT(r.stats.banked, 3u);
+  EXPECT_GT(expired, 3u) << counts;
   EXPECT_LE(r.stats.revived + expired, r.stats.banked);
-  EXPECT_GT(r.stats.reid_expired[size_t(ReidStage::PredictedOutside)], 0u);
-  EXPECT_EQ(r.stats.reid_expired[size_t(ReidStage::NotSearched)], 0u)
-      << "detection runs on every frame here (fewer than min_corners alive)";
+  EXPECT_EQ(r.stats.reid_expired[size_t(ReidStage::NotSearched)], 0u) << counts;
+  EXPECT_EQ(r.stats.reid_expired[size_t(ReidStage::FewCommonTracks)], 0u) << counts;
+  EXPECT_EQ(r.stats.reid_expired[size_t(ReidStage::MotionDisagrees)], 0u) << counts;
   EXPECT_STREQ(reidStageName(ReidStage::PredictedOutside), "predicted_outside");
 }
 
