@@ -364,11 +364,17 @@ struct ShuttleRun {
 };
 double shuttleOffset(Timestamp t) { return -45.0 * std::sin(3.14159265358979 * double(t) / 1.2e9); }
 
-ShuttleRun runShuttle(const TrackerConfig& cfg, int event_slice = 100000) {
+// roll_rad: the image also turns about its centre by up to this angle, one turn there and back
+// while the texture slides out (a corner returns at the opposite angle to its loss).
+ShuttleRun runShuttle(const TrackerConfig& cfg, int event_slice = 100000, double roll_rad = 0) {
   Scenario s = baseScenario();
   SyntheticTexture tex(s.texture);
-  const IntensityFn fn = [&tex](double x, double y, Timestamp t) {
-    return tex.sample(x - shuttleOffset(t) + 30, y + 10);
+  const double cx = 0.5 * s.gen.width, cy = 0.5 * s.gen.height;
+  const IntensityFn fn = [&tex, roll_rad, cx, cy](double x, double y, Timestamp t) {
+    const double a = roll_rad * std::sin(2 * 3.14159265358979 * double(t) / 1.2e9);
+    const double xr = cx + std::cos(a) * (x - cx) + std::sin(a) * (y - cy);
+    const double yr = cy - std::sin(a) * (x - cx) + std::cos(a) * (y - cy);
+    return tex.sample(xr - shuttleOffset(t) + 30, yr + 10);
   };
   SyntheticEventGenerator gen(s.gen, fn);
   EventTracker tracker(s.gen.width, s.gen.height, cfg);
@@ -436,6 +442,48 @@ TEST(EventTracker, CountsTheBankedTracksThatExpireByTheFurthestSearchStepTheyRea
   EXPECT_EQ(r.stats.reid_expired[size_t(ReidStage::FewCommonTracks)], 0u) << counts;
   EXPECT_EQ(r.stats.reid_expired[size_t(ReidStage::MotionDisagrees)], 0u) << counts;
   EXPECT_STREQ(reidStageName(ReidStage::PredictedOutside), "predicted_outside");
+}
+
+TEST(EventTracker, FindsMoreReturningCornersWithinTwentyPixelsThanTenWhenTheImageAlsoRolls) {
+  // A roll about the image centre moves a corner near the border away from the median
+  // translation of the tracks in view: the prediction of a lost track is off where it comes
+  // back (it returns at the opposite angle, 0.24 rad from its loss: ~10-20 px 40-80 px from the
+  // centre). The default 20 px finds some of them, 10 px none.
+  const double roll = 0.12;
+  TrackerConfig narrow = baseConfig();
+  narrow.reid.search_radius_px = 10;
+  const TrackerConfig wide = baseConfig();
+  ASSERT_EQ(wide.reid.search_radius_px, 20);
+  const ShuttleRun rn = runShuttle(narrow, 100000, roll);
+  const ShuttleRun rw = runShuttle(wide, 100000, roll);
+  EXPECT_EQ(rn.stats.revived, 0u);
+  EXPECT_GE(rw.stats.revived, 2u);
+  // The revived ids follow the texture point they were born on (the inverse of the roll and
+  // slide of runShuttle's intensity function).
+  const Scenario sc = baseScenario();
+  const double cx = 0.5 * sc.gen.width, cy = 0.5 * sc.gen.height;
+  const auto angle = [&](Timestamp t) { return roll * std::sin(2 * 3.14159265358979 * double(t) / 1.2e9); };
+  const auto toTexture = [&](const Eigen::Vector2d& p, Timestamp t) {
+    const double a = angle(t), dx = p.x() - cx, dy = p.y() - cy;
+    return Eigen::Vector2d(cx + std::cos(a) * dx + std::sin(a) * dy - shuttleOffset(t),
+                           cy - std::sin(a) * dx + std::cos(a) * dy);
+  };
+  const auto toImage = [&](const Eigen::Vector2d& q, Timestamp t) {
+    const double a = angle(t), qx = q.x() + shuttleOffset(t) - cx, qy = q.y() - cy;
+    return Eigen::Vector2d(cx + std::cos(a) * qx - std::sin(a) * qy, cy + std::sin(a) * qx + std::cos(a) * qy);
+  };
+  std::map<std::int64_t, Timestamp> lost_at;
+  for (const auto& l : rw.lost) lost_at.try_emplace(l.feature_id, l.t_ns);
+  int n_after = 0, far_off = 0;
+  for (const auto& u : rw.updates) {
+    const auto it = lost_at.find(u.feature_id);
+    if (it == lost_at.end() || u.t_ns <= it->second) continue;
+    const FeatureState& b = rw.births.at(u.feature_id);
+    ++n_after;
+    far_off += (u.pixel - toImage(toTexture(b.birth_pixel, b.birth_t_ns), u.t_ns)).norm() > 3 ? 1 : 0;
+  }
+  EXPECT_GT(n_after, 20);
+  EXPECT_LE(far_off, n_after / 50) << "observations of revived ids more than 3 px off";
 }
 
 TEST(EventTracker, ReidentificationGivesTheSameTracksForAnyThreadCountAndChunking) {
