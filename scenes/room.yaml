@@ -2,7 +2,9 @@
 # 346x260 with an equidistant (fisheye) lens model. The intrinsics are DAVIS346 values of the
 # MVSEC kind (approximate, not an official calibration). The flight is a smooth spline
 # through waypoints at 1.1-1.5 m height, looking roughly along the direction of travel. It
-# starts hovering (the first waypoint three times over 1.5 s), as a drone does before it sets off.
+# starts hovering (the first waypoint every 0.25 s over 1.5 s, as a drone does before it sets off;
+# with fewer hold waypoints the smoothing spline drifts through the hover at 0.01-0.05 m/s, which a
+# static start cannot see: reports/frontend/track_set.md, section 11).
 name: room
 description: furnished room, DAVIS346 346x260, drone-like waypoint flight
 seed: 1
@@ -53,8 +55,12 @@ trajectory:
   type: spline
   frame: camera
   waypoints:
-    - {t_s: 0,  position: [-2.5, 0.0, 1.2],  look_at: [4.0, 0.0, 1.2]}
+    - {t_s: 0, position: [-2.5, 0.0, 1.2],  look_at: [4.0, 0.0, 1.2]}
+    - {t_s: 0.25, position: [-2.5, 0.0, 1.2],  look_at: [4.0, 0.0, 1.2]}
+    - {t_s: 0.5, position: [-2.5, 0.0, 1.2],  look_at: [4.0, 0.0, 1.2]}
     - {t_s: 0.75, position: [-2.5, 0.0, 1.2],  look_at: [4.0, 0.0, 1.2]}
+    - {t_s: 1.0, position: [-2.5, 0.0, 1.2],  look_at: [4.0, 0.0, 1.2]}
+    - {t_s: 1.25, position: [-2.5, 0.0, 1.2],  look_at: [4.0, 0.0, 1.2]}
     - {t_s: 1.5, position: [-2.5, 0.0, 1.2],  look_at: [4.0, 0.0, 1.2]}
     - {t_s: 4.5,  position: [-0.5, 1.2, 1.4],  look_at: [4.0, 1.5, 1.2]}
     - {t_s: 7.5,  position: [1.8, 1.0, 1.5],   look_at: [2.0, -3.0, 1.0]}

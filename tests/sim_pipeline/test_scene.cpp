@@ -76,6 +76,18 @@ TEST(Scene, ShippedScenesLoad) {
   EXPECT_EQ(room.calib.camera.distortion, Distortion::Equidistant);
 }
 
+// The room flight starts with a hover; a static start (init_window_s) takes its first second
+// as still, so the fitted spline must not drift there (with three hold waypoints it moved at
+// 0.01-0.05 m/s, inside the static tests, and every room run started with that velocity error).
+TEST(Scene, RoomHoverIsStillDuringTheStaticStartWindow) {
+  const auto traj = makeTrajectory(loadScene(scenePath("room")));
+  for (Timestamp t = 0; t <= fromSeconds(1.0); t += fromSeconds(0.01)) {
+    const TrajectorySample s = traj->sample(t);
+    EXPECT_LT(s.v_w.norm(), 0.005) << "t = " << toSeconds(t) << " s";
+    EXPECT_LT(s.omega_b.norm(), 0.001) << "t = " << toSeconds(t) << " s";
+  }
+}
+
 TEST(Scene, PosterReplaysTheSharedTrajectory) {
   GPEIO_REQUIRE_SHARED_DATA();
   const SceneConfig s = loadScene(scenePath("poster"), sharedOptions());
