@@ -89,6 +89,7 @@ struct RunOptions {
   bool force = false, no_covariance = false, quiet = false, landmark_truth = false;
   double max_duration_s = 0;
   double contrast_hint = 0.3;
+  bool no_lag_lead = false;  ///< front-end: TrackerConfig::threshold_lag_contrast 0, not contrast_hint
   int frontend_threads = 2;  ///< the tracker beside the back-end uses both cores of a 2-core machine
   pipeline::FrontendBacklogConfig backlog;  ///< --frontend-max-rate, --frontend-max-lag
 };
@@ -213,6 +214,7 @@ int runRun(const RunOptions& o) {
   po.t_stop_ns = t_stop;
   po.tracks_file = tracks;
   po.frontend.tracker.contrast_hint = o.contrast_hint;
+  po.frontend.tracker.threshold_lag_contrast = o.no_lag_lead ? 0.0 : o.contrast_hint;
   po.frontend.tracker.num_threads = o.frontend_threads;
   po.backlog = o.backlog;
   const nlohmann::json fe_config =
@@ -422,6 +424,9 @@ void registerRun(CLI::App& app, std::shared_ptr<CommandResult> result) {
   cmd->add_option("--contrast-hint", o->contrast_hint,
                   "Front-end: the sensor's contrast threshold C if known (0.3)")
       ->check(finiteIn(0, 10, true));
+  cmd->add_flag("--no-lag-lead", o->no_lag_lead,
+                "Front-end: emit the solved positions, not moved forward along the flow by the "
+                "contrast threshold's predicted lag");
   cmd->add_option("--frontend-threads", o->frontend_threads,
                   "Front-end tracker threads (2; features split by id, identical output for any count)")
       ->check(CLI::Range(1, 64));

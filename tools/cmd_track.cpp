@@ -59,6 +59,8 @@ struct TrackOpts {
   double reid_keep = -1;    ///< ReidConfig::keep_s; < 0 = its default
   double reid_radius = -1;  ///< ReidConfig::search_radius_px; < 0 = its default
   std::string checks_out;  ///< --checks-out: CSV of every frame check (debug output)
+  bool no_lag_lead = false;
+  double lag_lead_max = frontend::TrackerConfig{}.threshold_lag_max_px;
   double verify_qdamp = -1, verify_qshift = -1, verify_qncc = -2, verify_ncc = -2, verify_offset = -1, reanchor = -1, max_deform = -1;
 };
 
@@ -155,6 +157,8 @@ int runTrack(const TrackOpts& o) {
   pc.tracker.reid.enabled = !o.no_reid;
   if (o.reid_keep >= 0) pc.tracker.reid.keep_s = o.reid_keep;
   if (o.reid_radius >= 0) pc.tracker.reid.search_radius_px = o.reid_radius;
+  pc.tracker.threshold_lag_contrast = o.no_lag_lead ? 0.0 : o.contrast_hint;
+  pc.tracker.threshold_lag_max_px = o.lag_lead_max;
   if (o.verify_qdamp >= 0) vc.align.quadrant_damping = o.verify_qdamp;
   if (o.verify_offset >= 0) vc.max_disagreement_px = o.verify_offset;
   if (o.reanchor >= 0) vc.reanchor_deformation = o.reanchor;
@@ -417,8 +421,15 @@ void registerTrack(CLI::App& app, std::shared_ptr<CommandResult> result) {
                   "Re-identification: a candidate corner is at most this far from the predicted position, "
                   "px (ReidConfig::search_radius_px, " + std::to_string(int(frontend::ReidConfig{}.search_radius_px)) + ")")
       ->check(finiteIn(0, 1e3));
+  cmd->add_option("--lag-lead-max", o->lag_lead_max,
+                  "Clamp the threshold-lag lead to this many px (TrackerConfig::threshold_lag_max_px, 0.15; "
+                  "0 = not clamped)")
+      ->check(finiteIn(0, 100));
   cmd->add_flag("--no-reid", o->no_reid,
                 "Never continue a lost track under its id when its corner is detected again");
+  cmd->add_flag("--no-lag-lead", o->no_lag_lead,
+                "Emit the solved positions, not moved forward along the flow by the contrast "
+                "threshold's predicted lag (contrast_hint as C; README section 2)");
   cmd->add_option("--viz-frames", o->viz_frames, "Number of visualised frames (6)")->check(finiteIn(1, 1000));
   cmd->add_flag("--no-verify", o->no_verify,
                 "Disable the frame verification (align each feature's patch to every frame)");

@@ -165,6 +165,70 @@ TEST(EventTracker, TrailsTheMotionByADistanceThatFollowsTheContrastThresholdNotT
   EXPECT_LT(std::abs(high_c_converged - high_c), 0.01);  // ... and a converged solve keeps it
 }
 
+// Constant speed along a fixed direction: a pixel fires only once its log intensity has moved
+// by C past the last extremum it saw, so the event pattern trails the scene by ~1.5 C px on
+// this texture (0.31 px at C = 0.2, at any speed). The emitted position is corrected by the lag
+// the template predicts: along the motion it is within 0.1 px of the truth, across it unbiased.
+TEST(EventTracker, EmitsPositionsThatDoNotTrailTheMotionAtConstantSpeed) {
+  Scenario s = baseScenario();
+  const Eigen::Vector2d dir = Eigen::Vector2d(1, 0.6).normalized();
+  s.motion.velocity_px_s = 100 * dir;
+  TrackerConfig cfg = baseConfig();
+  cfg.threshold_lag_contrast = s.gen.contrast;
+  const auto r = runScenario(s, cfg);
+  std::map<std::int64_t, int> seen;
+  double along = 0, cross = 0;
+  int n = 0;
+  for (const auto& u : r.updates) {
+    if (seen[u.feature_id]++ < 2) continue;  // the birth solves are scored elsewhere
+    const FeatureState& b = r.births.at(u.feature_id);
+    const Eigen::Vector2d gt = s.motion.textureToImage(s.motion.imageToTexture(b.birth_pixel, b.birth_t_ns), u.t_ns);
+    const Eigen::Vector2d e = u.pixel - gt;
+    if (e.norm() > 3) continue;  // a track on another point
+    along += e.dot(dir);
+    cross += e.y() * dir.x() - e.x() * dir.y();
+    ++n;
+  }
+  ASSERT_GT(n, 10000);
+  EXPECT_LT(std::abs(along / n), 0.1) << "along " << along / n;
+  EXPECT_LT(std::abs(cross / n), 0.03) << "cross " << cross / n;
+}
+
+// The lead is clamped to threshold_lag_max_px: at C = 0.4 the template predicts ~0.55 px on
+// every patch, so a 0.15 px clamp moves every observation forward by exactly 0.15 px.
+TEST(EventTracker, ClampsTheLeadToTheThresholdLagMaximum) {
+  TrackerConfig cfg = baseConfig();
+  const double none = alongMotionError(0.4, 100, cfg);
+  cfg.threshold_lag_contrast = 0.4;
+  cfg.threshold_lag_max_px = 0.15;
+  const double clamped = alongMotionError(0.4, 100, cfg);
+  cfg.threshold_lag_max_px = 0;
+  const double full = alongMotionError(0.4, 100, cfg);
+  EXPECT_GT(clamped - none, 0.13) << "none " << none << " clamped " << clamped;
+  EXPECT_LT(clamped - none, 0.1501) << "none " << none << " clamped " << clamped;
+  EXPECT_GT(full - none, 0.3) << "none " << none << " full " << full;
+}
+
+TEST(EventTracker, RejectsAnInvalidThresholdLagSettingByName) {
+  TrackerConfig cfg;
+  cfg.threshold_lag_contrast = -0.2;
+  try {
+    EventTracker t(64, 48, cfg);
+    FAIL() << "accepted a negative threshold_lag_contrast";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("threshold_lag_contrast"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("-0.2"), std::string::npos) << e.what();
+  }
+  cfg.threshold_lag_contrast = std::nan("");
+  EXPECT_THROW(EventTracker(64, 48, cfg), std::invalid_argument);
+  cfg.threshold_lag_contrast = 0.3;
+  cfg.threshold_lag_phi_step = 0;
+  EXPECT_THROW(EventTracker(64, 48, cfg), std::invalid_argument);
+  cfg.threshold_lag_phi_step = 0.2;
+  cfg.threshold_lag_max_px = -0.1;
+  EXPECT_THROW(EventTracker(64, 48, cfg), std::invalid_argument);
+}
+
 TEST(EventTracker, FollowsRotationAndTranslation) {
   Scenario s = baseScenario();
   s.motion.velocity_px_s = Eigen::Vector2d(20, -10);
@@ -262,6 +326,7 @@ TEST(EventTracker, OutputIndependentOfThreadsAndChunking) {
   s.motion.velocity_px_s = Eigen::Vector2d(-35, 20);
   s.duration_ns = 200'000'000;
   TrackerConfig c1 = baseConfig();
+  c1.threshold_lag_contrast = s.gen.contrast;  // the lag's per-feature cache too
   TrackerConfig c2 = c1;
   c2.num_threads = 2;
   c2.chunk_events = 777;

@@ -72,6 +72,58 @@ void buildLinearPatchModel(const GradientImage& t, const Eigen::Vector2d& c_ref,
   m->valid = true;
 }
 
+double thresholdLagAlongFlow(const GradientImage& t, const Eigen::Vector2d& c_ref, int half,
+                             const Eigen::Vector2d& d, double theta, double phi, double contrast,
+                             const PatchRect& valid) {
+  constexpr double kStep = 1.0;  // px along the flow (trapezoid rule on the B-spline template)
+  constexpr int kStride = 3;     // every third patch row and column: the lag is a patch mean
+  const int P = 2 * half + 1;
+  const int max_steps = int(std::ceil(half / kStep));  // a past farther than half a patch: old
+  const bool full = valid.x1 < 0;
+  const double ct = std::cos(theta), st = std::sin(theta);
+  const double vx = std::cos(phi), vy = std::sin(phi);
+  double g[2], H[4];
+  auto along = [&](double x, double y, double* av) {
+    if (!detail::sampleGrad(t, x, y, g, H)) return false;
+    if (av) *av = vx * (H[0] * vx + H[1] * vy) + vy * (H[2] * vx + H[3] * vy);
+    return true;
+  };
+  double num = 0, den = 0;
+  for (int j = 0; j < P; j += kStride)
+    for (int i = 0; i < P; i += kStride) {
+      if (!full && (i < valid.x0 || i > valid.x1 || j < valid.y0 || j > valid.y1)) continue;
+      const double ux = i - half, uy = j - half;
+      const double wx = c_ref.x() + d.x() + ct * ux - st * uy;
+      const double wy = c_ref.y() + d.y() + st * ux + ct * uy;
+      double av;
+      if (!along(wx, wy, &av)) continue;
+      const double a = g[0] * vx + g[1] * vy;
+      den += av * av;
+      // D: the log intensity now minus in the pixel's past, signed so that the change now
+      // is positive; the pixel fires iff D reaches C before it returns to 0 (the past
+      // held this level already: the threshold's dead band is not yet crossed).
+      const double sgn = a > 0 ? 1.0 : -1.0;
+      double D = 0, a_prev = a;
+      bool dead = true;
+      for (int k = 1; k <= max_steps; ++k) {
+        if (!along(wx + k * kStep * vx, wy + k * kStep * vy, nullptr)) {
+          dead = false;  // the past leaves the template: assume it is long past
+          break;
+        }
+        const double a_next = g[0] * vx + g[1] * vy;
+        D += 0.5 * kStep * sgn * (a_prev + a_next);
+        a_prev = a_next;
+        if (D >= contrast) {
+          dead = false;
+          break;
+        }
+        if (D < 0) break;
+      }
+      if (dead) num += a * av;
+    }
+  return den > kTiny ? -num / den : 0.0;
+}
+
 LinearPatchData accumulateLinearData(const LinearPatchModel& m, const float* dE) {
   const int N = (2 * m.half + 1) * (2 * m.half + 1);
   double q[8] = {0}, see = 0;

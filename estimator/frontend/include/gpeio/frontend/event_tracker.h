@@ -166,6 +166,16 @@ struct TrackerConfig {
   LinearSolverOptions linear_options;  ///< Linearized only
   double relinearize_theta = 0.1;      ///< rad; rebuild the cached model when theta drifts more
                                        ///< (theta is noisy: 0.005 rebuilt on 86% of the updates)
+  /// The sensor's contrast threshold C the emitted positions are corrected for: each is moved
+  /// forward along the flow by the lag of the event pattern that C's dead band predicts on the
+  /// template (thresholdLagAlongFlow, README section 2); 0 = emit the solved position. Like
+  /// contrast_hint, the struct does not know the sensor: gpeio track and gpeio run set it to
+  /// their contrast_hint (0.3, the simulated scenes' C) unless --no-lag-lead.
+  double threshold_lag_contrast = 0;
+  double threshold_lag_phi_step = 0.2;  ///< rad; the lag is computed per flow-angle bin this wide
+  /// px; |lead| clamped to this (0 = not clamped). Past ~0.3 px the predicted lag overshoots;
+  /// 0.15 px measured best of 0.05 / 0.15 / 0.3 (reports/frontend/track_set.md, section 13)
+  double threshold_lag_max_px = 0.15;
   DetectorConfig detector;
   FrameVerifyConfig verify;
   ReidConfig reid;  ///< needs verify.enabled (the birth patch and the frame checks)

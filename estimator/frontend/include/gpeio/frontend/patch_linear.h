@@ -57,6 +57,19 @@ void buildLinearPatchModel(const GradientImage& tmpl, const Eigen::Vector2d& c_r
                            const Eigen::Vector2d& d0, double theta0, LinearPatchModel* m,
                            const PatchRect& valid = PatchRect());
 
+/// The threshold lag of the event pattern (frontend README, section 2, "Threshold lag"): a
+/// pixel fires only once its log intensity has moved by the contrast threshold C past the last
+/// extremum it saw, so the expected increment is a(u) 1[D(u) > C], D(u) the log-intensity
+/// change since that extremum (the template integrated along +v_hat, where the pixel's past
+/// lies, to the first sign change of a = grad L . v_hat). Returns the shift s along
+/// v_hat (template frame, px) that fitting the template to that masked pattern gives,
+/// s = -sum (1 - m) a a_v / sum a_v^2, a_v = d a / d v_hat, at W(u) = c_ref + d + R(theta) u
+/// over the pixels of `valid`; negative: the fit trails the scene. 0 if the patch has no
+/// texture along v_hat.
+double thresholdLagAlongFlow(const GradientImage& tmpl, const Eigen::Vector2d& c_ref, int half,
+                             const Eigen::Vector2d& d, double theta, double phi, double contrast,
+                             const PatchRect& valid = PatchRect());
+
 /// The measurement side: Q = sum dE(u) B(u) (2 x 4) and See = sum dE^2.
 struct LinearPatchData {
   Eigen::Matrix<double, 2, 4> Q = Eigen::Matrix<double, 2, 4>::Zero();
