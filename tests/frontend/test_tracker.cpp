@@ -194,7 +194,7 @@ TEST(EventTracker, EmitsPositionsThatDoNotTrailTheMotionAtConstantSpeed) {
   EXPECT_LT(std::abs(cross / n), 0.03) << "cross " << cross / n;
 }
 
-// The lead is clamped to threshold_lag_max_px: at C = 0.4 the template predicts ~0.55 px on
+// The lag lead is clamped to threshold_lag_max_px: at C = 0.4 the template predicts ~0.55 px on
 // every patch, so a 0.15 px clamp moves every observation forward by exactly 0.15 px.
 TEST(EventTracker, ClampsTheLeadToTheThresholdLagMaximum) {
   TrackerConfig cfg = baseConfig();

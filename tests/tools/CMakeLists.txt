@@ -92,3 +92,11 @@ set_tests_properties(cli.bench_pipeline_end_to_end PROPERTIES LABELS cli TIMEOUT
 add_test(NAME cli.run_uses_two_tracker_threads_by_default COMMAND ${_gpeio} run --help)
 set_tests_properties(cli.run_uses_two_tracker_threads_by_default PROPERTIES LABELS cli
                      PASS_REGULAR_EXPRESSION "Front-end tracker threads \\(2;")
+# gpeio track and gpeio run lead the emitted positions by the threshold lag unless --no-lag-lead
+# (estimator/frontend/README.md, section 2).
+add_test(NAME cli.track_leads_by_the_threshold_lag_clamped_to_0_15_px_by_default COMMAND ${_gpeio} track --help)
+set_tests_properties(cli.track_leads_by_the_threshold_lag_clamped_to_0_15_px_by_default PROPERTIES LABELS cli
+                     PASS_REGULAR_EXPRESSION "threshold_lag_max_px, 0.15;.*--no-lag-lead")
+add_test(NAME cli.run_leads_the_front_end_by_the_threshold_lag_by_default COMMAND ${_gpeio} run --help)
+set_tests_properties(cli.run_leads_the_front_end_by_the_threshold_lag_by_default PROPERTIES LABELS cli
+                     PASS_REGULAR_EXPRESSION "--no-lag-lead +Front-end: emit the solved positions")
