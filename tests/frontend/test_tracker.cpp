@@ -169,12 +169,14 @@ TEST(EventTracker, TrailsTheMotionByADistanceThatFollowsTheContrastThresholdNotT
 // by C past the last extremum it saw, so the event pattern trails the scene by ~1.5 C px on
 // this texture (0.31 px at C = 0.2, at any speed). The emitted position is corrected by the lag
 // the template predicts: along the motion it is within 0.1 px of the truth, across it unbiased.
+// Unclamped here, to test the prediction; the default clamp (0.15 px) has its own test below.
 TEST(EventTracker, EmitsPositionsThatDoNotTrailTheMotionAtConstantSpeed) {
   Scenario s = baseScenario();
   const Eigen::Vector2d dir = Eigen::Vector2d(1, 0.6).normalized();
   s.motion.velocity_px_s = 100 * dir;
   TrackerConfig cfg = baseConfig();
   cfg.threshold_lag_contrast = s.gen.contrast;
+  cfg.threshold_lag_max_px = 0;
   const auto r = runScenario(s, cfg);
   std::map<std::int64_t, int> seen;
   double along = 0, cross = 0;
