@@ -238,14 +238,14 @@ struct EventTracker::Impl {
   }
 
   void takeSnapshot(Timestamp t_ns) {
-    expireBank(t_ns);
     snapshots.push_back({t_ns, livePositions()});
     const Timestamp keep_ns = fromSeconds(cfg.reid.keep_s);
     // The oldest kept snapshot must precede every banked loss (at most keep_s old).
     while (snapshots.size() > 1 && t_ns - snapshots[1].t_ns > keep_ns) snapshots.pop_front();
   }
 
-  // Drops the banked tracks lost more than keep_s before t_ns, counted by the step they reached.
+  // Drops the banked tracks lost more than keep_s before t_ns, counted by the step they reached
+  // (EventTracker::addFrame, before detection and its re-identification).
   void expireBank(Timestamp t_ns) {
     const Timestamp keep_ns = fromSeconds(cfg.reid.keep_s);
     bank.erase(std::remove_if(bank.begin(), bank.end(),
@@ -264,7 +264,6 @@ struct EventTracker::Impl {
                   const std::vector<Eigen::Vector2d>& corners, std::vector<char>* taken) {
     const ReidConfig& rc = cfg.reid;
     const FrameVerifyConfig& vc = cfg.verify;
-    expireBank(t_ns);
     if (bank.empty() || corners.empty()) return;
     struct Pair {
       size_t b, k;
@@ -281,8 +280,9 @@ struct EventTracker::Impl {
         const double lo = half + 1;  // detectCorners' border
         if (pred.x() < lo || pred.y() < lo || pred.x() > width - 1 - lo || pred.y() > height - 1 - lo)
           reached = ReidStage::PredictedOutside;
-        for (const auto& [id, p] : now)
-          if ((p - pred).squaredNorm() <= r2) reached = std::max(reached, ReidStage::LiveFeatureNear);
+        if (std::any_of(now.begin(), now.end(),
+                        [&](const auto& live) { return (live.second - pred).squaredNorm() <= r2; }))
+          reached = std::max(reached, ReidStage::LiveFeatureNear);
       }
       for (size_t k = 0; reached >= ReidStage::PredictedOutside && k < corners.size(); ++k) {
         if ((corners[k] - pred).squaredNorm() > r2) continue;
@@ -481,6 +481,9 @@ void EventTracker::addFrame(Timestamp t_ns, const ImageF& img) {
     I.stats.lost += lost.size();
     I.takeBanked();
   }
+  // Expiry before the search (an expired track is not matched), once per frame whether or not
+  // corners are detected, so every banked track is counted by the step it reached.
+  if (I.cfg.reid.enabled && I.cfg.verify.enabled) I.expireBank(t_ns);
   detectOnFrame(t_ns, img, tmpl);
   if (I.cfg.reid.enabled && I.cfg.verify.enabled) I.takeSnapshot(t_ns);
 }
