@@ -285,23 +285,36 @@ def selected(conditions, truth, ages, depths, pp):
     return out
 
 
-def shifted_truth(truth, dt):
-    """Each truth pixel moved to t + dt along the truth's velocity (central difference over the
-    observations two before and two after, fewer at a track's ends; a lone observation stays)."""
+def central_differences(truth):
+    """{feature_id: [(t_ns, truth pixel, span ns, du, dv)]} in time order: the truth's change
+    over the observations two before and two after each one (fewer at a track's ends; span 0
+    for a lone observation)."""
     by_track = collections.defaultdict(list)
     for (fid, t), g in truth.items():
         by_track[fid].append((t, g))
     out = {}
     for fid, obs in by_track.items():
         obs.sort()
+        rows = []
         for i, (t, g) in enumerate(obs):
             ta, ga = obs[max(0, i - 2)]
             tb, gb = obs[min(len(obs) - 1, i + 2)]
-            if tb <= ta:
+            rows.append((t, g, tb - ta, gb[0] - ga[0], gb[1] - ga[1]))
+        out[fid] = rows
+    return out
+
+
+def shifted_truth(truth, dt):
+    """Each truth pixel moved to t + dt along the truth's velocity (central_differences; a lone
+    observation stays)."""
+    out = {}
+    for fid, rows in central_differences(truth).items():
+        for t, g, span, du, dv in rows:
+            if span <= 0:
                 out[(fid, t)] = g
                 continue
-            k = dt / ((tb - ta) * 1e-9)
-            out[(fid, t)] = (g[0] + k * (gb[0] - ga[0]), g[1] + k * (gb[1] - ga[1]))
+            k = dt / (span * 1e-9)
+            out[(fid, t)] = (g[0] + k * du, g[1] + k * dv)
     return out
 
 
@@ -315,25 +328,18 @@ def along_corrections(mode, truth, errors_path, lead):
     """{(feature_id, t_ns): (du, dv)} added to the tracked pixel: minus the along-motion error
     (exact-along), minus the track's mean along-motion error (debias-along) or plus lead px
     (lead-along), each along the observation's unit motion direction (the truth's central difference, two observations either
-    side, fewer at the ends)."""
-    by_track = collections.defaultdict(list)
-    for (fid, t), g in truth.items():
-        by_track[fid].append((t, g))
+    side, fewer at the ends: central_differences)."""
     errs = {}
     with open(errors_path) as f:
         for r in csv.DictReader(f):
             errs[(int(r["feature_id"]), int(r["t_ns"]))] = (float(r["u"]) - float(r["u_gt"]),
                                                              float(r["v"]) - float(r["v_gt"]))
     out = {}
-    for fid, obs in by_track.items():
-        obs.sort()
+    for fid, rows in central_differences(truth).items():
         dirs = []
-        for i, (t, _g) in enumerate(obs):
-            ta, ga = obs[max(0, i - 2)]
-            tb, gb = obs[min(len(obs) - 1, i + 2)]
-            du, dv = gb[0] - ga[0], gb[1] - ga[1]
+        for t, _g, span, du, dv in rows:
             n = math.hypot(du, dv)
-            if tb <= ta or n <= 0:
+            if span <= 0 or n <= 0:
                 continue
             e = errs[(fid, t)]
             dirs.append((t, du / n, dv / n, e[0] * du / n + e[1] * dv / n))
