@@ -287,6 +287,120 @@ TEST(ProjectionFactors, CtFactorWithWhiteningJacobians) {
   EXPECT_TRUE(checker.Probe(p, 1e-6, &res)) << res.error_log;
 }
 
+/// ceres::GradientChecker on a link over its union of blocks, the SE3 ones (size 7) through the
+/// manifold.
+bool linkJacobiansMatchNumeric(const Ar1ChainFactor& f, std::string* log) {
+  SE3Manifold se3;
+  std::vector<const ceres::Manifold*> mans;
+  for (int size : f.parameter_block_sizes()) mans.push_back(size == 7 ? &se3 : nullptr);
+  ceres::GradientChecker checker(&f, &mans, ceres::NumericDiffOptions());
+  ceres::GradientChecker::ProbeResults res;
+  const bool ok = checker.Probe(f.blocks().data(), 1e-6, &res);
+  *log = res.error_log;
+  return ok;
+}
+
+/// The link's residual from its two factors' residuals at the link's blocks.
+Eigen::Vector2d linkResidual(const Ar1ChainFactor& f) {
+  double r[2];
+  EXPECT_TRUE(f.Evaluate(f.blocks().data(), r, nullptr));
+  return Eigen::Vector2d(r[0], r[1]);
+}
+
+Eigen::Vector2d factorResidual(const ceres::CostFunction& f, const std::vector<double*>& blocks) {
+  double r[2];
+  EXPECT_TRUE(f.Evaluate(blocks.data(), r, nullptr));
+  return Eigen::Vector2d(r[0], r[1]);
+}
+
+TEST(ProjectionFactors, CtAr1LinkOverTwoIntervalsIsTheWhitenedDifferenceWithExactJacobians) {
+  // One landmark seen at 0.43 s (interval [0.40, 0.45]) and before at 0.385 s ([0.35, 0.40]):
+  // the link's blocks are the three knots' (the middle one shared) and the landmark.
+  const test::TestMotion motion(1.0);
+  const ProjectionModel m = model();
+  Vec6 d;
+  d << 0.01, -0.02, 0.005, 0.01, 0.02, -0.015;
+  std::array<double, 7> T0, T1, T2;
+  se3ToParams(motion.pose(0.35) * SE3d::exp(0.5 * d), T0.data());
+  se3ToParams(motion.pose(0.40) * SE3d::exp(d), T1.data());
+  se3ToParams(motion.pose(0.45) * SE3d::exp(-d), T2.data());
+  Vec6 w0 = motion.bodyTwist(0.35), w1 = motion.bodyTwist(0.40), w2 = motion.bodyTwist(0.45);
+  Vec3 l = motion.pose(0.43) * (m.T_b_c * Vec3(0.3, -0.2, 3.0)) + Vec3(0.05, -0.03, 0.1);
+  const WnoaInterpolator a(fromSeconds(0.35), fromSeconds(0.40)), b(fromSeconds(0.40), fromSeconds(0.45));
+  const Eigen::Matrix2d W = (Eigen::Matrix2d() << 1.1, 0.2, 0.0, 0.8).finished();
+  auto prev = std::make_shared<CtProjectionFactor>(m, a.coefficients(fromSeconds(0.385)),
+                                                   Eigen::Vector2d(0.1, -0.05), nullptr, W);
+  auto cur = std::make_shared<CtProjectionFactor>(m, b.coefficients(fromSeconds(0.43)),
+                                                  Eigen::Vector2d(0.12, -0.06));
+  const std::vector<double*> pb = {T0.data(), w0.data(), T1.data(), w1.data(), l.data()};
+  const std::vector<double*> cb = {T1.data(), w1.data(), T2.data(), w2.data(), l.data()};
+  const double phi = std::exp(-0.045 / 0.2);
+  const Ar1ChainFactor link(cur, cb, prev, pb, phi);
+  ASSERT_EQ(link.blocks().size(), 7u);
+  EXPECT_EQ(link.blocks()[4], l.data());
+  EXPECT_EQ(link.blocks()[5], T0.data());
+  const Eigen::Vector2d expect =
+      (factorResidual(*cur, cb) - phi * factorResidual(*prev, pb)) / std::sqrt(1 - phi * phi);
+  EXPECT_NEAR((linkResidual(link) - expect).norm(), 0, 1e-12);
+  std::string log;
+  EXPECT_TRUE(linkJacobiansMatchNumeric(link, &log)) << log;
+  // A chain start is its factor, bit for bit.
+  const Ar1ChainFactor start(cur, cb, nullptr, {}, 0.0);
+  ASSERT_EQ(start.blocks(), cb);
+  EXPECT_EQ(linkResidual(start), factorResidual(*cur, cb));
+  EXPECT_TRUE(linkJacobiansMatchNumeric(start, &log)) << log;
+}
+
+TEST(ProjectionFactors, PreintAr1LinksWithAndWithoutTheBiasBlockHaveExactJacobians) {
+  // GP-IMU: the earlier observation from knot a (0.40 s, with its bias block), the later one
+  // from knot b (0.45 s); then the same pair with the fixed-bias factors.
+  const PreintCase c;
+  const Vec3 g = test::TestMotion::gravity();
+  const auto imu = c.motion.imuSamples(0, fromSeconds(0.6), 1000.0, c.b_a, c.b_g);
+  Preintegrator pre(PreintegrationConfig{}, c.b_a, c.b_g);
+  pre.integrate(imu, fromSeconds(0.45), fromSeconds(0.50));
+  const PreintegratedImu pim_b = pre.at(fromSeconds(0.47));
+  Vec6 d;
+  d << -0.02, 0.01, 0.03, 0.02, -0.01, 0.015;
+  std::array<double, 7> Ta, Tb;
+  se3ToParams(c.motion.pose(0.40) * SE3d::exp(d), Ta.data());
+  se3ToParams(c.motion.pose(0.45) * SE3d::exp(-d), Tb.data());
+  Vec3 va = c.motion.velocity(0.40) + Vec3(0.1, -0.05, 0.02), vb = c.motion.velocity(0.45);
+  Vec6 ba, bb;
+  ba << c.b_a, c.b_g;
+  bb = ba + 0.01 * Vec6::Ones();
+  Vec3 l = c.motion.pose(0.433) * (c.m.T_b_c * Vec3(-0.4, 0.1, 2.5)) + Vec3(0.05, 0.02, -0.1);
+  const Eigen::Vector2d xa(-0.15, 0.03), xb(-0.17, 0.04);
+  const double phi = std::exp(-0.037 / 0.3);
+  auto pa = std::make_shared<PreintProjectionFactor>(c.m, c.pim, g, xa);
+  auto pbf = std::make_shared<PreintProjectionFactor>(c.m, pim_b, g, xb);
+  const std::vector<double*> a_blocks = {Ta.data(), va.data(), ba.data(), l.data()};
+  const std::vector<double*> b_blocks = {Tb.data(), vb.data(), bb.data(), l.data()};
+  const Ar1ChainFactor link(pbf, b_blocks, pa, a_blocks, phi);
+  ASSERT_EQ(link.blocks().size(), 7u);
+  const Eigen::Vector2d expect =
+      (factorResidual(*pbf, b_blocks) - phi * factorResidual(*pa, a_blocks)) / std::sqrt(1 - phi * phi);
+  EXPECT_NEAR((linkResidual(link) - expect).norm(), 0, 1e-12);
+  std::string log;
+  EXPECT_TRUE(linkJacobiansMatchNumeric(link, &log)) << log;
+
+  auto fa = std::make_shared<PreintProjectionFactorFixedBias>(c.m, c.pim, g, xa, ba.data());
+  auto fb = std::make_shared<PreintProjectionFactorFixedBias>(c.m, pim_b, g, xb, bb.data());
+  const std::vector<double*> fa_blocks = {Ta.data(), va.data(), l.data()};
+  const std::vector<double*> fb_blocks = {Tb.data(), vb.data(), l.data()};
+  const Ar1ChainFactor fixed(fb, fb_blocks, fa, fa_blocks, phi);
+  ASSERT_EQ(fixed.blocks().size(), 5u);
+  EXPECT_NEAR((linkResidual(fixed) - linkResidual(link)).norm(), 0, 1e-12);
+  EXPECT_TRUE(linkJacobiansMatchNumeric(fixed, &log)) << log;
+}
+
+TEST(ProjectionFactors, Ar1LinkRejectsAPhiOutsideTheUnitInterval) {
+  const CtInterval c;
+  auto f = std::make_shared<CtProjectionFactor>(c.m, c.interp.coefficients(c.tau), Eigen::Vector2d(0, 0));
+  std::vector<double*> blocks(5, nullptr);
+  EXPECT_THROW(Ar1ChainFactor(f, blocks, f, blocks, 1.0), std::invalid_argument);
+}
+
 TEST(ProjectionFactors, PointBehindCameraIsRejected) {
   const ProjectionModel m = model();
   Eigen::Vector2d r;

@@ -18,7 +18,9 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <vector>
 
+#include <ceres/cost_function.h>
 #include <ceres/sized_cost_function.h>
 
 #include "gpeio/backend/projection.h"
@@ -149,6 +151,31 @@ class PreintProjectionFactorFixedBias final : public ceres::SizedCostFunction<2,
  private:
   PreintProjectionFactor inner_;
   const double* bias_;
+};
+
+/// One link of a track's AR(1) error chain (estimator/backend/README.md, "Observation model"):
+/// the whitened residual of an observation i and of its track's previous kept observation j,
+///   u_i = (W_i r_i - phi W_j r_j) / sqrt(1 - phi^2),  phi = exp(-(t_i - t_j) / T),
+/// over the union of the two projection factors' parameter blocks (i's first, in its order,
+/// then j's not among them), with the Jacobians the same combination of the two factors'.
+/// Without j (a chain start) it is i's factor itself. The projection factors are shared:
+/// j's serves its own link too.
+class Ar1ChainFactor final : public ceres::CostFunction {
+ public:
+  using Factor = std::shared_ptr<const ceres::CostFunction>;
+  Ar1ChainFactor(Factor current, const std::vector<double*>& current_blocks, Factor previous,
+                 const std::vector<double*>& previous_blocks, double phi);
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+  /// The parameter blocks of the link (the union), in the factor's order.
+  const std::vector<double*>& blocks() const { return blocks_; }
+  double phi() const { return phi_; }
+
+ private:
+  Factor cur_, prev_;
+  std::vector<double*> blocks_;
+  std::vector<int> cur_index_, prev_index_;  ///< each factor's block k -> the link's block
+  double phi_ = 0, inv_scale_ = 1;
 };
 
 }  // namespace gpeio::backend

@@ -1,0 +1,146 @@
+#!/usr/bin/python3
+"""How consistent is a weighting of a track's correlated observations, per direction of the
+information a track carries? The truth is the measured autocorrelation of the event tracker's
+error (the table "Autocorrelation of the error within a track" of the report
+reports/report/track_error_process.py writes); the weightings are the back-end's candidates.
+
+For a track of D s (0.25, 0.5, 1, 2) observed every d = 1/60 s (the back-end keeps 3 per 50 ms
+interval), with S the true correlation of its errors (unit variance; rho(dt) interpolated
+linearly in log(dt) between the measured lags, held beyond them, rho(0) = 1) and W the
+information a weighting claims (unit pixel sigma), the weighted least-squares fit of one
+direction v of the observations (its mean: v = 1; its slope: v = t - mean; its curvature:
+v = t'^2 - mean(t'^2), t' = (t - mean) / D) has
+    claimed variance 1 / (v' W v),  actual variance (v' W S W v) / (v' W v)^2,
+and the ratio actual / claimed = v' W S W v / v' W v (1 = consistent, < 1 under-confident).
+Weightings (c the correlation share, T the time, s the variance scale on sigma^2):
+- rowsum c T: the row-sum model, one variance kappa_i per observation, kappa_i = 1 +
+  c (sum_{j < i} exp(-(t_i - t_j) / T) + 1 / (exp(d / T) - 1)) (the earlier ones as they are,
+  the later ones as a track observed every d);
+- full c T: the model's own covariance (1 - c) I + c exp(-|dt| / T), inverted;
+- ar1 T s: an AR(1) chain, covariance s phi^(|dt| / d), phi = exp(-d / T).
+Printed: the score (mean |ln ratio| over scenes x durations x directions) and per direction
+the geometric mean of the ratio, one markdown table.
+
+  /usr/bin/python3 reports/report/obs_weighting.py TRACK_ERROR_PROCESS.md \\
+      [--rowsum C,T ...] [--full C,T ...] [--ar1 T,S ...]
+Without a weighting option: rowsum 0.6,0.2; rowsum 0.2,0.2; full 0.6,0.2; full 0.6,0.5;
+ar1 0.2,1; ar1 0.3,1; ar1 0.2,1.17 (sigma 0.26 against 0.24).
+"""
+import argparse
+import math
+import os
+import re
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from track_error_process import git_describe  # noqa: E402
+
+SPACING_S = 1 / 60
+DURATIONS_S = [0.25, 0.5, 1.0, 2.0]
+
+
+def read_autocorrelation(path):
+    """(lags in s, {scene: rho per lag}) from the first table whose header starts
+    `| scene | 2 ms |` in the report."""
+    with open(path) as f:
+        lines = f.read().splitlines()
+    for n, line in enumerate(lines):
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) > 2 and cells[0] == "scene" and re.fullmatch(r"\d+ ms", cells[1]):
+            lag_cells = [c for c in cells[1:] if re.fullmatch(r"\d+ ms", c)]
+            lags = [float(c.split()[0]) / 1000 for c in lag_cells]
+            table = {}
+            for row in lines[n + 2:]:
+                if not row.startswith("|"):
+                    break
+                r = [c.strip() for c in row.strip().strip("|").split("|")]
+                try:
+                    table[r[0]] = [float(x) for x in r[1:1 + len(lags)]]
+                except (ValueError, IndexError):
+                    sys.exit(f"{path}:{lines.index(row) + 1}: not a row of {len(lags)} correlations: {row}")
+            if not table:
+                sys.exit(f"{path}:{n + 1}: the autocorrelation table has no rows")
+            return lags, table
+    sys.exit(f"{path}: no autocorrelation table (a header `| scene | 2 ms | ...`)")
+
+
+def true_correlation(lags, rho, dt):
+    r = np.interp(np.log(np.maximum(dt, 1e-9)), np.log(lags), rho)
+    return np.where(dt == 0, 1.0, r)
+
+
+def information(kind, params, t):
+    D = np.abs(t[:, None] - t[None, :])
+    if kind == "rowsum":
+        c, T = params
+        later = 1 / math.expm1(SPACING_S / T)
+        earlier = np.array([np.exp(-(t[i] - t[:i]) / T).sum() for i in range(len(t))])
+        return np.diag(1 / (1 + c * (earlier + later)))
+    if kind == "full":
+        c, T = params
+        return np.linalg.inv((1 - c) * np.eye(len(t)) + c * np.exp(-D / T))
+    T, s = params
+    return np.linalg.inv(s * np.exp(-SPACING_S / T) ** (D / SPACING_S))
+
+
+def ratios(kind, params, lags, table):
+    """{direction: [actual / claimed]} over scenes x durations."""
+    out = {"mean": [], "slope": [], "curvature": []}
+    for rho in table.values():
+        for dur in DURATIONS_S:
+            t = np.arange(int(round(dur / SPACING_S))) * SPACING_S
+            S = true_correlation(lags, rho, np.abs(t[:, None] - t[None, :]))
+            W = information(kind, params, t)
+            tc = (t - t.mean()) / dur
+            for name, v in (("mean", np.ones(len(t))), ("slope", tc),
+                            ("curvature", tc ** 2 - np.mean(tc ** 2))):
+                out[name].append((v @ W @ S @ W @ v) / (v @ W @ v))
+    return out
+
+
+def parse_pair(text):
+    try:
+        a, b = (float(x) for x in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected two numbers A,B, got {text!r}")
+    return a, b
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("report", help="a report of reports/report/track_error_process.py")
+    ap.add_argument("--rowsum", type=parse_pair, action="append", default=[], metavar="C,T")
+    ap.add_argument("--full", type=parse_pair, action="append", default=[], metavar="C,T")
+    ap.add_argument("--ar1", type=parse_pair, action="append", default=[], metavar="T,S")
+    a = ap.parse_args()
+    runs = [("rowsum", p) for p in a.rowsum] + [("full", p) for p in a.full] + \
+           [("ar1", p) for p in a.ar1]
+    if not runs:
+        runs = [("rowsum", (0.6, 0.2)), ("rowsum", (0.2, 0.2)), ("full", (0.6, 0.2)),
+                ("full", (0.6, 0.5)), ("ar1", (0.2, 1.0)), ("ar1", (0.3, 1.0)),
+                ("ar1", (0.2, (0.26 / 0.24) ** 2))]
+    for kind, (x, y) in runs:
+        if kind == "ar1" and not (x > 0 and y > 0):
+            sys.exit(f"--ar1 {x},{y}: T and S must be positive")
+        if kind != "ar1" and not (0 <= x < 1 and y > 0):
+            sys.exit(f"--{kind} {x},{y}: C must be in [0, 1) and T positive")
+    lags, table = read_autocorrelation(a.report)
+    print(f"Made by `reports/report/obs_weighting.py` at commit `{git_describe()}` from "
+          f"`{os.path.basename(a.report)}` (scenes {', '.join(table)}); tracks of "
+          f"{', '.join(f'{d:g}' for d in DURATIONS_S)} s observed every {1000 * SPACING_S:.1f} ms.\n")
+    print("| weighting | score mean abs ln(ratio) | mean dir | slope | curvature |")
+    print("|---|---:|---:|---:|---:|")
+    names = {"rowsum": "row sum, c {:g}, T {:g} s", "full": "full covariance, c {:g}, T {:g} s",
+             "ar1": "AR(1), T {:g} s, variance scale {:.3g}"}
+    for kind, p in runs:
+        r = ratios(kind, p, lags, table)
+        every = np.concatenate([np.array(v) for v in r.values()])
+        gm = {k: math.exp(np.mean(np.log(v))) for k, v in r.items()}
+        print(f"| {names[kind].format(*p)} | {np.mean(np.abs(np.log(every))):.2f} | "
+              f"{gm['mean']:.2f} | {gm['slope']:.2f} | {gm['curvature']:.2f} |")
+
+
+if __name__ == "__main__":
+    main()
