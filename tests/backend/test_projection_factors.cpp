@@ -394,6 +394,36 @@ TEST(ProjectionFactors, PreintAr1LinksWithAndWithoutTheBiasBlockHaveExactJacobia
   EXPECT_TRUE(linkJacobiansMatchNumeric(fixed, &log)) << log;
 }
 
+TEST(ProjectionFactors, Ar1LinkWithPoseUncertaintyHasAUnitInnovation) {
+  // s_i = Wp_i q_i, s_j = Wp_j q_j with Cov(q) = (Wp^T Wp)^-1 and Cov(q_i, q_j) = phi I (the
+  // pixel errors'): the link's u = A s_i - B s_j has unit covariance, and without pose
+  // uncertainty it is (s_i - phi s_j) / sqrt(1 - phi^2).
+  const CtInterval c;
+  auto f = std::make_shared<CtProjectionFactor>(c.m, c.interp.coefficients(c.tau), Eigen::Vector2d(0, 0));
+  std::array<double, 7> Ta, Tb, Tc;
+  std::array<double, 6> wa{}, wb{}, wc{};
+  std::array<double, 3> l{};
+  const std::vector<double*> bi = {Tb.data(), wb.data(), Tc.data(), wc.data(), l.data()};
+  const std::vector<double*> bj = {Ta.data(), wa.data(), Tb.data(), wb.data(), l.data()};
+  const double phi = 0.9;
+  const Ar1ChainFactor plain(f, bi, f, bj, phi);
+  EXPECT_NEAR((plain.A() - Eigen::Matrix2d::Identity() / std::sqrt(1 - phi * phi)).norm(), 0, 1e-12);
+  EXPECT_NEAR((plain.B() - Eigen::Matrix2d::Identity() * phi / std::sqrt(1 - phi * phi)).norm(), 0, 1e-12);
+  const auto whitening = [](const Eigen::Matrix2d& Pi) {
+    return Eigen::Matrix2d(Eigen::LLT<Eigen::Matrix2d>(Eigen::Matrix2d::Identity() + Pi)
+                               .matrixL().solve(Eigen::Matrix2d::Identity()));
+  };
+  const Eigen::Matrix2d Pi_i = (Eigen::Matrix2d() << 2.0, 0.7, 0.7, 0.5).finished();
+  const Eigen::Matrix2d Pi_j = (Eigen::Matrix2d() << 0.3, -0.1, -0.1, 4.0).finished();
+  const Eigen::Matrix2d Wi = whitening(Pi_i), Wj = whitening(Pi_j);
+  const Ar1ChainFactor link(f, bi, f, bj, phi, Wi, Wj);
+  const Eigen::Matrix2d C_ij = phi * Wi * Wj.transpose();  // Cov(s_i, s_j)
+  const Eigen::Matrix2d cov = link.A() * link.A().transpose() + link.B() * link.B().transpose() -
+                              link.A() * C_ij * link.B().transpose() -
+                              link.B() * C_ij.transpose() * link.A().transpose();
+  EXPECT_NEAR((cov - Eigen::Matrix2d::Identity()).norm(), 0, 1e-12);
+}
+
 TEST(ProjectionFactors, Ar1LinkRejectsAPhiOutsideTheUnitInterval) {
   const CtInterval c;
   auto f = std::make_shared<CtProjectionFactor>(c.m, c.interp.coefficients(c.tau), Eigen::Vector2d(0, 0));

@@ -58,7 +58,8 @@ void Estimator::addProjection(Landmark& l, Observation& o) {
   if (!iv || !a || !b) return;
   o.interval_count = static_cast<int>(std::count_if(
       l.obs.begin(), l.obs.end(), [&](const Observation& x) { return x.interval == o.interval; }));
-  FactorSpec f = model_->projectionFactor(*iv, *a, *b, l, o, Vec3(l.p_w[0], l.p_w[1], l.p_w[2]));
+  FactorSpec f = model_->projectionFactor(*iv, *a, *b, l, o, Vec3(l.p_w[0], l.p_w[1], l.p_w[2]),
+                                          cfg_.obs_corr_share > 0 ? &o.pose_whitening : nullptr);
   if (cfg_.obs_corr_share <= 0) {
     o.spec = f;
     o.spec.loss = huber_.get();
@@ -81,7 +82,9 @@ void Estimator::linkObservation(Observation& o, const Observation* prev) {
   if (o.residual) problem_->RemoveResidualBlock(o.residual);
   const double phi = prev ? std::exp(-toSeconds(o.t_ns - prev->t_ns) / cfg_.obs_corr_time_s) : 0;
   auto* link = new Ar1ChainFactor(o.factor, o.factor_blocks, prev ? prev->factor : nullptr,
-                                  prev ? prev->factor_blocks : std::vector<double*>{}, phi);
+                                  prev ? prev->factor_blocks : std::vector<double*>{}, phi,
+                                  o.pose_whitening,
+                                  prev ? prev->pose_whitening : Eigen::Matrix2d::Identity());
   o.chain_prev_t_ns = prev ? prev->t_ns : -1;
   o.spec = {link, huber_.get(), link->blocks()};
   o.residual = problem_->AddResidualBlock(o.spec.cost, o.spec.loss, o.spec.blocks);

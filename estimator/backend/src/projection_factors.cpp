@@ -208,10 +208,22 @@ bool PreintProjectionFactorFixedBias::Evaluate(double const* const* p, double* r
 
 Ar1ChainFactor::Ar1ChainFactor(Factor current, const std::vector<double*>& current_blocks,
                                Factor previous, const std::vector<double*>& previous_blocks,
-                               double phi)
+                               double phi, const Eigen::Matrix2d& Wp_current,
+                               const Eigen::Matrix2d& Wp_previous)
     : cur_(std::move(current)), prev_(std::move(previous)), phi_(prev_ ? phi : 0) {
   if (!(phi_ >= 0 && phi_ < 1)) throw std::invalid_argument("Ar1ChainFactor: phi must be in [0, 1)");
-  inv_scale_ = 1 / std::sqrt(1 - phi_ * phi_);
+  if (prev_) {
+    // M = (I + Pi_i) - phi^2 (I + Pi_j)^-1 >= (1 - phi^2) I: positive definite.
+    const Eigen::Matrix2d Wi_inv = Wp_current.inverse();
+    const Eigen::Matrix2d M = Wi_inv * Wi_inv.transpose() -
+                              phi_ * phi_ * Wp_previous.transpose() * Wp_previous;
+    const Eigen::LLT<Eigen::Matrix2d> llt(M);
+    if (llt.info() != Eigen::Success || !Wi_inv.allFinite())
+      throw std::invalid_argument("Ar1ChainFactor: the pose whitenings give no innovation covariance");
+    const Eigen::Matrix2d L_inv = llt.matrixL().solve(Eigen::Matrix2d::Identity());
+    A_ = L_inv * Wi_inv;
+    B_ = phi_ * L_inv * Wp_previous.transpose();
+  }
   const auto index_of = [this](double* b, int size) {
     const auto it = std::find(blocks_.begin(), blocks_.end(), b);
     if (it != blocks_.end()) return static_cast<int>(it - blocks_.begin());
@@ -250,22 +262,35 @@ bool Ar1ChainFactor::Evaluate(double const* const* p, double* residuals,
   double rc[2], rq[2] = {0, 0};
   if (!evaluatePart(*cur_, cur_index_, p, jacobians, rc, jc, pc)) return false;
   if (prev_ && !evaluatePart(*prev_, prev_index_, p, jacobians, rq, jq, pq)) return false;
-  residuals[0] = (rc[0] - phi_ * rq[0]) * inv_scale_;
-  residuals[1] = (rc[1] - phi_ * rq[1]) * inv_scale_;
+  if (!prev_) {  // a chain start: the factor itself, bit for bit
+    residuals[0] = rc[0];
+    residuals[1] = rc[1];
+    if (jacobians)
+      for (size_t k = 0; k < cur_index_.size(); ++k)
+        if (double* out = jacobians[cur_index_[k]])
+          std::copy(pc[k], pc[k] + 2 * parameter_block_sizes()[cur_index_[k]], out);
+    return true;
+  }
+  const Eigen::Vector2d u = A_ * Eigen::Vector2d(rc[0], rc[1]) - B_ * Eigen::Vector2d(rq[0], rq[1]);
+  residuals[0] = u[0];
+  residuals[1] = u[1];
   if (!jacobians) return true;
   const std::vector<int>& sizes = parameter_block_sizes();
   for (size_t b = 0; b < blocks_.size(); ++b)
     if (jacobians[b]) std::fill(jacobians[b], jacobians[b] + 2 * sizes[b], 0.0);
+  // out += C part, both 2 x n row-major.
   const auto add = [&](const std::vector<int>& index, const std::array<double*, 6>& part,
-                       double w) {
+                       const Eigen::Matrix2d& C) {
     for (size_t k = 0; k < index.size(); ++k) {
       double* out = jacobians[index[k]];
       if (!out) continue;
-      for (int i = 0; i < 2 * sizes[index[k]]; ++i) out[i] += w * part[k][i];
+      const int n = sizes[index[k]];
+      using RowMat = Eigen::Matrix<double, 2, Eigen::Dynamic, Eigen::RowMajor>;
+      Eigen::Map<RowMat>(out, 2, n) += C * Eigen::Map<const RowMat>(part[k], 2, n);
     }
   };
-  add(cur_index_, pc, inv_scale_);
-  if (prev_) add(prev_index_, pq, -phi_ * inv_scale_);
+  add(cur_index_, pc, A_);
+  add(prev_index_, pq, -B_);
   return true;
 }
 

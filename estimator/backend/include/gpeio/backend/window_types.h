@@ -108,6 +108,8 @@ struct Observation {
   /// one's; the outlier gate evaluates it alone) and that factor's parameter blocks.
   std::shared_ptr<const ceres::CostFunction> factor;
   std::vector<double*> factor_blocks;
+  /// The part of its factor's whitening that the pose's uncertainty adds (FusionModel).
+  Eigen::Matrix2d pose_whitening = Eigen::Matrix2d::Identity();
   /// The time of the observation its link pairs it with; -1 for a chain start.
   Timestamp chain_prev_t_ns = -1;
   bool outlier = false;
