@@ -9,7 +9,9 @@ interval), with S the true correlation of its errors (unit variance; rho(dt) int
 linearly in log(dt) between the measured lags, held beyond them, rho(0) = 1) and W the
 information a weighting claims (unit pixel sigma), the weighted least-squares fit of one
 direction v of the observations (its mean: v = 1; its slope: v = t - mean; its curvature:
-v = t'^2 - mean(t'^2), t' = (t - mean) / D) has
+v = t'^2 - mean(t'^2), t' = (t - mean) / D; and the short-time directions the motion between
+knots uses: one observation, v = e_k, and the difference of two consecutive ones,
+v = e_k - e_{k-1}, k the middle one) has
     claimed variance 1 / (v' W v),  actual variance (v' W S W v) / (v' W v)^2,
 and the ratio actual / claimed = v' W S W v / v' W v (1 = consistent, < 1 under-confident).
 Weightings (c the correlation share, T the time, s the variance scale on sigma^2):
@@ -18,13 +20,14 @@ Weightings (c the correlation share, T the time, s the variance scale on sigma^2
   the later ones as a track observed every d);
 - full c T: the model's own covariance (1 - c) I + c exp(-|dt| / T), inverted;
 - ar1 T s: an AR(1) chain, covariance s phi^(|dt| / d), phi = exp(-d / T).
-Printed: the score (mean |ln ratio| over scenes x durations x directions) and per direction
-the geometric mean of the ratio, one markdown table.
+Printed: per direction the geometric mean of the ratio over scenes x durations, the score
+over the track-long directions (mean |ln ratio| over scenes x durations x mean, slope,
+curvature) and the score over all five, one markdown table.
 
   /usr/bin/python3 reports/report/obs_weighting.py TRACK_ERROR_PROCESS.md \\
       [--rowsum C,T ...] [--full C,T ...] [--ar1 T,S ...]
 Without a weighting option: rowsum 0.6,0.2; rowsum 0.2,0.2; full 0.6,0.2; full 0.6,0.5;
-ar1 0.2,1; ar1 0.3,1; ar1 0.2,1.17 (sigma 0.26 against 0.24).
+ar1 0.2,1; ar1 0.3,1; ar1 0.2,1.17 (sigma 0.26 against 0.24); ar1 0.05,1.
 """
 import argparse
 import math
@@ -87,15 +90,20 @@ def information(kind, params, t):
 
 def ratios(kind, params, lags, table):
     """{direction: [actual / claimed]} over scenes x durations."""
-    out = {"mean": [], "slope": [], "curvature": []}
+    out = {"mean": [], "slope": [], "curvature": [], "one": [], "difference": []}
     for rho in table.values():
         for dur in DURATIONS_S:
             t = np.arange(int(round(dur / SPACING_S))) * SPACING_S
             S = true_correlation(lags, rho, np.abs(t[:, None] - t[None, :]))
             W = information(kind, params, t)
             tc = (t - t.mean()) / dur
+            k = len(t) // 2
+            one, difference = np.zeros(len(t)), np.zeros(len(t))
+            one[k] = difference[k] = 1
+            difference[k - 1] = -1
             for name, v in (("mean", np.ones(len(t))), ("slope", tc),
-                            ("curvature", tc ** 2 - np.mean(tc ** 2))):
+                            ("curvature", tc ** 2 - np.mean(tc ** 2)), ("one", one),
+                            ("difference", difference)):
                 out[name].append((v @ W @ S @ W @ v) / (v @ W @ v))
     return out
 
@@ -120,7 +128,7 @@ def main():
     if not runs:
         runs = [("rowsum", (0.6, 0.2)), ("rowsum", (0.2, 0.2)), ("full", (0.6, 0.2)),
                 ("full", (0.6, 0.5)), ("ar1", (0.2, 1.0)), ("ar1", (0.3, 1.0)),
-                ("ar1", (0.2, (0.26 / 0.24) ** 2))]
+                ("ar1", (0.2, (0.26 / 0.24) ** 2)), ("ar1", (0.05, 1.0))]
     for kind, (x, y) in runs:
         if kind == "ar1" and not (x > 0 and y > 0):
             sys.exit(f"--ar1 {x},{y}: T and S must be positive")
@@ -130,16 +138,18 @@ def main():
     print(f"Made by `reports/report/obs_weighting.py` at commit `{git_describe()}` from "
           f"`{os.path.basename(a.report)}` (scenes {', '.join(table)}); tracks of "
           f"{', '.join(f'{d:g}' for d in DURATIONS_S)} s observed every {1000 * SPACING_S:.1f} ms.\n")
-    print("| weighting | score mean abs ln(ratio) | mean dir | slope | curvature |")
-    print("|---|---:|---:|---:|---:|")
+    print("| weighting | mean dir | slope | curvature | one observation | consecutive difference "
+          "| score, track-long directions | score, all five |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|")
     names = {"rowsum": "row sum, c {:g}, T {:g} s", "full": "full covariance, c {:g}, T {:g} s",
              "ar1": "AR(1), T {:g} s, variance scale {:.3g}"}
     for kind, p in runs:
         r = ratios(kind, p, lags, table)
+        long_dirs = np.concatenate([np.array(r[k]) for k in ("mean", "slope", "curvature")])
         every = np.concatenate([np.array(v) for v in r.values()])
-        gm = {k: math.exp(np.mean(np.log(v))) for k, v in r.items()}
-        print(f"| {names[kind].format(*p)} | {np.mean(np.abs(np.log(every))):.2f} | "
-              f"{gm['mean']:.2f} | {gm['slope']:.2f} | {gm['curvature']:.2f} |")
+        gm = " | ".join(f"{math.exp(np.mean(np.log(v))):.2f}" for v in r.values())
+        print(f"| {names[kind].format(*p)} | {gm} | {np.mean(np.abs(np.log(long_dirs))):.2f} | "
+              f"{np.mean(np.abs(np.log(every))):.2f} |")
 
 
 if __name__ == "__main__":

@@ -17,7 +17,6 @@
 #include <vector>
 
 #include "backend_scenario.h"
-#include "gpeio/backend/projection_factors.h"
 #include "test_support.h"
 
 namespace gpeio {
@@ -749,68 +748,21 @@ TEST(Estimator, TheFirstObservationDropRemembersABoundedSetOfIdsOnALongRun) {
 namespace gpeio::backend {
 namespace {
 
-// Correlated track errors (obs_corr_share > 0): each landmark's observations in the problem form
-// one AR(1) chain, every link pairing an observation with the previous one in the problem at
-// phi = exp(-dt / obs_corr_time_s). Observations the chi-square gate removes from the middle of a
-// track re-link their successor to the observation before them, at every solve of the run.
-TEST(ObservationModel, TheChainRelinksAroundAGatedObservation) {
-  auto sc = test::makeScenario(Method::GpImu, 2.0, 0.5, true, 11);
-  sc.cfg.obs_corr_share = 0.6;
-  sc.cfg.obs_corr_time_s = 0.2;
-  sc.cfg.drop_first_track_obs = 0;
-  // 15 px errors (30 sigma) on every observation in 1.000-1.006 s: gated when kept.
-  for (FeatureObservation& o : sc.obs)
-    if (o.t_ns >= fromSeconds(1.0) && o.t_ns < fromSeconds(1.006)) o.pixel.x() += 15;
-  Estimator est(sc.cfg);
-  est.setInitialState(sc.motion.state(fromSeconds(0.1)));
-  int links = 0, relinked = 0, starts = 0;
-  pipeline::VectorFeed feed(sc.obs);
-  pipeline::driveEstimator(est, sc.imu, std::numeric_limits<Timestamp>::max(), feed, nullptr,
-                           [&](std::vector<Estimate>&&) {
-    for (const auto& [key, l] : est.landmarks()) {
-      if (!l.in_problem) continue;
-      const Observation* prev = nullptr;
-      bool gated_since_prev = false;
-      for (const Observation& o : l.obs) {
-        if (o.outlier) gated_since_prev = prev != nullptr;
-        if (!o.residual) continue;
-        ASSERT_TRUE(o.factor) << "landmark " << key;
-        const auto* link = dynamic_cast<const Ar1ChainFactor*>(o.spec.cost);
-        ASSERT_NE(link, nullptr) << "landmark " << key << " t=" << o.t_ns;
-        ASSERT_EQ(o.chain_prev_t_ns, prev ? prev->t_ns : -1) << "landmark " << key << " t=" << o.t_ns;
-        const double phi = prev ? std::exp(-toSeconds(o.t_ns - prev->t_ns) / 0.2) : 0.0;
-        ASSERT_NEAR(link->phi(), phi, 1e-15);
-        ++(prev ? links : starts);
-        relinked += gated_since_prev ? 1 : 0;
-        gated_since_prev = false;
-        prev = &o;
-      }
-    }
-  });
-  EXPECT_GT(starts, 0);
-  EXPECT_GT(links, 10 * starts);
-  EXPECT_GT(relinked, 0) << "no gated observation inside a track";
-}
-
-// Independent errors (obs_corr_share 0, the simulator's ideal tracks): one projection factor per
-// observation, no chain.
-TEST(ObservationModel, IndependentErrorsKeepOneProjectionFactorPerObservation) {
-  const auto sc = test::makeScenario(Method::CtImu, 1.5, 0.5, true, 11);
-  Estimator est(sc.cfg);
-  int factors = 0;
-  est.setInitialState(sc.motion.state(fromSeconds(0.1)));
-  pipeline::VectorFeed feed(sc.obs);
-  pipeline::driveEstimator(est, sc.imu, std::numeric_limits<Timestamp>::max(), feed, nullptr,
-                           [&](std::vector<Estimate>&&) {
-    for (const auto& [key, l] : est.landmarks())
-      for (const Observation& o : l.obs) {
-        if (!o.residual) continue;
-        ASSERT_FALSE(o.factor);
-        ASSERT_NE(dynamic_cast<const CtProjectionFactor*>(o.spec.cost), nullptr);
-        ++factors;
-      }
-  });
-  EXPECT_GT(factors, 100);
+TEST(ObservationModel, KappaSumsTheCorrelationWithTheEarlierAndTheExpectedLaterObservations) {
+  std::vector<Observation> earlier(2);
+  earlier[0].t_ns = 0;
+  earlier[1].t_ns = 100'000'000;  // 0.1 s
+  const Timestamp t = 200'000'000;
+  const double share = 0.6, tau = 0.2, spacing = 0.05;
+  // The later ones: one every 0.05 s, sum_k exp(-0.05 k / 0.2).
+  double later = 0;
+  for (int k = 1; k < 2000; ++k) later += std::exp(-spacing * k / tau);
+  EXPECT_NEAR(correlatedNoiseScale({}, t, share, tau, spacing), 1 + share * later, 1e-9);
+  const double expect = 1 + share * (later + std::exp(-0.1 / tau) + std::exp(-0.2 / tau));
+  EXPECT_NEAR(correlatedNoiseScale(earlier, t, share, tau, spacing), expect, 1e-9);
+  EXPECT_DOUBLE_EQ(correlatedNoiseScale(earlier, t, 0, tau, spacing), 1.0);  // independent
+  // Observed rarely (every 10 s) and long after the others: independent of them.
+  EXPECT_NEAR(correlatedNoiseScale(earlier, 100 * kSToNs, share, tau, 10.0), 1.0, 1e-9);
 }
 
 }  // namespace

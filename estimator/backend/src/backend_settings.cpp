@@ -194,10 +194,10 @@ std::vector<Setting> makeSettings() {
                         "1 = a feature id's first observation (a tracker's first solve) is not used, 0 = used, -1 = 1 when obs_corr_share > 0 (a tracker's errors)",
                         -1, 1));
   t.push_back(GPEIO_NUM("obs_corr_share", obs_corr_share,
-                        "correlation of two errors of one track (times exp(-dt / obs_corr_time_s)), the track source's measurement; > 0: each track's observations whitened as an AR(1) chain (phi = exp(-dt / obs_corr_time_s)), 0: independent",
+                        "correlation of two errors of one track (times exp(-dt / obs_corr_time_s)); 0: independent",
                         (Bounds{0, 1, false, true})));
   t.push_back(GPEIO_NUM("obs_corr_time_s", obs_corr_time_s,
-                        "correlation time of the observation errors, s (the AR(1) chain's)", (Bounds{0, 1000, true, false})));
+                        "correlation time of the observation errors, s", (Bounds{0, 1000, true, false})));
   t.push_back(GPEIO_NUM("chi2_gate", chi2_gate,
                         "chi-square gate on the 2-D error over the pixel sigma (and pose uncertainty)", kPositive));
   t.push_back(GPEIO_INT("max_outliers_per_track", max_outliers_per_track,

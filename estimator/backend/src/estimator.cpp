@@ -418,27 +418,20 @@ int Estimator::rejectOutliers(bool unevaluable_only) {
   std::vector<std::int64_t> drop;
   for (auto& [id, l] : landmarks_) {
     if (!l.in_problem) continue;
-    bool relink = false;
     for (Observation& o : l.obs) {
       if (!o.residual) continue;
       double cost = 0;
       double r[2];
-      // The observation's own error against pixel_sigma: its projection factor alone, not its
-      // link of the AR(1) chain (correlated track errors).
-      const bool ok = o.factor ? o.factor->Evaluate(o.factor_blocks.data(), r, nullptr)
-                               : problem_->EvaluateResidualBlock(o.residual, false, &cost, r, nullptr);
-      const double sq = r[0] * r[0] + r[1] * r[1];
+      const bool ok = problem_->EvaluateResidualBlock(o.residual, false, &cost, r, nullptr);
+      const double sq = o.noise_scale * (r[0] * r[0] + r[1] * r[1]);
       if (!ok || (!unevaluable_only && sq > cfg_.chi2_gate)) {
         problem_->RemoveResidualBlock(o.residual);
         o.residual = nullptr;
         o.outlier = true;
         ++l.outliers;
         ++removed;
-        relink = true;
       }
     }
-    if (relink && cfg_.obs_corr_share > 0 && l.outliers <= cfg_.max_outliers_per_track)
-      relinkChain(l);
     if (l.outliers > cfg_.max_outliers_per_track) drop.push_back(id);
   }
   for (std::int64_t key : drop) {

@@ -9,7 +9,6 @@
 #include <vector>
 
 #include "gpeio/backend/estimator.h"
-#include "gpeio/backend/projection_factors.h"
 #include "gpeio/backend/triangulation.h"
 #include "marginalization_policy.h"
 
@@ -44,11 +43,30 @@ void Estimator::attachObservations(const Interval& iv) {
     o.t_ns = fo.t_ns;
     o.xn = fo.normalized;
     if (cfg_.whiten_distortion) o.W = distortionWhitening(cfg_.calib.camera, o.xn, proj_.focal_px);
+    if (cfg_.obs_corr_share > 0) {
+      o.noise_scale = correlatedNoiseScale(l.obs, o.t_ns, cfg_.obs_corr_share, cfg_.obs_corr_time_s,
+                                           toSeconds(min_gap));
+      o.W /= std::sqrt(o.noise_scale);
+    }
     o.interval = iv.index;
     l.obs.push_back(o);
     if (l.in_problem) to_add.emplace_back(&l, l.obs.size() - 1);
   }
   for (const auto& [l, index] : to_add) addProjection(*l, l->obs[index]);
+}
+
+double correlatedNoiseScale(const std::vector<Observation>& earlier, Timestamp t_ns,
+                            double share, double time_s, double spacing_s) {
+  // Row sum of the error correlation over the landmark's kept observations: the earlier ones
+  // as they are, the later ones (not known yet) as a track that keeps being observed every
+  // spacing_s, sum_k exp(-k spacing / T) = 1 / (exp(spacing / T) - 1).
+  double sum = 1 / std::expm1(spacing_s / time_s);
+  for (auto it = earlier.rbegin(); it != earlier.rend(); ++it) {
+    const double term = std::exp(-toSeconds(t_ns - it->t_ns) / time_s);
+    if (term < 1e-3) break;  // time-ordered: every earlier one is smaller still
+    sum += term;
+  }
+  return 1 + share * sum;
 }
 
 void Estimator::addProjection(Landmark& l, Observation& o) {
@@ -58,45 +76,9 @@ void Estimator::addProjection(Landmark& l, Observation& o) {
   if (!iv || !a || !b) return;
   o.interval_count = static_cast<int>(std::count_if(
       l.obs.begin(), l.obs.end(), [&](const Observation& x) { return x.interval == o.interval; }));
-  FactorSpec f = model_->projectionFactor(*iv, *a, *b, l, o, Vec3(l.p_w[0], l.p_w[1], l.p_w[2]),
-                                          cfg_.obs_corr_share > 0 ? &o.pose_whitening : nullptr);
-  if (cfg_.obs_corr_share <= 0) {
-    o.spec = f;
-    o.spec.loss = huber_.get();
-    o.residual = problem_->AddResidualBlock(o.spec.cost, o.spec.loss, o.spec.blocks);
-    return;
-  }
-  o.factor.reset(f.cost);
-  o.factor_blocks = std::move(f.blocks);
-  // Its link to the landmark's previous observation in the problem (made before it: a
-  // landmark's observations enter in time order).
-  const Observation* prev = nullptr;
-  for (const Observation& x : l.obs) {
-    if (&x == &o) break;
-    if (x.residual) prev = &x;
-  }
-  linkObservation(o, prev);
-}
-
-void Estimator::linkObservation(Observation& o, const Observation* prev) {
-  if (o.residual) problem_->RemoveResidualBlock(o.residual);
-  const double phi = prev ? std::exp(-toSeconds(o.t_ns - prev->t_ns) / cfg_.obs_corr_time_s) : 0;
-  auto* link = new Ar1ChainFactor(o.factor, o.factor_blocks, prev ? prev->factor : nullptr,
-                                  prev ? prev->factor_blocks : std::vector<double*>{}, phi,
-                                  o.pose_whitening,
-                                  prev ? prev->pose_whitening : Eigen::Matrix2d::Identity());
-  o.chain_prev_t_ns = prev ? prev->t_ns : -1;
-  o.spec = {link, huber_.get(), link->blocks()};
+  o.spec = model_->projectionFactor(*iv, *a, *b, l, o, Vec3(l.p_w[0], l.p_w[1], l.p_w[2]));
+  o.spec.loss = huber_.get();
   o.residual = problem_->AddResidualBlock(o.spec.cost, o.spec.loss, o.spec.blocks);
-}
-
-void Estimator::relinkChain(Landmark& l) {
-  const Observation* prev = nullptr;
-  for (Observation& o : l.obs) {
-    if (!o.residual) continue;
-    if (o.chain_prev_t_ns != (prev ? prev->t_ns : -1)) linkObservation(o, prev);
-    prev = &o;
-  }
 }
 
 void Estimator::tryTriangulate() {

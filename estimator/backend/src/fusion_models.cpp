@@ -98,13 +98,11 @@ class CtImuModel final : public FusionModel {
     return out;
   }
   FactorSpec projectionFactor(const Interval& iv, Knot& a, Knot& b, Landmark& l,
-                              const Observation& o, const Vec3& p_w,
-                              Eigen::Matrix2d* pose_whitening) const override {
+                              const Observation& o, const Vec3& p_w) const override {
     const auto& d = static_cast<const CtData&>(*iv.data);
     const WnoaInterpolator interp(iv.t0_ns, iv.t1_ns);
     Eigen::Matrix2d W = o.W;
     if (cfg_.ct_imu.interp_uncertainty > 0) W = interpolationWhitening(iv, a, b, d, o, p_w);
-    if (pose_whitening) *pose_whitening = W * o.W.inverse();
     return {new CtProjectionFactor(proj_, interp.coefficients(o.t_ns), o.xn,
                                    cfg_.ct_imu.segment_cache ? d.segments : nullptr, W),
             nullptr,
@@ -180,8 +178,7 @@ class GpImuModel final : public FusionModel {
              {a.T.data(), a.vel.data(), a.bias.data(), b.T.data(), b.vel.data(), b.bias.data()}}};
   }
   FactorSpec projectionFactor(const Interval& iv, Knot& a, Knot&, Landmark& l,
-                              const Observation& o, const Vec3& p_w,
-                              Eigen::Matrix2d* pose_whitening) const override {
+                              const Observation& o, const Vec3& p_w) const override {
     const auto& d = static_cast<const GpData&>(*iv.data);
     GpQueryOptions qo;
     qo.covariance = cfg_.gp_imu.preint_pose_uncertainty;
@@ -194,7 +191,6 @@ class GpImuModel final : public FusionModel {
       const SE3d T_t = preintPose(q, cfg_.inertial.gravity_w, a.pose(), worldVelocity(a), bias);
       W = observationWhitening(proj_, T_t, p_w, o.xn, o.W, preintPoseCovariance(q));
     }
-    if (pose_whitening) *pose_whitening = W * o.W.inverse();
     const Vec3& g = cfg_.inertial.gravity_w;
     const bool bias_block =
         cfg_.gp_imu.visual_bias_jacobian ||

@@ -1,9 +1,6 @@
 #include "gpeio/backend/projection_factors.h"
 
-#include <algorithm>
-#include <cmath>
 #include <cstring>
-#include <stdexcept>
 
 #include "gpeio/core/manifolds.h"
 
@@ -204,94 +201,6 @@ bool PreintProjectionFactorFixedBias::Evaluate(double const* const* p, double* r
   if (!jacobians) return inner_.Evaluate(params, residuals, nullptr);
   double* jac[4] = {jacobians[0], jacobians[1], nullptr, jacobians[2]};
   return inner_.Evaluate(params, residuals, jac);
-}
-
-Ar1ChainFactor::Ar1ChainFactor(Factor current, const std::vector<double*>& current_blocks,
-                               Factor previous, const std::vector<double*>& previous_blocks,
-                               double phi, const Eigen::Matrix2d& Wp_current,
-                               const Eigen::Matrix2d& Wp_previous)
-    : cur_(std::move(current)), prev_(std::move(previous)), phi_(prev_ ? phi : 0) {
-  if (!(phi_ >= 0 && phi_ < 1)) throw std::invalid_argument("Ar1ChainFactor: phi must be in [0, 1)");
-  if (prev_) {
-    // M = (I + Pi_i) - phi^2 (I + Pi_j)^-1 >= (1 - phi^2) I: positive definite.
-    const Eigen::Matrix2d Wi_inv = Wp_current.inverse();
-    const Eigen::Matrix2d M = Wi_inv * Wi_inv.transpose() -
-                              phi_ * phi_ * Wp_previous.transpose() * Wp_previous;
-    const Eigen::LLT<Eigen::Matrix2d> llt(M);
-    if (llt.info() != Eigen::Success || !Wi_inv.allFinite())
-      throw std::invalid_argument("Ar1ChainFactor: the pose whitenings give no innovation covariance");
-    const Eigen::Matrix2d L_inv = llt.matrixL().solve(Eigen::Matrix2d::Identity());
-    A_ = L_inv * Wi_inv;
-    B_ = phi_ * L_inv * Wp_previous.transpose();
-  }
-  const auto index_of = [this](double* b, int size) {
-    const auto it = std::find(blocks_.begin(), blocks_.end(), b);
-    if (it != blocks_.end()) return static_cast<int>(it - blocks_.begin());
-    blocks_.push_back(b);
-    mutable_parameter_block_sizes()->push_back(size);
-    return static_cast<int>(blocks_.size()) - 1;
-  };
-  for (size_t k = 0; k < current_blocks.size(); ++k)
-    cur_index_.push_back(index_of(current_blocks[k], cur_->parameter_block_sizes()[k]));
-  if (prev_)
-    for (size_t k = 0; k < previous_blocks.size(); ++k)
-      prev_index_.push_back(index_of(previous_blocks[k], prev_->parameter_block_sizes()[k]));
-  set_num_residuals(2);
-}
-
-namespace {
-/// Evaluates one projection factor of a link: its parameters picked from the link's, its
-/// Jacobians (of the blocks the link asks for) into `jac` (2 x 7 per block at most).
-bool evaluatePart(const ceres::CostFunction& f, const std::vector<int>& index,
-                  double const* const* p, double** jacobians, double* r,
-                  std::array<std::array<double, 14>, 6>& jac, std::array<double*, 6>& jp) {
-  std::array<const double*, 6> params{};
-  for (size_t k = 0; k < index.size(); ++k) {
-    params[k] = p[index[k]];
-    jp[k] = jacobians && jacobians[index[k]] ? jac[k].data() : nullptr;
-  }
-  return f.Evaluate(params.data(), r, jacobians ? jp.data() : nullptr);
-}
-}  // namespace
-
-bool Ar1ChainFactor::Evaluate(double const* const* p, double* residuals,
-                              double** jacobians) const {
-  std::array<std::array<double, 14>, 6> jc, jq;
-  std::array<double*, 6> pc{}, pq{};
-  if (cur_index_.size() > jc.size() || prev_index_.size() > jq.size()) return false;
-  double rc[2], rq[2] = {0, 0};
-  if (!evaluatePart(*cur_, cur_index_, p, jacobians, rc, jc, pc)) return false;
-  if (prev_ && !evaluatePart(*prev_, prev_index_, p, jacobians, rq, jq, pq)) return false;
-  if (!prev_) {  // a chain start: the factor itself, bit for bit
-    residuals[0] = rc[0];
-    residuals[1] = rc[1];
-    if (jacobians)
-      for (size_t k = 0; k < cur_index_.size(); ++k)
-        if (double* out = jacobians[cur_index_[k]])
-          std::copy(pc[k], pc[k] + 2 * parameter_block_sizes()[cur_index_[k]], out);
-    return true;
-  }
-  const Eigen::Vector2d u = A_ * Eigen::Vector2d(rc[0], rc[1]) - B_ * Eigen::Vector2d(rq[0], rq[1]);
-  residuals[0] = u[0];
-  residuals[1] = u[1];
-  if (!jacobians) return true;
-  const std::vector<int>& sizes = parameter_block_sizes();
-  for (size_t b = 0; b < blocks_.size(); ++b)
-    if (jacobians[b]) std::fill(jacobians[b], jacobians[b] + 2 * sizes[b], 0.0);
-  // out += C part, both 2 x n row-major.
-  const auto add = [&](const std::vector<int>& index, const std::array<double*, 6>& part,
-                       const Eigen::Matrix2d& C) {
-    for (size_t k = 0; k < index.size(); ++k) {
-      double* out = jacobians[index[k]];
-      if (!out) continue;
-      const int n = sizes[index[k]];
-      using RowMat = Eigen::Matrix<double, 2, Eigen::Dynamic, Eigen::RowMajor>;
-      Eigen::Map<RowMat>(out, 2, n) += C * Eigen::Map<const RowMat>(part[k], 2, n);
-    }
-  };
-  add(cur_index_, pc, A_);
-  add(prev_index_, pq, -B_);
-  return true;
 }
 
 }  // namespace gpeio::backend

@@ -72,6 +72,13 @@ struct FailureEvent {
   std::string what;
 };
 
+/// kappa of an observation at t_ns whose landmark has the (time-ordered) earlier kept
+/// observations `earlier` and will be observed every spacing_s: its pixel variance over
+/// pixel_sigma^2 for errors that correlate by share exp(-dt / time_s)
+/// (BackendConfig::obs_corr_share; estimator/backend/README.md, "Observation model").
+double correlatedNoiseScale(const std::vector<Observation>& earlier, Timestamp t_ns,
+                            double share, double time_s, double spacing_s);
+
 class Estimator {
  public:
   explicit Estimator(const BackendConfig& cfg);
@@ -175,12 +182,6 @@ class Estimator {
   // estimator_window.cpp
   void attachObservations(const Interval& iv);
   void addProjection(Landmark& l, Observation& o);
-  /// Correlated track errors: (re)makes o's residual as its AR(1) link to prev (null: a
-  /// chain start).
-  void linkObservation(Observation& o, const Observation* prev);
-  /// Re-links every observation of l in the problem whose previous one in the problem changed
-  /// (after the outlier gate removed some).
-  void relinkChain(Landmark& l);
   void tryTriangulate();
   void addObservation(const FeatureObservation& o, bool undistorted);
   void addLandmarkToProblem(Landmark& l);

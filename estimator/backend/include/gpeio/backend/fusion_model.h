@@ -38,12 +38,9 @@ class FusionModel {
   /// Motion factors between a and b.
   virtual std::vector<FactorSpec> motionFactors(const Interval& iv, Knot& a, Knot& b) const = 0;
   /// Projection factor of one observation at t in [a.t, b.t] of landmark l (block l.p_w),
-  /// whose current world point is p_w. `pose_whitening` (if given) receives the part of the
-  /// factor's whitening that the pose's uncertainty at t adds (the factor's W is it times
-  /// o.W; I without that uncertainty).
+  /// whose current world point is p_w.
   virtual FactorSpec projectionFactor(const Interval& iv, Knot& a, Knot& b, Landmark& l,
-                                      const Observation& o, const Vec3& p_w,
-                                      Eigen::Matrix2d* pose_whitening = nullptr) const = 0;
+                                      const Observation& o, const Vec3& p_w) const = 0;
   /// Body pose at t in [a.t, b.t] with the current estimates.
   virtual SE3d poseAt(const Interval& iv, const Knot& a, const Knot& b, Timestamp t) const = 0;
 

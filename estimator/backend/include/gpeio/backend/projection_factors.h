@@ -18,9 +18,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
-#include <vector>
 
-#include <ceres/cost_function.h>
 #include <ceres/sized_cost_function.h>
 
 #include "gpeio/backend/projection.h"
@@ -151,44 +149,6 @@ class PreintProjectionFactorFixedBias final : public ceres::SizedCostFunction<2,
  private:
   PreintProjectionFactor inner_;
   const double* bias_;
-};
-
-/// One link of a track's AR(1) error chain (estimator/backend/README.md, "Observation model"):
-/// an observation i and its track's previous kept observation j, whose pixel errors (unit
-/// variance after the factors' 1 / sigma and distortion whitening) correlate by
-/// phi = exp(-(t_i - t_j) / T). Each factor's residual is s = Wp q, q the residual whitened for
-/// the pixel noise alone and Wp the part of the whitening that the pose's own uncertainty adds
-/// (Wp^T Wp = (I + Pi)^-1, Pi that uncertainty in q's units; I without it). The link's residual
-/// is the innovation of q_i given q_j,
-///   u_i = L^-1 (q_i - phi (I + Pi_j)^-1 q_j) = L^-1 (Wp_i^-1 s_i - phi Wp_j^T s_j),
-///   L L^T = (I + Pi_i) - phi^2 (I + Pi_j)^-1,
-/// which without pose uncertainty is (s_i - phi s_j) / sqrt(1 - phi^2). It is evaluated over the
-/// union of the two projection factors' parameter blocks (i's first, in its order, then j's not
-/// among them), its Jacobians the same combination of the two factors'. Without j (a chain
-/// start) it is i's factor itself. The projection factors are shared: j's serves its own link
-/// too.
-class Ar1ChainFactor final : public ceres::CostFunction {
- public:
-  using Factor = std::shared_ptr<const ceres::CostFunction>;
-  Ar1ChainFactor(Factor current, const std::vector<double*>& current_blocks, Factor previous,
-                 const std::vector<double*>& previous_blocks, double phi,
-                 const Eigen::Matrix2d& Wp_current = Eigen::Matrix2d::Identity(),
-                 const Eigen::Matrix2d& Wp_previous = Eigen::Matrix2d::Identity());
-  bool Evaluate(double const* const* parameters, double* residuals,
-                double** jacobians) const override;
-  /// The parameter blocks of the link (the union), in the factor's order.
-  const std::vector<double*>& blocks() const { return blocks_; }
-  double phi() const { return phi_; }
-  /// u = A s_i - B s_j (A = I, B = 0 for a chain start).
-  const Eigen::Matrix2d& A() const { return A_; }
-  const Eigen::Matrix2d& B() const { return B_; }
-
- private:
-  Factor cur_, prev_;
-  std::vector<double*> blocks_;
-  std::vector<int> cur_index_, prev_index_;  ///< each factor's block k -> the link's block
-  double phi_ = 0;
-  Eigen::Matrix2d A_ = Eigen::Matrix2d::Identity(), B_ = Eigen::Matrix2d::Zero();  ///< u = A s_i - B s_j
 };
 
 }  // namespace gpeio::backend

@@ -99,19 +99,11 @@ struct Observation {
   /// Observations of its landmark in its interval when its factor was made (itself included;
   /// CtImuConfig::interp_shared).
   int interval_count = 1;
+  /// Its pixel variance over pixel_sigma^2 (BackendConfig::obs_corr_share; W carries
+  /// 1 / sqrt of it): the outlier gate tests the error against pixel_sigma alone.
+  double noise_scale = 1;
   ceres::ResidualBlockId residual = nullptr;    ///< null until it is in the problem
-  /// The residual block in the problem: its projection factor, or with correlated track
-  /// errors (BackendConfig::obs_corr_share > 0) its link of the track's AR(1) chain
-  /// (Ar1ChainFactor; estimator/backend/README.md, "Observation model").
   FactorSpec spec;
-  /// With correlated track errors: its own projection factor (shared by its link and the next
-  /// one's; the outlier gate evaluates it alone) and that factor's parameter blocks.
-  std::shared_ptr<const ceres::CostFunction> factor;
-  std::vector<double*> factor_blocks;
-  /// The part of its factor's whitening that the pose's uncertainty adds (FusionModel).
-  Eigen::Matrix2d pose_whitening = Eigen::Matrix2d::Identity();
-  /// The time of the observation its link pairs it with; -1 for a chain start.
-  Timestamp chain_prev_t_ns = -1;
   bool outlier = false;
 };
 
