@@ -6,7 +6,8 @@ reports/report/track_error_process.py writes); the weightings are the back-end's
 
 For a track of D s (0.25, 0.5, 1, 2) observed every d = 1/60 s (the back-end keeps 3 per 50 ms
 interval), with S the true correlation of its errors (unit variance; rho(dt) interpolated
-linearly in log(dt) between the measured lags, held beyond them, rho(0) = 1) and W the
+linearly in log(dt) between the measured lags, held beyond them, rho(0) = 1; negative
+eigenvalues of the interpolated matrix set to 0, the output names where) and W the
 information a weighting claims (unit pixel sigma), the weighted least-squares fit of one
 direction v of the observations (its mean: v = 1; its slope: v = t - mean; its curvature:
 v = t'^2 - mean(t'^2), t' = (t - mean) / D; and the short-time directions the motion between
@@ -69,9 +70,18 @@ def read_autocorrelation(path):
     sys.exit(f"{path}: no autocorrelation table (a header `| scene | 2 ms | ...`)")
 
 
+CLIPPED = []  # (scene index, duration) whose interpolated correlation was not positive semi-definite
+
+
 def true_correlation(lags, rho, dt):
+    """The correlation matrix of the lags dt; an interpolated table need not be a valid
+    correlation, so its negative eigenvalues are set to 0 (noted in CLIPPED by the caller)."""
     r = np.interp(np.log(np.maximum(dt, 1e-9)), np.log(lags), rho)
-    return np.where(dt == 0, 1.0, r)
+    S = np.where(dt == 0, 1.0, r)
+    w, V = np.linalg.eigh((S + S.T) / 2)
+    if w.min() >= 0:
+        return S, False
+    return (V * np.maximum(w, 0)) @ V.T, True
 
 
 def information(kind, params, t):
@@ -91,10 +101,12 @@ def information(kind, params, t):
 def ratios(kind, params, lags, table):
     """{direction: [actual / claimed]} over scenes x durations."""
     out = {"mean": [], "slope": [], "curvature": [], "one": [], "difference": []}
-    for rho in table.values():
+    for scene, rho in table.items():
         for dur in DURATIONS_S:
             t = np.arange(int(round(dur / SPACING_S))) * SPACING_S
-            S = true_correlation(lags, rho, np.abs(t[:, None] - t[None, :]))
+            S, clipped = true_correlation(lags, rho, np.abs(t[:, None] - t[None, :]))
+            if clipped and (scene, dur) not in CLIPPED:
+                CLIPPED.append((scene, dur))
             W = information(kind, params, t)
             tc = (t - t.mean()) / dur
             k = len(t) // 2
@@ -150,6 +162,9 @@ def main():
         gm = " | ".join(f"{math.exp(np.mean(np.log(v))):.2f}" for v in r.values())
         print(f"| {names[kind].format(*p)} | {gm} | {np.mean(np.abs(np.log(long_dirs))):.2f} | "
               f"{np.mean(np.abs(np.log(every))):.2f} |")
+    if CLIPPED:
+        print("\nThe interpolated correlation was not positive semi-definite (negative eigenvalues "
+              "set to 0) for: " + ", ".join(f"{sc} {d:g} s" for sc, d in CLIPPED) + ".")
 
 
 if __name__ == "__main__":
