@@ -21,7 +21,9 @@ foreach(case
     TrackScripts.test_track_trail_splits_the_error_along_and_across_the_motion
     TrackScripts.test_track_trail_names_a_missing_input_and_a_bad_value
     TrackScripts.test_track_lead_measures_a_correction_along_the_motion
-    TrackScripts.test_track_lead_names_a_missing_input_and_a_bad_image_size)
+    TrackScripts.test_track_lead_names_a_missing_input_and_a_bad_image_size
+    TrackScripts.test_obs_weighting_finds_the_independent_weighting_consistent_on_independent_errors
+    TrackScripts.test_obs_weighting_names_a_report_without_its_table)
   string(REGEX REPLACE "^([A-Za-z]+)\\.test_" "\\1." _name ${case})
   string(TOLOWER "reports.${_name}" _name)
   add_test(NAME ${_name} COMMAND ${_py} ${_t} ${CMAKE_BINARY_DIR} ${case})

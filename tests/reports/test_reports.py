@@ -8,6 +8,7 @@ Run by ctest (tests/reports/CMakeLists.txt) as
 BUILD_DIR holds tools/gpeio (the smoke test runs it: whole_room, one seed, 3 s, both twins).
 """
 import glob
+import math
 import os
 import re
 import shutil
@@ -308,6 +309,42 @@ class TrackScripts(Base):
                  "--case", "sim", self.tmp, self.tmp, "100", "x"])
         self.assertNotEqual(p.returncode, 0)
         self.assertIn("image size 100 x x", p.stderr)
+
+    def obs_weighting(self, table_rows, *args):
+        path = os.path.join(self.tmp, "process.md")
+        with open(path, "w") as f:
+            f.write("# report\n\n| scene | 2 ms | 20 ms | 200 ms | 1000 ms | kept / independent |\n"
+                    "|---|---:|---:|---:|---:|---:|\n" + "".join(r + "\n" for r in table_rows))
+        return run(["/usr/bin/python3", os.path.join(SRC, "reports", "report", "obs_weighting.py"),
+                    path, *args])
+
+    def test_obs_weighting_finds_the_independent_weighting_consistent_on_independent_errors(self):
+        p = self.obs_weighting(["| sim | 0.00 | 0.00 | 0.00 | 0.00 | 1.0 |"],
+                               "--rowsum", "0,0.2", "--rowsum", "0.6,0.2")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("| row sum, c 0, T 0.2 s | 1.00 | 1.00 | 1.00 | 1.00 | 1.00 | 0.00 | 0.00 |", p.stdout)
+        # Correlation assumed where there is none: the middle observation k of a track of m gets
+        # the variance kappa = 1 + 0.6 (sum_{j < k} exp(-(k - j) / 12) + 1 / (exp(1 / 12) - 1))
+        # (one every 1/60 s, T 0.2 s), so its ratio is 1 / kappa; the geometric mean over the
+        # four durations.
+        logs = []
+        for m in (15, 30, 60, 120):
+            k = m // 2
+            kappa = 1 + 0.6 * (sum(math.exp(-(k - j) / 12) for j in range(k)) + 1 / math.expm1(1 / 12))
+            logs.append(-math.log(kappa))
+        row = next(l for l in p.stdout.splitlines() if l.startswith("| row sum, c 0.6"))
+        self.assertAlmostEqual(float(row.split("|")[5]), math.exp(sum(logs) / 4), delta=0.006)
+
+    def test_obs_weighting_names_a_report_without_its_table(self):
+        path = os.path.join(self.tmp, "empty.md")
+        with open(path, "w") as f:
+            f.write("# nothing here\n")
+        p = run(["/usr/bin/python3", os.path.join(SRC, "reports", "report", "obs_weighting.py"), path])
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("empty.md: no autocorrelation table", p.stderr)
+        p = self.obs_weighting(["| sim | 0.5 | x | 0.1 | 0.0 | 1.0 |"])
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("process.md:5: not a row of 4 correlations", p.stderr)
 
 
 if __name__ == "__main__":
