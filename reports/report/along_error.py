@@ -3,13 +3,16 @@
 section 11: is a run ahead of or behind the truth along its path, i.e. too fast or too slow?).
 
 For each run folder (gpeio run: trajectory.txt and states.txt, body frame) against a simulator
-groundtruth_full.txt (--gt, or the one of the dataset its run.json names), after the first pose's position and yaw alignment (gpeio eval --align
+groundtruth_full.txt (--gt, or the one of the dataset its run.json names), after the first pose's
+position and yaw alignment (the estimator's gauge, gauge_decomp.first_pose_posyaw: the world-z
+rotation nearest to R_gt R_est^T at the first pose inside the truth's span, as gpeio eval --align
 posyaw-first): per pose the position error e = p_est - p_gt and the velocity error
 v_est - v_gt projected on the true velocity's direction (poses slower than --min-speed are
 skipped), printed per run as the time mean over the poses in [--from, --to] s: position along
 (m; > 0: ahead), velocity along (m/s; > 0: too fast), and the mean position error norm (m);
 then the mean of the runs.
-The ground truth is interpolated linearly at the estimate's times.
+The ground truth's pose is interpolated as gpeio eval does (cubic Hermite with its velocities
+and rates, nees_blocks.interpolate), its velocity linearly.
 
   /usr/bin/python3 reports/report/along_error.py [--gt D/groundtruth_full.txt] RUN [RUN ...]
 """
@@ -20,6 +23,9 @@ import os
 import sys
 
 import numpy as np
+
+from gauge_decomp import first_pose_posyaw
+from nees_blocks import interpolate
 
 
 def fail(msg):
@@ -50,17 +56,6 @@ def load(path, ncols):
     return a
 
 
-def yaw_of(q):
-    """Yaw (rad, about world z) of the rotation of quaternion x y z w."""
-    x, y, z, w = q
-    return math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
-
-
-def rot_z(a):
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
-
-
 def along(gt, traj, states, t_from, t_to, min_speed):
     """(mean position error along, mean velocity error along, mean position error norm, poses)."""
     tg = gt[:, 0] * 1e-9
@@ -68,16 +63,15 @@ def along(gt, traj, states, t_from, t_to, min_speed):
     if len(states) != len(traj) or np.any(np.abs(states[:, 0] - t) > 1e-9):
         fail("states.txt and trajectory.txt have other times")
     inside = (t >= tg[0]) & (t <= tg[-1])
-    t, p, q, v = t[inside], traj[inside, 1:4], traj[inside, 4:8], states[inside, 1:4]
+    est, v = traj[inside], states[inside, 1:4]
+    t, p = est[:, 0], est[:, 1:4]
     if len(t) < 2:
         fail("fewer than 2 poses inside the ground truth's time span")
-    interp = lambda c: np.interp(t, tg, gt[:, c])  # noqa: E731
-    pg = np.c_[interp(1), interp(2), interp(3)]
-    vg = np.c_[interp(8), interp(9), interp(10)]
-    qg0 = [float(np.interp(t[0], tg, gt[:, c])) for c in (4, 5, 6, 7)]
-    R = rot_z(yaw_of(qg0) - yaw_of(q[0]))
-    pe = (p - p[0]) @ R.T + pg[0]
-    ve = v @ R.T
+    pg = np.array([interpolate(gt, x, True)[1] for x in t])
+    vg = np.c_[[np.interp(t, tg, gt[:, c]) for c in (8, 9, 10)]].T
+    Rz, t0 = first_pose_posyaw(gt, est)
+    pe = p @ Rz.T + t0
+    ve = v @ Rz.T
     speed = np.linalg.norm(vg, axis=1)
     keep = (speed >= min_speed) & (t >= t_from) & (t <= t_to)
     if not keep.any():
@@ -104,7 +98,7 @@ def main():
     for r in a.runs:
         g = a.gt or dataset_gt(r)
         if g not in gts:
-            gts[g] = load(g, 11)
+            gts[g] = load(g, 14)
         traj = load(os.path.join(r, "trajectory.txt"), 8)
         states = load(os.path.join(r, "states.txt"), 4)
         pa, va, pn, n = along(gts[g], traj, states, a.t_from, a.t_to, a.min_speed)

@@ -45,6 +45,7 @@ endforeach()
 # reports/report/along_error.py (the start study of reports/frontend/track_set.md, section 11).
 foreach(case
     a_run_too_fast_along_the_path_is_ahead_and_its_cross_drift_is_not_along
+    a_tilted_first_pose_turns_the_run_by_the_gauge_yaw_not_by_its_euler_yaw
     a_run_without_its_states_is_refused_naming_the_file)
   add_test(NAME frontend.along_error.${case}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_along_error.py AlongError.test_${case})
