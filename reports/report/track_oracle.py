@@ -22,6 +22,9 @@ or the tracked pixels with only some of them replaced by the truth:
                    track_trail.py; an observation whose truth does not move is kept;
   debias-along     each track's mean along-motion error removed along each observation's own
                    motion direction (the along-motion scatter and all of the cross kept);
+  detrend-along    each track's straight line in time through its along-motion errors (least
+                   squares: its mean and its drift) removed along each observation's own motion
+                   direction (the along-motion scatter about the line and all of the cross kept);
   lead-along       each observation moved forward along its true motion by --shift px (a lead of
                    one size that points exactly along the motion);
 or the tracked pixels perturbed by something neutral (seeded; no --errors needed):
@@ -67,7 +70,7 @@ def main():
     ap.add_argument("--tracks", required=True, help="track file (gpeio tracks v1)")
     ap.add_argument("--errors", help="its track_errors.csv (gpeio eval-tracks --details); not for reshape")
     ap.add_argument("--mode", choices=["exact", "iid", "bias", "exact-gross", "exact-young", "exact-unchecked",
-                                       "exact-doomed", "debias", "exact-along", "debias-along", "lead-along", "jitter",
+                                       "exact-doomed", "debias", "exact-along", "debias-along", "detrend-along", "lead-along", "jitter",
                                        "offset", "drop-obs", "drop-tracks", "reshape"], required=True)
     ap.add_argument("--age", type=float, help="s, exact-young: replace the observations younger than this")
     ap.add_argument("--frames", help="exact-unchecked: the dataset's images.txt (frame times in s)")
@@ -145,7 +148,7 @@ def main():
     if a.time_shift:
         truth = shifted_truth(truth, a.time_shift)
     along = (along_corrections(a.mode, truth, a.errors, a.shift)
-             if a.mode in ("exact-along", "debias-along", "lead-along") else {})
+             if a.mode in ("exact-along", "debias-along", "detrend-along", "lead-along") else {})
     rng = random.Random(a.seed)
     offsets = collections.defaultdict(lambda: (rng.gauss(0, a.sigma), rng.gauss(0, a.sigma)))
     shifts = {}
@@ -168,7 +171,7 @@ def main():
                     fout.write(line)
                     kept += 1
                 continue
-            if a.mode in ("exact-along", "debias-along", "lead-along", "jitter", "offset"):
+            if a.mode in ("exact-along", "debias-along", "detrend-along", "lead-along", "jitter", "offset"):
                 if a.mode == "jitter":
                     d = (rng.gauss(0, a.sigma), rng.gauss(0, a.sigma))
                 elif a.mode == "offset":
@@ -326,7 +329,8 @@ def random_shift(rng, length):
 
 def along_corrections(mode, truth, errors_path, lead):
     """{(feature_id, t_ns): (du, dv)} added to the tracked pixel: minus the along-motion error
-    (exact-along), minus the track's mean along-motion error (debias-along) or plus lead px
+    (exact-along), minus the track's mean along-motion error (debias-along) or its least-squares
+    line in time (detrend-along), or plus lead px
     (lead-along), each along the observation's unit motion direction (the truth's central difference, two observations either
     side, fewer at the ends: central_differences)."""
     errs = {}
@@ -346,8 +350,12 @@ def along_corrections(mode, truth, errors_path, lead):
         if not dirs:
             continue
         mean = sum(x[3] for x in dirs) / len(dirs)
+        tm = sum(x[0] for x in dirs) / len(dirs)
+        stt = sum((x[0] - tm) ** 2 for x in dirs)
+        slope = sum((x[0] - tm) * (x[3] - mean) for x in dirs) / stt if stt > 0 else 0.0
         for t, ux, uy, al in dirs:
-            k = {"exact-along": al, "debias-along": mean}.get(mode, -lead)
+            k = {"exact-along": al, "debias-along": mean,
+                 "detrend-along": mean + slope * (t - tm)}.get(mode, -lead)
             out[(fid, t)] = (-k * ux, -k * uy)
     return out
 

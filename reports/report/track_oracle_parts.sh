@@ -8,15 +8,18 @@
 # into WORK/MODE. Existing outputs are reused. Prints the track_variants.sh table per mode.
 #   reports/report/track_oracle_parts.sh GPEIO TRK WORK "SEEDS" "SCENES" [MODE...]
 #   MODE: gross2 gross3 young50 young200 unchecked doomed debias (default: these), or
-#   unchecked-drop young50-drop doomed-drop (the selected observations dropped, not replaced),
+#   unchecked-drop young50-drop young20-drop doomed-drop (the selected observations dropped, not replaced),
 #   exact (every observation), along (each observation's along-motion error removed), along-mean
-#   (each track's mean along-motion error removed), jitter20 / jitter20b (iid N(0, 0.02^2) px per
+#   (each track's mean along-motion error removed), along-line (each track's least-squares line in
+#   time through its along-motion errors removed; track_set.md, section 14), jitter20 / jitter20b (iid N(0, 0.02^2) px per
 #   axis, seeds 1 / 2), offset50 / offset50b (a 0.05 px shift per track in a random direction,
 #   seeds 1 / 2), lead30 / lead50 (every observation moved 0.03 / 0.05 px forward along its true
 #   motion) (track_set.md, section 9); exact for a subset only, the rest tracked: early / late
 #   (observed before / from 2.75 s), short / long (tracks living under / from 0.5 s), centre /
 #   periphery (truth under / from 100 px from the principal point), or exact re-stamped: lag05 /
-#   lead05 (the truth 0.5 ms before / after each stamp) (track_set.md, section 11)
+#   lead05 (the truth 0.5 ms before / after each stamp) (track_set.md, section 11); young50-early /
+#   young50-late (the observations younger than 0.05 s, observed before / from 2.75 s), young20-drop
+#   (those younger than 0.02 s dropped) (track_set.md, section 14)
 set -euo pipefail
 G="$1"; T="$2"; W="$3"; seeds="$4"; scenes="$5"; shift 5
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -33,10 +36,14 @@ for mode in "${modes[@]}"; do
     debias) args=(--mode debias);;
     unchecked-drop) args=(--mode exact-unchecked --drop-selected);;
     young50-drop) args=(--mode exact-young --age 0.05 --drop-selected);;
+    young20-drop) args=(--mode exact-young --age 0.02 --drop-selected);;
+    young50-early) args=(--mode exact-young --age 0.05 --select "t<2.75");;
+    young50-late) args=(--mode exact-young --age 0.05 --select "t>=2.75");;
     doomed-drop) args=(--mode exact-doomed --drop-selected);;
     exact) args=(--mode exact);;
     along) args=(--mode exact-along);;
     along-mean) args=(--mode debias-along);;
+    along-line) args=(--mode detrend-along);;
     lead30) args=(--mode lead-along --shift 0.03);;
     lead50) args=(--mode lead-along --shift 0.05);;
     jitter20) args=(--mode jitter --sigma 0.02 --seed 1);;

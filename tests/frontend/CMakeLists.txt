@@ -32,6 +32,7 @@ foreach(case
     drop_selected_removes_instead_of_replacing
     exact_along_zeroes_the_along_motion_error_and_keeps_the_cross_motion_one
     debias_along_removes_each_tracks_mean_along_motion_error_only
+    detrend_along_removes_each_tracks_straight_line_in_time_of_its_along_errors
     lead_along_moves_each_observation_forward_along_its_true_motion
     offset_moves_every_observation_of_a_track_by_one_vector_of_the_given_length
     jitter_perturbs_every_observation_and_the_seed_repeats_it

@@ -106,6 +106,22 @@ class PartialModes(unittest.TestCase):
             self.assertAlmostEqual(r[(3, t)], u + e - mean, places=5)
             self.assertAlmostEqual(self.v[(3, t)], 40.2, places=5)
 
+    def test_detrend_along_removes_each_tracks_straight_line_in_time_of_its_along_errors(self):
+        # Track 3's along errors plus a drift of -0.1 px per 10 ms: the line goes, the
+        # zigzag about it stays.
+        d = self.dir.name
+        drift = [-0.1 * k for k in range(5)]
+        with open(os.path.join(d, "tracks.txt"), "w") as f:
+            f.writelines(TRACKS[:8] + [f"{t} 3 {u + e + g} 40.2\n" for (t, u), e, g in zip(T3_GT, T3_ALONG, drift)])
+        with open(os.path.join(d, "errors.csv"), "w") as f:
+            f.writelines(ERRORS[:5] + [f"3,{t},{(t - 90_000_000) * 1e-9},{u + e + g},40.2,{u},40.0,1\n"
+                                       for (t, u), e, g in zip(T3_GT, T3_ALONG, drift)])
+        r = self.run_mode("--mode", "detrend-along")
+        mean = sum(T3_ALONG) / len(T3_ALONG)  # the zigzag has no slope (symmetric about the middle)
+        for (t, u), e in zip(T3_GT, T3_ALONG):
+            self.assertAlmostEqual(r[(3, t)], u + e - mean, places=5)
+            self.assertAlmostEqual(self.v[(3, t)], 40.2, places=5)
+
     def test_lead_along_moves_each_observation_forward_along_its_true_motion(self):
         r = self.run_mode("--mode", "lead-along", "--shift", "0.05")
         for (t, u), e in zip(T3_GT, T3_ALONG):
