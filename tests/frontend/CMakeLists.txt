@@ -32,6 +32,7 @@ foreach(case
     drop_selected_removes_instead_of_replacing
     exact_along_zeroes_the_along_motion_error_and_keeps_the_cross_motion_one
     debias_along_removes_each_tracks_mean_along_motion_error_only
+    detrend_along_removes_each_tracks_straight_line_in_time_of_its_along_errors
     lead_along_moves_each_observation_forward_along_its_true_motion
     offset_moves_every_observation_of_a_track_by_one_vector_of_the_given_length
     jitter_perturbs_every_observation_and_the_seed_repeats_it
@@ -45,6 +46,7 @@ endforeach()
 # reports/report/along_error.py (the start study of reports/frontend/track_set.md, section 11).
 foreach(case
     a_run_too_fast_along_the_path_is_ahead_and_its_cross_drift_is_not_along
+    a_tilted_first_pose_turns_the_run_by_the_gauge_yaw_not_by_its_euler_yaw
     a_run_without_its_states_is_refused_naming_the_file)
   add_test(NAME frontend.along_error.${case}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_along_error.py AlongError.test_${case})
