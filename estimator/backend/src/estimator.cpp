@@ -424,21 +424,31 @@ int Estimator::rejectOutliers(bool unevaluable_only) {
       double r[2];
       const bool ok = problem_->EvaluateResidualBlock(o.residual, false, &cost, r, nullptr);
       const double sq = o.noise_scale * (r[0] * r[0] + r[1] * r[1]);
-      if (!ok || (!unevaluable_only && sq > cfg_.chi2_gate)) {
+      const double gate = cfg_.chi2_gate_after_outlier > 0 && gatedCount(l) > 0
+                              ? cfg_.chi2_gate_after_outlier
+                              : cfg_.chi2_gate;
+      if (!ok || (!unevaluable_only && sq > gate)) {
         problem_->RemoveResidualBlock(o.residual);
         o.residual = nullptr;
         o.outlier = true;
         ++l.outliers;
+        if (cfg_.track_outlier_memory) ++feature_outliers_[l.feature_id];
         ++removed;
       }
     }
-    if (l.outliers > cfg_.max_outliers_per_track) drop.push_back(id);
+    if (gatedCount(l) > cfg_.max_outliers_per_track) drop.push_back(id);
   }
   for (std::int64_t key : drop) {
     feature_to_landmark_.erase(landmarks_.at(key).feature_id);
     removeLandmark(key);
   }
   return removed;
+}
+
+int Estimator::gatedCount(const Landmark& l) const {
+  if (!cfg_.track_outlier_memory) return l.outliers;
+  const auto it = feature_outliers_.find(l.feature_id);
+  return it == feature_outliers_.end() ? 0 : it->second;
 }
 
 bool Estimator::healthy(std::string* why) const {

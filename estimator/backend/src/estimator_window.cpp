@@ -24,6 +24,10 @@ void Estimator::attachObservations(const Interval& iv) {
     const FeatureObservation fo = pending_obs_.front();
     pending_obs_.pop_front();
     if (fo.t_ns < iv.t0_ns) continue;  // before the window (or before a restart)
+    if (cfg_.track_outlier_memory) {
+      const auto gated = feature_outliers_.find(fo.feature_id);
+      if (gated != feature_outliers_.end() && gated->second > cfg_.max_outliers_per_track) continue;
+    }
     auto map_it = feature_to_landmark_.find(fo.feature_id);
     if (map_it == feature_to_landmark_.end())
       map_it = feature_to_landmark_.emplace(fo.feature_id, next_landmark_key_++).first;

@@ -156,6 +156,8 @@ class Estimator {
   /// Removes the observations whose residual cannot be evaluated (landmark at or behind the
   /// camera) and, unless unevaluable_only, those beyond the chi-square gate; returns how many.
   int rejectOutliers(bool unevaluable_only);
+  /// The gated observations counted against l (BackendConfig::track_outlier_memory).
+  int gatedCount(const Landmark& l) const;
   /// A failure at t1 (why: the report): restarts warm from the newest knot when the
   /// configuration allows it (BackendConfig::warm_restart), else from scratch.
   void restartAfterFailure(Timestamp t1, std::ostringstream& why);
@@ -220,6 +222,8 @@ class Estimator {
   // are its landmarks' (far fewer than kSeenFeaturesPruneSize).
   std::unordered_map<std::int64_t, Timestamp> seen_features_;
   std::size_t seen_prune_at_ = kSeenFeaturesPruneSize;  // the next size that prunes
+  // Gated observations per feature id over all its landmarks (track_outlier_memory on only).
+  std::unordered_map<std::int64_t, int> feature_outliers_;
   std::int64_t undistort_failures_ = 0;
   std::vector<Timestamp> requested_;
   bool finished_ = false;
