@@ -12,6 +12,8 @@
 //   failures.txt    detected failures (time, reason) and the restarts that followed, and
 //                   vision outages (no observation for more than 0.5 s of data: IMU only)
 //   run.json        summary: method, dataset, wall time, real-time factor, counts
+//   observations.csv  with --observation-log (diagnosis): each observation that entered the
+//                   window, was gated, and each track dropped for its gated observations
 // SIGINT / SIGTERM stop the run within a second: what was estimated is written to OUT.partial
 // (run.json says "interrupted": true), OUT is left as it was, exit 130. With --force an
 // existing OUT is replaced only by a complete new run (swapped in at the end). A complete run
@@ -87,6 +89,7 @@ struct RunOptions {
   std::string profile;  ///< --profile, applied before the --set overrides
   DatasetCliOptions open;
   bool force = false, no_covariance = false, quiet = false, landmark_truth = false;
+  bool observation_log = false;  ///< --observation-log: OUT/observations.csv
   double max_duration_s = 0;
   double contrast_hint = 0.3;
   bool no_lag_lead = false;  ///< front-end: TrackerConfig::threshold_lag_contrast 0, not contrast_hint
@@ -105,6 +108,16 @@ void writeTiming(const std::string& path, const std::vector<backend::StepStats>&
       << ',' << s.t_cov_s << ',' << s.t_total_s << ',' << s.knots << ',' << s.landmarks << ','
       << s.projection_factors << ',' << s.motion_factors << ',' << s.solver_iterations << ','
       << s.outliers_removed << '\n';
+  file.commit();
+}
+
+void writeObservationLog(const std::string& path, const std::vector<backend::ObservationEvent>& ev) {
+  io::OutputFile file(path);
+  std::ostream& f = file.stream();
+  f << "event,feature_id,t_ns,landmark,chi2\n";
+  static const char* const kind[] = {"used", "gated", "track_dropped"};
+  for (const auto& e : ev)
+    f << kind[e.kind] << ',' << e.feature_id << ',' << e.t_ns << ',' << e.landmark << ',' << e.chi2 << '\n';
   file.commit();
 }
 
@@ -148,6 +161,7 @@ backend::BackendConfig runConfig(const RunOptions& o, const pipeline::RunDataset
 void prepareEstimator(backend::Estimator& est, const RunOptions& o,
                       const pipeline::RunDataset& data) {
   est.setComputeCovariance(!o.no_covariance);
+  est.setRecordObservations(o.observation_log);
   if (data.first_gt && o.init == "gt") est.setInitialState(*data.first_gt);
   if (est.config().landmark_truth_init && !o.landmark_truth)
     throw std::invalid_argument("--set landmark_truth_init=1 needs --landmark-truth");
@@ -280,6 +294,7 @@ int runRun(const RunOptions& o) {
     io::writeTum((partial / "trajectory.txt").string(), traj);
     if (!o.no_covariance) eval::writeCovarianceFile((partial / "covariance.txt").string(), covs);
     writeTiming((partial / "timing.csv").string(), est.stats());
+    if (o.observation_log) writeObservationLog((partial / "observations.csv").string(), est.observationEvents());
     {
       io::OutputFile file((partial / "states.txt").string());
       std::ostream& f = file.stream();
@@ -450,6 +465,9 @@ void registerRun(CLI::App& app, std::shared_ptr<CommandResult> result) {
   cmd->add_flag("--landmark-truth", o->landmark_truth,
                 "Diagnosis only, with --init gt: read the dataset's landmarks.txt; run.json gets "
                 "the landmarks' depth errors (and --set landmark_truth_init=1 starts them there)");
+  cmd->add_flag("--observation-log", o->observation_log,
+                "Diagnosis: write observations.csv (each observation used in the window or gated, "
+                "each track dropped for its gated observations)");
   cmd->add_flag("--force", o->force, "Replace an existing output folder");
   cmd->add_flag("--quiet", o->quiet, "No progress line");
   cmd->callback([o, result] {

@@ -10,6 +10,7 @@
 #include <functional>
 #include <iostream>
 #include <limits>
+#include <map>
 #include <string>
 #include <set>
 #include <thread>
@@ -702,6 +703,96 @@ TEST(Estimator, ATrackersFirstObservationIsNotUsed) {
   test::Scenario correlated = sc, correlated_moved = moved;
   correlated.cfg.obs_corr_share = correlated_moved.cfg.obs_corr_share = 0.6;
   EXPECT_TRUE(same(run(correlated, -1), run(correlated_moved, -1))) << "a tracker's seed is dropped by default";
+}
+
+/// The scenario with features 0-9 sliding away from their points from 1 s on (10 px/s along
+/// the image x axis, as a tracker that lags the image motion).
+test::Scenario withSlidTracks(test::Scenario sc) {
+  for (FeatureObservation& o : sc.obs)
+    if (o.feature_id < 10 && toSeconds(o.t_ns) > 1.0) o.pixel.x() += 10.0 * (toSeconds(o.t_ns) - 1.0);
+  return sc;
+}
+
+// The observation log (diagnosis, `gpeio run --observation-log`) names every observation the
+// gate removed, each after it was used, as many as the solve statistics count, and the slid
+// tracks dropped for them.
+TEST(Estimator, TheObservationLogNamesEachGatedObservationAndTheDroppedSlidTracks) {
+  const auto sc = withSlidTracks(test::makeScenario(Method::GpImu, 3.0, 0.5, true, 3));
+  backend::Estimator est(sc.cfg);
+  est.setRecordObservations(true);
+  test::runScenario(sc, est, true);
+  std::set<std::pair<std::int64_t, Timestamp>> used;
+  std::set<std::int64_t> dropped;
+  int gated = 0;
+  for (const auto& e : est.observationEvents()) {
+    if (e.kind == backend::ObservationEvent::Used) used.insert({e.feature_id, e.t_ns});
+    if (e.kind == backend::ObservationEvent::Gated) {
+      ++gated;
+      EXPECT_TRUE(used.count({e.feature_id, e.t_ns})) << "feature " << e.feature_id << " gated unused";
+    }
+    if (e.kind == backend::ObservationEvent::TrackDropped) dropped.insert(e.feature_id);
+  }
+  int counted = 0;
+  for (const auto& st : est.stats()) counted += st.outliers_removed;
+  EXPECT_EQ(gated, counted);
+  EXPECT_GT(used.size(), 1000u);
+  // Every slid feature the window used before it slid and after it had slid by 5 px is
+  // dropped (one that enters only after, with every observation slid, may fit another point).
+  int slid_used = 0;
+  for (std::int64_t id = 0; id < 10; ++id) {
+    const auto early = used.lower_bound({id, 0});
+    const auto late = used.lower_bound({id, fromSeconds(1.5)});
+    if (early == used.end() || early->first != id || early->second > fromSeconds(1.0)) continue;
+    if (late == used.end() || late->first != id) continue;
+    ++slid_used;
+    EXPECT_TRUE(dropped.count(id)) << "slid feature " << id << " used from " << toSeconds(late->second);
+  }
+  EXPECT_GE(slid_used, 2);
+  backend::Estimator off(sc.cfg);
+  test::runScenario(sc, off, true);
+  EXPECT_TRUE(off.observationEvents().empty());
+}
+
+// A slid track dropped for its gated observations stays dropped (track_outlier_memory, the
+// default): none of its later observations enters the window, while the clean tracks stay in
+// it to the end. Without the memory the same track comes back as a new landmark with a fresh
+// count, and its slid observations are used again.
+TEST(Estimator, ADroppedSlidTrackStaysDroppedAndTheCleanTracksAreKept) {
+  const auto sc = withSlidTracks(test::makeScenario(Method::GpImu, 3.0, 0.5, true, 3));
+  const auto run = [&](int memory) {
+    test::Scenario c = sc;
+    c.cfg.track_outlier_memory = memory;
+    backend::Estimator est(c.cfg);
+    est.setRecordObservations(true);
+    test::runScenario(c, est, true);
+    return est.observationEvents();
+  };
+  // Per slid feature: used after its first drop; per clean feature: used in the last 0.5 s.
+  const auto tally = [](const std::vector<backend::ObservationEvent>& ev, int* slid_dropped,
+                        int* used_after_drop, int* clean_late) {
+    std::map<std::int64_t, Timestamp> first_drop;
+    std::set<std::int64_t> late;
+    *used_after_drop = 0;
+    for (const auto& e : ev) {
+      if (e.kind == backend::ObservationEvent::TrackDropped && e.feature_id < 10)
+        first_drop.emplace(e.feature_id, e.t_ns);
+      if (e.kind != backend::ObservationEvent::Used) continue;
+      if (e.feature_id >= 10 && e.t_ns > fromSeconds(2.5)) late.insert(e.feature_id);
+      const auto d = first_drop.find(e.feature_id);
+      if (d != first_drop.end() && e.t_ns > d->second) ++*used_after_drop;
+    }
+    *slid_dropped = static_cast<int>(first_drop.size());
+    *clean_late = static_cast<int>(late.size());
+  };
+  int dropped = 0, after = 0, clean = 0;
+  tally(run(1), &dropped, &after, &clean);
+  EXPECT_GE(dropped, 3);
+  EXPECT_EQ(after, 0) << "a dropped slid track came back";
+  EXPECT_GE(clean, 40) << "clean tracks in the window at the end";
+  int dropped0 = 0, after0 = 0, clean0 = 0;
+  tally(run(0), &dropped0, &after0, &clean0);
+  EXPECT_GT(after0, 0) << "without the memory a dropped track returns as a new landmark";
+  EXPECT_NEAR(clean, clean0, 3);
 }
 
 // The ids the first-observation drop remembers stay bounded on a long run of fresh ids (a

@@ -203,11 +203,8 @@ std::vector<Setting> makeSettings() {
   t.push_back(GPEIO_INT("max_outliers_per_track", max_outliers_per_track,
                         "a track with more gated observations is dropped", 0, 1000000000));
   t.push_back(GPEIO_INT("track_outlier_memory", track_outlier_memory,
-                        "1 = a feature id's gated observations are counted over all its landmarks (marginalization, restarts) and a dropped track stays dropped, 0 = per landmark",
+                        "1 = a feature id's gated observations count over all its landmarks (after marginalization and restarts) and a dropped track stays dropped, 0 = per landmark",
                         0, 1));
-  t.push_back(GPEIO_NUM("chi2_gate_after_outlier", chi2_gate_after_outlier,
-                        "chi-square gate for a track that already has a gated observation (0: chi2_gate)",
-                        (Bounds{0, 1e12})));
   t.push_back(GPEIO_INT("min_track_obs", min_track_obs, "observations before a landmark is triangulated", 2, 1000000));
   t.push_back(GPEIO_INT("max_landmarks", max_landmarks, "landmarks optimised in the window at once (0: no cap)", 0, 1000000));
   t.push_back(GPEIO_NUM("min_parallax_deg", triangulation.min_parallax_deg,

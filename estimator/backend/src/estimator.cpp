@@ -424,22 +424,35 @@ int Estimator::rejectOutliers(bool unevaluable_only) {
       double r[2];
       const bool ok = problem_->EvaluateResidualBlock(o.residual, false, &cost, r, nullptr);
       const double sq = o.noise_scale * (r[0] * r[0] + r[1] * r[1]);
-      const double gate = cfg_.chi2_gate_after_outlier > 0 && gatedCount(l) > 0
-                              ? cfg_.chi2_gate_after_outlier
-                              : cfg_.chi2_gate;
-      if (!ok || (!unevaluable_only && sq > gate)) {
+      if (!ok || (!unevaluable_only && sq > cfg_.chi2_gate)) {
         problem_->RemoveResidualBlock(o.residual);
         o.residual = nullptr;
         o.outlier = true;
         ++l.outliers;
-        if (cfg_.track_outlier_memory) ++feature_outliers_[l.feature_id];
+        if (record_obs_)
+          obs_events_.push_back({ObservationEvent::Gated, l.feature_id, o.t_ns, id, ok ? sq : 0.0});
+        if (cfg_.track_outlier_memory) {
+          FeatureOutliers& f = feature_outliers_[l.feature_id];
+          ++f.gated;
+          f.last_t_ns = o.t_ns;
+        }
         ++removed;
       }
     }
     if (gatedCount(l) > cfg_.max_outliers_per_track) drop.push_back(id);
   }
+  if (feature_outliers_.size() > outliers_prune_at_) {
+    // Bounded on a long run: the ids silent for kSeenFeatureMemoryNs are forgotten (a
+    // front-end's ids come back only by re-identification within 2 s).
+    for (auto f = feature_outliers_.begin(); f != feature_outliers_.end();)
+      f = last_obs_t_ns_ - f->second.last_t_ns > kSeenFeatureMemoryNs ? feature_outliers_.erase(f) : std::next(f);
+    outliers_prune_at_ = std::max(kSeenFeaturesPruneSize, 2 * feature_outliers_.size());
+  }
   for (std::int64_t key : drop) {
-    feature_to_landmark_.erase(landmarks_.at(key).feature_id);
+    const Landmark& l = landmarks_.at(key);
+    if (record_obs_)
+      obs_events_.push_back({ObservationEvent::TrackDropped, l.feature_id, l.obs.back().t_ns, key, 0.0});
+    feature_to_landmark_.erase(l.feature_id);
     removeLandmark(key);
   }
   return removed;
@@ -448,7 +461,7 @@ int Estimator::rejectOutliers(bool unevaluable_only) {
 int Estimator::gatedCount(const Landmark& l) const {
   if (!cfg_.track_outlier_memory) return l.outliers;
   const auto it = feature_outliers_.find(l.feature_id);
-  return it == feature_outliers_.end() ? 0 : it->second;
+  return it == feature_outliers_.end() ? 0 : it->second.gated;
 }
 
 bool Estimator::healthy(std::string* why) const {

@@ -25,8 +25,12 @@ void Estimator::attachObservations(const Interval& iv) {
     pending_obs_.pop_front();
     if (fo.t_ns < iv.t0_ns) continue;  // before the window (or before a restart)
     if (cfg_.track_outlier_memory) {
+      // A track dropped for its gated observations does not come back as a new landmark.
       const auto gated = feature_outliers_.find(fo.feature_id);
-      if (gated != feature_outliers_.end() && gated->second > cfg_.max_outliers_per_track) continue;
+      if (gated != feature_outliers_.end() && gated->second.gated > cfg_.max_outliers_per_track) {
+        gated->second.last_t_ns = fo.t_ns;
+        continue;
+      }
     }
     auto map_it = feature_to_landmark_.find(fo.feature_id);
     if (map_it == feature_to_landmark_.end())
@@ -83,6 +87,7 @@ void Estimator::addProjection(Landmark& l, Observation& o) {
   o.spec = model_->projectionFactor(*iv, *a, *b, l, o, Vec3(l.p_w[0], l.p_w[1], l.p_w[2]));
   o.spec.loss = huber_.get();
   o.residual = problem_->AddResidualBlock(o.spec.cost, o.spec.loss, o.spec.blocks);
+  if (record_obs_) obs_events_.push_back({ObservationEvent::Used, l.feature_id, o.t_ns, l.id, 0.0});
 }
 
 void Estimator::tryTriangulate() {

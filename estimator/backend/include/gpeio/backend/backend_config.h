@@ -66,8 +66,7 @@ struct BackendConfig {
   double obs_corr_time_s = 0.2;
   double chi2_gate = 9.21;
   int max_outliers_per_track = 3;
-  int track_outlier_memory = 0;
-  double chi2_gate_after_outlier = 0;
+  int track_outlier_memory = 1;
   TriangulationConfig triangulation{};  ///< triangulation gates (focal_px: set from calib)
   int min_track_obs = 4;
   int max_landmarks = 80;

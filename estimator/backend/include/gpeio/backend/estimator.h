@@ -66,6 +66,16 @@ struct LandmarkDepthErrors {
   Sum marginalized;  ///< eliminated by a marginalization
 };
 
+/// Diagnosis only (Estimator::setRecordObservations): what the window did with an observation.
+struct ObservationEvent {
+  enum Kind { Used, Gated, TrackDropped };
+  Kind kind = Used;
+  std::int64_t feature_id = 0;
+  Timestamp t_ns = 0;        ///< the observation's (TrackDropped: the landmark's newest one)
+  std::int64_t landmark = 0;  ///< the landmark's key (a feature gets a new one after a drop)
+  double chi2 = 0;            ///< Gated: the error's chi-square over the pixel sigma
+};
+
 /// A reported failure (divergence, no features, IMU gap) and the restart that followed.
 struct FailureEvent {
   Timestamp t_ns = 0;
@@ -103,6 +113,10 @@ class Estimator {
   /// BackendConfig::landmark_truth_init a triangulated landmark starts at its true point.
   void setLandmarkTruth(std::map<std::int64_t, Vec3> p_w_by_feature);
   const LandmarkDepthErrors& landmarkDepthErrors() const { return depth_errors_; }
+  /// Diagnosis only: record every observation that enters the problem, is gated, and every
+  /// track dropped for its gated observations (observationEvents(), in the order they happen).
+  void setRecordObservations(bool on) { record_obs_ = on; }
+  const std::vector<ObservationEvent>& observationEvents() const { return obs_events_; }
   /// Times at which poses are wanted besides the grid (each answered once its interval is solved).
   void requestTimes(const std::vector<Timestamp>& t_ns);
   /// Marks the end of the data: lets the last knots be processed without waiting for more.
@@ -140,6 +154,8 @@ class Estimator {
   static constexpr Timestamp kSeenFeatureMemoryNs = 60 * kSToNs;
   /// Ids remembered by the first-observation drop (none when it is off).
   std::size_t seenFeatureCount() const { return seen_features_.size(); }
+  /// Ids whose gated observations are remembered (BackendConfig::track_outlier_memory).
+  std::size_t gatedFeatureCount() const { return feature_outliers_.size(); }
   /// Whether the next observation of `feature_id` is used although the drop is on.
   bool featureSeen(std::int64_t feature_id) const { return seen_features_.count(feature_id) > 0; }
 
@@ -222,8 +238,15 @@ class Estimator {
   // are its landmarks' (far fewer than kSeenFeaturesPruneSize).
   std::unordered_map<std::int64_t, Timestamp> seen_features_;
   std::size_t seen_prune_at_ = kSeenFeaturesPruneSize;  // the next size that prunes
-  // Gated observations per feature id over all its landmarks (track_outlier_memory on only).
-  std::unordered_map<std::int64_t, int> feature_outliers_;
+  // Gated observations per feature id over all its landmarks and the time of its newest
+  // observation (track_outlier_memory on only); ids silent for kSeenFeatureMemoryNs are
+  // forgotten once more than kSeenFeaturesPruneSize are held.
+  struct FeatureOutliers {
+    int gated = 0;
+    Timestamp last_t_ns = 0;
+  };
+  std::unordered_map<std::int64_t, FeatureOutliers> feature_outliers_;
+  std::size_t outliers_prune_at_ = kSeenFeaturesPruneSize;
   std::int64_t undistort_failures_ = 0;
   std::vector<Timestamp> requested_;
   bool finished_ = false;
@@ -247,6 +270,8 @@ class Estimator {
   std::vector<ceres::ResidualBlockId> prior_ids_;
   std::map<std::int64_t, Vec3> landmark_truth_;  // by feature id (diagnosis)
   LandmarkDepthErrors depth_errors_;
+  bool record_obs_ = false;
+  std::vector<ObservationEvent> obs_events_;
   std::int64_t next_knot_index_ = 0;
 
   std::vector<Estimate> estimates_, requested_out_;
