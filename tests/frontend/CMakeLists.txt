@@ -2,6 +2,7 @@ gpeio_add_test(test_frontend_patch SOURCES test_patch_cost.cpp LIBS gpeio::front
 gpeio_add_test(test_frontend_tracker SOURCES test_tracker.cpp LIBS gpeio::frontend)
 gpeio_add_test(test_frontend_manager SOURCES test_feature_manager.cpp LIBS gpeio::frontend)
 gpeio_add_test(test_frontend_patch_linear SOURCES test_patch_linear.cpp LIBS gpeio::frontend)
+target_include_directories(test_frontend_patch_linear PRIVATE ${PROJECT_SOURCE_DIR}/estimator/frontend/src)
 gpeio_add_test(test_frontend_pipeline SOURCES test_pipeline.cpp LIBS gpeio::frontend)
 if(TARGET gpeio)
   gpeio_add_test(test_frontend_track_cli SOURCES test_track_cli.cpp LABELS "cli;realdata")

@@ -1,13 +1,17 @@
 // Linearised patch model (patch_linear.h): equals the exact cost at its linearisation point,
 // J^T r is the gradient of its cost (numeric check), it approximates the exact cost near that
-// point, and its solver recovers a known warp and flow direction (with re-linearisation).
+// point, and its solver recovers a known warp and flow direction (with re-linearisation); the
+// threshold lag's walks and early stop against the plain one-pass computation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "gpeio/frontend/patch_linear.h"
 #include "gpeio/frontend/synthetic_events.h"
 #include "patch_test_util.h"
+#include "spline_sample.h"
 #include "test_support.h"
 
 namespace gpeio::frontend {
@@ -23,6 +27,81 @@ std::vector<float> randomIncrement(std::uint64_t seed) {
   std::vector<float> dE(kP * kP);
   for (auto& v : dE) v = float(U(rng));
   return dE;
+}
+
+// thresholdLagAlongFlow as one pass: every sampled pixel walked with the full sampler, the
+// numerator summed as it goes.
+double plainThresholdLag(const GradientImage& t, const Eigen::Vector2d& c, int half, double theta,
+                         double phi, double contrast, const PatchRect& valid) {
+  const int P = 2 * half + 1, max_steps = half;
+  const bool full = valid.x1 < 0;
+  const double ct = std::cos(theta), st = std::sin(theta), vx = std::cos(phi), vy = std::sin(phi);
+  double g[2], H[4], num = 0, den = 0;
+  for (int j = 0; j < P; j += 3)
+    for (int i = 0; i < P; i += 3) {
+      if (!full && (i < valid.x0 || i > valid.x1 || j < valid.y0 || j > valid.y1)) continue;
+      const double ux = i - half, uy = j - half;
+      const double wx = c.x() + ct * ux - st * uy, wy = c.y() + st * ux + ct * uy;
+      if (!detail::sampleGrad(t, wx, wy, g, H)) continue;
+      const double av = vx * (H[0] * vx + H[1] * vy) + vy * (H[2] * vx + H[3] * vy);
+      const double a = g[0] * vx + g[1] * vy;
+      den += av * av;
+      const double sgn = a > 0 ? 1.0 : -1.0;
+      double D = 0, a_prev = a;
+      bool dead = true;
+      for (int k = 1; k <= max_steps; ++k) {
+        if (!detail::sampleGrad(t, wx + k * vx, wy + k * vy, g, H)) {
+          dead = false;
+          break;
+        }
+        const double a_next = g[0] * vx + g[1] * vy;
+        D += 0.5 * sgn * (a_prev + a_next);
+        a_prev = a_next;
+        if (D >= contrast) {
+          dead = false;
+          break;
+        }
+        if (D < 0) break;
+      }
+      if (dead) num += a * av;
+    }
+  return den > 1e-12 ? -num / den : 0.0;
+}
+
+TEST(PatchLinear, ThresholdLagEqualsThePlainPassBitForBitAndItsClampedValueWhenItStopsEarly) {
+  const auto g = makeLogGradient(textureFrame(80, 70, 4), 1e-2, 0);
+  PatchRect clipped;
+  clipped.x0 = 3, clipped.y0 = 0, clipped.x1 = kP - 1, clipped.y1 = kP - 5;
+  int within = 0, beyond = 0, stopped = 0;
+  double gs[2], gf[2], H[4];
+  for (int n = 0; n < 40; ++n) {
+    const Eigen::Vector2d c(20.0 + 1.37 * n, 14.0 + 0.91 * n);  // the last ones reach the border
+    const double theta = -0.4 + 0.02 * n, phi = -3.0 + 0.15 * n;
+    // The walk's sampler: sampleGrad's gradient, bit for bit.
+    const bool in_f = detail::sampleGrad(*g, c.x() + 0.37, c.y() - 0.21, gf, H);
+    ASSERT_EQ(detail::sampleGradOnly(*g, c.x() + 0.37, c.y() - 0.21, gs), in_f);
+    EXPECT_EQ(gs[0], gf[0]);
+    EXPECT_EQ(gs[1], gf[1]);
+    for (const double C : {0.1, 0.3, 0.6})
+      for (const PatchRect& rect : {PatchRect(), clipped}) {
+        const double plain = plainThresholdLag(*g, c, kHalf, theta, phi, C, rect);
+        EXPECT_EQ(thresholdLagAlongFlow(*g, c, kHalf, Eigen::Vector2d::Zero(), theta, phi, C, rect),
+                  plain);
+        for (const double m : {0.05, 0.15, 0.3}) {
+          const double fast =
+              thresholdLagAlongFlow(*g, c, kHalf, Eigen::Vector2d::Zero(), theta, phi, C, rect, m);
+          EXPECT_EQ(std::clamp(fast, -m, m), std::clamp(plain, -m, m)) << n << " C " << C << " m " << m;
+          if (std::abs(plain) < m) EXPECT_EQ(fast, plain);  // within the clamp: the same bits
+          within += std::abs(plain) < m;
+          beyond += std::abs(plain) > m;
+          stopped += fast != plain;
+        }
+      }
+  }
+  printf("lags within the clamp %d, beyond %d, stopped early %d\n", within, beyond, stopped);
+  EXPECT_GT(within, 50);  // both sides of the clamp are exercised, and the early stop
+  EXPECT_GT(beyond, 50);
+  EXPECT_GT(stopped, 20);
 }
 
 TEST(PatchLinear, EqualsExactCostAtLinearisationPoint) {

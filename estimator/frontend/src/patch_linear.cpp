@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "patch_lm.h"
 #include "spline_sample.h"
@@ -74,7 +75,7 @@ void buildLinearPatchModel(const GradientImage& t, const Eigen::Vector2d& c_ref,
 
 double thresholdLagAlongFlow(const GradientImage& t, const Eigen::Vector2d& c_ref, int half,
                              const Eigen::Vector2d& d, double theta, double phi, double contrast,
-                             const PatchRect& valid) {
+                             const PatchRect& valid, double max_abs) {
   constexpr double kStep = 1.0;  // px along the flow (trapezoid rule on the B-spline template)
   constexpr int kStride = 3;     // every third patch row and column: the lag is a patch mean
   const int P = 2 * half + 1;
@@ -82,46 +83,82 @@ double thresholdLagAlongFlow(const GradientImage& t, const Eigen::Vector2d& c_re
   const bool full = valid.x1 < 0;
   const double ct = std::cos(theta), st = std::sin(theta);
   const double vx = std::cos(phi), vy = std::sin(phi);
-  double g[2], H[4];
-  auto along = [&](double x, double y, double* av) {
-    if (!detail::sampleGrad(t, x, y, g, H)) return false;
-    if (av) *av = vx * (H[0] * vx + H[1] * vy) + vy * (H[2] * vx + H[3] * vy);
-    return true;
+  // Pass 1: a = grad L . v_hat and a_v at every sampled pixel; each pixel's share of the
+  // numerator, c = a a_v, counts iff the pixel is in the dead band (its walk, pass 2).
+  struct Sample {
+    double wx, wy, a, c;
   };
-  double num = 0, den = 0;
+  std::vector<Sample> px;
+  px.reserve(size_t((P + kStride - 1) / kStride) * ((P + kStride - 1) / kStride));
+  double g[2], H[4];
+  double den = 0;
   for (int j = 0; j < P; j += kStride)
     for (int i = 0; i < P; i += kStride) {
       if (!full && (i < valid.x0 || i > valid.x1 || j < valid.y0 || j > valid.y1)) continue;
       const double ux = i - half, uy = j - half;
       const double wx = c_ref.x() + d.x() + ct * ux - st * uy;
       const double wy = c_ref.y() + d.y() + st * ux + ct * uy;
-      double av;
-      if (!along(wx, wy, &av)) continue;
+      if (!detail::sampleGrad(t, wx, wy, g, H)) continue;
+      const double av = vx * (H[0] * vx + H[1] * vy) + vy * (H[2] * vx + H[3] * vy);
       const double a = g[0] * vx + g[1] * vy;
       den += av * av;
-      // D: the log intensity now minus in the pixel's past, signed so that the change now
-      // is positive; the pixel fires iff D reaches C before it returns to 0 (the past
-      // held this level already: the threshold's dead band is not yet crossed).
-      const double sgn = a > 0 ? 1.0 : -1.0;
-      double D = 0, a_prev = a;
-      bool dead = true;
-      for (int k = 1; k <= max_steps; ++k) {
-        if (!along(wx + k * kStep * vx, wy + k * kStep * vy, nullptr)) {
-          dead = false;  // the past leaves the template: assume it is long past
-          break;
-        }
-        const double a_next = g[0] * vx + g[1] * vy;
-        D += 0.5 * kStep * sgn * (a_prev + a_next);
-        a_prev = a_next;
-        if (D >= contrast) {
-          dead = false;
-          break;
-        }
-        if (D < 0) break;
-      }
-      if (dead) num += a * av;
+      px.push_back({wx, wy, a, a * av});
     }
-  return den > kTiny ? -num / den : 0.0;
+  if (!(den > kTiny)) return 0.0;
+  // D: the log intensity now minus in the pixel's past, signed so that the change now is
+  // positive; the pixel fires iff D reaches C before it returns to 0 (the past held this level
+  // already: the threshold's dead band is not yet crossed).
+  auto inDeadBand = [&](const Sample& s) {
+    const double sgn = s.a > 0 ? 1.0 : -1.0;
+    double D = 0, a_prev = s.a;
+    for (int k = 1; k <= max_steps; ++k) {
+      // The walk needs the gradient only: sampleGradOnly gives sampleGrad's g bit for bit.
+      if (!detail::sampleGradOnly(t, s.wx + k * kStep * vx, s.wy + k * kStep * vy, g))
+        return false;  // the past leaves the template: assume it is long past
+      const double a_next = g[0] * vx + g[1] * vy;
+      D += 0.5 * kStep * sgn * (a_prev + a_next);
+      a_prev = a_next;
+      if (D >= contrast) return false;
+      if (D < 0) break;
+    }
+    return true;
+  };
+  // Pass 2: the walks. A pixel with c = 0 adds nothing (num, a sum of nonzero terms from +0, is
+  // never -0): no walk. With a clamp, the walks go by decreasing |c| and stop once the bounds
+  // of the numerator put the lag beyond the clamp: the clamped value is then known exactly.
+  std::vector<char> dead(px.size(), 0);
+  std::vector<int> order;
+  order.reserve(px.size());
+  for (int k = 0; k < int(px.size()); ++k)
+    if (px[size_t(k)].c != 0) order.push_back(k);
+  if (max_abs > 0) {
+    std::sort(order.begin(), order.end(), [&](int l, int r) {
+      const double al = std::abs(px[size_t(l)].c), ar = std::abs(px[size_t(r)].c);
+      return al != ar ? al > ar : l < r;
+    });
+    double known = 0, pos = 0, neg = 0, mag = 0;  // num in [known + neg, known + pos]
+    for (const int k : order) {
+      const double c = px[size_t(k)].c;
+      (c > 0 ? pos : neg) += c;
+      mag += std::abs(c);
+    }
+    const double margin = 1e-9 * mag;  // >> the rounding of these sums against the plain one
+    for (const int k : order) {
+      const double lag_lo = -(known + pos + margin) / den, lag_hi = -(known + neg - margin) / den;
+      if (lag_lo > max_abs) return lag_lo;
+      if (lag_hi < -max_abs) return lag_hi;
+      const double c = px[size_t(k)].c;
+      (c > 0 ? pos : neg) -= c;
+      dead[size_t(k)] = inDeadBand(px[size_t(k)]);
+      if (dead[size_t(k)]) known += c;
+    }
+  } else {
+    for (const int k : order) dead[size_t(k)] = inDeadBand(px[size_t(k)]);
+  }
+  double num = 0;  // in pixel order, as one pass would sum it
+  for (size_t k = 0; k < px.size(); ++k)
+    if (dead[k]) num += px[k].c;
+  return -num / den;
 }
 
 LinearPatchData accumulateLinearData(const LinearPatchModel& m, const float* dE) {

@@ -299,7 +299,8 @@ bool TrackerWorker::update(int slot, std::uint64_t event_index, Timestamp trigge
     if (std::isnan(lag) || !linear) {
       const double phi_k = -kPi + (k + 0.5) * 2 * kPi / bins;
       lag = thresholdLagAlongFlow(*f.tmpl, f.c_ref, half_, Eigen::Vector2d::Zero(), f.theta, phi_k,
-                                  cfg_.threshold_lag_contrast, linear ? f.lin.valid_rect : PatchRect());
+                                  cfg_.threshold_lag_contrast, linear ? f.lin.valid_rect : PatchRect(),
+                                  cfg_.threshold_lag_max_px);  // exact once clamped, stops early
     }
     double lead = lag;  // past ~0.3 px the predicted lag overshoots (track_set.md section 8)
     if (cfg_.threshold_lag_max_px > 0) lead = std::clamp(lead, -cfg_.threshold_lag_max_px, cfg_.threshold_lag_max_px);

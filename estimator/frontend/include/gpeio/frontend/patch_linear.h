@@ -65,10 +65,13 @@ void buildLinearPatchModel(const GradientImage& tmpl, const Eigen::Vector2d& c_r
 /// v_hat (template frame, px) that fitting the template to that masked pattern gives,
 /// s = -sum (1 - m) a a_v / sum a_v^2, a_v = d a / d v_hat, at W(u) = c_ref + d + R(theta) u
 /// over the pixels of `valid`; negative: the fit trails the scene. 0 if the patch has no
-/// texture along v_hat.
+/// texture along v_hat. With `max_abs` > 0 (the caller clamps the lag to +-max_abs) it stops
+/// walking once the lag is known to lie beyond the clamp and returns a value beyond it on the
+/// same side, so the clamped lag equals the clamped full computation exactly; within the clamp
+/// the value is the full computation's, bit for bit.
 double thresholdLagAlongFlow(const GradientImage& tmpl, const Eigen::Vector2d& c_ref, int half,
                              const Eigen::Vector2d& d, double theta, double phi, double contrast,
-                             const PatchRect& valid = PatchRect());
+                             const PatchRect& valid = PatchRect(), double max_abs = 0);
 
 /// The measurement side: Q = sum dE(u) B(u) (2 x 4) and See = sum dE^2.
 struct LinearPatchData {
