@@ -124,36 +124,44 @@ double thresholdLagAlongFlow(const GradientImage& t, const Eigen::Vector2d& c_re
     return true;
   };
   // Pass 2: the walks. A pixel with c = 0 adds nothing (num, a sum of nonzero terms from +0, is
-  // never -0): no walk. With a clamp, the walks go by decreasing |c| and stop once the bounds
-  // of the numerator put the lag beyond the clamp: the clamped value is then known exactly.
+  // never -0): no walk. With a clamp, the walks go by decreasing |c| (in three tiers, |c| at
+  // least 1/4, 1/32 of the largest, the rest; pixel order within a tier: a counting sort, no
+  // compare-and-branch sort) and stop once the bounds of the numerator put the lag beyond the
+  // clamp: the clamped value is then known exactly. The order only decides how soon they stop.
   std::vector<char> dead(px.size(), 0);
-  std::vector<int> order;
-  order.reserve(px.size());
-  for (int k = 0; k < int(px.size()); ++k)
-    if (px[size_t(k)].c != 0) order.push_back(k);
   if (max_abs > 0) {
-    std::sort(order.begin(), order.end(), [&](int l, int r) {
-      const double al = std::abs(px[size_t(l)].c), ar = std::abs(px[size_t(r)].c);
-      return al != ar ? al > ar : l < r;
-    });
-    double known = 0, pos = 0, neg = 0, mag = 0;  // num in [known + neg, known + pos]
-    for (const int k : order) {
-      const double c = px[size_t(k)].c;
-      (c > 0 ? pos : neg) += c;
-      mag += std::abs(c);
+    double known = 0, pos = 0, neg = 0, mag = 0, c_max = 0;  // num in [known + neg, known + pos]
+    for (const Sample& s : px) {
+      (s.c > 0 ? pos : neg) += s.c;
+      mag += std::abs(s.c);
+      c_max = std::max(c_max, std::abs(s.c));
     }
-    const double margin = 1e-9 * mag;  // >> the rounding of these sums against the plain one
-    for (const int k : order) {
-      const double lag_lo = -(known + pos + margin) / den, lag_hi = -(known + neg - margin) / den;
-      if (lag_lo > max_abs) return lag_lo;
-      if (lag_hi < -max_abs) return lag_hi;
+    std::vector<int> tier(px.size()), order(px.size());
+    int start[4] = {0, 0, 0, 0};  // tiers 0-2 by decreasing |c|, 3: c = 0 (not walked)
+    for (size_t k = 0; k < px.size(); ++k) {
+      const double ac = std::abs(px[k].c);
+      tier[k] = px[k].c == 0 ? 3 : ac >= 0.25 * c_max ? 0 : ac >= c_max / 32 ? 1 : 2;
+      ++start[tier[k]];
+    }
+    const int n_walk = start[0] + start[1] + start[2];
+    for (int r = 3, sum = int(px.size()); r >= 0; --r) start[r] = (sum -= start[r]);
+    for (size_t k = 0; k < px.size(); ++k) order[size_t(start[tier[k]]++)] = int(k);
+    const double lim = max_abs * den, margin = 1e-9 * mag;  // >> the rounding of these sums
+    for (int n = 0; n < n_walk; ++n) {
+      // The lag's bounds against the clamp (times den > 0); the value returned is past it.
+      if (-(known + pos + margin) > lim)
+        return std::max(-(known + pos + margin) / den, std::nextafter(max_abs, HUGE_VAL));
+      if (-(known + neg - margin) < -lim)
+        return std::min(-(known + neg - margin) / den, std::nextafter(-max_abs, -HUGE_VAL));
+      const int k = order[size_t(n)];
       const double c = px[size_t(k)].c;
       (c > 0 ? pos : neg) -= c;
       dead[size_t(k)] = inDeadBand(px[size_t(k)]);
       if (dead[size_t(k)]) known += c;
     }
   } else {
-    for (const int k : order) dead[size_t(k)] = inDeadBand(px[size_t(k)]);
+    for (size_t k = 0; k < px.size(); ++k)
+      if (px[k].c != 0) dead[k] = inDeadBand(px[k]);
   }
   double num = 0;  // in pixel order, as one pass would sum it
   for (size_t k = 0; k < px.size(); ++k)
