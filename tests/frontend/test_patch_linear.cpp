@@ -91,7 +91,9 @@ TEST(PatchLinear, ThresholdLagEqualsThePlainPassBitForBitAndItsClampedValueWhenI
           const double fast =
               thresholdLagAlongFlow(*g, c, kHalf, Eigen::Vector2d::Zero(), theta, phi, C, rect, m);
           EXPECT_EQ(std::clamp(fast, -m, m), std::clamp(plain, -m, m)) << n << " C " << C << " m " << m;
-          if (std::abs(plain) < m) EXPECT_EQ(fast, plain);  // within the clamp: the same bits
+          if (std::abs(plain) < m) {
+            EXPECT_EQ(fast, plain);  // within the clamp: the same bits
+          }
           within += std::abs(plain) < m;
           beyond += std::abs(plain) > m;
           stopped += fast != plain;
