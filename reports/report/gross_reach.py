@@ -23,6 +23,9 @@ import math
 import os
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from track_error_process import read_errors  # noqa: E402  {id: sorted [(t_ns, age_s, u, v, eu, ev)]}
+
 CLASSES = ("<1", "1-2", "2-3", ">3")
 
 
@@ -32,25 +35,6 @@ def fail(msg):
 
 def error_class(e):
     return ">3" if e > 3 else "2-3" if e > 2 else "1-2" if e > 1 else "<1"
-
-
-def read_errors(path):
-    """{feature_id: sorted [(t_ns, u, v, u_gt, v_gt)]}."""
-    tracks = collections.defaultdict(list)
-    with open(path) as f:
-        r = csv.DictReader(f)
-        need = {"feature_id", "t_ns", "u", "v", "u_gt", "v_gt"}
-        if not r.fieldnames or not need <= set(r.fieldnames):
-            fail(f"{path}: needs the columns {sorted(need)} (gpeio eval-tracks --details)")
-        for line, row in enumerate(r, start=2):
-            try:
-                tracks[int(row["feature_id"])].append(
-                    (int(row["t_ns"]), *(float(row[k]) for k in ("u", "v", "u_gt", "v_gt"))))
-            except (TypeError, ValueError):
-                fail(f"{path}:{line}: not a number in {row}")
-    for v in tracks.values():
-        v.sort()
-    return tracks
 
 
 def read_events(path):
@@ -76,18 +60,18 @@ def error_at(tracks, times, fid, t):
         return None
     i = bisect.bisect_left(times[fid], t - 2)
     if i < len(v) and abs(v[i][0] - t) <= 2:
-        return math.hypot(v[i][1] - v[i][3], v[i][2] - v[i][4])
+        return math.hypot(v[i][4], v[i][5])
     return None
 
 
 def kind(track):
     """Start, true motion, tracked motion, final error and cos(final error, true motion)."""
-    a, b = track[0], track[-1]
-    mu, mv = b[3] - a[3], b[4] - a[4]
-    eu, ev = b[1] - b[3], b[2] - b[4]
+    (_, _, ua, va, eua, eva), (_, _, ub, vb, eu, ev) = track[0], track[-1]
+    ua_gt, va_gt = ua - eua, va - eva  # the true pixel
+    mu, mv = (ub - eu) - ua_gt, (vb - ev) - va_gt
     m, e = math.hypot(mu, mv), math.hypot(eu, ev)
     cos = (mu * eu + mv * ev) / (m * e) if m > 0 and e > 0 else float("nan")
-    return a[3], a[4], m, math.hypot(b[1] - a[1], b[2] - a[2]), e, cos
+    return ua_gt, va_gt, m, math.hypot(ub - ua, vb - va), e, cos
 
 
 def main():
@@ -105,6 +89,8 @@ def main():
         log = os.path.join(run, "observations.csv")
         if not os.path.isfile(log):
             fail(f"{log}: missing (gpeio run --observation-log)")
+        if not os.path.isfile(errors):
+            fail(f"{errors}: missing (gpeio eval-tracks --details)")
         tracks = read_errors(errors)
         times = {k: [x[0] for x in v] for k, v in tracks.items()}
         used, gated, drops, keys = set(), set(), collections.Counter(), collections.defaultdict(set)

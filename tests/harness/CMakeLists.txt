@@ -57,7 +57,7 @@ endforeach()
 # The analysis scripts of reports/report parse their arguments and import what they need.
 foreach(script bias_error gauge_decomp gyro_drift mc_consistency table1_compare tilt_nees
     timing_table twist_psd wnoa_interp_error nees_blocks gt_interp_error gauge_share nees_axes
-    variant_score obs_weighting)
+    variant_score obs_weighting gross_reach)
   add_test(NAME reports.help.${script}
            COMMAND ${_py} ${CMAKE_SOURCE_DIR}/reports/report/${script}.py --help)
   set_tests_properties(reports.help.${script} PROPERTIES LABELS "harness;cli")

@@ -23,7 +23,9 @@ foreach(case
     TrackScripts.test_track_lead_measures_a_correction_along_the_motion
     TrackScripts.test_track_lead_names_a_missing_input_and_a_bad_image_size
     TrackScripts.test_obs_weighting_finds_the_independent_weighting_consistent_on_independent_errors
-    TrackScripts.test_obs_weighting_names_a_report_without_its_table)
+    TrackScripts.test_obs_weighting_names_a_report_without_its_table
+    TrackScripts.test_gross_reach_sorts_the_used_observations_by_error_and_names_the_lagging_track
+    TrackScripts.test_gross_reach_names_a_missing_error_file_and_an_observation_it_lacks)
   string(REGEX REPLACE "^([A-Za-z]+)\\.test_" "\\1." _name ${case})
   string(TOLOWER "reports.${_name}" _name)
   add_test(NAME ${_name} COMMAND ${_py} ${_t} ${CMAKE_BINARY_DIR} ${case})

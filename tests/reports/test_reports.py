@@ -346,6 +346,48 @@ class TrackScripts(Base):
         self.assertNotEqual(p.returncode, 0)
         self.assertIn("process.md:5: not a row of 4 correlations", p.stderr)
 
+    def gross_reach(self, errors_rows, log_rows, *args):
+        run_dir = os.path.join(self.tmp, "run")
+        os.makedirs(run_dir, exist_ok=True)
+        with open(os.path.join(run_dir, "observations.csv"), "w") as f:
+            f.write("event,feature_id,t_ns,landmark,chi2\n" + "".join(r + "\n" for r in log_rows))
+        errors = os.path.join(self.tmp, "track_errors.csv")
+        with open(errors, "w") as f:
+            f.write("feature_id,t_ns,age_s,u,v,u_gt,v_gt,depth_m\n" + "".join(r + "\n" for r in errors_rows))
+        return run(["/usr/bin/python3", os.path.join(SRC, "reports", "report", "gross_reach.py"),
+                    *args, f"{run_dir}:{errors}"])
+
+    def test_gross_reach_sorts_the_used_observations_by_error_and_names_the_lagging_track(self):
+        # Track 1 clean (0.5 px); track 2 lags: the truth moves 10 px in u, the tracked point 6 px,
+        # so its error grows to -4 px, against the motion. Its last observation is gated and the
+        # track dropped.
+        errors = ["1,1000,0,10.5,20,10,20,1", "1,2000,1e-06,20.5,20,20,20,1",
+                  "2,1000,0,50,60,50,60,1", "2,2000,1e-06,53.5,60,55,60,1", "2,3000,2e-06,56,60,60,60,1"]
+        log = ["used,1,1000,0,0", "used,1,2000,0,0", "used,2,1000,1,0", "used,2,2000,1,0",
+               "used,2,3000,1,0", "gated,2,3000,1,16", "track_dropped,2,3000,1,0"]
+        p = self.gross_reach(errors, log, "--top", "1")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("| run | 5 | 3 / 1 / 0 / 0 | 0 / 0 / 0 / 1 | 1 (1 drops) |", p.stdout)
+        self.assertIn("| run | 2 | 0 | 1 | 1 | 1 | (50, 60) | 10.0 | 6.0 | 4.0 | -1.00 |", p.stdout)
+
+    def test_gross_reach_names_a_missing_error_file_and_an_observation_it_lacks(self):
+        p = run(["/usr/bin/python3", os.path.join(SRC, "reports", "report", "gross_reach.py"),
+                 f"{self.tmp}:{os.path.join(self.tmp, 'none.csv')}"])
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("observations.csv: missing (gpeio run --observation-log)", p.stderr)
+        os.makedirs(os.path.join(self.tmp, "run"))
+        p = self.gross_reach(["1,1000,0,10,20,10,20,1"], ["used,1,1000,0,0", "used,1,5000,0,0"])
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("1 observations not in", p.stderr)
+        p = self.gross_reach(["1,1000,0,10,20,10,20,1"], ["seen,1,1000,0,0"])
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("observations.csv:2: unknown event 'seen'", p.stderr)
+        open(os.path.join(self.tmp, "run", "observations.csv"), "w").write("event,feature_id,t_ns,landmark\n")
+        p = run(["/usr/bin/python3", os.path.join(SRC, "reports", "report", "gross_reach.py"),
+                 f"{os.path.join(self.tmp, 'run')}:{os.path.join(self.tmp, 'none.csv')}"])
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("none.csv: missing (gpeio eval-tracks --details)", p.stderr)
+
 
 if __name__ == "__main__":
     if len(sys.argv) < 3:
