@@ -73,15 +73,9 @@ TEST(PatchLinear, ThresholdLagEqualsThePlainPassBitForBitAndItsClampedValueWhenI
   PatchRect clipped;
   clipped.x0 = 3, clipped.y0 = 0, clipped.x1 = kP - 1, clipped.y1 = kP - 5;
   int within = 0, beyond = 0, stopped = 0;
-  double gs[2], gf[2], H[4];
   for (int n = 0; n < 40; ++n) {
     const Eigen::Vector2d c(20.0 + 1.37 * n, 14.0 + 0.91 * n);  // the last ones reach the border
     const double theta = -0.4 + 0.02 * n, phi = -3.0 + 0.15 * n;
-    // The walk's sampler: sampleGrad's gradient, bit for bit.
-    const bool in_f = detail::sampleGrad(*g, c.x() + 0.37, c.y() - 0.21, gf, H);
-    ASSERT_EQ(detail::sampleGradOnly(*g, c.x() + 0.37, c.y() - 0.21, gs), in_f);
-    EXPECT_EQ(gs[0], gf[0]);
-    EXPECT_EQ(gs[1], gf[1]);
     for (const double C : {0.1, 0.3, 0.6})
       for (const PatchRect& rect : {PatchRect(), clipped}) {
         const double plain = plainThresholdLag(*g, c, kHalf, theta, phi, C, rect);

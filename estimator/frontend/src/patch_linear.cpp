@@ -112,8 +112,7 @@ double thresholdLagAlongFlow(const GradientImage& t, const Eigen::Vector2d& c_re
     const double sgn = s.a > 0 ? 1.0 : -1.0;
     double D = 0, a_prev = s.a;
     for (int k = 1; k <= max_steps; ++k) {
-      // The walk needs the gradient only: sampleGradOnly gives sampleGrad's g bit for bit.
-      if (!detail::sampleGradOnly(t, s.wx + k * kStep * vx, s.wy + k * kStep * vy, g))
+      if (!detail::sampleGrad(t, s.wx + k * kStep * vx, s.wy + k * kStep * vy, g, H))
         return false;  // the past leaves the template: assume it is long past
       const double a_next = g[0] * vx + g[1] * vy;
       D += 0.5 * kStep * sgn * (a_prev + a_next);

@@ -45,29 +45,4 @@ inline bool sampleGrad(const GradientImage& t, double x, double y, double g[2], 
   return true;
 }
 
-// The gradient part of sampleGrad alone: the same operations in the same order, so g comes out
-// bit for bit as sampleGrad's, at about half its cost (no derivative rows). For the walks that
-// need the gradient only (thresholdLagAlongFlow).
-inline bool sampleGradOnly(const GradientImage& t, double x, double y, double g[2]) {
-  const int ix = int(std::floor(x + 0.5)), iy = int(std::floor(y + 0.5));
-  if (ix < 1 || iy < 1 || ix >= t.width - 1 || iy >= t.height - 1) {
-    g[0] = g[1] = 0;
-    return false;
-  }
-  const double tx = x - ix, ty = y - iy;
-  const double wx[3] = {0.5 * (0.5 - tx) * (0.5 - tx), 0.75 - tx * tx, 0.5 * (0.5 + tx) * (0.5 + tx)};
-  const double wy[3] = {0.5 * (0.5 - ty) * (0.5 - ty), 0.75 - ty * ty, 0.5 * (0.5 + ty) * (0.5 + ty)};
-  double v[2] = {0, 0};
-  for (int j = 0; j < 3; ++j) {
-    const float* p = &t.g[2 * (size_t(iy - 1 + j) * t.width + (ix - 1))];
-    const double r0 = wx[0] * p[0] + wx[1] * p[2] + wx[2] * p[4];
-    const double r1 = wx[0] * p[1] + wx[1] * p[3] + wx[2] * p[5];
-    v[0] += wy[j] * r0;
-    v[1] += wy[j] * r1;
-  }
-  g[0] = v[0];
-  g[1] = v[1];
-  return true;
-}
-
 }  // namespace gpeio::frontend::detail
