@@ -31,6 +31,18 @@ struct NonFiniteResidual : ceres::SizedCostFunction<1, 7> {
 double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
+
+/// The feature ids a map remembers, kept bounded on a long run: once it holds more than
+/// prune_at, the ids silent for memory_ns before now (last_t_ns of the mapped value) are
+/// forgotten and the next pruning waits for twice the ids left (amortised).
+template <class Map, class LastT>
+void forgetSilentIds(Map& ids, Timestamp now_ns, Timestamp memory_ns, std::size_t min_prune,
+                     std::size_t* prune_at, LastT last_t_ns) {
+  if (ids.size() <= *prune_at) return;
+  for (auto it = ids.begin(); it != ids.end();)
+    it = now_ns - last_t_ns(it->second) > memory_ns ? ids.erase(it) : std::next(it);
+  *prune_at = std::max(min_prune, 2 * ids.size());
+}
 }  // namespace
 
 SE3d Knot::pose() const { return se3FromParams(T.data()); }
@@ -114,11 +126,8 @@ void Estimator::addObservation(const FeatureObservation& o, bool undistorted) {
   if (drop_first) {
     const auto [it, fresh] = seen_features_.try_emplace(o.feature_id, o.t_ns);
     it->second = o.t_ns;
-    if (seen_features_.size() > seen_prune_at_) {
-      for (auto s = seen_features_.begin(); s != seen_features_.end();)
-        s = o.t_ns - s->second > kSeenFeatureMemoryNs ? seen_features_.erase(s) : std::next(s);
-      seen_prune_at_ = std::max(kSeenFeaturesPruneSize, 2 * seen_features_.size());  // amortised
-    }
+    forgetSilentIds(seen_features_, o.t_ns, kSeenFeatureMemoryNs, kSeenFeaturesPruneSize,
+                    &seen_prune_at_, [](Timestamp t) { return t; });
     if (fresh) return;
   }
   if (undistorted) {
@@ -441,13 +450,9 @@ int Estimator::rejectOutliers(bool unevaluable_only) {
     }
     if (gatedCount(l) > cfg_.max_outliers_per_track) drop.push_back(id);
   }
-  if (feature_outliers_.size() > outliers_prune_at_) {
-    // Bounded on a long run: the ids silent for kSeenFeatureMemoryNs are forgotten (a
-    // front-end's ids come back only by re-identification within 2 s).
-    for (auto f = feature_outliers_.begin(); f != feature_outliers_.end();)
-      f = last_obs_t_ns_ - f->second.last_t_ns > kSeenFeatureMemoryNs ? feature_outliers_.erase(f) : std::next(f);
-    outliers_prune_at_ = std::max(kSeenFeaturesPruneSize, 2 * feature_outliers_.size());
-  }
+  // Bounded on a long run (a front-end's ids come back only by re-identification within 2 s).
+  forgetSilentIds(feature_outliers_, last_obs_t_ns_, kSeenFeatureMemoryNs, kSeenFeaturesPruneSize,
+                  &outliers_prune_at_, [](const FeatureOutliers& f) { return f.last_t_ns; });
   for (std::int64_t key : drop) {
     const Landmark& l = landmarks_.at(key);
     if (record_obs_)
