@@ -65,6 +65,10 @@ import re
 import sys
 
 
+# The modes that move each observation along its true motion (along_corrections).
+ALONG_MODES = ("exact-along", "debias-along", "detrend-along", "lead-along")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--tracks", required=True, help="track file (gpeio tracks v1)")
@@ -148,7 +152,7 @@ def main():
     if a.time_shift:
         truth = shifted_truth(truth, a.time_shift)
     along = (along_corrections(a.mode, truth, a.errors, a.shift)
-             if a.mode in ("exact-along", "debias-along", "detrend-along", "lead-along") else {})
+             if a.mode in ALONG_MODES else {})
     rng = random.Random(a.seed)
     offsets = collections.defaultdict(lambda: (rng.gauss(0, a.sigma), rng.gauss(0, a.sigma)))
     shifts = {}
@@ -171,7 +175,7 @@ def main():
                     fout.write(line)
                     kept += 1
                 continue
-            if a.mode in ("exact-along", "debias-along", "detrend-along", "lead-along", "jitter", "offset"):
+            if a.mode in ALONG_MODES + ("jitter", "offset"):
                 if a.mode == "jitter":
                     d = (rng.gauss(0, a.sigma), rng.gauss(0, a.sigma))
                 elif a.mode == "offset":
