@@ -20,13 +20,17 @@ Weightings (c the correlation share, T the time, s the variance scale on sigma^2
   c (sum_{j < i} exp(-(t_i - t_j) / T) + 1 / (exp(d / T) - 1)) (the earlier ones as they are,
   the later ones as a track observed every d);
 - full c T: the model's own covariance (1 - c) I + c exp(-|dt| / T), inverted;
-- ar1 T s: an AR(1) chain, covariance s phi^(|dt| / d), phi = exp(-d / T).
+- ar1 T s: an AR(1) chain, covariance s phi^(|dt| / d), phi = exp(-d / T);
+- offset B C T: a per-track offset of variance B estimated with the track (its information
+  exact, inv(K + B 1 1')) on top of the row sum of the rest, K = diag(kappa_i), kappa_i =
+  (1 - B) + C (the row sum's sums above): the back-end's obs_offset_share B, obs_corr_share C,
+  obs_corr_time_s T.
 Printed: per direction the geometric mean of the ratio over scenes x durations, the score
 over the track-long directions (mean |ln ratio| over scenes x durations x mean, slope,
 curvature) and the score over all five, one markdown table.
 
   /usr/bin/python3 reports/report/obs_weighting.py TRACK_ERROR_PROCESS.md \\
-      [--rowsum C,T ...] [--full C,T ...] [--ar1 T,S ...]
+      [--rowsum C,T ...] [--full C,T ...] [--ar1 T,S ...] [--offset B,C,T ...]
 Without a weighting option: rowsum 0.6,0.2; rowsum 0.2,0.2; full 0.6,0.2; full 0.6,0.5;
 ar1 0.2,1; ar1 0.3,1; ar1 0.2,1.17 (sigma 0.26 against 0.24); ar1 0.05,1.
 """
@@ -84,13 +88,22 @@ def true_correlation(lags, rho, dt):
     return (V * np.maximum(w, 0)) @ V.T, True
 
 
+def row_sums(c, T, t):
+    """Per observation the row sum's correlation sum over the others: the earlier ones as they
+    are, the later ones as a track observed every SPACING_S."""
+    later = 1 / math.expm1(SPACING_S / T)
+    earlier = np.array([np.exp(-(t[i] - t[:i]) / T).sum() for i in range(len(t))])
+    return c * (earlier + later)
+
+
 def information(kind, params, t):
     D = np.abs(t[:, None] - t[None, :])
     if kind == "rowsum":
         c, T = params
-        later = 1 / math.expm1(SPACING_S / T)
-        earlier = np.array([np.exp(-(t[i] - t[:i]) / T).sum() for i in range(len(t))])
-        return np.diag(1 / (1 + c * (earlier + later)))
+        return np.diag(1 / (1 + row_sums(c, T, t)))
+    if kind == "offset":
+        b, c, T = params
+        return np.linalg.inv(np.diag(1 - b + row_sums(c, T, t)) + b)
     if kind == "full":
         c, T = params
         return np.linalg.inv((1 - c) * np.eye(len(t)) + c * np.exp(-D / T))
@@ -120,12 +133,19 @@ def ratios(kind, params, lags, table):
     return out
 
 
-def parse_pair(text):
-    try:
-        a, b = (float(x) for x in text.split(","))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected two numbers A,B, got {text!r}")
-    return a, b
+def parse_numbers(count):
+    def parse(text):
+        try:
+            values = tuple(float(x) for x in text.split(","))
+        except ValueError:
+            values = ()
+        if len(values) != count:
+            raise argparse.ArgumentTypeError(f"expected {count} numbers separated by commas, got {text!r}")
+        return values
+    return parse
+
+
+parse_pair = parse_numbers(2)
 
 
 def main():
@@ -134,18 +154,22 @@ def main():
     ap.add_argument("--rowsum", type=parse_pair, action="append", default=[], metavar="C,T")
     ap.add_argument("--full", type=parse_pair, action="append", default=[], metavar="C,T")
     ap.add_argument("--ar1", type=parse_pair, action="append", default=[], metavar="T,S")
+    ap.add_argument("--offset", type=parse_numbers(3), action="append", default=[], metavar="B,C,T")
     a = ap.parse_args()
     runs = [("rowsum", p) for p in a.rowsum] + [("full", p) for p in a.full] + \
-           [("ar1", p) for p in a.ar1]
+           [("ar1", p) for p in a.ar1] + [("offset", p) for p in a.offset]
     if not runs:
         runs = [("rowsum", (0.6, 0.2)), ("rowsum", (0.2, 0.2)), ("full", (0.6, 0.2)),
                 ("full", (0.6, 0.5)), ("ar1", (0.2, 1.0)), ("ar1", (0.3, 1.0)),
                 ("ar1", (0.2, (0.26 / 0.24) ** 2)), ("ar1", (0.05, 1.0))]
-    for kind, (x, y) in runs:
-        if kind == "ar1" and not (x > 0 and y > 0):
-            sys.exit(f"--ar1 {x},{y}: T and S must be positive")
-        if kind != "ar1" and not (0 <= x < 1 and y > 0):
-            sys.exit(f"--{kind} {x},{y}: C must be in [0, 1) and T positive")
+    for kind, p in runs:
+        text = ",".join(f"{v:g}" for v in p)
+        if kind == "ar1" and not (p[0] > 0 and p[1] > 0):
+            sys.exit(f"--ar1 {text}: T and S must be positive")
+        if kind in ("rowsum", "full") and not (0 <= p[0] < 1 and p[1] > 0):
+            sys.exit(f"--{kind} {text}: C must be in [0, 1) and T positive")
+        if kind == "offset" and not (p[0] >= 0 and p[1] >= 0 and p[0] + p[1] < 1 and p[2] > 0):
+            sys.exit(f"--offset {text}: B and C must be non-negative with B + C below 1, T positive")
     lags, table = read_autocorrelation(a.report)
     print(f"Made by `reports/report/obs_weighting.py` at commit `{git_describe()}` from "
           f"`{os.path.basename(a.report)}` (scenes {', '.join(table)}); tracks of "
@@ -154,7 +178,8 @@ def main():
           "| score, track-long directions | score, all five |")
     print("|---|---:|---:|---:|---:|---:|---:|---:|")
     names = {"rowsum": "row sum, c {:g}, T {:g} s", "full": "full covariance, c {:g}, T {:g} s",
-             "ar1": "AR(1), T {:g} s, variance scale {:.3g}"}
+             "ar1": "AR(1), T {:g} s, variance scale {:.3g}",
+             "offset": "track offset {:g} + row sum, c {:g}, T {:g} s"}
     for kind, p in runs:
         r = ratios(kind, p, lags, table)
         long_dirs = np.concatenate([np.array(r[k]) for k in ("mean", "slope", "curvature")])

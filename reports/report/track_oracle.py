@@ -7,6 +7,11 @@ times whose pixels are:
   exact  the truth (the projection of the surface point each track follows);
   iid    the truth plus independent N(0, sigma^2) noise per axis;
   bias   the truth plus one N(0, sigma^2) offset per track and axis;
+  process  the truth plus, per axis, a per-track process of variance sigma^2 (--process B,C,T):
+           a constant offset per track (share B), an exponentially correlated part (share C,
+           time T: C exp(-dt / T) between two observations of one track) and white noise (the
+           rest), independent across tracks: the back-end's error model with a track offset
+           (obs_offset_share B, obs_corr_share C, obs_corr_time_s T) made true;
 or the tracked pixels with only some of them replaced by the truth:
   exact-gross      the observations whose error is above --threshold px;
   exact-young      the observations of a track younger than --age s;
@@ -73,7 +78,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--tracks", required=True, help="track file (gpeio tracks v1)")
     ap.add_argument("--errors", help="its track_errors.csv (gpeio eval-tracks --details); not for reshape")
-    ap.add_argument("--mode", choices=["exact", "iid", "bias", "exact-gross", "exact-young", "exact-unchecked",
+    ap.add_argument("--mode", choices=["exact", "iid", "bias", "process", "exact-gross", "exact-young", "exact-unchecked",
                                        "exact-doomed", "debias", "exact-along", "debias-along", "detrend-along", "lead-along", "jitter",
                                        "offset", "drop-obs", "drop-tracks", "reshape"], required=True)
     ap.add_argument("--age", type=float, help="s, exact-young: replace the observations younger than this")
@@ -87,7 +92,8 @@ def main():
     ap.add_argument("--max-concurrent", type=int, default=0, help="reshape: at most N pieces alive (0: no cap)")
     ap.add_argument("--cap-like", help="reshape: cap at the median concurrency (0.1 s bins) of this track file")
     ap.add_argument("--threshold", type=float, default=3.0, help="px, for the drop modes and exact-gross (3)")
-    ap.add_argument("--sigma", type=float, default=0.26, help="px per axis for iid, bias and jitter (0.26)")
+    ap.add_argument("--sigma", type=float, default=0.26, help="px per axis for iid, bias, process and jitter (0.26)")
+    ap.add_argument("--process", help="B,C,T for --mode process: offset share, correlated share, its time in s")
     ap.add_argument("--shift", type=float, default=0.05,
                     help="px, offset: each track's constant shift; lead-along: the forward shift (0.05)")
     ap.add_argument("--seed", type=int, default=1)
@@ -107,6 +113,7 @@ def main():
         sys.exit(f"--shift {a.shift}: must be >= 0")
     if os.path.exists(a.out):
         sys.exit(f"{a.out} exists")
+    process = parse_process(a)
     if a.mode == "reshape":
         return reshape(a)
     if not a.errors and a.mode not in ("jitter", "offset"):
@@ -210,6 +217,8 @@ def main():
                 d = (0.0, 0.0)
             elif a.mode == "iid":
                 d = (rng.gauss(0, a.sigma), rng.gauss(0, a.sigma))
+            elif a.mode == "process":
+                d = process.sample(fid, t, rng, offsets)
             else:
                 d = offsets[fid]
             u, v = g[0] + d[0], g[1] + d[1]
@@ -221,6 +230,47 @@ def main():
     os.replace(tmp, a.out)
     dropped = a.mode.startswith("drop") or a.drop_selected
     print(f"{a.out}: {replaced} observations {'dropped' if dropped else 'replaced'} ({a.mode}), {kept} kept as tracked, {outside} outside the image dropped")
+
+
+class TrackProcess:
+    """Per track and axis: offset (share b) + exponentially correlated (share c, time T) + white."""
+
+    def __init__(self, sigma, b, c, T):
+        self.sd_offset, self.sd_corr = sigma * math.sqrt(b), sigma * math.sqrt(c)
+        self.sd_white, self.T = sigma * math.sqrt(1 - b - c), T
+        self.corr = {}  # feature id -> (t_ns, (x_u, x_v)) of its latest observation
+
+    def sample(self, fid, t, rng, offsets):
+        o = offsets[fid]  # N(0, sigma^2) per axis, scaled to the offset's share
+        last = self.corr.get(fid)
+        if last is None:
+            x = (rng.gauss(0, self.sd_corr), rng.gauss(0, self.sd_corr))
+        else:
+            phi = math.exp(-(t - last[0]) * 1e-9 / self.T)
+            q = self.sd_corr * math.sqrt(max(0.0, 1 - phi * phi))
+            x = (phi * last[1][0] + rng.gauss(0, q), phi * last[1][1] + rng.gauss(0, q))
+        self.corr[fid] = (t, x)
+        scale = self.sd_offset / self.sigma if self.sigma > 0 else 0.0
+        return tuple(scale * o[k] + x[k] + rng.gauss(0, self.sd_white) for k in range(2))
+
+    @property
+    def sigma(self):
+        return math.sqrt(self.sd_offset ** 2 + self.sd_corr ** 2 + self.sd_white ** 2)
+
+
+def parse_process(a):
+    """--process B,C,T as a TrackProcess (mode process only); exits naming a bad value."""
+    if (a.mode == "process") != (a.process is not None):
+        sys.exit("--process B,C,T goes with --mode process (and only with it)")
+    if a.process is None:
+        return None
+    try:
+        b, c, T = (float(x) for x in a.process.split(","))
+    except ValueError:
+        sys.exit(f"--process {a.process}: expected three numbers B,C,T")
+    if not (b >= 0 and c >= 0 and b + c <= 1 and T > 0):
+        sys.exit(f"--process {a.process}: B and C must be non-negative with B + C at most 1, T positive")
+    return TrackProcess(a.sigma, b, c, T)
 
 
 def select_replaced(a, truth, ages, bad_obs):

@@ -12,6 +12,7 @@
 #include <limits>
 #include <map>
 #include <string>
+#include <random>
 #include <set>
 #include <thread>
 #include <utility>
@@ -597,6 +598,8 @@ TEST(Estimator, RejectsBadInput) {
       {"max_imu_gap_s", [](auto& c) { c.max_imu_gap_s = 0; }},
       {"imu_gap_sigma_accel", [](auto& c) { c.imu_gap_sigma_accel = std::nan(""); }},
       {"imu_gap_sigma_rate", [](auto& c) { c.imu_gap_sigma_rate = -1; }},
+      // the offset and correlated shares leave no white share
+      {"obs_offset_share", [](auto& c) { c.obs_offset_share = 0.5, c.obs_corr_share = 0.5; }},
       {"restart_backoff_window_s", [](auto& c) { c.restart_backoff_window_s = -1; }},
       {"restart_backoff_max_s", [](auto& c) { c.restart_backoff_max_s = 0; }},
       {"init_window_s", [](auto& c) { c.init_window_s = 0.04; }},  // one knot of 0.05 s
@@ -703,6 +706,39 @@ TEST(Estimator, ATrackersFirstObservationIsNotUsed) {
   test::Scenario correlated = sc, correlated_moved = moved;
   correlated.cfg.obs_corr_share = correlated_moved.cfg.obs_corr_share = 0.6;
   EXPECT_TRUE(same(run(correlated, -1), run(correlated_moved, -1))) << "a tracker's seed is dropped by default";
+}
+
+// Each track off its point by one constant (1 px per axis) plus the white 0.5 px: with the track
+// offset (obs_offset_share, the constant's share of the variance) each landmark estimates its
+// track's offset and the trajectory is more accurate than under independent errors of the
+// same variance, which over-trust each track's constant.
+TEST(Estimator, ATrackOffsetAbsorbsEachTracksConstantErrorWithItsLandmark) {
+  auto sc = test::makeScenario(Method::GpImu, 4.0, 0.5, true, 21);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  std::map<std::int64_t, Eigen::Vector2d> offset;
+  for (FeatureObservation& o : sc.obs) {
+    auto it = offset.find(o.feature_id);
+    if (it == offset.end()) it = offset.emplace(o.feature_id, Eigen::Vector2d(n01(rng), n01(rng))).first;
+    o.pixel += it->second;
+  }
+  sc.cfg.pixel_sigma = std::sqrt(0.5 * 0.5 + 1.0);
+  sc.cfg.drop_first_track_obs = 0;
+  sc.cfg.init_mode = backend::InitMode::GroundTruth;
+  const auto run = [&](double share) {
+    test::Scenario c = sc;
+    c.cfg.obs_offset_share = share;
+    backend::Estimator est(c.cfg);
+    const auto e = test::runScenario(c, est, true);
+    EXPECT_TRUE(est.failures().empty());
+    return errorsVsTruth(c, e, false);
+  };
+  const Errors with = run(1.0 / 1.25), without = run(0.0);
+  ASSERT_GT(with.n, 60);
+  ASSERT_EQ(with.n, without.n);
+  std::cout << "position RMS " << with.pos_rms << " m with the track offset, " << without.pos_rms
+            << " m without\n";
+  EXPECT_LT(with.pos_rms, 0.9 * without.pos_rms);
 }
 
 /// The scenario with features 0-9 sliding away from their points from 1 s on (10 px/s along

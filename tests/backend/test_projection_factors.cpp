@@ -287,6 +287,46 @@ TEST(ProjectionFactors, CtFactorWithWhiteningJacobians) {
   EXPECT_TRUE(checker.Probe(p, 1e-6, &res)) << res.error_log;
 }
 
+TEST(ProjectionFactors, TrackOffsetFactorAddsTheOffsetThroughItsWhiteningAndItsJacobiansMatchNumeric) {
+  const CtInterval c;
+  const Eigen::Vector2d xn = measure(c.m, c.T_tau, c.l) + Eigen::Vector2d(0.004, -0.003);
+  Eigen::Matrix2d W, M;
+  W << 1.3, 0.2, -0.1, 0.9;
+  M << 0.8, 0.1, 0.05, 0.7;
+  const CtProjectionFactor plain(c.m, c.interp.coefficients(c.tau), xn, nullptr, W);
+  const TrackOffsetFactor f(new CtProjectionFactor(c.m, c.interp.coefficients(c.tau), xn, nullptr, W), M);
+  ASSERT_EQ(f.parameter_block_sizes(), (std::vector<int32_t>{7, 6, 7, 6, 5}));
+  const std::array<double, 5> x = {c.l.x(), c.l.y(), c.l.z(), 0.7, -1.2};
+  const double* p3[5] = {c.T1.data(), c.w1.data(), c.T2.data(), c.w2.data(), c.l.data()};
+  const double* p5[5] = {c.T1.data(), c.w1.data(), c.T2.data(), c.w2.data(), x.data()};
+  double r3[2], r5[2];
+  ASSERT_TRUE(plain.Evaluate(p3, r3, nullptr));
+  ASSERT_TRUE(f.Evaluate(p5, r5, nullptr));
+  const Eigen::Vector2d expect = Eigen::Vector2d(r3[0], r3[1]) + M * Eigen::Vector2d(0.7, -1.2);
+  EXPECT_NEAR((Eigen::Vector2d(r5[0], r5[1]) - expect).norm(), 0, 1e-12);
+  SE3Manifold se3;
+  std::vector<const ceres::Manifold*> mans = {&se3, nullptr, &se3, nullptr, nullptr};
+  ceres::GradientChecker checker(&f, &mans, ceres::NumericDiffOptions());
+  ceres::GradientChecker::ProbeResults res;
+  EXPECT_TRUE(checker.Probe(p5, 1e-6, &res)) << res.error_log;
+}
+
+TEST(ProjectionFactors, TrackOffsetPriorWeighsTheOffsetByItsShareAndLeavesThePointFree) {
+  const TrackOffsetPrior f(0.25);
+  const std::array<double, 5> x = {1.0, -2.0, 3.0, 0.5, -0.25};
+  const double* p[1] = {x.data()};
+  double r[2], J[10];
+  double* jac[1] = {J};
+  ASSERT_TRUE(f.Evaluate(p, r, jac));
+  EXPECT_DOUBLE_EQ(r[0], 1.0);   // 0.5 / sqrt(0.25)
+  EXPECT_DOUBLE_EQ(r[1], -0.5);
+  for (int c = 0; c < 3; ++c) EXPECT_EQ(J[c], 0) << c;
+  std::vector<const ceres::Manifold*> mans = {nullptr};
+  ceres::GradientChecker checker(&f, &mans, ceres::NumericDiffOptions());
+  ceres::GradientChecker::ProbeResults res;
+  EXPECT_TRUE(checker.Probe(p, 1e-6, &res)) << res.error_log;
+}
+
 TEST(ProjectionFactors, PointBehindCameraIsRejected) {
   const ProjectionModel m = model();
   Eigen::Vector2d r;

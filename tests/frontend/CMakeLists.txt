@@ -36,6 +36,7 @@ foreach(case
     detrend_along_removes_each_tracks_straight_line_in_time_of_its_along_errors
     lead_along_moves_each_observation_forward_along_its_true_motion
     offset_moves_every_observation_of_a_track_by_one_vector_of_the_given_length
+    process_adds_a_per_track_offset_correlated_part_and_white_noise_by_their_shares
     jitter_perturbs_every_observation_and_the_seed_repeats_it
     select_replaces_only_the_observations_meeting_every_condition
     time_shift_moves_each_exact_pixel_to_the_truth_at_the_shifted_time

@@ -139,6 +139,22 @@ class PartialModes(unittest.TestCase):
         d1 = (r[(1, 10_000_000)] - 10.0, self.v[(1, 10_000_000)] - 20.0)
         self.assertNotAlmostEqual(d1[0], shifts[0][0], places=4)  # another track, another direction
 
+    def test_process_adds_a_per_track_offset_correlated_part_and_white_noise_by_their_shares(self):
+        def deviations(*args):
+            r = self.run_mode("--mode", "process", "--sigma", "0.3", "--seed", "4", *args)
+            return [(r[(3, t)] - u, self.v[(3, t)] - 40.0) for t, u in T3_GT]
+        offset = deviations("--process", "1,0,0.05")  # all of the variance one constant per track
+        for du, dv in offset:
+            self.assertAlmostEqual(du, offset[0][0], places=5)
+            self.assertAlmostEqual(dv, offset[0][1], places=5)
+        self.assertGreater(abs(offset[0][0]) + abs(offset[0][1]), 1e-3)
+        slow = deviations("--process", "0,1,1000")  # correlated over 1000 s: nearly constant
+        for du, dv in slow:
+            self.assertAlmostEqual(du, slow[0][0], delta=0.01)
+        white = deviations("--process", "0,0,1")
+        self.assertGreater(max(abs(a[0] - b[0]) for a, b in zip(white, white[1:])), 0.01)
+        self.assertEqual(white, deviations("--process", "0,0,1"))  # the seed repeats it
+
     def test_jitter_perturbs_every_observation_and_the_seed_repeats_it(self):
         a = self.run_mode("--mode", "jitter", "--sigma", "0.02", "--seed", "5")
         b = self.run_mode("--mode", "jitter", "--sigma", "0.02", "--seed", "5")
@@ -185,6 +201,14 @@ class PartialModes(unittest.TestCase):
         self.assertNotEqual(r.returncode, 0)
         self.assertIn("--age", r.stderr)
         self.assertFalse(os.path.exists(os.path.join(d, "x.txt")))
+        for mode, extra, why in (("process", [], "--process B,C,T goes with --mode process"),
+                                 ("process", ["--process", "0.6,0.6,1"], "B + C at most 1"),
+                                 ("iid", ["--process", "0,0,1"], "--process B,C,T goes with --mode process")):
+            r = subprocess.run([sys.executable, ORACLE, "--tracks", os.path.join(d, "tracks.txt"),
+                                "--errors", os.path.join(d, "errors.csv"), "--mode", mode, *extra,
+                                "--out", os.path.join(d, "x.txt")], capture_output=True, text=True)
+            self.assertNotEqual(r.returncode, 0)
+            self.assertIn(why, r.stderr)
 
 
 if __name__ == "__main__":

@@ -335,6 +335,20 @@ class TrackScripts(Base):
         row = next(l for l in p.stdout.splitlines() if l.startswith("| row sum, c 0.6"))
         self.assertAlmostEqual(float(row.split("|")[5]), math.exp(sum(logs) / 4), delta=0.006)
 
+    def test_obs_weighting_finds_the_track_offset_consistent_on_a_constant_plus_white_error(self):
+        # Half of the variance a per-track constant, half white: the offset weighting with that
+        # share is exact in every direction, and with no offset it is the row sum.
+        p = self.obs_weighting(["| sim | 0.50 | 0.50 | 0.50 | 0.50 | 1.0 |"],
+                               "--offset", "0.5,0,0.2", "--offset", "0,0.6,0.2", "--rowsum", "0.6,0.2")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("| track offset 0.5 + row sum, c 0, T 0.2 s | 1.00 | 1.00 | 1.00 | 1.00 | 1.00 | 0.00 | 0.00 |",
+                      p.stdout)
+        rows = {l.split("|")[1].strip(): l.split("|")[2:] for l in p.stdout.splitlines() if l.startswith("| ")}
+        self.assertEqual(rows["track offset 0 + row sum, c 0.6, T 0.2 s"], rows["row sum, c 0.6, T 0.2 s"])
+        bad = self.obs_weighting(["| sim | 0.50 | 0.50 | 0.50 | 0.50 | 1.0 |"], "--offset", "0.6,0.6,1")
+        self.assertNotEqual(bad.returncode, 0)
+        self.assertIn("--offset 0.6,0.6,1: B and C must be non-negative with B + C below 1", bad.stderr)
+
     def test_obs_weighting_names_a_report_without_its_table(self):
         path = os.path.join(self.tmp, "empty.md")
         with open(path, "w") as f:

@@ -65,6 +65,8 @@ void BackendConfig::validate() const {
   positive("triangulation.focal_px", triangulation.focal_px);
   if (!(triangulation.max_depth_m > triangulation.min_depth_m))
     bad("triangulation.max_depth_m", "must be above triangulation.min_depth_m");
+  if (!(obs_offset_share + obs_corr_share < 1))
+    bad("obs_offset_share", "plus obs_corr_share must be below 1 (the rest is the white share)");
   if (initKnots() < 2) bad("init_window_s", "must cover at least 2 knots");
   if (!(init_max_window_s >= init_window_s)) bad("init_max_window_s", "must be >= init_window_s");
   {

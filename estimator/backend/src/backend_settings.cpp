@@ -198,6 +198,9 @@ std::vector<Setting> makeSettings() {
                         (Bounds{0, 1, false, true})));
   t.push_back(GPEIO_NUM("obs_corr_time_s", obs_corr_time_s,
                         "correlation time of the observation errors, s", (Bounds{0, 1000, true, false})));
+  t.push_back(GPEIO_NUM("obs_offset_share", obs_offset_share,
+                        "share of the pixel variance that is one offset per track (estimated with its landmark); 0: none",
+                        (Bounds{0, 1, false, true})));
   t.push_back(GPEIO_NUM("chi2_gate", chi2_gate,
                         "chi-square gate on the 2-D error over the pixel sigma (and pose uncertainty)", kPositive));
   t.push_back(GPEIO_INT("max_outliers_per_track", max_outliers_per_track,

@@ -361,7 +361,7 @@ bool Estimator::solve(ceres::Solver::Summary* summary) {
   ceres::Solver::Options opt = windowSolverOptions(cfg_);
   auto* ordering = new ceres::ParameterBlockOrdering;
   for (auto& [id, l] : landmarks_)
-    if (l.in_problem) ordering->AddElementToGroup(l.p_w.data(), 0);
+    if (l.in_problem) ordering->AddElementToGroup(l.x.data(), 0);
   for (auto& k : knots_) {
     ordering->AddElementToGroup(k->T.data(), 1);
     ordering->AddElementToGroup(k->vel.data(), 1);

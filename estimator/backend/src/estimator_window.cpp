@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "gpeio/backend/estimator.h"
+#include "gpeio/backend/projection_factors.h"
 #include "gpeio/backend/triangulation.h"
 #include "marginalization_policy.h"
 
@@ -51,9 +52,11 @@ void Estimator::attachObservations(const Interval& iv) {
     o.t_ns = fo.t_ns;
     o.xn = fo.normalized;
     if (cfg_.whiten_distortion) o.W = distortionWhitening(cfg_.calib.camera, o.xn, proj_.focal_px);
-    if (cfg_.obs_corr_share > 0) {
+    if (cfg_.obs_corr_share > 0 || cfg_.obs_offset_share > 0) {
+      // The track's offset share is its landmark block's (offsetShare), not the observation's.
       o.noise_scale = correlatedNoiseScale(l.obs, o.t_ns, cfg_.obs_corr_share, cfg_.obs_corr_time_s,
-                                           toSeconds(min_gap));
+                                           toSeconds(min_gap)) -
+                      cfg_.obs_offset_share;
       o.W /= std::sqrt(o.noise_scale);
     }
     o.interval = iv.index;
@@ -65,6 +68,7 @@ void Estimator::attachObservations(const Interval& iv) {
 
 double correlatedNoiseScale(const std::vector<Observation>& earlier, Timestamp t_ns,
                             double share, double time_s, double spacing_s) {
+  if (share <= 0) return 1;
   // Row sum of the error correlation over the landmark's kept observations: the earlier ones
   // as they are, the later ones (not known yet) as a track that keeps being observed every
   // spacing_s, sum_k exp(-k spacing / T) = 1 / (exp(spacing / T) - 1).
@@ -84,10 +88,25 @@ void Estimator::addProjection(Landmark& l, Observation& o) {
   if (!iv || !a || !b) return;
   o.interval_count = static_cast<int>(std::count_if(
       l.obs.begin(), l.obs.end(), [&](const Observation& x) { return x.interval == o.interval; }));
-  o.spec = model_->projectionFactor(*iv, *a, *b, l, o, Vec3(l.p_w[0], l.p_w[1], l.p_w[2]));
+  Eigen::Matrix2d W;
+  o.spec = model_->projectionFactor(*iv, *a, *b, l, o, l.p_w(), &W);
+  if (cfg_.obs_offset_share > 0) {
+    // The offset enters in pixel sigmas: W = U o.W, o.W = W_dist / sqrt(noise_scale), and the
+    // pixel error (W_dist r) and the offset share U / sqrt(noise_scale).
+    const Eigen::Matrix2d M = W * o.W.inverse() / std::sqrt(o.noise_scale);
+    o.spec.cost = new TrackOffsetFactor(o.spec.cost, M);
+  }
   o.spec.loss = huber_.get();
   o.residual = problem_->AddResidualBlock(o.spec.cost, o.spec.loss, o.spec.blocks);
   if (record_obs_) obs_events_.push_back({ObservationEvent::Used, l.feature_id, o.t_ns, l.id, 0.0});
+}
+
+int Estimator::landmarkBlockSize() const { return cfg_.obs_offset_share > 0 ? 5 : 3; }
+
+void Estimator::removeOffsetPrior(Landmark& l) {
+  if (!l.offset_residual) return;
+  problem_->RemoveResidualBlock(l.offset_residual);
+  l.offset_residual = nullptr;
 }
 
 void Estimator::tryTriangulate() {
@@ -114,7 +133,7 @@ void Estimator::tryTriangulate() {
     if (cfg_.landmark_truth_init)
       if (auto truth = landmark_truth_.find(l.feature_id); truth != landmark_truth_.end())
         res->p_w = truth->second;
-    l.p_w = {res->p_w.x(), res->p_w.y(), res->p_w.z()};
+    l.x = {res->p_w.x(), res->p_w.y(), res->p_w.z(), 0.0, 0.0};
     l.triangulated = true;
     addLandmarkToProblem(l);
     ++active;
@@ -122,8 +141,12 @@ void Estimator::tryTriangulate() {
 }
 
 void Estimator::addLandmarkToProblem(Landmark& l) {
-  problem_->AddParameterBlock(l.p_w.data(), 3);
+  problem_->AddParameterBlock(l.x.data(), landmarkBlockSize());
   l.in_problem = true;
+  if (cfg_.obs_offset_share > 0) {
+    l.offset_prior = {new TrackOffsetPrior(cfg_.obs_offset_share), nullptr, {l.x.data()}};
+    l.offset_residual = problem_->AddResidualBlock(l.offset_prior.cost, nullptr, l.offset_prior.blocks);
+  }
   for (Observation& o : l.obs)
     if (!o.outlier && !o.residual) addProjection(l, o);
 }
@@ -140,7 +163,8 @@ void Estimator::removeLandmark(std::int64_t key) {
         problem_->RemoveResidualBlock(o.residual);
         o.residual = nullptr;
       }
-    problem_->RemoveParameterBlock(it->second.p_w.data());
+    removeOffsetPrior(it->second);
+    problem_->RemoveParameterBlock(it->second.x.data());
   }
   landmarks_.erase(it);
 }
@@ -159,10 +183,11 @@ void Estimator::addPriorTo(Marginalizer& m) const {
 
 void Estimator::addLandmarkTo(Marginalizer& m, const Landmark& l, std::set<double*>* remove,
                               std::set<double*>* points) const {
-  double* p = const_cast<double*>(l.p_w.data());
-  m.declareBlock({p, 3, BlockKind::Euclidean});
+  double* p = const_cast<double*>(l.x.data());
+  m.declareBlock({p, landmarkBlockSize(), BlockKind::Euclidean});
   for (const Observation& o : l.obs)
     if (o.residual) m.addResidual(o.spec.cost, o.spec.loss, o.spec.blocks);
+  if (l.offset_residual) m.addResidual(l.offset_prior.cost, nullptr, l.offset_prior.blocks);
   remove->insert(p);
   points->insert(p);
 }
@@ -247,7 +272,10 @@ void Estimator::marginalizeOldest() {
   for (std::int64_t key : plan.dropped) {
     Landmark& l = landmarks_.at(key);
     feature_to_landmark_.erase(l.feature_id);
-    if (l.in_problem) problem_->RemoveParameterBlock(l.p_w.data());
+    if (l.in_problem) {
+      removeOffsetPrior(l);
+      problem_->RemoveParameterBlock(l.x.data());
+    }
     landmarks_.erase(key);
   }
   for (int i = 0; i < n; ++i) {
@@ -267,7 +295,7 @@ std::optional<double> Estimator::relativeDepthError(const Landmark& l) const {
     const Vec3 c = T_w_c->translation();
     const double d_true = (truth->second - c).norm();
     if (!(d_true > 0)) return std::nullopt;
-    return ((Vec3(l.p_w[0], l.p_w[1], l.p_w[2]) - c).norm() - d_true) / d_true;
+    return ((l.p_w() - c).norm() - d_true) / d_true;
   }
   return std::nullopt;
 }

@@ -98,15 +98,17 @@ class CtImuModel final : public FusionModel {
     return out;
   }
   FactorSpec projectionFactor(const Interval& iv, Knot& a, Knot& b, Landmark& l,
-                              const Observation& o, const Vec3& p_w) const override {
+                              const Observation& o, const Vec3& p_w,
+                              Eigen::Matrix2d* whitening) const override {
     const auto& d = static_cast<const CtData&>(*iv.data);
     const WnoaInterpolator interp(iv.t0_ns, iv.t1_ns);
     Eigen::Matrix2d W = o.W;
     if (cfg_.ct_imu.interp_uncertainty > 0) W = interpolationWhitening(iv, a, b, d, o, p_w);
+    if (whitening) *whitening = W;
     return {new CtProjectionFactor(proj_, interp.coefficients(o.t_ns), o.xn,
                                    cfg_.ct_imu.segment_cache ? d.segments : nullptr, W),
             nullptr,
-            {a.T.data(), a.vel.data(), b.T.data(), b.vel.data(), l.p_w.data()}};
+            {a.T.data(), a.vel.data(), b.T.data(), b.vel.data(), l.x.data()}};
   }
   SE3d poseAt(const Interval& iv, const Knot& a, const Knot& b, Timestamp t) const override {
     const WnoaInterpolator interp(iv.t0_ns, iv.t1_ns);
@@ -178,7 +180,8 @@ class GpImuModel final : public FusionModel {
              {a.T.data(), a.vel.data(), a.bias.data(), b.T.data(), b.vel.data(), b.bias.data()}}};
   }
   FactorSpec projectionFactor(const Interval& iv, Knot& a, Knot&, Landmark& l,
-                              const Observation& o, const Vec3& p_w) const override {
+                              const Observation& o, const Vec3& p_w,
+                              Eigen::Matrix2d* whitening) const override {
     const auto& d = static_cast<const GpData&>(*iv.data);
     GpQueryOptions qo;
     qo.covariance = cfg_.gp_imu.preint_pose_uncertainty;
@@ -191,15 +194,16 @@ class GpImuModel final : public FusionModel {
       const SE3d T_t = preintPose(q, cfg_.inertial.gravity_w, a.pose(), worldVelocity(a), bias);
       W = observationWhitening(proj_, T_t, p_w, o.xn, o.W, preintPoseCovariance(q));
     }
+    if (whitening) *whitening = W;
     const Vec3& g = cfg_.inertial.gravity_w;
     const bool bias_block =
         cfg_.gp_imu.visual_bias_jacobian ||
         toSeconds(o.t_ns - start_ns_) < cfg_.gp_imu.visual_bias_jacobian_start_s;
     if (bias_block)
       return {new PreintProjectionFactor(proj_, q, g, o.xn, W), nullptr,
-              {a.T.data(), a.vel.data(), a.bias.data(), l.p_w.data()}};
+              {a.T.data(), a.vel.data(), a.bias.data(), l.x.data()}};
     return {new PreintProjectionFactorFixedBias(proj_, q, g, o.xn, a.bias.data(), W), nullptr,
-            {a.T.data(), a.vel.data(), l.p_w.data()}};
+            {a.T.data(), a.vel.data(), l.x.data()}};
   }
   SE3d poseAt(const Interval& iv, const Knot& a, const Knot& b, Timestamp t) const override {
     if (t == iv.t1_ns) return b.pose();

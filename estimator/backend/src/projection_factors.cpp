@@ -203,4 +203,45 @@ bool PreintProjectionFactorFixedBias::Evaluate(double const* const* p, double* r
   return inner_.Evaluate(params, residuals, jac);
 }
 
+TrackOffsetFactor::TrackOffsetFactor(ceres::CostFunction* inner, const Eigen::Matrix2d& M)
+    : inner_(inner), M_(M) {
+  set_num_residuals(2);
+  std::vector<int32_t> sizes = inner_->parameter_block_sizes();
+  sizes.back() = 5;
+  *mutable_parameter_block_sizes() = sizes;
+}
+
+bool TrackOffsetFactor::Evaluate(double const* const* p, double* residuals,
+                                 double** jacobians) const {
+  const int last = static_cast<int>(parameter_block_sizes().size()) - 1;
+  double J_l[6];
+  double* inner_jac[8];
+  if (jacobians) {
+    for (int i = 0; i < last; ++i) inner_jac[i] = jacobians[i];
+    inner_jac[last] = jacobians[last] ? J_l : nullptr;
+  }
+  if (!inner_->Evaluate(p, residuals, jacobians ? inner_jac : nullptr)) return false;
+  const Eigen::Map<const Eigen::Vector2d> beta(p[last] + 3);
+  Eigen::Map<Eigen::Vector2d>(residuals) += M_ * beta;
+  if (jacobians && jacobians[last]) {
+    Eigen::Map<Eigen::Matrix<double, 2, 5, Eigen::RowMajor>> J(jacobians[last]);
+    J.leftCols<3>() = Eigen::Map<const RowMat23>(J_l);
+    J.rightCols<2>() = M_;
+  }
+  return true;
+}
+
+bool TrackOffsetPrior::Evaluate(double const* const* p, double* residuals,
+                                double** jacobians) const {
+  residuals[0] = inv_sd_ * p[0][3];
+  residuals[1] = inv_sd_ * p[0][4];
+  if (jacobians && jacobians[0]) {
+    Eigen::Map<Eigen::Matrix<double, 2, 5, Eigen::RowMajor>> J(jacobians[0]);
+    J.setZero();
+    J(0, 3) = J(1, 4) = inv_sd_;
+  }
+  return true;
+}
+
 }  // namespace gpeio::backend
+

@@ -64,6 +64,7 @@ struct BackendConfig {
   int drop_first_track_obs = -1;
   double obs_corr_share = 0;
   double obs_corr_time_s = 0.2;
+  double obs_offset_share = 0;
   double chi2_gate = 9.21;
   int max_outliers_per_track = 3;
   int track_outlier_memory = 1;

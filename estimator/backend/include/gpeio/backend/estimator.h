@@ -85,7 +85,8 @@ struct FailureEvent {
 /// kappa of an observation at t_ns whose landmark has the (time-ordered) earlier kept
 /// observations `earlier` and will be observed every spacing_s: its pixel variance over
 /// pixel_sigma^2 for errors that correlate by share exp(-dt / time_s)
-/// (BackendConfig::obs_corr_share; estimator/backend/README.md, "Observation model").
+/// (BackendConfig::obs_corr_share; estimator/backend/README.md, "Observation model"); 1 when
+/// share is 0. The estimator subtracts the track offset's share (obs_offset_share).
 double correlatedNoiseScale(const std::vector<Observation>& earlier, Timestamp t_ns,
                             double share, double time_s, double spacing_s);
 
@@ -204,6 +205,9 @@ class Estimator {
   void addObservation(const FeatureObservation& o, bool undistorted);
   void addLandmarkToProblem(Landmark& l);
   void removeLandmark(std::int64_t key);
+  /// 5 with a track offset (obs_offset_share > 0): [p_w; offset], else 3.
+  int landmarkBlockSize() const;
+  void removeOffsetPrior(Landmark& l);
   void declareKnot(Marginalizer& m, Knot& k) const;
   NavState knotState(const Knot& k) const;  ///< pose, world velocity and biases of a knot
   DenseFactorization denseFactorization() const {

@@ -37,10 +37,13 @@ class FusionModel {
   virtual void predict(const Interval& iv, const Knot& a, Knot& b) const = 0;
   /// Motion factors between a and b.
   virtual std::vector<FactorSpec> motionFactors(const Interval& iv, Knot& a, Knot& b) const = 0;
-  /// Projection factor of one observation at t in [a.t, b.t] of landmark l (block l.p_w),
-  /// whose current world point is p_w.
+  /// Projection factor of one observation at t in [a.t, b.t] of landmark l (block l.x, of
+  /// which it reads p_w), whose current world point is p_w. `whitening` (if given) receives the
+  /// 2x2 whitening the factor applies to the projection residual (o.W and the pose's
+  /// uncertainty).
   virtual FactorSpec projectionFactor(const Interval& iv, Knot& a, Knot& b, Landmark& l,
-                                      const Observation& o, const Vec3& p_w) const = 0;
+                                      const Observation& o, const Vec3& p_w,
+                                      Eigen::Matrix2d* whitening = nullptr) const = 0;
   /// Body pose at t in [a.t, b.t] with the current estimates.
   virtual SE3d poseAt(const Interval& iv, const Knot& a, const Knot& b, Timestamp t) const = 0;
 

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -149,6 +150,36 @@ class PreintProjectionFactorFixedBias final : public ceres::SizedCostFunction<2,
  private:
   PreintProjectionFactor inner_;
   const double* bias_;
+};
+
+/// A projection factor whose track carries a pixel offset beta over its life in the window
+/// (BackendConfig::obs_offset_share): residual W r + M beta, with W r the inner factor's
+/// residual and M the whitening the inner factor applies on top of the observation's pixel
+/// scale (its row-sum share and pose uncertainty), so beta is in pixel sigmas of the distorted
+/// image, where the tracker errs. The inner factor's last block is the landmark (3); here it
+/// is the landmark block [p_w (3); beta (2)], of which the inner factor reads the first 3.
+class TrackOffsetFactor final : public ceres::CostFunction {
+ public:
+  /// Takes ownership of `inner`.
+  TrackOffsetFactor(ceres::CostFunction* inner, const Eigen::Matrix2d& M);
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+ private:
+  std::unique_ptr<ceres::CostFunction> inner_;
+  Eigen::Matrix2d M_;
+};
+
+/// The prior of a track's offset: beta / sqrt(share), beta ~ N(0, share I) in pixel sigmas, on
+/// the landmark block [p_w (3); beta (2)].
+class TrackOffsetPrior final : public ceres::SizedCostFunction<2, 5> {
+ public:
+  explicit TrackOffsetPrior(double share) : inv_sd_(1 / std::sqrt(share)) {}
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override;
+
+ private:
+  double inv_sd_;
 };
 
 }  // namespace gpeio::backend

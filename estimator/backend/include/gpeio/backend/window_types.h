@@ -110,7 +110,12 @@ struct Observation {
 struct Landmark {
   std::int64_t id = 0;          ///< internal key (a feature gets a new key after marginalization)
   std::int64_t feature_id = 0;  ///< the front-end's feature id
-  std::array<double, 3> p_w{};
+  /// Its parameter block: p_w (3), then, with BackendConfig::obs_offset_share > 0, the track's
+  /// pixel offset over its life in the window (2, in pixel sigmas of the distorted image).
+  std::array<double, 5> x{};
+  FactorSpec offset_prior;                         ///< the offset's prior (with the offset)
+  ceres::ResidualBlockId offset_residual = nullptr;  ///< null unless it is in the problem
+  Vec3 p_w() const { return Vec3(x[0], x[1], x[2]); }
   bool triangulated = false;
   bool in_problem = false;
   int outliers = 0;
