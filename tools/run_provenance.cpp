@@ -153,7 +153,7 @@ json trackerJson(const frontend::TrackerConfig& c) {
   j["linear_options"] = {{"max_iterations", l.max_iterations}, {"trust_radius_px", l.trust_radius_px},
                          {"max_relinearizations", l.max_relinearizations}};
   GPEIO_FIELD(relinearize_theta) GPEIO_FIELD(threshold_lag_contrast)
-  GPEIO_FIELD(threshold_lag_phi_step) GPEIO_FIELD(threshold_lag_max_px)
+  GPEIO_FIELD(threshold_lag_max_px)
   j["detector"] = detectorJson(c.detector);
   j["verify"] = verifyJson(c.verify);
   return j;

@@ -211,6 +211,48 @@ TEST(EventTracker, ClampsTheLeadToTheThresholdLagMaximum) {
   EXPECT_GT(full - none, 0.3) << "none " << none << " full " << full;
 }
 
+// The lag lead is computed once per cached linear model (at the flow angle of the model's first
+// emitted update) and each update is led by it along its own flow angle: on a translation (theta
+// stays near 0, so a feature's model is rarely rebuilt) the lead (led minus unled position; the
+// solves are the same) points along the update's flow angle and keeps its length bit for bit
+// from one update of a feature to the next, but for the few rebuilds.
+TEST(EventTracker, LeadsByOneLagPerCachedModelAlongEachUpdatesFlowAngle) {
+  Scenario s = baseScenario();
+  s.motion.velocity_px_s = Eigen::Vector2d(40, 25);
+  s.duration_ns = 200'000'000;
+  TrackerConfig off = baseConfig();
+  TrackerConfig on = off;
+  on.threshold_lag_contrast = s.gen.contrast;
+  on.threshold_lag_max_px = 0;
+  const auto r0 = runScenario(s, off);
+  const auto r1 = runScenario(s, on);
+  ASSERT_EQ(r1.updates.size(), r0.updates.size());
+  ASSERT_GT(r0.updates.size(), 1000u);
+  std::map<std::int64_t, double> prev;  // per feature: |lead| of its last update
+  int led = 0, pairs = 0, same = 0;
+  for (size_t i = 0; i < r0.updates.size(); ++i) {
+    const TrackUpdate &u0 = r0.updates[i], &u1 = r1.updates[i];
+    ASSERT_EQ(u1.feature_id, u0.feature_id) << i;
+    ASSERT_EQ(u1.t_ns, u0.t_ns) << i;
+    const Eigen::Vector2d lead = u1.pixel - u0.pixel;
+    const double len = lead.norm();
+    if (len > 1e-6) {  // along +-(cos phi, sin phi): theta ~ 0 here
+      ++led;
+      const Eigen::Vector2d v(std::cos(double(u1.flow_angle)), std::sin(double(u1.flow_angle)));
+      EXPECT_GT(std::abs(lead.dot(v)) / len, 0.99) << i;
+    }
+    auto it = prev.find(u0.feature_id);
+    if (it != prev.end()) {
+      ++pairs;
+      if (std::abs(len - it->second) < 1e-9) ++same;  // the rounding of the pixel difference
+    }
+    prev[u0.feature_id] = len;
+  }
+  EXPECT_GT(led, int(r0.updates.size() / 2));
+  EXPECT_GT(same, int(0.9 * pairs)) << same << " of " << pairs;
+  EXPECT_LT(same, pairs);  // some models are rebuilt, and their lag is computed anew
+}
+
 TEST(EventTracker, RejectsAnInvalidThresholdLagSettingByName) {
   TrackerConfig cfg;
   cfg.threshold_lag_contrast = -0.2;
@@ -224,9 +266,6 @@ TEST(EventTracker, RejectsAnInvalidThresholdLagSettingByName) {
   cfg.threshold_lag_contrast = std::nan("");
   EXPECT_THROW(EventTracker(64, 48, cfg), std::invalid_argument);
   cfg.threshold_lag_contrast = 0.3;
-  cfg.threshold_lag_phi_step = 0;
-  EXPECT_THROW(EventTracker(64, 48, cfg), std::invalid_argument);
-  cfg.threshold_lag_phi_step = 0.2;
   cfg.threshold_lag_max_px = -0.1;
   EXPECT_THROW(EventTracker(64, 48, cfg), std::invalid_argument);
 }

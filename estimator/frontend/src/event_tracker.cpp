@@ -380,12 +380,9 @@ EventTracker::EventTracker(int width, int height, const TrackerConfig& cfg)
   if (!(cfg.border_margin_px >= 0) || !std::isfinite(cfg.border_margin_px))
     throw std::invalid_argument("EventTracker: border_margin_px must be finite and >= 0, got " +
                                 std::to_string(cfg.border_margin_px));
-  if (!(cfg.threshold_lag_contrast >= 0 && cfg.threshold_lag_contrast <= 10) ||
-      !(cfg.threshold_lag_phi_step >= 1e-3 && cfg.threshold_lag_phi_step <= 7))
-    throw std::invalid_argument("EventTracker: threshold_lag_contrast must be in [0, 10] and "
-                                "threshold_lag_phi_step in [0.001, 7] rad, got " +
-                                std::to_string(cfg.threshold_lag_contrast) + " and " +
-                                std::to_string(cfg.threshold_lag_phi_step));
+  if (!(cfg.threshold_lag_contrast >= 0 && cfg.threshold_lag_contrast <= 10))
+    throw std::invalid_argument("EventTracker: threshold_lag_contrast must be in [0, 10], got " +
+                                std::to_string(cfg.threshold_lag_contrast));
   if (!(cfg.threshold_lag_max_px >= 0) || !std::isfinite(cfg.threshold_lag_max_px))
     throw std::invalid_argument("EventTracker: threshold_lag_max_px must be finite and >= 0, got " +
                                 std::to_string(cfg.threshold_lag_max_px));

@@ -57,7 +57,6 @@ std::vector<FrontendSetting> frontendSettings() {
   GPEIO_T(linear_options.max_relinearizations, "", "linearised solver: re-linearisations per solve at most");
   GPEIO_T(relinearize_theta, "rad", "rebuild the cached linear model when theta drifts by more");
   GPEIO_T(threshold_lag_contrast, "", "C the emitted positions are led for along the flow (README section 2; 0: off; gpeio track / run: contrast_hint unless --no-lag-lead)");
-  GPEIO_T(threshold_lag_phi_step, "rad", "the threshold lag is computed per flow-angle bin this wide (once per cached model)");
   GPEIO_T(threshold_lag_max_px, "px", "the lag lead is clamped to this (0: not clamped; the predicted lag overshoots past ~0.3 px)");
   GPEIO_T(detector.use_harris, "", "Harris response (false: Shi-Tomasi minimum eigenvalue)");
   GPEIO_T(detector.harris_k, "", "Harris k (rpg_eklt)");

@@ -202,7 +202,7 @@ bool TrackerWorker::update(int slot, std::uint64_t event_index, Timestamp trigge
     if (!lm.valid || lm.d0.x() != 0 || lm.d0.y() != 0 || lm.valid_rect != rect ||
         std::abs(wrapAngle(f.theta - lm.theta0)) > cfg_.relinearize_theta) {
       buildLinearPatchModel(*f.tmpl, f.c_ref, half_, Eigen::Vector2d::Zero(), f.theta, &lm, rect);
-      std::fill(f.lag_by_phi.begin(), f.lag_by_phi.end(), std::nan(""));  // lags are the model's
+      f.lag = std::nan("");  // the lag is the model's
       ++evaluations;
     }
     q[2] = lm.theta0 + wrapAngle(f.theta - lm.theta0);
@@ -290,19 +290,14 @@ bool TrackerWorker::update(int slot, std::uint64_t event_index, Timestamp trigge
   if (cfg_.threshold_lag_contrast > 0) {
     // The event pattern trails the scene by the threshold's dead band (README section 2): emit
     // the position the pattern was fitted for, ahead along the flow by the model's own lag.
-    // It takes a pass over the patch with a walk per pixel, so it is computed once per model
-    // and flow-angle bin (the bin's centre angle), not on every update.
-    const int bins = std::max(1, int(std::ceil(2 * kPi / cfg_.threshold_lag_phi_step)));
-    const int k = std::clamp(int(std::floor((f.phi + kPi) / (2 * kPi) * bins)), 0, bins - 1);
-    if (f.lag_by_phi.size() != size_t(bins)) f.lag_by_phi.assign(size_t(bins), std::nan(""));
-    double& lag = f.lag_by_phi[size_t(k)];
-    if (std::isnan(lag) || !linear) {
-      const double phi_k = -kPi + (k + 0.5) * 2 * kPi / bins;
-      lag = thresholdLagAlongFlow(*f.tmpl, f.c_ref, half_, Eigen::Vector2d::Zero(), f.theta, phi_k,
-                                  cfg_.threshold_lag_contrast, linear ? f.lin.valid_rect : PatchRect(),
-                                  cfg_.threshold_lag_max_px);  // exact once clamped, stops early
-    }
-    double lead = lag;  // past ~0.3 px the predicted lag overshoots (track_set.md section 8)
+    // It takes a pass over the patch with a walk per pixel, so it is computed once per cached
+    // model, at the flow angle of the model's first emitted update, and led along the flow
+    // angle of each update (the exact solvers, with no cached model, compute it every update).
+    if (std::isnan(f.lag) || !linear)
+      f.lag = thresholdLagAlongFlow(*f.tmpl, f.c_ref, half_, Eigen::Vector2d::Zero(), f.theta, f.phi,
+                                    cfg_.threshold_lag_contrast, linear ? f.lin.valid_rect : PatchRect(),
+                                    cfg_.threshold_lag_max_px);  // exact once clamped, stops early
+    double lead = f.lag;  // past ~0.3 px the predicted lag overshoots (track_set.md section 8)
     if (cfg_.threshold_lag_max_px > 0) lead = std::clamp(lead, -cfg_.threshold_lag_max_px, cfg_.threshold_lag_max_px);
     const double ca = std::cos(f.phi), sa = std::sin(f.phi);  // flow, template -> image frame
     u.pixel += lead * Eigen::Vector2d(ct * ca + st * sa, -st * ca + ct * sa);

@@ -53,8 +53,9 @@ struct TrackedFeature {
   float quality = 1;
   int cell_x0 = 0, cell_y0 = 0, cell_x1 = -1, cell_y1 = -1;  ///< registered grid range
   LinearPatchModel lin;  ///< cached template model (PatchSolver::Linearized)
-  /// thresholdLagAlongFlow of lin per flow-angle bin (NaN: not computed; cleared on rebuild)
-  std::vector<double> lag_by_phi;
+  /// thresholdLagAlongFlow of lin at the flow angle of its first emitted update (NaN: not
+  /// computed yet; cleared when lin is rebuilt)
+  double lag = std::nan("");
 
   const BufferedEvent& newest(size_t i) const {  ///< i = 0 newest
     const size_t cap = ring.size();

@@ -172,7 +172,6 @@ struct TrackerConfig {
   /// contrast_hint, the struct does not know the sensor: gpeio track and gpeio run set it to
   /// their contrast_hint (0.3, the simulated scenes' C) unless --no-lag-lead.
   double threshold_lag_contrast = 0;
-  double threshold_lag_phi_step = 0.2;  ///< rad; the lag is computed per flow-angle bin this wide
   /// px; |lead| clamped to this (0 = not clamped). Past ~0.3 px the predicted lag overshoots;
   /// 0.15 px measured best of 0.05 / 0.15 / 0.3 (reports/frontend/track_set.md, section 13)
   double threshold_lag_max_px = 0.15;
