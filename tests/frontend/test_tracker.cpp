@@ -115,6 +115,130 @@ TEST(EventTracker, StampsTheFirstObservationOfAnAcceleratingFeatureWhereItsPosit
   EXPECT_LT(std::abs(first_mean - later_mean), 0.15) << "first " << first_mean << " later " << later_mean;
 }
 
+// Along-motion error of the first two observations and of observations 6-20 of the tracks born
+// on the first frame, on a texture at rest for 0.7 s that then accelerates to 10 px/s along
+// (1, 0.3), the pixels' references below their log intensity by U(0, ref_phase) x C at the start.
+struct LaunchErrors {
+  double first = 0, later = 0;
+  int n_first = 0, n_later = 0;
+};
+LaunchErrors launchAlongErrors(double ref_phase, bool skip_first_pixel_event) {
+  Scenario s = baseScenario();
+  s.gen.contrast = 0.3;
+  s.gen.initial_ref_phase = ref_phase;
+  s.duration_ns = 1'300'000'000;
+  SyntheticTexture tex(s.texture);
+  const Eigen::Vector2d dir = Eigen::Vector2d(1, 0.3).normalized();
+  const double t_start = 0.7, accel = 30, speed = 10, t_ramp = speed / accel;
+  auto shift = [&](Timestamp t_ns) {
+    const double t = std::max(0.0, 1e-9 * double(t_ns) - t_start);
+    return (t < t_ramp ? 0.5 * accel * t * t : 0.5 * accel * t_ramp * t_ramp + speed * (t - t_ramp)) * dir;
+  };
+  const IntensityFn fn = [&](double x, double y, Timestamp t_ns) {
+    // A flash of the corner pixel, outside every patch: the event stream starts at t = 0 (as a
+    // sensor's leak events make it start), so the pixels are silent for 0.7 s at the launch.
+    if (x < 0.5 && y < 0.5 && t_ns < 2'000'000) return 1.0f;
+    const Eigen::Vector2d X = Eigen::Vector2d(x, y) - shift(t_ns);
+    return tex.sample(X.x(), X.y());
+  };
+  TrackerConfig cfg = baseConfig();
+  cfg.contrast_hint = s.gen.contrast;
+  cfg.first_event_skip = skip_first_pixel_event;
+  const auto r = runScenario(s, cfg, fn);
+  std::map<std::int64_t, int> seen;
+  LaunchErrors e;
+  for (const auto& u : r.updates) {
+    const FeatureState& b = r.births.at(u.feature_id);
+    if (b.birth_t_ns != 0) continue;
+    const Eigen::Vector2d err = u.pixel - (b.birth_pixel + shift(u.t_ns));
+    if (err.norm() > 3) continue;  // a track on another point
+    const int k = seen[u.feature_id]++;
+    if (k < 2) e.first += err.dot(dir), ++e.n_first;
+    else if (k >= 5 && k < 20) e.later += err.dot(dir), ++e.n_later;
+  }
+  e.first /= std::max(1, e.n_first);
+  e.later /= std::max(1, e.n_later);
+  return e;
+}
+
+// A launch from rest (after 0.7 s still): the first observations of the tracks born before it
+// lead their later ones along the motion, for two reasons. No pixel has yet seen an extremum of
+// the texture pass, so the threshold's dead band that makes the later ones trail (README section
+// 2) is not there yet; and where the references start below the log intensity by an unknown part
+// of C (a sensor's start-up state and its leak; the simulator's randomize_leak_phase), a
+// brightening pixel fires after less than C and a darkening one after more, which leads the
+// pattern further. Skipping a pixel's first event after the rest (first_event_skip, the default)
+// takes the second part away.
+TEST(EventTracker, LeadsItsLaterObservationsAtALaunchFromRestMoreWhenTheReferencesStartBelowTheIntensity) {
+  const LaunchErrors at = launchAlongErrors(0, false), below = launchAlongErrors(1, false);
+  const LaunchErrors skip = launchAlongErrors(1, true);
+  std::printf("along-motion error, px (first two observations, observations 6-20): references at the "
+              "intensity %+.3f, %+.3f; below it %+.3f, %+.3f; below it, first pixel events skipped "
+              "%+.3f, %+.3f\n", at.first, at.later, below.first, below.later, skip.first, skip.later);
+  for (const LaunchErrors* e : {&at, &below, &skip}) {
+    ASSERT_GT(e->n_first, 60);
+    ASSERT_GT(e->n_later, 150);
+  }
+  EXPECT_GT(at.first - at.later, 0.1);                              // no dead band yet ...
+  EXPECT_GT(below.first - below.later, at.first - at.later + 0.1);  // ... and the start-up references
+  EXPECT_LT(std::abs(skip.first - skip.later), 0.1);
+}
+
+// Three events at each pixel of a bright square's left edge at t0, into the patches of the
+// features born on its corners; before them, from t = 0, background events outside the patches
+// at `rate` per pixel and second (over the whole image). The events the patches received.
+std::uint64_t patchEventsAfterBackground(bool skip, double rate, Timestamp t0) {
+  TrackerConfig cfg;
+  cfg.first_event_skip = skip;
+  cfg.batch_size = cfg.min_batch_size = 1000;  // no solve: the patches stay where they were born
+  EventTracker t(64, 48, cfg);
+  ImageF img(64, 48, 0.5f);
+  for (int y = 16; y < 32; ++y)
+    for (int x = 24; x < 40; ++x) img.at(x, y) = 0.9f;
+  t.addFrame(0, img);
+  EXPECT_GT(t.features().size(), 0u);
+  std::vector<Event> ev;
+  ev.push_back({0, std::uint16_t(0), std::uint16_t(0), std::int8_t(1)});  // the stream starts
+  const int n_bg = int(rate * 64 * 48 * 1e-9 * double(t0));
+  for (int k = 1; k < n_bg; ++k)  // rows 0-2: more than a half patch from the corners (y >= 16)
+    ev.push_back({Timestamp(double(t0) * k / n_bg), std::uint16_t(k % 64), std::uint16_t((k / 64) % 3),
+                  std::int8_t(k % 2 ? 1 : -1)});
+  for (int k = 0; k < 3; ++k)
+    for (int y = 16; y < 32; ++y)
+      ev.push_back({t0 + Timestamp(100 * (16 * k + y)), std::uint16_t(24), std::uint16_t(y), std::int8_t(1)});
+  t.addEvents(ev);
+  EXPECT_EQ(t.stats().events, ev.size());
+  return t.stats().patch_events;
+}
+
+TEST(EventTracker, SkipsAPixelsFirstEventAfterASilenceOnlyWhenTheSceneRested) {
+  const Timestamp t0 = 600'000'000;  // the pixels were silent 0.6 s, more than first_event_silence_s
+  const std::uint64_t all = patchEventsAfterBackground(false, 0, t0);
+  ASSERT_GT(all, 0u);
+  // The scene at rest before t0 (no event): the first of each pixel's three events is skipped.
+  EXPECT_EQ(3 * patchEventsAfterBackground(true, 0, t0), 2 * all);
+  // The scene moving (2 events per pixel and second): every event is used.
+  EXPECT_EQ(patchEventsAfterBackground(true, 2, t0), all);
+  // Silent for less than first_event_silence_s: used.
+  EXPECT_EQ(patchEventsAfterBackground(true, 0, 400'000'000), patchEventsAfterBackground(false, 0, 400'000'000));
+}
+
+TEST(EventTracker, RejectsAnInvalidFirstEventSkipSettingByName) {
+  TrackerConfig cfg;
+  cfg.first_event_silence_s = 0;
+  try {
+    EventTracker t(64, 48, cfg);
+    FAIL() << "accepted first_event_silence_s 0";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("first_event_silence_s"), std::string::npos) << e.what();
+  }
+  cfg.first_event_silence_s = 0.5;
+  cfg.first_event_rest_rate_hz = std::nan("");
+  EXPECT_THROW(EventTracker(64, 48, cfg), std::invalid_argument);
+  cfg.first_event_skip = false;  // unused settings are not checked
+  EXPECT_NO_THROW(EventTracker(64, 48, cfg));
+}
+
 // Mean error along the motion of a texture moving at speed_px_s along (1, 0.6), over each
 // track's observations after its second (the birth solves are scored elsewhere).
 double alongMotionError(double contrast, double speed_px_s, const TrackerConfig& base) {
@@ -683,3 +807,4 @@ TEST(EventTracker, FrameVerificationOnTheWorkerThreadsGivesTheSameTracksAndStats
 
 }  // namespace
 }  // namespace gpeio::frontend
+

@@ -83,6 +83,44 @@ struct EventTracker::Impl {
   bool have_frame = false;
   Timestamp last_t = std::numeric_limits<Timestamp>::min();
   std::uint64_t event_counter = 0;
+  // first_event_skip: per pixel the time of its last event; the scene's event count per bin.
+  std::vector<Timestamp> last_event_t;
+  Timestamp bin_start = 0, scene_rest_t = 0;  ///< scene_rest_t: the end of the last bin at rest
+  std::uint64_t bin_count = 0;
+  std::vector<Event> kept;  ///< addEvents' events without the skipped ones
+
+  /// first_event_skip: *ev, *n become the events kept (in `kept`).
+  void skipFirstEvents(const Event** ev_io, size_t* n_io) {
+    const Event* ev = *ev_io;
+    const size_t n = *n_io;
+    const Timestamp silence = Timestamp(cfg.first_event_silence_s * 1e9), bin = silence / 10;
+    if (last_event_t.empty()) {  // the stream's first event: as if every pixel had fired
+      last_event_t.assign(size_t(width) * height, cfg.first_event_ever ? std::numeric_limits<Timestamp>::min() : ev[0].t_ns);
+      bin_start = scene_rest_t = ev[0].t_ns;
+    }
+    const double max_in_bin = cfg.first_event_rest_rate_hz * 1e-9 * double(bin) * width * height;
+    kept.clear();
+    for (size_t i = 0; i < n; ++i) {
+      if (ev[i].t_ns >= bin_start + bin) {
+        if (double(bin_count) < max_in_bin) scene_rest_t = bin_start + bin;  // that bin was at rest
+        const Timestamp bins = (ev[i].t_ns - bin_start) / bin;
+        bin_start += bin * bins;
+        if (bins > 1) scene_rest_t = bin_start;  // the bins between had no event
+        bin_count = 0;
+      }
+      ++bin_count;
+      Timestamp& t_last = last_event_t[size_t(ev[i].y) * width + ev[i].x];
+      const bool skip = cfg.first_event_ever
+                            ? t_last == std::numeric_limits<Timestamp>::min()
+                            : ev[i].t_ns - t_last >= silence &&
+                                  (cfg.first_event_any_scene || ev[i].t_ns - scene_rest_t <= silence);
+      t_last = ev[i].t_ns;
+      if (!skip || (cfg.first_event_polarity != 0 && ev[i].polarity != cfg.first_event_polarity))
+        kept.push_back(ev[i]);
+    }
+    *ev_io = kept.data();
+    *n_io = kept.size();
+  }
   std::uint64_t frame_kept = 0;  // verified features kept (running mean of the offset)
   TrackerStats stats;
 
@@ -377,6 +415,12 @@ EventTracker::EventTracker(int width, int height, const TrackerConfig& cfg)
   if (!(cfg.verify.quadrant_shift_per_speed_s >= 0) || !std::isfinite(cfg.verify.quadrant_shift_per_speed_s))
     throw std::invalid_argument("EventTracker: verify.quadrant_shift_per_speed_s must be finite and >= 0, got " +
                                 std::to_string(cfg.verify.quadrant_shift_per_speed_s));
+  if (cfg.first_event_skip && (!(cfg.first_event_silence_s > 0 && cfg.first_event_silence_s <= 1e3) ||
+                               !(cfg.first_event_rest_rate_hz > 0 && cfg.first_event_rest_rate_hz <= 1e6)))
+    throw std::invalid_argument("EventTracker: with first_event_skip, first_event_silence_s must be in "
+                                "(0, 1000] and first_event_rest_rate_hz in (0, 1e6], got " +
+                                std::to_string(cfg.first_event_silence_s) + " and " +
+                                std::to_string(cfg.first_event_rest_rate_hz));
   if (!(cfg.border_margin_px >= 0) || !std::isfinite(cfg.border_margin_px))
     throw std::invalid_argument("EventTracker: border_margin_px must be finite and >= 0, got " +
                                 std::to_string(cfg.border_margin_px));
@@ -543,6 +587,7 @@ void EventTracker::addEvents(const Event* ev, size_t n) {
   }
   I.last_t = last;
   I.stats.events += n;
+  if (I.cfg.first_event_skip && n > 0) I.skipFirstEvents(&ev, &n);
   for (size_t s = 0; s < n; s += size_t(I.cfg.chunk_events))
     I.runChunk(ev + s, std::min(n - s, size_t(I.cfg.chunk_events)));
 }

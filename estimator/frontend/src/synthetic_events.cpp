@@ -92,8 +92,12 @@ void SyntheticEventGenerator::sample(Timestamp t, std::vector<float>* logI) cons
 
 void SyntheticEventGenerator::reset(Timestamp t0) {
   t_ = t0;
-  sample(t0, &ref_);
-  prev_ = ref_;
+  sample(t0, &prev_);
+  ref_ = prev_;
+  if (cfg_.initial_ref_phase > 0) {
+    std::uniform_real_distribution<float> u(0.f, 1.f);
+    for (size_t i = 0; i < ref_.size(); ++i) ref_[i] -= float(cfg_.initial_ref_phase) * u(rng_) * C_[i];
+  }
 }
 
 void SyntheticEventGenerator::advance(Timestamp t1, std::vector<Event>* out) {

@@ -176,6 +176,21 @@ struct TrackerConfig {
   /// px; |lead| clamped to this (0 = not clamped). Past ~0.3 px the predicted lag overshoots;
   /// 0.15 px measured best of 0.05 / 0.15 / 0.3 (reports/frontend/track_set.md, section 13)
   double threshold_lag_max_px = 0.15;
+  /// After the scene rested, each pixel's first event is not used (README section 2, "A launch
+  /// from rest"): the reference it crossed is the level the pixel was left at before the rest
+  /// (or the sensor's start-up level) less what it leaked since, below the log intensity by an
+  /// unknown part of C, so at a launch from rest ON events come early and OFF events late and
+  /// the first observations lead the motion. Skipped: an event whose pixel had none for
+  /// first_event_silence_s (the stream's first event counting as one for every pixel) while the
+  /// scene rested less than that long ago (a bin of first_event_silence_s / 10 with fewer than
+  /// first_event_rest_rate_hz events per pixel and second).
+  bool first_event_skip = true;
+  double first_event_silence_s = 0.5;     ///< s, > 0
+  double first_event_rest_rate_hz = 1.0;  ///< events per pixel and s, > 0
+  // Variants measured against it (track_set.md section 15), to be removed:
+  int first_event_polarity = 0;     ///< +1 / -1: only this polarity's first events are skipped
+  bool first_event_ever = false;    ///< skip each pixel's first event ever instead
+  bool first_event_any_scene = false;  ///< skip after a silence whether or not the scene rested
   DetectorConfig detector;
   FrameVerifyConfig verify;
   ReidConfig reid;  ///< needs verify.enabled (the birth patch and the frame checks)

@@ -62,6 +62,9 @@ struct EventGenConfig {
   double log_eps = 1e-3;      ///< log(I + log_eps)
   Timestamp dt_ns = 250'000;  ///< sampling step; keep the motion per step well below 0.1 px
   double noise_rate_hz = 0;   ///< uniform noise events per pixel per second
+  /// At reset each pixel's reference sits below its log intensity by U(0, this) x C (1: as the
+  /// simulator's randomize_leak_phase); 0: at it.
+  double initial_ref_phase = 0;
   std::uint64_t seed = 7;
 };
 
