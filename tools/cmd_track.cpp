@@ -61,8 +61,6 @@ struct TrackOpts {
   std::string checks_out;  ///< --checks-out: CSV of every frame check (debug output)
   bool no_lag_lead = false;
   bool no_first_event_skip = false;
-  int skip_polarity = 0;
-  bool skip_ever = false, skip_any_scene = false;
   double lag_lead_max = frontend::TrackerConfig{}.threshold_lag_max_px;
   double verify_qdamp = -1, verify_qshift = -1, verify_qncc = -2, verify_ncc = -2, verify_offset = -1, reanchor = -1, max_deform = -1;
 };
@@ -163,9 +161,6 @@ int runTrack(const TrackOpts& o) {
   pc.tracker.threshold_lag_contrast = o.no_lag_lead ? 0.0 : o.contrast_hint;
   pc.tracker.threshold_lag_max_px = o.lag_lead_max;
   pc.tracker.first_event_skip = !o.no_first_event_skip;
-  pc.tracker.first_event_polarity = o.skip_polarity;
-  pc.tracker.first_event_ever = o.skip_ever;
-  pc.tracker.first_event_any_scene = o.skip_any_scene;
   if (o.verify_qdamp >= 0) vc.align.quadrant_damping = o.verify_qdamp;
   if (o.verify_offset >= 0) vc.max_disagreement_px = o.verify_offset;
   if (o.reanchor >= 0) vc.reanchor_deformation = o.reanchor;
@@ -437,11 +432,6 @@ void registerTrack(CLI::App& app, std::shared_ptr<CommandResult> result) {
   cmd->add_flag("--no-first-event-skip", o->no_first_event_skip,
                 "Use every event: also a pixel's first after a rest of the scene "
                 "(TrackerConfig::first_event_skip; README section 2)");
-  cmd->add_option("--skip-polarity", o->skip_polarity, "first_event_skip variant: only this polarity's")
-      ->check(CLI::Range(-1, 1));
-  cmd->add_flag("--skip-ever", o->skip_ever, "first_event_skip variant: each pixel's first event ever");
-  cmd->add_flag("--skip-any-scene", o->skip_any_scene,
-                "first_event_skip variant: after a silence whether or not the scene rested");
   cmd->add_flag("--no-lag-lead", o->no_lag_lead,
                 "Emit the solved positions, not moved forward along the flow by the contrast "
                 "threshold's predicted lag (contrast_hint as C; README section 2)");

@@ -155,8 +155,7 @@ json trackerJson(const frontend::TrackerConfig& c) {
   GPEIO_FIELD(relinearize_theta) GPEIO_FIELD(threshold_lag_contrast)
   GPEIO_FIELD(threshold_lag_phi_step) GPEIO_FIELD(threshold_lag_max_px)
   GPEIO_FIELD(first_event_skip) GPEIO_FIELD(first_event_silence_s)
-  GPEIO_FIELD(first_event_rest_rate_hz) GPEIO_FIELD(first_event_polarity)
-  GPEIO_FIELD(first_event_ever) GPEIO_FIELD(first_event_any_scene)
+  GPEIO_FIELD(first_event_rest_rate_hz)
   j["detector"] = detectorJson(c.detector);
   j["verify"] = verifyJson(c.verify);
   return j;

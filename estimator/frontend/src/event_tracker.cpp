@@ -95,7 +95,7 @@ struct EventTracker::Impl {
     const size_t n = *n_io;
     const Timestamp silence = Timestamp(cfg.first_event_silence_s * 1e9), bin = silence / 10;
     if (last_event_t.empty()) {  // the stream's first event: as if every pixel had fired
-      last_event_t.assign(size_t(width) * height, cfg.first_event_ever ? std::numeric_limits<Timestamp>::min() : ev[0].t_ns);
+      last_event_t.assign(size_t(width) * height, ev[0].t_ns);
       bin_start = scene_rest_t = ev[0].t_ns;
     }
     const double max_in_bin = cfg.first_event_rest_rate_hz * 1e-9 * double(bin) * width * height;
@@ -110,13 +110,9 @@ struct EventTracker::Impl {
       }
       ++bin_count;
       Timestamp& t_last = last_event_t[size_t(ev[i].y) * width + ev[i].x];
-      const bool skip = cfg.first_event_ever
-                            ? t_last == std::numeric_limits<Timestamp>::min()
-                            : ev[i].t_ns - t_last >= silence &&
-                                  (cfg.first_event_any_scene || ev[i].t_ns - scene_rest_t <= silence);
+      const bool skip = ev[i].t_ns - t_last >= silence && ev[i].t_ns - scene_rest_t <= silence;
       t_last = ev[i].t_ns;
-      if (!skip || (cfg.first_event_polarity != 0 && ev[i].polarity != cfg.first_event_polarity))
-        kept.push_back(ev[i]);
+      if (!skip) kept.push_back(ev[i]);
     }
     *ev_io = kept.data();
     *n_io = kept.size();

@@ -62,9 +62,6 @@ std::vector<FrontendSetting> frontendSettings() {
   GPEIO_T(first_event_skip, "", "after a rest of the scene, a pixel's first event is not used (it crossed a leaked or start-up reference)");
   GPEIO_T(first_event_silence_s, "s", "first_event_skip: an event whose pixel had none this long, within this long of a rest");
   GPEIO_T(first_event_rest_rate_hz, "Hz", "first_event_skip: the scene rests in a bin (silence / 10) with fewer events per pixel and second");
-  GPEIO_T(first_event_polarity, "", "first_event_skip variant: +1 / -1 only this polarity's (0: either)");
-  GPEIO_T(first_event_ever, "", "first_event_skip variant: each pixel's first event ever");
-  GPEIO_T(first_event_any_scene, "", "first_event_skip variant: after a silence whether or not the scene rested");
   GPEIO_T(detector.use_harris, "", "Harris response (false: Shi-Tomasi minimum eigenvalue)");
   GPEIO_T(detector.harris_k, "", "Harris k (rpg_eklt)");
   GPEIO_T(detector.block_size, "px", "window of the corner response (eklt.conf 3)");

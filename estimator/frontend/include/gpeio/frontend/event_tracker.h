@@ -187,10 +187,6 @@ struct TrackerConfig {
   bool first_event_skip = true;
   double first_event_silence_s = 0.5;     ///< s, > 0
   double first_event_rest_rate_hz = 1.0;  ///< events per pixel and s, > 0
-  // Variants measured against it (track_set.md section 15), to be removed:
-  int first_event_polarity = 0;     ///< +1 / -1: only this polarity's first events are skipped
-  bool first_event_ever = false;    ///< skip each pixel's first event ever instead
-  bool first_event_any_scene = false;  ///< skip after a silence whether or not the scene rested
   DetectorConfig detector;
   FrameVerifyConfig verify;
   ReidConfig reid;  ///< needs verify.enabled (the birth patch and the frame checks)
