@@ -20,6 +20,7 @@ foreach(case
     TrackScripts.test_track_reid_names_a_missing_input
     TrackScripts.test_track_trail_splits_the_error_along_and_across_the_motion
     TrackScripts.test_track_trail_names_a_missing_input_and_a_bad_value
+    TrackScripts.test_track_first_obs_gives_each_early_observations_along_error_by_birth_speed
     TrackScripts.test_track_lead_measures_a_correction_along_the_motion
     TrackScripts.test_track_lead_names_a_missing_input_and_a_bad_image_size
     TrackScripts.test_obs_weighting_finds_the_independent_weighting_consistent_on_independent_errors

@@ -285,6 +285,41 @@ class TrackScripts(Base):
         self.assertNotEqual(p.returncode, 0)
         self.assertIn("track_errors.csv:2: non-finite value", p.stderr)
 
+    def test_track_first_obs_gives_each_early_observations_along_error_by_birth_speed(self):
+        data, trk = os.path.join(self.tmp, "sim"), os.path.join(self.tmp, "trk")
+        os.makedirs(data)
+        os.makedirs(trk)
+        with open(os.path.join(data, "images.txt"), "w") as f:
+            f.write("# t image\n0.0 images/0.png\n1.0 images/1.png\n")
+        # Feature 1, born at 5 px/s along +u, first observation 0.3 px ahead of the refined point,
+        # which is 0.2 px ahead of eval-tracks' grid point; observations 2-5 0.1 px ahead, 6-7 on
+        # it. Feature 2, first observed at 2 s at 50 px/s, on its point.
+        first = [(1, 0, 0.01, 6, 10.3, 20.0, 10.0, 20.0, 5.0, 0.0, 2.0, 0.1),
+                 (2, 2_000_000_000, 0.01, 6, 50.0, 20.0, 50.0, 20.0, 50.0, 0.0, 2.0, 0.1)]
+        self.write_csv(os.path.join(trk, "track_first_errors.csv"),
+                       ["feature_id", "t_ns", "next_dt_s", "later_obs", "u", "v", "u_gt", "v_gt", "vu_gt",
+                        "vv_gt", "depth_m", "later_mean_err_px"], first)
+        rows = []
+        for k in range(1, 7):
+            t = 0.01 * k
+            rows.append((1, int(t * 1e9), t, 10.0 + 5 * t + (0.1 if k < 5 else 0.0), 20.0, 9.8 + 5 * t, 20.0))
+            rows.append((2, 2_000_000_000 + int(t * 1e9), t, 50.0 + 50 * t, 20.0, 50.0 + 50 * t, 20.0))
+        self.write_csv(os.path.join(trk, "track_errors.csv"),
+                       ["feature_id", "t_ns", "age_s", "u", "v", "u_gt", "v_gt"], rows)
+        script = os.path.join(SRC, "reports", "report", "track_first_obs.py")
+        p = run(["/usr/bin/python3", script, "--case", "sim", data, trk, "--by-speed", "5"])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("| sim | 3-10 | 1 | +0.300 (0) | +0.100 (10) | +0.100 (20) | +0.100 (30) | "
+                      "+0.100 (40) | +0.000 (55) |", p.stdout)
+        self.assertIn("| sim | 30-100 | 1 | +0.000 (0) |", p.stdout)
+        p = run(["/usr/bin/python3", script, "--case", "sim", data, trk, "--by-speed", "5", "--first-before", "1"])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("| sim | 3-10 | 1 |", p.stdout)
+        self.assertNotIn("| sim | 30-100 |", p.stdout)
+        p = run(["/usr/bin/python3", script, "--case", "sim", data, trk, "--by-speed", "-1"])
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("--by-speed must be >= 0, got -1", p.stderr)
+
     def test_track_lead_measures_a_correction_along_the_motion(self):
         base, corr = os.path.join(self.tmp, "base"), os.path.join(self.tmp, "corr")
         # One feature at 100 px/s along +u, 0.3 px behind the truth; the correction moves it
