@@ -154,6 +154,8 @@ json trackerJson(const frontend::TrackerConfig& c) {
                          {"max_relinearizations", l.max_relinearizations}};
   GPEIO_FIELD(relinearize_theta) GPEIO_FIELD(threshold_lag_contrast)
   GPEIO_FIELD(threshold_lag_max_px)
+  GPEIO_FIELD(first_event_skip) GPEIO_FIELD(first_event_silence_s)
+  GPEIO_FIELD(first_event_rest_rate_hz)
   j["detector"] = detectorJson(c.detector);
   j["verify"] = verifyJson(c.verify);
   return j;
