@@ -337,7 +337,7 @@ TEST(EventTracker, ClampsTheLeadToTheThresholdLagMaximum) {
 
 // The lag lead is computed once per cached linear model (at the flow angle of the model's first
 // emitted update) and each update is led by it along its own flow angle: on a translation (theta
-// stays near 0, so a feature's model is rarely rebuilt) the lead (led minus unled position; the
+// stays near 0, so a feature's model is rarely rebuilt) the lag lead (led minus unled position; the
 // solves are the same) points along the update's flow angle and keeps its length bit for bit
 // from one update of a feature to the next, but for the few rebuilds.
 TEST(EventTracker, LeadsByOneLagPerCachedModelAlongEachUpdatesFlowAngle) {
