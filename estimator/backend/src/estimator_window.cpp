@@ -53,7 +53,7 @@ void Estimator::attachObservations(const Interval& iv) {
     o.xn = fo.normalized;
     if (cfg_.whiten_distortion) o.W = distortionWhitening(cfg_.calib.camera, o.xn, proj_.focal_px);
     if (cfg_.obs_corr_share > 0 || cfg_.obs_offset_share > 0) {
-      // The track's offset share is its landmark block's (offsetShare), not the observation's.
+      // The track offset's share is carried by the landmark block's offset, not by kappa.
       o.noise_scale = correlatedNoiseScale(l.obs, o.t_ns, cfg_.obs_corr_share, cfg_.obs_corr_time_s,
                                            toSeconds(min_gap)) -
                       cfg_.obs_offset_share;

@@ -87,9 +87,9 @@ struct EventTracker::Impl {
   std::vector<Timestamp> last_event_t;
   Timestamp bin_start = 0, scene_rest_t = 0;  ///< scene_rest_t: the end of the last bin at rest
   std::uint64_t bin_count = 0;
-  std::vector<Event> kept;  ///< addEvents' events without the skipped ones
+  std::vector<Event> kept;  ///< addEvents' events without the skipped ones (when one is skipped)
 
-  /// first_event_skip: *ev, *n become the events kept (in `kept`).
+  /// first_event_skip: *ev, *n become the events kept (in `kept` when one was skipped).
   void skipFirstEvents(const Event** ev_io, size_t* n_io) {
     const Event* ev = *ev_io;
     const size_t n = *n_io;
@@ -99,7 +99,9 @@ struct EventTracker::Impl {
       bin_start = scene_rest_t = ev[0].t_ns;
     }
     const double max_in_bin = cfg.first_event_rest_rate_hz * 1e-9 * double(bin) * width * height;
-    kept.clear();
+    // The events are copied into `kept` only from the first skipped one on (most batches skip
+    // none and are passed on as they are).
+    bool skipped = false;
     for (size_t i = 0; i < n; ++i) {
       if (ev[i].t_ns >= bin_start + bin) {
         if (double(bin_count) < max_in_bin) scene_rest_t = bin_start + bin;  // that bin was at rest
@@ -112,8 +114,14 @@ struct EventTracker::Impl {
       Timestamp& t_last = last_event_t[size_t(ev[i].y) * width + ev[i].x];
       const bool skip = ev[i].t_ns - t_last >= silence && ev[i].t_ns - scene_rest_t <= silence;
       t_last = ev[i].t_ns;
-      if (!skip) kept.push_back(ev[i]);
+      if (skip && !skipped) {
+        kept.assign(ev, ev + i);
+        skipped = true;
+      } else if (!skip && skipped) {
+        kept.push_back(ev[i]);
+      }
     }
+    if (!skipped) return;
     *ev_io = kept.data();
     *n_io = kept.size();
   }
