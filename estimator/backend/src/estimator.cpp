@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <iterator>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -15,6 +14,7 @@
 #include "gpeio/core/manifolds.h"
 #include "gpeio/inertial/preintegration.h"
 #include "initializer.h"
+#include "silent_ids.h"
 
 namespace gpeio::backend {
 
@@ -32,17 +32,6 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-/// The feature ids a map remembers, kept bounded on a long run: once it holds more than
-/// prune_at, the ids silent for memory_ns before now (last_t_ns of the mapped value) are
-/// forgotten and the next pruning waits for twice the ids left (amortised).
-template <class Map, class LastT>
-void forgetSilentIds(Map& ids, Timestamp now_ns, Timestamp memory_ns, std::size_t min_prune,
-                     std::size_t* prune_at, LastT last_t_ns) {
-  if (ids.size() <= *prune_at) return;
-  for (auto it = ids.begin(); it != ids.end();)
-    it = now_ns - last_t_ns(it->second) > memory_ns ? ids.erase(it) : std::next(it);
-  *prune_at = std::max(min_prune, 2 * ids.size());
-}
 }  // namespace
 
 SE3d Knot::pose() const { return se3FromParams(T.data()); }
