@@ -22,6 +22,9 @@
 // --details also writes track_errors.csv (every later observation) and track_first_errors.csv
 // (each track's first observation against the point refined on the later ones alone, with the
 // true image velocity there): the first observation's own error, which the anchor hides.
+// --patch-depths H adds to each track_errors.csv row patch_depth_step, the largest relative step
+// of the scene's camera depth between neighbouring rays of a 9 x 9 grid spanning +-H px about the
+// row's true pixel: well above 0.1, a patch of half-size H straddles an occlusion edge.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -29,6 +32,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <memory>
 
@@ -57,6 +61,7 @@ struct EvalTracksOpts {
   std::string anchor = "best";
   io::CalibrationFiles calib;  ///< --calib / --imu-calib over camera.yaml
   double max_error_px = 20;  ///< observations farther than this count as "lost" (reported)
+  double patch_depths_px = 0;  ///< --patch-depths: half-size of the depth grid (0: not written)
 };
 
 double quantile(std::vector<double> v, double q) {
@@ -138,12 +143,46 @@ int runEvalTracks(const EvalTracksOpts& o) {
   if (o.details) {
     fs::create_directories(out);
     det = std::make_unique<io::OutputFile>((out / "track_errors.csv").string());
-    det->stream() << "feature_id,t_ns,age_s,u,v,u_gt,v_gt,depth_m\n";
+    det->stream() << "feature_id,t_ns,age_s,u,v,u_gt,v_gt,depth_m"
+                  << (o.patch_depths_px > 0 ? ",patch_depth_step" : "") << "\n";
     first = std::make_unique<io::OutputFile>((out / "track_first_errors.csv").string());
     first->stream() << "feature_id,t_ns,next_dt_s,later_obs,u,v,u_gt,v_gt,vu_gt,vv_gt,depth_m,"
                        "later_mean_err_px\n";
   }
   const int half = o.anchor == "best" ? 2 : 0;  // grid of (2 half + 1)^2 pixels, 0.5 px apart
+  // --patch-depths: the largest relative depth step between 4-neighbours of a 9 x 9 grid of rays
+  // spanning +-H px about px, |z1 - z2| / min(z1, z2) (inf where one ray hits and the other misses).
+  // A surface has small steps (a plane seen at 80 deg from its normal: about 0.1 for 3 px at
+  // H = 12 and 200 px focal length); an occlusion edge between two surfaces the depth ratio
+  // minus 1.
+  auto patchDepthStep = [&](const SE3d& T_c_w, const Eigen::Vector2d& px) {
+    const SE3d T_w_c = T_c_w.inverse();
+    constexpr int kN = 9;
+    double z[kN][kN];
+    for (int iy = 0; iy < kN; ++iy) {
+      for (int ix = 0; ix < kN; ++ix) {
+        const Eigen::Vector2d d(ix - (kN - 1) / 2, iy - (kN - 1) / 2);
+        const Vec3 b = cam.unprojectBearing(px + o.patch_depths_px / ((kN - 1) / 2) * d);
+        double s = 0;
+        z[iy][ix] = caster.intersect(T_w_c.translation(), T_w_c.so3() * b, 1e-3, 1e3, &s)
+                        ? s * b.z() : std::numeric_limits<double>::infinity();
+      }
+    }
+    double step = 0;
+    auto pair = [&](double z1, double z2) {
+      if (std::isinf(z1) && std::isinf(z2)) return;
+      step = std::max(step, std::isinf(z1) || std::isinf(z2)
+                                ? std::numeric_limits<double>::infinity()
+                                : std::abs(z1 - z2) / std::min(z1, z2));
+    };
+    for (int iy = 0; iy < kN; ++iy)
+      for (int ix = 0; ix < kN; ++ix) {
+        if (ix + 1 < kN) pair(z[iy][ix], z[iy][ix + 1]);
+        if (iy + 1 < kN) pair(z[iy][ix], z[iy + 1][ix]);
+      }
+    return step;
+  };
+
   for (auto& [id, a] : acc) {
     SE3d T_w_c0;
     if (!poseAt(a.obs.front().t_ns, &T_w_c0)) {
@@ -230,10 +269,15 @@ int runEvalTracks(const EvalTracksOpts& o) {
         continue;
       }
       const double e = (uv - obs->pixel).norm();
-      if (det)
+      if (det) {
         det->stream() << obs->feature_id << "," << obs->t_ns << "," << toSeconds(obs->t_ns - a.t0) << ","
              << obs->pixel.x() << "," << obs->pixel.y() << "," << uv.x() << "," << uv.y() << ","
-             << p_c.z() << "\n";
+             << p_c.z();
+        if (o.patch_depths_px > 0) {
+          det->stream() << "," << patchDepthStep(T_c_w, uv);
+        }
+        det->stream() << "\n";
+      }
       if (e > o.max_error_px) ++far;
       errs.push_back(e);
       a.sum += e;
@@ -306,6 +350,10 @@ void registerEvalTracks(CLI::App& app, std::shared_ptr<CommandResult> result) {
   cmd->add_flag("--force", o->force, "Replace an existing track_accuracy.json");
   cmd->add_flag("--details", o->details, "Also write per-observation errors (track_errors.csv) and each track's first "
                                     "observation's error (track_first_errors.csv)");
+  cmd->add_option("--patch-depths", o->patch_depths_px,
+                  "With --details: add each row's largest relative depth step between neighbouring "
+                  "rays of a 9x9 grid spanning +-H px about its true pixel (0: off)")
+      ->check(finiteIn(0, 1e3));
   cmd->add_option("--max-error", o->max_error_px, "Error counted as gross above this, px (20)")
       ->check(finiteIn(0, 1e6, true));
   cmd->callback([o, result] { result->exit_code = runEvalTracks(*o); });

@@ -44,10 +44,14 @@ or, keeping every pixel (no --errors needed), with the track set reshaped:
                --max-gap s (1.5) also ends a piece (event tracks never return under their id); with
                --max-concurrent N (or the median concurrency of --cap-like, in 0.1 s bins) a
                piece starting while N are alive is dropped.
-exact and the exact-* modes take --select, conditions that every replaced observation must meet
-(the others are kept as tracked), e.g. --select "life>=0.5,t<2.75": KEY<VALUE or KEY>=VALUE,
-comma-separated, KEY one of t (s), age (s since the track's first observation), life (s, the
-track's last observation's age), radius (px from --principal-point CX CY), depth (m). exact also
+exact and the exact-* modes (exact-along: the observations whose along-motion error is set to 0)
+take --select, conditions that every replaced observation must meet (the others are kept as
+tracked), e.g. --select "life>=0.5,t<2.75": KEY<VALUE or KEY>=VALUE, comma-separated, KEY one of
+t (s), age (s since the track's first observation), life (s, the track's last observation's
+age), radius (px from --principal-point CX CY), depth (m), step (the observation's
+patch_depth_step, gpeio eval-tracks --details --patch-depths H: the largest relative depth step
+in the patch about its true pixel, above about 0.1 an occlusion edge), stepmax (the track's
+largest step over its observations). exact also
 takes --time-shift S: each replaced pixel is the truth at t + S instead of t (the truth's velocity
 as in exact-along times S; a deliberate time offset of the observation).
 A track's first observation has no truth in track_errors.csv (it defines the point) and is kept
@@ -131,7 +135,7 @@ def main():
         sys.exit("--mode exact-unchecked needs --frames IMAGES_TXT")
     if a.mode == "exact-doomed" and not a.lifecycle:
         sys.exit("--mode exact-doomed needs --lifecycle TRACK_LIFECYCLE_CSV")
-    truth, bad_obs, bad_tracks, ages, depths = {}, set(), set(), {}, {}
+    truth, bad_obs, bad_tracks, ages, depths, steps = {}, set(), set(), {}, {}, {}
     err_sum = collections.defaultdict(lambda: [0.0, 0.0, 0])  # per track: sum of e_u, e_v, count
     with open(a.errors or os.devnull) as f:
         for n, r in enumerate(csv.DictReader(f), 2):
@@ -141,6 +145,8 @@ def main():
                 eu, ev = float(r["u"]) - truth[key][0], float(r["v"]) - truth[key][1]
                 ages[key] = float(r["age_s"])
                 depths[key] = float(r["depth_m"])
+                if "patch_depth_step" in r:
+                    steps[key] = float(r["patch_depth_step"])
             except (KeyError, ValueError):
                 sys.exit(f"{a.errors}:{n}: bad row")
             if not (math.isfinite(eu) and math.isfinite(ev)):
@@ -154,12 +160,17 @@ def main():
                 bad_tracks.add(key[0])
     replace = select_replaced(a, truth, ages, bad_obs)
     if conditions:
-        keep = selected(conditions, truth, ages, depths, a.principal_point)
+        if any(k in ("step", "stepmax") for k, _op, _v in conditions) and len(steps) != len(truth):
+            sys.exit(f"--select step/stepmax: {a.errors} has no patch_depth_step column "
+                     "(gpeio eval-tracks --details --patch-depths H)")
+        keep = selected(conditions, truth, ages, depths, a.principal_point, steps)
         replace = keep if replace is None else replace & keep
     if a.time_shift:
         truth = shifted_truth(truth, a.time_shift)
     along = (along_corrections(a.mode, truth, a.errors, a.shift)
              if a.mode in ALONG_MODES else {})
+    if conditions and a.mode == "exact-along":
+        along = {k: d for k, d in along.items() if k in keep}
     rng = random.Random(a.seed)
     offsets = collections.defaultdict(lambda: (rng.gauss(0, a.sigma), rng.gauss(0, a.sigma)))
     shifts = {}
@@ -301,15 +312,15 @@ def select_replaced(a, truth, ages, bad_obs):
     return None
 
 
-SELECT_KEYS = ("t", "age", "life", "radius", "depth")
+SELECT_KEYS = ("t", "age", "life", "radius", "depth", "step", "stepmax")
 
 
 def parse_select(a):
     """--select 'KEY<VALUE,KEY>=VALUE' as [(key, op, value)]; exits naming a bad condition."""
     if not a.select:
         return []
-    if a.mode != "exact" and not a.mode.startswith("exact-") or a.mode == "exact-along":
-        sys.exit(f"--select: only for exact and the exact-* replacing modes (got {a.mode})")
+    if a.mode != "exact" and not a.mode.startswith("exact-"):
+        sys.exit(f"--select: only for exact, exact-along and the exact-* replacing modes (got {a.mode})")
     out = []
     for c in a.select.split(","):
         m = re.fullmatch(r"\s*([a-z]+)\s*(<|>=)\s*([-+0-9.eE]+)\s*", c)
@@ -327,14 +338,17 @@ def parse_select(a):
     return out
 
 
-def selected(conditions, truth, ages, depths, pp):
+def selected(conditions, truth, ages, depths, pp, steps):
     """The (feature_id, t_ns) keys whose observation meets every condition."""
-    life = collections.defaultdict(float)
+    life, stepmax = collections.defaultdict(float), collections.defaultdict(float)
     for (fid, _t), age in ages.items():
         life[fid] = max(life[fid], age)
+    for (fid, _t), st in steps.items():
+        stepmax[fid] = max(stepmax[fid], st)
     out = set()
     for key, g in truth.items():
-        vals = {"t": key[1] * 1e-9, "age": ages[key], "life": life[key[0]], "depth": depths[key]}
+        vals = {"t": key[1] * 1e-9, "age": ages[key], "life": life[key[0]], "depth": depths[key],
+                "step": steps.get(key, math.nan), "stepmax": stepmax[key[0]]}
         if pp:
             vals["radius"] = math.hypot(g[0] - pp[0], g[1] - pp[1])
         if all(vals[k] < v if op == "<" else vals[k] >= v for k, op, v in conditions):

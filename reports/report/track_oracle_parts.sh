@@ -19,7 +19,11 @@
 #   periphery (truth under / from 100 px from the principal point), or exact re-stamped: lag05 /
 #   lead05 (the truth 0.5 ms before / after each stamp) (track_set.md, section 11); young50-early /
 #   young50-late (the observations younger than 0.05 s, observed before / from 2.75 s), young20-drop
-#   (those younger than 0.02 s dropped) (track_set.md, section 14)
+#   (those younger than 0.02 s dropped) (track_set.md, section 14); along-young / along-old (the
+#   along-motion error removed from the observations younger than / from 0.05 s), edge / edge-along
+#   / flat-along / edge-drop (the tracks whose patch straddles an occlusion edge at some observation,
+#   stepmax >= 0.3: exact, their along-motion error removed, the others' along-motion error removed,
+#   those tracks dropped; needs eval-tracks --patch-depths 12) (track_set.md, section 16)
 set -euo pipefail
 G="$1"; T="$2"; W="$3"; seeds="$4"; scenes="$5"; shift 5
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -57,6 +61,12 @@ for mode in "${modes[@]}"; do
     centre) args=(--mode exact --select "radius<100");;
     periphery) args=(--mode exact --select "radius>=100");;
     lag05) args=(--mode exact --time-shift -0.0005);;
+    along-young) args=(--mode exact-along --select "age<0.05");;
+    along-old) args=(--mode exact-along --select "age>=0.05");;
+    edge) args=(--mode exact --select "stepmax>=0.3");;
+    edge-along) args=(--mode exact-along --select "stepmax>=0.3");;
+    flat-along) args=(--mode exact-along --select "stepmax<0.3");;
+    edge-drop) args=(--mode exact-gross --threshold 0 --drop-selected --select "stepmax>=0.3");;
     lead05) args=(--mode exact --time-shift 0.0005);;
     *) echo "track_oracle_parts.sh: unknown mode '$mode' (see the header)" >&2; exit 2;;
   esac

@@ -39,6 +39,8 @@ foreach(case
     process_adds_a_per_track_offset_correlated_part_and_white_noise_by_their_shares
     jitter_perturbs_every_observation_and_the_seed_repeats_it
     select_replaces_only_the_observations_meeting_every_condition
+    select_by_patch_depth_step_replaces_the_observations_of_tracks_that_straddle_an_edge
+    exact_along_with_select_zeroes_the_along_error_of_the_selected_observations_only
     time_shift_moves_each_exact_pixel_to_the_truth_at_the_shifted_time
     a_bad_select_or_time_shift_is_refused_by_name
     a_partial_mode_without_its_input_is_refused_by_name)

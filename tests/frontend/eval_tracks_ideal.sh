@@ -26,3 +26,18 @@ read -r fn fmean fbias <<< "$(awk -F, 'NR > 1 { du = $5 - $7; dv = $6 - $8; s +=
   END { if (n) printf "%d %.4f %.4f\n", n, s / n, sqrt((su / n) ^ 2 + (sv / n) ^ 2) }' "$tmp/best/track_first_errors.csv")"
 echo "first observations: $fn tracks, mean error $fmean px, mean error vector length $fbias px"
 awk -v n="$fn" -v m="$fmean" -v b="$fbias" -v x="$max" 'BEGIN { exit !(n >= 100 && m > 0.5 && m < x && b < 0.15) }'
+# --patch-depths H: each row's largest relative depth step between neighbouring rays of a 9 x 9
+# grid spanning +-H px about its true pixel, the other columns unchanged. Boxes' patches straddle
+# its silhouettes: at H = 12 (the tracker's 25 x 25 patch) a share of the rows steps by more than
+# 0.3 (an occlusion edge: the depth ratio of a box against the floor behind it, minus 1; a plane
+# seen at 53 deg, as boxes' floor, steps by about 0.02), and at H = 1 a far smaller one (a 3 px
+# patch meets fewer edges).
+"$gpeio" eval-tracks --dataset "$tmp/sim" --tracks "$tmp/sim/tracks_ideal.txt" --out "$tmp/pd12" --details --patch-depths 12 > /dev/null
+"$gpeio" eval-tracks --dataset "$tmp/sim" --tracks "$tmp/sim/tracks_ideal.txt" --out "$tmp/pd1" --details --patch-depths 1 > /dev/null
+cmp <(cut -d, -f1-8 "$tmp/pd12/track_errors.csv") "$tmp/best/track_errors.csv" \
+  || { echo "eval_tracks_ideal.sh: --patch-depths changed the other columns" >&2; exit 1; }
+share() { awk -F, -v q="$2" 'NR == 1 { if ($9 != "patch_depth_step") exit 1; next } { n++; if ($9 + 0 >= q) k++ } END { if (!n) exit 1; printf "%.4f\n", k / n }' "$1"; }
+e12="$(share "$tmp/pd12/track_errors.csv" 0.3)"; e1="$(share "$tmp/pd1/track_errors.csv" 0.3)"
+echo "patch depth step >= 0.3: $e12 of the rows at H = 12 px, $e1 at H = 1 px"
+awk -v a="$e12" -v b="$e1" 'BEGIN { exit !(a > 0.05 && a > 3 * b) }' \
+  || { echo "eval_tracks_ideal.sh: the patch depth steps do not mark boxes' silhouettes" >&2; exit 1; }

@@ -173,6 +173,28 @@ class PartialModes(unittest.TestCase):
         self.assertEqual(r[(1, 60_000_000)], 10.0)  # truth 10 px from the point
         self.assertAlmostEqual(r[(3, T3_GT[0][0])], T3_GT[0][1] + T3_ALONG[0], places=5)  # 30 px: kept
 
+    def test_select_by_patch_depth_step_replaces_the_observations_of_tracks_that_straddle_an_edge(self):
+        # The same errors with eval-tracks' patch_depth_step: track 1 straddles an occlusion edge
+        # at 60 ms only (step 0.8), tracks 2 and 3 never (0.02).
+        d = self.dir.name
+        with open(os.path.join(d, "errors.csv"), "w") as f:
+            f.write(ERRORS[0].rstrip("\n") + ",patch_depth_step\n")
+            f.writelines(r.rstrip("\n") + (",0.8\n" if r.startswith("1,60000000,") else ",0.02\n")
+                         for r in ERRORS[1:])
+        r = self.run_mode("--mode", "exact", "--select", "step>=0.3")  # that observation only
+        self.assertEqual((r[(1, 30_000_000)], r[(1, 60_000_000)], r[(1, 250_000_000)]), (11.0, 10.0, 11.0))
+        r = self.run_mode("--mode", "exact", "--select", "stepmax>=0.3")  # every observation of track 1
+        self.assertEqual((r[(1, 30_000_000)], r[(1, 60_000_000)], r[(1, 250_000_000)]), (10.0, 10.0, 10.0))
+        self.assertEqual(r[(2, 40_000_000)], 51.0)
+        r = self.run_mode("--mode", "exact", "--select", "stepmax<0.3")
+        self.assertEqual((r[(1, 60_000_000)], r[(2, 40_000_000)]), (15.0, 50.5))
+
+    def test_exact_along_with_select_zeroes_the_along_error_of_the_selected_observations_only(self):
+        r = self.run_mode("--mode", "exact-along", "--select", "age<0.025")  # track 3 at 10 and 20 ms of age
+        for k, (t, u) in enumerate(T3_GT):
+            self.assertAlmostEqual(r[(3, t)], u if k < 2 else u + T3_ALONG[k], places=5)
+            self.assertAlmostEqual(self.v[(3, t)], 40.2, places=5)
+
     def test_time_shift_moves_each_exact_pixel_to_the_truth_at_the_shifted_time(self):
         r = self.run_mode("--mode", "exact", "--time-shift", "0.001")
         for t, u in T3_GT:  # the truth moves 100 px/s in u
@@ -185,6 +207,7 @@ class PartialModes(unittest.TestCase):
         for args, word in ((["--mode", "exact", "--select", "radius<5"], "--principal-point"),
                            (["--mode", "exact", "--select", "speed<5"], "speed<5"),
                            (["--mode", "debias", "--select", "t<1"], "--select"),
+                           (["--mode", "exact", "--select", "stepmax>=0.3"], "patch_depth_step"),
                            (["--mode", "exact-young", "--age", "0.1", "--time-shift", "0.001"], "--time-shift")):
             r = subprocess.run([sys.executable, ORACLE, "--tracks", os.path.join(d, "tracks.txt"),
                                 "--errors", os.path.join(d, "errors.csv"), *args,
