@@ -62,7 +62,7 @@ struct TrackOpts {
   bool no_lag_lead = false;
   bool no_first_event_skip = false;
   double lag_lead_max = frontend::TrackerConfig{}.threshold_lag_max_px;
-  double verify_qdamp = -1, verify_qshift = -1, verify_qncc = -2, verify_ncc = -2, verify_offset = -1, reanchor = -1, max_deform = -1, refresh = -1;
+  double verify_qdamp = -1, verify_qshift = -1, verify_qncc = -2, verify_ncc = -2, verify_offset = -1, reanchor = -1, max_deform = -1;
 };
 
 // Writes observations in t_ns order using the pipeline's time bound.
@@ -165,7 +165,6 @@ int runTrack(const TrackOpts& o) {
   if (o.verify_offset >= 0) vc.max_disagreement_px = o.verify_offset;
   if (o.reanchor >= 0) vc.reanchor_deformation = o.reanchor;
   if (o.max_deform >= 0) vc.max_deformation = o.max_deform;
-  if (o.refresh >= 0) vc.refresh_deformation = o.refresh;
   if (o.min_parallax >= 0) pc.manager.min_parallax_px = o.min_parallax;
   pc.manager.ransac = !o.no_ransac;
   vc.record_checks = !o.checks_out.empty();
@@ -351,9 +350,6 @@ int runTrack(const TrackOpts& o) {
               (unsigned long long)ts.frame_checks, (unsigned long long)ts.frame_dropped_ncc,
               (unsigned long long)ts.frame_dropped_offset, (unsigned long long)ts.frame_reanchored,
               ts.frame_mean_offset_px);
-  if (pc.tracker.verify.refresh_deformation > 0)
-    std::printf("  frame verification: %llu checked patches refreshed\n",
-                (unsigned long long)ts.frame_refreshed);
   if (pc.tracker.reid.enabled && pc.tracker.verify.enabled) {
     std::uint64_t expired = 0;
     std::string why;
@@ -465,9 +461,6 @@ void registerTrack(CLI::App& app, std::shared_ptr<CommandResult> result) {
       ->check(finiteIn(0, 1e3));
   cmd->add_option("--max-deform", o->max_deform,
                   "Frame verification: drop beyond this deformation (0.6)")
-      ->check(finiteIn(0, 1e3));
-  cmd->add_option("--verify-refresh", o->refresh,
-                  "Frame verification: beyond this deformation the frame's patch becomes the checked one (0: off)")
       ->check(finiteIn(0, 1e3));
   cmd->callback([o, result] { result->exit_code = runTrack(*o); });
 }

@@ -130,7 +130,6 @@ json verifyJson(const frontend::FrameVerifyConfig& c) {
   GPEIO_FIELD(enabled) GPEIO_FIELD(min_ncc) GPEIO_FIELD(min_quadrant_ncc)
   GPEIO_FIELD(max_quadrant_shift_px) GPEIO_FIELD(max_disagreement_px)
   GPEIO_FIELD(max_deformation) GPEIO_FIELD(reanchor_deformation)
-  GPEIO_FIELD(refresh_deformation)
   GPEIO_FIELD(correct_position) GPEIO_FIELD(velocity_tau_s)
   const frontend::FrameAlignOptions& a = c.align;
   j["align"] = {{"max_iterations", a.max_iterations}, {"step_tol_px", a.step_tol_px},

@@ -30,8 +30,8 @@ awk -v n="$fn" -v m="$fmean" -v b="$fbias" -v x="$max" 'BEGIN { exit !(n >= 100 
 # grid spanning +-H px about its true pixel, the other columns unchanged. Boxes' patches straddle
 # its silhouettes: at H = 12 (the tracker's 25 x 25 patch) a share of the rows steps by more than
 # 0.3 (an occlusion edge: the depth ratio of a box against the floor behind it, minus 1; a plane
-# seen at 53 deg, as boxes' floor, steps by about 0.02), and at H = 1 a far smaller one (a 3 px
-# patch meets fewer edges).
+# steps far less between rays 3 px apart unless it is seen nearly edge-on), and at H = 1 a far
+# smaller one (a 3 px patch meets fewer edges).
 "$gpeio" eval-tracks --dataset "$tmp/sim" --tracks "$tmp/sim/tracks_ideal.txt" --out "$tmp/pd12" --details --patch-depths 12 > /dev/null
 "$gpeio" eval-tracks --dataset "$tmp/sim" --tracks "$tmp/sim/tracks_ideal.txt" --out "$tmp/pd1" --details --patch-depths 1 > /dev/null
 cmp <(cut -d, -f1-8 "$tmp/pd12/track_errors.csv") "$tmp/best/track_errors.csv" \

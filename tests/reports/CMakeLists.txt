@@ -27,7 +27,8 @@ foreach(case
     TrackScripts.test_obs_weighting_finds_the_track_offset_consistent_on_a_constant_plus_white_error
     TrackScripts.test_obs_weighting_names_a_report_without_its_table
     TrackScripts.test_gross_reach_sorts_the_used_observations_by_error_and_names_the_lagging_track
-    TrackScripts.test_gross_reach_names_a_missing_error_file_and_an_observation_it_lacks)
+    TrackScripts.test_gross_reach_names_a_missing_error_file_and_an_observation_it_lacks
+    TrackScripts.test_nees_axes_puts_an_orientation_error_on_its_covariance_axis_and_in_yaw_or_tilt)
   string(REGEX REPLACE "^([A-Za-z]+)\\.test_" "\\1." _name ${case})
   string(TOLOWER "reports.${_name}" _name)
   add_test(NAME ${_name} COMMAND ${_py} ${_t} ${CMAKE_BINARY_DIR} ${case})

@@ -228,6 +228,52 @@ class TrackScripts(Base):
             f.write(",".join(header) + "\n")
             f.writelines(",".join(str(x) for x in r) + "\n" for r in rows)
 
+    def nees_axes_run(self, name, phi_world):
+        """A run folder at rest at the identity: the estimate at 0.5 s is off by the rotation
+        phi_world (rad; T_true = T_est Exp(phi)), with orientation sigmas 0.01 / 0.02 / 0.03 rad
+        about x / y / z (z up)."""
+        r = os.path.join(self.tmp, name)
+        os.makedirs(os.path.join(r, "dataset"))
+        os.makedirs(os.path.join(r, "run"))
+        with open(os.path.join(r, "dataset", "groundtruth_full.txt"), "w") as f:
+            f.write("# t_ns px py pz qx qy qz qw vx vy vz wx wy wz bax bay baz bgx bgy bgz\n")
+            f.writelines(f"{k * 100_000_000} 0 0 0 0 0 0 1" + " 0" * 12 + "\n" for k in range(11))
+        a = math.sqrt(sum(x * x for x in phi_world))
+        q = [-x / a * math.sin(a / 2) for x in phi_world] + [math.cos(a / 2)]  # R_est = Exp(-phi)
+        with open(os.path.join(r, "run", "trajectory.txt"), "w") as f:
+            f.write("# timestamp tx ty tz qx qy qz qw\n0.0 0 0 0 0 0 0 1\n")
+            f.write("0.5 0 0 0 " + " ".join(f"{x:.12f}" for x in q) + "\n")
+        var = [1e-4, 1e-4, 1e-4, 1e-4, 4e-4, 9e-4]
+        upper = [var[i] if i == j else 0.0 for i in range(6) for j in range(i, 6)]
+        with open(os.path.join(r, "run", "covariance.txt"), "w") as f:
+            f.write("# gpeio pose covariance v1\n")
+            f.writelines(f"{t} " + " ".join(str(x) for x in upper) + "\n" for t in (0, 500_000_000))
+        return r
+
+    def test_nees_axes_puts_an_orientation_error_on_its_covariance_axis_and_in_yaw_or_tilt(self):
+        script = os.path.join(SRC, "reports", "report", "nees_axes.py")
+        tilt = self.nees_axes_run("tilt", (0.02, 0, 0))  # 2 sigma about x, the smallest axis
+        yaw = self.nees_axes_run("yaw", (0, 0, 0.03))    # 1 sigma about z (up), the largest
+        p = run(["/usr/bin/python3", script, tilt, yaw, "--step", "1", "--span", "0.4", "1"])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        rows = [line.split("|") for line in p.stdout.splitlines() if line.startswith(f"| {self.tmp}")]
+        self.assertEqual(len(rows), 2, p.stdout)
+        for row, ori, axes, yaw_nees, tilt_nees in ((rows[0], 4.0, (4.0, 0.0, 0.0), 0.0, 4.0),
+                                                    (rows[1], 1.0, (0.0, 0.0, 1.0), 1.0, 0.0)):
+            self.assertAlmostEqual(float(row[5]), ori, places=2)
+            self.assertEqual(tuple(float(x) for x in row[9].split("/")), axes)
+            self.assertEqual(tuple(float(x) for x in row[10].split("/")), (0.573, 1.146, 1.719))  # deg
+            self.assertEqual(float(row[11]), 1.0)  # the largest axis is the up axis
+            self.assertAlmostEqual(float(row[12]), yaw_nees, places=2)
+            self.assertAlmostEqual(float(row[13]), tilt_nees, places=2)
+        p = run(["/usr/bin/python3", script, tilt, "--span", "1", "0"])
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("--span 1.0 0.0", p.stderr)
+        os.remove(os.path.join(yaw, "run", "covariance.txt"))
+        p = run(["/usr/bin/python3", script, yaw])
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn(os.path.join(yaw, "run", "covariance.txt") + ": missing", p.stderr)
+
     def test_a_revival_onto_another_point_is_counted_as_a_false_match(self):
         d = os.path.join(self.tmp, "trk")
         os.makedirs(d)

@@ -496,7 +496,6 @@ void EventTracker::addFrame(Timestamp t_ns, const ImageF& img) {
       I.stats.frame_dropped_ncc += wst[w].frame_dropped_ncc;
       I.stats.frame_dropped_offset += wst[w].frame_dropped_offset;
       I.stats.frame_reanchored += wst[w].frame_reanchored;
-      I.stats.frame_refreshed += wst[w].frame_refreshed;
       for (const FrameCheck& c : checks[w])
         if (c.outcome == FrameCheckOutcome::Kept) off_sum += (c.c_aligned - c.c_pred).norm();
       if (I.cfg.verify.record_checks)

@@ -76,7 +76,6 @@ std::vector<FrontendSetting> frontendSettings() {
   GPEIO_T(verify.max_disagreement_px, "px", "drop when the aligned position disagrees with the tracker's by more");
   GPEIO_T(verify.max_deformation, "", "drop when a singular value of the affine warp is outside [1 - this, 1 + this]");
   GPEIO_T(verify.reanchor_deformation, "", "re-anchor the event template on the frame beyond this scale/shear");
-  GPEIO_T(verify.refresh_deformation, "", "beyond this deformation the frame's patch becomes the checked one (0: the birth patch stays it)");
   GPEIO_T(verify.correct_position, "", "move the tracker's position to the aligned one");
   GPEIO_T(verify.velocity_tau_s, "s", "low-pass time constant of the track velocity (the check's prediction)");
   GPEIO_T(verify.record_checks, "", "keep every check (gpeio track --checks-out; grows with the sequence)");

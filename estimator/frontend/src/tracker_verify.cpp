@@ -106,19 +106,6 @@ void TrackerWorker::verifyOnFrame(const std::shared_ptr<const GradientImage>& fr
     }
     f.A_last = r.A;
     f.theta_last = f.theta;
-    if (vc.refresh_deformation > 0 && !clipped && deform > vc.refresh_deformation) {
-      // The frame's patch at the aligned position becomes the checked patch: its warp to this
-      // frame is the identity, so every warp kept against the old one is re-expressed by r.A^-1.
-      FrameAlignTemplate fresh;
-      buildFrameAlignTemplate(*frame, r.c, half_, &fresh);
-      if (fresh.valid) {
-        f.falign = std::move(fresh);
-        f.birth_tmpl = frame;  // marks the frame it starts on (no check against itself)
-        f.A_anchor = f.A_anchor * r.A.inverse();
-        f.A_last = Eigen::Matrix2d::Identity();
-        ++stats->frame_refreshed;
-      }
-    }
     regrid(int(slot));
   }
 }

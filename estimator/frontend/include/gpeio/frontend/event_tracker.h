@@ -95,9 +95,6 @@ struct FrameVerifyConfig {
   double max_disagreement_px = 1.5;
   double max_deformation = 0.6;        ///< singular values of A outside [0.4, 1.6]: drop
   double reanchor_deformation = 0.05;  ///< re-anchor beyond 5 % scale/shear
-  /// Beyond this deformation of the checked patch, a kept check makes the frame's patch at the
-  /// aligned position the reference of the later checks (0: the birth patch stays it).
-  double refresh_deformation = 0;
   bool correct_position = true;
   double velocity_tau_s = 0.02;        ///< low-pass time constant of the track velocity
   /// Keep every check's FrameCheck (EventTracker::frameChecks; a debug output that grows with
@@ -259,7 +256,6 @@ struct TrackerStats {
   std::uint64_t frame_dropped_ncc = 0;    ///< dropped: failed alignment or NCC < min_ncc
   std::uint64_t frame_dropped_offset = 0; ///< dropped: disagreement or deformation too large
   std::uint64_t frame_reanchored = 0;
-  std::uint64_t frame_refreshed = 0;  ///< checks that made the frame's patch the checked one
   double frame_mean_offset_px = 0;        ///< mean |aligned - predicted| of kept features
 };
 
