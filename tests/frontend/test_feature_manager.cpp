@@ -3,6 +3,7 @@
 
 #include <Eigen/SVD>
 
+#include <cmath>
 #include <limits>
 #include <map>
 #include <random>
@@ -125,6 +126,47 @@ TEST(FeatureManager, SmoothnessGateRejectsJumps) {
   EXPECT_GT(r.at(1), 150);
   EXPECT_EQ(fm.numTracks(), 1u);
   EXPECT_EQ(fm.stats().rejected_smoothness, 1u);
+}
+
+// The smoothness filter's prediction lags a smooth track by about a tau_pos tau_vel for an
+// image acceleration a, and, starting at rest, by v (tau_pos + tau_vel) exp(-age / tau_vel) for
+// a speed v. With the former 5 / 20 ms the fast tracks below were rejected at 20 ms of age or
+// at their peak acceleration (the fast seconds of the whole poster from events lost most of
+// their tracks that way); with the default 2 / 5 ms only the track that jumps is.
+TEST(FeatureManager, SmoothnessGateKeepsFastAndAcceleratingTracksAndStillRejectsJumps) {
+  const std::vector<double> speeds{200, 400, 700, 1000, 1500, 2000};  // px/s, from birth
+  const double amp = 50, omega = 2 * M_PI * 3;  // a shake: up to 940 px/s and 17800 px/s^2
+  auto feed = [&](const FeatureManagerConfig& cfg) {
+    FeatureManager fm(cfg);
+    std::mt19937_64 rng(5);
+    std::normal_distribution<double> N(0.0, 0.15);
+    for (int i = 0; i < 400; ++i) {  // 0.5 ms apart, 200 ms: ten warm-ups
+      const Timestamp t = 1'000'000 + Timestamp(i) * 500'000;
+      const double s = toSeconds(t) - 0.001;
+      if (s < 0.08)  // constant speed along (0.6, 0.8)
+        for (size_t k = 0; k < speeds.size(); ++k)
+          fm.add(obs(std::int64_t(k), t, 5 + speeds[k] * s * 0.6 + N(rng),
+                     20 + 20 * double(k) + speeds[k] * s * 0.8 + N(rng)));
+      // The shake, born at its largest acceleration.
+      fm.add(obs(50, t, 120 + amp * std::cos(omega * s) + N(rng), 90 + N(rng)));
+      // As fast as the fastest, but it jumps 3 px across its motion at 40 ms of age.
+      const double jump = s >= 0.04 && s < 0.08 ? 3.0 : 0.0;
+      if (s < 0.08) fm.add(obs(99, t, 5 + 2000 * s * 0.6 - 0.8 * jump, 150 + 2000 * s * 0.8 + 0.6 * jump));
+    }
+    std::set<std::int64_t> ids;
+    for (const auto& r : fm.takeRejected()) {
+      EXPECT_EQ(r.reason, RejectReason::Smoothness);
+      ids.insert(r.feature_id);
+    }
+    return ids;
+  };
+  FeatureManagerConfig cfg;
+  cfg.ransac = false;
+  EXPECT_EQ(feed(cfg), (std::set<std::int64_t>{99}));
+  cfg.tau_pos_s = 0.005;  // the former time constants
+  cfg.tau_vel_s = 0.02;
+  const auto old = feed(cfg);
+  EXPECT_TRUE(old.count(3) && old.count(4) && old.count(5) && old.count(50)) << old.size();
 }
 
 TEST(FeatureManager, EightPointSatisfiesEpipolarConstraint) {

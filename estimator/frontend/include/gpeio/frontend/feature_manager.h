@@ -8,7 +8,12 @@
 //   1. smoothness: an alpha-beta filter (position time constant tau_pos, velocity tau_vel)
 //      predicts the observation; after a warm-up of smooth_warmup_ns (track age) a track whose
 //      innovation exceeds max_innovation_px is rejected (jumps inconsistent with its flow,
-//      e.g. a patch latching onto a different texture).
+//      e.g. a patch latching onto a different texture). The time constants are short against
+//      the camera's motion, because the prediction lags a smooth track: by about
+//      a tau_pos tau_vel for an image acceleration a, and, as the filter starts at rest, by
+//      about v (tau_pos + tau_vel) exp(-age / tau_vel) for a speed v. At 5 / 20 ms that was
+//      2 px at 20000 px/s^2 or at 700 px/s and 20 ms of age, so in fast motion nearly every
+//      track was rejected; at 2 / 5 ms it is 0.2 px at 20000 px/s^2 and 0.05 px at 2000 px/s.
 //   2. epipolar RANSAC, every ransac_interval_ns of observation time: all tracks with
 //      observations around both t_b = t_now - ransac_lag_ns and t_a = t_b - W are linearly
 //      interpolated at t_a and t_b. The window W is the longest up to ransac_window_ns that
@@ -54,8 +59,8 @@ struct FeatureManagerConfig {
 
   bool smoothness_check = true;
   double max_innovation_px = 2.0;
-  double tau_pos_s = 0.005;
-  double tau_vel_s = 0.02;
+  double tau_pos_s = 0.002;
+  double tau_vel_s = 0.005;
   Timestamp smooth_warmup_ns = 20'000'000;
 
   bool ransac = true;
