@@ -1,8 +1,9 @@
 // gpeio bench-pipeline: the whole pipeline from events, this build against a baseline build,
 // back to back on the same machine. On a simulated dataset (a ROS1 bag made once into the
 // --data cache folder by `gpeio simulate --format bag`, the whole replay by default), each
-// round runs `gpeio run --dataset BAG --method M` per twin with each build as a child process
-// and prints the wall real-time factor, the CPU time per part (event reader, front-end,
+// round runs `gpeio run --dataset BAG --calib BAG.camchain.yaml --imu-calib BAG.imu.yaml
+// --method M` (the scene's calibration, written beside the bag) per twin with each build as a
+// child process and prints the wall real-time factor, the CPU time per part (event reader, front-end,
 // back-end and the rest: the process's CPU less the front-end's), the front-end's events per
 // CPU-second and whether the two builds' outputs are byte-identical. Then, per build, the
 // simulator's real-time factor per renderer (`gpeio bench-sim`) and the wall time of one
@@ -23,6 +24,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "bag_calib.h"
 #include "bench_util.h"
 #include "commands.h"
 #include "gpeio/harness/study_exec.h"
@@ -136,6 +138,11 @@ RunFigures runPipelineOnce(const BenchPipelineOptions& o, const Build& b, const 
                            const std::string& method, const fs::path& dir) {
   std::vector<std::string> argv{b.binary, "run", "--dataset", bag.string(), "--method", method,
                                 "--out", dir.string(), "--quiet"};
+  // The scene's own T_b_c and IMU noise: without them a run on the bag takes T_b_c = identity
+  // and the DAVIS noise densities, and CT-IMU loses vision in the fast seconds.
+  const BagCalibFiles calib = bagCalibFiles(bag);
+  if (fs::exists(calib.camchain)) argv.insert(argv.end(), {"--calib", calib.camchain});
+  if (fs::exists(calib.imu)) argv.insert(argv.end(), {"--imu-calib", calib.imu});
   if (o.frontend_threads > 0)
     argv.insert(argv.end(), {"--frontend-threads", std::to_string(o.frontend_threads)});
   const Child c = runOrThrow(argv, dir.string() + ".log");
@@ -221,7 +228,8 @@ int runBench(const BenchPipelineOptions& o) {
 
   std::cout << "gpeio bench-pipeline (" << sourceVersion() << "): dataset " << bag.string()
             << " (scene " << o.scene << ", " << (o.duration_s > 0 ? fmtSeconds(o.duration_s) : "whole replay")
-            << ", seed " << o.seed << "), `gpeio run --dataset BAG --method M"
+            << ", seed " << o.seed << "), `gpeio run --dataset BAG --calib BAG.camchain.yaml "
+               "--imu-calib BAG.imu.yaml --method M"
             << (o.frontend_threads > 0 ? " --frontend-threads " + std::to_string(o.frontend_threads) : "")
             << "` (each build's defaults otherwise), " << o.rounds << " round(s)";
   for (const Build& b : builds) std::cout << "; " << b.label << ": " << b.binary;

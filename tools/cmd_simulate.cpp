@@ -12,6 +12,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "bag_calib.h"
 #include "commands.h"
 
 #ifdef GPEIO_HAVE_SIMULATOR
@@ -119,17 +120,6 @@ class BagSink final : public sim::SimulationSink {
   std::vector<Event> pending_;
   ProgressBar progress_;
 };
-
-/// The Kalibr files written beside a bag OUT: OUT without its .bag, plus .camchain.yaml / .imu.yaml.
-struct BagCalibFiles {
-  std::string camchain;
-  std::string imu;
-};
-BagCalibFiles bagCalibFiles(const std::filesystem::path& bag) {
-  std::filesystem::path stem = bag;
-  if (stem.extension() == ".bag") stem.replace_extension();
-  return {stem.string() + ".camchain.yaml", stem.string() + ".imu.yaml"};
-}
 
 /// The rest of a bag after the run: IMU, camera info, and the ground truth as the camera's
 /// pose T_w_c = T_w_b T_b_c (what the ECD's motion capture gives on /optitrack/davis).

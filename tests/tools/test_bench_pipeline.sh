@@ -18,6 +18,9 @@ args=(--data "$T/cache" --duration 1.5 --methods gp-imu --mc-duration 0)
 grep -q "^| gp-imu | this build | " "$T/a.txt" || fail "no mean row with ratios for this build"
 grep -q "outputs (trajectory, covariance, states): identical" "$T/a.txt" || fail "outputs not reported identical"
 grep -q "simulating" "$T/a.err" || fail "the first run did not simulate the dataset"
+# The runs take the scene's calibration from the Kalibr files beside the bag.
+grep -q "T_b_c = identity" "$T"/a/run_*.log && fail "a run took T_b_c = identity, not the bag's camchain"
+grep -q "assuming the DAVIS" "$T"/a/run_*.log && fail "a run took the DAVIS IMU noise, not the bag's imu.yaml"
 "$GPEIO" bench-pipeline "${args[@]}" --sim-duration 0.2 --renderers cpu_planar --out "$T/b" \
   > "$T/b.txt" 2> "$T/b.err" || fail "second run failed"
 grep -q "simulating" "$T/b.err" && fail "the cached dataset was simulated again"
