@@ -18,6 +18,7 @@ foreach(case
     TreeChecks.test_a_large_png_or_a_crowded_results_folder_is_named
     TrackScripts.test_a_revival_onto_another_point_is_counted_as_a_false_match
     TrackScripts.test_track_reid_names_a_missing_input
+    TrackScripts.test_track_outages_counts_the_bins_without_tracks_and_how_the_tracks_ended
     TrackScripts.test_track_trail_splits_the_error_along_and_across_the_motion
     TrackScripts.test_track_trail_names_a_missing_input_and_a_bad_value
     TrackScripts.test_track_first_obs_gives_each_early_observations_along_error_by_birth_speed

@@ -246,6 +246,31 @@ class TrackScripts(Base):
         # 1 run, 2 revivals, 2 revived tracks, both with truth before and after, 1 false
         self.assertIn("| sim | 1 | 2.0 | 2.0 | 2 | 1 (50.0 %) |", p.stdout)
 
+    def test_track_outages_counts_the_bins_without_tracks_and_how_the_tracks_ended(self):
+        d = os.path.join(self.tmp, "trk")
+        os.makedirs(d)
+        # 1 s in 0.1 s bins: tracks 1 and 2 released over 0-0.5 s, none after; track 3 born at
+        # 0.6 s ends by smoothness 22 ms later, unreleased; track 4 is born before the window.
+        with open(os.path.join(d, "tracks.txt"), "w") as f:
+            f.write("# gpeio tracks v1\n")
+            for k in range(50):
+                t = 10_000_000 * k
+                f.write(f"{t} 1 10.0 20.0\n{t} 2 30.0 40.0\n")
+        self.write_csv(os.path.join(d, "track_lifecycle.csv"),
+                       ["feature_id", "first_t_ns", "last_t_ns", "released", "end"],
+                       [(1, 0, 490_000_000, 1, "left_image"), (2, 0, 490_000_000, 1, "left_image"),
+                        (3, 600_000_000, 622_000_000, 0, "smoothness"), (4, -5, 0, 0, "epipolar")])
+        p = run(["/usr/bin/python3", os.path.join(SRC, "reports", "report", "track_outages.py"),
+                 "--case", "sim", d, "--window", "0", "1", "--min-tracks", "2"])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("| sim | 10 | 0 | 1 | 5 | 5 | - |", p.stdout)  # bins, min, median, < 2, empty
+        # born 3 in the window, 2 released, median life 490 ms; 2 left the image, 1 smoothness
+        self.assertIn("| sim | 3 | 2 | 490 | 2 | 0 | 0 | 0 | 1 | 0 |", p.stdout)
+        p = run(["/usr/bin/python3", os.path.join(SRC, "reports", "report", "track_outages.py"),
+                 "--case", "sim", os.path.join(self.tmp, "absent")])
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("tracks.txt: missing", p.stderr)
+
     def test_track_reid_names_a_missing_input(self):
         p = run(["/usr/bin/python3", os.path.join(SRC, "reports", "report", "track_reid.py"),
                  "--case", "sim", os.path.join(self.tmp, "absent")])
