@@ -80,13 +80,13 @@ def released_per_bin(path, t0, t1, bin_s):
 
 
 def errors(path, t0, t1):
-    ep = path
+    """The finite pixel errors of track_errors.csv rows with t in [t0, t1)."""
     out = []
-    for line, r in enumerate(read_csv(ep, ["t_ns", "u", "v", "u_gt", "v_gt"]), start=2):
-        t = num(ep, line, r, "t_ns", int) * 1e-9
+    for line, r in enumerate(read_csv(path, ["t_ns", "u", "v", "u_gt", "v_gt"]), start=2):
+        t = num(path, line, r, "t_ns", int) * 1e-9
         if t0 <= t < t1:
-            e = math.hypot(num(ep, line, r, "u") - num(ep, line, r, "u_gt"),
-                           num(ep, line, r, "v") - num(ep, line, r, "v_gt"))
+            e = math.hypot(num(path, line, r, "u") - num(path, line, r, "u_gt"),
+                           num(path, line, r, "v") - num(path, line, r, "v_gt"))
             if math.isfinite(e):
                 out.append(e)
     return out
