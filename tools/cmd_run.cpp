@@ -317,7 +317,10 @@ int runRun(const RunOptions& o) {
       for (const auto& fl : est.failures()) lines.emplace_back(fl.t_ns, fl.what);
       for (const pipeline::VisionOutage& v : res.vision_outages) {
         std::ostringstream why;
-        why << std::fixed << std::setprecision(3) << "vision outage: no observations for "
+        // At rest an event camera sees no events: said apart from a loss of the scene.
+        why << std::fixed << std::setprecision(3)
+            << (v.imu_static ? "vision outage at rest (IMU static)" : "vision outage")
+            << ": no observations for "
             << toSeconds(v.to_ns - v.from_ns) << " s (IMU only) from " << toSeconds(v.from_ns) << " s to ";
         if (v.to_end) why << "the end of the run";
         else why << toSeconds(v.to_ns) << " s";
@@ -365,7 +368,8 @@ int runRun(const RunOptions& o) {
     j["vision_outages"] = nlohmann::json::array();
     for (const pipeline::VisionOutage& v : res.vision_outages)
       j["vision_outages"].push_back({{"from_s", toSeconds(v.from_ns)}, {"to_s", toSeconds(v.to_ns)},
-                                     {"duration_s", toSeconds(v.to_ns - v.from_ns)}, {"to_end", v.to_end}});
+                                     {"duration_s", toSeconds(v.to_ns - v.from_ns)}, {"to_end", v.to_end},
+                                     {"imu_static", v.imu_static}});
     if (o.landmark_truth) {
       auto summary = [](const backend::LandmarkDepthErrors::Sum& s) {
         nlohmann::json r = {{"n", s.n}};

@@ -355,6 +355,7 @@ TEST_F(PipelineRun, AGapOfEveryObservationIsReportedAsAVisionOutage) {
   EXPECT_GT(v.from_ns, cut_from - fromSeconds(0.05));
   EXPECT_GE(v.to_ns, cut_to);
   EXPECT_LT(v.to_ns, cut_to + fromSeconds(0.05));
+  EXPECT_FALSE(v.imu_static);  // the boxes circle moves throughout
   o.tracks_file = dir_ + "/tracks_ideal.txt";
   EXPECT_TRUE(runOn(data_, "gp-imu", o).result.vision_outages.empty());
   // A gap of the IMU itself (the estimator's failure to report) is not a vision outage: the
@@ -371,6 +372,21 @@ TEST_F(PipelineRun, AGapOfEveryObservationIsReportedAsAVisionOutage) {
   const PipelineOutput early = runOn(data_, "gp-imu", o);
   ASSERT_EQ(early.result.vision_outages.size(), 1u);
   EXPECT_TRUE(early.result.vision_outages[0].to_end);
+  // The same gap with the IMU at rest in it (gravity and zero rate, the DAVIS noise's size):
+  // an outage at rest, as an event camera at rest sees no events.
+  o.t_stop_ns = std::numeric_limits<Timestamp>::max();
+  RunDataset still = data_;
+  std::mt19937 rng(7);
+  std::normal_distribution<double> gyro_noise(0.0, 0.003), accel_noise(0.0, 0.05);
+  for (ImuSample& m : still.imu) {
+    if (m.t_ns < cut_from || m.t_ns >= cut_to + fromSeconds(0.05)) continue;  // the gap and its end
+    m.gyro = Vec3(gyro_noise(rng), gyro_noise(rng), gyro_noise(rng));
+    m.accel = Vec3(accel_noise(rng), accel_noise(rng), 9.81 + accel_noise(rng));
+  }
+  const PipelineOutput at_rest = runOn(still, "gp-imu", o);
+  ASSERT_FALSE(at_rest.result.vision_outages.empty());
+  EXPECT_GE(at_rest.result.vision_outages[0].to_ns, cut_to);
+  EXPECT_TRUE(at_rest.result.vision_outages[0].imu_static);
   std::remove(cut.c_str());
 }
 

@@ -99,21 +99,11 @@ std::optional<WindowStart> Initializer::tryStart(const ImuBuffer& imu,
   const Timestamp t_end = t0 + (init_knots + extra_knots_) * cfg_.knot_dt_ns;
   if (imu.back().t_ns < t_end + margin) return std::nullopt;
   // Static check on the first 0.5 s.
-  Vec3 mg = Vec3::Zero(), ma = Vec3::Zero(), sg = Vec3::Zero(), sa = Vec3::Zero();
-  int n = 0;
-  for (const ImuSample& s : imu) {
-    if (s.t_ns < t0 || s.t_ns > t0 + kSToNs / 2) continue;
-    mg += s.gyro;
-    ma += s.accel;
-    sg += s.gyro.cwiseAbs2();
-    sa += s.accel.cwiseAbs2();
-    ++n;
-  }
-  if (n < 10) return std::nullopt;
-  mg /= n;
-  ma /= n;
-  const double gyro_std = std::sqrt(std::max(0.0, (sg / n - mg.cwiseAbs2()).maxCoeff()));
-  const double acc_std = std::sqrt(std::max(0.0, (sa / n - ma.cwiseAbs2()).maxCoeff()));
+  const ImuSpread spread = imuSpread(imu, t0, t0 + kSToNs / 2);
+  if (spread.n < 10) return std::nullopt;
+  const Vec3& mg = spread.gyro_mean;
+  const Vec3& ma = spread.accel_mean;
+  const double gyro_std = spread.gyro_std, acc_std = spread.accel_std;
   // A constant-velocity start looks static to the IMU: the features must not move either.
   if (gyro_std < cfg_.static_gyro_std && acc_std < cfg_.static_accel_std &&
       medianFeatureMotionPx(obs, t0, t0 + kSToNs / 2) < cfg_.static_max_flow_px) {

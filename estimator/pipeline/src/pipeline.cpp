@@ -169,18 +169,25 @@ namespace {
 // Passes the observations through and notes the stretches of data time without any: the
 // back-end then runs on the IMU alone (a blackout, a front-end that lost every track). Only
 // IMU samples that brought no observation count, so a gap of the IMU itself (no samples,
-// reported by the estimator) is not taken for a vision outage.
+// reported by the estimator) is not taken for a vision outage. An outage whose IMU samples pass
+// the initializer's static test, with a mean rate at the gyro bias, is marked imu_static: an
+// event camera at rest sees no events.
 class OutageWatch final : public ObservationFeed {
  public:
-  OutageWatch(ObservationFeed& inner, Timestamp min_ns) : inner_(inner), min_ns_(min_ns) {}
+  OutageWatch(ObservationFeed& inner, Timestamp min_ns, const std::vector<ImuSample>& imu,
+              const backend::BackendConfig& cfg)
+      : inner_(inner), min_ns_(min_ns), imu_(imu), static_gyro_std_(cfg.static_gyro_std),
+        static_accel_std_(cfg.static_accel_std) {}
   std::size_t feedUpTo(Timestamp t, backend::Estimator& est) override {
     const std::size_t n = inner_.feedUpTo(t, est);
     if (n > 0) {
-      if (longEnough()) outages_.push_back({last_ns_, t, false});
+      if (longEnough()) outages_.push_back(outage(t, false));
       last_ns_ = t;
       have_last_ = true;
       have_empty_ = false;
     } else {
+      // The gyro bias at the outage's start: a still camera reads only it (none before a start).
+      if (!have_empty_) b_g_ = est.knots().empty() ? Vec3::Zero() : est.knots().back()->b_g();
       empty_ns_ = t;
       have_empty_ = true;
     }
@@ -190,18 +197,30 @@ class OutageWatch final : public ObservationFeed {
   /// The outages, with a last one to the end of the run if the observations stopped early.
   std::vector<VisionOutage> outages() const {
     std::vector<VisionOutage> v = outages_;
-    if (longEnough()) v.push_back({last_ns_, empty_ns_, true});
+    if (longEnough()) v.push_back(outage(empty_ns_, true));
     return v;
   }
 
  private:
   /// IMU samples without observations for more than min_ns since the last observation.
   bool longEnough() const { return have_last_ && have_empty_ && empty_ns_ - last_ns_ > min_ns_; }
+  VisionOutage outage(Timestamp to_ns, bool to_end) const {
+    // The samples strictly inside the outage: the two ends brought observations.
+    const ImuSpread s = imuSpread(imu_, last_ns_ + 1, to_end ? to_ns : to_ns - 1);
+    // The spreads alone pass a steady turn or glide too, which an event camera sees: the mean
+    // rate must be the bias.
+    const bool at_rest = s.n >= 10 && s.gyro_std < static_gyro_std_ && s.accel_std < static_accel_std_ &&
+                         (s.gyro_mean - b_g_).norm() < static_gyro_std_;
+    return {last_ns_, to_ns, to_end, at_rest};
+  }
   ObservationFeed& inner_;
   const Timestamp min_ns_;
+  const std::vector<ImuSample>& imu_;
+  const double static_gyro_std_, static_accel_std_;
   Timestamp last_ns_ = 0;   ///< last sample that brought observations
   Timestamp empty_ns_ = 0;  ///< last sample after it that brought none
   bool have_last_ = false, have_empty_ = false;
+  Vec3 b_g_ = Vec3::Zero();  ///< the estimator's gyro bias when the outage began
   std::vector<VisionOutage> outages_;
 };
 }  // namespace
@@ -227,7 +246,7 @@ PipelineResult runPipeline(const RunDataset& data, backend::Estimator& est,
   if (!o.tracks_file.empty()) {
     const CameraModel& cam = est.config().calib.camera;  // a pixel outside it is refused
     TrackFileFeed feed(o.tracks_file, cam.width, cam.height);
-    OutageWatch watch(feed, fromSeconds(o.vision_outage_s));
+    OutageWatch watch(feed, fromSeconds(o.vision_outage_s), data.imu, est.config());
     res.drive = driveEstimator(est, data.imu, o.t_stop_ns, watch, stop, sink, progress);
     res.vision_outages = watch.outages();
     return res;
@@ -244,7 +263,7 @@ PipelineResult runPipeline(const RunDataset& data, backend::Estimator& est,
   fo.backlog = o.backlog;
   FrontendFeed feed(data.source, frontendCamera(data, est.config().calib.camera), fo,
                     o.queue_bound, stop);
-  OutageWatch watch(feed, fromSeconds(o.vision_outage_s));
+  OutageWatch watch(feed, fromSeconds(o.vision_outage_s), data.imu, est.config());
   res.drive = driveEstimator(est, data.imu, o.t_stop_ns, watch, stop, sink, progress);
   res.vision_outages = watch.outages();
   res.frontend = feed.stats();

@@ -52,6 +52,17 @@ struct ImuSample {
   Vec3 accel = Vec3::Zero();
 };
 
+/// Mean and spread of the IMU samples with t_ns in [from_ns, to_ns]: the static test of the
+/// initializer (a static start) and of the pipeline's outage report (an event camera at rest).
+struct ImuSpread {
+  int n = 0;                         ///< samples in the interval
+  Vec3 gyro_mean = Vec3::Zero();     ///< rad/s
+  Vec3 accel_mean = Vec3::Zero();    ///< m/s^2
+  double gyro_std = 0;               ///< largest per-axis standard deviation, rad/s
+  double accel_std = 0;              ///< largest per-axis standard deviation, m/s^2
+};
+ImuSpread imuSpread(const std::vector<ImuSample>& imu, Timestamp from_ns, Timestamp to_ns);
+
 /// A stamped pose T_w_b (body/IMU frame b in world frame w).
 struct StampedPose {
   Timestamp t_ns = 0;

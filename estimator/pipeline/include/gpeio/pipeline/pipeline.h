@@ -131,7 +131,8 @@ struct PipelineOptions {
 /// last sample when none came after).
 struct VisionOutage {
   Timestamp from_ns = 0, to_ns = 0;
-  bool to_end = false;  ///< no observation came after it
+  bool to_end = false;      ///< no observation came after it
+  bool imu_static = false;  ///< its IMU samples pass the static test (static_gyro_std, static_accel_std)
 };
 
 struct PipelineResult {
