@@ -13,10 +13,12 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <deque>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <set>
@@ -59,6 +61,7 @@ struct TrackOpts {
   double reid_keep = -1;    ///< ReidConfig::keep_s; < 0 = its default
   double reid_radius = -1;  ///< ReidConfig::search_radius_px; < 0 = its default
   std::string checks_out;  ///< --checks-out: CSV of every frame check (debug output)
+  std::string obs_diag;    ///< --obs-diagnostics: CSV, one row per observation of tracks.txt
   bool no_lag_lead = false;
   bool no_first_event_skip = false;
   double lag_lead_max = frontend::TrackerConfig{}.threshold_lag_max_px;
@@ -75,6 +78,8 @@ class SortedTrackWriter {
     f_.write(io::formatTrackErrorModel(frontend::eventTrackerErrorModel()) + "\n");
   }
   void add(const std::vector<FeatureObservation>& obs) { buf_.insert(buf_.end(), obs.begin(), obs.end()); }
+  /// Called for every observation as it is written (in file order).
+  std::function<void(const FeatureObservation&)> on_write;
   void flush(Timestamp bound) {
     std::stable_sort(buf_.begin(), buf_.end(),
                      [](const FeatureObservation& a, const FeatureObservation& b) { return a.t_ns < b.t_ns; });
@@ -87,6 +92,7 @@ class SortedTrackWriter {
       const int len = std::snprintf(line, sizeof line, "%lld %lld %.6f %.6f\n", (long long)o.t_ns,
                                     (long long)o.feature_id, o.pixel.x(), o.pixel.y());
       f_.write(std::string_view(line, static_cast<std::size_t>(len)));
+      if (on_write) on_write(o);
     }
     written_ += n;
     buf_.erase(buf_.begin(), buf_.begin() + std::ptrdiff_t(n));
@@ -173,6 +179,11 @@ int runTrack(const TrackOpts& o) {
     return 2;
   }
   pc.record_tracks = o.lifecycle;
+  pc.record_updates = !o.obs_diag.empty();
+  if (pc.record_updates && fs::exists(o.obs_diag) && !o.force) {
+    std::cerr << "gpeio track: '" << o.obs_diag << "' exists; pass --force to replace it\n";
+    return 2;
+  }
   frontend::Pipeline fe(cam, pc);
   std::unique_ptr<io::OutputFile> life;
   if (o.lifecycle) {
@@ -192,6 +203,43 @@ int runTrack(const TrackOpts& o) {
     }
   };
   SortedTrackWriter writer(tracks_path.string());
+  // --obs-diagnostics: every tracker update is kept (keyed by feature and time, unique per
+  // feature) until its observation is written; a row per written observation.
+  struct DiagRow {
+    frontend::TrackUpdate u;
+    double track_mean_quality = 0, flow_angle_change = 0;
+  };
+  std::map<std::pair<std::int64_t, Timestamp>, DiagRow> diag_pending;
+  struct DiagTrack {
+    double quality_sum = 0;
+    std::uint64_t n = 0;
+    float last_flow_angle = 0;
+  };
+  std::map<std::int64_t, DiagTrack> diag_tracks;
+  std::unique_ptr<io::OutputFile> diag;
+  if (pc.record_updates) {
+    diag = std::make_unique<io::OutputFile>(o.obs_diag);
+    diag->write("t_ns,feature_id,quality,track_mean_quality,flow_angle,flow_angle_change,batch_events,"
+                "evaluations,step_px,theta,batch_span_s,age_s,frames_passed,check_ncc,"
+                "check_quadrant_shift,check_deformation\n");
+    writer.on_write = [&](const FeatureObservation& ob) {
+      const auto it = diag_pending.find({ob.feature_id, ob.t_ns});
+      if (it == diag_pending.end())
+        throw std::logic_error("gpeio track: no tracker update for an observation of feature " +
+                               std::to_string(ob.feature_id));
+      const DiagRow& r = it->second;
+      const auto& u = r.u;
+      char line[320];
+      const int len = std::snprintf(
+          line, sizeof line, "%lld,%lld,%.5f,%.5f,%.5f,%.5f,%d,%d,%.5f,%.5f,%.6f,%.6f,%d,%.5f,%.4f,%.4f\n",
+          (long long)u.t_ns, (long long)u.feature_id, double(u.quality), r.track_mean_quality,
+          double(u.flow_angle), r.flow_angle_change, u.batch_events, u.evaluations, double(u.step_px),
+          double(u.theta), double(u.batch_span_s), double(u.age_s), u.frames_passed,
+          double(u.check_ncc), double(u.check_quadrant_shift), double(u.check_deformation));
+      diag->write(std::string_view(line, static_cast<std::size_t>(len)));
+      diag_pending.erase(it);
+    };
+  }
 
   io::EventStreamOptions eo;
   eo.batch_size = 10000;
@@ -241,6 +289,16 @@ int runTrack(const TrackOpts& o) {
   size_t next_frame = 0;
   Timestamp sim_t = t_start;
   auto pushOut = [&] {
+    for (const auto& u : fe.takeTrackerUpdates()) {
+      DiagTrack& t = diag_tracks[u.feature_id];
+      DiagRow r;
+      r.u = u;
+      r.flow_angle_change = t.n == 0 ? 0.0 : std::remainder(double(u.flow_angle) - t.last_flow_angle, 6.283185307179586);
+      t.quality_sum += u.quality;
+      r.track_mean_quality = t.quality_sum / double(++t.n);
+      t.last_flow_angle = u.flow_angle;
+      diag_pending[{u.feature_id, u.t_ns}] = r;
+    }
     auto obs = fe.takeObservations();
     for (const auto& ob : obs) released.insert(ob.feature_id);
     writer.add(obs);
@@ -313,6 +371,7 @@ int runTrack(const TrackOpts& o) {
   writer.flush(std::numeric_limits<Timestamp>::max());
   writer.close();
   if (life) life->commit();
+  if (diag) diag->commit();
   if (vc.record_checks) {
     io::OutputFile chk(o.checks_out);
     chk.write("feature_id,t_ns,last_obs_t_ns,birth_t_ns,u_birth,v_birth,u_last,v_last,vu,vv,u_pred,v_pred,u_aligned,"
@@ -389,6 +448,12 @@ void registerTrack(CLI::App& app, std::shared_ptr<CommandResult> result) {
                   "Also write this CSV: every frame check (feature, frame time, birth frame time and "
                   "pixel, last position, "
                   "velocity, predicted start, aligned position, NCC, iterations, outcome)");
+  cmd->add_option("--obs-diagnostics", o->obs_diag,
+                  "Also write this CSV: one row per observation of tracks.txt, in its order, with "
+                  "the tracker's diagnostics of the update that made it (quality, the track's "
+                  "running mean quality, flow angle and its change, batch events, LM evaluations, "
+                  "step, rotation, batch span, age, frame checks passed and the last one's NCC, "
+                  "quadrant shift and deformation; tools/README.md)");
   cmd->add_flag("--viz", o->viz, "Write PNGs of a few frames with the recent track tails");
   cmd->add_option("--max-duration", o->max_duration, "Process only the first S seconds (0 = all)")
       ->check(finiteIn(0, 1e6));

@@ -16,6 +16,9 @@ if(TARGET gpeio)
   add_test(NAME frontend.eval_tracks_ideal
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/eval_tracks_ideal.sh $<TARGET_FILE:gpeio> ${CMAKE_SOURCE_DIR})
   set_tests_properties(frontend.eval_tracks_ideal PROPERTIES LABELS "frontend_accuracy;cli" TIMEOUT 300)
+  add_test(NAME frontend.track_obs_diagnostics_writes_one_row_per_observation_of_tracks_txt
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/track_obs_diagnostics.sh $<TARGET_FILE:gpeio> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(frontend.track_obs_diagnostics_writes_one_row_per_observation_of_tracks_txt PROPERTIES LABELS "cli" TIMEOUT 300)
   # reports/report/imu_variant.sh (the IMU variants of reports/frontend/track_set.md, section 11).
   add_test(NAME frontend.imu_variant_keeps_the_camera_data_and_swaps_the_imu
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/imu_variant.sh $<TARGET_FILE:gpeio> ${CMAKE_SOURCE_DIR})
@@ -78,6 +81,13 @@ foreach(case
     reid_stages_refuses_a_log_without_the_line_by_name)
   add_test(NAME frontend.track_kills.${case}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_track_kills.py TrackKills.test_${case})
+endforeach()
+# reports/report/obs_signal_auc.py (the signals of reports/frontend/track_set.md, section 17).
+foreach(case
+    a_signal_lower_on_the_edge_tracks_separates_them_completely
+    a_diagnostics_file_without_its_columns_is_refused_naming_the_file)
+  add_test(NAME frontend.obs_signal_auc.${case}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_obs_signal_auc.py ObsSignalAuc.test_${case})
 endforeach()
 # reports/frontend/callgrind_table.py (the instruction tables of reports/frontend/tracker_cpu.md).
 foreach(case

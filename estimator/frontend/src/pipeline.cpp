@@ -19,6 +19,7 @@ struct Pipeline::Impl {
   bool finished = false;
   std::unordered_map<std::int64_t, TrackRecord> live;  ///< record_tracks only
   std::vector<TrackRecord> ended;
+  std::vector<TrackUpdate> updates;  ///< record_updates only
   void endTrack(std::int64_t id, TrackEnd e) {
     auto it = live.find(id);
     if (it == live.end()) return;
@@ -62,6 +63,7 @@ void Pipeline::drain() {
   Impl& I = *impl_;
   auto updates = I.tracker.takeUpdates();
   I.stats.tracker_updates += updates.size();
+  if (I.cfg.record_updates) I.updates.insert(I.updates.end(), updates.begin(), updates.end());
   if (I.cfg.record_tracks) {
     for (const auto& u : updates) {
       auto [it, fresh] = I.live.try_emplace(u.feature_id);
@@ -156,6 +158,12 @@ Timestamp Pipeline::outputTimeBound() const {
 std::vector<TrackRecord> Pipeline::takeEndedTracks() {
   std::vector<TrackRecord> r;
   r.swap(impl_->ended);
+  return r;
+}
+
+std::vector<TrackUpdate> Pipeline::takeTrackerUpdates() {
+  std::vector<TrackUpdate> r;
+  r.swap(impl_->updates);
   return r;
 }
 

@@ -81,6 +81,9 @@ void TrackerWorker::verifyOnFrame(const std::shared_ptr<const GradientImage>& fr
       continue;
     }
     ++f.frames_passed;
+    f.check_ncc = float(r.ncc);
+    f.check_quadrant_shift = float(r.max_quadrant_shift);
+    f.check_deformation = float(deform);
     const bool clipped = patchLeavesImage(r.c, half_, width_, height_);
     if (clipped && !clipped_ok) continue;  // the event update will report LeftImage
     // Patch shape relative to the event template: event-template offset -> image offset.

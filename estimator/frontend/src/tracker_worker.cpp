@@ -184,7 +184,8 @@ bool TrackerWorker::update(int slot, std::uint64_t event_index, Timestamp trigge
   TrackedFeature& f = *slots_[slot];
   f.since_update = 0;
   Timestamp t0 = trigger_t, t1 = trigger_t, t_med = trigger_t;
-  if (buildPatch(f, f.n_e, &t0, &t1, &t_med) == 0) return false;
+  const int batch_events = buildPatch(f, f.n_e, &t0, &t1, &t_med);
+  if (batch_events == 0) return false;
   Eigen::Vector4d q(0, 0, f.theta, f.phi);
   PatchSolveResult res;
   const bool linear = cfg_.solver == PatchSolver::Linearized;
@@ -304,6 +305,16 @@ bool TrackerWorker::update(int slot, std::uint64_t event_index, Timestamp trigge
   }
   u.quality = f.quality;
   u.flow_angle = float(f.phi);
+  u.batch_events = batch_events;
+  u.evaluations = res.evaluations;
+  u.step_px = float(step);
+  u.theta = float(f.theta);
+  u.batch_span_s = float(double(t1 - t0) * 1e-9);
+  u.age_s = float(double(t_obs - f.birth_t_ns) * 1e-9);
+  u.frames_passed = f.frames_passed;
+  u.check_ncc = f.check_ncc;
+  u.check_quadrant_shift = f.check_quadrant_shift;
+  u.check_deformation = f.check_deformation;
   updates.push_back({event_index, u});
   ++n_updates;
   return true;

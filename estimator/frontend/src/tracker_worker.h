@@ -44,6 +44,7 @@ struct TrackedFeature {
   Eigen::Matrix2d A_last = Eigen::Matrix2d::Identity();  ///< birth offset -> image offset
   double theta_last = 0;                                 ///< event theta when A_last was set
   int frames_passed = 0;                                 ///< frame checks it has passed
+  float check_ncc = 0, check_quadrant_shift = 0, check_deformation = 0;  ///< of the last passed one
   Eigen::Matrix2d A_anchor = Eigen::Matrix2d::Identity();  ///< A when tmpl was anchored
   std::vector<BufferedEvent> ring;  ///< capacity batch_size
   size_t head = 0;                  ///< next write position

@@ -199,6 +199,17 @@ struct TrackUpdate {
   Eigen::Vector2d pixel = Eigen::Vector2d::Zero();  ///< distorted pixel (image of c_ref)
   float quality = 0;
   float flow_angle = 0;        ///< phi, rad, template frame
+  // Diagnostics of the solve that made it (gpeio track --obs-diagnostics); no effect on tracking.
+  int batch_events = 0;        ///< N_e: events of the batch voted into dE
+  int evaluations = 0;         ///< cost evaluations of the LM solve
+  float step_px = 0;           ///< |(dx, dy)| of the solve: the move this update made
+  float theta = 0;             ///< rad, rotation of the event warp after the solve
+  float batch_span_s = 0;      ///< time from the batch's first to its last event
+  float age_s = 0;             ///< observation time minus the birth frame time
+  int frames_passed = 0;       ///< frame checks the feature had passed
+  float check_ncc = 0;         ///< NCC of its last passed frame check (0 before one)
+  float check_quadrant_shift = 0;  ///< max quadrant shift of that check, px
+  float check_deformation = 0;     ///< deformation of that check's warp from the birth patch
   FeatureObservation observation() const;  ///< feature_id, t_ns, pixel (normalized left zero)
 };
 

@@ -43,6 +43,7 @@ struct PipelineConfig {
   /// gives the same tracker output).
   size_t event_slice = 20000;
   bool record_tracks = false;  ///< keep a TrackRecord per track (takeEndedTracks)
+  bool record_updates = false; ///< keep every tracker update (takeTrackerUpdates)
 };
 
 struct PipelineStats {
@@ -96,6 +97,9 @@ class Pipeline {
   /// Tracks that ended (with at least one tracker observation) since the last call; recorded
   /// only when record_tracks is set.
   std::vector<TrackRecord> takeEndedTracks();
+  /// Every tracker update (released or not) since the last call, in the tracker's order;
+  /// recorded only when record_updates is set (diagnostics: gpeio track --obs-diagnostics).
+  std::vector<TrackUpdate> takeTrackerUpdates();
   const EventTracker& tracker() const;
   const FeatureManager& manager() const;
 
