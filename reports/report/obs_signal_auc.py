@@ -188,7 +188,8 @@ def main():
         age += ag
     edge, edge_obs, drift, old = np.array(edge), np.array(edge_obs), np.array(drift), np.array(age) >= a.old
     print(f"rows {len(edge)}; edge (stepmax >= {a.step}) {edge.mean():.3f}; drift (|along| > {a.along} px) "
-          f"{drift.mean():.3f}; own step >= {a.step} {edge_obs.mean():.3f}; old (age >= {a.old} s) {old.mean():.3f}")
+          f"{drift.mean():.3f} ({int(drift.sum())} rows); own step >= {a.step} {edge_obs.mean():.3f}; "
+          f"old (age >= {a.old} s) {old.mean():.3f}")
     print("| signal | edge | own step | drift | edge, old | drift, old |")
     print("|---|---:|---:|---:|---:|---:|")
 

@@ -56,7 +56,7 @@ class ObsSignalAuc(unittest.TestCase):
     def test_a_signal_lower_on_the_edge_tracks_separates_them_completely(self):
         p = run(f"{self.a}:{self.a}", f"{self.b}:{self.b}")
         self.assertEqual(p.returncode, 0, p.stderr)
-        self.assertIn("rows 48; edge (stepmax >= 0.3) 0.500; drift (|along| > 1.0 px) 0.042", p.stdout)
+        self.assertIn("rows 48; edge (stepmax >= 0.3) 0.500; drift (|along| > 1.0 px) 0.042 (2 rows)", p.stdout)
         q = self.row(p.stdout, "quality")
         self.assertEqual(q[1], "1.000 -")  # edge: lower quality on every edge track's row
         self.assertEqual(self.row(p.stdout, "evaluations")[1], "0.500 +")  # a constant: chance
