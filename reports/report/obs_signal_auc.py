@@ -19,7 +19,10 @@ among the written observations (mean_ / max_ / min_: running mean / maximum / mi
 over the pairs given (one scene's seeds). --old S also prints the AUCs among observations at
 least S old only (a signal that only finds young observations loses there). The last row
 combines every signal: a logistic regression fitted on all datasets but one, scored (AUC, not
-folded) on that one, averaged over the held-out datasets.
+folded) on that one, averaged over the held-out datasets. A second table scores the tracks, one
+sample each (the track aggregates at its last written observation, and n, its number of
+observations), for the edge label: whether a weight decided with hindsight, per track, could
+find them.
 
   /usr/bin/python3 reports/report/obs_signal_auc.py [--step 0.3] [--along 1] [--old 0.05] \\
       DIAG1:ERR1 [DIAG2:ERR2 ...]
@@ -115,6 +118,7 @@ def load_pair(diag_dir, err_dir, step, along_px):
         vals = {c: abs(float(r[c])) if c in ABS else float(r[c]) for c in cols}
         st = run.setdefault(k[0], {"n": 0, **{a[0]: 0.0 for a in AGGREGATES}})
         st["n"] += 1
+        st["track_mean_quality"] = vals["track_mean_quality"]
         for name, col, kind in AGGREGATES:
             v = vals[col]
             if kind == "mean":
@@ -131,7 +135,11 @@ def load_pair(diag_dir, err_dir, step, along_px):
         edge_obs.append(float(err[k]["patch_depth_step"]) >= step)
         drift.append(abs(along[k]) > along_px)
         age.append(vals["age_s"])
-    return sig, edge, edge_obs, drift, age
+    # One sample per track with truth: its aggregates at its last written observation.
+    names = ("n", "track_mean_quality") + tuple(x[0] for x in AGGREGATES)
+    tracks = {n: [run[f][n] for f in run if f in stepmax] for n in names}
+    track_edge = [stepmax[f] >= step for f in run if f in stepmax]
+    return sig, edge, edge_obs, drift, age, (tracks, track_edge)
 
 
 def logistic_fit(X, y, iters=25, ridge=1e-3):
@@ -174,11 +182,15 @@ def main():
     a = ap.parse_args()
     sig, edge, edge_obs, drift, age = {}, [], [], [], []
     groups = []  # per dataset: (signal matrix, edge, own step, drift)
+    track_sig, track_edge = {}, []
     for p in a.pairs:
         if ":" not in p:
             fail(f"{p}: expected DIAG:ERR")
         d, e = p.split(":", 1)
-        s, ed, eo, dr, ag = load_pair(d, e, a.step, a.along)
+        s, ed, eo, dr, ag, (tr, te) = load_pair(d, e, a.step, a.along)
+        for k, v in tr.items():
+            track_sig.setdefault(k, []).extend(v)
+        track_edge += te
         for k, v in s.items():
             sig.setdefault(k, []).extend(v)
         groups.append((np.array(list(s.values())).T, np.array(ed), np.array(eo), np.array(dr)))
@@ -204,6 +216,13 @@ def main():
     if len(groups) > 1:
         c = [held_out_auc(groups, k) for k in (1, 2, 3)]
         print(f"| all signals, logistic regression fitted on the other datasets | {c[0]:.3f} | {c[1]:.3f} | {c[2]:.3f} | | |")
+    te = np.array(track_edge)
+    print(f"\ntracks {len(te)}; edge {te.mean():.3f}; one sample per track, its aggregates at its last observation "
+          "(n: its written observations)")
+    print("| track signal | edge |")
+    print("|---|---:|")
+    for k, v in track_sig.items():
+        print(f"| {k} | {cell(np.array(v), te)} |")
 
 
 if __name__ == "__main__":

@@ -47,8 +47,12 @@ class ObsSignalAuc(unittest.TestCase):
     def tearDown(self):
         self.tmp.cleanup()
 
-    def row(self, out, name):
-        for line in out.splitlines():
+    def row(self, out, name, after=""):
+        """The cells of the first table row named name after the first line starting with after."""
+        lines = out.splitlines()
+        if after:
+            lines = lines[next(i for i, l in enumerate(lines) if l.startswith(after)):]
+        for line in lines:
             if line.startswith(f"| {name} |"):
                 return [c.strip() for c in line.strip("|").split("|")]
         self.fail(f"no row {name} in\n{out}")
@@ -65,6 +69,10 @@ class ObsSignalAuc(unittest.TestCase):
         self.assertEqual(q[3], "0.761 -")
         combined = self.row(p.stdout, "all signals, logistic regression fitted on the other datasets")
         self.assertGreater(float(combined[1]), 0.99)
+        # One sample per track: 8 tracks, 4 of them on an edge, told apart by their quality.
+        self.assertIn("tracks 8; edge 0.500;", p.stdout)
+        self.assertEqual(self.row(p.stdout, "n", "tracks "), ["n", "0.500 +"])
+        self.assertEqual(self.row(p.stdout, "min_quality", "tracks "), ["min_quality", "1.000 -"])
 
     def test_a_diagnostics_file_without_its_columns_is_refused_naming_the_file(self):
         path = os.path.join(self.a, "obs_diag.csv")
