@@ -348,12 +348,13 @@ void registerEvalTracks(CLI::App& app, std::shared_ptr<CommandResult> result) {
   cmd->add_option("--out", o->out, "Output directory (track_accuracy.json)")->required();
   addCalibrationOptions(*cmd, o->calib);
   cmd->add_flag("--force", o->force, "Replace an existing track_accuracy.json");
-  cmd->add_flag("--details", o->details, "Also write per-observation errors (track_errors.csv) and each track's first "
+  CLI::Option* details = cmd->add_flag("--details", o->details, "Also write per-observation errors (track_errors.csv) and each track's first "
                                     "observation's error (track_first_errors.csv)");
   cmd->add_option("--patch-depths", o->patch_depths_px,
                   "With --details: add each row's largest relative depth step between neighbouring "
                   "rays of a 9x9 grid spanning +-H px about its true pixel (0: off)")
-      ->check(finiteIn(0, 1e3));
+      ->check(finiteIn(0, 1e3))
+      ->needs(details);  // the column is in track_errors.csv: alone it would be silently ignored
   cmd->add_option("--max-error", o->max_error_px, "Error counted as gross above this, px (20)")
       ->check(finiteIn(0, 1e6, true));
   cmd->callback([o, result] { result->exit_code = runEvalTracks(*o); });

@@ -41,3 +41,10 @@ e12="$(share "$tmp/pd12/track_errors.csv" 0.3)"; e1="$(share "$tmp/pd1/track_err
 echo "patch depth step >= 0.3: $e12 of the rows at H = 12 px, $e1 at H = 1 px"
 awk -v a="$e12" -v b="$e1" 'BEGIN { exit !(a > 0.05 && a > 3 * b) }' \
   || { echo "eval_tracks_ideal.sh: the patch depth steps do not mark boxes' silhouettes" >&2; exit 1; }
+# Without --details there is no track_errors.csv for the column: refused by name, nothing written.
+if "$gpeio" eval-tracks --dataset "$tmp/sim" --tracks "$tmp/sim/tracks_ideal.txt" --out "$tmp/pd_alone" \
+    --patch-depths 12 > /dev/null 2> "$tmp/pd_alone.err"; then
+  echo "eval_tracks_ideal.sh: --patch-depths without --details was accepted" >&2; exit 1
+fi
+grep -q -- "--details" "$tmp/pd_alone.err" && [ ! -e "$tmp/pd_alone/track_accuracy.json" ] \
+  || { echo "eval_tracks_ideal.sh: --patch-depths alone did not name --details:" >&2; cat "$tmp/pd_alone.err" >&2; exit 1; }
