@@ -89,6 +89,14 @@ foreach(case
   add_test(NAME frontend.obs_signal_auc.${case}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_obs_signal_auc.py ObsSignalAuc.test_${case})
 endforeach()
+# reports/report/neighbour_depth_auc.py (the neighbour depth step of reports/frontend/track_set.md, section 18).
+foreach(case
+    the_two_depths_beside_an_edge_track_separate_it_completely
+    a_file_without_the_patch_depth_column_is_refused_naming_it
+    a_depth_that_is_not_positive_is_refused_naming_its_line)
+  add_test(NAME frontend.neighbour_depth_auc.${case}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_neighbour_depth_auc.py NeighbourDepthAuc.test_${case})
+endforeach()
 # reports/frontend/callgrind_table.py (the instruction tables of reports/frontend/tracker_cpu.md).
 foreach(case
     names_drop_arguments_binary_lambdas_and_the_namespace
