@@ -18,7 +18,9 @@ far (causal) and its maximum over the whole track (hindsight). Each is scored by
 obs_signal_auc.py: the probability that a positive's value exceeds a negative's, ties 1/2) for
 two labels: edge (the track's largest patch_depth_step over its observations, stepmax, >= --step,
 0.3: section 16's class) and own step (the observation's own patch_depth_step >= --step). Rows are
-pooled over the folders given (one scene's seeds); the table also gives the share of
+pooled over the folders given (one scene's seeds). The first line gives the label shares and the
+share of the own-step rows whose step is infinite (a ray of the patch misses the scene: no
+landmark can lie on that side). The table also gives the share of
 observations with at least one neighbour, nbr's edge AUC among those rows alone (what the
 signal is worth where it exists), and the shares of the edge rows and of the other rows whose
 running maximum reaches --step (what a weight switched on above that step would mark).
@@ -121,13 +123,15 @@ def main():
         fail("--window and --radius must be positive, --noise not negative")
     rng = np.random.default_rng(a.seed)
     data = [load(e) for e in a.errs]
-    edge, own = [], []
+    edge, own, miss = [], [], []
     for d in data:
         sm = track_max(d["feature_id"], d["patch_depth_step"], causal=False)
         edge.append(sm >= a.step)
         own.append(d["patch_depth_step"] >= a.step)
-    edge, own = np.concatenate(edge), np.concatenate(own)
-    print(f"rows {len(edge)}; edge (stepmax >= {a.step}) {edge.mean():.3f}; own step >= {a.step} {own.mean():.3f}; "
+        miss.append(np.isinf(d["patch_depth_step"]))
+    edge, own, miss = np.concatenate(edge), np.concatenate(own), np.concatenate(miss)
+    print(f"rows {len(edge)}; edge (stepmax >= {a.step}) {edge.mean():.3f}; own step >= {a.step} {own.mean():.3f} "
+          f"(infinite, a ray of the patch misses the scene: {miss[own].mean() if own.any() else 0:.3f} of them); "
           f"window {a.window} s; noise seed {a.seed}")
     print("| R px | depth noise | with a neighbour | nbr: edge | own step | running max: edge | own step "
           "| track max: edge | own step | nbr, rows with a neighbour: edge "

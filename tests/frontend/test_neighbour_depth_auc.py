@@ -18,15 +18,16 @@ def run(*args):
 
 def write_dataset(d):
     """Five tracks, six observations each, 1 ms apart. Tracks 1 (1 m) and 2 (2 m) are 5 px apart
-    and straddle an edge (a patch depth step of 0.5 at their third observation); tracks 3 and 4
-    are 5 px apart at 1.5 m, track 5 100 px from all, at 3 m: flat."""
+    and straddle an edge at their third observation (a patch depth step of 0.5 for track 1, inf for
+    track 2: a ray of its patch misses the scene); tracks 3 and 4 are 5 px apart at 1.5 m, track 5
+    100 px from all, at 3 m: flat."""
     os.makedirs(d)
     where = {1: (50, 50, 1.0), 2: (55, 50, 2.0), 3: (150, 50, 1.5), 4: (150, 55, 1.5), 5: (100, 150, 3.0)}
     with open(os.path.join(d, "track_errors.csv"), "w") as f:
         f.write(HEAD)
         for fid, (u, v, z) in where.items():
             for i in range(6):
-                step = 0.5 if (fid <= 2 and i == 2) else 0.01
+                step = (0.5 if fid == 1 else "inf") if (fid <= 2 and i == 2) else 0.01
                 f.write(f"{fid},{1000000 * i + fid},0,{u},{v},{u},{v},{z},{step}\n")
 
 
@@ -48,7 +49,8 @@ class NeighbourDepthAuc(unittest.TestCase):
     def test_the_two_depths_beside_an_edge_track_separate_it_completely(self):
         p = run("--radius", "12,4", "--noise", "0", self.a)
         self.assertEqual(p.returncode, 0, p.stderr)
-        self.assertIn("rows 30; edge (stepmax >= 0.3) 0.400; own step >= 0.3 0.067", p.stdout)
+        self.assertIn("rows 30; edge (stepmax >= 0.3) 0.400; own step >= 0.3 0.067 (infinite, a ray of the patch "
+                      "misses the scene: 0.500 of them)", p.stdout)
         # R 12: tracks 1 and 2 see a step of 1 (2 m against 1 m), 3 and 4 of 0, 5 no neighbour.
         # Own step: its 2 rows against 10 rows at 1 and 18 at 0: (18 + 10 / 2) / 28.
         # Every edge row's running maximum reaches 0.3, no other row's.
