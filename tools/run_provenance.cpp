@@ -92,7 +92,7 @@ json backendConfigJson(const backend::BackendConfig& c) {
   j["ct_interp_shared"] = c.ct_imu.interp_shared;
   GPEIO_FIELD(max_obs_per_interval) GPEIO_FIELD(drop_first_track_obs) GPEIO_FIELD(obs_corr_share)
   GPEIO_FIELD(obs_corr_time_s) GPEIO_FIELD(obs_offset_share) GPEIO_FIELD(chi2_gate)
-  GPEIO_FIELD(max_outliers_per_track) GPEIO_FIELD(track_outlier_memory)
+  GPEIO_FIELD(max_outliers_per_track) GPEIO_FIELD(track_outlier_memory) GPEIO_FIELD(max_outlier_share)
   j["triangulation"] = triangulationJson(c.triangulation);
   GPEIO_FIELD(min_track_obs) GPEIO_FIELD(max_landmarks) GPEIO_FIELD(solve_every_knots)
   GPEIO_FIELD(max_iterations)

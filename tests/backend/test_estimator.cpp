@@ -618,6 +618,8 @@ TEST(Estimator, RejectsBadInput) {
       {"huber_px", [](auto& c) { c.huber_px = std::nan(""); }},
       {"chi2_gate", [](auto& c) { c.chi2_gate = std::numeric_limits<double>::infinity(); }},
       {"max_outliers_per_track", [](auto& c) { c.max_outliers_per_track = -1; }},
+      {"max_outlier_share", [](auto& c) { c.max_outlier_share = 1.5; }},
+      {"max_outlier_share", [](auto& c) { c.max_outlier_share = std::nan(""); }},
       {"max_landmarks", [](auto& c) { c.max_landmarks = -1; }},
       {"max_iterations", [](auto& c) { c.max_iterations = 0; }},
       {"max_solver_time_s", [](auto& c) { c.max_solver_time_s = 0; }},
@@ -829,6 +831,37 @@ TEST(Estimator, ADroppedSlidTrackStaysDroppedAndTheCleanTracksAreKept) {
   tally(run(0), &dropped0, &after0, &clean0);
   EXPECT_GT(after0, 0) << "without the memory a dropped track returns as a new landmark";
   EXPECT_NEAR(clean, clean0, 3);
+}
+
+// A clean track followed for long collects chance gates (1 % of its observations at the
+// default 99 % gate; here a 90 % gate makes it 10 %, so 3 s suffice): counted over its life it
+// is dropped for good, while the gated share of its observations in the window stays at chance
+// level. With max_outlier_share above that level the clean tracks stay to the end, and the slid
+// ones, whose observations are gated nearly all once they slid, are still dropped.
+TEST(Estimator, ChanceGatesDoNotDropACleanLongTrackWhenTheGatedShareIsLow) {
+  const auto sc = withSlidTracks(test::makeScenario(Method::GpImu, 3.0, 0.5, true, 3));
+  const auto run = [&](double share, int* slid_dropped, int* clean_late) {
+    test::Scenario c = sc;
+    c.cfg.chi2_gate = 4.61;  // 90 % for 2 dof
+    c.cfg.max_outlier_share = share;
+    backend::Estimator est(c.cfg);
+    est.setRecordObservations(true);
+    test::runScenario(c, est, true);
+    std::set<std::int64_t> dropped, late;
+    for (const auto& e : est.observationEvents()) {
+      if (e.kind == backend::ObservationEvent::TrackDropped && e.feature_id < 10) dropped.insert(e.feature_id);
+      if (e.kind == backend::ObservationEvent::Used && e.feature_id >= 10 && e.t_ns > fromSeconds(2.5))
+        late.insert(e.feature_id);
+    }
+    *slid_dropped = static_cast<int>(dropped.size());
+    *clean_late = static_cast<int>(late.size());
+  };
+  int slid0 = 0, clean0 = 0, slid = 0, clean = 0;
+  run(0.0, &slid0, &clean0);
+  run(0.3, &slid, &clean);
+  EXPECT_GE(slid, 3) << "slid tracks dropped with the share rule";
+  EXPECT_GE(clean, 40) << "clean tracks in the window at the end with the share rule";
+  EXPECT_GT(clean, clean0 + 10) << "the count alone drops clean long tracks for their chance gates";
 }
 
 // The ids the first-observation drop remembers stay bounded on a long run of fresh ids (a

@@ -208,6 +208,9 @@ std::vector<Setting> makeSettings() {
   t.push_back(GPEIO_INT("track_outlier_memory", track_outlier_memory,
                         "1 = a feature id's gated observations count over all its landmarks (after marginalization and restarts) and a dropped track stays dropped, 0 = per landmark",
                         0, 1));
+  t.push_back(GPEIO_NUM("max_outlier_share", max_outlier_share,
+                        "a track is dropped only while the gated share of its observations in the window is above this too (0: any share)",
+                        (Bounds{0, 1, false, true})));
   t.push_back(GPEIO_INT("min_track_obs", min_track_obs, "observations before a landmark is triangulated", 2, 1000000));
   t.push_back(GPEIO_INT("max_landmarks", max_landmarks, "landmarks optimised in the window at once (0: no cap)", 0, 1000000));
   t.push_back(GPEIO_NUM("min_parallax_deg", triangulation.min_parallax_deg,

@@ -437,19 +437,31 @@ int Estimator::rejectOutliers(bool unevaluable_only) {
         ++removed;
       }
     }
-    if (gatedCount(l) > cfg_.max_outliers_per_track) drop.push_back(id);
+    if (gatedCount(l) > cfg_.max_outliers_per_track && windowGatedShare(l) > cfg_.max_outlier_share)
+      drop.push_back(id);
   }
   // Bounded on a long run (a front-end's ids come back only by re-identification within 2 s).
   forgetSilentIds(feature_outliers_, last_obs_t_ns_, kSeenFeatureMemoryNs, kSeenFeaturesPruneSize,
                   &outliers_prune_at_, [](const FeatureOutliers& f) { return f.last_t_ns; });
   for (std::int64_t key : drop) {
     const Landmark& l = landmarks_.at(key);
+    if (cfg_.track_outlier_memory) feature_outliers_[l.feature_id].dropped = true;
     if (record_obs_)
       obs_events_.push_back({ObservationEvent::TrackDropped, l.feature_id, l.obs.back().t_ns, key, 0.0});
     feature_to_landmark_.erase(l.feature_id);
     removeLandmark(key);
   }
   return removed;
+}
+
+double Estimator::windowGatedShare(const Landmark& l) const {
+  if (cfg_.max_outlier_share <= 0) return 1.0;  // the count alone decides
+  int tested = 0, gated = 0;
+  for (const Observation& o : l.obs) {
+    tested += (o.residual != nullptr || o.outlier) ? 1 : 0;
+    gated += o.outlier ? 1 : 0;
+  }
+  return tested > 0 ? static_cast<double>(gated) / tested : 0.0;
 }
 
 int Estimator::gatedCount(const Landmark& l) const {

@@ -28,7 +28,7 @@ void Estimator::attachObservations(const Interval& iv) {
     if (cfg_.track_outlier_memory) {
       // A track dropped for its gated observations does not come back as a new landmark.
       const auto gated = feature_outliers_.find(fo.feature_id);
-      if (gated != feature_outliers_.end() && gated->second.gated > cfg_.max_outliers_per_track) {
+      if (gated != feature_outliers_.end() && gated->second.dropped) {
         gated->second.last_t_ns = fo.t_ns;
         continue;
       }

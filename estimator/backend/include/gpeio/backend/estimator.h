@@ -175,6 +175,8 @@ class Estimator {
   int rejectOutliers(bool unevaluable_only);
   /// The gated observations counted against l (BackendConfig::track_outlier_memory).
   int gatedCount(const Landmark& l) const;
+  /// Gated share of the landmark's tested observations in the window (1 when max_outlier_share is 0).
+  double windowGatedShare(const Landmark& l) const;
   /// A failure at t1 (why: the report): restarts warm from the newest knot when the
   /// configuration allows it (BackendConfig::warm_restart), else from scratch.
   void restartAfterFailure(Timestamp t1, std::ostringstream& why);
@@ -248,6 +250,7 @@ class Estimator {
   struct FeatureOutliers {
     int gated = 0;
     Timestamp last_t_ns = 0;
+    bool dropped = false;  ///< its landmark was dropped: later observations are refused
   };
   std::unordered_map<std::int64_t, FeatureOutliers> feature_outliers_;
   std::size_t outliers_prune_at_ = kSeenFeaturesPruneSize;
