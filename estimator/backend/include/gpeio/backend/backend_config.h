@@ -68,7 +68,7 @@ struct BackendConfig {
   double chi2_gate = 9.21;
   int max_outliers_per_track = 3;
   int track_outlier_memory = 1;
-  double max_outlier_share = 0.05;  ///< drop only while the window's gated share of the track is above this too (0: any)
+  double max_outlier_share = 0.05;
   TriangulationConfig triangulation{};  ///< triangulation gates (focal_px: set from calib)
   int min_track_obs = 4;
   int max_landmarks = 80;
